@@ -1,0 +1,13 @@
+# apps: the gantryplan CLI; the only place that wires solvers, environments and costmaps together.
+add_library(gantryplan_cli STATIC
+  CliSupport.cpp
+  commands/GenerateCommand.cpp
+  commands/SolveCommand.cpp
+  commands/PlanCommand.cpp
+)
+target_include_directories(gantryplan_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gantryplan_cli PUBLIC gantryplan_highlevel gantryplan_environments CLI11::CLI11)
+
+add_executable(gantryplan main.cpp)
+target_compile_definitions(gantryplan PRIVATE GANTRYPLAN_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gantryplan PRIVATE gantryplan_cli)

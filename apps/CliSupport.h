@@ -1,0 +1,52 @@
+#pragma once
+// Pieces every gantryplan sub-command shares: generator options, instance discovery, solving
+// with validation, and the one error convention (one line on stderr, non-zero exit).
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "environments/FloorFrameGenerator.h"
+#include "highlevel/Instance.h"
+#include "highlevel/Solver.h"
+#include "highlevel/SolverRegistry.h"
+
+namespace gantryplan::cli {
+
+// Exit codes: 0 ok, 1 usage (CLI11), 2 bad input, 3 a solver produced an invalid solution, 4 internal error.
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInvalidSolution = 3;
+inline constexpr int kExitInternal = 4;
+
+struct GeneratorOptions {
+    std::uint64_t seed = 123;
+    int capacity = 100;
+    std::string demandDraw = "per-instance";
+    std::string framePlacement = "centered";
+    std::string storagePlacement = "perimeter-outside-span";
+    int demandMin = 5, demandMax = 11;
+
+    void addTo(CLI::App& command);
+    FloorFrameRules rules() const;  // throws std::invalid_argument on a bad option value
+};
+
+// Instance files under `path`: the file itself, or every .json/.sd/.vrp in the folder, sorted.
+std::vector<std::filesystem::path> instanceFiles(const std::filesystem::path& path);
+
+// Solves and checks the result with the independent validator; an invalid solution throws
+// InvalidSolutionError with the validator's summary.
+struct InvalidSolutionError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+SolveResult solveValidated(const Solver& solver, const Instance& instance, const SolveOptions& options);
+
+const SolverRegistry& solverRegistry();
+
+// Runs a command body, turning exceptions into the documented message + exit code.
+int runGuarded(const std::function<int()>& body);
+
+void addGenerateCommand(CLI::App& app, int& exitCode);
+void addSolveCommand(CLI::App& app, int& exitCode);
+void addPlanCommand(CLI::App& app, int& exitCode);
+
+}  // namespace gantryplan::cli

@@ -1,0 +1,76 @@
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "CliSupport.h"
+#include "highlevel/InputError.h"
+#include "highlevel/InstanceJson.h"
+#include "highlevel/SolutionJson.h"
+
+namespace gantryplan::cli {
+
+void addSolveCommand(CLI::App& app, int& exitCode) {
+    struct Args {
+        std::string solver = "nn";
+        std::string instance;
+        std::string out;
+        std::string warmStart;
+        double timeLimit = 60.0;
+        std::uint64_t seed = 1;
+        bool quiet = false;
+    };
+    auto args = std::make_shared<Args>();
+    CLI::App* cmd = app.add_subcommand("solve", "solve SDVRP instance files (JSON, DIMACS .sd, TSPLIB .vrp)");
+    std::string solverHelp = "solver:";
+    for (const auto& name : solverRegistry().names()) solverHelp += "\n  " + name + ": " + solverRegistry().description(name);
+    cmd->add_option("--solver", args->solver, solverHelp)->capture_default_str();
+    cmd->add_option("--instance", args->instance, "instance file, or a folder of them")->required();
+    cmd->add_option("--out", args->out, "solution JSON file (a folder when --instance is a folder)");
+    cmd->add_option("--warm-start", args->warmStart, "solution JSON to start from (single instance only)");
+    cmd->add_option("--time-limit", args->timeLimit, "seconds per instance")->capture_default_str();
+    cmd->add_option("--seed", args->seed, "solver seed")->capture_default_str();
+    cmd->add_flag("--quiet", args->quiet, "print only the summary line per instance");
+    cmd->callback([args, &exitCode] {
+        exitCode = runGuarded([&] {
+            const auto solver = solverRegistry().create(args->solver);
+            const std::filesystem::path input(args->instance);
+            const auto files = instanceFiles(input);
+            const bool many = std::filesystem::is_directory(input);
+            if (many && !args->warmStart.empty()) throw InputError("--warm-start needs a single --instance file");
+            // Read everything first: a bad file fails the run before any output is written.
+            std::vector<Instance> instances;
+            for (const auto& f : files) instances.push_back(readInstanceFile(f));
+            SolveOptions options;
+            options.timeLimitSeconds = args->timeLimit;
+            options.seed = args->seed;
+            if (!args->warmStart.empty()) options.warmStart = readSolutionFile(args->warmStart);
+            double sumCost = 0, sumTime = 0;
+            for (const Instance& inst : instances) {
+                const SolveResult result = solveValidated(*solver, inst, options);
+                if (result.stats.status == SolveStatus::NoSolution)
+                    throw InputError(inst.name() + ": solver '" + args->solver + "' found no solution within the limits");
+                sumCost += result.cost;
+                sumTime += result.stats.seconds;
+                std::cout << std::fixed << std::setprecision(4) << inst.name() << ": distance " << result.cost
+                          << " m, " << result.solution.tours.size() << " tours, " << std::setprecision(3)
+                          << result.stats.seconds << " s, " << toString(result.stats.status);
+                if (result.stats.lowerBound) std::cout << ", bound " << std::setprecision(4) << *result.stats.lowerBound;
+                std::cout << "\n";
+                if (!args->quiet) std::cout << formatSolution(result.solution);
+                if (!args->out.empty()) {
+                    const std::filesystem::path out =
+                        many ? std::filesystem::path(args->out) / (inst.name() + ".solution.json")
+                             : std::filesystem::path(args->out);
+                    writeSolutionFile(out, inst, result);
+                }
+            }
+            if (many)
+                std::cout << std::fixed << std::setprecision(4) << "mean over " << instances.size()
+                          << " instances: distance " << sumCost / instances.size() << " m, time "
+                          << std::setprecision(5) << sumTime / instances.size() << " s\n";
+            return 0;
+        });
+    });
+}
+
+}  // namespace gantryplan::cli

@@ -1,0 +1,16 @@
+// gantryplan: obstacle-aware hierarchical task planning for gantry nailing robots.
+#include <CLI/CLI.hpp>
+
+#include "CliSupport.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"gantryplan: sequencing and planning for gantry robots doing nailing work (SDVRP)"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("gantryplan ") + GANTRYPLAN_VERSION);
+    int exitCode = 0;
+    gantryplan::cli::addGenerateCommand(app, exitCode);
+    gantryplan::cli::addSolveCommand(app, exitCode);
+    gantryplan::cli::addPlanCommand(app, exitCode);
+    CLI11_PARSE(app, argc, argv);
+    return exitCode;
+}

@@ -1,0 +1,36 @@
+#pragma once
+// An SDVRP solution: tours that each leave the storage location (depot, node 0), visit tasks and
+// return to it. The depot is implicit at both ends of every tour. A task delivered by several
+// visits is split. A pass-through visit delivers nothing; it exists only so that routes on a
+// non-metric matrix can be reported along their shortest paths.
+#include <string>
+#include <vector>
+
+namespace gantryplan {
+
+struct Visit {
+    int task = 0;   // node index 1..n
+    int nails = 0;  // nails delivered (> 0 unless passThrough)
+    bool passThrough = false;
+
+    static Visit delivery(int task, int nails) { return {task, nails, false}; }
+    static Visit passingThrough(int task) { return {task, 0, true}; }
+    bool operator==(const Visit& o) const { return task == o.task && nails == o.nails && passThrough == o.passThrough; }
+};
+
+struct Tour {
+    std::vector<Visit> visits;
+    int nailsLoaded() const;
+    bool operator==(const Tour& o) const { return visits == o.visits; }
+};
+
+struct Solution {
+    std::vector<Tour> tours;
+    int numVisits() const;
+    bool operator==(const Solution& o) const { return tours == o.tours; }
+};
+
+// One line per tour, e.g. "0 -> 3(9) -> 5(4) -> 0".
+std::string formatSolution(const Solution& solution);
+
+}  // namespace gantryplan

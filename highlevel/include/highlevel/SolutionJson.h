@@ -1,0 +1,20 @@
+#pragma once
+// The solution file format: schema "gantryplan.solution", version 1 (docs/formats.md).
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "highlevel/Instance.h"
+#include "highlevel/Solver.h"
+
+namespace gantryplan {
+
+inline constexpr const char* kSolutionSchema = "gantryplan.solution";
+inline constexpr int kSolutionSchemaVersion = 1;
+
+nlohmann::json solutionToJson(const Instance& instance, const SolveResult& result);
+// Reads the tours of a solution file (e.g. a warm start); `file` names the source in errors.
+Solution solutionFromJson(const nlohmann::json& document, const std::string& file);
+Solution readSolutionFile(const std::filesystem::path& path);
+void writeSolutionFile(const std::filesystem::path& path, const Instance& instance, const SolveResult& result);
+
+}  // namespace gantryplan

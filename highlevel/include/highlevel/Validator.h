@@ -1,0 +1,23 @@
+#pragma once
+// The independent feasibility check. It shares no bookkeeping with any solver: it recounts
+// deliveries from the solution alone. Every solver's output goes through it in tests.
+#include <string>
+#include <vector>
+
+#include "highlevel/Instance.h"
+#include "highlevel/Solution.h"
+
+namespace gantryplan {
+
+struct ValidationReport {
+    std::vector<std::string> errors;  // empty when the solution is feasible
+    bool valid() const { return errors.empty(); }
+    std::string summary() const;      // all errors joined by "; "
+};
+
+// Feasible iff: every visit names a task 1..n; every delivery visit delivers > 0 nails and every
+// pass-through delivers 0; every tour delivers something and at most Q nails; every task receives
+// exactly its demand.
+ValidationReport validateSolution(const Instance& instance, const Solution& solution);
+
+}  // namespace gantryplan

@@ -1,0 +1,169 @@
+#include "highlevel/Instance.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace gantryplan {
+
+namespace {
+std::invalid_argument instanceError(const std::string& name, const std::string& what) {
+    return std::invalid_argument("instance '" + name + "': " + what);
+}
+
+std::vector<int> withDepotDemand(const std::vector<int>& taskDemands) {
+    std::vector<int> demands;
+    demands.reserve(taskDemands.size() + 1);
+    demands.push_back(0);
+    demands.insert(demands.end(), taskDemands.begin(), taskDemands.end());
+    return demands;
+}
+}  // namespace
+
+double euclideanDistance(const Point3& a, const Point3& b, int dimensions) {
+    const double dx = a.x - b.x, dy = a.y - b.y, dz = dimensions == 3 ? a.z - b.z : 0.0;
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+double roundHalfAwayFromZero(double value) { return std::round(value); }
+
+Instance Instance::fromCoordinates(std::string name, std::vector<Point3> nodes,
+                                   std::vector<int> taskDemandsNails, int capacityNails,
+                                   int dimensions, DistanceRounding rounding) {
+    Instance inst;
+    inst.name_ = std::move(name);
+    inst.demands_ = withDepotDemand(taskDemandsNails);
+    inst.capacity_ = capacityNails;
+    inst.dimensions_ = dimensions;
+    inst.euclidean_ = true;
+    inst.rounding_ = rounding;
+    inst.costSource_ = rounding == DistanceRounding::Nearest ? "euclidean-rounded" : "euclidean";
+    if (dimensions != 2 && dimensions != 3)
+        throw instanceError(inst.name_, "coordinate dimensions must be 2 or 3");
+    if (nodes.size() != inst.demands_.size()) {
+        std::ostringstream os;
+        os << "expected " << inst.demands_.size() << " node coordinates (depot + " << taskDemandsNails.size()
+           << " tasks), got " << nodes.size();
+        throw instanceError(inst.name_, os.str());
+    }
+    for (size_t i = 0; i < nodes.size(); ++i)
+        if (!std::isfinite(nodes[i].x) || !std::isfinite(nodes[i].y) || !std::isfinite(nodes[i].z))
+            throw instanceError(inst.name_, "coordinate of node " + std::to_string(i) + " is not finite");
+    inst.nodes_ = std::move(nodes);
+    const size_t count = inst.nodes_.size();
+    inst.matrix_.assign(count * count, 0.0);
+    for (size_t i = 0; i < count; ++i)
+        for (size_t j = 0; j < count; ++j) {
+            double d = euclideanDistance(inst.nodes_[i], inst.nodes_[j], dimensions);
+            if (rounding == DistanceRounding::Nearest) d = roundHalfAwayFromZero(d);
+            inst.matrix_[i * count + j] = d;
+        }
+    inst.validate();
+    return inst;
+}
+
+Instance Instance::fromMatrix(std::string name, std::vector<std::vector<double>> costMatrixMetres,
+                              std::vector<int> taskDemandsNails, int capacityNails,
+                              std::vector<Point3> nodes, int dimensions, std::string costSource) {
+    Instance inst;
+    inst.name_ = std::move(name);
+    inst.demands_ = withDepotDemand(taskDemandsNails);
+    inst.capacity_ = capacityNails;
+    inst.dimensions_ = dimensions;
+    inst.costSource_ = std::move(costSource);
+    const size_t count = inst.demands_.size();
+    if (costMatrixMetres.size() != count) {
+        std::ostringstream os;
+        os << "cost matrix has " << costMatrixMetres.size() << " rows, expected " << count
+           << " (depot + " << taskDemandsNails.size() << " tasks)";
+        throw instanceError(inst.name_, os.str());
+    }
+    inst.matrix_.reserve(count * count);
+    for (size_t i = 0; i < count; ++i) {
+        if (costMatrixMetres[i].size() != count)
+            throw instanceError(inst.name_, "cost matrix is not square: row " + std::to_string(i) + " has " +
+                                                std::to_string(costMatrixMetres[i].size()) + " entries, expected " +
+                                                std::to_string(count));
+        inst.matrix_.insert(inst.matrix_.end(), costMatrixMetres[i].begin(), costMatrixMetres[i].end());
+    }
+    if (!nodes.empty()) {
+        if (nodes.size() != count)
+            throw instanceError(inst.name_, "expected " + std::to_string(count) + " node coordinates, got " +
+                                                std::to_string(nodes.size()));
+        for (size_t i = 0; i < nodes.size(); ++i)
+            if (!std::isfinite(nodes[i].x) || !std::isfinite(nodes[i].y) || !std::isfinite(nodes[i].z))
+                throw instanceError(inst.name_, "coordinate of node " + std::to_string(i) + " is not finite");
+    }
+    inst.nodes_ = std::move(nodes);
+    inst.validate();
+    return inst;
+}
+
+void Instance::validate() {
+    if (capacity_ <= 0)
+        throw instanceError(name_, "capacity must be a positive number of nails (got " + std::to_string(capacity_) + ")");
+    if (demands_.size() < 2) throw instanceError(name_, "needs at least one task");
+    long long total = 0;
+    for (size_t i = 1; i < demands_.size(); ++i) {
+        if (demands_[i] < 0)
+            throw instanceError(name_, "task " + std::to_string(i) + " has negative demand " + std::to_string(demands_[i]));
+        total += demands_[i];
+    }
+    if (total > 2000000000LL) throw instanceError(name_, "total demand overflows");
+    const size_t count = demands_.size();
+    for (size_t i = 0; i < count; ++i)
+        for (size_t j = 0; j < count; ++j) {
+            const double c = matrix_[i * count + j];
+            if (!std::isfinite(c))
+                throw instanceError(name_, "cost(" + std::to_string(i) + "," + std::to_string(j) + ") is not finite");
+            if (c < 0)
+                throw instanceError(name_, "cost(" + std::to_string(i) + "," + std::to_string(j) + ") is negative");
+        }
+    totalDemand_ = static_cast<int>(total);
+}
+
+Instance Instance::withCostMatrix(std::vector<std::vector<double>> costMatrixMetres, std::string costSource) const {
+    std::vector<int> tasks(demands_.begin() + 1, demands_.end());
+    Instance inst = fromMatrix(name_, std::move(costMatrixMetres), std::move(tasks), capacity_, nodes_, dimensions_,
+                               std::move(costSource));
+    inst.metadata_ = metadata_;
+    return inst;
+}
+
+Instance Instance::withCapacity(int capacityNails) const {
+    Instance inst = *this;
+    inst.capacity_ = capacityNails;
+    inst.validate();
+    return inst;
+}
+
+Instance Instance::withName(std::string name) const {
+    Instance inst = *this;
+    inst.name_ = std::move(name);
+    return inst;
+}
+
+Instance Instance::withMetadata(std::map<std::string, std::string> metadata) const {
+    Instance inst = *this;
+    inst.metadata_ = std::move(metadata);
+    return inst;
+}
+
+std::vector<std::vector<double>> Instance::matrixRows() const {
+    const int count = numNodes();
+    std::vector<std::vector<double>> rows(count, std::vector<double>(count));
+    for (int i = 0; i < count; ++i)
+        for (int j = 0; j < count; ++j) rows[i][j] = cost(i, j);
+    return rows;
+}
+
+bool Instance::satisfiesTriangleInequality() const {
+    const int count = numNodes();
+    for (int i = 0; i < count; ++i)
+        for (int j = 0; j < count; ++j)
+            for (int k = 0; k < count; ++k)
+                if (cost(i, j) > cost(i, k) + cost(k, j) + 1e-9 * (1.0 + cost(i, j))) return false;
+    return true;
+}
+
+}  // namespace gantryplan

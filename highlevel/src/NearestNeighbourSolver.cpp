@@ -1,0 +1,45 @@
+#include "highlevel/NearestNeighbourSolver.h"
+
+#include <algorithm>
+
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/Stopwatch.h"
+
+namespace gantryplan {
+
+SolveResult NearestNeighbourSolver::solve(const Instance& instance, const SolveOptions&) const {
+    Stopwatch clock;
+    const int n = instance.numTasks();
+    std::vector<int> remaining(instance.demands());
+    int tasksLeft = 0;
+    for (int i = 1; i <= n; ++i) tasksLeft += remaining[i] > 0;
+
+    SolveResult result;
+    while (tasksLeft > 0) {
+        Tour tour;
+        int magazine = instance.capacity();
+        int at = 0;
+        while (magazine > 0 && tasksLeft > 0) {
+            int next = -1;
+            for (int i = 1; i <= n; ++i) {
+                if (remaining[i] == 0) continue;
+                // Strictly-less keeps the lowest index on ties.
+                if (next < 0 || instance.cost(at, i) < instance.cost(at, next)) next = i;
+            }
+            const int nails = std::min(remaining[next], magazine);
+            tour.visits.push_back(Visit::delivery(next, nails));
+            remaining[next] -= nails;
+            magazine -= nails;
+            if (remaining[next] == 0) --tasksLeft;
+            at = next;
+        }
+        result.solution.tours.push_back(std::move(tour));
+    }
+    result.cost = solutionCost(instance, result.solution);
+    result.stats.solver = name();
+    result.stats.status = SolveStatus::Feasible;
+    result.stats.seconds = clock.seconds();
+    return result;
+}
+
+}  // namespace gantryplan

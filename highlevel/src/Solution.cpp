@@ -1,0 +1,33 @@
+#include "highlevel/Solution.h"
+
+#include <sstream>
+
+namespace gantryplan {
+
+int Tour::nailsLoaded() const {
+    int sum = 0;
+    for (const Visit& v : visits) sum += v.nails;
+    return sum;
+}
+
+int Solution::numVisits() const {
+    int count = 0;
+    for (const Tour& t : tours) count += static_cast<int>(t.visits.size());
+    return count;
+}
+
+std::string formatSolution(const Solution& solution) {
+    std::ostringstream os;
+    for (size_t k = 0; k < solution.tours.size(); ++k) {
+        os << "tour " << (k + 1) << ": 0";
+        for (const Visit& v : solution.tours[k].visits) {
+            os << " -> " << v.task;
+            if (v.passThrough) os << "(pass)";
+            else os << "(" << v.nails << ")";
+        }
+        os << " -> 0   [" << solution.tours[k].nailsLoaded() << " nails]\n";
+    }
+    return os.str();
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,42 @@
+#include "highlevel/SolverRegistry.h"
+
+#include <stdexcept>
+
+#include "highlevel/NearestNeighbourSolver.h"
+
+namespace gantryplan {
+
+void SolverRegistry::add(const std::string& name, const std::string& description, Factory factory) {
+    if (entries_.count(name)) throw std::logic_error("solver '" + name + "' registered twice");
+    entries_[name] = Entry{description, std::move(factory)};
+}
+
+bool SolverRegistry::contains(const std::string& name) const { return entries_.count(name) > 0; }
+
+std::unique_ptr<Solver> SolverRegistry::create(const std::string& name) const {
+    auto it = entries_.find(name);
+    if (it == entries_.end()) {
+        std::string known;
+        for (const auto& [n, e] : entries_) known += (known.empty() ? "" : ", ") + n;
+        throw std::invalid_argument("unknown solver '" + name + "' (available: " + known + ")");
+    }
+    return it->second.factory();
+}
+
+std::vector<std::string> SolverRegistry::names() const {
+    std::vector<std::string> out;
+    for (const auto& [n, e] : entries_) out.push_back(n);
+    return out;
+}
+
+std::string SolverRegistry::description(const std::string& name) const {
+    auto it = entries_.find(name);
+    return it == entries_.end() ? std::string() : it->second.description;
+}
+
+void registerBuiltinSolvers(SolverRegistry& registry) {
+    registry.add("nn", "nearest neighbour: nearest task with remaining demand, refill when the magazine is empty",
+                 [] { return std::make_unique<NearestNeighbourSolver>(); });
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,62 @@
+#include "highlevel/Validator.h"
+
+#include <sstream>
+
+namespace gantryplan {
+
+std::string ValidationReport::summary() const {
+    std::string out;
+    for (size_t i = 0; i < errors.size(); ++i) out += (i ? "; " : "") + errors[i];
+    return out;
+}
+
+ValidationReport validateSolution(const Instance& instance, const Solution& solution) {
+    ValidationReport report;
+    auto fail = [&report](const std::string& message) {
+        if (report.errors.size() < 50) report.errors.push_back(message);
+    };
+    const int n = instance.numTasks();
+    std::vector<long long> received(n + 1, 0);
+
+    for (size_t k = 0; k < solution.tours.size(); ++k) {
+        const std::string where = "tour " + std::to_string(k + 1);
+        const Tour& tour = solution.tours[k];
+        long long load = 0;
+        int deliveries = 0;
+        for (size_t p = 0; p < tour.visits.size(); ++p) {
+            const Visit& v = tour.visits[p];
+            const std::string at = where + " visit " + std::to_string(p + 1);
+            if (v.task == 0) {
+                fail(at + " is the depot: tours start and end at the depot implicitly");
+                continue;
+            }
+            if (v.task < 0 || v.task > n) {
+                fail(at + " names task " + std::to_string(v.task) + ", outside 1.." + std::to_string(n));
+                continue;
+            }
+            if (v.passThrough) {
+                if (v.nails != 0) fail(at + " is a pass-through but delivers " + std::to_string(v.nails) + " nails");
+                continue;
+            }
+            if (v.nails <= 0) {
+                fail(at + " delivers " + std::to_string(v.nails) + " nails to task " + std::to_string(v.task) +
+                     " (a delivery must be > 0)");
+                continue;
+            }
+            load += v.nails;
+            received[v.task] += v.nails;
+            ++deliveries;
+        }
+        if (deliveries == 0) fail(where + " delivers nothing");
+        if (load > instance.capacity())
+            fail(where + " carries " + std::to_string(load) + " nails, above the capacity " +
+                 std::to_string(instance.capacity()));
+    }
+    for (int i = 1; i <= n; ++i)
+        if (received[i] != instance.demand(i))
+            fail("task " + std::to_string(i) + " receives " + std::to_string(received[i]) + " nails, demand is " +
+                 std::to_string(instance.demand(i)));
+    return report;
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable for the model and solvers, one for the CLI (it runs the built binary).
+add_executable(gantryplan_tests
+  TestHelpers.cpp
+  test_instance.cpp
+  test_validator.cpp
+  test_random.cpp
+  test_generator.cpp
+  test_nearest_neighbour.cpp
+  test_benchmark_readers.cpp
+  test_json_formats.cpp
+  test_solver_properties.cpp
+)
+target_include_directories(gantryplan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gantryplan_tests PRIVATE gantryplan_highlevel gantryplan_environments GTest::gtest GTest::gtest_main)
+target_compile_definitions(gantryplan_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}")
+gtest_discover_tests(gantryplan_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(gantryplan_cli_tests test_cli.cpp)
+target_link_libraries(gantryplan_cli_tests PRIVATE gantryplan_model GTest::gtest GTest::gtest_main)
+target_compile_definitions(gantryplan_cli_tests PRIVATE GANTRYPLAN_BINARY="$<TARGET_FILE:gantryplan>")
+add_dependencies(gantryplan_cli_tests gantryplan)
+gtest_discover_tests(gantryplan_cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,27 @@
+#include "TestHelpers.h"
+
+#include <atomic>
+#include <unistd.h>
+
+namespace gantryplan::test {
+
+std::filesystem::path sharedDir() { return std::filesystem::path(GANTRYPLAN_SHARED_DIR); }
+
+std::filesystem::path freshTempDir(const std::string& tag) {
+    static std::atomic<int> counter{0};
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("gantryplan-test-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+Instance randomInstance(Rng& rng, int n, int capacity, int maxDemand, double scale) {
+    std::vector<Point3> nodes;
+    for (int i = 0; i <= n; ++i) nodes.push_back({rng.uniformReal(0, scale), rng.uniformReal(0, scale), 0});
+    std::vector<int> demands;
+    for (int i = 0; i < n; ++i) demands.push_back(rng.uniformInt(1, maxDemand));
+    return Instance::fromCoordinates("random", nodes, demands, capacity);
+}
+
+}  // namespace gantryplan::test

@@ -1,0 +1,17 @@
+#pragma once
+#include <filesystem>
+#include <string>
+
+#include "highlevel/Instance.h"
+#include "highlevel/Random.h"
+
+namespace gantryplan::test {
+
+std::filesystem::path sharedDir();
+// A fresh empty folder under the system temp dir, unique per call.
+std::filesystem::path freshTempDir(const std::string& tag);
+
+// Random instance with n tasks in the unit square x scale, demands in [1, maxDemand], capacity Q.
+Instance randomInstance(Rng& rng, int n, int capacity, int maxDemand, double scale = 10.0);
+
+}  // namespace gantryplan::test

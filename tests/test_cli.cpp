@@ -1,0 +1,117 @@
+// Runs the built `gantryplan` binary as a user would.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct CliRun {
+    int exitCode;
+    std::string out, err;
+};
+
+fs::path tempDir(const std::string& tag) {
+    const auto dir = fs::temp_directory_path() / ("gantryplan-cli-" + tag + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+CliRun run(const std::string& args, const fs::path& workDir) {
+    const fs::path errFile = workDir / "stderr.txt";
+    const std::string cmd = "cd '" + workDir.string() + "' && '" + std::string(GANTRYPLAN_BINARY) + "' " + args + " 2>'" +
+                            errFile.string() + "'";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    size_t got;
+    while ((got = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), got);
+    const int status = pclose(pipe);
+    return CliRun{WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(errFile)};
+}
+
+int lineCount(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+}  // namespace
+
+TEST(Cli, HelpEverywhere) {
+    const fs::path dir = tempDir("help");
+    for (const std::string sub : {"", "generate ", "solve ", "plan "}) {
+        const CliRun r = run(sub + "--help", dir);
+        EXPECT_EQ(r.exitCode, 0) << sub;
+        EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
+    }
+}
+
+TEST(Cli, GenerateIsDeterministicAndSolveWritesSolutions) {
+    const fs::path dir = tempDir("gen");
+    ASSERT_EQ(run("generate --seed 123 --count 3 --out a", dir).exitCode, 0);
+    ASSERT_EQ(run("generate --seed 123 --count 3 --out b", dir).exitCode, 0);
+    for (const std::string f : {"frame-s123-000.json", "frame-s123-001.json", "frame-s123-002.json"}) {
+        ASSERT_TRUE(fs::exists(dir / "a" / f));
+        EXPECT_EQ(slurp(dir / "a" / f), slurp(dir / "b" / f));
+    }
+    const CliRun one = run("solve --solver nn --instance a/frame-s123-000.json --out s.json", dir);
+    EXPECT_EQ(one.exitCode, 0) << one.err;
+    EXPECT_NE(one.out.find("distance"), std::string::npos);
+    EXPECT_NE(one.out.find("tour 1: 0 ->"), std::string::npos);
+    EXPECT_NE(slurp(dir / "s.json").find("\"gantryplan.solution\""), std::string::npos);
+    const CliRun all = run("solve --instance a --out sols --quiet", dir);
+    EXPECT_EQ(all.exitCode, 0) << all.err;
+    EXPECT_NE(all.out.find("mean over 3 instances"), std::string::npos) << all.out;
+    EXPECT_TRUE(fs::exists(dir / "sols" / "frame-s123-002.solution.json"));
+}
+
+TEST(Cli, BadInputGivesOneLineErrorNonZeroExitAndNoOutputFile) {
+    const fs::path dir = tempDir("bad");
+    std::ofstream(dir / "broken.json") << "{\"schema\": \"gantryplan.instance\", \"version\": 1, \"capacity_nails\": -3}";
+    const CliRun r = run("solve --instance broken.json --out out.json", dir);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("broken.json"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("capacity_nails"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.json"));
+
+    const CliRun missing = run("solve --instance nowhere.json --out out.json", dir);
+    EXPECT_EQ(missing.exitCode, 2);
+    EXPECT_NE(missing.err.find("nowhere.json: no such file"), std::string::npos) << missing.err;
+
+    const CliRun solver = run("solve --solver magic --instance broken.json", dir);
+    EXPECT_EQ(solver.exitCode, 2);
+    EXPECT_NE(solver.err.find("unknown solver 'magic'"), std::string::npos) << solver.err;
+
+    const CliRun count = run("generate --count 0 --out g", dir);
+    EXPECT_EQ(count.exitCode, 2);
+    EXPECT_FALSE(fs::exists(dir / "g"));
+
+    const CliRun storage = run("generate --storage-placement middle --out g", dir);
+    EXPECT_EQ(storage.exitCode, 2);
+    EXPECT_NE(storage.err.find("storage placement 'middle'"), std::string::npos);
+
+    EXPECT_NE(run("solve", dir).exitCode, 0);  // --instance is required
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left a temp file: " << e.path();
+}
+
+TEST(Cli, PlanDefaultSolvesFirstPaperInstance) {
+    const fs::path dir = tempDir("plan");
+    const CliRun r = run("plan", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("scenario frame-s123-000"), std::string::npos);
+    EXPECT_NE(r.out.find("total travel"), std::string::npos);
+    EXPECT_TRUE(fs::exists(dir / "plan-out" / "plan.json"));
+    EXPECT_TRUE(fs::exists(dir / "plan-out" / "instance.json"));
+}

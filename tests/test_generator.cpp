@@ -1,0 +1,138 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "environments/FloorFrameGenerator.h"
+#include "highlevel/InstanceJson.h"
+
+using namespace gantryplan;
+
+namespace {
+constexpr double kEps = 1e-9;
+
+bool onBoundary(const FloorFrame& f, const Point3& p) {
+    const bool inside = p.x >= -kEps && p.x <= f.workspaceWidth + kEps && p.y >= -kEps && p.y <= f.workspaceDepth + kEps;
+    const bool onEdge = std::fabs(p.x) < kEps || std::fabs(p.x - f.workspaceWidth) < kEps || std::fabs(p.y) < kEps ||
+                        std::fabs(p.y - f.workspaceDepth) < kEps;
+    return inside && onEdge;
+}
+
+void checkPaperRules(const FloorFrame& f, const FloorFrameRules& rules) {
+    ASSERT_EQ(f.tasks.size(), 18u);
+    ASSERT_EQ(f.joistX.size(), 9u);
+    EXPECT_GE(f.joistLength, 1.0);
+    EXPECT_LE(f.joistLength, 2.0);
+    for (size_t j = 1; j < f.joistX.size(); ++j) {
+        const double spacing = f.joistX[j] - f.joistX[j - 1];
+        EXPECT_GE(spacing, 0.3 - kEps);
+        EXPECT_LE(spacing, 0.5 + kEps);
+    }
+    EXPECT_GE(f.frameWidth, 2.4 - kEps);
+    EXPECT_LE(f.frameWidth, 4.0 + kEps);
+    EXPECT_GE(f.workspaceWidth, 4.0);
+    EXPECT_LE(f.workspaceWidth, 8.0);
+    EXPECT_GE(f.workspaceDepth, 2.0);
+    EXPECT_LE(f.workspaceDepth, 6.0);
+    // Frame inside the workspace.
+    EXPECT_GE(f.frameMin.x, -kEps);
+    EXPECT_GE(f.frameMin.y, -kEps);
+    EXPECT_LE(f.frameMin.x + f.frameWidth, f.workspaceWidth + kEps);
+    EXPECT_LE(f.frameMin.y + f.joistLength, f.workspaceDepth + kEps);
+    // Storage on the workspace boundary and outside the frame's range.
+    EXPECT_TRUE(onBoundary(f, f.storage)) << f.storage.x << "," << f.storage.y;
+    const double fx0 = f.frameMin.x, fx1 = fx0 + f.frameWidth, fy0 = f.frameMin.y, fy1 = fy0 + f.joistLength;
+    const bool insideBox = f.storage.x > fx0 + kEps && f.storage.x < fx1 - kEps && f.storage.y > fy0 + kEps &&
+                           f.storage.y < fy1 - kEps;
+    EXPECT_FALSE(insideBox);
+    if (rules.storagePlacement == StoragePlacement::PerimeterOutsideSpan) {
+        const bool onHorizontalEdge = std::fabs(f.storage.y) < kEps || std::fabs(f.storage.y - f.workspaceDepth) < kEps;
+        const bool facesX = f.storage.x > fx0 + kEps && f.storage.x < fx1 - kEps;
+        const bool facesY = f.storage.y > fy0 + kEps && f.storage.y < fy1 - kEps;
+        EXPECT_FALSE(onHorizontalEdge ? facesX : facesY) << "storage faces the frame";
+    }
+    // Tasks at both ends of every cross joist; strengthened = 4 corners + 2 mid-span.
+    int strengthened = 0;
+    std::set<int> standardDemands;
+    for (const ConnectionTask& t : f.tasks) {
+        EXPECT_DOUBLE_EQ(t.position.x, f.joistX[t.joist]);
+        EXPECT_DOUBLE_EQ(t.position.y, t.topHeader ? f.frameMin.y + f.joistLength : f.frameMin.y);
+        const bool shouldBe = t.joist == 0 || t.joist == 8 || t.joist == 4;
+        EXPECT_EQ(t.strengthened, shouldBe);
+        strengthened += t.strengthened;
+        const int standard = t.strengthened ? t.demandNails / 2 : t.demandNails;
+        if (t.strengthened) {
+            EXPECT_EQ(t.demandNails % 2, 0);
+        }
+        EXPECT_GE(standard, 5);
+        EXPECT_LE(standard, 11);
+        standardDemands.insert(standard);
+    }
+    EXPECT_EQ(strengthened, 6);
+    if (rules.demandDraw == DemandDraw::PerInstance) {
+        EXPECT_EQ(standardDemands.size(), 1u);
+    }
+    EXPECT_EQ(f.capacityNails, rules.capacityNails);
+}
+}  // namespace
+
+TEST(FloorFrameGenerator, SameSeedSameInstancesDifferentSeedDifferent) {
+    const FloorFrameGenerator gen;
+    const auto a = gen.batch(123, 5), b = gen.batch(123, 5), c = gen.batch(124, 5);
+    for (int i = 0; i < 5; ++i) {
+        EXPECT_EQ(instanceToJson(a[i]), instanceToJson(b[i]));
+        EXPECT_NE(a[i].flatMatrix(), c[i].flatMatrix());
+    }
+    EXPECT_NE(a[0].flatMatrix(), a[1].flatMatrix());
+    // Instance k does not depend on how many were generated before it.
+    EXPECT_EQ(instanceToJson(gen.instance(123, 3)), instanceToJson(a[3]));
+}
+
+TEST(FloorFrameGenerator, EveryPaperRuleHoldsOnThousandInstances) {
+    for (auto storage : {StoragePlacement::PerimeterOutsideSpan, StoragePlacement::PerimeterAny, StoragePlacement::SideEdges})
+        for (auto placement : {FramePlacement::Centered, FramePlacement::Random})
+            for (auto draw : {DemandDraw::PerInstance, DemandDraw::PerTask}) {
+                FloorFrameRules rules;
+                rules.storagePlacement = storage;
+                rules.framePlacement = placement;
+                rules.demandDraw = draw;
+                const FloorFrameGenerator gen(rules);
+                const int count = storage == StoragePlacement::PerimeterOutsideSpan && placement == FramePlacement::Centered &&
+                                          draw == DemandDraw::PerInstance ? 1000 : 100;
+                for (int i = 0; i < count; ++i) {
+                    SCOPED_TRACE(toString(storage) + " " + toString(placement) + " " + toString(draw) + " #" +
+                                 std::to_string(i));
+                    checkPaperRules(gen.frame(123, i), rules);
+                    if (HasFatalFailure()) return;
+                }
+            }
+}
+
+TEST(FloorFrameGenerator, InstanceMirrorsFrame) {
+    const FloorFrameGenerator gen;
+    const FloorFrame f = gen.frame(123, 0);
+    const Instance inst = gen.instance(123, 0);
+    ASSERT_EQ(inst.numTasks(), 18);
+    EXPECT_EQ(inst.capacity(), 100);
+    EXPECT_DOUBLE_EQ(inst.coordinates()[0].x, f.storage.x);
+    int total = 0;
+    for (int i = 1; i <= 18; ++i) {
+        EXPECT_EQ(inst.demand(i), f.tasks[i - 1].demandNails);
+        total += f.tasks[i - 1].demandNails;
+    }
+    EXPECT_EQ(inst.totalDemand(), total);
+    EXPECT_EQ(inst.metadata().at("strengthened_tasks"), "1,5,9,10,14,18");
+    EXPECT_EQ(inst.name(), "frame-s123-000");
+}
+
+TEST(FloorFrameGenerator, CapacityOptionAndBadRules) {
+    FloorFrameRules rules;
+    rules.capacityNails = 60;
+    EXPECT_EQ(FloorFrameGenerator(rules).instance(1, 0).capacity(), 60);
+    rules.capacityNails = 0;
+    EXPECT_THROW(FloorFrameGenerator{rules}, std::invalid_argument);
+    FloorFrameRules wide;
+    wide.spacingMax = 0.9;  // 8 x 0.9 m no longer fits the 4 m workspace
+    EXPECT_THROW(FloorFrameGenerator{wide}, std::invalid_argument);
+    EXPECT_THROW(parseStoragePlacement("middle"), std::invalid_argument);
+}
