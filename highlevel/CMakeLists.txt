@@ -18,8 +18,13 @@ add_library(gantryplan_model
 target_include_directories(gantryplan_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gantryplan_model PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
 
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 add_library(gantryplan_highlevel
+  src/DeliveryFlow.cpp
+  src/ExactSolver.cpp
   src/NearestNeighbourSolver.cpp
+  src/ShortestPaths.cpp
+  src/SubsetTsp.cpp
   src/SolverRegistry.cpp
 )
-target_link_libraries(gantryplan_highlevel PUBLIC gantryplan_model)
+target_link_libraries(gantryplan_highlevel PUBLIC gantryplan_model PRIVATE PkgConfig::CBC)

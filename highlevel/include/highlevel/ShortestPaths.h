@@ -1,0 +1,34 @@
+#pragma once
+// Metric closure of an instance's matrix (Floyd–Warshall) with path recovery. Solvers that assume
+// the triangle inequality work on closedInstance(); expandTour() turns a tour on the closure back
+// into tours on the original matrix with identical cost, inserting pass-through visits (and
+// splitting the tour where the shortest path runs through the depot).
+#include <vector>
+
+#include "highlevel/Instance.h"
+#include "highlevel/Solution.h"
+
+namespace gantryplan {
+
+class ShortestPaths {
+public:
+    explicit ShortestPaths(const Instance& instance);
+
+    double cost(int from, int to) const { return dist_[static_cast<size_t>(from) * n_ + to]; }
+    // Nodes strictly between `from` and `to` on a shortest path.
+    std::vector<int> intermediates(int from, int to) const;
+    bool changedAnything() const { return changed_; }
+    // The instance with the closed matrix (the original instance when it was already metric).
+    const Instance& closedInstance() const { return closed_; }
+    std::vector<Tour> expandTour(const Tour& tour) const;
+    Solution expand(const Solution& solution) const;
+
+private:
+    int n_;
+    std::vector<double> dist_;
+    std::vector<int> next_;  // next hop from i towards j
+    bool changed_ = false;
+    Instance closed_;
+};
+
+}  // namespace gantryplan

@@ -1,0 +1,437 @@
+#include "highlevel/ExactSolver.h"
+
+#include <coin/CbcModel.hpp>
+#include <coin/CoinPackedMatrix.hpp>
+#include <coin/OsiClpSolverInterface.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/DeliveryFlow.h"
+#include "highlevel/NearestNeighbourSolver.h"
+#include "highlevel/ShortestPaths.h"
+#include "highlevel/Stopwatch.h"
+#include "highlevel/SubsetTsp.h"
+#include "highlevel/Validator.h"
+
+namespace gantryplan {
+
+namespace {
+
+using Subset = std::uint32_t;
+
+struct Problem {
+    const Instance& metric;        // closed matrix
+    const SubsetTsp& tsp;
+    std::vector<int> demand;       // per bit
+    int capacity;
+    int minTours;
+    std::vector<int> demandOf;     // demand of every task subset
+    int bits() const { return tsp.size(); }
+};
+
+// Best delivery pattern of a route visiting `s` under duals `pi` (fractional knapsack, which is
+// integral here because demands and Q are integers): returns sum pi_i q_i, fills q if given.
+double patternValue(const Problem& p, Subset s, const std::vector<double>& pi, const std::vector<int>& order,
+                    std::vector<int>* q = nullptr) {
+    int left = p.capacity;
+    double value = 0.0;
+    if (q) q->assign(p.bits(), 0);
+    for (int b : order) {
+        if (left == 0 || pi[b] <= 0) break;
+        if (!(s >> b & 1u)) continue;
+        const int take = std::min(p.demand[b], left);
+        value += pi[b] * take;
+        left -= take;
+        if (q) (*q)[b] = take;
+    }
+    return value;
+}
+
+std::vector<int> byDualDescending(const std::vector<double>& pi) {
+    std::vector<int> order(pi.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return pi[a] > pi[b]; });
+    return order;
+}
+
+Subset subsetOf(const Tour& tour, const std::map<int, int>& bitOfNode) {
+    Subset s = 0;
+    for (const Visit& v : tour.visits)
+        if (!v.passThrough && v.nails > 0) s |= 1u << bitOfNode.at(v.task);
+    return s;
+}
+
+// Column-generation LP: min sum c_r l_r  s.t.  sum_r q_ir l_r >= d_i,  sum_r l_r >= minTours.
+// Route-space capacity cuts: every solution has at least ceil(d(T)/Q) routes that visit some
+// task of T. T = all tasks is the tour-count row.
+struct CapacityCut {
+    Subset tasks;
+    int routes;
+};
+
+struct LpBound {
+    double dualObjective = 0;            // valid lower bound on any solution
+    std::vector<double> pi;              // demand duals (>= 0)
+    double mu = 0;                       // tour-count dual (>= 0)
+    std::vector<CapacityCut> cuts;
+    std::vector<double> sigma;           // cut duals (>= 0)
+    std::vector<Subset> generated;       // subsets of all columns ever added
+    int iterations = 0;
+    bool converged = false;
+};
+
+int routesNeeded(const Problem& p, Subset t);
+std::vector<CapacityCut> violatedCapacityRows(const Problem& p, const std::vector<Subset>& subsets,
+                                              const std::vector<double>& copies, size_t limit);
+
+double cutDualSum(Subset s, const std::vector<CapacityCut>& cuts, const std::vector<double>& sigma) {
+    double sum = 0.0;
+    for (size_t c = 0; c < cuts.size(); ++c)
+        if (sigma[c] > 0 && (cuts[c].tasks & s)) sum += sigma[c];
+    return sum;
+}
+
+double reducedCost(const Problem& p, Subset s, const LpBound& b, const std::vector<int>& order) {
+    return p.tsp.tourCost(s) - b.mu - cutDualSum(s, b.cuts, b.sigma) - patternValue(p, s, b.pi, order);
+}
+
+LpBound columnGeneration(const Problem& p, const std::vector<Subset>& seeds, const Stopwatch& clock, double deadline,
+                         const std::function<void(const std::string&)>& log) {
+    const int m = p.bits();
+    const Subset full = 1u << m;
+    OsiClpSolverInterface lp;
+    lp.messageHandler()->setLogLevel(0);
+    lp.setObjSense(1.0);
+    // Rows: demands, tour count, then cuts as they are found.
+    for (int i = 0; i < m; ++i) lp.addRow(0, nullptr, nullptr, p.demand[i], COIN_DBL_MAX);
+    lp.addRow(0, nullptr, nullptr, p.minTours, COIN_DBL_MAX);
+    LpBound bound;
+    std::set<std::pair<Subset, std::vector<int>>> seen;
+    auto addColumn = [&](Subset s, const std::vector<int>& q) {
+        if (!seen.insert({s, q}).second) return false;
+        std::vector<int> rows;
+        std::vector<double> values;
+        for (int i = 0; i < m; ++i)
+            if (q[i] > 0) rows.push_back(i), values.push_back(q[i]);
+        rows.push_back(m);
+        values.push_back(1.0);
+        for (size_t c = 0; c < bound.cuts.size(); ++c)
+            if (bound.cuts[c].tasks & s) rows.push_back(m + 1 + static_cast<int>(c)), values.push_back(1.0);
+        lp.addCol(static_cast<int>(rows.size()), rows.data(), values.data(), 0.0, COIN_DBL_MAX, p.tsp.tourCost(s));
+        bound.generated.push_back(s);
+        return true;
+    };
+    for (int i = 0; i < m; ++i) {
+        std::vector<int> q(m, 0);
+        q[i] = std::min(p.demand[i], p.capacity);
+        addColumn(1u << i, q);
+    }
+    const std::vector<double> ones(m, 1.0);
+    for (Subset s : seeds) {  // seed routes with a plain greedy pattern
+        std::vector<int> q;
+        patternValue(p, s, ones, byDualDescending(ones), &q);
+        addColumn(s, q);
+    }
+    lp.initialSolve();
+    std::vector<double> pi(m);
+    while (true) {
+        ++bound.iterations;
+        if (!lp.isProvenOptimal()) throw std::runtime_error("exact solver: column-generation LP not solved to optimality");
+        const double* price = lp.getRowPrice();
+        for (int i = 0; i < m; ++i) pi[i] = std::max(0.0, price[i]);
+        bound.pi = pi;
+        bound.mu = std::max(0.0, price[m]);
+        bound.sigma.assign(bound.cuts.size(), 0.0);
+        for (size_t c = 0; c < bound.cuts.size(); ++c) bound.sigma[c] = std::max(0.0, price[m + 1 + c]);
+        const auto order = byDualDescending(pi);
+        // Price every subset; keep the most negative reduced costs.
+        std::vector<std::pair<double, Subset>> negative;
+        for (Subset s = 1; s < full; ++s) {
+            const double rc = reducedCost(p, s, bound, order);
+            if (rc < -1e-7) negative.push_back({rc, s});
+        }
+        bound.dualObjective = bound.mu * p.minTours;
+        for (int i = 0; i < m; ++i) bound.dualObjective += pi[i] * p.demand[i];
+        for (size_t c = 0; c < bound.cuts.size(); ++c) bound.dualObjective += bound.sigma[c] * bound.cuts[c].routes;
+        if (clock.seconds() > deadline) break;
+        if (negative.empty()) {
+            // LP optimal over all routes: separate violated capacity cuts exactly by enumeration.
+            const double* lambda = lp.getColSolution();
+            const std::vector<double> weights(lambda, lambda + bound.generated.size());
+            const auto violated = violatedCapacityRows(p, bound.generated, weights, 10);
+            if (violated.empty()) {
+                bound.converged = true;
+                break;
+            }
+            for (const CapacityCut& cut : violated) {
+                std::vector<int> cols;
+                for (size_t k = 0; k < bound.generated.size(); ++k)
+                    if (bound.generated[k] & cut.tasks) cols.push_back(static_cast<int>(k));
+                const std::vector<double> ones(cols.size(), 1.0);
+                lp.addRow(static_cast<int>(cols.size()), cols.data(), ones.data(), cut.routes, COIN_DBL_MAX);
+                bound.cuts.push_back(cut);
+            }
+            if (log) log("round " + std::to_string(bound.iterations) + ": bound " + std::to_string(bound.dualObjective) +
+                         ", " + std::to_string(bound.cuts.size()) + " cuts");
+            lp.resolve();
+            continue;
+        }
+        const size_t keep = std::min<size_t>(negative.size(), 60);
+        std::partial_sort(negative.begin(), negative.begin() + keep, negative.end());
+        int added = 0;
+        for (size_t k = 0; k < keep; ++k) {
+            std::vector<int> q;
+            patternValue(p, negative[k].second, pi, order, &q);
+            added += addColumn(negative[k].second, q);
+        }
+        if (added == 0) {  // only tolerance-level duplicates left
+            bound.converged = true;
+            break;
+        }
+        lp.resolve();
+    }
+    return bound;
+}
+
+// Route selection over a fixed set of subsets as a pure covering MIP: x_S copies of route S with
+// sum_{S meets T} x_S >= ceil(d(T)/Q) for every task set T. By Gale's supply-demand theorem the
+// chosen routes can deliver every demand exactly when all these rows hold, so the rows are
+// generated lazily: solve with the known ones, check all 2^m sets by a zeta transform, add the
+// violated ones, repeat. Multi-task routes are used at most once: two routes sharing two or more
+// tasks never need to (Dror & Trudeau 1989; see docs/exact-solver.md).
+struct MipOutcome {
+    bool haveSolution = false;
+    double objective = 0;
+    std::vector<std::pair<Subset, int>> routes;  // subset, copies
+    bool finished = false;                        // search completed (optimal or infeasible under cutoff)
+    double bestBound = -std::numeric_limits<double>::infinity();
+};
+
+int routesNeeded(const Problem& p, Subset t) { return (p.demandOf[t] + p.capacity - 1) / p.capacity; }
+
+// Most violated capacity rows for routes chosen `copies` times (empty when the choice is feasible).
+std::vector<CapacityCut> violatedCapacityRows(const Problem& p, const std::vector<Subset>& subsets,
+                                              const std::vector<double>& copies, size_t limit) {
+    const int m = p.bits();
+    const Subset full = 1u << m;
+    std::vector<double> inside(full, 0.0);
+    double total = 0.0;
+    for (size_t k = 0; k < subsets.size(); ++k) inside[subsets[k]] += copies[k], total += copies[k];
+    for (int b = 0; b < m; ++b)
+        for (Subset u = 0; u < full; ++u)
+            if (u >> b & 1u) inside[u] += inside[u ^ (1u << b)];
+    std::vector<std::pair<double, Subset>> violated;
+    for (Subset t = 1; t < full; ++t) {
+        const double have = total - inside[(full - 1) & ~t];
+        if (have < routesNeeded(p, t) - 1e-6) violated.push_back({have - routesNeeded(p, t), t});
+    }
+    const size_t keep = std::min(violated.size(), limit);
+    std::partial_sort(violated.begin(), violated.begin() + keep, violated.end());
+    std::vector<CapacityCut> out;
+    for (size_t v = 0; v < keep; ++v) out.push_back({violated[v].second, routesNeeded(p, violated[v].second)});
+    return out;
+}
+
+MipOutcome selectRoutes(const Problem& p, const std::vector<Subset>& subsets, std::vector<CapacityCut> cuts,
+                        double cutoff, double seconds, const Stopwatch& clock) {
+    const double deadline = clock.seconds() + seconds;
+    const int m = p.bits();
+    const int S = static_cast<int>(subsets.size());
+    const Subset all = (1u << m) - 1;
+    for (int i = 0; i < m; ++i) cuts.push_back({1u << i, routesNeeded(p, 1u << i)});
+    cuts.push_back({all, routesNeeded(p, all)});
+    MipOutcome out;
+    while (true) {
+        std::vector<double> collb(S, 0.0), colub(S), obj(S);
+        CoinPackedMatrix matrix(true, 0, 0);
+        matrix.setDimensions(static_cast<int>(cuts.size()), 0);
+        for (int k = 0; k < S; ++k) {
+            obj[k] = p.tsp.tourCost(subsets[k]);
+            colub[k] = __builtin_popcount(subsets[k]) == 1 ? routesNeeded(p, subsets[k]) : 1;
+            std::vector<int> rows;
+            for (size_t c = 0; c < cuts.size(); ++c)
+                if (cuts[c].tasks & subsets[k]) rows.push_back(static_cast<int>(c));
+            const std::vector<double> ones(rows.size(), 1.0);
+            matrix.appendCol(static_cast<int>(rows.size()), rows.data(), ones.data());
+        }
+        std::vector<double> rowlb, rowub(cuts.size(), COIN_DBL_MAX);
+        for (const CapacityCut& c : cuts) rowlb.push_back(c.routes);
+        OsiClpSolverInterface solver;
+        solver.messageHandler()->setLogLevel(0);
+        solver.loadProblem(matrix, collb.data(), colub.data(), obj.data(), rowlb.data(), rowub.data());
+        for (int k = 0; k < S; ++k) solver.setInteger(k);
+        CbcModel model(solver);
+        model.setLogLevel(0);
+        model.messageHandler()->setLogLevel(0);
+        CbcMain0(model);
+        const std::string sec = std::to_string(std::max(0.05, deadline - clock.seconds()));
+        const std::string cut = std::to_string(cutoff);
+        const char* argv[] = {"gantryplan-exact", "-log", "0", "-sec", sec.c_str(), "-cutoff", cut.c_str(), "-solve", "-quit"};
+        CbcMain1(static_cast<int>(sizeof(argv) / sizeof(argv[0])), argv, model);
+
+        const bool finished = !model.isSecondsLimitReached() && (model.isProvenOptimal() || model.isProvenInfeasible());
+        out.bestBound = model.getBestPossibleObjValue();
+        const double* x = model.bestSolution();
+        if (!x || model.getObjValue() >= cutoff) {  // nothing below the cutoff
+            out.finished = finished;
+            if (finished) out.bestBound = cutoff;
+            return out;
+        }
+        std::vector<double> copies(S);
+        for (int k = 0; k < S; ++k) copies[k] = std::round(x[k]);
+        const auto violated = violatedCapacityRows(p, subsets, copies, 20);
+        if (violated.empty()) {
+            out.haveSolution = true;
+            out.objective = model.getObjValue();
+            for (int k = 0; k < S; ++k)
+                if (copies[k] > 0) out.routes.push_back({subsets[k], static_cast<int>(copies[k])});
+            out.finished = finished;
+            return out;
+        }
+        if (clock.seconds() >= deadline) return out;  // stopped with an infeasible choice: bound only
+        cuts.insert(cuts.end(), violated.begin(), violated.end());
+    }
+}
+
+// Routes (subset, copies) -> solution with integer deliveries; tasks that receive nothing on a
+// route are skipped (never longer on a metric matrix).
+std::optional<Solution> buildSolution(const Problem& p, const std::vector<std::pair<Subset, int>>& routes,
+                                      const Instance& metric) {
+    std::vector<std::vector<int>> routeNodes;
+    for (const auto& [s, copies] : routes)
+        for (int c = 0; c < copies; ++c) routeNodes.push_back(p.tsp.tourOrder(s));
+    std::vector<int> demandByNode(metric.demands());
+    const auto nails = assignDeliveries(routeNodes, demandByNode, p.capacity);
+    if (!nails) return std::nullopt;
+    Solution sol;
+    for (size_t r = 0; r < routeNodes.size(); ++r) {
+        Tour tour;
+        for (size_t k = 0; k < routeNodes[r].size(); ++k)
+            if ((*nails)[r][k] > 0) tour.visits.push_back(Visit::delivery(routeNodes[r][k], (*nails)[r][k]));
+        if (!tour.visits.empty()) sol.tours.push_back(std::move(tour));
+    }
+    return sol;
+}
+
+}  // namespace
+
+SolveResult ExactSolver::solve(const Instance& instance, const SolveOptions& options) const {
+    Stopwatch clock;
+    const double limit = options.timeLimitSeconds > 0 ? options.timeLimitSeconds : 1e9;
+    auto log = [&](const std::string& line) {
+        if (options.log) options.log("exact: " + line);
+    };
+    SolveResult result;
+    result.stats.solver = name();
+
+    const ShortestPaths paths(instance);
+    const Instance& metric = paths.closedInstance();
+    std::vector<int> customers;
+    std::map<int, int> bitOfNode;
+    for (int i = 1; i <= instance.numTasks(); ++i)
+        if (instance.demand(i) > 0) bitOfNode[i] = static_cast<int>(customers.size()), customers.push_back(i);
+    if (customers.size() > static_cast<size_t>(SubsetTsp::kMaxCustomers))
+        throw std::invalid_argument("exact solver handles at most " + std::to_string(SubsetTsp::kMaxCustomers) +
+                                    " tasks with demand; '" + instance.name() + "' has " +
+                                    std::to_string(customers.size()));
+    if (customers.empty()) {
+        result.stats.status = SolveStatus::Optimal;
+        result.stats.lowerBound = 0.0;
+        result.stats.seconds = clock.seconds();
+        return result;
+    }
+
+    const SubsetTsp tsp(metric, customers);
+    Problem p{metric, tsp, {}, instance.capacity(), instance.minimumTours()};
+    for (int node : customers) p.demand.push_back(instance.demand(node));
+    p.demandOf.assign(size_t{1} << p.bits(), 0);
+    for (Subset s = 1; s < p.demandOf.size(); ++s) p.demandOf[s] = p.demandOf[s & (s - 1)] + p.demand[__builtin_ctz(s)];
+
+    // Incumbent: the better of NN and a valid warm start, both on the metric closure.
+    Solution incumbent = NearestNeighbourSolver().solve(metric, {}).solution;
+    double upper = solutionCost(metric, incumbent);
+    if (options.warmStart && validateSolution(instance, *options.warmStart).valid()) {
+        const double warm = solutionCost(metric, *options.warmStart);
+        if (warm < upper) upper = warm, incumbent = *options.warmStart;
+    }
+    std::vector<Subset> seeds;
+    for (const Tour& t : incumbent.tours) seeds.push_back(subsetOf(t, bitOfNode));
+    log("subset TSP done at " + std::to_string(clock.seconds()) + " s, incumbent " + std::to_string(upper));
+
+    const LpBound lp = columnGeneration(p, seeds, clock, limit * 0.5, options.log);
+    double lower = lp.dualObjective;
+    log("LP bound " + std::to_string(lower) + " after " + std::to_string(lp.iterations) + " rounds, " +
+        std::to_string(clock.seconds()) + " s");
+
+    auto adopt = [&](const MipOutcome& mip) {
+        if (!mip.haveSolution) return;
+        auto sol = buildSolution(p, mip.routes, metric);
+        if (!sol) return;
+        const double c = solutionCost(metric, *sol);
+        if (c < upper - 1e-9) upper = c, incumbent = std::move(*sol);
+    };
+    // Cheapest route costs bound how many routes a solution below the incumbent can have.
+    double cheapestRoute = std::numeric_limits<double>::infinity();
+    for (int b = 0; b < p.bits(); ++b) cheapestRoute = std::min(cheapestRoute, tsp.tourCost(1u << b));
+    auto maxTours = [&] { return std::max(1, static_cast<int>(std::floor(upper / std::max(cheapestRoute, 1e-12))) + 1); };
+
+    // Restricted MIP over the generated columns: a strong incumbent, which shrinks the candidates.
+    {
+        std::vector<Subset> generated(lp.generated);
+        std::sort(generated.begin(), generated.end());
+        generated.erase(std::unique(generated.begin(), generated.end()), generated.end());
+        const double budget = std::max(0.05, std::min(5.0, (limit - clock.seconds()) * 0.25));
+        const MipOutcome mip = selectRoutes(p, generated, lp.cuts, upper - 1e-9, budget, clock);
+        log("restricted MIP over " + std::to_string(generated.size()) + " routes: " +
+            (mip.haveSolution ? "solution " + std::to_string(mip.objective) : std::string("no solution")) +
+            (mip.finished ? ", finished" : ", stopped") + ", bound " + std::to_string(mip.bestBound));
+        adopt(mip);
+        log("restricted MIP incumbent " + std::to_string(upper) + " at " + std::to_string(clock.seconds()) + " s");
+    }
+
+    bool proven = false;
+    if (lp.converged && upper - lower <= 1e-9 * (1 + upper)) {
+        proven = true;
+    } else if (lp.converged) {
+        // Reduced-cost fixing: any solution costs >= lower + sum of its routes' reduced costs,
+        // so only routes with reduced cost below the gap can improve the incumbent.
+        const auto order = byDualDescending(lp.pi);
+        const Subset full = 1u << p.bits();
+        std::vector<double> reduced(full, 0.0);
+        double minReduced = 0.0;
+        for (Subset s = 1; s < full; ++s) {
+            reduced[s] = reducedCost(p, s, lp, order);
+            minReduced = std::min(minReduced, reduced[s]);
+        }
+        const double slack = upper - lower - (maxTours() - 1) * minReduced + 1e-7 * (1 + upper);
+        std::vector<Subset> candidates;
+        for (Subset s = 1; s < full; ++s)
+            if (reduced[s] <= slack) candidates.push_back(s);
+        log(std::to_string(candidates.size()) + " candidate routes within gap " + std::to_string(upper - lower));
+        const double budget = limit - clock.seconds();
+        if (budget > 0) {
+            const MipOutcome mip = selectRoutes(p, candidates, lp.cuts, upper - 1e-9, budget, clock);
+            adopt(mip);
+            if (mip.finished) proven = true;
+            else lower = std::max(lower, std::min(upper, mip.bestBound));
+        }
+    }
+    result.solution = paths.expand(incumbent);
+    result.cost = solutionCost(instance, result.solution);
+    result.stats.status = proven ? SolveStatus::Optimal : SolveStatus::Feasible;
+    result.stats.lowerBound = proven ? result.cost : std::min(lower, result.cost);
+    result.stats.hitTimeLimit = !proven;
+    result.stats.iterations = lp.iterations;
+    result.stats.seconds = clock.seconds();
+    return result;
+}
+
+}  // namespace gantryplan
