@@ -13,6 +13,7 @@ add_executable(gantryplan_tests
   test_json_formats.cpp
   test_solver_properties.cpp
   test_exact_solver.cpp
+  test_local_search.cpp
 )
 target_include_directories(gantryplan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gantryplan_tests PRIVATE gantryplan_highlevel gantryplan_environments GTest::gtest GTest::gtest_main)

@@ -19,6 +19,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
         std::uint64_t seed = 1;
         bool quiet = false;
         bool verbose = false;
+        long long iterations = -1;
     };
     auto args = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand("solve", "solve SDVRP instance files (JSON, DIMACS .sd, TSPLIB .vrp)");
@@ -30,6 +31,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--warm-start", args->warmStart, "solution JSON to start from (single instance only)");
     cmd->add_option("--time-limit", args->timeLimit, "seconds per instance")->capture_default_str();
     cmd->add_option("--seed", args->seed, "solver seed")->capture_default_str();
+    cmd->add_option("--iterations", args->iterations, "iteration budget of iterative solvers (default: the solver's)");
     cmd->add_flag("--quiet", args->quiet, "print only the summary line per instance");
     cmd->add_flag("--verbose", args->verbose, "print solver progress on stderr");
     cmd->callback([args, &exitCode] {
@@ -45,6 +47,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
             SolveOptions options;
             options.timeLimitSeconds = args->timeLimit;
             options.seed = args->seed;
+            options.iterationLimit = args->iterations;
             if (args->verbose) options.log = [](const std::string& line) { std::cerr << line << std::endl; };
             if (!args->warmStart.empty()) options.warmStart = readSolutionFile(args->warmStart);
             double sumCost = 0, sumTime = 0;

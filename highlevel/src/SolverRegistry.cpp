@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "highlevel/ExactSolver.h"
+#include "highlevel/LocalSearchSolver.h"
 #include "highlevel/NearestNeighbourSolver.h"
 
 namespace gantryplan {
@@ -38,6 +39,8 @@ std::string SolverRegistry::description(const std::string& name) const {
 void registerBuiltinSolvers(SolverRegistry& registry) {
     registry.add("nn", "nearest neighbour: nearest task with remaining demand, refill when the magazine is empty",
                  [] { return std::make_unique<NearestNeighbourSolver>(); });
+    registry.add("ls", "split-aware ruin-and-recreate local search with simulated annealing (our practical best)",
+                 [] { return std::make_unique<LocalSearchSolver>(); });
     registry.add("exact", "proven optimum: route enumeration + column generation + CBC (<= 20 tasks with demand)",
                  [] { return std::make_unique<ExactSolver>(); });
 }

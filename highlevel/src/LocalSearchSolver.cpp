@@ -1,0 +1,239 @@
+#include "highlevel/LocalSearchSolver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/NearestNeighbourSolver.h"
+#include "highlevel/Random.h"
+#include "highlevel/ShortestPaths.h"
+#include "highlevel/Stopwatch.h"
+#include "highlevel/Validator.h"
+
+namespace gantryplan {
+
+namespace {
+
+struct Route {
+    std::vector<Visit> visits;
+    int load = 0;
+};
+
+class RuinRecreate {
+public:
+    RuinRecreate(const Instance& metric, Rng& rng) : g_(metric), rng_(rng), n_(metric.numTasks()) {
+        neighbours_.resize(n_ + 1);
+        for (int i = 1; i <= n_; ++i) {
+            for (int j = 1; j <= n_; ++j)
+                if (j != i && g_.demand(j) > 0) neighbours_[i].push_back(j);
+            std::sort(neighbours_[i].begin(), neighbours_[i].end(),
+                      [&](int a, int b) { return g_.cost(i, a) < g_.cost(i, b); });
+        }
+        for (int i = 1; i <= n_; ++i)
+            if (g_.demand(i) > 0) tasks_.push_back(i);
+    }
+
+    double routeCost(const Route& r) const {
+        double c = 0;
+        int at = 0;
+        for (const Visit& v : r.visits) c += g_.cost(at, v.task), at = v.task;
+        return c + g_.cost(at, 0);
+    }
+    double cost(const std::vector<Route>& s) const {
+        double c = 0;
+        for (const Route& r : s) c += routeCost(r);
+        return c;
+    }
+
+    // Removes strings of visits near a random task; returns the nails to re-deliver per task.
+    std::vector<int> ruin(std::vector<Route>& s, int maxRemoved) {
+        std::vector<int> pending(n_ + 1, 0);
+        const int seed = tasks_[rng_.uniformInt(0, static_cast<int>(tasks_.size()) - 1)];
+        std::vector<char> ruined(s.size(), 0);
+        int removed = 0;
+        const int target = rng_.uniformInt(1, std::max(1, maxRemoved));
+        std::vector<int> order{seed};
+        order.insert(order.end(), neighbours_[seed].begin(), neighbours_[seed].end());
+        for (int t : order) {
+            if (removed >= target) break;
+            for (size_t r = 0; r < s.size() && removed < target; ++r) {
+                if (ruined[r]) continue;
+                auto& vs = s[r].visits;
+                auto it = std::find_if(vs.begin(), vs.end(), [&](const Visit& v) { return v.task == t; });
+                if (it == vs.end()) continue;
+                ruined[r] = 1;
+                const int size = static_cast<int>(vs.size());
+                const int length = rng_.uniformInt(1, std::min(size, std::max(1, target - removed)));
+                const int pos = static_cast<int>(it - vs.begin());
+                const int first = std::max(0, std::min(pos - rng_.uniformInt(0, length - 1), size - length));
+                for (int k = first; k < first + length; ++k) {
+                    pending[vs[k].task] += vs[k].nails;
+                    s[r].load -= vs[k].nails;
+                }
+                vs.erase(vs.begin() + first, vs.begin() + first + length);
+                removed += length;
+                break;
+            }
+        }
+        s.erase(std::remove_if(s.begin(), s.end(), [](const Route& r) { return r.visits.empty(); }), s.end());
+        return pending;
+    }
+
+    // Re-delivers pending nails task by task, cheapest cost per nail first.
+    void recreate(std::vector<Route>& s, std::vector<int>& pending) {
+        std::vector<int> order;
+        for (int t : tasks_)
+            if (pending[t] > 0) order.push_back(t);
+        switch (rng_.uniformInt(0, 3)) {
+            case 0: std::shuffle(order.begin(), order.end(), rng_); break;
+            case 1: std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return pending[a] > pending[b]; }); break;
+            case 2: std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return g_.cost(0, a) > g_.cost(0, b); }); break;
+            default: std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return g_.cost(0, a) < g_.cost(0, b); });
+        }
+        const int Q = g_.capacity();
+        for (int t : order) {
+            while (pending[t] > 0) {
+                double bestScore = 2 * g_.cost(0, t) / std::min(pending[t], Q);
+                int bestRoute = -1, bestPos = 0;
+                bool merge = false;
+                for (size_t r = 0; r < s.size(); ++r) {
+                    const int spare = Q - s[r].load;
+                    if (spare <= 0) continue;
+                    const double amount = std::min(pending[t], spare);
+                    const auto& vs = s[r].visits;
+                    int existing = -1;
+                    for (size_t k = 0; k < vs.size(); ++k)
+                        if (vs[k].task == t) existing = static_cast<int>(k);
+                    if (existing >= 0) {
+                        if (bestRoute < 0 || !merge || bestScore > 0) {
+                            bestScore = -1.0 / amount;  // free: the route already stops there
+                            bestRoute = static_cast<int>(r), bestPos = existing, merge = true;
+                        }
+                        continue;
+                    }
+                    int prev = 0;
+                    for (size_t k = 0; k <= vs.size(); ++k) {
+                        const int next = k < vs.size() ? vs[k].task : 0;
+                        if (rng_.uniform01() >= 0.01) {  // SISR "blinks" keep the insertion diverse
+                            const double delta = g_.cost(prev, t) + g_.cost(t, next) - g_.cost(prev, next);
+                            const double score = delta / amount;
+                            if (score < bestScore) bestScore = score, bestRoute = static_cast<int>(r), bestPos = static_cast<int>(k), merge = false;
+                        }
+                        prev = next;
+                    }
+                }
+                if (bestRoute < 0) {
+                    const int amount = std::min(pending[t], Q);
+                    s.push_back(Route{{Visit::delivery(t, amount)}, amount});
+                    pending[t] -= amount;
+                    continue;
+                }
+                Route& r = s[bestRoute];
+                const int amount = std::min(pending[t], Q - r.load);
+                if (merge) r.visits[bestPos].nails += amount;
+                else r.visits.insert(r.visits.begin() + bestPos, Visit::delivery(t, amount));
+                r.load += amount;
+                pending[t] -= amount;
+            }
+        }
+    }
+
+    void twoOpt(Route& r) const {
+        auto& v = r.visits;
+        const int size = static_cast<int>(v.size());
+        bool improved = true;
+        while (improved) {
+            improved = false;
+            for (int i = 0; i < size - 1; ++i) {
+                const int a = i == 0 ? 0 : v[i - 1].task, b = v[i].task;
+                for (int j = i + 1; j < size; ++j) {
+                    const int c = v[j].task, d = j + 1 < size ? v[j + 1].task : 0;
+                    if (g_.cost(a, c) + g_.cost(b, d) < g_.cost(a, b) + g_.cost(c, d) - 1e-12) {
+                        std::reverse(v.begin() + i, v.begin() + j + 1);
+                        improved = true;
+                        break;
+                    }
+                }
+                if (improved) break;
+            }
+        }
+    }
+
+private:
+    const Instance& g_;
+    Rng& rng_;
+    int n_;
+    std::vector<std::vector<int>> neighbours_;
+    std::vector<int> tasks_;
+};
+
+}  // namespace
+
+SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOptions& options) const {
+    Stopwatch clock;
+    SolveResult result;
+    result.stats.solver = name();
+    const ShortestPaths paths(instance);
+    const Instance& metric = paths.closedInstance();
+    Rng rng(options.seed, 0x15);
+    RuinRecreate rr(metric, rng);
+
+    Solution start = NearestNeighbourSolver().solve(metric, {}).solution;
+    if (options.warmStart && validateSolution(instance, *options.warmStart).valid() &&
+        solutionCost(metric, *options.warmStart) < solutionCost(metric, start))
+        start = *options.warmStart;
+    std::vector<Route> current;
+    for (const Tour& t : start.tours) {
+        Route r;
+        for (const Visit& v : t.visits)
+            if (!v.passThrough) r.visits.push_back(v), r.load += v.nails;
+        if (!r.visits.empty()) current.push_back(std::move(r));
+    }
+    for (Route& r : current) rr.twoOpt(r);
+    const std::vector<Route> initial = current;
+    double currentCost = rr.cost(current);
+    std::vector<Route> best = current;
+    double bestCost = currentCost;
+
+    // Independent annealing chains from the same start: restarts escape the structural traps
+    // (e.g. row-wise vs block-wise tours) a single chain falls into on near-full magazines.
+    const long long iterations = options.iterationLimit > 0 ? options.iterationLimit : 3000LL * std::max(1, instance.numTasks());
+    const int chains = 4;
+    const long long perChain = std::max(1LL, iterations / chains);
+    const double timeLimit = options.timeLimitSeconds > 0 ? options.timeLimitSeconds : 1e18;
+    const double t0 = 0.01 * currentCost / std::max(1.0, std::sqrt(instance.numTasks())), tFinal = t0 / 100;
+    const int maxRemoved = std::min(30, std::max(2, instance.numTasks() * 3 / 5));
+    long long it = 0;
+    for (int chain = 0; chain < chains && !result.stats.hitTimeLimit; ++chain) {
+        current = initial;
+        currentCost = rr.cost(current);
+        for (long long step = 0; step < perChain; ++step, ++it) {
+            if ((it & 127) == 0 && clock.seconds() > timeLimit) {
+                result.stats.hitTimeLimit = true;
+                break;
+            }
+            const double temperature = t0 * std::pow(tFinal / t0, static_cast<double>(step) / perChain);
+            std::vector<Route> candidate = current;
+            std::vector<int> pending = rr.ruin(candidate, maxRemoved);
+            rr.recreate(candidate, pending);
+            for (Route& r : candidate) rr.twoOpt(r);
+            const double c = rr.cost(candidate);
+            if (c < currentCost - temperature * std::log(rng.uniform01() + 1e-300)) {
+                current = std::move(candidate);
+                currentCost = c;
+                if (c < bestCost - 1e-12) best = current, bestCost = c;
+            }
+        }
+    }
+    Solution sol;
+    for (const Route& r : best) sol.tours.push_back(Tour{r.visits});
+    result.solution = paths.expand(sol);
+    result.cost = solutionCost(instance, result.solution);
+    result.stats.status = SolveStatus::Feasible;
+    result.stats.iterations = it;
+    result.stats.seconds = clock.seconds();
+    return result;
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,58 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "TestHelpers.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/InstanceJson.h"
+#include "highlevel/LocalSearchSolver.h"
+#include "highlevel/Validator.h"
+
+using namespace gantryplan;
+
+// A CVRP solution is a feasible SDVRP solution, so the local search must reach the proven CVRP
+// optimum (optima.csv, the expected reference) or better.
+TEST(LocalSearch, ReachesCvrpOptimumOrBetterOnSmallAugeratFiles) {
+    const auto dir = test::sharedDir() / "benchmarks" / "cvrp";
+    std::ifstream csv(dir / "optima.csv");
+    std::string line;
+    std::getline(csv, line);
+    std::map<std::string, double> optimum;
+    while (std::getline(csv, line)) {
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ',')) cells.push_back(cell);
+        optimum[cells[0]] = std::stod(cells[6]);
+    }
+    int checked = 0;
+    for (const char* name : {"P-n16-k8", "P-n19-k2", "P-n20-k2", "P-n21-k2", "P-n22-k2", "P-n22-k8", "P-n23-k8"}) {
+        const Instance inst = readInstanceFile(dir / (std::string(name) + ".vrp"));
+        SolveOptions options;
+        options.seed = 1;
+        const SolveResult r = LocalSearchSolver().solve(inst, options);
+        ASSERT_TRUE(validateSolution(inst, r.solution).valid()) << name;
+        EXPECT_LE(r.cost, optimum.at(name) + 1e-9) << name;
+        ++checked;
+    }
+    EXPECT_EQ(checked, 7);
+}
+
+TEST(LocalSearch, DeterministicBySeedAndExpandsPassThroughs) {
+    Rng rng(3);
+    const Instance inst = test::randomInstance(rng, 12, 15, 12);
+    SolveOptions options;
+    options.seed = 7;
+    options.iterationLimit = 2000;
+    const SolveResult a = LocalSearchSolver().solve(inst, options), b = LocalSearchSolver().solve(inst, options);
+    EXPECT_EQ(a.solution, b.solution);
+    // A non-metric matrix: the direct 1-2 leg is expensive, through task 3 it is cheap.
+    const Instance detour = Instance::fromMatrix("detour", {{0, 1, 1, 1}, {1, 0, 10, 1}, {1, 10, 0, 1}, {1, 1, 1, 0}},
+                                                 {5, 5, 1}, 11);
+    const SolveResult d = LocalSearchSolver().solve(detour, options);
+    EXPECT_TRUE(validateSolution(detour, d.solution).valid()) << validateSolution(detour, d.solution).summary();
+    EXPECT_NEAR(d.cost, 4.0, 1e-9) << formatSolution(d.solution);
+    EXPECT_NEAR(d.cost, solutionCost(detour, d.solution), 1e-12);
+}
