@@ -22,6 +22,7 @@ pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 add_library(gantryplan_highlevel
   src/DeliveryFlow.cpp
   src/ExactSolver.cpp
+  src/GeneticSolver.cpp
   src/LocalSearchSolver.cpp
   src/NearestNeighbourSolver.cpp
   src/ShortestPaths.cpp

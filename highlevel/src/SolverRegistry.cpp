@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "highlevel/ExactSolver.h"
+#include "highlevel/GeneticSolver.h"
 #include "highlevel/LocalSearchSolver.h"
 #include "highlevel/NearestNeighbourSolver.h"
 
@@ -39,6 +40,8 @@ std::string SolverRegistry::description(const std::string& name) const {
 void registerBuiltinSolvers(SolverRegistry& registry) {
     registry.add("nn", "nearest neighbour: nearest task with remaining demand, refill when the magazine is empty",
                  [] { return std::make_unique<NearestNeighbourSolver>(); });
+    registry.add("ga", "the paper's GA: permutation + greedy split decoder, order crossover, mutation, elitism",
+                 [] { return std::make_unique<GeneticSolver>(); });
     registry.add("ls", "split-aware ruin-and-recreate local search with simulated annealing (our practical best)",
                  [] { return std::make_unique<LocalSearchSolver>(); });
     registry.add("exact", "proven optimum: route enumeration + column generation + CBC (<= 20 tasks with demand)",
