@@ -4,6 +4,7 @@ add_library(gantryplan_cli STATIC
   commands/GenerateCommand.cpp
   commands/SolveCommand.cpp
   commands/PlanCommand.cpp
+  commands/BenchCommand.cpp
 )
 target_include_directories(gantryplan_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gantryplan_cli PUBLIC gantryplan_highlevel gantryplan_environments CLI11::CLI11)

@@ -48,5 +48,6 @@ int runGuarded(const std::function<int()>& body);
 void addGenerateCommand(CLI::App& app, int& exitCode);
 void addSolveCommand(CLI::App& app, int& exitCode);
 void addPlanCommand(CLI::App& app, int& exitCode);
+void addBenchCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gantryplan::cli

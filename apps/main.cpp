@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
     gantryplan::cli::addGenerateCommand(app, exitCode);
     gantryplan::cli::addSolveCommand(app, exitCode);
     gantryplan::cli::addPlanCommand(app, exitCode);
+    gantryplan::cli::addBenchCommand(app, exitCode);
     CLI11_PARSE(app, argc, argv);
     return exitCode;
 }

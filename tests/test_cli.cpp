@@ -49,7 +49,7 @@ int lineCount(const std::string& s) { return static_cast<int>(std::count(s.begin
 
 TEST(Cli, HelpEverywhere) {
     const fs::path dir = tempDir("help");
-    for (const std::string sub : {"", "generate ", "solve ", "plan "}) {
+    for (const std::string sub : {"", "generate ", "solve ", "plan ", "bench ", "bench table2 ", "bench capacity "}) {
         const CliRun r = run(sub + "--help", dir);
         EXPECT_EQ(r.exitCode, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -114,4 +114,18 @@ TEST(Cli, PlanDefaultSolvesFirstPaperInstance) {
     EXPECT_NE(r.out.find("total travel"), std::string::npos);
     EXPECT_TRUE(fs::exists(dir / "plan-out" / "plan.json"));
     EXPECT_TRUE(fs::exists(dir / "plan-out" / "instance.json"));
+}
+
+TEST(Cli, BenchWritesTablesAndRejectsUnknownSolvers) {
+    const fs::path dir = tempDir("bench");
+    const CliRun r = run("bench table2 --count 2 --solvers exact,nn --out b", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(slurp(dir / "b" / "table2.csv").find("exact,"), std::string::npos);
+    EXPECT_NE(slurp(dir / "b" / "table2.md").find("| nn |"), std::string::npos);
+    const CliRun c = run("bench capacity --count 1 --capacities 60 --out c", dir);
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    EXPECT_NE(slurp(dir / "c" / "capacity.csv").find("60,27.2099,exact"), std::string::npos);
+    const CliRun bad = run("bench table2 --count 2 --solvers nope --out d", dir);
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_FALSE(fs::exists(dir / "d"));
 }

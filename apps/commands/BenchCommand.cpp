@@ -1,0 +1,179 @@
+// `gantryplan bench table2|capacity`: the paper's Table 2 and Table 3 on our generator.
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "CliSupport.h"
+#include "highlevel/AtomicFile.h"
+#include "highlevel/InputError.h"
+#include "highlevel/Stopwatch.h"
+
+namespace gantryplan::cli {
+
+namespace {
+struct SolverSummary {
+    double distance = 0, time = 0, gap = 0, maxTime = 0;
+    int optimal = 0, equalToOptimum = 0, count = 0;
+};
+
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+void progress(const std::string& what, int done, int total) {
+    const int width = 30, filled = total ? done * width / total : width;
+    std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"
+              << total << std::flush;
+    if (done == total) std::cerr << "\n";
+}
+
+// Runs every solver on the batch; the exact solver's proven optima are the gap reference.
+std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<std::string>& solvers,
+                                              double timeLimit, const std::string& label) {
+    std::map<std::string, std::vector<double>> costs;
+    std::map<std::string, SolverSummary> summary;
+    const int total = static_cast<int>(batch.size() * solvers.size());
+    int done = 0;
+    for (const std::string& name : solvers) {
+        const auto solver = solverRegistry().create(name);
+        for (size_t i = 0; i < batch.size(); ++i) {
+            SolveOptions options;
+            options.timeLimitSeconds = timeLimit;
+            options.seed = 1;
+            const SolveResult r = solveValidated(*solver, batch[i], options);
+            if (r.stats.status == SolveStatus::NoSolution)
+                throw std::runtime_error(name + " found no solution for " + batch[i].name());
+            costs[name].push_back(r.cost);
+            SolverSummary& s = summary[name];
+            s.distance += r.cost;
+            s.time += r.stats.seconds;
+            s.maxTime = std::max(s.maxTime, r.stats.seconds);
+            s.optimal += r.stats.status == SolveStatus::Optimal;
+            ++s.count;
+            progress(label, ++done, total);
+        }
+    }
+    const bool haveExact = costs.count("exact") > 0;
+    for (auto& [name, s] : summary) {
+        if (haveExact)
+            for (size_t i = 0; i < batch.size(); ++i) {
+                const double opt = costs["exact"][i], c = costs[name][i];
+                s.gap += (c - opt) / opt;
+                s.equalToOptimum += c <= opt * (1 + 1e-9);
+            }
+        s.distance /= s.count;
+        s.time /= s.count;
+        s.gap /= s.count;
+    }
+    return summary;
+}
+
+struct BenchArgs {
+    GeneratorOptions generator;
+    int count = 100;
+    std::string solvers = "exact,ls,ga,nn";
+    std::string out = "bench-out";
+    double timeLimit = 120.0;
+    std::string capacities = "150,140,130,120,110,100,90,80,70,60,50";
+};
+
+void addCommonOptions(CLI::App& cmd, BenchArgs& a) {
+    a.generator.addTo(cmd);
+    cmd.add_option("--count", a.count, "instances per batch")->capture_default_str();
+    cmd.add_option("--solvers", a.solvers, "comma-separated solver names; 'exact' gives the gap reference")->capture_default_str();
+    cmd.add_option("--out", a.out, "folder for the Markdown and CSV tables")->capture_default_str();
+    cmd.add_option("--time-limit", a.timeLimit, "seconds per instance and solver")->capture_default_str();
+}
+}  // namespace
+
+void addBenchCommand(CLI::App& app, int& exitCode) {
+    CLI::App* bench = app.add_subcommand("bench", "reproduce the paper's tables on generated instances");
+    bench->require_subcommand(1);
+
+    auto t2 = std::make_shared<BenchArgs>();
+    CLI::App* table2 = bench->add_subcommand("table2", "every solver on the seeded batch: mean distance, gap to the proven optimum, time");
+    addCommonOptions(*table2, *t2);
+    table2->callback([t2, &exitCode] {
+        exitCode = runGuarded([&] {
+            if (t2->count <= 0) throw InputError("--count must be positive");
+            const auto solvers = splitList(t2->solvers);
+            for (const auto& s : solvers) solverRegistry().create(s);  // fail fast on a bad name
+            const auto batch = FloorFrameGenerator(t2->generator.rules()).batch(t2->generator.seed, t2->count);
+            const auto summary = runBatch(batch, solvers, t2->timeLimit, "table2");
+            std::ostringstream md, csv;
+            md << "| solver | distance (m) | gap to optimum | equal to optimum | proven optimal | mean time (s) | max time (s) |\n"
+               << "| --- | --- | --- | --- | --- | --- | --- |\n";
+            csv << "solver,mean_distance_m,mean_gap,equal_to_optimum,proven_optimal,mean_time_s,max_time_s,instances\n";
+            for (const auto& name : solvers) {
+                const SolverSummary& s = summary.at(name);
+                md << std::fixed << "| " << name << " | " << std::setprecision(4) << s.distance << " | " << std::setprecision(3)
+                   << 100 * s.gap << " % | " << s.equalToOptimum << "/" << s.count << " | " << s.optimal << "/" << s.count
+                   << " | " << std::setprecision(4) << s.time << " | " << s.maxTime << " |\n";
+                csv << std::setprecision(6) << name << "," << s.distance << "," << s.gap << "," << s.equalToOptimum << ","
+                    << s.optimal << "," << s.time << "," << s.maxTime << "," << s.count << "\n";
+            }
+            md << "\nPaper (Table 2): Gurobi 20.0429 m / 1.374 s; DRL greedy 20.4682 (2.12 %); DRL sampling 20.4518 (2.04 %); "
+                  "GA 20.4631 (2.10 %, 9.1 s); NN 21.9632 (9.58 %).\n";
+            const std::filesystem::path out(t2->out);
+            writeFileAtomically(out / "table2.md", md.str());
+            writeFileAtomically(out / "table2.csv", csv.str());
+            std::cout << md.str() << "wrote " << (out / "table2.md").string() << " and table2.csv\n";
+            return 0;
+        });
+    });
+
+    auto cap = std::make_shared<BenchArgs>();
+    cap->solvers = "exact";
+    CLI::App* capacity = bench->add_subcommand("capacity", "Table 3: mean optimum (and other solvers' gaps) per magazine capacity");
+    addCommonOptions(*capacity, *cap);
+    capacity->add_option("--capacities", cap->capacities, "comma-separated Q values, nails")->capture_default_str();
+    capacity->callback([cap, &exitCode] {
+        exitCode = runGuarded([&] {
+            if (cap->count <= 0) throw InputError("--count must be positive");
+            const auto solvers = splitList(cap->solvers);
+            for (const auto& s : solvers) solverRegistry().create(s);
+            const std::map<int, double> paper{{150, 15.6065}, {140, 16.1545}, {130, 16.9889}, {120, 17.2348},
+                                              {110, 18.9855}, {100, 20.0429}, {90, 21.0676},  {80, 22.8803},
+                                              {70, 25.1728},  {60, 27.2099},  {50, 31.5817}};
+            std::ostringstream md, csv;
+            md << "| Q (nails) | paper Gurobi (m) |";
+            for (const auto& s : solvers) md << " " << s << " mean (m) | " << s << " gap | " << s << " proven | " << s << " time (s) |";
+            md << " first solver vs paper |\n| ---";
+            for (size_t k = 0; k < 2 + 4 * solvers.size(); ++k) md << " | ---";
+            md << " |\n";
+            csv << "capacity_nails,paper_gurobi_m,solver,mean_distance_m,mean_gap,proven_optimal,mean_time_s,instances\n";
+            for (const std::string& qText : splitList(cap->capacities)) {
+                const int q = std::stoi(qText);
+                GeneratorOptions g = cap->generator;
+                g.capacity = q;
+                const auto batch = FloorFrameGenerator(g.rules()).batch(g.seed, cap->count);
+                const auto summary = runBatch(batch, solvers, cap->timeLimit, "Q=" + qText);
+                const double ref = paper.count(q) ? paper.at(q) : 0.0;
+                md << std::fixed << "| " << q << " | " << (ref > 0 ? std::to_string(ref).substr(0, 7) : "-") << " |";
+                for (const auto& s : solvers) {
+                    const SolverSummary& r = summary.at(s);
+                    md << std::setprecision(4) << " " << r.distance << " | " << std::setprecision(3) << 100 * r.gap << " % | "
+                       << r.optimal << "/" << r.count << " | " << r.time << " |";
+                    csv << q << "," << ref << "," << s << "," << std::setprecision(6) << r.distance << "," << r.gap << ","
+                        << r.optimal << "," << r.time << "," << r.count << "\n";
+                }
+                const double first = summary.at(solvers.front()).distance;
+                md << " " << (ref > 0 ? std::to_string(100 * (first - ref) / ref).substr(0, 6) + " %" : "-") << " |\n";
+            }
+            const std::filesystem::path out(cap->out);
+            writeFileAtomically(out / "capacity.md", md.str());
+            writeFileAtomically(out / "capacity.csv", csv.str());
+            std::cout << md.str() << "wrote " << (out / "capacity.md").string() << " and capacity.csv\n";
+            return 0;
+        });
+    });
+}
+
+}  // namespace gantryplan::cli
