@@ -1,6 +1,8 @@
 #include "TestHelpers.h"
 
 #include <atomic>
+#include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 namespace gantryplan::test {
@@ -14,6 +16,21 @@ std::filesystem::path freshTempDir(const std::string& tag) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;
+}
+
+std::map<std::string, std::vector<std::string>> readCsvByFirstColumn(const std::filesystem::path& file) {
+    std::ifstream csv(file);
+    std::string line;
+    std::getline(csv, line);
+    std::map<std::string, std::vector<std::string>> rows;
+    while (std::getline(csv, line)) {
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ',')) cells.push_back(cell);
+        if (!cells.empty()) rows[cells[0]] = cells;
+    }
+    return rows;
 }
 
 Instance randomInstance(Rng& rng, int n, int capacity, int maxDemand, double scale) {

@@ -1,5 +1,7 @@
 #pragma once
 #include <filesystem>
+#include <map>
+#include <vector>
 #include <string>
 
 #include "highlevel/Instance.h"
@@ -12,6 +14,9 @@ std::filesystem::path sharedDir();
 std::filesystem::path freshTempDir(const std::string& tag);
 
 // Random instance with n tasks in the unit square x scale, demands in [1, maxDemand], capacity Q.
+// Rows of a simple comma-separated file (no quoting) keyed by the first cell; the header is skipped.
+std::map<std::string, std::vector<std::string>> readCsvByFirstColumn(const std::filesystem::path& file);
+
 Instance randomInstance(Rng& rng, int n, int capacity, int maxDemand, double scale = 10.0);
 
 }  // namespace gantryplan::test

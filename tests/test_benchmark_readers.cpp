@@ -50,17 +50,7 @@ TEST(BenchmarkReaders, EveryDimacsFileParsesWithFileTotals) {
 
 TEST(BenchmarkReaders, EveryCvrpFileMatchesOptimaTable) {
     const fs::path dir = test::sharedDir() / "benchmarks" / "cvrp";
-    std::ifstream csv(dir / "optima.csv");
-    std::string line;
-    std::getline(csv, line);  // header
-    std::map<std::string, std::vector<std::string>> rows;
-    while (std::getline(csv, line)) {
-        std::vector<std::string> cells;
-        std::stringstream ss(line);
-        std::string cell;
-        while (std::getline(ss, cell, ',')) cells.push_back(cell);
-        rows[cells[0]] = cells;
-    }
+    const auto rows = test::readCsvByFirstColumn(dir / "optima.csv");
     const auto files = filesWithExtension(dir, ".vrp");
     ASSERT_EQ(files.size(), rows.size());
     for (const auto& file : files) {

@@ -16,17 +16,8 @@ using namespace gantryplan;
 // optimum (optima.csv, the expected reference) or better.
 TEST(LocalSearch, ReachesCvrpOptimumOrBetterOnSmallAugeratFiles) {
     const auto dir = test::sharedDir() / "benchmarks" / "cvrp";
-    std::ifstream csv(dir / "optima.csv");
-    std::string line;
-    std::getline(csv, line);
     std::map<std::string, double> optimum;
-    while (std::getline(csv, line)) {
-        std::vector<std::string> cells;
-        std::stringstream ss(line);
-        std::string cell;
-        while (std::getline(ss, cell, ',')) cells.push_back(cell);
-        optimum[cells[0]] = std::stod(cells[6]);
-    }
+    for (const auto& [name, row] : test::readCsvByFirstColumn(dir / "optima.csv")) optimum[name] = std::stod(row[6]);
     int checked = 0;
     for (const char* name : {"P-n16-k8", "P-n19-k2", "P-n20-k2", "P-n21-k2", "P-n22-k2", "P-n22-k8", "P-n23-k8"}) {
         const Instance inst = readInstanceFile(dir / (std::string(name) + ".vrp"));

@@ -15,7 +15,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         GeneratorOptions generator;
         int index = 0;
         std::string instance;
-        std::string solver = "nn";
+        std::string solver = "ls";
         std::string out = "plan-out";
         double timeLimit = 60.0;
     };
