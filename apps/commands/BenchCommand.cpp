@@ -8,6 +8,8 @@
 #include "CliSupport.h"
 #include "highlevel/AtomicFile.h"
 #include "highlevel/InputError.h"
+#include "highlevel/InstanceJson.h"
+#include "highlevel/JsonView.h"
 #include "highlevel/Stopwatch.h"
 
 namespace gantryplan::cli {
@@ -171,6 +173,81 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
             writeFileAtomically(out / "capacity.md", md.str());
             writeFileAtomically(out / "capacity.csv", csv.str());
             std::cout << md.str() << "wrote " << (out / "capacity.md").string() << " and capacity.csv\n";
+            return 0;
+        });
+    });
+
+    struct FilesArgs {
+        std::string instances, reference, column, solver = "ls", out = "bench-out";
+        double timeLimit = 60.0;
+        long long iterations = 1000000000LL;
+    };
+    auto fa = std::make_shared<FilesArgs>();
+    CLI::App* files = bench->add_subcommand("files", "one solver on benchmark files against a CSV of reference values (DIMACS bks.csv, CVRP optima.csv)");
+    files->add_option("--instances", fa->instances, "folder (searched recursively) of .sd/.vrp/.json instances")->required();
+    files->add_option("--reference", fa->reference, "CSV: first column instance name, one column of reference costs")->required();
+    files->add_option("--column", fa->column, "reference column name (default: the last column holding numbers)");
+    files->add_option("--solver", fa->solver, "solver name")->capture_default_str();
+    files->add_option("--time-limit", fa->timeLimit, "seconds per instance")->capture_default_str();
+    files->add_option("--iterations", fa->iterations, "iteration budget (large: the time limit decides)")->capture_default_str();
+    files->add_option("--out", fa->out, "folder for files.md and files.csv")->capture_default_str();
+    files->callback([fa, &exitCode] {
+        exitCode = runGuarded([&] {
+            const auto solver = solverRegistry().create(fa->solver);
+            // Reference table.
+            std::istringstream csvText(readTextFile(fa->reference));
+            std::string line;
+            std::getline(csvText, line);
+            std::vector<std::string> header = splitList(line);
+            int column = -1;
+            for (size_t c = 0; c < header.size(); ++c)
+                if (header[c] == fa->column) column = static_cast<int>(c);
+            if (!fa->column.empty() && column < 0) throw InputError(fa->reference + ": no column '" + fa->column + "'");
+            std::map<std::string, double> reference;
+            while (std::getline(csvText, line)) {
+                const auto cells = splitList(line);
+                if (cells.empty()) continue;
+                const int c = column >= 0 ? column : static_cast<int>(cells.size()) - 1;
+                if (c >= static_cast<int>(cells.size())) throw InputError(fa->reference + ": short row '" + line + "'");
+                try {
+                    reference[cells[0]] = std::stod(cells[c]);
+                } catch (const std::exception&) {
+                    throw InputError(fa->reference + ": '" + cells[c] + "' is not a number (use --column)");
+                }
+            }
+            std::vector<std::filesystem::path> paths;
+            for (const auto& e : std::filesystem::recursive_directory_iterator(fa->instances)) {
+                const auto ext = e.path().extension().string();
+                if (e.is_regular_file() && (ext == ".sd" || ext == ".vrp" || ext == ".json") &&
+                    reference.count(e.path().stem().string()))
+                    paths.push_back(e.path());
+            }
+            std::sort(paths.begin(), paths.end());
+            if (paths.empty()) throw InputError(fa->instances + ": no instance file matches a row of " + fa->reference);
+            std::ostringstream md, csv;
+            md << "| instance | reference | " << fa->solver << " | gap | time (s) |\n| --- | --- | --- | --- | --- |\n";
+            csv << "instance,reference,cost,gap,time_s\n";
+            double sumGap = 0;
+            int done = 0;
+            for (const auto& path : paths) {
+                const Instance inst = readInstanceFile(path);
+                SolveOptions options;
+                options.timeLimitSeconds = fa->timeLimit;
+                options.iterationLimit = fa->iterations;
+                const SolveResult r = solveValidated(*solver, inst, options);
+                const double ref = reference.at(path.stem().string());
+                const double gap = (r.cost - ref) / ref;
+                sumGap += gap;
+                md << std::fixed << "| " << inst.name() << " | " << std::setprecision(0) << ref << " | " << std::setprecision(2)
+                   << r.cost << " | " << std::setprecision(3) << 100 * gap << " % | " << std::setprecision(1) << r.stats.seconds << " |\n";
+                csv << inst.name() << "," << ref << "," << std::setprecision(6) << r.cost << "," << gap << "," << r.stats.seconds << "\n";
+                progress("files", ++done, static_cast<int>(paths.size()));
+            }
+            md << std::fixed << std::setprecision(3) << "\nmean gap over " << paths.size() << " instances: " << 100 * sumGap / paths.size() << " %\n";
+            const std::filesystem::path out(fa->out);
+            writeFileAtomically(out / "files.md", md.str());
+            writeFileAtomically(out / "files.csv", csv.str());
+            std::cout << md.str();
             return 0;
         });
     });
