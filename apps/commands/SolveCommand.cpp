@@ -61,6 +61,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
                           << " m, " << result.solution.tours.size() << " tours, " << std::setprecision(3)
                           << result.stats.seconds << " s, " << toString(result.stats.status);
                 if (result.stats.lowerBound) std::cout << ", bound " << std::setprecision(4) << *result.stats.lowerBound;
+                if (result.stats.iterations > 0) std::cout << ", " << result.stats.iterations << " iterations";
                 std::cout << "\n";
                 if (!args->quiet) std::cout << formatSolution(result.solution);
                 if (!args->out.empty()) {

@@ -204,16 +204,27 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
     const double timeLimit = options.timeLimitSeconds > 0 ? options.timeLimitSeconds : 1e18;
     const double t0 = 0.01 * currentCost / std::max(1.0, std::sqrt(instance.numTasks())), tFinal = t0 / 100;
     const int maxRemoved = std::min(30, std::max(2, instance.numTasks() * 3 / 5));
+    // Each chain cools over its share of the iteration budget or of the time limit, whichever
+    // runs out first, so time-limited runs anneal fully too.
+    const double searchStart = clock.seconds();
+    const bool timed = timeLimit < 1e17;
     long long it = 0;
-    for (int chain = 0; chain < chains && !result.stats.hitTimeLimit; ++chain) {
+    for (int chain = 0; chain < chains; ++chain) {
         current = initial;
         currentCost = rr.cost(current);
+        const double chainStart = clock.seconds();
+        const double chainBudget = timed ? (timeLimit - searchStart) / chains : 0.0;
+        double progressByTime = 0.0;
         for (long long step = 0; step < perChain; ++step, ++it) {
-            if ((it & 127) == 0 && clock.seconds() > timeLimit) {
-                result.stats.hitTimeLimit = true;
-                break;
+            if (timed && (step & 63) == 0) {
+                progressByTime = (clock.seconds() - chainStart) / std::max(chainBudget, 1e-9);
+                if (progressByTime >= 1.0) {
+                    result.stats.hitTimeLimit = true;
+                    break;
+                }
             }
-            const double temperature = t0 * std::pow(tFinal / t0, static_cast<double>(step) / perChain);
+            const double progress = std::max(static_cast<double>(step) / perChain, progressByTime);
+            const double temperature = t0 * std::pow(tFinal / t0, progress);
             std::vector<Route> candidate = current;
             std::vector<int> pending = rr.ruin(candidate, maxRemoved);
             rr.recreate(candidate, pending);
