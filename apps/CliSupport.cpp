@@ -1,11 +1,13 @@
 #include "CliSupport.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/InputError.h"
 #include "highlevel/Validator.h"
+#include "highlevel/policy/PolicySolver.h"
 
 namespace gantryplan::cli {
 
@@ -63,9 +65,15 @@ const SolverRegistry& solverRegistry() {
     static const SolverRegistry registry = [] {
         SolverRegistry r;
         registerBuiltinSolvers(r);
+        registerPolicySolvers(r, defaultPolicyFile());
         return r;
     }();
     return registry;
+}
+
+std::filesystem::path defaultPolicyFile() {
+    if (const char* env = std::getenv("GANTRYPLAN_POLICY")) return env;
+    return std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "paper-q100.pt";
 }
 
 int runGuarded(const std::function<int()>& body) {

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
     gantryplan::cli::addSolveCommand(app, exitCode);
     gantryplan::cli::addPlanCommand(app, exitCode);
     gantryplan::cli::addBenchCommand(app, exitCode);
+    gantryplan::cli::addTrainCommand(app, exitCode);
     CLI11_PARSE(app, argc, argv);
     return exitCode;
 }

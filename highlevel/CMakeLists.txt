@@ -30,3 +30,20 @@ add_library(gantryplan_highlevel
   src/SolverRegistry.cpp
 )
 target_link_libraries(gantryplan_highlevel PUBLIC gantryplan_model PRIVATE PkgConfig::CBC)
+
+# gantryplan_policy: the attention policy (libtorch). Kept in its own library so that only these
+# translation units pay for torch headers.
+find_package(Torch REQUIRED)
+add_library(gantryplan_policy
+  src/policy/AttentionModel.cpp
+  src/policy/ModelFile.cpp
+  src/policy/PolicyBatch.cpp
+  src/policy/PolicyConfig.cpp
+  src/policy/PolicySolver.cpp
+  src/policy/Rollout.cpp
+  src/policy/SdvrpState.cpp
+  src/policy/Trainer.cpp
+)
+target_include_directories(gantryplan_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/policy)
+target_link_libraries(gantryplan_policy PUBLIC gantryplan_highlevel PRIVATE ${TORCH_LIBRARIES})
+target_compile_options(gantryplan_policy PRIVATE -Wno-unused-parameter)

@@ -15,7 +15,7 @@
 
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/DeliveryFlow.h"
-#include "highlevel/NearestNeighbourSolver.h"
+#include "highlevel/LocalSearchSolver.h"
 #include "highlevel/ShortestPaths.h"
 #include "highlevel/Stopwatch.h"
 #include "highlevel/SubsetTsp.h"
@@ -251,17 +251,20 @@ MipOutcome selectRoutes(const Problem& p, const std::vector<Subset>& subsets, st
     MipOutcome out;
     while (true) {
         std::vector<double> collb(S, 0.0), colub(S), obj(S);
-        CoinPackedMatrix matrix(true, 0, 0);
-        matrix.setDimensions(static_cast<int>(cuts.size()), 0);
+        // Column-ordered arrays built once: appending columns one by one reallocates quadratically.
+        std::vector<CoinBigIndex> starts{0};
+        std::vector<int> lengths, rowIndex;
         for (int k = 0; k < S; ++k) {
             obj[k] = p.tsp.tourCost(subsets[k]);
             colub[k] = __builtin_popcount(subsets[k]) == 1 ? routesNeeded(p, subsets[k]) : 1;
-            std::vector<int> rows;
             for (size_t c = 0; c < cuts.size(); ++c)
-                if (cuts[c].tasks & subsets[k]) rows.push_back(static_cast<int>(c));
-            const std::vector<double> ones(rows.size(), 1.0);
-            matrix.appendCol(static_cast<int>(rows.size()), rows.data(), ones.data());
+                if (cuts[c].tasks & subsets[k]) rowIndex.push_back(static_cast<int>(c));
+            starts.push_back(static_cast<CoinBigIndex>(rowIndex.size()));
+            lengths.push_back(static_cast<int>(starts.back() - starts[starts.size() - 2]));
         }
+        const std::vector<double> ones(rowIndex.size(), 1.0);
+        const CoinPackedMatrix matrix(true, static_cast<int>(cuts.size()), S, static_cast<CoinBigIndex>(rowIndex.size()),
+                                      ones.data(), rowIndex.data(), starts.data(), lengths.data());
         std::vector<double> rowlb, rowub(cuts.size(), COIN_DBL_MAX);
         for (const CapacityCut& c : cuts) rowlb.push_back(c.routes);
         OsiClpSolverInterface solver;
@@ -355,8 +358,12 @@ SolveResult ExactSolver::solve(const Instance& instance, const SolveOptions& opt
     p.demandOf.assign(size_t{1} << p.bits(), 0);
     for (Subset s = 1; s < p.demandOf.size(); ++s) p.demandOf[s] = p.demandOf[s & (s - 1)] + p.demand[__builtin_ctz(s)];
 
-    // Incumbent: the better of NN and a valid warm start, both on the metric closure.
-    Solution incumbent = NearestNeighbourSolver().solve(metric, {}).solution;
+    // Incumbent: the best of the local search (a few hundredths of a second here) and a valid
+    // warm start, both on the metric closure. A tight incumbent keeps the candidate set small.
+    SolveOptions lsOptions;
+    lsOptions.seed = options.seed;
+    lsOptions.timeLimitSeconds = std::max(0.01, 0.1 * limit);
+    Solution incumbent = LocalSearchSolver().solve(metric, lsOptions).solution;
     double upper = solutionCost(metric, incumbent);
     if (options.warmStart && validateSolution(instance, *options.warmStart).valid()) {
         const double warm = solutionCost(metric, *options.warmStart);

@@ -1,0 +1,111 @@
+// `gantryplan train`: REINFORCE training of the attention policy on generated floor frames.
+#include <iostream>
+#include <memory>
+
+#include "CliSupport.h"
+#include "highlevel/InputError.h"
+#include "highlevel/LocalSearchSolver.h"
+#include "highlevel/Random.h"
+#include "highlevel/policy/Trainer.h"
+
+namespace gantryplan::cli {
+
+namespace {
+// The training distributions: "paper" = §4.1 with the given Q; "broad" = Q uniform in 50..150 and
+// standard demands 2..20 nails, drawn per instance or per task at random (the paper's §5.1 idea).
+std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std::string& name, const FloorFrameRules& paper) {
+    if (name == "paper") {
+        return [paper](std::uint64_t seed, int count) { return FloorFrameGenerator(paper).batch(seed, count); };
+    }
+    if (name == "broad") {
+        return [paper](std::uint64_t seed, int count) {
+            std::vector<Instance> out;
+            Rng rng(seed, 0xB);
+            for (int i = 0; i < count; ++i) {
+                FloorFrameRules r = paper;
+                r.capacityNails = rng.uniformInt(50, 150);
+                r.demandMin = 2;
+                r.demandMax = 20;
+                r.demandDraw = rng.bernoulli(0.5) ? DemandDraw::PerInstance : DemandDraw::PerTask;
+                out.push_back(FloorFrameGenerator(r).instance(seed, i));
+            }
+            return out;
+        };
+    }
+    throw InputError("--distribution must be 'paper' or 'broad', got '" + name + "'");
+}
+}  // namespace
+
+void addTrainCommand(CLI::App& app, int& exitCode) {
+    struct Args {
+        GeneratorOptions generator;
+        std::string distribution = "paper", out = "models/paper-q100", baseline = "pomo", reference = "ls";
+        long long steps = 1000;
+        int batch = 64, validation = 200, evalEvery = 50, threads = 1;
+        double lr = 1e-4, minutes = 1e9, checkpointMinutes = 5;
+        std::uint64_t seed = 1;
+        bool resume = false;
+        PolicyConfig config;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = app.add_subcommand("train", "train the attention policy (REINFORCE, CPU); checkpoints and resumes");
+    a->generator.addTo(*cmd);
+    cmd->add_option("--distribution", a->distribution, "paper (the §4.1 rules, --capacity) | broad (Q 50..150, demands 2..20)")
+        ->capture_default_str();
+    cmd->add_option("--out", a->out, "prefix: PREFIX.pt (model), PREFIX.ckpt (checkpoint), PREFIX.log.csv")->capture_default_str();
+    cmd->add_option("--baseline", a->baseline, "pomo (shared multi-start) | rollout (Kool's greedy rollout + t-test)")
+        ->capture_default_str();
+    cmd->add_option("--steps", a->steps, "total optimisation steps (a resumed run counts earlier ones)")->capture_default_str();
+    cmd->add_option("--minutes", a->minutes, "stop after this much wall time (checkpoint kept)");
+    cmd->add_option("--batch", a->batch, "instances per step")->capture_default_str();
+    cmd->add_option("--lr", a->lr, "Adam learning rate")->capture_default_str();
+    cmd->add_option("--validation", a->validation, "validation instances (greedy cost logged)")->capture_default_str();
+    cmd->add_option("--reference", a->reference, "solver giving validation reference costs for the gap column, or 'none'")
+        ->capture_default_str();
+    cmd->add_option("--eval-every", a->evalEvery, "steps between validation lines")->capture_default_str();
+    cmd->add_option("--checkpoint-minutes", a->checkpointMinutes, "minutes between checkpoints")->capture_default_str();
+    cmd->add_option("--threads", a->threads, "torch CPU threads")->capture_default_str();
+    cmd->add_option("--train-seed", a->seed, "training seed (instances, sampling, initial weights)")->capture_default_str();
+    cmd->add_flag("--resume", a->resume, "continue from PREFIX.ckpt if it exists");
+    cmd->add_option("--embedding", a->config.embeddingDim, "embedding width")->capture_default_str();
+    cmd->add_option("--heads", a->config.heads, "attention heads")->capture_default_str();
+    cmd->add_option("--layers", a->config.encoderLayers, "encoder layers")->capture_default_str();
+    cmd->add_option("--feed-forward", a->config.feedForwardDim, "feed-forward width")->capture_default_str();
+    cmd->add_option("--matrix-bias", a->config.matrixBias, "cost-matrix bias in encoder and decoder (true/false)")
+        ->capture_default_str();
+    cmd->callback([a, &exitCode] {
+        exitCode = runGuarded([&] {
+            if (a->config.embeddingDim % a->config.heads != 0) throw InputError("--embedding must be a multiple of --heads");
+            if (a->baseline != "pomo" && a->baseline != "rollout") throw InputError("--baseline must be pomo or rollout");
+            TrainOptions o;
+            o.config = a->config;
+            o.generate = distribution(a->distribution, a->generator.rules());
+            o.baseline = a->baseline == "pomo" ? BaselineKind::Pomo : BaselineKind::Rollout;
+            o.batchSize = a->batch;
+            o.learningRate = a->lr;
+            o.maxSteps = a->steps;
+            o.maxSeconds = a->minutes * 60.0;
+            o.checkpoint = a->out + ".ckpt";
+            o.resume = a->resume;
+            o.checkpointMinutes = a->checkpointMinutes;
+            o.logCsv = a->out + ".log.csv";
+            o.evalEvery = std::max(1, a->evalEvery);
+            o.seed = a->seed;
+            o.threads = a->threads;
+            o.log = [](const std::string& line) { std::cerr << line << std::endl; };
+            // Validation: a fixed batch from a seed no training step uses.
+            o.validation = o.generate(0xFFFFFFFFULL + a->seed, a->validation);
+            if (a->reference != "none") {
+                const auto solver = solverRegistry().create(a->reference);
+                for (const Instance& inst : o.validation) o.validationReference.push_back(solver->solve(inst, {}).cost);
+            }
+            const TrainSummary s = trainPolicy(o);
+            exportPolicy(o.checkpoint, a->out + ".pt");
+            std::cout << "trained " << s.steps << " steps (" << s.instances << " instances); validation greedy cost "
+                      << s.validationCost << " m; wrote " << a->out << ".pt\n";
+            return 0;
+        });
+    });
+}
+
+}  // namespace gantryplan::cli

@@ -1,0 +1,32 @@
+#pragma once
+// Architecture of the attention policy (Kool et al. 2019 for the SDVRP) and the decoding modes.
+// Plain data: no torch in this header.
+#include <cstdint>
+#include <string>
+
+namespace gantryplan {
+
+struct PolicyConfig {
+    int embeddingDim = 128;
+    int heads = 8;
+    int encoderLayers = 3;
+    int feedForwardDim = 512;
+    double tanhClip = 10.0;
+    // Cost-matrix awareness: a learnable per-head bias -beta * c_ij on encoder attention and a
+    // learnable -alpha * c(current, j) on the decoder's logits (docs/policy.md).
+    bool matrixBias = true;
+
+    std::string toJson() const;
+    static PolicyConfig fromJson(const std::string& text);  // throws std::invalid_argument
+    bool operator==(const PolicyConfig& o) const { return toJson() == o.toJson(); }
+};
+
+struct DecodeOptions {
+    int samples = 0;          // 0: greedy only; otherwise this many top-p samples per augmentation
+    double topP = 0.95;       // nucleus mass kept when sampling
+    int augmentations = 1;    // 1 or 8 symmetric transforms of the coordinates
+    bool multiStart = false;  // also one greedy rollout starting from every task (POMO)
+    std::uint64_t seed = 1;
+};
+
+}  // namespace gantryplan

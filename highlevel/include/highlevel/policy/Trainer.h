@@ -1,0 +1,51 @@
+#pragma once
+// REINFORCE training of the attention policy on CPU. No torch in this header.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "highlevel/Instance.h"
+#include "highlevel/policy/PolicyConfig.h"
+
+namespace gantryplan {
+
+enum class BaselineKind {
+    Pomo,     // shared baseline: mean over one rollout from every start task (Kwon et al. 2020)
+    Rollout,  // Kool et al.: greedy rollout of a frozen copy, replaced after a paired t-test
+};
+
+struct TrainOptions {
+    PolicyConfig config;
+    // Training distribution: `count` instances for batch seed `seed` (same number of tasks).
+    std::function<std::vector<Instance>(std::uint64_t seed, int count)> generate;
+    std::vector<Instance> validation;             // greedy cost logged every evalEvery steps
+    std::vector<double> validationReference;      // optional: reference costs for a gap column
+    BaselineKind baseline = BaselineKind::Pomo;
+    int batchSize = 64;              // instances per step (POMO: x tasks rollouts)
+    double learningRate = 1e-4;
+    long long maxSteps = 1000;       // total, counting steps of a resumed run
+    double maxSeconds = 1e18;        // wall time of this run
+    std::filesystem::path checkpoint;  // written atomically; the final model too
+    bool resume = false;
+    double checkpointMinutes = 5.0;
+    std::filesystem::path logCsv;    // appended
+    int evalEvery = 50;
+    std::uint64_t seed = 1;
+    int threads = 1;
+    std::function<void(const std::string&)> log;
+};
+
+struct TrainSummary {
+    long long steps = 0;
+    long long instances = 0;
+    double validationCost = 0;  // mean greedy cost on the validation set, metres
+};
+
+TrainSummary trainPolicy(const TrainOptions& options);
+
+// Exports the model inside a checkpoint as a plain policy file.
+void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile);
+
+}  // namespace gantryplan

@@ -1,0 +1,95 @@
+#include "AttentionModel.h"
+
+#include <cmath>
+
+namespace gantryplan::policy {
+
+using torch::indexing::Slice;
+
+AttentionModelImpl::AttentionModelImpl(const PolicyConfig& config) : config_(config) {
+    const int D = config.embeddingDim, F = config.feedForwardDim;
+    initDepot = register_module("init_depot", torch::nn::Linear(2, D));
+    initTask = register_module("init_task", torch::nn::Linear(3, D));
+    for (int l = 0; l < config.encoderLayers; ++l) {
+        const std::string p = "layer" + std::to_string(l) + "_";
+        qkv_.push_back(register_module(p + "qkv", torch::nn::Linear(torch::nn::LinearOptions(D, 3 * D).bias(false))));
+        attnOut_.push_back(register_module(p + "attn_out", torch::nn::Linear(D, D)));
+        norm1_.push_back(register_module(p + "norm1", torch::nn::BatchNorm1d(D)));
+        ff1_.push_back(register_module(p + "ff1", torch::nn::Linear(D, F)));
+        ff2_.push_back(register_module(p + "ff2", torch::nn::Linear(F, D)));
+        norm2_.push_back(register_module(p + "norm2", torch::nn::BatchNorm1d(D)));
+    }
+    encoderDistanceScale_ =
+        register_parameter("encoder_distance_scale", torch::zeros({std::max(1, config.encoderLayers), config.heads}),
+                           config.matrixBias);
+    auto noBias = [](int in, int out) { return torch::nn::Linear(torch::nn::LinearOptions(in, out).bias(false)); };
+    projectNodeEmbeddings = register_module("project_node_embeddings", noBias(D, 3 * D));
+    projectFixedContext = register_module("project_fixed_context", noBias(D, D));
+    projectStepContext = register_module("project_step_context", noBias(D + 1, D));
+    projectNodeStep = register_module("project_node_step", noBias(1, 3 * D));
+    projectOut = register_module("project_out", noBias(D, D));
+    decoderDistanceWeight_ = register_parameter("decoder_distance_weight", torch::ones({1}), config.matrixBias);
+}
+
+torch::Tensor AttentionModelImpl::multiHeadAttention(const torch::Tensor& h, const torch::Tensor& dist, int layer) {
+    const int64_t R = h.size(0), N = h.size(1), H = config_.heads, dk = config_.embeddingDim / H;
+    auto parts = qkv_[layer]->forward(h).chunk(3, -1);
+    auto heads = [&](const torch::Tensor& t) { return t.view({R, N, H, dk}).permute({0, 2, 1, 3}); };
+    const torch::Tensor q = heads(parts[0]), k = heads(parts[1]), v = heads(parts[2]);
+    torch::Tensor scores = torch::matmul(q, k.transpose(-1, -2)) / std::sqrt(static_cast<double>(dk));
+    if (config_.matrixBias)
+        scores = scores - encoderDistanceScale_[layer].view({1, H, 1, 1}) * dist.unsqueeze(1);
+    const torch::Tensor out = torch::matmul(torch::softmax(scores, -1), v).permute({0, 2, 1, 3}).reshape({R, N, H * dk});
+    return attnOut_[layer]->forward(out);
+}
+
+EncodedBatch AttentionModelImpl::encode(const PolicyBatch& batch) {
+    const int64_t R = batch.size(), N = batch.nodes(), D = config_.embeddingDim;
+    const torch::Tensor depot = initDepot->forward(batch.coords.index({Slice(), Slice(0, 1)}));
+    const torch::Tensor taskFeatures =
+        torch::cat({batch.coords.index({Slice(), Slice(1)}),
+                    (batch.demand.index({Slice(), Slice(1)}) / batch.capacity.unsqueeze(1)).unsqueeze(2)},
+                   2);
+    torch::Tensor h = torch::cat({depot, initTask->forward(taskFeatures)}, 1);
+    for (int l = 0; l < config_.encoderLayers; ++l) {
+        h = norm1_[l]->forward((h + multiHeadAttention(h, batch.dist, l)).view({R * N, D})).view({R, N, D});
+        h = norm2_[l]->forward((h + ff2_[l]->forward(torch::relu(ff1_[l]->forward(h)))).view({R * N, D})).view({R, N, D});
+    }
+    EncodedBatch e;
+    e.nodes = h;
+    e.fixedContext = projectFixedContext->forward(h.mean(1));
+    auto kv = projectNodeEmbeddings->forward(h).chunk(3, -1);
+    e.glimpseKey = kv[0];
+    e.glimpseValue = kv[1];
+    e.logitKey = kv[2];
+    return e;
+}
+
+torch::Tensor AttentionModelImpl::nextLogProbabilities(const EncodedBatch& e, const PolicyBatch& batch,
+                                                       const SdvrpState& state) {
+    const int64_t R = batch.size(), N = batch.nodes(), D = config_.embeddingDim, H = config_.heads, dk = D / H;
+    const torch::Tensor rows = torch::arange(R);
+    const torch::Tensor current = e.nodes.index({rows, state.current()});  // (R, D)
+    const torch::Tensor context =
+        torch::cat({current, (state.magazine() / batch.capacity).unsqueeze(1)}, 1);
+    const torch::Tensor query = e.fixedContext + projectStepContext->forward(context);  // (R, D)
+    // SDVRP dynamic node features: remaining demand shifts keys and values (Kool's node step).
+    auto dynamic = projectNodeStep->forward((state.remaining() / batch.capacity.unsqueeze(1)).unsqueeze(2)).chunk(3, -1);
+    const torch::Tensor gK = e.glimpseKey + dynamic[0], gV = e.glimpseValue + dynamic[1], lK = e.logitKey + dynamic[2];
+    const torch::Tensor mask = state.infeasible();  // (R, N)
+
+    const torch::Tensor qh = query.view({R, H, 1, dk});
+    const torch::Tensor kh = gK.view({R, N, H, dk}).permute({0, 2, 1, 3});
+    const torch::Tensor vh = gV.view({R, N, H, dk}).permute({0, 2, 1, 3});
+    torch::Tensor compat = torch::matmul(qh, kh.transpose(-1, -2)) / std::sqrt(static_cast<double>(dk));  // (R,H,1,N)
+    compat = compat.masked_fill(mask.view({R, 1, 1, N}), -1e9);
+    const torch::Tensor glimpse = projectOut->forward(torch::matmul(torch::softmax(compat, -1), vh).view({R, D}));
+    torch::Tensor logits = torch::matmul(lK, glimpse.unsqueeze(2)).squeeze(2) / std::sqrt(static_cast<double>(D));
+    logits = config_.tanhClip * torch::tanh(logits);
+    if (config_.matrixBias)
+        logits = logits - decoderDistanceWeight_ * batch.dist.index({rows, state.current()});
+    logits = logits.masked_fill(mask, -std::numeric_limits<float>::infinity());
+    return torch::log_softmax(logits, -1);
+}
+
+}  // namespace gantryplan::policy

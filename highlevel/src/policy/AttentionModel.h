@@ -1,0 +1,41 @@
+#pragma once
+// Kool et al. (2019) attention model for the SDVRP, cost-matrix aware (docs/policy.md).
+#include <torch/torch.h>
+
+#include "PolicyBatch.h"
+#include "SdvrpState.h"
+#include "highlevel/policy/PolicyConfig.h"
+
+namespace gantryplan::policy {
+
+// What the decoder reuses at every step: computed once per batch from the encoder.
+struct EncodedBatch {
+    torch::Tensor nodes;         // (R, N, D) node embeddings
+    torch::Tensor fixedContext;  // (R, D) projected graph embedding
+    torch::Tensor glimpseKey, glimpseValue, logitKey;  // (R, N, D)
+};
+
+class AttentionModelImpl : public torch::nn::Module {
+public:
+    explicit AttentionModelImpl(const PolicyConfig& config);
+
+    EncodedBatch encode(const PolicyBatch& batch);
+    // Log-probabilities (R, N) of the next node; infeasible actions get -inf.
+    torch::Tensor nextLogProbabilities(const EncodedBatch& encoded, const PolicyBatch& batch, const SdvrpState& state);
+    const PolicyConfig& config() const { return config_; }
+
+private:
+    torch::Tensor multiHeadAttention(const torch::Tensor& h, const torch::Tensor& dist, int layer);
+
+    PolicyConfig config_;
+    torch::nn::Linear initDepot{nullptr}, initTask{nullptr};
+    std::vector<torch::nn::Linear> qkv_, attnOut_, ff1_, ff2_;
+    std::vector<torch::nn::BatchNorm1d> norm1_, norm2_;
+    torch::Tensor encoderDistanceScale_;  // (layers, heads), starts at 0 = plain Kool
+    torch::nn::Linear projectNodeEmbeddings{nullptr}, projectFixedContext{nullptr}, projectStepContext{nullptr},
+        projectNodeStep{nullptr}, projectOut{nullptr};
+    torch::Tensor decoderDistanceWeight_;  // scalar
+};
+TORCH_MODULE(AttentionModel);
+
+}  // namespace gantryplan::policy

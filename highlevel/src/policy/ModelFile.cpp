@@ -1,0 +1,62 @@
+#include "ModelFile.h"
+
+#include "highlevel/InputError.h"
+
+namespace gantryplan::policy {
+
+void writeModule(AttentionModel& model, torch::serialize::OutputArchive& archive) {
+    archive.write("format", c10::IValue(std::string(kPolicyFormat)));
+    archive.write("config", c10::IValue(model->config().toJson()));
+    torch::serialize::OutputArchive weights;
+    model->save(weights);
+    archive.write("model", weights);
+}
+
+AttentionModel readModule(torch::serialize::InputArchive& archive, const std::string& file,
+                          const std::optional<PolicyConfig>& expected) {
+    c10::IValue format, config;
+    if (!archive.try_read("format", format) || !format.isString() || format.toStringRef() != kPolicyFormat)
+        throw InputError(file + ": not a gantryplan policy file (format tag missing or not " + kPolicyFormat + ")");
+    if (!archive.try_read("config", config) || !config.isString())
+        throw InputError(file + ": policy file has no architecture record");
+    PolicyConfig stored;
+    try {
+        stored = PolicyConfig::fromJson(config.toStringRef());
+    } catch (const std::invalid_argument& e) {
+        throw InputError(file + ": " + e.what());
+    }
+    if (expected && !(*expected == stored))
+        throw InputError(file + ": weights are for architecture " + stored.toJson() + ", expected " + expected->toJson());
+    AttentionModel model(stored);
+    torch::serialize::InputArchive weights;
+    if (!archive.try_read("model", weights)) throw InputError(file + ": policy file has no weights");
+    try {
+        model->load(weights);
+    } catch (const c10::Error& e) {
+        throw InputError(file + ": weights do not match the architecture: " + e.what_without_backtrace());
+    }
+    return model;
+}
+
+void saveModel(AttentionModel& model, const std::filesystem::path& path) {
+    torch::serialize::OutputArchive archive;
+    writeModule(model, archive);
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    const auto temp = path.string() + ".tmp";
+    archive.save_to(temp);
+    std::filesystem::rename(temp, path);
+}
+
+AttentionModel loadModel(const std::filesystem::path& path, const std::optional<PolicyConfig>& expected) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string() + ": no such policy file");
+    torch::serialize::InputArchive archive;
+    try {
+        archive.load_from(path.string());
+    } catch (const c10::Error& e) {
+        throw InputError(path.string() + ": cannot read policy file (corrupt or not a torch archive)");
+    }
+    return readModule(archive, path.string(), expected);
+}
+
+}  // namespace gantryplan::policy

@@ -1,0 +1,23 @@
+#pragma once
+// Policy weights on disk: a torch archive with the format tag, the architecture (JSON) and the
+// module's parameters and buffers. Written atomically (temp file + rename).
+#include <filesystem>
+#include <optional>
+
+#include "AttentionModel.h"
+
+namespace gantryplan::policy {
+
+inline constexpr const char* kPolicyFormat = "gantryplan.policy.v1";
+
+void saveModel(AttentionModel& model, const std::filesystem::path& path);
+// Throws InputError naming the file when it is missing, corrupt, of another format, or (with
+// `expected`) of another architecture.
+AttentionModel loadModel(const std::filesystem::path& path, const std::optional<PolicyConfig>& expected = std::nullopt);
+
+// Module parameters to/from an archive (checkpoints reuse this).
+void writeModule(AttentionModel& model, torch::serialize::OutputArchive& archive);
+AttentionModel readModule(torch::serialize::InputArchive& archive, const std::string& file,
+                          const std::optional<PolicyConfig>& expected);
+
+}  // namespace gantryplan::policy

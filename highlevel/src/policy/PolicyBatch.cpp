@@ -1,0 +1,50 @@
+#include "PolicyBatch.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace gantryplan::policy {
+
+PolicyBatch PolicyBatch::repeatEach(int times) const {
+    if (times == 1) return *this;
+    return PolicyBatch{coords.repeat_interleave(times, 0), demand.repeat_interleave(times, 0),
+                       capacity.repeat_interleave(times, 0), dist.repeat_interleave(times, 0),
+                       scale.repeat_interleave(times, 0)};
+}
+
+PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation) {
+    if (instances.empty()) throw std::invalid_argument("policy: empty batch");
+    const int B = static_cast<int>(instances.size()), N = instances[0]->numNodes();
+    std::vector<float> coords(static_cast<size_t>(B) * N * 2), demand(static_cast<size_t>(B) * N), capacity(B),
+        dist(static_cast<size_t>(B) * N * N), scale(B);
+    for (int b = 0; b < B; ++b) {
+        const Instance& inst = *instances[b];
+        if (!inst.hasCoordinates())
+            throw std::invalid_argument("policy: instance '" + inst.name() + "' has no coordinates");
+        if (inst.numNodes() != N) throw std::invalid_argument("policy: a batch needs instances of one size");
+        double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
+        for (const Point3& p : inst.coordinates())
+            minX = std::min(minX, p.x), minY = std::min(minY, p.y), maxX = std::max(maxX, p.x), maxY = std::max(maxY, p.y);
+        const double s = std::max({maxX - minX, maxY - minY, 1e-9});
+        scale[b] = static_cast<float>(s);
+        capacity[b] = static_cast<float>(inst.capacity());
+        for (int i = 0; i < N; ++i) {
+            double x = (inst.coordinates()[i].x - minX) / s, y = (inst.coordinates()[i].y - minY) / s;
+            if (augmentation & 1) x = 1.0 - x;
+            if (augmentation & 2) y = 1.0 - y;
+            if (augmentation & 4) std::swap(x, y);
+            coords[(static_cast<size_t>(b) * N + i) * 2] = static_cast<float>(x);
+            coords[(static_cast<size_t>(b) * N + i) * 2 + 1] = static_cast<float>(y);
+            demand[static_cast<size_t>(b) * N + i] = static_cast<float>(inst.demand(i));
+            for (int j = 0; j < N; ++j)
+                dist[(static_cast<size_t>(b) * N + i) * N + j] = static_cast<float>(inst.cost(i, j) / s);
+        }
+    }
+    auto make = [](std::vector<float>& v, std::vector<int64_t> shape) {
+        return torch::from_blob(v.data(), shape, torch::kFloat32).clone();
+    };
+    return PolicyBatch{make(coords, {B, N, 2}), make(demand, {B, N}), make(capacity, {B}), make(dist, {B, N, N}),
+                       make(scale, {B})};
+}
+
+}  // namespace gantryplan::policy

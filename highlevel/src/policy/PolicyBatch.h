@@ -1,0 +1,29 @@
+#pragma once
+// Instances -> the tensors the attention model reads. Per instance the coordinates are moved to
+// the origin and divided by their largest extent (so the model is unit-free) and the cost matrix
+// is divided by the same scale; an augmentation index 0..7 applies one of the 8 symmetries of the
+// unit square to the coordinates only (the matrix is the scene's and does not change).
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "highlevel/Instance.h"
+
+namespace gantryplan::policy {
+
+struct PolicyBatch {
+    torch::Tensor coords;    // (B, N, 2) in [0, 1]
+    torch::Tensor demand;    // (B, N) nails, depot 0
+    torch::Tensor capacity;  // (B) nails
+    torch::Tensor dist;      // (B, N, N) matrix / scale
+    torch::Tensor scale;     // (B) metres per unit
+    int size() const { return static_cast<int>(coords.size(0)); }
+    int nodes() const { return static_cast<int>(coords.size(1)); }
+    // Rows of the batch repeated `times` each (rollout r of instance b is row b * times + r).
+    PolicyBatch repeatEach(int times) const;
+};
+
+// All instances must have coordinates and the same number of tasks.
+PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation = 0);
+
+}  // namespace gantryplan::policy

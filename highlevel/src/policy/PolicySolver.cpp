@@ -1,0 +1,96 @@
+#include "highlevel/policy/PolicySolver.h"
+
+#include "ComputeThreads.h"
+#include "ModelFile.h"
+#include "Rollout.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/SolverRegistry.h"
+#include "highlevel/Stopwatch.h"
+
+namespace gantryplan {
+
+struct PolicySolver::Model {
+    policy::AttentionModel net{nullptr};
+};
+
+PolicySolver::PolicySolver(std::string name, std::filesystem::path modelFile, DecodeOptions decode)
+    : name_(std::move(name)), modelFile_(std::move(modelFile)), decode_(decode) {}
+
+PolicySolver::~PolicySolver() = default;
+
+SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& options) const {
+    Stopwatch clock;
+    if (!model_) {
+        auto m = std::make_shared<Model>();
+        m->net = policy::loadModel(modelFile_);
+        m->net->eval();
+        model_ = m;
+        policy::setComputeThreads(1);  // inference is per instance: one thread is fastest and deterministic
+    }
+    torch::NoGradGuard noGrad;
+    torch::manual_seed(options.seed ^ decode_.seed);
+    const std::vector<int64_t> starts = [&] {
+        std::vector<int64_t> s;
+        for (int i = 1; i <= instance.numTasks(); ++i)
+            if (instance.demand(i) > 0) s.push_back(i);
+        return s;
+    }();
+    SolveResult result;
+    result.stats.solver = name_;
+    double best = std::numeric_limits<double>::infinity();
+    auto consider = [&](const policy::Rollout& r, const policy::PolicyBatch& batch) {
+        const torch::Tensor metres = r.cost * batch.scale;
+        const int row = static_cast<int>(metres.argmin().item<int64_t>());
+        Solution candidate = policy::decodeSolution(r, row);
+        const double c = solutionCost(instance, candidate);
+        if (c < best) best = c, result.solution = std::move(candidate);
+    };
+    if (starts.empty()) {
+        result.stats.status = SolveStatus::Feasible;
+        return result;
+    }
+    for (int a = 0; a < std::max(1, decode_.augmentations); ++a) {
+        const policy::PolicyBatch batch = policy::makeBatch({&instance}, a);
+        const policy::EncodedBatch encoded = model_->net->encode(batch);
+        consider(policy::rollout(model_->net, encoded, batch, {}), batch);
+        if (decode_.multiStart) {
+            const int R = static_cast<int>(starts.size());
+            policy::RolloutOptions o;
+            o.forcedFirst = torch::tensor(starts, torch::kLong);
+            const policy::PolicyBatch many = batch.repeatEach(R);
+            consider(policy::rollout(model_->net, policy::repeatEach(encoded, R), many, o), many);
+        }
+        if (decode_.samples > 0) {
+            policy::RolloutOptions o;
+            o.choice = policy::Choice::Sample;
+            o.topP = decode_.topP;
+            const policy::PolicyBatch many = batch.repeatEach(decode_.samples);
+            consider(policy::rollout(model_->net, policy::repeatEach(encoded, decode_.samples), many, o), many);
+        }
+    }
+    result.cost = best;
+    result.stats.status = SolveStatus::Feasible;
+    result.stats.seconds = clock.seconds();
+    return result;
+}
+
+void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile) {
+    registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + ")",
+                 [modelFile] { return std::make_unique<PolicySolver>("policy", modelFile, DecodeOptions{}); });
+    registry.add("policy-multistart", "attention policy: best greedy rollout over every start task x 8 symmetries",
+                 [modelFile] {
+                     DecodeOptions d;
+                     d.multiStart = true;
+                     d.augmentations = 8;
+                     return std::make_unique<PolicySolver>("policy-multistart", modelFile, d);
+                 });
+    registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept",
+                 [modelFile] {
+                     DecodeOptions d;
+                     d.samples = 16;
+                     d.augmentations = 8;
+                     return std::make_unique<PolicySolver>("policy-sample", modelFile, d);
+                 });
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,72 @@
+#include "Rollout.h"
+
+#include <stdexcept>
+
+namespace gantryplan::policy {
+
+EncodedBatch repeatEach(const EncodedBatch& e, int times) {
+    if (times == 1) return e;
+    auto rep = [times](const torch::Tensor& t) { return t.repeat_interleave(times, 0); };
+    return EncodedBatch{rep(e.nodes), rep(e.fixedContext), rep(e.glimpseKey), rep(e.glimpseValue), rep(e.logitKey)};
+}
+
+namespace {
+torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP) {
+    torch::Tensor probs = logProb.exp();
+    if (topP < 1.0) {
+        auto sorted = probs.sort(-1, /*descending=*/true);
+        const torch::Tensor values = std::get<0>(sorted), indices = std::get<1>(sorted);
+        // Keep the smallest prefix whose mass reaches topP (always at least the top action).
+        const torch::Tensor drop = (values.cumsum(-1) - values) >= topP;
+        const torch::Tensor kept = values.masked_fill(drop, 0.0);
+        probs = torch::zeros_like(probs).scatter(1, indices, kept);
+    }
+    return probs.multinomial(1).squeeze(1);
+}
+}  // namespace
+
+Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const PolicyBatch& batch, const RolloutOptions& options) {
+    SdvrpState state(batch);
+    Rollout out;
+    torch::Tensor logProb = torch::zeros({batch.size()});
+    const double totalDemand = batch.demand.sum(1).max().item<double>();
+    const double minCapacity = batch.capacity.min().item<double>();
+    // Every step delivers at least one nail or refills, and refills never follow refills while
+    // work remains: this bounds the episode length.
+    const int maxSteps = static_cast<int>(2 * (totalDemand + totalDemand / minCapacity) + 2 * batch.nodes() + 4);
+    for (int step = 0; !state.allDone(); ++step) {
+        if (step > maxSteps) throw std::logic_error("policy rollout did not terminate");
+        torch::Tensor action;
+        if (step == 0 && options.forcedFirst.defined()) {
+            action = options.forcedFirst;
+        } else {
+            const torch::Tensor lp = model->nextLogProbabilities(encoded, batch, state);
+            action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp.detach(), options.topP);
+            logProb = logProb + lp.gather(1, action.unsqueeze(1)).squeeze(1);
+        }
+        state.step(action);
+        out.actions.push_back(action);
+        out.delivered.push_back(state.lastDelivered());
+    }
+    out.cost = state.cost();
+    out.logProb = logProb;
+    return out;
+}
+
+Solution decodeSolution(const Rollout& r, int row) {
+    Solution sol;
+    Tour tour;
+    for (size_t s = 0; s < r.actions.size(); ++s) {
+        const int node = static_cast<int>(r.actions[s][row].item<int64_t>());
+        if (node == 0) {
+            if (!tour.visits.empty()) sol.tours.push_back(std::move(tour));
+            tour = Tour{};
+            continue;
+        }
+        tour.visits.push_back(Visit::delivery(node, static_cast<int>(std::lround(r.delivered[s][row].item<float>()))));
+    }
+    if (!tour.visits.empty()) sol.tours.push_back(std::move(tour));
+    return sol;
+}
+
+}  // namespace gantryplan::policy

@@ -1,0 +1,31 @@
+#pragma once
+// Runs the policy on a batch of rollouts until every demand is served.
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "AttentionModel.h"
+#include "highlevel/Solution.h"
+
+namespace gantryplan::policy {
+
+enum class Choice { Greedy, Sample };
+
+struct RolloutOptions {
+    Choice choice = Choice::Greedy;
+    double topP = 1.0;           // nucleus sampling mass (sampling only)
+    torch::Tensor forcedFirst;   // optional (R) long: first node of every rollout (POMO starts)
+};
+
+struct Rollout {
+    torch::Tensor cost;     // (R) in scaled units
+    torch::Tensor logProb;  // (R) sum of log-probabilities of the chosen (not forced) actions
+    std::vector<torch::Tensor> actions, delivered;  // per step, (R)
+};
+
+EncodedBatch repeatEach(const EncodedBatch& e, int times);
+Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const PolicyBatch& batch, const RolloutOptions& options);
+// Tours of rollout `row` as a Solution (depot visits close tours).
+Solution decodeSolution(const Rollout& r, int row);
+
+}  // namespace gantryplan::policy

@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "AttentionModel.h"
+#include "ModelFile.h"
+#include "Rollout.h"
+#include "SdvrpState.h"
+#include "TestHelpers.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/InputError.h"
+#include "highlevel/Validator.h"
+#include "highlevel/policy/PolicySolver.h"
+#include "highlevel/policy/Trainer.h"
+
+using namespace gantryplan;
+using namespace gantryplan::policy;
+
+namespace {
+PolicyConfig tinyConfig() {
+    PolicyConfig c;
+    c.embeddingDim = 16;
+    c.heads = 2;
+    c.encoderLayers = 1;
+    c.feedForwardDim = 32;
+    return c;
+}
+
+std::vector<Instance> randomBatch(std::uint64_t seed, int count, int tasks, int capacity, int maxDemand) {
+    Rng rng(seed);
+    std::vector<Instance> out;
+    for (int i = 0; i < count; ++i) out.push_back(test::randomInstance(rng, tasks, capacity, maxDemand));
+    return out;
+}
+
+std::vector<const Instance*> ptrs(const std::vector<Instance>& v) {
+    std::vector<const Instance*> p;
+    for (const auto& i : v) p.push_back(&i);
+    return p;
+}
+}  // namespace
+
+TEST(SdvrpState, MasksAndTransitionsOnAHandBuiltInstance) {
+    // Depot + 3 tasks with demands 4, 7, 0 and Q = 5.
+    const Instance inst = Instance::fromCoordinates("h", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {4, 7, 0}, 5);
+    const PolicyBatch batch = makeBatch({&inst});
+    SdvrpState s(batch);
+    auto mask = [&] { return s.infeasible()[0]; };
+    // Start at the depot: depot masked (tasks are feasible), task 3 has no demand.
+    EXPECT_TRUE(mask()[0].item<bool>());
+    EXPECT_FALSE(mask()[1].item<bool>());
+    EXPECT_FALSE(mask()[2].item<bool>());
+    EXPECT_TRUE(mask()[3].item<bool>());
+    s.step(torch::tensor({2}, torch::kLong));  // deliver min(7, 5) = 5 to task 2
+    EXPECT_FLOAT_EQ(s.lastDelivered()[0].item<float>(), 5.0f);
+    EXPECT_FLOAT_EQ(s.remaining()[0][2].item<float>(), 2.0f);
+    EXPECT_FLOAT_EQ(s.magazine()[0].item<float>(), 0.0f);
+    // Empty magazine: every task masked, only the depot is allowed.
+    EXPECT_FALSE(mask()[0].item<bool>());
+    EXPECT_TRUE(mask()[1].item<bool>());
+    EXPECT_TRUE(mask()[2].item<bool>());
+    s.step(torch::tensor({0}, torch::kLong));  // refill
+    EXPECT_FLOAT_EQ(s.magazine()[0].item<float>(), 5.0f);
+    EXPECT_TRUE(mask()[0].item<bool>());       // depot twice in a row is not allowed
+    s.step(torch::tensor({1}, torch::kLong));  // 4 nails to task 1, magazine 1 left
+    EXPECT_FLOAT_EQ(s.magazine()[0].item<float>(), 1.0f);
+    EXPECT_FALSE(mask()[0].item<bool>());      // away from the depot: going back is allowed
+    EXPECT_TRUE(mask()[1].item<bool>());       // task 1 is done
+    s.step(torch::tensor({2}, torch::kLong));  // 1 nail to task 2
+    EXPECT_FLOAT_EQ(s.remaining()[0][2].item<float>(), 1.0f);
+    EXPECT_FALSE(s.allDone());
+    s.step(torch::tensor({0}, torch::kLong));
+    s.step(torch::tensor({2}, torch::kLong));
+    s.step(torch::tensor({0}, torch::kLong));
+    EXPECT_TRUE(s.allDone());
+    // Travelled: 0-2 (1) 2-0 (1) 0-1 (1) 1-2 (sqrt 2) 2-0 (1) 0-2 (1) 2-0 (1), scaled by the 1 m extent.
+    EXPECT_NEAR(s.cost()[0].item<float>(), 6 + std::sqrt(2.0), 1e-5);
+}
+
+TEST(Policy, EveryDecodedSolutionIsValidIncludingForcedSplits) {
+    torch::manual_seed(3);
+    AttentionModel model(tinyConfig());
+    model->eval();
+    torch::NoGradGuard noGrad;
+    for (int trial = 0; trial < 20; ++trial) {
+        const int capacity = 3 + trial % 8;
+        const auto instances = randomBatch(100 + trial, 8, 2 + trial % 7, capacity, 12);  // demands up to 12 > Q
+        const PolicyBatch batch = makeBatch(ptrs(instances), trial % 8);
+        for (Choice choice : {Choice::Greedy, Choice::Sample}) {
+            RolloutOptions o;
+            o.choice = choice;
+            o.topP = 0.9;
+            const Rollout r = rollout(model, model->encode(batch), batch, o);
+            for (int b = 0; b < batch.size(); ++b) {
+                const Solution sol = decodeSolution(r, b);
+                const ValidationReport rep = validateSolution(instances[b], sol);
+                ASSERT_TRUE(rep.valid()) << rep.summary();
+                EXPECT_NEAR(solutionCost(instances[b], sol), (r.cost[b] * batch.scale[b]).item<double>(), 1e-3);
+            }
+        }
+    }
+}
+
+TEST(Policy, SaveLoadGivesIdenticalOutputsAndOtherArchitecturesAreRefused) {
+    const auto dir = test::freshTempDir("policy");
+    torch::manual_seed(11);
+    AttentionModel model(tinyConfig());
+    model->eval();
+    saveModel(model, dir / "m.pt");
+    AttentionModel loaded = loadModel(dir / "m.pt", tinyConfig());
+    loaded->eval();
+    const auto instances = randomBatch(5, 4, 6, 10, 8);
+    const PolicyBatch batch = makeBatch(ptrs(instances));
+    torch::NoGradGuard noGrad;
+    const Rollout a = rollout(model, model->encode(batch), batch, {});
+    const Rollout b = rollout(loaded, loaded->encode(batch), batch, {});
+    EXPECT_TRUE(torch::equal(a.cost, b.cost));
+    ASSERT_EQ(a.actions.size(), b.actions.size());
+    for (size_t s = 0; s < a.actions.size(); ++s) EXPECT_TRUE(torch::equal(a.actions[s], b.actions[s]));
+
+    PolicyConfig other = tinyConfig();
+    other.embeddingDim = 32;
+    try {
+        loadModel(dir / "m.pt", other);
+        FAIL() << "expected refusal";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos) << e.what();
+    }
+    std::ofstream(dir / "junk.pt") << "not a model";
+    EXPECT_THROW(loadModel(dir / "junk.pt"), InputError);
+    EXPECT_THROW(loadModel(dir / "missing.pt"), InputError);
+}
+
+TEST(Policy, SolverIsDeterministicBySeedAndValid) {
+    const auto dir = test::freshTempDir("policysolver");
+    torch::manual_seed(2);
+    AttentionModel model(tinyConfig());
+    saveModel(model, dir / "m.pt");
+    const auto instances = randomBatch(9, 3, 7, 9, 6);
+    DecodeOptions d;
+    d.samples = 8;
+    d.augmentations = 8;
+    d.multiStart = true;
+    const PolicySolver solver("policy-test", dir / "m.pt", d);
+    for (const Instance& inst : instances) {
+        SolveOptions o;
+        o.seed = 4;
+        const SolveResult a = solver.solve(inst, o), b = solver.solve(inst, o);
+        EXPECT_EQ(a.solution, b.solution);
+        EXPECT_TRUE(validateSolution(inst, a.solution).valid());
+        const SolveResult greedy = PolicySolver("g", dir / "m.pt", DecodeOptions{}).solve(inst, o);
+        EXPECT_LE(a.cost, greedy.cost + 1e-9);  // the best-of set contains the greedy rollout
+    }
+}
+
+TEST(Policy, ShortTrainingRunClearlyLowersGreedyCost) {
+    const auto dir = test::freshTempDir("train");
+    TrainOptions o;
+    o.config = tinyConfig();
+    o.generate = [](std::uint64_t seed, int count) { return randomBatch(seed, count, 8, 15, 6); };
+    o.validation = randomBatch(424242, 128, 8, 15, 6);
+    o.batchSize = 32;
+    o.learningRate = 1e-3;
+    o.maxSteps = 0;
+    o.checkpoint = dir / "t.ckpt";
+    o.seed = 5;
+    trainPolicy(o);  // 0 steps: writes the initial weights to the checkpoint
+    AttentionModel initial = loadModel(dir / "t.ckpt");
+    std::vector<const Instance*> val = ptrs(o.validation);
+    auto greedyMean = [&](AttentionModel& m) {
+        torch::NoGradGuard g;
+        m->eval();
+        const PolicyBatch b = makeBatch(val);
+        return (rollout(m, m->encode(b), b, {}).cost * b.scale).mean().item<double>();
+    };
+    const double before = greedyMean(initial);
+    o.maxSteps = 300;
+    o.evalEvery = 100;
+    o.resume = true;
+    const TrainSummary s = trainPolicy(o);
+    EXPECT_EQ(s.steps, 300);
+    AttentionModel trained = loadModel(dir / "t.ckpt");
+    const double after = greedyMean(trained);
+    EXPECT_LT(after, 0.85 * before) << "before " << before << " after " << after;
+}
