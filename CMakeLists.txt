@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 option(GANTRYPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GANTRYPLAN_BUILD_BENCH "Build the Google Benchmark timings" ON)
 
 find_package(PkgConfig REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -25,6 +26,9 @@ add_subdirectory(lowlevel)
 add_subdirectory(costmap)
 add_subdirectory(environments)
 add_subdirectory(apps)
+if(GANTRYPLAN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(GANTRYPLAN_BUILD_TESTS)
   enable_testing()

@@ -19,7 +19,6 @@ PolicySolver::PolicySolver(std::string name, std::filesystem::path modelFile, De
 PolicySolver::~PolicySolver() = default;
 
 SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& options) const {
-    Stopwatch clock;
     if (!model_) {
         auto m = std::make_shared<Model>();
         m->net = policy::loadModel(modelFile_);
@@ -27,6 +26,7 @@ SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& op
         model_ = m;
         policy::setComputeThreads(1);  // inference is per instance: one thread is fastest and deterministic
     }
+    Stopwatch clock;  // after the one-time model load
     torch::NoGradGuard noGrad;
     torch::manual_seed(options.seed ^ decode_.seed);
     const std::vector<int64_t> starts = [&] {

@@ -1,0 +1,48 @@
+// build/bench/gantryplan_benchmarks [--benchmark_filter=...]
+// Per-instance solve time on frame-s123-000 (18 tasks, Q = 100), one thread.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "environments/FloorFrameGenerator.h"
+#include "highlevel/SolverRegistry.h"
+#include "highlevel/policy/PolicySolver.h"
+
+using namespace gantryplan;
+
+namespace {
+const Instance& paperInstance() {
+    static const Instance inst = FloorFrameGenerator().instance(123, 0);
+    return inst;
+}
+
+std::filesystem::path policyFile() {
+    if (const char* env = std::getenv("GANTRYPLAN_POLICY")) return env;
+    return std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "paper-q100.pt";
+}
+
+void runSolver(benchmark::State& state, const std::string& name) {
+    SolverRegistry registry;
+    registerBuiltinSolvers(registry);
+    registerPolicySolvers(registry, policyFile());
+    if (name.rfind("policy", 0) == 0 && !std::filesystem::exists(policyFile())) {
+        state.SkipWithError("no policy model file (set GANTRYPLAN_POLICY)");
+        return;
+    }
+    const auto solver = registry.create(name);
+    SolveOptions options;
+    solver->solve(paperInstance(), options);  // warm-up (loads a model once)
+    for (auto _ : state) benchmark::DoNotOptimize(solver->solve(paperInstance(), options).cost);
+}
+}  // namespace
+
+BENCHMARK_CAPTURE(runSolver, nn, std::string("nn"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, ga, std::string("ga"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, ls, std::string("ls"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, exact, std::string("exact"))->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(runSolver, policy_greedy, std::string("policy"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, policy_multistart, std::string("policy-multistart"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, policy_sample, std::string("policy-sample"))->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
