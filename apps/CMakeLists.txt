@@ -6,9 +6,10 @@ add_library(gantryplan_cli STATIC
   commands/PlanCommand.cpp
   commands/BenchCommand.cpp
   commands/TrainCommand.cpp
+  commands/WorkcellCommands.cpp
 )
 target_include_directories(gantryplan_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gantryplan_cli PUBLIC gantryplan_highlevel gantryplan_policy gantryplan_environments CLI11::CLI11)
+target_link_libraries(gantryplan_cli PUBLIC gantryplan_highlevel gantryplan_policy gantryplan_environments gantryplan_costmap CLI11::CLI11)
 target_compile_definitions(gantryplan_cli PRIVATE GANTRYPLAN_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
 
 add_executable(gantryplan main.cpp)

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
     gantryplan::cli::addPlanCommand(app, exitCode);
     gantryplan::cli::addBenchCommand(app, exitCode);
     gantryplan::cli::addTrainCommand(app, exitCode);
+    gantryplan::cli::addWorkcellCommands(app, exitCode);
     CLI11_PARSE(app, argc, argv);
     return exitCode;
 }

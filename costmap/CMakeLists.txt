@@ -1,4 +1,11 @@
 # costmap: cost-matrix builders (Euclidean, RRT*, exact oracle) and their caches. Depends on
-# lowlevel for planning and on the highlevel instance type it fills; knows nothing of solvers.
-add_library(gantryplan_costmap INTERFACE)
-target_link_libraries(gantryplan_costmap INTERFACE gantryplan_lowlevel gantryplan_model)
+# lowlevel for planning and on the model's instance type it fills; knows nothing of solvers.
+add_library(gantryplan_costmap
+  src/CostMatrixCache.cpp
+  src/EuclideanCostBuilder.cpp
+  src/OracleCostBuilder.cpp
+  src/PathCostMatrix.cpp
+  src/RrtStarCostBuilder.cpp
+)
+target_include_directories(gantryplan_costmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gantryplan_costmap PUBLIC gantryplan_lowlevel gantryplan_model)

@@ -1,6 +1,11 @@
-# environments: workcells and instance generators (the paper's §4.1 floor frame).
+# environments: workcells (tasks, tool, obstacles, OctoMap), generators and shipped scenarios.
+find_package(octomap REQUIRED)
 add_library(gantryplan_environments
   src/FloorFrameGenerator.cpp
+  src/Workcell.cpp
+  src/WorkcellGenerator.cpp
+  src/WorkcellMap.cpp
 )
 target_include_directories(gantryplan_environments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gantryplan_environments PUBLIC gantryplan_model)
+target_include_directories(gantryplan_environments SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gantryplan_environments PUBLIC gantryplan_model ${OCTOMAP_LIBRARIES})

@@ -1,10 +1,13 @@
-# lowlevel: tool collision checking (FCL on OctoMap), OMPL RRT* planning, trajectory stitching.
-# Knows nothing of SDVRP solvers. The planning code arrives with the low-level issue; the target
-# exists now so the dependency direction and the third-party packages are fixed from the start.
+# lowlevel: tool collision checking (FCL on OctoMap) and OMPL RRT* travel planning.
+# Knows nothing of SDVRP solvers; reads workcells from environments.
 find_package(ompl REQUIRED)
 find_package(fcl REQUIRED)
 find_package(octomap REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-add_library(gantryplan_lowlevel INTERFACE)
-target_include_directories(gantryplan_lowlevel INTERFACE ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(gantryplan_lowlevel INTERFACE ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} Eigen3::Eigen)
+add_library(gantryplan_lowlevel
+  src/ToolCollisionChecker.cpp
+  src/TravelPlanner.cpp
+)
+target_include_directories(gantryplan_lowlevel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(gantryplan_lowlevel SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(gantryplan_lowlevel PUBLIC gantryplan_environments PRIVATE ${OMPL_LIBRARIES} fcl Eigen3::Eigen)

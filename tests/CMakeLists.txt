@@ -34,3 +34,11 @@ target_link_libraries(gantryplan_policy_tests PRIVATE gantryplan_policy ${TORCH_
 target_compile_options(gantryplan_policy_tests PRIVATE -Wno-unused-parameter)
 target_compile_definitions(gantryplan_policy_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}")
 gtest_discover_tests(gantryplan_policy_tests DISCOVERY_TIMEOUT 120)
+
+# Low level (FCL, OMPL, OctoMap) and cost matrices.
+add_executable(gantryplan_lowlevel_tests TestHelpers.cpp test_lowlevel.cpp)
+target_include_directories(gantryplan_lowlevel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gantryplan_lowlevel_tests PRIVATE gantryplan_costmap GTest::gtest GTest::gtest_main)
+target_compile_definitions(gantryplan_lowlevel_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}"
+                           GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(gantryplan_lowlevel_tests DISCOVERY_TIMEOUT 60)

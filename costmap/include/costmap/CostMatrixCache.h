@@ -1,0 +1,18 @@
+#pragma once
+// On-disk cache of path-cost matrices keyed by a hash of the workcell (its JSON, plus the bytes of
+// a referenced OctoMap file), the builder and its settings. One JSON file per key.
+#include <filesystem>
+#include <optional>
+
+#include "costmap/PathCostMatrix.h"
+
+namespace gantryplan {
+
+std::string costMatrixCacheKey(const CostMatrixBuilder& builder, const Workcell& workcell, const CostMapOptions& options);
+
+// Returns the cached matrix when present and readable; otherwise builds it and stores it
+// (written atomically). An empty cacheDir disables caching.
+PathCostMatrix buildCached(const CostMatrixBuilder& builder, const Workcell& workcell, const CostMapOptions& options,
+                           const std::filesystem::path& cacheDir);
+
+}  // namespace gantryplan

@@ -1,0 +1,18 @@
+#pragma once
+#include "costmap/PathCostMatrix.h"
+
+namespace gantryplan {
+
+// Exact shortest moves at travel height for primitive obstacles: the voxelised footprints of the
+// obstacles that meet the tool body, grown by the tool's half extents (the tip's configuration-
+// space obstacles, axis-aligned rectangles), a visibility graph over their corners and Dijkstra.
+// Exact for box tools; for cylinder tools the growth is a square (slightly conservative).
+// Refuses workcells with a real OctoMap file (no primitives to reason about).
+class OracleCostBuilder final : public CostMatrixBuilder {
+public:
+    std::string name() const override { return "oracle"; }
+    std::string settingsKey(const CostMapOptions&) const override { return "oracle-v1"; }
+    PathCostMatrix build(const Workcell& workcell, const CostMapOptions& options) const override;
+};
+
+}  // namespace gantryplan

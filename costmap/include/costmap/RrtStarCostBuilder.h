@@ -1,0 +1,15 @@
+#pragma once
+#include "costmap/PathCostMatrix.h"
+
+namespace gantryplan {
+
+// Collision-free path costs: straight segment when free, else OMPL RRT* + shortening, for every
+// pair in parallel (one planner per thread), then symmetric and closed under shortest paths.
+class RrtStarCostBuilder final : public CostMatrixBuilder {
+public:
+    std::string name() const override { return "rrtstar"; }
+    std::string settingsKey(const CostMapOptions& options) const override;
+    PathCostMatrix build(const Workcell& workcell, const CostMapOptions& options) const override;
+};
+
+}  // namespace gantryplan

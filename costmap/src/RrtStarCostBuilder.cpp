@@ -1,0 +1,85 @@
+#include "costmap/RrtStarCostBuilder.h"
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "environments/WorkcellMap.h"
+#include "highlevel/Stopwatch.h"
+#include <octomap/OcTree.h>
+
+namespace gantryplan {
+
+std::string RrtStarCostBuilder::settingsKey(const CostMapOptions& o) const {
+    std::ostringstream os;
+    os << "rrtstar-v1 seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
+       << " attempts=" << o.planner.attempts << " bestof=" << o.planner.bestOf << " step=" << o.planner.checkStep << " bias=" << o.planner.goalBias
+       << " range=" << o.planner.range;
+    return os.str();
+}
+
+PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions& options) const {
+    Stopwatch clock;
+    const auto map = buildOccupancyMap(w);
+    // Plan with the tool grown by half the check step: the sampled checks then prove every move free.
+    const auto checker = std::make_shared<const ToolCollisionChecker>(
+        map, w, 0.5 * options.planner.resolvedStep(map->getResolution()));
+    const int n = static_cast<int>(w.tasks.size()) + 1;
+    {
+        std::ostringstream bad;
+        int count = 0;
+        for (int i = 0; i < n; ++i)
+            if (!checker->isFree(w.travelPoint(i))) {
+                const Point3 p = w.travelPoint(i);
+                bad << (count++ ? "; " : "") << (i == 0 ? std::string("storage") : "task " + std::to_string(i)) << " at ("
+                    << p.x << ", " << p.y << ", " << p.z << ")";
+            }
+        if (count) throw UnreachableTaskError("workcell '" + w.name + "': the tool collides at travel height above " + bad.str());
+    }
+    PathCostMatrix m;
+    m.builder = name();
+    const double inf = std::numeric_limits<double>::infinity();
+    m.cost.assign(n, std::vector<double>(n, inf));
+    m.paths.assign(n, std::vector<std::vector<Point3>>(n));
+    for (int i = 0; i < n; ++i) m.cost[i][i] = 0, m.paths[i][i] = {w.travelPoint(i)};
+    std::vector<std::pair<int, int>> pairs;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
+    std::atomic<size_t> next{0};
+    std::atomic<int> done{0}, straight{0};
+    std::mutex progressMutex;
+    auto worker = [&] {
+        TravelPlanner planner(checker, w, options.planner);
+        for (size_t k = next++; k < pairs.size(); k = next++) {
+            const auto [i, j] = pairs[k];
+            const PlannedPath p = planner.plan(w.travelPoint(i), w.travelPoint(j),
+                                               options.seed * 1000003ULL + static_cast<std::uint64_t>(i) * 1009 + j);
+            if (p.found) {
+                m.cost[i][j] = m.cost[j][i] = p.length;
+                m.paths[i][j] = p.waypoints;
+                m.paths[j][i].assign(p.waypoints.rbegin(), p.waypoints.rend());
+                straight += p.straight;
+            }
+            const int d = ++done;
+            if (options.progress && (d % 16 == 0 || d == static_cast<int>(pairs.size()))) {
+                std::lock_guard<std::mutex> lock(progressMutex);
+                options.progress(d, static_cast<int>(pairs.size()));
+            }
+        }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 1; t < std::max(1, options.threads); ++t) threads.emplace_back(worker);
+    worker();
+    for (auto& t : threads) t.join();
+    m.straightPairs = straight;
+    m.detourPairs = static_cast<int>(pairs.size()) - straight;
+    closeUnderShortestPaths(m);
+    requireAllReachable(m, w);
+    m.seconds = clock.seconds();
+    return m;
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,49 @@
+#pragma once
+// Random workcells by (family, seed, index) around the paper's floor frames (docs/workcells.md).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "environments/FloorFrameGenerator.h"
+#include "environments/Workcell.h"
+
+namespace gantryplan {
+
+enum class WorkcellFamily {
+    Open,     // the paper's case: no obstacles
+    Columns,  // building columns (full-height) standing in the workspace
+    Stacks,   // material stacks and fixtures beside the frame, some lower than the travel height
+    Clamps,   // tall clamps / posts at the frame, between the joists
+    Mixed,    // some of each
+};
+std::string toString(WorkcellFamily f);
+WorkcellFamily parseWorkcellFamily(const std::string& text);  // throws std::invalid_argument
+std::vector<WorkcellFamily> allWorkcellFamilies();
+
+struct WorkcellRules {
+    FloorFrameRules frame;
+    double connectionHeight = 0.2;  // m, top of the joists = nailing plane
+    double travelHeight = 0.6;      // m, tool tip while travelling
+    double ceiling = 2.0;           // m, top of the workspace
+    ToolShape tool;                 // default box 0.12 x 0.12 x 0.5 m
+    double resolution = 0.05;       // m
+    double clearance = 0.05;        // m, free margin around the tool at every task and the storage
+};
+
+class WorkcellGenerator {
+public:
+    explicit WorkcellGenerator(WorkcellRules rules = {});
+    // Obstacles never touch the tool at a task or the storage, and every task is reachable from
+    // the storage at travel height (checked on a 2D grid; redrawn otherwise).
+    Workcell generate(WorkcellFamily family, std::uint64_t seed, int index) const;
+    static std::string name(WorkcellFamily family, std::uint64_t seed, int index);
+
+private:
+    WorkcellRules rules_;
+};
+
+// Obstacles whose vertical extent meets the tool's body at travel height: the ones that block a
+// move at travel height. The others are passed over.
+bool blocksTravel(const Workcell& w, double zMin, double zMax);
+
+}  // namespace gantryplan

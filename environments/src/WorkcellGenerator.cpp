@@ -1,0 +1,207 @@
+#include "environments/WorkcellGenerator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <stdexcept>
+
+#include "highlevel/Random.h"
+
+namespace gantryplan {
+
+std::string toString(WorkcellFamily f) {
+    switch (f) {
+        case WorkcellFamily::Open: return "open";
+        case WorkcellFamily::Columns: return "columns";
+        case WorkcellFamily::Stacks: return "stacks";
+        case WorkcellFamily::Clamps: return "clamps";
+        case WorkcellFamily::Mixed: return "mixed";
+    }
+    return "?";
+}
+
+std::vector<WorkcellFamily> allWorkcellFamilies() {
+    return {WorkcellFamily::Open, WorkcellFamily::Columns, WorkcellFamily::Stacks, WorkcellFamily::Clamps,
+            WorkcellFamily::Mixed};
+}
+
+WorkcellFamily parseWorkcellFamily(const std::string& text) {
+    for (WorkcellFamily f : allWorkcellFamilies())
+        if (toString(f) == text) return f;
+    throw std::invalid_argument("workcell family '" + text + "' is not one of open, columns, stacks, clamps, mixed");
+}
+
+bool blocksTravel(const Workcell& w, double zMin, double zMax) {
+    return zMax > w.travelHeight && zMin < w.travelHeight + w.tool.height;
+}
+
+WorkcellGenerator::WorkcellGenerator(WorkcellRules rules) : rules_(rules) {}
+
+std::string WorkcellGenerator::name(WorkcellFamily family, std::uint64_t seed, int index) {
+    return toString(family) + "-" + FloorFrameGenerator::instanceName(seed, index).substr(6);  // "s123-000"
+}
+
+namespace {
+// Horizontal distance from point (x, y) to an obstacle footprint.
+double footprintDistance(const BoxObstacle& b, double x, double y) {
+    const double dx = std::max({b.min.x - x, 0.0, x - b.max.x}), dy = std::max({b.min.y - y, 0.0, y - b.max.y});
+    return std::hypot(dx, dy);
+}
+double footprintDistance(const CylinderObstacle& c, double x, double y) {
+    return std::max(0.0, std::hypot(x - c.x, y - c.y) - c.radius);
+}
+
+// Every task and the storage lie in one free region at travel height: flood fill on a grid of
+// tool positions, blocked where the tool footprint would meet a blocking obstacle footprint.
+bool allReachable(const Workcell& w) {
+    const double step = 0.05;
+    const int nx = static_cast<int>(std::ceil((w.workspaceMax.x - w.workspaceMin.x) / step)) + 1;
+    const int ny = static_cast<int>(std::ceil((w.workspaceMax.y - w.workspaceMin.y) / step)) + 1;
+    const double hx = w.tool.halfExtentX(), hy = w.tool.halfExtentY(), reach = std::hypot(hx, hy);
+    auto freeAt = [&](double x, double y) {
+        for (const BoxObstacle& b : w.boxes)
+            if (blocksTravel(w, b.min.z, b.max.z) && x + hx > b.min.x && x - hx < b.max.x && y + hy > b.min.y &&
+                y - hy < b.max.y)
+                return false;
+        for (const CylinderObstacle& c : w.cylinders)
+            if (blocksTravel(w, c.zMin, c.zMax) && footprintDistance(c, x, y) < reach) return false;
+        return true;
+    };
+    std::vector<char> free(static_cast<size_t>(nx) * ny), seen(free.size(), 0);
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j)
+            free[static_cast<size_t>(i) * ny + j] = freeAt(w.workspaceMin.x + i * step, w.workspaceMin.y + j * step);
+    auto cellOf = [&](const Point3& p) {
+        const int i = std::clamp(static_cast<int>(std::lround((p.x - w.workspaceMin.x) / step)), 0, nx - 1);
+        const int j = std::clamp(static_cast<int>(std::lround((p.y - w.workspaceMin.y) / step)), 0, ny - 1);
+        return std::pair<int, int>{i, j};
+    };
+    std::queue<std::pair<int, int>> open;
+    const auto start = cellOf(w.storage);
+    if (!free[static_cast<size_t>(start.first) * ny + start.second]) return false;
+    open.push(start);
+    seen[static_cast<size_t>(start.first) * ny + start.second] = 1;
+    while (!open.empty()) {
+        const auto [i, j] = open.front();
+        open.pop();
+        for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+            const int a = i + di, b = j + dj;
+            if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+            const size_t k = static_cast<size_t>(a) * ny + b;
+            if (free[k] && !seen[k]) seen[k] = 1, open.push({a, b});
+        }
+    }
+    for (const WorkcellTask& t : w.tasks) {
+        const auto c = cellOf(t.position);
+        if (!seen[static_cast<size_t>(c.first) * ny + c.second]) return false;
+    }
+    return true;
+}
+}  // namespace
+
+Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, int index) const {
+    const FloorFrame frame = FloorFrameGenerator(rules_.frame).frame(seed, index);
+    Workcell w;
+    w.name = name(family, seed, index);
+    w.family = toString(family);
+    w.workspaceMin = Point3{0, 0, 0};
+    w.workspaceMax = Point3{frame.workspaceWidth, frame.workspaceDepth, rules_.ceiling};
+    w.storage = Point3{frame.storage.x, frame.storage.y, rules_.connectionHeight};
+    w.travelHeight = rules_.travelHeight;
+    w.tool = rules_.tool;
+    w.capacityNails = frame.capacityNails;
+    w.resolution = rules_.resolution;
+    for (const ConnectionTask& t : frame.tasks)
+        w.tasks.push_back({Point3{t.position.x, t.position.y, rules_.connectionHeight}, t.demandNails});
+    if (family == WorkcellFamily::Open) return w;
+
+    Rng rng(seed ^ 0x5EED0B57ACu, static_cast<std::uint64_t>(index) * 8 + static_cast<std::uint64_t>(family));
+    const double fx0 = frame.frameMin.x, fx1 = fx0 + frame.frameWidth, fy0 = frame.frameMin.y, fy1 = fy0 + frame.joistLength;
+    const double keepOut = std::hypot(w.tool.halfExtentX(), w.tool.halfExtentY()) + rules_.clearance;
+    auto clearOfPoints = [&](const auto& obstacle) {
+        if (footprintDistance(obstacle, w.storage.x, w.storage.y) < keepOut) return false;
+        for (const WorkcellTask& t : w.tasks)
+            if (footprintDistance(obstacle, t.position.x, t.position.y) < keepOut) return false;
+        return true;
+    };
+    auto insideWorkspace = [&](double x0, double y0, double x1, double y1) {
+        return x0 >= 0 && y0 >= 0 && x1 <= w.workspaceMax.x && y1 <= w.workspaceMax.y;
+    };
+    auto overlapsFrame = [&](double x0, double y0, double x1, double y1, double margin) {
+        return x1 > fx0 - margin && x0 < fx1 + margin && y1 > fy0 - margin && y0 < fy1 + margin;
+    };
+    const bool columns = family == WorkcellFamily::Columns || family == WorkcellFamily::Mixed;
+    const bool stacks = family == WorkcellFamily::Stacks || family == WorkcellFamily::Mixed;
+    const bool clamps = family == WorkcellFamily::Clamps || family == WorkcellFamily::Mixed;
+    const bool mixed = family == WorkcellFamily::Mixed;
+
+    for (int attempt = 0; attempt < 200; ++attempt) {
+        w.boxes.clear();
+        w.cylinders.clear();
+        if (columns) {
+            const int count = mixed ? rng.uniformInt(1, 2) : rng.uniformInt(2, 4);
+            for (int k = 0, tries = 0; k < count && tries < 200; ++tries) {
+                const bool round = rng.bernoulli(0.5);
+                const double half = rng.uniformReal(0.12, 0.25);
+                double x = rng.uniformReal(half, w.workspaceMax.x - half), y = rng.uniformReal(half, w.workspaceMax.y - half);
+                if (k == 0 && tries < 100) {
+                    // The first column stands between the storage and the frame, as columns of a
+                    // hall often do: it is the one that changes the storage-to-task costs.
+                    const WorkcellTask& t = w.tasks[rng.uniformInt(0, static_cast<int>(w.tasks.size()) - 1)];
+                    const double f = rng.uniformReal(0.3, 0.7), side = rng.uniformReal(-0.2, 0.2);
+                    const double dx = t.position.x - w.storage.x, dy = t.position.y - w.storage.y, len = std::hypot(dx, dy);
+                    x = w.storage.x + f * dx - side * dy / len;
+                    y = w.storage.y + f * dy + side * dx / len;
+                    if (!insideWorkspace(x - half, y - half, x + half, y + half)) continue;
+                }
+                if (overlapsFrame(x - half, y - half, x + half, y + half, 0.15)) continue;
+                if (round) {
+                    CylinderObstacle c{x, y, half, 0.0, rules_.ceiling + 0.5, "column " + std::to_string(k + 1)};
+                    if (!clearOfPoints(c)) continue;
+                    w.cylinders.push_back(c);
+                } else {
+                    BoxObstacle b{{x - half, y - half, 0.0}, {x + half, y + half, rules_.ceiling + 0.5}, "column " + std::to_string(k + 1)};
+                    if (!clearOfPoints(b)) continue;
+                    w.boxes.push_back(b);
+                }
+                ++k;
+            }
+        }
+        if (stacks) {
+            const int count = mixed ? rng.uniformInt(1, 3) : rng.uniformInt(2, 5);
+            for (int k = 0, tries = 0; k < count && tries < 300; ++tries) {
+                const double sx = rng.uniformReal(0.3, 1.2), sy = rng.uniformReal(0.3, 0.8);
+                const double height = rng.uniformReal(0.3, 1.5);
+                // Beside the frame: within 1 m of its box, not on it.
+                const double x0 = rng.uniformReal(fx0 - 1.0 - sx, fx1 + 1.0), y0 = rng.uniformReal(fy0 - 1.0 - sy, fy1 + 1.0);
+                if (!insideWorkspace(x0, y0, x0 + sx, y0 + sy) || overlapsFrame(x0, y0, x0 + sx, y0 + sy, 0.1)) continue;
+                BoxObstacle b{{x0, y0, 0.0}, {x0 + sx, y0 + sy, height}, (height < rules_.travelHeight ? "low stack " : "stack ") + std::to_string(k + 1)};
+                if (!clearOfPoints(b)) continue;
+                w.boxes.push_back(b);
+                ++k;
+            }
+        }
+        if (clamps) {
+            const int count = mixed ? rng.uniformInt(2, 4) : rng.uniformInt(3, 6);
+            for (int k = 0, tries = 0; k < count && tries < 300; ++tries) {
+                // Between two neighbouring joists, at a header or at mid-span.
+                const int j = rng.uniformInt(0, static_cast<int>(frame.joistX.size()) - 2);
+                const double x = 0.5 * (frame.joistX[j] + frame.joistX[j + 1]);
+                const int where = rng.uniformInt(0, 2);
+                const double y = where == 0 ? fy0 : where == 1 ? fy1 : 0.5 * (fy0 + fy1);
+                CylinderObstacle c{x, y, rng.uniformReal(0.03, 0.06), 0.0, rng.uniformReal(1.2, rules_.ceiling),
+                                   "clamp " + std::to_string(k + 1)};
+                if (!clearOfPoints(c)) continue;
+                bool duplicate = false;
+                for (const CylinderObstacle& other : w.cylinders) duplicate |= std::hypot(other.x - x, other.y - y) < 1e-9;
+                if (duplicate) continue;
+                w.cylinders.push_back(c);
+                ++k;
+            }
+        }
+        if (allReachable(w)) return w;
+    }
+    throw std::runtime_error("workcell generator: no reachable layout for " + w.name + " after 200 draws");
+}
+
+}  // namespace gantryplan

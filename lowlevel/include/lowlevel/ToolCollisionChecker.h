@@ -1,0 +1,37 @@
+#pragma once
+// Collision of the nailing tool's body with the workcell OctoMap (FCL). A tip position is valid when
+// it lies inside the workspace box and the tool body (ToolShape, extending upwards from the tip)
+// meets no occupied voxel. Unknown voxels count as free (the map's own knowledge is all we have);
+// anything outside the workspace box is never valid. Thread-safe for concurrent queries.
+// A margin grows the tool horizontally: with margin m, checks every 2 m along a straight move prove
+// the whole continuous move free for the real tool (every point of it lies within m of a check).
+#include <memory>
+#include <vector>
+
+#include "environments/Workcell.h"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace gantryplan {
+
+class ToolCollisionChecker {
+public:
+    ToolCollisionChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell, double marginMetres = 0.0);
+    ~ToolCollisionChecker();
+
+    bool isFree(const Point3& tip) const;
+    // Samples the segment every `step` metres (and both ends). Independent of OMPL's validator.
+    bool isSegmentFree(const Point3& a, const Point3& b, double step) const;
+    bool isPathFree(const std::vector<Point3>& path, double step) const;
+    double mapResolution() const;
+    double margin() const;
+    long long queries() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gantryplan

@@ -1,0 +1,55 @@
+#pragma once
+// Collision-free moves between two tip positions at travel height with OMPL RRT* (docs/lowlevel.md).
+// The gantry travels in the horizontal plane at the travel height: low obstacles pass under the
+// tool, taller ones are avoided around. Deterministic by seed: OMPL's own random streams are not
+// used (seeded sampler with goal bias, exact nearest neighbours, iteration budget).
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "lowlevel/ToolCollisionChecker.h"
+
+namespace gantryplan {
+
+struct PlannerSettings {
+    int iterations = 2000;          // RRT* iterations before giving up on a first solution
+    int iterationsAfterSolution = 250;  // more RRT* iterations once a solution exists
+    double maxSeconds = 2.0;        // wall-clock cap per attempt
+    int attempts = 3;               // failed attempts (budget doubles) before a pair is unreachable
+    int bestOf = 2;                 // independent solutions per detour; the shortest is kept (homotopy diversity)
+    double checkStep = 0.0;         // m between collision checks; 0 = half the map resolution (<= 0.025)
+    double goalBias = 0.05;
+    double range = 0.0;             // RRT* steering distance, m; 0 = 15 % of the workspace diagonal
+    // The check step for a map of this resolution; plan with a checker of margin step / 2 so
+    // that every accepted move is free continuously.
+    double resolvedStep(double mapResolution) const;
+};
+
+struct PlannedPath {
+    bool found = false;
+    bool straight = false;          // the straight segment was free
+    std::vector<Point3> waypoints;  // from .. to
+    double length = 0.0;            // m
+    int iterations = 0;
+};
+
+class TravelPlanner {
+public:
+    TravelPlanner(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& workcell, PlannerSettings settings);
+    ~TravelPlanner();
+    // Not thread-safe: use one planner per thread.
+    PlannedPath plan(const Point3& from, const Point3& to, std::uint64_t seed);
+    const PlannerSettings& settings() const { return settings_; }
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    PlannerSettings settings_;
+};
+
+double pathLength(const std::vector<Point3>& path);
+// Greedy string pulling (from each waypoint jump to the farthest later one reachable in a straight
+// free segment) alternated with corner relaxation towards the neighbours' chord.
+std::vector<Point3> shortenPath(const std::vector<Point3>& path, const ToolCollisionChecker& checker, double step);
+
+}  // namespace gantryplan

@@ -1,0 +1,201 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <octomap/OcTree.h>
+
+#include "TestHelpers.h"
+#include "costmap/CostMatrixCache.h"
+#include "costmap/OracleCostBuilder.h"
+#include "costmap/RrtStarCostBuilder.h"
+#include "environments/WorkcellGenerator.h"
+#include "environments/WorkcellMap.h"
+#include "lowlevel/ToolCollisionChecker.h"
+
+using namespace gantryplan;
+
+namespace {
+// 4 m x 3 m workspace, box tool 0.1 x 0.1 x 0.4 m, travel height 0.5 m, voxels of 0.05 m.
+Workcell emptyCell() {
+    Workcell w;
+    w.name = "test";
+    w.workspaceMin = {0, 0, 0};
+    w.workspaceMax = {4, 3, 2};
+    w.storage = {0.2, 1.5, 0.2};
+    w.travelHeight = 0.5;
+    w.tool.kind = ToolShape::Kind::Box;
+    w.tool.sizeX = w.tool.sizeY = 0.1;
+    w.tool.height = 0.4;
+    w.resolution = 0.05;
+    w.tasks = {{{1.0, 1.5, 0.2}, 5}, {{3.0, 1.5, 0.2}, 5}};
+    return w;
+}
+
+ToolCollisionChecker checkerFor(const Workcell& w) { return ToolCollisionChecker(buildOccupancyMap(w), w); }
+}  // namespace
+
+TEST(ToolCollision, BoxToolAgainstVoxelsByHand) {
+    Workcell w = emptyCell();
+    w.boxes.push_back({{2.0, 1.0, 0.0}, {2.1, 2.0, 1.5}, "wall"});  // voxels x in [2.0, 2.1]
+    const ToolCollisionChecker c = checkerFor(w);
+    // Tool half width 0.05: touching from the left when the tip is at x > 1.95.
+    EXPECT_TRUE(c.isFree({1.94, 1.5, 0.5}));
+    EXPECT_FALSE(c.isFree({1.97, 1.5, 0.5}));
+    EXPECT_FALSE(c.isFree({2.05, 1.5, 0.5}));
+    EXPECT_FALSE(c.isFree({2.13, 1.5, 0.5}));
+    EXPECT_TRUE(c.isFree({2.16, 1.5, 0.5}));
+    EXPECT_TRUE(c.isFree({2.05, 2.06, 0.5}));  // past the wall's end (y 2.0 + 0.05)
+    EXPECT_TRUE(c.isFree({2.05, 1.5, 1.55}));  // tip above the wall's top
+    EXPECT_FALSE(c.isFree({-0.01, 1.5, 0.5}));  // outside the workspace is never valid
+    EXPECT_FALSE(c.isFree({1.0, 1.5, 2.01}));
+}
+
+TEST(ToolCollision, LowObstacleIsPassedOverAndEmptyMapIsFree) {
+    Workcell w = emptyCell();
+    w.boxes.push_back({{1.5, 1.0, 0.0}, {2.5, 2.0, 0.45}, "low stack"});  // top 0.45 < travel 0.5
+    const ToolCollisionChecker c = checkerFor(w);
+    EXPECT_TRUE(c.isFree({2.0, 1.5, 0.5}));
+    EXPECT_FALSE(c.isFree({2.0, 1.5, 0.4}));  // the tool body would reach into it
+    EXPECT_TRUE(c.isSegmentFree({0.5, 1.5, 0.5}, {3.5, 1.5, 0.5}, 0.01));
+    const ToolCollisionChecker empty = checkerFor(emptyCell());  // no occupied voxel at all
+    EXPECT_TRUE(empty.isFree({2.0, 1.5, 0.5}));
+    EXPECT_TRUE(empty.isSegmentFree({0.1, 0.1, 0.5}, {3.9, 2.9, 0.5}, 0.01));
+}
+
+TEST(OctomapFiles, MissingOrCorruptFilesGiveClearErrors) {
+    const auto dir = test::freshTempDir("octomap");
+    EXPECT_THROW(loadOctomapFile(dir / "missing.bt"), InputError);
+    std::ofstream(dir / "junk.bt") << "hello, not a map";
+    try {
+        loadOctomapFile(dir / "junk.bt");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("junk.bt"), std::string::npos);
+    }
+    std::ofstream(dir / "truncated.bt") << "# Octomap OcTree binary file\nid OcTree\nsize 99\nres 0.1\ndata\n";
+    EXPECT_THROW(loadOctomapFile(dir / "truncated.bt"), InputError);
+    const auto real = std::filesystem::path(GANTRYPLAN_SOURCE_DIR) / "environments/scenarios/maps/geb079.bt";
+    const auto tree = loadOctomapFile(real);
+    EXPECT_NEAR(tree->getResolution(), 0.08, 1e-9);
+    EXPECT_GT(tree->size(), 1000u);
+}
+
+TEST(TravelPlanning, OneWallDetourMatchesTheAnalyticLength) {
+    Workcell w = emptyCell();
+    // Wall from y = 0 to 2.0 between the tasks; the tip must pass its end, grown by the tool.
+    w.boxes.push_back({{1.9, 0.0, 0.0}, {2.1, 2.0, 1.5}, "wall"});
+    w.tasks = {{{1.0, 1.0, 0.2}, 5}, {{3.0, 1.0, 0.2}, 5}};
+    const auto map = buildOccupancyMap(w);
+    const auto checker = std::make_shared<const ToolCollisionChecker>(map, w, 0.5 * PlannerSettings{}.resolvedStep(0.05));
+    TravelPlanner planner(checker, w, PlannerSettings{});
+    const PlannedPath p = planner.plan(w.travelPoint(1), w.travelPoint(2), 3);
+    ASSERT_TRUE(p.found);
+    EXPECT_FALSE(p.straight);
+    // Corners of the grown wall: (1.85, 2.05) and (2.15, 2.05).
+    const double analytic = std::hypot(0.85, 1.05) + 0.3 + std::hypot(0.85, 1.05);
+    EXPECT_GE(p.length, analytic - 1e-6);
+    EXPECT_LE(p.length, analytic * 1.02);  // the planning margin (1.25 cm) costs a little at the corners
+    EXPECT_TRUE(ToolCollisionChecker(map, w).isPathFree(p.waypoints, 0.002));  // real tool, 2 mm re-check
+}
+
+TEST(CostMatrices, OpenWorkcellRrtStarEqualsEuclidean) {
+    const Workcell w = WorkcellGenerator().generate(WorkcellFamily::Open, 123, 0);
+    const PathCostMatrix m = RrtStarCostBuilder().build(w, {});
+    const Instance e = w.euclideanInstance();
+    for (int i = 0; i < m.nodes(); ++i)
+        for (int j = 0; j < m.nodes(); ++j) EXPECT_NEAR(m.cost[i][j], e.cost(i, j), 1e-9);
+    EXPECT_EQ(m.detourPairs, 0);
+}
+
+TEST(CostMatrices, RrtStarAgreesWithOracleAndPathsRecheckFree) {
+    const Workcell w = WorkcellGenerator().generate(WorkcellFamily::Mixed, 123, 0);
+    const PathCostMatrix rrt = RrtStarCostBuilder().build(w, {});
+    const PathCostMatrix oracle = OracleCostBuilder().build(w, {});
+    const ToolCollisionChecker checker = checkerFor(w);
+    double sum = 0;
+    int pairs = 0, blocked = 0;
+    const Instance e = w.euclideanInstance();
+    for (int i = 0; i < rrt.nodes(); ++i)
+        for (int j = i + 1; j < rrt.nodes(); ++j) {
+            ASSERT_TRUE(std::isfinite(rrt.cost[i][j]));
+            EXPECT_NEAR(rrt.cost[i][j], rrt.cost[j][i], 1e-12);
+            EXPECT_GE(rrt.cost[i][j], e.cost(i, j) - 1e-9);
+            // Independent re-check at 5 mm (not OMPL's motion validator).
+            EXPECT_TRUE(checker.isPathFree(rrt.paths[i][j], 0.005)) << i << "-" << j;
+            EXPECT_NEAR(pathLength(rrt.paths[i][j]), rrt.cost[i][j], 1e-6);
+            sum += (rrt.cost[i][j] - oracle.cost[i][j]) / oracle.cost[i][j];
+            blocked += oracle.cost[i][j] > e.cost(i, j) + 1e-9;
+            ++pairs;
+        }
+    EXPECT_GT(blocked, 0);
+    EXPECT_LT(std::fabs(sum / pairs), 0.01);  // mean agreement within 1 %
+}
+
+TEST(CostMatrices, UnreachableTaskIsReportedByIdAndPosition) {
+    Workcell w = emptyCell();
+    // A closed ring of tall boxes around task 2 at (3.0, 1.5).
+    w.boxes.push_back({{2.6, 1.1, 0}, {3.4, 1.2, 2}, "s"});
+    w.boxes.push_back({{2.6, 1.8, 0}, {3.4, 1.9, 2}, "n"});
+    w.boxes.push_back({{2.6, 1.1, 0}, {2.7, 1.9, 2}, "w"});
+    w.boxes.push_back({{3.3, 1.1, 0}, {3.4, 1.9, 2}, "e"});
+    PlannerSettings quick;
+    quick.iterations = 300;
+    quick.attempts = 1;
+    CostMapOptions options;
+    options.planner = quick;
+    for (const auto* builder : std::vector<const CostMatrixBuilder*>{new RrtStarCostBuilder(), new OracleCostBuilder()}) {
+        std::unique_ptr<const CostMatrixBuilder> owned(builder);
+        try {
+            builder->build(w, options);
+            FAIL() << builder->name() << ": expected UnreachableTaskError";
+        } catch (const UnreachableTaskError& e) {
+            EXPECT_NE(std::string(e.what()).find("task 2 at (3, 1.5)"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(CostMatrices, DiskCacheReturnsTheSameMatrix) {
+    const auto dir = test::freshTempDir("cache");
+    const Workcell w = WorkcellGenerator().generate(WorkcellFamily::Stacks, 123, 1);
+    const RrtStarCostBuilder builder;
+    const PathCostMatrix first = buildCached(builder, w, {}, dir);
+    const PathCostMatrix second = buildCached(builder, w, {}, dir);
+    EXPECT_FALSE(first.fromCache);
+    EXPECT_TRUE(second.fromCache);
+    EXPECT_EQ(first.cost, second.cost);
+    EXPECT_EQ(first.paths.size(), second.paths.size());
+    EXPECT_EQ(first.paths[0][5].size(), second.paths[0][5].size());
+    CostMapOptions other;
+    other.seed = 2;
+    EXPECT_NE(costMatrixCacheKey(builder, w, {}), costMatrixCacheKey(builder, w, other));
+}
+
+TEST(WorkcellGenerator, ObstaclesStayClearAndEveryFamilyIsReachable) {
+    const WorkcellGenerator gen;
+    for (WorkcellFamily f : allWorkcellFamilies())
+        for (int i = 0; i < 8; ++i) {
+            const Workcell w = gen.generate(f, 7, i);
+            const ToolCollisionChecker c = checkerFor(w);
+            for (int node = 0; node <= static_cast<int>(w.tasks.size()); ++node)
+                ASSERT_TRUE(c.isFree(w.travelPoint(node))) << w.name << " node " << node;
+            const PathCostMatrix m = OracleCostBuilder().build(w, {});  // throws if a task is unreachable
+            if (f == WorkcellFamily::Open) EXPECT_TRUE(w.boxes.empty() && w.cylinders.empty());
+            else EXPECT_FALSE(w.boxes.empty() && w.cylinders.empty()) << w.name;
+            EXPECT_EQ(m.nodes(), 19);
+        }
+}
+
+TEST(WorkcellFiles, RoundTripAndBadFields) {
+    const auto dir = test::freshTempDir("workcell");
+    const Workcell w = WorkcellGenerator().generate(WorkcellFamily::Mixed, 123, 2);
+    writeWorkcellFile(dir / "w.json", w);
+    const Workcell back = readWorkcellFile(dir / "w.json");
+    EXPECT_EQ(workcellToJsonText(back), workcellToJsonText(w));
+    std::ofstream(dir / "bad.json") << "{\"schema\":\"gantryplan.workcell\",\"version\":1,\"workspace_m\":{\"min\":[0,0],\"max\":[1,1,1]}}";
+    try {
+        readWorkcellFile(dir / "bad.json");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("workspace_m.min"), std::string::npos) << e.what();
+    }
+}
