@@ -98,6 +98,7 @@ void addCommonOptions(CLI::App& cmd, BenchArgs& a) {
 void addBenchCommand(CLI::App& app, int& exitCode) {
     CLI::App* bench = app.add_subcommand("bench", "reproduce the paper's tables on generated instances");
     bench->require_subcommand(1);
+    addBenchCostsCommand(*bench, exitCode);
 
     auto t2 = std::make_shared<BenchArgs>();
     CLI::App* table2 = bench->add_subcommand("table2", "every solver on the seeded batch: mean distance, gap to the proven optimum, time");

@@ -35,8 +35,8 @@ Workcell placeInMap(const WorkcellGenerator& generator, std::uint64_t seed, int 
     w.workspaceMax = Point3{window[2], window[3], 2.2};
     w.travelHeight = 0.9;
     w.octomapFile = std::filesystem::absolute(mapFile);
-    // Placed with a margin above the planners' (half a 2.5 cm check step), so planning accepts them.
-    const ToolCollisionChecker checker(buildOccupancyMap(w), w, 0.03);
+    // Placed with a margin above the planners' (their RRT* trees grow the tool by 3.75 cm).
+    const ToolCollisionChecker checker(buildOccupancyMap(w), w, 0.05);
     auto freeAt = [&](double x, double y) { return checker.isFree(Point3{x, y, w.travelHeight}); };
     // Free points reachable from the storage at travel height (flood fill on a 5 cm grid).
     const double step = 0.05;

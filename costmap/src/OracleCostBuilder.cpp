@@ -23,9 +23,9 @@ double snapHigh(double v, double res) {
     return k * res;
 }
 
-std::vector<Rect> blockingRects(const Workcell& w) {
+std::vector<Rect> blockingRects(const Workcell& w, double margin) {
     const double res = w.resolution;
-    const double hx = w.tool.halfExtentX(), hy = w.tool.halfExtentY();
+    const double hx = w.tool.halfExtentX() + margin, hy = w.tool.halfExtentY() + margin;
     std::vector<Rect> out;
     auto grow = [&](Rect r) { out.push_back(Rect{r.x0 - hx, r.y0 - hy, r.x1 + hx, r.y1 + hy}); };
     for (const BoxObstacle& b : w.boxes)
@@ -76,11 +76,11 @@ bool crosses(const Rect& r, double ax, double ay, double bx, double by) {
 }
 }  // namespace
 
-PathCostMatrix OracleCostBuilder::build(const Workcell& w, const CostMapOptions&) const {
+PathCostMatrix OracleCostBuilder::build(const Workcell& w, const CostMapOptions& options) const {
     if (w.octomapFile)
         throw InputError("workcell '" + w.name + "': the exact oracle needs primitive obstacles, not an OctoMap file");
     Stopwatch clock;
-    const std::vector<Rect> rects = blockingRects(w);
+    const std::vector<Rect> rects = blockingRects(w, options.margin(w.resolution));
     const int n = static_cast<int>(w.tasks.size()) + 1;
     std::vector<Point3> nodes;
     for (int i = 0; i < n; ++i) nodes.push_back(w.travelPoint(i));

@@ -15,9 +15,9 @@ namespace gantryplan {
 
 std::string RrtStarCostBuilder::settingsKey(const CostMapOptions& o) const {
     std::ostringstream os;
-    os << "rrtstar-v1 seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
+    os << "rrtstar-v1 margin=" << o.toolMargin << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
        << " attempts=" << o.planner.attempts << " bestof=" << o.planner.bestOf << " step=" << o.planner.checkStep << " bias=" << o.planner.goalBias
-       << " range=" << o.planner.range;
+       << " range=" << o.planner.range << " naive=" << o.planner.naiveSeconds;
     return os.str();
 }
 
@@ -25,8 +25,7 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
     Stopwatch clock;
     const auto map = buildOccupancyMap(w);
     // Plan with the tool grown by half the check step: the sampled checks then prove every move free.
-    const auto checker = std::make_shared<const ToolCollisionChecker>(
-        map, w, 0.5 * options.planner.resolvedStep(map->getResolution()));
+    const auto checker = std::make_shared<const ToolCollisionChecker>(map, w, options.margin(map->getResolution()));
     const int n = static_cast<int>(w.tasks.size()) + 1;
     {
         std::ostringstream bad;

@@ -20,6 +20,7 @@ struct ToolCollisionChecker::Impl {
     std::unique_ptr<fcl::CollisionObject<double>> treeObject;
     double toolHeight;
     double margin = 0;
+    Workcell workcell;  // bounds and tool, for grown()
     Point3 min, max;
     mutable std::atomic<long long> queries{0};
 };
@@ -28,6 +29,7 @@ ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree
     : impl_(std::make_unique<Impl>()) {
     if (margin < 0) throw std::invalid_argument("collision margin must be >= 0");
     impl_->margin = margin;
+    impl_->workcell = w;
     impl_->map = std::move(map);
     impl_->min = w.workspaceMin;
     impl_->max = w.workspaceMax;
@@ -52,6 +54,10 @@ ToolCollisionChecker::~ToolCollisionChecker() = default;
 
 double ToolCollisionChecker::mapResolution() const { return impl_->map->getResolution(); }
 double ToolCollisionChecker::margin() const { return impl_->margin; }
+
+std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::grown(double extra) const {
+    return std::make_shared<const ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin + extra);
+}
 long long ToolCollisionChecker::queries() const { return impl_->queries.load(); }
 
 bool ToolCollisionChecker::isFree(const Point3& tip) const {

@@ -117,7 +117,9 @@ private:
 }  // namespace
 
 struct TravelPlanner::Impl {
-    std::shared_ptr<const ToolCollisionChecker> checker;
+    std::shared_ptr<const ToolCollisionChecker> checker;      // fine checks: shortening, final path
+    std::shared_ptr<const ToolCollisionChecker> treeChecker;  // RRT*'s coarse edge checks
+    const ToolCollisionChecker* activeTree = nullptr;        // treeChecker, or checker near obstacles
     double z = 0, step = 0, range = 0;
     std::shared_ptr<ob::RealVectorStateSpace> space;
     ob::SpaceInformationPtr si;
@@ -150,17 +152,47 @@ TravelPlanner::TravelPlanner(std::shared_ptr<const ToolCollisionChecker> checker
         return std::make_shared<SeededSampler>(s, impl->seed, impl->goal, goalBias);
     });
     impl_->si = std::make_shared<ob::SpaceInformation>(impl_->space);
+    impl_->treeChecker = impl_->checker->grown(impl_->step);
     impl_->si->setStateValidityChecker([impl](const ob::State* state) {
         const auto* s = state->as<ob::RealVectorStateSpace::StateType>();
-        return impl->checker->isFree(Point3{s->values[0], s->values[1], impl->z});
+        return impl->activeTree->isFree(Point3{s->values[0], s->values[1], impl->z});
     });
-    // The tree's edges are checked at twice the final step (one voxel): every path RRT* returns is
-    // shortened and re-checked at the fine step, so a coarse tree edge can only cost an attempt.
+    // The tree's edges are checked at twice the fine step with the tool grown by that step more:
+    // every point of a tree edge is then free for the fine checker's tool, so a path RRT* returns
+    // always passes the fine checks, at the price of a slightly fatter tool inside RRT*.
     impl_->si->setStateValidityCheckingResolution(2 * impl_->step / impl_->space->getMaximumExtent());
     impl_->si->setup();
 }
 
 TravelPlanner::~TravelPlanner() = default;
+
+PlannedPath TravelPlanner::planNaive(const Point3& from, const Point3& to, std::uint64_t seed) {
+    PlannedPath out;
+    ob::ScopedState<ob::RealVectorStateSpace> start(impl_->space), goal(impl_->space);
+    start[0] = from.x, start[1] = from.y, goal[0] = to.x, goal[1] = to.y;
+    impl_->seed = seed;
+    impl_->goal[0] = to.x;
+    impl_->goal[1] = to.y;
+    impl_->activeTree = impl_->checker.get();
+    auto pdef = std::make_shared<ob::ProblemDefinition>(impl_->si);
+    pdef->setStartAndGoalStates(start, goal, 1e-9);
+    pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(impl_->si));
+    auto planner = std::make_shared<og::RRTstar>(impl_->si);
+    planner->setGoalBias(0.0);
+    planner->setRange(impl_->range);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    planner->solve(ob::timedPlannerTerminationCondition(settings_.naiveSeconds));
+    if (!pdef->hasExactSolution()) return out;
+    auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    for (std::size_t k = 0; k < path->getStateCount(); ++k) {
+        const auto* s = path->getState(k)->as<ob::RealVectorStateSpace::StateType>();
+        out.waypoints.push_back(Point3{s->values[0], s->values[1], impl_->z});
+    }
+    out.found = true;
+    out.length = pathLength(out.waypoints);
+    return out;
+}
 
 PlannedPath TravelPlanner::plan(const Point3& fromTip, const Point3& toTip, std::uint64_t seed) {
     const Point3 from{fromTip.x, fromTip.y, impl_->z}, to{toTip.x, toTip.y, impl_->z};
@@ -169,6 +201,7 @@ PlannedPath TravelPlanner::plan(const Point3& fromTip, const Point3& toTip, std:
     ob::ScopedState<ob::RealVectorStateSpace> start(impl_->space), goal(impl_->space);
     start[0] = from.x, start[1] = from.y, goal[0] = to.x, goal[1] = to.y;
     // Straight segment first: when free it is the exact shortest move.
+    if (settings_.naiveSeconds > 0) return planNaive(from, to, seed);
     if (impl_->checker->isSegmentFree(from, to, impl_->step)) {
         out.found = out.straight = true;
         out.waypoints = {from, to};
@@ -177,6 +210,9 @@ PlannedPath TravelPlanner::plan(const Point3& fromTip, const Point3& toTip, std:
     }
     impl_->goal[0] = to.x;
     impl_->goal[1] = to.y;
+    // An end closer to an obstacle than the grown tool allows: grow the tree's tool less.
+    impl_->activeTree = impl_->treeChecker->isFree(from) && impl_->treeChecker->isFree(to) ? impl_->treeChecker.get()
+                                                                                         : impl_->checker.get();
     int successes = 0;
     for (int attempt = 0; attempt < settings_.attempts + settings_.bestOf - 1 && successes < settings_.bestOf; ++attempt) {
         impl_->seed = seed * 31 + static_cast<std::uint64_t>(attempt);

@@ -26,6 +26,11 @@ struct PathCostMatrix {
 };
 
 struct CostMapOptions {
+    // Safety margin the tool is grown by horizontally, m; < 0 = half the planner's check step
+    // (what makes sampled checks prove continuous moves free). Every builder plans for the same
+    // grown tool, so their matrices are comparable.
+    double toolMargin = -1.0;
+    double margin(double mapResolution) const { return toolMargin >= 0 ? toolMargin : 0.5 * planner.resolvedStep(mapResolution); }
     int threads = 2;
     std::uint64_t seed = 1;
     PlannerSettings planner;

@@ -27,6 +27,8 @@ public:
     bool isPathFree(const std::vector<Point3>& path, double step) const;
     double mapResolution() const;
     double margin() const;
+    // The same map and tool with the margin grown by `extraMetres`.
+    std::shared_ptr<const ToolCollisionChecker> grown(double extraMetres) const;
     long long queries() const;
 
 private:

@@ -20,6 +20,9 @@ struct PlannerSettings {
     double checkStep = 0.0;         // m between collision checks; 0 = half the map resolution (<= 0.025)
     double goalBias = 0.05;
     double range = 0.0;             // RRT* steering distance, m; 0 = 15 % of the workspace diagonal
+    // Naive baseline for benchmarks: > 0 runs plain RRT* for this many seconds per pair, without
+    // the straight-segment test and without shortening (OMPL's path as it comes).
+    double naiveSeconds = 0.0;
     // The check step for a map of this resolution; plan with a checker of margin step / 2 so
     // that every accepted move is free continuously.
     double resolvedStep(double mapResolution) const;
@@ -42,6 +45,7 @@ public:
     const PlannerSettings& settings() const { return settings_; }
 
 private:
+    PlannedPath planNaive(const Point3& from, const Point3& to, std::uint64_t seed);
     struct Impl;
     std::unique_ptr<Impl> impl_;
     PlannerSettings settings_;
