@@ -22,7 +22,8 @@ gtest_discover_tests(gantryplan_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gantryplan_cli_tests test_cli.cpp)
 target_link_libraries(gantryplan_cli_tests PRIVATE gantryplan_model GTest::gtest GTest::gtest_main)
-target_compile_definitions(gantryplan_cli_tests PRIVATE GANTRYPLAN_BINARY="$<TARGET_FILE:gantryplan>")
+target_compile_definitions(gantryplan_cli_tests PRIVATE GANTRYPLAN_BINARY="$<TARGET_FILE:gantryplan>"
+                           GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(gantryplan_cli_tests gantryplan)
 gtest_discover_tests(gantryplan_cli_tests DISCOVERY_TIMEOUT 60)
 

@@ -129,3 +129,20 @@ TEST(Cli, BenchWritesTablesAndRejectsUnknownSolvers) {
     EXPECT_EQ(bad.exitCode, 2);
     EXPECT_FALSE(fs::exists(dir / "d"));
 }
+
+TEST(Cli, PlanSequencesAWorkcellOnItsPathCostsAndRejectsBadScenarios) {
+    const fs::path dir = tempDir("scenario");
+    const std::string scenario = std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/stacks-s123-000.json";
+    const CliRun r = run("plan --scenario '" + scenario + "' --costs oracle --cache cache", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("path-cost matrix (oracle)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("total travel"), std::string::npos);
+    EXPECT_FALSE(fs::is_empty(dir / "cache"));
+    const CliRun again = run("plan --scenario '" + scenario + "' --costs oracle --cache cache", dir);
+    EXPECT_NE(again.out.find("(cached)"), std::string::npos) << again.out;
+    std::ofstream(dir / "bad.json") << "{\"schema\": \"gantryplan.workcell\", \"version\": 1}";
+    const CliRun bad = run("plan --scenario bad.json", dir);
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+    EXPECT_EQ(run("plan --scenario missing.json", dir).exitCode, 2);
+}
