@@ -10,8 +10,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <cmath>
 
@@ -52,9 +50,12 @@ std::vector<Point3> shortenPath(const std::vector<Point3>& input, const ToolColl
     // tightens around the obstacle edges it bends at.
     for (int round = 0; round < 30 && path.size() > 2; ++round) {
         const double before = pathLength(path);
-        std::vector<Point3> dense{path.front()};  // midpoints let corners slide along edges
+        // Midpoints let corners slide along edges. A sampled check is not inherited by the halves of
+        // a segment (their samples fall elsewhere), so a midpoint is kept only when both halves pass.
+        std::vector<Point3> dense{path.front()};
         for (size_t k = 1; k < path.size(); ++k) {
-            dense.push_back(Point3{0.5 * (path[k - 1].x + path[k].x), 0.5 * (path[k - 1].y + path[k].y), path[k].z});
+            const Point3 mid{0.5 * (path[k - 1].x + path[k].x), 0.5 * (path[k - 1].y + path[k].y), path[k].z};
+            if (checker.isSegmentFree(path[k - 1], mid, step) && checker.isSegmentFree(mid, path[k], step)) dense.push_back(mid);
             dense.push_back(path[k]);
         }
         path = std::move(dense);
@@ -236,11 +237,8 @@ PlannedPath TravelPlanner::plan(const Point3& fromTip, const Point3& toTip, std:
             if (solvedAt >= 0 && iterations - solvedAt >= settings_.iterationsAfterSolution) return true;
             return iterations >= budget || std::chrono::steady_clock::now() > deadline;
         });
-        const auto solveStart = std::chrono::steady_clock::now();
         planner->solve(ptc);
-        const double solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - solveStart).count();
         out.iterations += iterations;
-        const auto shortenStart = std::chrono::steady_clock::now();
         if (!pdef->hasExactSolution()) continue;  // approximate paths are not solutions
         auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
         std::vector<Point3> waypoints;
@@ -251,9 +249,6 @@ PlannedPath TravelPlanner::plan(const Point3& fromTip, const Point3& toTip, std:
         waypoints.front() = from;
         waypoints.back() = to;
         waypoints = shortenPath(waypoints, *impl_->checker, impl_->step);
-        if (std::getenv("GANTRYPLAN_DEBUG_RRT"))
-            std::fprintf(stderr, "attempt %d: %d iterations %.4f s, shorten %.4f s\n", attempt, iterations, solveSeconds,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - shortenStart).count());
         if (!impl_->checker->isPathFree(waypoints, impl_->step)) continue;
         ++successes;
         const double length = pathLength(waypoints);
