@@ -31,10 +31,10 @@ std::string slurp(const fs::path& p) {
     return ss.str();
 }
 
-CliRun run(const std::string& args, const fs::path& workDir) {
+CliRun run(const std::string& args, const fs::path& workDir, const std::string& env = "") {
     const fs::path errFile = workDir / "stderr.txt";
-    const std::string cmd = "cd '" + workDir.string() + "' && '" + std::string(GANTRYPLAN_BINARY) + "' " + args + " 2>'" +
-                            errFile.string() + "'";
+    const std::string cmd = "cd '" + workDir.string() + "' && " + env + " '" + std::string(GANTRYPLAN_BINARY) + "' " + args +
+                            " 2>'" + errFile.string() + "'";
     FILE* pipe = popen(cmd.c_str(), "r");
     std::string out;
     std::array<char, 4096> buf{};
@@ -145,4 +145,33 @@ TEST(Cli, PlanSequencesAWorkcellOnItsPathCostsAndRejectsBadScenarios) {
     EXPECT_EQ(bad.exitCode, 2);
     EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
     EXPECT_EQ(run("plan --scenario missing.json", dir).exitCode, 2);
+}
+
+TEST(Cli, TrainWritesModelLogAndCheckpointAndThePolicySolvesWithIt) {
+    const fs::path dir = tempDir("train");
+    const std::string tiny = "--embedding 16 --heads 2 --layers 1 --feed-forward 32 --batch 4 --validation 8 --eval-every 1";
+    const CliRun r = run("train --out m/tiny --steps 2 --reference none " + tiny, dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir / "m" / "tiny.pt"));
+    EXPECT_TRUE(fs::exists(dir / "m" / "tiny.ckpt"));
+    EXPECT_NE(slurp(dir / "m" / "tiny.log.csv").find("step,instances"), std::string::npos);
+    const CliRun resumed = run("train --out m/tiny --steps 3 --resume --reference none " + tiny, dir);
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+    EXPECT_NE(resumed.err.find("resumed"), std::string::npos) << resumed.err;
+    // A different architecture cannot resume this checkpoint.
+    const CliRun other = run("train --out m/tiny --steps 4 --resume --reference none --embedding 32 --heads 2 --layers 1 "
+                             "--feed-forward 32 --batch 4 --validation 8", dir);
+    EXPECT_EQ(other.exitCode, 2);
+    EXPECT_NE(other.err.find("architecture"), std::string::npos) << other.err;
+    ASSERT_EQ(run("generate --count 1 --out inst", dir).exitCode, 0);
+    const std::string model = "GANTRYPLAN_POLICY='" + (dir / "m" / "tiny.pt").string() + "'";
+    for (const std::string solver : {"policy", "policy-multistart", "policy-sample"}) {
+        const CliRun p = run("solve --solver " + solver + " --instance inst/frame-s123-000.json", dir, model);
+        EXPECT_EQ(p.exitCode, 0) << solver << ": " << p.err;
+        EXPECT_NE(p.out.find("tour 1: 0 ->"), std::string::npos) << p.out;
+    }
+    const CliRun missing = run("solve --solver policy --instance inst/frame-s123-000.json", dir,
+                               "GANTRYPLAN_POLICY='" + (dir / "none.pt").string() + "'");
+    EXPECT_EQ(missing.exitCode, 2);
+    EXPECT_NE(missing.err.find("no such policy file"), std::string::npos) << missing.err;
 }
