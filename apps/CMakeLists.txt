@@ -6,6 +6,7 @@ add_library(gantryplan_cli STATIC
   commands/PlanCommand.cpp
   commands/BenchCommand.cpp
   commands/BenchCostsCommand.cpp
+  commands/CompareCommand.cpp
   commands/TrainCommand.cpp
   commands/WorkcellCommands.cpp
 )

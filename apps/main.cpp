@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     gantryplan::cli::addBenchCommand(app, exitCode);
     gantryplan::cli::addTrainCommand(app, exitCode);
     gantryplan::cli::addWorkcellCommands(app, exitCode);
+    gantryplan::cli::addCompareCommand(app, exitCode);
     CLI11_PARSE(app, argc, argv);
     return exitCode;
 }
