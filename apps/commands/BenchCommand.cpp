@@ -169,10 +169,11 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                 }
                 const double first = summary.at(solvers.front()).distance;
                 md << " " << (ref > 0 ? std::to_string(100 * (first - ref) / ref).substr(0, 6) + " %" : "-") << " |\n";
+                // Rewritten after every capacity: a long sweep that is stopped keeps what it finished.
+                writeFileAtomically(std::filesystem::path(cap->out) / "capacity.md", md.str());
+                writeFileAtomically(std::filesystem::path(cap->out) / "capacity.csv", csv.str());
             }
             const std::filesystem::path out(cap->out);
-            writeFileAtomically(out / "capacity.md", md.str());
-            writeFileAtomically(out / "capacity.csv", csv.str());
             std::cout << md.str() << "wrote " << (out / "capacity.md").string() << " and capacity.csv\n";
             return 0;
         });
