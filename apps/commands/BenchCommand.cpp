@@ -101,6 +101,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     addBenchCostsCommand(*bench, exitCode);
 
     auto t2 = std::make_shared<BenchArgs>();
+    if (std::filesystem::exists(defaultPolicyFile())) t2->solvers += ",policy,policy-multistart,policy-sample";
     CLI::App* table2 = bench->add_subcommand("table2", "every solver on the seeded batch: mean distance, gap to the proven optimum, time");
     addCommonOptions(*table2, *t2);
     table2->callback([t2, &exitCode] {
