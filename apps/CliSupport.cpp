@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/InputError.h"
@@ -33,6 +34,15 @@ FloorFrameRules GeneratorOptions::rules() const {
     r.demandMax = demandMax;
     r.validate();
     return r;
+}
+
+std::vector<std::string> splitCommaList(const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
 }
 
 std::vector<std::filesystem::path> instanceFiles(const std::filesystem::path& path) {

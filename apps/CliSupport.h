@@ -30,6 +30,9 @@ struct GeneratorOptions {
     FloorFrameRules rules() const;  // throws std::invalid_argument on a bad option value
 };
 
+// "a,b,,c" -> {"a", "b", "c"}.
+std::vector<std::string> splitCommaList(const std::string& text);
+
 // Instance files under `path`: the file itself, or every .json/.sd/.vrp in the folder, sorted.
 std::vector<std::filesystem::path> instanceFiles(const std::filesystem::path& path);
 

@@ -20,15 +20,6 @@ struct SolverSummary {
     int optimal = 0, equalToOptimum = 0, count = 0;
 };
 
-std::vector<std::string> splitList(const std::string& text) {
-    std::vector<std::string> out;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ','))
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
-
 void progress(const std::string& what, int done, int total) {
     const int width = 30, filled = total ? done * width / total : width;
     std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"
@@ -107,7 +98,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     table2->callback([t2, &exitCode] {
         exitCode = runGuarded([&] {
             if (t2->count <= 0) throw InputError("--count must be positive");
-            const auto solvers = splitList(t2->solvers);
+            const auto solvers = splitCommaList(t2->solvers);
             for (const auto& s : solvers) solverRegistry().create(s);  // fail fast on a bad name
             const auto batch = FloorFrameGenerator(t2->generator.rules()).batch(t2->generator.seed, t2->count);
             const auto summary = runBatch(batch, solvers, t2->timeLimit, "table2");
@@ -141,7 +132,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     capacity->callback([cap, &exitCode] {
         exitCode = runGuarded([&] {
             if (cap->count <= 0) throw InputError("--count must be positive");
-            const auto solvers = splitList(cap->solvers);
+            const auto solvers = splitCommaList(cap->solvers);
             for (const auto& s : solvers) solverRegistry().create(s);
             const std::map<int, double> paper{{150, 15.6065}, {140, 16.1545}, {130, 16.9889}, {120, 17.2348},
                                               {110, 18.9855}, {100, 20.0429}, {90, 21.0676},  {80, 22.8803},
@@ -153,7 +144,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
             for (size_t k = 0; k < 2 + 4 * solvers.size(); ++k) md << " | ---";
             md << " |\n";
             csv << "capacity_nails,paper_gurobi_m,solver,mean_distance_m,mean_gap,proven_optimal,mean_time_s,instances\n";
-            for (const std::string& qText : splitList(cap->capacities)) {
+            for (const std::string& qText : splitCommaList(cap->capacities)) {
                 const int q = std::stoi(qText);
                 GeneratorOptions g = cap->generator;
                 g.capacity = q;
@@ -201,14 +192,14 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
             std::istringstream csvText(readTextFile(fa->reference));
             std::string line;
             std::getline(csvText, line);
-            std::vector<std::string> header = splitList(line);
+            std::vector<std::string> header = splitCommaList(line);
             int column = -1;
             for (size_t c = 0; c < header.size(); ++c)
                 if (header[c] == fa->column) column = static_cast<int>(c);
             if (!fa->column.empty() && column < 0) throw InputError(fa->reference + ": no column '" + fa->column + "'");
             std::map<std::string, double> reference;
             while (std::getline(csvText, line)) {
-                const auto cells = splitList(line);
+                const auto cells = splitCommaList(line);
                 if (cells.empty()) continue;
                 const int c = column >= 0 ? column : static_cast<int>(cells.size()) - 1;
                 if (c >= static_cast<int>(cells.size())) throw InputError(fa->reference + ": short row '" + line + "'");

@@ -32,10 +32,8 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
             if (a->count <= 0) throw InputError("--count must be positive");
-            std::vector<std::string> solvers;
-            std::stringstream list(a->solvers);
-            for (std::string s; std::getline(list, s, ',');)
-                if (!s.empty()) solvers.push_back(s), solverRegistry().create(s);
+            const std::vector<std::string> solvers = splitCommaList(a->solvers);
+            for (const auto& s : solvers) solverRegistry().create(s);  // fail fast on a bad name
             WorkcellRules rules;
             rules.frame = a->generator.rules();
             const WorkcellGenerator generator(rules);
