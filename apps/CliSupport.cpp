@@ -36,6 +36,13 @@ FloorFrameRules GeneratorOptions::rules() const {
     return r;
 }
 
+void printProgress(const std::string& what, int done, int total) {
+    const int width = 30, filled = total ? done * width / total : width;
+    std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"
+              << total << std::flush;
+    if (done == total) std::cerr << "\n";
+}
+
 std::vector<std::string> splitCommaList(const std::string& text) {
     std::vector<std::string> out;
     std::stringstream ss(text);

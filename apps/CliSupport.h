@@ -30,6 +30,9 @@ struct GeneratorOptions {
     FloorFrameRules rules() const;  // throws std::invalid_argument on a bad option value
 };
 
+// One progress line on stderr, rewritten in place: "what [#####.....] done/total".
+void printProgress(const std::string& what, int done, int total);
+
 // "a,b,,c" -> {"a", "b", "c"}.
 std::vector<std::string> splitCommaList(const std::string& text);
 

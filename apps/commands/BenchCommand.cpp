@@ -20,13 +20,6 @@ struct SolverSummary {
     int optimal = 0, equalToOptimum = 0, count = 0;
 };
 
-void progress(const std::string& what, int done, int total) {
-    const int width = 30, filled = total ? done * width / total : width;
-    std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"
-              << total << std::flush;
-    if (done == total) std::cerr << "\n";
-}
-
 // Runs every solver on the batch; the exact solver's proven optima are the gap reference.
 std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<std::string>& solvers,
                                               double timeLimit, const std::string& label) {
@@ -50,7 +43,7 @@ std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch
             s.maxTime = std::max(s.maxTime, r.stats.seconds);
             s.optimal += r.stats.status == SolveStatus::Optimal;
             ++s.count;
-            progress(label, ++done, total);
+            printProgress(label, ++done, total);
         }
     }
     const bool haveExact = costs.count("exact") > 0;
@@ -235,7 +228,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                 md << std::fixed << "| " << inst.name() << " | " << std::setprecision(0) << ref << " | " << std::setprecision(2)
                    << r.cost << " | " << std::setprecision(3) << 100 * gap << " % | " << std::setprecision(1) << r.stats.seconds << " |\n";
                 csv << inst.name() << "," << ref << "," << std::setprecision(6) << r.cost << "," << gap << "," << r.stats.seconds << "\n";
-                progress("files", ++done, static_cast<int>(paths.size()));
+                printProgress("files", ++done, static_cast<int>(paths.size()));
             }
             md << std::fixed << std::setprecision(3) << "\nmean gap over " << paths.size() << " instances: " << 100 * sumGap / paths.size() << " %\n";
             const std::filesystem::path out(fa->out);

@@ -69,10 +69,7 @@ void addBenchCostsCommand(CLI::App& bench, int& exitCode) {
                 if (a->tasks > 0) w = withRandomTasks(w, a->tasks, 1);
                 CostMapOptions o;
                 o.threads = a->threads;
-                o.progress = [&](int done, int total) {
-                    std::cerr << "\r" << w.name << " pairs " << done << "/" << total << std::flush;
-                    if (done == total) std::cerr << "\n";
-                };
+                o.progress = [&](int done, int total) { printProgress(w.name + " pairs", done, total); };
                 const PathCostMatrix rrt = RrtStarCostBuilder().build(w, o);
                 const PathCostMatrix oracle = OracleCostBuilder().build(w, o);
                 auto compare = [&](const PathCostMatrix& m, double& mean, double& worst) {

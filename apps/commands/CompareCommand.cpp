@@ -48,9 +48,8 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
             for (int i = 0; i < a->count; ++i) {
                 cells.push_back(generator.generate(family, a->generator.seed, i));
                 pathInstances.push_back(buildCached(*builder, cells.back(), {}, a->cache).instance(cells.back()));
-                std::cerr << "\rpath costs " << i + 1 << "/" << a->count << std::flush;
+                printProgress("path costs", i + 1, a->count);
             }
-            std::cerr << "\n";
             for (const std::string& name : solvers) {
                 const auto solver = solverRegistry().create(name);
                 double sumExtra = 0, maxExtra = 0;

@@ -43,10 +43,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             if (!args->scenario.empty()) {
                 const Workcell w = readWorkcellFile(args->scenario);
                 CostMapOptions o;
-                o.progress = [](int done, int total) {
-                    std::cerr << "\rpath costs: " << done << "/" << total << " pairs" << std::flush;
-                    if (done == total) std::cerr << "\n";
-                };
+                o.progress = [](int done, int total) { printProgress("path-cost pairs", done, total); };
                 const PathCostMatrix m = buildCached(*makeCostMatrixBuilder(args->costs), w, o, args->cache);
                 std::cout << "path-cost matrix (" << m.builder << "): " << m.detourPairs << " of "
                           << m.nodes() * (m.nodes() - 1) / 2 << " moves detour around obstacles, " << std::fixed

@@ -150,10 +150,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
             o.threads = c->threads;
             o.seed = c->seed;
             o.planner = c->planner;
-            o.progress = [](int done, int total) {
-                std::cerr << "\rpairs " << done << "/" << total << std::flush;
-                if (done == total) std::cerr << "\n";
-            };
+            o.progress = [](int done, int total) { printProgress("pairs", done, total); };
             const auto builder = makeCostMatrixBuilder(c->builder);
             const PathCostMatrix m = buildCached(*builder, w, o, c->cache);
             const Instance euclid = w.euclideanInstance();
