@@ -306,12 +306,11 @@ MipOutcome selectRoutes(const Problem& p, const std::vector<Subset>& subsets, st
 
 // Routes (subset, copies) -> solution with integer deliveries; tasks that receive nothing on a
 // route are skipped (never longer on a metric matrix).
-std::optional<Solution> buildSolution(const Problem& p, const std::vector<std::pair<Subset, int>>& routes,
-                                      const Instance& metric) {
+std::optional<Solution> buildSolution(const Problem& p, const std::vector<std::pair<Subset, int>>& routes) {
     std::vector<std::vector<int>> routeNodes;
     for (const auto& [s, copies] : routes)
         for (int c = 0; c < copies; ++c) routeNodes.push_back(p.tsp.tourOrder(s));
-    std::vector<int> demandByNode(metric.demands());
+    std::vector<int> demandByNode(p.metric.demands());
     const auto nails = assignDeliveries(routeNodes, demandByNode, p.capacity);
     if (!nails) return std::nullopt;
     Solution sol;
@@ -353,7 +352,7 @@ SolveResult ExactSolver::solve(const Instance& instance, const SolveOptions& opt
     }
 
     const SubsetTsp tsp(metric, customers);
-    Problem p{metric, tsp, {}, instance.capacity(), instance.minimumTours()};
+    Problem p{metric, tsp, {}, instance.capacity(), instance.minimumTours(), {}};
     for (int node : customers) p.demand.push_back(instance.demand(node));
     p.demandOf.assign(size_t{1} << p.bits(), 0);
     for (Subset s = 1; s < p.demandOf.size(); ++s) p.demandOf[s] = p.demandOf[s & (s - 1)] + p.demand[__builtin_ctz(s)];
@@ -380,7 +379,7 @@ SolveResult ExactSolver::solve(const Instance& instance, const SolveOptions& opt
 
     auto adopt = [&](const MipOutcome& mip) {
         if (!mip.haveSolution) return;
-        auto sol = buildSolution(p, mip.routes, metric);
+        auto sol = buildSolution(p, mip.routes);
         if (!sol) return;
         const double c = solutionCost(metric, *sol);
         if (c < upper - 1e-9) upper = c, incumbent = std::move(*sol);

@@ -137,12 +137,6 @@ Instance Instance::withCapacity(int capacityNails) const {
     return inst;
 }
 
-Instance Instance::withName(std::string name) const {
-    Instance inst = *this;
-    inst.name_ = std::move(name);
-    return inst;
-}
-
 Instance Instance::withMetadata(std::map<std::string, std::string> metadata) const {
     Instance inst = *this;
     inst.metadata_ = std::move(metadata);

@@ -10,12 +10,6 @@ int Tour::nailsLoaded() const {
     return sum;
 }
 
-int Solution::numVisits() const {
-    int count = 0;
-    for (const Tour& t : tours) count += static_cast<int>(t.visits.size());
-    return count;
-}
-
 std::string formatSolution(const Solution& solution) {
     std::ostringstream os;
     for (size_t k = 0; k < solution.tours.size(); ++k) {

@@ -7,7 +7,6 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <octomap/OcTree.h>
 
-#include <atomic>
 #include <stdexcept>
 #include <cmath>
 
@@ -22,7 +21,6 @@ struct ToolCollisionChecker::Impl {
     double margin = 0;
     Workcell workcell;  // bounds and tool, for grown()
     Point3 min, max;
-    mutable std::atomic<long long> queries{0};
 };
 
 ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& w, double margin)
@@ -58,10 +56,8 @@ double ToolCollisionChecker::margin() const { return impl_->margin; }
 std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::grown(double extra) const {
     return std::make_shared<const ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin + extra);
 }
-long long ToolCollisionChecker::queries() const { return impl_->queries.load(); }
 
 bool ToolCollisionChecker::isFree(const Point3& tip) const {
-    ++impl_->queries;
     const Point3 &lo = impl_->min, &hi = impl_->max;
     const double eps = 1e-9;
     if (tip.x < lo.x - eps || tip.y < lo.y - eps || tip.z < lo.z - eps || tip.x > hi.x + eps || tip.y > hi.y + eps ||

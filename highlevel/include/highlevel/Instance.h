@@ -33,7 +33,6 @@ public:
     Instance withCostMatrix(std::vector<std::vector<double>> costMatrixMetres,
                             std::string costSource) const;
     Instance withCapacity(int capacityNails) const;
-    Instance withName(std::string name) const;
     Instance withMetadata(std::map<std::string, std::string> metadata) const;
 
     const std::string& name() const { return name_; }

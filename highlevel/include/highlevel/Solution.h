@@ -26,7 +26,6 @@ struct Tour {
 
 struct Solution {
     std::vector<Tour> tours;
-    int numVisits() const;
     bool operator==(const Solution& o) const { return tours == o.tours; }
 };
 

@@ -23,7 +23,6 @@ struct SolveOptions {
     std::uint64_t seed = 1;
     long long iterationLimit = -1;       // solver-specific meaning; < 0 means the solver's default
     std::optional<Solution> warmStart;   // any feasible solution, e.g. from another solver
-    bool verbose = false;
     std::function<void(const std::string&)> log;  // progress lines; null = silent
 };
 

@@ -21,7 +21,6 @@ public:
     const std::vector<double>& tourCosts() const { return tour_; }
     // Node ids of `subset` in an optimal visiting order (depot implicit at both ends).
     std::vector<int> tourOrder(std::uint32_t subset) const;
-    int node(int bit) const { return customers_[bit]; }
 
 private:
     const Instance& instance_;

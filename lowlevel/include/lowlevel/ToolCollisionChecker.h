@@ -29,7 +29,6 @@ public:
     double margin() const;
     // The same map and tool with the margin grown by `extraMetres`.
     std::shared_ptr<const ToolCollisionChecker> grown(double extraMetres) const;
-    long long queries() const;
 
 private:
     struct Impl;
