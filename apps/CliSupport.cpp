@@ -78,19 +78,31 @@ SolveResult solveValidated(const Solver& solver, const Instance& instance, const
     return result;
 }
 
+SolverRegistry solverRegistryWithPolicy(const std::filesystem::path& modelFile) {
+    SolverRegistry r;
+    registerBuiltinSolvers(r);
+    registerPolicySolvers(r, modelFile);
+    return r;
+}
+
 const SolverRegistry& solverRegistry() {
-    static const SolverRegistry registry = [] {
-        SolverRegistry r;
-        registerBuiltinSolvers(r);
-        registerPolicySolvers(r, defaultPolicyFile());
-        return r;
-    }();
+    static const SolverRegistry registry = solverRegistryWithPolicy(defaultPolicyFile());
     return registry;
 }
 
 std::filesystem::path defaultPolicyFile() {
     if (const char* env = std::getenv("GANTRYPLAN_POLICY")) return env;
     return std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "paper-q100.pt";
+}
+
+std::filesystem::path defaultPathAwarePolicyFile() {
+    if (std::getenv("GANTRYPLAN_POLICY")) return defaultPolicyFile();
+    const auto pathAware = std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "path-aware.pt";
+    return std::filesystem::exists(pathAware) ? pathAware : defaultPolicyFile();
+}
+
+std::filesystem::path defaultScenarioFile() {
+    return std::filesystem::path(GANTRYPLAN_SCENARIO_DIR) / "beams-s123-000.json";
 }
 
 int runGuarded(const std::function<int()>& body) {

@@ -47,6 +47,8 @@ struct InvalidSolutionError : std::runtime_error {
 SolveResult solveValidated(const Solver& solver, const Instance& instance, const SolveOptions& options);
 
 const SolverRegistry& solverRegistry();
+// The built-in solvers plus the policy solvers reading `modelFile`.
+SolverRegistry solverRegistryWithPolicy(const std::filesystem::path& modelFile);
 
 // Runs a command body, turning exceptions into the documented message + exit code.
 int runGuarded(const std::function<int()>& body);
@@ -62,5 +64,10 @@ void addCompareCommand(CLI::App& app, int& exitCode);
 
 // The policy model the `policy*` solvers read: $GANTRYPLAN_POLICY, else models/paper-q100.pt of the source tree.
 std::filesystem::path defaultPolicyFile();
+// The policy for path-cost matrices: $GANTRYPLAN_POLICY, else models/path-aware.pt when shipped,
+// else the paper model.
+std::filesystem::path defaultPathAwarePolicyFile();
+// The main job's default workcell (a shipped cluttered scenario).
+std::filesystem::path defaultScenarioFile();
 
 }  // namespace gantryplan::cli

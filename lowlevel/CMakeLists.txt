@@ -7,6 +7,10 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(gantryplan_lowlevel
   src/ToolCollisionChecker.cpp
   src/TravelPlanner.cpp
+  src/Trajectory.cpp
+  src/TrajectoryStitcher.cpp
+  src/TrajectoryValidator.cpp
+  src/TrajectoryExport.cpp
 )
 target_include_directories(gantryplan_lowlevel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(gantryplan_lowlevel SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -37,7 +37,7 @@ target_compile_definitions(gantryplan_policy_tests PRIVATE GANTRYPLAN_SHARED_DIR
 gtest_discover_tests(gantryplan_policy_tests DISCOVERY_TIMEOUT 120)
 
 # Low level (FCL, OMPL, OctoMap) and cost matrices.
-add_executable(gantryplan_lowlevel_tests TestHelpers.cpp test_lowlevel.cpp)
+add_executable(gantryplan_lowlevel_tests TestHelpers.cpp test_lowlevel.cpp test_trajectory.cpp)
 target_include_directories(gantryplan_lowlevel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gantryplan_lowlevel_tests PRIVATE gantryplan_costmap GTest::gtest GTest::gtest_main)
 target_compile_definitions(gantryplan_lowlevel_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}"

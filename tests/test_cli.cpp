@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -106,14 +107,17 @@ TEST(Cli, BadInputGivesOneLineErrorNonZeroExitAndNoOutputFile) {
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left a temp file: " << e.path();
 }
 
-TEST(Cli, PlanDefaultSolvesFirstPaperInstance) {
+TEST(Cli, PlanDefaultRunsTheShippedScenarioEndToEnd) {
     const fs::path dir = tempDir("plan");
     const CliRun r = run("plan", dir);
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.out.find("scenario frame-s123-000"), std::string::npos);
-    EXPECT_NE(r.out.find("total travel"), std::string::npos);
-    EXPECT_TRUE(fs::exists(dir / "plan-out" / "plan.json"));
-    EXPECT_TRUE(fs::exists(dir / "plan-out" / "instance.json"));
+    EXPECT_NE(r.out.find("scenario beams-s123-000"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("path costs (rrtstar)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("re-validated"), std::string::npos) << r.out;
+    for (const char* f : {"plan.json", "trajectory.csv", "trajectory.json", "program.gcode", "plan.svg"})
+        EXPECT_FALSE(slurp(dir / "plan-out" / f).empty()) << f;
+    EXPECT_NE(slurp(dir / "plan-out" / "plan.json").find("\"gantryplan.plan\""), std::string::npos);
+    EXPECT_NE(slurp(dir / "plan-out" / "plan.svg").find("</svg>"), std::string::npos);
 }
 
 TEST(Cli, BenchWritesTablesAndRejectsUnknownSolvers) {
@@ -135,11 +139,13 @@ TEST(Cli, PlanSequencesAWorkcellOnItsPathCostsAndRejectsBadScenarios) {
     const std::string scenario = std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/stacks-s123-000.json";
     const CliRun r = run("plan --scenario '" + scenario + "' --costs oracle --cache cache", dir);
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.out.find("path-cost matrix (oracle)"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("total travel"), std::string::npos);
+    EXPECT_NE(r.out.find("path costs (oracle)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("travel "), std::string::npos);
     EXPECT_FALSE(fs::is_empty(dir / "cache"));
-    const CliRun again = run("plan --scenario '" + scenario + "' --costs oracle --cache cache", dir);
-    EXPECT_NE(again.out.find("(cached)"), std::string::npos) << again.out;
+    const CliRun again = run("plan --scenario '" + scenario + "' --costs oracle --cache cache --solver ls", dir);
+    EXPECT_NE(again.out.find("cached"), std::string::npos) << again.out;
+    EXPECT_EQ(run("plan --scenario '" + scenario + "' --max-velocity 1 0 1", dir).exitCode, 2);
+    EXPECT_EQ(run("plan --scenario '" + scenario + "' --solver nope", dir).exitCode, 2);
     std::ofstream(dir / "bad.json") << "{\"schema\": \"gantryplan.workcell\", \"version\": 1}";
     const CliRun bad = run("plan --scenario bad.json", dir);
     EXPECT_EQ(bad.exitCode, 2);
@@ -174,4 +180,34 @@ TEST(Cli, TrainWritesModelLogAndCheckpointAndThePolicySolvesWithIt) {
                                "GANTRYPLAN_POLICY='" + (dir / "none.pt").string() + "'");
     EXPECT_EQ(missing.exitCode, 2);
     EXPECT_NE(missing.err.find("no such policy file"), std::string::npos) << missing.err;
+}
+
+TEST(Cli, CompareDetectsWhereEuclideanSequencingLosesOnPathCosts) {
+    // beams-s123-000: hold-down arms cut the straight moves between the two header rows, so the
+    // Euclidean-optimal order pays long detours; the open cell has nothing to detour around.
+    const fs::path dir = tempDir("compare");
+    const std::string scenarios = std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/";
+    const CliRun r = run("compare --scenario '" + scenarios + "beams-s123-000.json' --scenario '" + scenarios +
+                             "open-s123-000.json' --solvers exact --cache '' --out c",
+                         dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::stringstream csv(slurp(dir / "c" / "compare.csv"));
+    std::string line;
+    std::getline(csv, line);
+    std::map<std::string, std::pair<double, int>> rows;  // workcell -> (extra, order differs)
+    while (std::getline(csv, line)) {
+        std::vector<std::string> c;
+        std::stringstream ss(line);
+        for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+        ASSERT_EQ(c.size(), 6u) << line;
+        rows[c[0]] = {std::stod(c[4]), std::stoi(c[5])};
+    }
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_GT(rows["beams-s123-000"].first, 0.05);
+    EXPECT_EQ(rows["beams-s123-000"].second, 1);
+    EXPECT_NEAR(rows["open-s123-000"].first, 0.0, 1e-9);
+    EXPECT_EQ(rows["open-s123-000"].second, 0);
+    EXPECT_NE(slurp(dir / "c" / "compare.svg").find("on path costs"), std::string::npos);
+    EXPECT_EQ(run("compare --scenario missing.json --out d", dir).exitCode, 2);
+    EXPECT_FALSE(fs::exists(dir / "d"));
 }

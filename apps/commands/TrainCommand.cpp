@@ -3,6 +3,8 @@
 #include <memory>
 
 #include "CliSupport.h"
+#include "costmap/OracleCostBuilder.h"
+#include "environments/WorkcellGenerator.h"
 #include "highlevel/InputError.h"
 #include "highlevel/LocalSearchSolver.h"
 #include "highlevel/Random.h"
@@ -32,14 +34,43 @@ std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std:
             return out;
         };
     }
-    throw InputError("--distribution must be 'paper' or 'broad', got '" + name + "'");
+    if (name == "cluttered") {
+        // Path-cost matrices of random cluttered workcells around the paper's frames (exact
+        // oracle, ~1 ms each): every family but open, the hold-down arms twice as often since
+        // theirs are the long detours that change the best order.
+        return [paper](std::uint64_t seed, int count) {
+            WorkcellRules rules;
+            rules.frame = paper;
+            const WorkcellGenerator generator(rules);
+            const OracleCostBuilder oracle;
+            const std::vector<WorkcellFamily> families = {WorkcellFamily::Columns, WorkcellFamily::Stacks,
+                                                          WorkcellFamily::Clamps,  WorkcellFamily::Mixed,
+                                                          WorkcellFamily::Beams,   WorkcellFamily::Beams};
+            std::vector<Instance> out;
+            Rng rng(seed, 0xC);
+            CostMapOptions options;
+            options.threads = 1;
+            for (int i = 0; static_cast<int>(out.size()) < count; ++i) {
+                const WorkcellFamily f = families[static_cast<size_t>(rng.uniformInt(0, static_cast<int>(families.size()) - 1))];
+                const Workcell w = generator.generate(f, seed, i);
+                try {
+                    out.push_back(oracle.build(w, options).instance(w));
+                } catch (const InputError&) {
+                    // A rare draw whose voxel-snapped obstacles close a gap the generator's grid
+                    // check saw open: skip it (the training stream stays deterministic).
+                }
+            }
+            return out;
+        };
+    }
+    throw InputError("--distribution must be 'paper', 'broad' or 'cluttered', got '" + name + "'");
 }
 }  // namespace
 
 void addTrainCommand(CLI::App& app, int& exitCode) {
     struct Args {
         GeneratorOptions generator;
-        std::string distribution = "paper", out = "models/paper-q100", baseline = "pomo", reference = "ls";
+        std::string distribution = "paper", out = "models/paper-q100", baseline = "pomo", reference = "ls", init;
         long long steps = 1000;
         int batch = 64, validation = 200, evalEvery = 50, threads = 1;
         double lr = 1e-4, minutes = 1e9, checkpointMinutes = 5;
@@ -50,7 +81,9 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     auto a = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand("train", "train the attention policy (REINFORCE, CPU); checkpoints and resumes");
     a->generator.addTo(*cmd);
-    cmd->add_option("--distribution", a->distribution, "paper (the §4.1 rules, --capacity) | broad (Q 50..150, demands 2..20)")
+    cmd->add_option("--distribution", a->distribution,
+                    "paper (the §4.1 rules, --capacity) | broad (Q 50..150, demands 2..20) | cluttered (oracle "
+                    "path costs of random cluttered workcells)")
         ->capture_default_str();
     cmd->add_option("--out", a->out, "prefix: PREFIX.pt (model), PREFIX.ckpt (checkpoint), PREFIX.log.csv")->capture_default_str();
     cmd->add_option("--baseline", a->baseline, "pomo (shared multi-start) | rollout (Kool's greedy rollout + t-test)")
@@ -67,6 +100,8 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--threads", a->threads, "torch CPU threads")->capture_default_str();
     cmd->add_option("--train-seed", a->seed, "training seed (instances, sampling, initial weights)")->capture_default_str();
     cmd->add_flag("--resume", a->resume, "continue from PREFIX.ckpt if it exists");
+    cmd->add_option("--init", a->init, "a fresh run starts from this policy file (fine-tuning; same architecture)")
+        ->check(CLI::ExistingFile);
     cmd->add_option("--embedding", a->config.embeddingDim, "embedding width")->capture_default_str();
     cmd->add_option("--heads", a->config.heads, "attention heads")->capture_default_str();
     cmd->add_option("--layers", a->config.encoderLayers, "encoder layers")->capture_default_str();
@@ -87,6 +122,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             o.maxSeconds = a->minutes * 60.0;
             o.checkpoint = a->out + ".ckpt";
             o.resume = a->resume;
+            o.initialModel = a->init;
             o.checkpointMinutes = a->checkpointMinutes;
             o.logCsv = a->out + ".log.csv";
             o.evalEvery = std::max(1, a->evalEvery);

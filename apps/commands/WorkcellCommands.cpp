@@ -81,6 +81,22 @@ Workcell placeInMap(const WorkcellGenerator& generator, std::uint64_t seed, int 
     };
     nudge(w.storage);
     for (WorkcellTask& t : w.tasks) nudge(t.position);
+    // One work height for the frame: the lowest (from the generator's connection height up, in
+    // 5 cm steps) where the tool descends freely from travel height at the storage and every task.
+    auto descendsFreely = [&](double z) {
+        auto ok = [&](const Point3& p) {
+            return checker.isSegmentFree(Point3{p.x, p.y, w.travelHeight}, Point3{p.x, p.y, z}, 0.5 * checker.mapResolution());
+        };
+        if (!ok(w.storage)) return false;
+        for (const WorkcellTask& t : w.tasks)
+            if (!ok(t.position)) return false;
+        return true;
+    };
+    double z = w.storage.z;
+    while (z < w.travelHeight && !descendsFreely(z)) z += 0.05;
+    z = std::min(std::round(z * 100) / 100, w.travelHeight);
+    w.storage.z = z;
+    for (WorkcellTask& t : w.tasks) t.position.z = z;
     return w;
 }
 }  // namespace
@@ -93,9 +109,9 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
         int count = 10;
     };
     auto g = std::make_shared<GenArgs>();
-    CLI::App* gen = app.add_subcommand("workcells", "write random cluttered workcells (open, columns, stacks, clamps, mixed)");
+    CLI::App* gen = app.add_subcommand("workcells", "write random cluttered workcells (open, columns, stacks, clamps, mixed, beams)");
     g->generator.addTo(*gen);
-    gen->add_option("--family", g->family, "open | columns | stacks | clamps | mixed")->capture_default_str();
+    gen->add_option("--family", g->family, "open | columns | stacks | clamps | mixed | beams")->capture_default_str();
     gen->add_option("--count", g->count, "number of workcells")->capture_default_str();
     gen->add_option("--out", g->out, "output folder")->required();
     gen->add_option("--map", g->map, "place the frames in the free space of this OctoMap (.bt/.ot) instead of adding primitives");

@@ -16,19 +16,20 @@ std::string toString(WorkcellFamily f) {
         case WorkcellFamily::Stacks: return "stacks";
         case WorkcellFamily::Clamps: return "clamps";
         case WorkcellFamily::Mixed: return "mixed";
+        case WorkcellFamily::Beams: return "beams";
     }
     return "?";
 }
 
 std::vector<WorkcellFamily> allWorkcellFamilies() {
     return {WorkcellFamily::Open, WorkcellFamily::Columns, WorkcellFamily::Stacks, WorkcellFamily::Clamps,
-            WorkcellFamily::Mixed};
+            WorkcellFamily::Mixed, WorkcellFamily::Beams};
 }
 
 WorkcellFamily parseWorkcellFamily(const std::string& text) {
     for (WorkcellFamily f : allWorkcellFamilies())
         if (toString(f) == text) return f;
-    throw std::invalid_argument("workcell family '" + text + "' is not one of open, columns, stacks, clamps, mixed");
+    throw std::invalid_argument("workcell family '" + text + "' is not one of open, columns, stacks, clamps, mixed, beams");
 }
 
 bool blocksTravel(const Workcell& w, double zMin, double zMax) {
@@ -52,19 +53,22 @@ double footprintDistance(const CylinderObstacle& c, double x, double y) {
 }
 
 // Every task and the storage lie in one free region at travel height: flood fill on a grid of
-// tool positions, blocked where the tool footprint would meet a blocking obstacle footprint.
-bool allReachable(const Workcell& w) {
+// tool positions, blocked where the tool footprint grown by `inflate` would meet a blocking
+// obstacle footprint. The growth covers what the planners add: voxel snapping and a safety margin.
+bool allReachable(const Workcell& w, double inflate) {
     const double step = 0.05;
     const int nx = static_cast<int>(std::ceil((w.workspaceMax.x - w.workspaceMin.x) / step)) + 1;
     const int ny = static_cast<int>(std::ceil((w.workspaceMax.y - w.workspaceMin.y) / step)) + 1;
-    const double hx = w.tool.halfExtentX(), hy = w.tool.halfExtentY(), reach = std::hypot(hx, hy);
+    const double hx = w.tool.halfExtentX() + inflate, hy = w.tool.halfExtentY() + inflate;
     auto freeAt = [&](double x, double y) {
         for (const BoxObstacle& b : w.boxes)
             if (blocksTravel(w, b.min.z, b.max.z) && x + hx > b.min.x && x - hx < b.max.x && y + hy > b.min.y &&
                 y - hy < b.max.y)
                 return false;
         for (const CylinderObstacle& c : w.cylinders)
-            if (blocksTravel(w, c.zMin, c.zMax) && footprintDistance(c, x, y) < reach) return false;
+            if (blocksTravel(w, c.zMin, c.zMax) &&
+                footprintDistance(BoxObstacle{{x - hx, y - hy, 0}, {x + hx, y + hy, 0}, {}}, c.x, c.y) < c.radius)
+                return false;
         return true;
     };
     std::vector<char> free(static_cast<size_t>(nx) * ny), seen(free.size(), 0);
@@ -76,9 +80,15 @@ bool allReachable(const Workcell& w) {
         const int j = std::clamp(static_cast<int>(std::lround((p.y - w.workspaceMin.y) / step)), 0, ny - 1);
         return std::pair<int, int>{i, j};
     };
+    // The storage and the tasks are clear by placement (a keep-out around each); the growth only
+    // has to hold along the way between them.
+    for (const WorkcellTask& t : w.tasks) {
+        const auto c = cellOf(t.position);
+        free[static_cast<size_t>(c.first) * ny + c.second] = 1;
+    }
     std::queue<std::pair<int, int>> open;
     const auto start = cellOf(w.storage);
-    if (!free[static_cast<size_t>(start.first) * ny + start.second]) return false;
+    free[static_cast<size_t>(start.first) * ny + start.second] = 1;
     open.push(start);
     seen[static_cast<size_t>(start.first) * ny + start.second] = 1;
     while (!open.empty()) {
@@ -134,6 +144,8 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
     const bool stacks = family == WorkcellFamily::Stacks || family == WorkcellFamily::Mixed;
     const bool clamps = family == WorkcellFamily::Clamps || family == WorkcellFamily::Mixed;
     const bool mixed = family == WorkcellFamily::Mixed;
+    if (family == WorkcellFamily::Beams && rules_.connectionHeight + 0.1 >= rules_.travelHeight)
+        throw std::invalid_argument("beams workcells need the travel height at least 0.1 m above the connection plane");
 
     for (int attempt = 0; attempt < 200; ++attempt) {
         w.boxes.clear();
@@ -199,7 +211,26 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
                 ++k;
             }
         }
-        if (allReachable(w)) return w;
+        if (family == WorkcellFamily::Beams) {
+            // One or two arms from the workspace's left or right edge across the frame between the
+            // headers, ending short of the frame's far side so the rows stay connected. The arm
+            // clears the joists (it holds them down from above) but not the tool at travel height.
+            const int count = rng.uniformInt(1, 2);
+            const bool fromLeft = rng.bernoulli(0.5);
+            for (int k = 0; k < count; ++k) {
+                const bool left = k == 0 ? fromLeft : !fromLeft;
+                const double u = count == 1 ? rng.uniformReal(0.4, 0.6) : (k == 0 ? rng.uniformReal(0.3, 0.4) : rng.uniformReal(0.6, 0.7));
+                const double yc = fy0 + u * (fy1 - fy0), half = rng.uniformReal(0.05, 0.1);
+                const double reach = rng.uniformReal(0.65, 0.9) * (fx1 - fx0);
+                const double x0 = left ? 0.0 : fx1 - reach, x1 = left ? fx0 + reach : w.workspaceMax.x;
+                const double zMin = rules_.connectionHeight + 0.1, zMax = rules_.travelHeight + rng.uniformReal(0.1, 0.4);
+                BoxObstacle b{{x0, yc - half, zMin}, {x1, yc + half, zMax}, "hold-down arm " + std::to_string(k + 1)};
+                if (clearOfPoints(b)) w.boxes.push_back(b);
+            }
+            if (w.boxes.empty()) continue;  // the storage sat where the arm goes: redraw
+        }
+        // Grown by one voxel: the planners see voxel-snapped footprints.
+        if (allReachable(w, w.resolution)) return w;
     }
     throw std::runtime_error("workcell generator: no reachable layout for " + w.name + " after 200 draws");
 }

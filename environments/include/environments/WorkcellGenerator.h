@@ -15,6 +15,8 @@ enum class WorkcellFamily {
     Stacks,   // material stacks and fixtures beside the frame, some lower than the travel height
     Clamps,   // tall clamps / posts at the frame, between the joists
     Mixed,    // some of each
+    Beams,    // cantilevered hold-down arms across the frame at mid-span, above the joists but in the
+              // tool's way at travel height: moves between the two header rows detour around their ends
 };
 std::string toString(WorkcellFamily f);
 WorkcellFamily parseWorkcellFamily(const std::string& text);  // throws std::invalid_argument

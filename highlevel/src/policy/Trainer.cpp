@@ -109,7 +109,9 @@ TrainSummary trainPolicy(const TrainOptions& o) {
             throw InputError(o.checkpoint.string() + ": cannot read checkpoint");
         }
     }
-    AttentionModel model = resuming ? readModule(archive, o.checkpoint.string(), o.config) : AttentionModel(o.config);
+    AttentionModel model = resuming                     ? readModule(archive, o.checkpoint.string(), o.config)
+                           : !o.initialModel.empty() ? loadModel(o.initialModel, o.config)
+                                                     : AttentionModel(o.config);
     AttentionModel baseline{nullptr};
     if (o.baseline == BaselineKind::Rollout) baseline = AttentionModel(o.config);
     torch::optim::Adam optimizer(model->parameters(), torch::optim::AdamOptions(o.learningRate));
@@ -126,8 +128,9 @@ TrainSummary trainPolicy(const TrainOptions& o) {
             else copyWeights(model, baseline);
         }
         if (o.log) o.log("resumed " + o.checkpoint.string() + " at step " + std::to_string(state.step));
-    } else if (baseline) {
-        copyWeights(model, baseline);
+    } else {
+        if (baseline) copyWeights(model, baseline);
+        if (!o.initialModel.empty() && o.log) o.log("fine-tuning from " + o.initialModel.string());
     }
     model->train();
     if (baseline) baseline->eval();

@@ -29,6 +29,7 @@ struct TrainOptions {
     double maxSeconds = 1e18;        // wall time of this run
     std::filesystem::path checkpoint;  // written atomically; the final model too
     bool resume = false;
+    std::filesystem::path initialModel;  // fresh runs only: start from these weights (fine-tuning)
     double checkpointMinutes = 5.0;
     std::filesystem::path logCsv;    // appended
     int evalEvery = 50;

@@ -1,0 +1,31 @@
+#pragma once
+// Turns a task sequence into one continuous, time-parameterised tool trajectory: from the storage
+// up to travel height, along the cached collision-free path to the point above each task, a
+// vertical approach, one dwell per nail, a vertical retract, ..., back to the storage, a refill
+// dwell before every further tour. Knows nothing of solvers: it takes the tours as stops.
+#include <vector>
+
+#include "environments/Workcell.h"
+#include "lowlevel/Trajectory.h"
+
+namespace gantryplan {
+
+struct StitchStop {
+    int node = 0;   // task 1..n
+    int nails = 0;  // 0 = passing through (no descent)
+};
+
+struct StitchSettings {
+    AxisLimits limits;
+    double approachSpeed = 0.1;   // m/s cap for the vertical approach to the work point (feed)
+    double nailSeconds = 0.4;     // s per nail shot
+    double refillSeconds = 5.0;   // s to refill the magazine at the storage
+    void validate() const;        // throws std::invalid_argument
+};
+
+// `paths[i][j]` is the travel-height polyline from workcell.travelPoint(i) to travelPoint(j)
+// (PathCostMatrix::paths). Throws std::invalid_argument when a stop or a path does not fit.
+Trajectory stitchTrajectory(const Workcell& workcell, const std::vector<std::vector<StitchStop>>& tours,
+                            const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings);
+
+}  // namespace gantryplan

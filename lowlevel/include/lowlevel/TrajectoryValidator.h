@@ -1,0 +1,24 @@
+#pragma once
+// Independent re-validation of a stitched trajectory: continuity in space and time, the per-axis
+// velocity and acceleration limits, and the tool body against the workcell map at fine spacing
+// (with the checker the caller gives, normally the real tool with no safety margin). It does not
+// reuse the planners' motion validators.
+#include <string>
+
+#include "lowlevel/ToolCollisionChecker.h"
+#include "lowlevel/Trajectory.h"
+
+namespace gantryplan {
+
+struct TrajectoryCheck {
+    bool valid = true;
+    long long poses = 0;          // tool poses collision-checked
+    double maxVelocityRatio = 0;  // max over axes and segments of |v_i| / vmax_i
+    double maxAccelerationRatio = 0;
+    std::string problem;          // first violation, empty when valid
+};
+
+TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolCollisionChecker& checker,
+                                   const AxisLimits& limits, double stepMetres);
+
+}  // namespace gantryplan

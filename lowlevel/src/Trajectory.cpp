@@ -1,0 +1,148 @@
+#include "lowlevel/Trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace gantryplan {
+
+namespace {
+double distance(const Point3& a, const Point3& b) { return std::sqrt(std::pow(b.x - a.x, 2) + std::pow(b.y - a.y, 2) + std::pow(b.z - a.z, 2)); }
+Point3 lerp(const Point3& a, const Point3& b, double f) { return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.z + f * (b.z - a.z)}; }
+Point3 scaled(const Point3& d, double f) { return {d.x * f, d.y * f, d.z * f}; }
+bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
+}  // namespace
+
+void AxisLimits::validate() const {
+    for (double v : {maxVelocity.x, maxVelocity.y, maxVelocity.z, maxAcceleration.x, maxAcceleration.y, maxAcceleration.z})
+        if (!finitePositive(v)) throw std::invalid_argument("axis velocity and acceleration limits must be positive");
+}
+
+std::string toString(SegmentKind kind) {
+    switch (kind) {
+        case SegmentKind::Travel: return "travel";
+        case SegmentKind::Approach: return "approach";
+        case SegmentKind::Retract: return "retract";
+        case SegmentKind::Nail: return "nail";
+        case SegmentKind::Refill: return "refill";
+    }
+    return "?";
+}
+
+double TrajectorySegment::length() const { return distance(from, to); }
+
+Trajectory::Trajectory(const Point3& start) : start_(start) {}
+
+void Trajectory::appendMove(SegmentKind kind, int node, int tour, const Point3& to, const AxisLimits& limits,
+                            double speedCap) {
+    TrajectorySegment s;
+    s.kind = kind, s.node = node, s.tour = tour;
+    s.from = endPosition(), s.to = to;
+    const double length = s.length();
+    if (length < 1e-12) return;
+    // Along direction u the axis limits become path limits v <= vmax_i / |u_i|, a <= amax_i / |u_i|.
+    double v = speedCap > 0 ? speedCap : std::numeric_limits<double>::infinity();
+    double a = std::numeric_limits<double>::infinity();
+    const double u[3] = {(to.x - s.from.x) / length, (to.y - s.from.y) / length, (to.z - s.from.z) / length};
+    const double vmax[3] = {limits.maxVelocity.x, limits.maxVelocity.y, limits.maxVelocity.z};
+    const double amax[3] = {limits.maxAcceleration.x, limits.maxAcceleration.y, limits.maxAcceleration.z};
+    for (int i = 0; i < 3; ++i) {
+        if (std::abs(u[i]) < 1e-15) continue;
+        v = std::min(v, vmax[i] / std::abs(u[i]));
+        a = std::min(a, amax[i] / std::abs(u[i]));
+    }
+    if (length >= v * v / a) {
+        s.peakSpeed = v;
+        s.duration = length / v + v / a;
+    } else {  // never reaches cruise speed: triangular profile
+        s.peakSpeed = std::sqrt(length * a);
+        s.duration = 2.0 * s.peakSpeed / a;
+    }
+    s.acceleration = a;
+    s.startTime = duration();
+    segments_.push_back(s);
+}
+
+void Trajectory::appendDwell(SegmentKind kind, int node, int tour, double seconds) {
+    if (!(seconds >= 0)) throw std::invalid_argument("dwell time must not be negative");
+    TrajectorySegment s;
+    s.kind = kind, s.node = node, s.tour = tour;
+    s.from = s.to = endPosition();
+    s.startTime = duration();
+    s.duration = seconds;
+    segments_.push_back(s);
+}
+
+double Trajectory::duration() const {
+    return segments_.empty() ? 0.0 : segments_.back().startTime + segments_.back().duration;
+}
+
+double Trajectory::pathLength() const {
+    double sum = 0;
+    for (const auto& s : segments_) sum += s.length();
+    return sum;
+}
+
+double Trajectory::travelLength() const {
+    double sum = 0;
+    for (const auto& s : segments_)
+        if (s.kind == SegmentKind::Travel) sum += s.length();
+    return sum;
+}
+
+TrajectoryState Trajectory::stateAt(const TrajectorySegment& s, double t) {
+    TrajectoryState st;
+    const double length = s.length();
+    if (s.isDwell() || length < 1e-12) {
+        st.position = s.to;
+        return st;
+    }
+    t = std::clamp(t, 0.0, s.duration);
+    const double a = s.acceleration, v = s.peakSpeed, ramp = v / a;
+    double pos, speed, acc;
+    if (t < ramp) {
+        pos = 0.5 * a * t * t, speed = a * t, acc = a;
+    } else if (t <= s.duration - ramp) {
+        pos = 0.5 * a * ramp * ramp + v * (t - ramp), speed = v, acc = 0;
+    } else {
+        const double left = s.duration - t;
+        pos = length - 0.5 * a * left * left, speed = a * left, acc = -a;
+    }
+    const Point3 u{(s.to.x - s.from.x) / length, (s.to.y - s.from.y) / length, (s.to.z - s.from.z) / length};
+    st.position = lerp(s.from, s.to, std::clamp(pos / length, 0.0, 1.0));
+    st.velocity = scaled(u, speed);
+    st.acceleration = scaled(u, acc);
+    return st;
+}
+
+TrajectoryState Trajectory::stateAt(double time) const {
+    if (segments_.empty()) return TrajectoryState{start_, {}, {}};
+    auto it = std::upper_bound(segments_.begin(), segments_.end(), time,
+                               [](double t, const TrajectorySegment& s) { return t < s.startTime; });
+    const TrajectorySegment& s = it == segments_.begin() ? segments_.front() : *std::prev(it);
+    return stateAt(s, time - s.startTime);
+}
+
+std::vector<TrajectorySample> Trajectory::sample(double dt) const {
+    if (!(dt > 0)) throw std::invalid_argument("sample interval must be positive");
+    std::vector<TrajectorySample> out;
+    for (size_t k = 0; k < segments_.size(); ++k) {
+        const TrajectorySegment& s = segments_[k];
+        const int steps = std::max(1, static_cast<int>(std::ceil(s.duration / dt - 1e-9)));
+        for (int i = 0; i < steps; ++i) {
+            const double local = s.duration * i / steps;
+            const TrajectoryState st = stateAt(s, local);
+            out.push_back({s.startTime + local, st.position, st.velocity, st.acceleration, static_cast<int>(k), i == 0});
+        }
+    }
+    if (!segments_.empty()) {
+        const TrajectorySegment& s = segments_.back();
+        out.push_back({s.startTime + s.duration, s.to, {}, {}, static_cast<int>(segments_.size()) - 1, false});
+    } else {
+        out.push_back({0.0, start_, {}, {}, -1, false});
+    }
+    return out;
+}
+
+}  // namespace gantryplan

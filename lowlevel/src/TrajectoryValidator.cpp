@@ -1,0 +1,67 @@
+#include "lowlevel/TrajectoryValidator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace gantryplan {
+
+namespace {
+std::string describe(const Point3& p) {
+    std::ostringstream s;
+    s << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+    return s.str();
+}
+}  // namespace
+
+TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolCollisionChecker& checker,
+                                   const AxisLimits& limits, double step) {
+    if (!(step > 0)) throw std::invalid_argument("validation step must be positive");
+    TrajectoryCheck check;
+    auto fail = [&](const std::string& what) {
+        if (check.valid) check.valid = false, check.problem = what;
+    };
+    Point3 at = trajectory.startPosition();
+    double time = 0;
+    const auto& segments = trajectory.segments();
+    for (size_t k = 0; k < segments.size(); ++k) {
+        const TrajectorySegment& s = segments[k];
+        const std::string name = "segment " + std::to_string(k) + " (" + toString(s.kind) + ")";
+        if (std::abs(s.from.x - at.x) > 1e-9 || std::abs(s.from.y - at.y) > 1e-9 || std::abs(s.from.z - at.z) > 1e-9)
+            fail(name + " starts away from where the previous one ended");
+        if (std::abs(s.startTime - time) > 1e-9 || !(s.duration >= 0)) fail(name + " breaks the time line");
+        at = s.to;
+        time = s.startTime + s.duration;
+        const double length = s.length();
+        if (length > 0) {
+            const double u[3] = {std::abs(s.to.x - s.from.x) / length, std::abs(s.to.y - s.from.y) / length,
+                                 std::abs(s.to.z - s.from.z) / length};
+            const double vmax[3] = {limits.maxVelocity.x, limits.maxVelocity.y, limits.maxVelocity.z};
+            const double amax[3] = {limits.maxAcceleration.x, limits.maxAcceleration.y, limits.maxAcceleration.z};
+            for (int i = 0; i < 3; ++i) {
+                check.maxVelocityRatio = std::max(check.maxVelocityRatio, s.peakSpeed * u[i] / vmax[i]);
+                check.maxAccelerationRatio = std::max(check.maxAccelerationRatio, s.acceleration * u[i] / amax[i]);
+            }
+            // The profile must actually cover the segment in its duration.
+            const double ramp = s.peakSpeed / s.acceleration;
+            const double covered = s.peakSpeed * (s.duration - ramp);
+            if (std::abs(covered - length) > 1e-6 * std::max(1.0, length) || s.duration < 2 * ramp - 1e-9)
+                fail(name + " has a speed profile that does not match its length");
+        }
+        const int poses = std::max(1, static_cast<int>(std::ceil(length / step)));
+        for (int i = 0; i <= poses; ++i) {
+            const double f = static_cast<double>(i) / poses;
+            const Point3 p{s.from.x + f * (s.to.x - s.from.x), s.from.y + f * (s.to.y - s.from.y), s.from.z + f * (s.to.z - s.from.z)};
+            ++check.poses;
+            if (!checker.isFree(p)) {
+                fail(name + ": the tool collides or leaves the workspace at " + describe(p));
+                break;
+            }
+        }
+    }
+    if (check.maxVelocityRatio > 1 + 1e-9) fail("an axis exceeds its velocity limit");
+    if (check.maxAccelerationRatio > 1 + 1e-9) fail("an axis exceeds its acceleration limit");
+    return check;
+}
+
+}  // namespace gantryplan
