@@ -2,11 +2,13 @@
 add_library(gantryplan_cli STATIC
   CliSupport.cpp
   PlanPicture.cpp
+  BenchBatch.cpp
   commands/GenerateCommand.cpp
   commands/SolveCommand.cpp
   commands/PlanCommand.cpp
   commands/BenchCommand.cpp
   commands/BenchCostsCommand.cpp
+  commands/BenchClutteredCommand.cpp
   commands/CompareCommand.cpp
   commands/TrainCommand.cpp
   commands/WorkcellCommands.cpp

@@ -60,6 +60,7 @@ void addBenchCommand(CLI::App& app, int& exitCode);
 void addTrainCommand(CLI::App& app, int& exitCode);
 void addWorkcellCommands(CLI::App& app, int& exitCode);
 void addBenchCostsCommand(CLI::App& bench, int& exitCode);
+void addBenchClutteredCommand(CLI::App& bench, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);
 
 // The policy model the `policy*` solvers read: $GANTRYPLAN_POLICY, else models/paper-q100.pt of the source tree.

@@ -7,6 +7,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(gantryplan_lowlevel
   src/ToolCollisionChecker.cpp
   src/TravelPlanner.cpp
+  src/AxisLimits.cpp
   src/Trajectory.cpp
   src/TrajectoryStitcher.cpp
   src/TrajectoryValidator.cpp

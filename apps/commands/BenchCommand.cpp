@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "BenchBatch.h"
 #include "CliSupport.h"
 #include "highlevel/AtomicFile.h"
 #include "highlevel/InputError.h"
@@ -15,52 +16,6 @@
 namespace gantryplan::cli {
 
 namespace {
-struct SolverSummary {
-    double distance = 0, time = 0, gap = 0, maxTime = 0;
-    int optimal = 0, equalToOptimum = 0, count = 0;
-};
-
-// Runs every solver on the batch; the exact solver's proven optima are the gap reference.
-std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<std::string>& solvers,
-                                              double timeLimit, const std::string& label) {
-    std::map<std::string, std::vector<double>> costs;
-    std::map<std::string, SolverSummary> summary;
-    const int total = static_cast<int>(batch.size() * solvers.size());
-    int done = 0;
-    for (const std::string& name : solvers) {
-        const auto solver = solverRegistry().create(name);
-        for (size_t i = 0; i < batch.size(); ++i) {
-            SolveOptions options;
-            options.timeLimitSeconds = timeLimit;
-            options.seed = 1;
-            const SolveResult r = solveValidated(*solver, batch[i], options);
-            if (r.stats.status == SolveStatus::NoSolution)
-                throw std::runtime_error(name + " found no solution for " + batch[i].name());
-            costs[name].push_back(r.cost);
-            SolverSummary& s = summary[name];
-            s.distance += r.cost;
-            s.time += r.stats.seconds;
-            s.maxTime = std::max(s.maxTime, r.stats.seconds);
-            s.optimal += r.stats.status == SolveStatus::Optimal;
-            ++s.count;
-            printProgress(label, ++done, total);
-        }
-    }
-    const bool haveExact = costs.count("exact") > 0;
-    for (auto& [name, s] : summary) {
-        if (haveExact)
-            for (size_t i = 0; i < batch.size(); ++i) {
-                const double opt = costs["exact"][i], c = costs[name][i];
-                s.gap += (c - opt) / opt;
-                s.equalToOptimum += c <= opt * (1 + 1e-9);
-            }
-        s.distance /= s.count;
-        s.time /= s.count;
-        s.gap /= s.count;
-    }
-    return summary;
-}
-
 struct BenchArgs {
     GeneratorOptions generator;
     int count = 100;
@@ -83,6 +38,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     CLI::App* bench = app.add_subcommand("bench", "reproduce the paper's tables on generated instances");
     bench->require_subcommand(1);
     addBenchCostsCommand(*bench, exitCode);
+    addBenchClutteredCommand(*bench, exitCode);
 
     auto t2 = std::make_shared<BenchArgs>();
     if (std::filesystem::exists(defaultPolicyFile())) t2->solvers += ",policy,policy-multistart,policy-sample";
@@ -92,9 +48,9 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
         exitCode = runGuarded([&] {
             if (t2->count <= 0) throw InputError("--count must be positive");
             const auto solvers = splitCommaList(t2->solvers);
-            for (const auto& s : solvers) solverRegistry().create(s);  // fail fast on a bad name
+            const auto entries = benchEntries(solvers);  // fails fast on a bad name
             const auto batch = FloorFrameGenerator(t2->generator.rules()).batch(t2->generator.seed, t2->count);
-            const auto summary = runBatch(batch, solvers, t2->timeLimit, "table2");
+            const auto summary = runBatch(batch, entries, t2->timeLimit, "table2");
             std::ostringstream md, csv;
             md << "| solver | distance (m) | gap to optimum | equal to optimum | proven optimal | mean time (s) | max time (s) |\n"
                << "| --- | --- | --- | --- | --- | --- | --- |\n";
@@ -126,7 +82,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
         exitCode = runGuarded([&] {
             if (cap->count <= 0) throw InputError("--count must be positive");
             const auto solvers = splitCommaList(cap->solvers);
-            for (const auto& s : solvers) solverRegistry().create(s);
+            const auto entries = benchEntries(solvers);  // fails fast on a bad name
             const std::map<int, double> paper{{150, 15.6065}, {140, 16.1545}, {130, 16.9889}, {120, 17.2348},
                                               {110, 18.9855}, {100, 20.0429}, {90, 21.0676},  {80, 22.8803},
                                               {70, 25.1728},  {60, 27.2099},  {50, 31.5817}};
@@ -142,7 +98,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                 GeneratorOptions g = cap->generator;
                 g.capacity = q;
                 const auto batch = FloorFrameGenerator(g.rules()).batch(g.seed, cap->count);
-                const auto summary = runBatch(batch, solvers, cap->timeLimit, "Q=" + qText);
+                const auto summary = runBatch(batch, entries, cap->timeLimit, "Q=" + qText);
                 const double ref = paper.count(q) ? paper.at(q) : 0.0;
                 md << std::fixed << "| " << q << " | " << (ref > 0 ? std::to_string(ref).substr(0, 7) : "-") << " |";
                 for (const auto& s : solvers) {

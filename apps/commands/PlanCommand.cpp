@@ -43,7 +43,7 @@ nlohmann::json pointJson(const Point3& p) { return {p.x, p.y, p.z}; }
 
 void addPlanCommand(CLI::App& app, int& exitCode) {
     struct Args {
-        std::string scenario, costs = "rrtstar", cache = ".gantryplan-cache", solver = "policy", model, out = "plan-out";
+        std::string scenario, costs = "rrtstar", cache = ".gantryplan-cache", solver = "policy-multistart", model, out = "plan-out";
         double timeLimit = 60.0, polishSeconds = 0;
         std::uint64_t seed = 1;
         StitchSettings stitch;

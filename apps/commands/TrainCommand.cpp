@@ -75,7 +75,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
         int batch = 64, validation = 200, evalEvery = 50, threads = 1;
         double lr = 1e-4, minutes = 1e9, checkpointMinutes = 5;
         std::uint64_t seed = 1;
-        bool resume = false;
+        bool resume = false, exportOnly = false;
         PolicyConfig config;
     };
     auto a = std::make_shared<Args>();
@@ -100,6 +100,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--threads", a->threads, "torch CPU threads")->capture_default_str();
     cmd->add_option("--train-seed", a->seed, "training seed (instances, sampling, initial weights)")->capture_default_str();
     cmd->add_flag("--resume", a->resume, "continue from PREFIX.ckpt if it exists");
+    cmd->add_flag("--export", a->exportOnly, "only write PREFIX.pt from PREFIX.ckpt (e.g. while a run goes on)");
     cmd->add_option("--init", a->init, "a fresh run starts from this policy file (fine-tuning; same architecture)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--embedding", a->config.embeddingDim, "embedding width")->capture_default_str();
@@ -110,6 +111,12 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
         ->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
+            if (a->exportOnly) {
+                if (!std::filesystem::exists(a->out + ".ckpt")) throw InputError(a->out + ".ckpt: no such checkpoint");
+                exportPolicy(a->out + ".ckpt", a->out + ".pt");
+                std::cout << "wrote " << a->out << ".pt\n";
+                return 0;
+            }
             if (a->config.embeddingDim % a->config.heads != 0) throw InputError("--embedding must be a multiple of --heads");
             if (a->baseline != "pomo" && a->baseline != "rollout") throw InputError("--baseline must be pomo or rollout");
             TrainOptions o;

@@ -11,13 +11,7 @@ namespace {
 double distance(const Point3& a, const Point3& b) { return std::sqrt(std::pow(b.x - a.x, 2) + std::pow(b.y - a.y, 2) + std::pow(b.z - a.z, 2)); }
 Point3 lerp(const Point3& a, const Point3& b, double f) { return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.z + f * (b.z - a.z)}; }
 Point3 scaled(const Point3& d, double f) { return {d.x * f, d.y * f, d.z * f}; }
-bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
 }  // namespace
-
-void AxisLimits::validate() const {
-    for (double v : {maxVelocity.x, maxVelocity.y, maxVelocity.z, maxAcceleration.x, maxAcceleration.y, maxAcceleration.z})
-        if (!finitePositive(v)) throw std::invalid_argument("axis velocity and acceleration limits must be positive");
-}
 
 std::string toString(SegmentKind kind) {
     switch (kind) {

@@ -1,0 +1,54 @@
+#include "BenchBatch.h"
+
+#include <stdexcept>
+
+#include "CliSupport.h"
+
+namespace gantryplan::cli {
+
+std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names) { return benchEntries(names, solverRegistry()); }
+
+std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names, const SolverRegistry& registry) {
+    std::vector<BenchEntry> out;
+    for (const std::string& n : names) out.push_back({n, std::shared_ptr<const Solver>(registry.create(n))});
+    return out;
+}
+
+std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<BenchEntry>& entries,
+                                              double timeLimit, const std::string& label) {
+    std::map<std::string, SolverSummary> summary;
+    const int total = static_cast<int>(batch.size() * entries.size());
+    int done = 0;
+    for (const BenchEntry& e : entries) {
+        SolverSummary& s = summary[e.label];
+        for (const Instance& inst : batch) {
+            SolveOptions options;
+            options.timeLimitSeconds = timeLimit;
+            options.seed = 1;
+            const SolveResult r = solveValidated(*e.solver, inst, options);
+            if (r.stats.status == SolveStatus::NoSolution) throw std::runtime_error(e.label + " found no solution for " + inst.name());
+            s.costs.push_back(r.cost);
+            s.distance += r.cost;
+            s.time += r.stats.seconds;
+            s.maxTime = std::max(s.maxTime, r.stats.seconds);
+            s.optimal += r.stats.status == SolveStatus::Optimal;
+            ++s.count;
+            printProgress(label, ++done, total);
+        }
+    }
+    const auto exact = summary.find("exact");
+    for (auto& [name, s] : summary) {
+        if (exact != summary.end())
+            for (size_t i = 0; i < batch.size(); ++i) {
+                const double opt = exact->second.costs[i], c = s.costs[i];
+                s.gap += (c - opt) / opt;
+                s.equalToOptimum += c <= opt * (1 + 1e-9);
+            }
+        s.distance /= s.count;
+        s.time /= s.count;
+        s.gap /= s.count;
+    }
+    return summary;
+}
+
+}  // namespace gantryplan::cli

@@ -1,0 +1,33 @@
+#pragma once
+// Runs solvers over a batch of instances for the bench tables; an entry labelled "exact" gives
+// the gap reference (its costs are the proven optima).
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "highlevel/Instance.h"
+#include "highlevel/Solver.h"
+#include "highlevel/SolverRegistry.h"
+
+namespace gantryplan::cli {
+
+struct SolverSummary {
+    double distance = 0, time = 0, gap = 0, maxTime = 0;  // means (maxTime: max), metres / seconds
+    int optimal = 0, equalToOptimum = 0, count = 0;
+    std::vector<double> costs;                              // per instance, batch order
+};
+
+struct BenchEntry {
+    std::string label;
+    std::shared_ptr<const Solver> solver;
+};
+
+// One entry per name, labelled by it, from `registry` (default: the CLI's).
+std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names);
+std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names, const SolverRegistry& registry);
+
+std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<BenchEntry>& entries,
+                                              double timeLimit, const std::string& progressLabel);
+
+}  // namespace gantryplan::cli

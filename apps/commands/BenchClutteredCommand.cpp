@@ -1,0 +1,94 @@
+// `gantryplan bench cluttered`: solvers and policies on the exact path-cost matrices of a held-out
+// suite of cluttered workcells, against the proven optimum. It measures whether a policy trained
+// on path costs beats one trained on Euclidean frames where obstacles change the best order.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "BenchBatch.h"
+#include "CliSupport.h"
+#include "costmap/OracleCostBuilder.h"
+#include "environments/WorkcellGenerator.h"
+#include "highlevel/AtomicFile.h"
+#include "highlevel/InputError.h"
+
+namespace gantryplan::cli {
+
+void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
+    struct Args {
+        GeneratorOptions generator;
+        int count = 100;
+        std::string families = "columns,stacks,clamps,mixed,beams", solvers = "exact,ls,policy,policy-sample",
+                    models, out = "bench-out";
+        double timeLimit = 120.0;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = bench.add_subcommand("cluttered", "solvers and policies on oracle path costs of cluttered workcells vs the proven optimum");
+    a->generator.addTo(*cmd);
+    cmd->add_option("--count", a->count, "workcells (families in turn)")->capture_default_str();
+    cmd->add_option("--families", a->families, "comma-separated workcell families")->capture_default_str();
+    cmd->add_option("--solvers", a->solvers, "comma-separated solvers; policy solvers run once per model")->capture_default_str();
+    cmd->add_option("--models", a->models, "comma-separated policy files (default: models/paper-q100.pt and models/path-aware.pt)");
+    cmd->add_option("--time-limit", a->timeLimit, "seconds per instance and solver")->capture_default_str();
+    cmd->add_option("--out", a->out, "folder for cluttered.md and cluttered.csv")->capture_default_str();
+    cmd->callback([a, &exitCode] {
+        exitCode = runGuarded([&] {
+            if (a->count <= 0) throw InputError("--count must be positive");
+            std::vector<std::filesystem::path> models;
+            for (const auto& m : splitCommaList(a->models)) models.emplace_back(m);
+            if (models.empty()) {
+                models.push_back(std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "paper-q100.pt");
+                if (std::filesystem::exists(std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "path-aware.pt"))
+                    models.push_back(std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "path-aware.pt");
+            }
+            std::vector<BenchEntry> entries;
+            for (const std::string& name : splitCommaList(a->solvers)) {
+                if (name.rfind("policy", 0) != 0) {
+                    entries.push_back(benchEntries({name}).front());
+                    continue;
+                }
+                for (const auto& model : models) {
+                    if (!std::filesystem::exists(model)) throw InputError(model.string() + ": no such policy file");
+                    BenchEntry e = benchEntries({name}, solverRegistryWithPolicy(model)).front();
+                    e.label = name + " (" + model.stem().string() + ")";
+                    entries.push_back(e);
+                }
+            }
+            if (entries.empty()) throw InputError("--solvers names no solver");
+            std::vector<WorkcellFamily> families;
+            for (const auto& f : splitCommaList(a->families)) families.push_back(parseWorkcellFamily(f));
+            if (families.empty()) throw InputError("--families names no family");
+            WorkcellRules rules;
+            rules.frame = a->generator.rules();
+            const WorkcellGenerator generator(rules);
+            std::vector<Instance> batch;
+            for (int i = 0; i < a->count; ++i) {
+                const Workcell w = generator.generate(families[static_cast<size_t>(i) % families.size()], a->generator.seed, i);
+                batch.push_back(OracleCostBuilder().build(w, {}).instance(w));
+            }
+            const auto summary = runBatch(batch, entries, a->timeLimit, "cluttered");
+            std::ostringstream md, csv;
+            md << "| solver | distance (m) | gap to optimum | equal to optimum | proven optimal | mean time (s) |\n"
+               << "| --- | --- | --- | --- | --- | --- |\n";
+            csv << "solver,mean_distance_m,mean_gap,equal_to_optimum,proven_optimal,mean_time_s,instances\n";
+            for (const BenchEntry& e : entries) {
+                const SolverSummary& s = summary.at(e.label);
+                md << std::fixed << "| " << e.label << " | " << std::setprecision(4) << s.distance << " | " << std::setprecision(3)
+                   << 100 * s.gap << " % | " << s.equalToOptimum << "/" << s.count << " | " << s.optimal << "/" << s.count << " | "
+                   << std::setprecision(4) << s.time << " |\n";
+                csv << std::setprecision(6) << e.label << "," << s.distance << "," << s.gap << "," << s.equalToOptimum << ","
+                    << s.optimal << "," << s.time << "," << s.count << "\n";
+            }
+            md << "\n" << a->count << " workcells (" << a->families << " in turn), seed " << a->generator.seed
+               << ", exact oracle path costs.\n";
+            const std::filesystem::path out(a->out);
+            writeFileAtomically(out / "cluttered.md", md.str());
+            writeFileAtomically(out / "cluttered.csv", csv.str());
+            std::cout << md.str() << "wrote " << (out / "cluttered.md").string() << " and cluttered.csv\n";
+            return 0;
+        });
+    });
+}
+
+}  // namespace gantryplan::cli

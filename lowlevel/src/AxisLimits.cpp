@@ -1,0 +1,13 @@
+#include "lowlevel/AxisLimits.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace gantryplan {
+
+void AxisLimits::validate() const {
+    for (double v : {maxVelocity.x, maxVelocity.y, maxVelocity.z, maxAcceleration.x, maxAcceleration.y, maxAcceleration.z})
+        if (!std::isfinite(v) || v <= 0) throw std::invalid_argument("axis velocity and acceleration limits must be positive");
+}
+
+}  // namespace gantryplan
