@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "environments/WorkcellGenerator.h"
+#include "environments/WorkcellMap.h"
 
 namespace gantryplan::cli {
 
@@ -56,6 +57,8 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
     const double height = (w.workspaceMax.y - w.workspaceMin.y) * kPixelsPerMetre;
     const double panelWidth = width + 2 * kMargin + kLegendWidth;
     const double totalHeight = std::max(height + 2 * kMargin + 20, 320.0);
+    std::vector<FootprintCell> mapCells;  // a real map's cells in the tool's way
+    if (w.octomapFile) mapCells = travelBlockingFootprint(*loadOctomapFile(*w.octomapFile), w);
     std::ostringstream s;
     s << std::fixed << std::setprecision(1);
     s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << panelWidth * panels.size() << "\" height=\"" << totalHeight
@@ -70,6 +73,13 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
         s << "<rect x=\"" << X(w.workspaceMin.x) << "\" y=\"" << Y(w.workspaceMax.y) << "\" width=\"" << width << "\" height=\""
           << height << "\" fill=\"#fbfbf7\" stroke=\"black\"/>\n";
         const double ceiling = w.workspaceMax.z;
+        if (!mapCells.empty()) {
+            s << "<g fill=\"#777\"><title>occupied map cells at travel height</title>\n";
+            for (const FootprintCell& c : mapCells)
+                s << "<rect x=\"" << X(c.x - 0.5 * c.size) << "\" y=\"" << Y(c.y + 0.5 * c.size) << "\" width=\""
+                  << c.size * kPixelsPerMetre << "\" height=\"" << c.size * kPixelsPerMetre << "\"/>\n";
+            s << "</g>\n";
+        }
         for (const BoxObstacle& b : w.boxes) {
             const bool blocks = blocksTravel(w, b.min.z, b.max.z);
             s << "<rect x=\"" << X(b.min.x) << "\" y=\"" << Y(b.max.y) << "\" width=\"" << (b.max.x - b.min.x) * kPixelsPerMetre

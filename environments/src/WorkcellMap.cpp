@@ -3,8 +3,10 @@
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 
 #include "highlevel/InputError.h"
 
@@ -69,6 +71,33 @@ std::shared_ptr<octomap::OcTree> buildOccupancyMap(const Workcell& w) {
             }
     tree->updateInnerOccupancy();
     return tree;
+}
+
+std::vector<FootprintCell> travelBlockingFootprint(const octomap::OcTree& map, const Workcell& w) {
+    const double zLo = w.travelHeight, zHi = w.travelHeight + w.tool.height;
+    std::map<std::pair<long, long>, FootprintCell> columns;
+    const double res = map.getResolution();
+    for (auto it = map.begin_leafs(), end = map.end_leafs(); it != end; ++it) {
+        if (!map.isNodeOccupied(*it)) continue;
+        const double size = it.getSize(), half = 0.5 * size;
+        const double x = it.getX(), y = it.getY(), z = it.getZ();
+        if (z + half <= zLo || z - half >= zHi) continue;
+        if (x + half < w.workspaceMin.x || x - half > w.workspaceMax.x || y + half < w.workspaceMin.y || y - half > w.workspaceMax.y)
+            continue;
+        // Pruned inner leaves are larger than one voxel: split them into voxel columns.
+        const int cells = std::max(1, static_cast<int>(std::lround(size / res)));
+        for (int i = 0; i < cells; ++i)
+            for (int j = 0; j < cells; ++j) {
+                const double cx = x - half + (i + 0.5) * res, cy = y - half + (j + 0.5) * res;
+                const std::pair<long, long> key{std::lround(cx / res), std::lround(cy / res)};
+                FootprintCell& c = columns[key];
+                c.x = cx, c.y = cy, c.size = res;
+                c.top = std::max(c.top, std::min(z + half, zHi));
+            }
+    }
+    std::vector<FootprintCell> out;
+    for (const auto& [key, c] : columns) out.push_back(c);
+    return out;
 }
 
 }  // namespace gantryplan

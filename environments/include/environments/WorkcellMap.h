@@ -5,6 +5,7 @@
 // collision checker; positions outside the workspace box are never valid).
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "environments/Workcell.h"
 
@@ -17,5 +18,13 @@ namespace gantryplan {
 std::shared_ptr<octomap::OcTree> buildOccupancyMap(const Workcell& workcell);
 // .bt (binary) or .ot (full) OctoMap files; InputError naming the file when missing or unreadable.
 std::shared_ptr<octomap::OcTree> loadOctomapFile(const std::filesystem::path& path);
+
+// Plan-view footprint of the occupied cells inside the workspace that meet the tool's body at
+// travel height (what moves must go around), for pictures: one square per (x, y) column.
+struct FootprintCell {
+    double x = 0, y = 0, size = 0;  // centre and edge, m
+    double top = 0;                 // highest occupied z in the band, m
+};
+std::vector<FootprintCell> travelBlockingFootprint(const octomap::OcTree& map, const Workcell& workcell);
 
 }  // namespace gantryplan

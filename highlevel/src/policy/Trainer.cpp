@@ -119,6 +119,9 @@ TrainSummary trainPolicy(const TrainOptions& o) {
     if (resuming) {
         torch::serialize::InputArchive opt;
         if (archive.try_read("optimizer", opt)) optimizer.load(opt);
+        // The saved state carries the old learning rate; the command's wins (schedules across sessions).
+        for (auto& group : optimizer.param_groups())
+            static_cast<torch::optim::AdamOptions&>(group.options()).lr(o.learningRate);
         c10::IValue v;
         if (archive.try_read("step", v)) state.step = v.toInt();
         if (archive.try_read("instances", v)) state.instances = v.toInt();
