@@ -214,8 +214,9 @@ PlannedPath TravelPlanner::plan(const Point3& fromTip, const Point3& toTip, std:
     // An end closer to an obstacle than the grown tool allows: grow the tree's tool less.
     impl_->activeTree = impl_->treeChecker->isFree(from) && impl_->treeChecker->isFree(to) ? impl_->treeChecker.get()
                                                                                          : impl_->checker.get();
-    int successes = 0;
-    for (int attempt = 0; attempt < settings_.attempts + settings_.bestOf - 1 && successes < settings_.bestOf; ++attempt) {
+    int successes = 0, wanted = settings_.bestOf;
+    double worstFound = 0;
+    for (int attempt = 0; attempt < settings_.attempts + wanted - 1 && successes < wanted; ++attempt) {
         impl_->seed = seed * 31 + static_cast<std::uint64_t>(attempt);
         auto pdef = std::make_shared<ob::ProblemDefinition>(impl_->si);
         pdef->setStartAndGoalStates(start, goal, 1e-9);
@@ -252,6 +253,11 @@ PlannedPath TravelPlanner::plan(const Point3& fromTip, const Point3& toTip, std:
         if (!impl_->checker->isPathFree(waypoints, impl_->step)) continue;
         ++successes;
         const double length = pathLength(waypoints);
+        worstFound = std::max(worstFound, length);
+        // Solutions that disagree lie in different homotopy classes: look for a better one still.
+        if (successes == wanted && wanted == settings_.bestOf && settings_.extraIfDisagree > 0 &&
+            worstFound > (1 + settings_.disagreement) * std::min(length, out.found ? out.length : length))
+            wanted += settings_.extraIfDisagree;
         if (out.found && length >= out.length) continue;
         out.found = true;
         out.waypoints = std::move(waypoints);

@@ -17,6 +17,8 @@ struct PlannerSettings {
     double maxSeconds = 2.0;        // wall-clock cap per attempt
     int attempts = 3;               // failed attempts (budget doubles) before a pair is unreachable
     int bestOf = 2;                 // independent solutions per detour; the shortest is kept (homotopy diversity)
+    int extraIfDisagree = 2;        // more solutions when the first bestOf differ by more than `disagreement`
+    double disagreement = 0.005;
     double checkStep = 0.0;         // m between collision checks; 0 = half the map resolution (<= 0.025)
     double goalBias = 0.05;
     double range = 0.0;             // RRT* steering distance, m; 0 = 15 % of the workspace diagonal
