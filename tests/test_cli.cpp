@@ -144,6 +144,17 @@ TEST(Cli, PlanSequencesAWorkcellOnItsPathCostsAndRejectsBadScenarios) {
     EXPECT_FALSE(fs::is_empty(dir / "cache"));
     const CliRun again = run("plan --scenario '" + scenario + "' --costs oracle --cache cache --solver ls", dir);
     EXPECT_NE(again.out.find("cached"), std::string::npos) << again.out;
+    // --polish: the local search from the solver's sequence never travels more.
+    auto travel = [](const std::string& out) {
+        const auto at = out.find("\ntravel ");
+        return at == std::string::npos ? -1.0 : std::stod(out.substr(at + 8));
+    };
+    const CliRun nn = run("plan --scenario '" + scenario + "' --costs oracle --cache cache --solver nn --out nn", dir);
+    const CliRun polished = run("plan --scenario '" + scenario + "' --costs oracle --cache cache --solver nn --polish 1 --out p", dir);
+    ASSERT_EQ(polished.exitCode, 0) << polished.err;
+    ASSERT_GT(travel(nn.out), 0) << nn.out;
+    EXPECT_LT(travel(polished.out), travel(nn.out) - 0.01) << polished.out;
+    EXPECT_NE(polished.out.find("nn+ls"), std::string::npos) << polished.out;
     EXPECT_EQ(run("plan --scenario '" + scenario + "' --max-velocity 1 0 1", dir).exitCode, 2);
     EXPECT_EQ(run("plan --scenario '" + scenario + "' --solver nope", dir).exitCode, 2);
     std::ofstream(dir / "bad.json") << "{\"schema\": \"gantryplan.workcell\", \"version\": 1}";
