@@ -67,7 +67,9 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--max-acceleration", a->maxAcceleration, "per-axis acceleration limits x y z, m/s^2")
         ->expected(3)
         ->capture_default_str();
-    cmd->add_option("--approach-speed", a->stitch.approachSpeed, "speed of the vertical approach to the work, m/s")
+    cmd->add_option("--approach-speed", a->stitch.approachSpeed, "feed speed of the last part of the descent to the work, m/s")
+        ->capture_default_str();
+    cmd->add_option("--approach-standoff", a->stitch.approachStandoff, "height above the work where the feed starts, m")
         ->capture_default_str();
     cmd->add_option("--nail-seconds", a->stitch.nailSeconds, "dwell per nail shot, s")->capture_default_str();
     cmd->add_option("--refill-seconds", a->stitch.refillSeconds, "refill dwell at the storage, s")->capture_default_str();
@@ -144,6 +146,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                                 {"max_velocity_m_s", pointJson(a->stitch.limits.maxVelocity)},
                                 {"max_acceleration_m_s2", pointJson(a->stitch.limits.maxAcceleration)},
                                 {"approach_speed_m_s", a->stitch.approachSpeed},
+                                {"approach_standoff_m", a->stitch.approachStandoff},
                                 {"nail_s", a->stitch.nailSeconds},
                                 {"refill_s", a->stitch.refillSeconds},
                                 {"validation_step_m", step}};

@@ -16,6 +16,7 @@ void StitchSettings::validate() const {
     limits.validate();
     if (!(approachSpeed > 0) || !std::isfinite(approachSpeed)) throw std::invalid_argument("approach speed must be positive");
     if (!(nailSeconds >= 0) || !(refillSeconds >= 0)) throw std::invalid_argument("dwell times must not be negative");
+    if (!(approachStandoff >= 0) || !std::isfinite(approachStandoff)) throw std::invalid_argument("approach standoff must not be negative");
 }
 
 Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<StitchStop>>& tours,
@@ -26,6 +27,13 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
     auto workPoint = [&](int node) { return node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position; };
     Trajectory trajectory(w.storage);
     const AxisLimits& limits = settings.limits;
+    auto descend = [&](int node, int tour) {
+        const Point3 work = workPoint(node);
+        const double standoffZ = work.z + settings.approachStandoff;
+        if (trajectory.endPosition().z > standoffZ)
+            trajectory.appendMove(SegmentKind::Approach, node, tour, Point3{work.x, work.y, standoffZ}, limits, 0);
+        trajectory.appendMove(SegmentKind::Approach, node, tour, work, limits, settings.approachSpeed);
+    };
     auto travel = [&](int from, int to, int tour) {
         const std::vector<Point3>& path = paths[static_cast<size_t>(from)].at(static_cast<size_t>(to));
         if (from == to) return;
@@ -44,12 +52,12 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
             travel(at, stop.node, tour);
             at = stop.node;
             if (stop.nails == 0) continue;
-            trajectory.appendMove(SegmentKind::Approach, at, tour, workPoint(at), limits, settings.approachSpeed);
+            descend(at, tour);
             for (int n = 0; n < stop.nails; ++n) trajectory.appendDwell(SegmentKind::Nail, at, tour, settings.nailSeconds);
             trajectory.appendMove(SegmentKind::Retract, at, tour, w.travelPoint(at), limits, 0);
         }
         travel(at, 0, tour);
-        trajectory.appendMove(SegmentKind::Approach, 0, tour, w.storage, limits, settings.approachSpeed);
+        descend(0, tour);
     }
     return trajectory;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Turns a task sequence into one continuous, time-parameterised tool trajectory: from the storage
 // up to travel height, along the cached collision-free path to the point above each task, a
-// vertical approach, one dwell per nail, a vertical retract, ..., back to the storage, a refill
+// vertical approach (fast down to a standoff, then at feed speed), one dwell per nail, a vertical retract, ..., back to the storage, a refill
 // dwell before every further tour. Knows nothing of solvers: it takes the tours as stops.
 #include <vector>
 
@@ -17,7 +17,8 @@ struct StitchStop {
 
 struct StitchSettings {
     AxisLimits limits;
-    double approachSpeed = 0.1;   // m/s cap for the vertical approach to the work point (feed)
+    double approachSpeed = 0.1;   // m/s cap for the last `approachStandoff` of the descent (feed)
+    double approachStandoff = 0.05;  // m above the work point where the fast descent hands over to the feed
     double nailSeconds = 0.4;     // s per nail shot
     double refillSeconds = 5.0;   // s to refill the magazine at the storage
     void validate() const;        // throws std::invalid_argument
