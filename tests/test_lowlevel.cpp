@@ -185,6 +185,45 @@ TEST(WorkcellGenerator, ObstaclesStayClearAndEveryFamilyIsReachable) {
         }
 }
 
+TEST(WorkcellGenerator, BeamsForceLongDetoursBetweenTheHeaderRows) {
+    const WorkcellGenerator gen;
+    double ratioSum = 0;
+    int blocked = 0;
+    for (int i = 0; i < 8; ++i) {
+        const Workcell w = gen.generate(WorkcellFamily::Beams, 7, i);
+        const PathCostMatrix m = OracleCostBuilder().build(w, {});
+        for (int a = 1; a < m.nodes(); ++a)
+            for (int b = a + 1; b < m.nodes(); ++b) {
+                const Point3 p = w.travelPoint(a), q = w.travelPoint(b);
+                const double straight = std::hypot(p.x - q.x, p.y - q.y);
+                if (m.cost[a][b] > straight * (1 + 1e-9)) ratioSum += m.cost[a][b] / straight, ++blocked;
+            }
+    }
+    ASSERT_GT(blocked, 8 * 20);  // of 8 x 153 task pairs
+    EXPECT_GT(ratioSum / blocked, 1.2);
+}
+
+TEST(WorkcellGenerator, NarrowGapsNearTheStorageAreRedrawn) {
+    // Regression: the generator's reachability grid once ignored voxel snapping, and this draw
+    // left the storage enclosed for the planners.
+    const Workcell w = WorkcellGenerator().generate(WorkcellFamily::Mixed, 7921, 71);
+    EXPECT_NO_THROW(OracleCostBuilder().build(w, {}));
+}
+
+TEST(WorkcellMap, TravelBlockingFootprintHoldsTallObstaclesOnly) {
+    Workcell w = emptyCell();
+    w.boxes.push_back({{2.0, 1.0, 0.0}, {2.1, 2.0, 1.5}, "wall"});
+    w.boxes.push_back({{0.5, 0.5, 0.0}, {1.0, 1.0, 0.3}, "low stack"});  // under the travel height
+    const auto cells = travelBlockingFootprint(*buildOccupancyMap(w), w);
+    ASSERT_FALSE(cells.empty());
+    for (const FootprintCell& c : cells) {
+        EXPECT_GE(c.x, 2.0 - 0.05);
+        EXPECT_LE(c.x, 2.1 + 0.05);
+        EXPECT_GT(c.top, w.travelHeight);
+    }
+    EXPECT_NEAR(static_cast<double>(cells.size()), 2 * 20, 4);  // 2 x 20 voxel columns
+}
+
 TEST(WorkcellFiles, RoundTripAndBadFields) {
     const auto dir = test::freshTempDir("workcell");
     const Workcell w = WorkcellGenerator().generate(WorkcellFamily::Mixed, 123, 2);

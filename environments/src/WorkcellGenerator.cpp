@@ -4,6 +4,7 @@
 #include <cmath>
 #include <queue>
 #include <stdexcept>
+#include <type_traits>
 
 #include "highlevel/Random.h"
 
@@ -128,10 +129,23 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
     Rng rng(seed ^ 0x5EED0B57ACu, static_cast<std::uint64_t>(index) * 8 + static_cast<std::uint64_t>(family));
     const double fx0 = frame.frameMin.x, fx1 = fx0 + frame.frameWidth, fy0 = frame.frameMin.y, fy1 = fy0 + frame.joistLength;
     const double keepOut = std::hypot(w.tool.halfExtentX(), w.tool.halfExtentY()) + rules_.clearance;
+    // Also clear of the tool's box grown by one voxel and half the clearance: the planners see
+    // voxel-snapped obstacles, which can reach a voxel closer than the primitive.
+    const double boxX = w.tool.halfExtentX() + rules_.resolution + 0.5 * rules_.clearance;
+    const double boxY = w.tool.halfExtentY() + rules_.resolution + 0.5 * rules_.clearance;
+    auto meetsToolBox = [&](const auto& obstacle, double x, double y) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(obstacle)>, BoxObstacle>)
+            return obstacle.min.x < x + boxX && obstacle.max.x > x - boxX && obstacle.min.y < y + boxY && obstacle.max.y > y - boxY;
+        else
+            return footprintDistance(BoxObstacle{{x - boxX, y - boxY, 0}, {x + boxX, y + boxY, 0}, {}}, obstacle.x, obstacle.y) <
+                   obstacle.radius;
+    };
     auto clearOfPoints = [&](const auto& obstacle) {
-        if (footprintDistance(obstacle, w.storage.x, w.storage.y) < keepOut) return false;
+        if (footprintDistance(obstacle, w.storage.x, w.storage.y) < keepOut || meetsToolBox(obstacle, w.storage.x, w.storage.y))
+            return false;
         for (const WorkcellTask& t : w.tasks)
-            if (footprintDistance(obstacle, t.position.x, t.position.y) < keepOut) return false;
+            if (footprintDistance(obstacle, t.position.x, t.position.y) < keepOut || meetsToolBox(obstacle, t.position.x, t.position.y))
+                return false;
         return true;
     };
     auto insideWorkspace = [&](double x0, double y0, double x1, double y1) {
