@@ -11,6 +11,7 @@
 #include "environments/WorkcellGenerator.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
+#include "highlevel/Random.h"
 
 using namespace gantryplan;
 
@@ -222,6 +223,38 @@ TEST(WorkcellMap, TravelBlockingFootprintHoldsTallObstaclesOnly) {
         EXPECT_GT(c.top, w.travelHeight);
     }
     EXPECT_NEAR(static_cast<double>(cells.size()), 2 * 20, 4);  // 2 x 20 voxel columns
+}
+
+TEST(ToolCollision, TravelPlaneAgreesWithFclEverywhere) {
+    // Random tips at travel height on every shipped scene (the real map included), box and
+    // cylinder tools, with and without margin: the grid answer must equal FCL's.
+    Rng rng(5, 0);
+    for (const char* name : {"clamps", "mixed", "beams", "stacks", "map-geb079"}) {
+        Workcell w = readWorkcellFile(std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/" + name + "-s123-000.json");
+        for (int shape = 0; shape < 2; ++shape) {
+            if (shape == 1) w.tool.kind = ToolShape::Kind::Cylinder, w.tool.radius = 0.07;
+            const auto map = buildOccupancyMap(w);
+            for (double margin : {0.0, 0.0125}) {
+                const ToolCollisionChecker fcl(map, w, margin);
+                const auto plane = fcl.withTravelPlane(w.travelHeight);
+                const auto grownPlane = plane->grown(0.025);
+                const auto grownFcl = fcl.grown(0.025);
+                int collisions = 0;
+                for (int k = 0; k < 4000; ++k) {
+                    const Point3 p{rng.uniformReal(w.workspaceMin.x - 0.1, w.workspaceMax.x + 0.1),
+                                   rng.uniformReal(w.workspaceMin.y - 0.1, w.workspaceMax.y + 0.1), w.travelHeight};
+                    const bool expected = fcl.isFree(p);
+                    collisions += !expected;
+                    ASSERT_EQ(plane->isFree(p), expected) << name << " shape " << shape << " margin " << margin << " at " << p.x << "," << p.y;
+                    ASSERT_EQ(grownPlane->isFree(p), grownFcl->isFree(p)) << name << " grown at " << p.x << "," << p.y;
+                }
+                EXPECT_GT(collisions, 40) << name;  // the scenes do block the plane
+                // Off the plane it is FCL again.
+                const Point3 low{w.tasks[0].position.x, w.tasks[0].position.y, w.tasks[0].position.z};
+                EXPECT_EQ(plane->isFree(low), fcl.isFree(low));
+            }
+        }
+    }
 }
 
 TEST(WorkcellFiles, RoundTripAndBadFields) {

@@ -26,7 +26,8 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
     Stopwatch clock;
     const auto map = buildOccupancyMap(w);
     // Plan with the tool grown by half the check step: the sampled checks then prove every move free.
-    const auto checker = std::make_shared<const ToolCollisionChecker>(map, w, options.margin(map->getResolution()));
+    const auto checker =
+        ToolCollisionChecker(map, w, options.margin(map->getResolution())).withTravelPlane(w.travelHeight);
     const int n = static_cast<int>(w.tasks.size()) + 1;
     {
         std::ostringstream bad;

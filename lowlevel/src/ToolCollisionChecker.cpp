@@ -7,12 +7,28 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <octomap/OcTree.h>
 
-#include <stdexcept>
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 namespace gantryplan {
 
+namespace {
+// Occupied voxel columns (on the octree's grid) that meet [z, z + tool height].
+struct TravelPlane {
+    double z = 0, res = 0;
+    long i0 = 0, j0 = 0;  // grid index of the first column (column i spans [i res, (i + 1) res))
+    long nx = 0, ny = 0;
+    std::vector<char> occupied;
+    bool at(long i, long j) const {
+        return i >= i0 && j >= j0 && i < i0 + nx && j < j0 + ny && occupied[static_cast<size_t>((i - i0) * ny + (j - j0))];
+    }
+};
+}  // namespace
+
 struct ToolCollisionChecker::Impl {
+    std::shared_ptr<const TravelPlane> plane;
     std::shared_ptr<const octomap::OcTree> map;
     std::shared_ptr<fcl::OcTree<double>> tree;  // null when the map has no occupied voxel
     std::shared_ptr<fcl::CollisionGeometry<double>> tool;
@@ -54,7 +70,38 @@ double ToolCollisionChecker::mapResolution() const { return impl_->map->getResol
 double ToolCollisionChecker::margin() const { return impl_->margin; }
 
 std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::grown(double extra) const {
-    return std::make_shared<const ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin + extra);
+    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin + extra);
+    out->impl_->plane = impl_->plane;  // the columns do not depend on the margin
+    return out;
+}
+
+std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlane(double z) const {
+    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin);
+    auto plane = std::make_shared<TravelPlane>();
+    const double res = impl_->map->getResolution();
+    plane->z = z;
+    plane->res = res;
+    // Columns that a tool anywhere in the workspace can reach, with room for any margin up to 1 m.
+    const double reach = std::max(impl_->workcell.tool.halfExtentX(), impl_->workcell.tool.halfExtentY()) + 1.0;
+    plane->i0 = static_cast<long>(std::floor((impl_->min.x - reach) / res));
+    plane->j0 = static_cast<long>(std::floor((impl_->min.y - reach) / res));
+    plane->nx = static_cast<long>(std::ceil((impl_->max.x + reach) / res)) - plane->i0 + 1;
+    plane->ny = static_cast<long>(std::ceil((impl_->max.y + reach) / res)) - plane->j0 + 1;
+    plane->occupied.assign(static_cast<size_t>(plane->nx * plane->ny), 0);
+    const double zTop = z + impl_->toolHeight;
+    for (auto it = impl_->map->begin_leafs(), end = impl_->map->end_leafs(); it != end; ++it) {
+        if (!impl_->map->isNodeOccupied(*it)) continue;
+        const double half = 0.5 * it.getSize();
+        if (it.getZ() + half <= z || it.getZ() - half >= zTop) continue;
+        // A pruned leaf covers several voxel columns.
+        const long ia = std::lround((it.getX() - half) / res), ib = std::lround((it.getX() + half) / res);
+        const long ja = std::lround((it.getY() - half) / res), jb = std::lround((it.getY() + half) / res);
+        for (long i = std::max(ia, plane->i0); i < std::min(ib, plane->i0 + plane->nx); ++i)
+            for (long j = std::max(ja, plane->j0); j < std::min(jb, plane->j0 + plane->ny); ++j)
+                plane->occupied[static_cast<size_t>((i - plane->i0) * plane->ny + (j - plane->j0))] = 1;
+    }
+    out->impl_->plane = plane;
+    return out;
 }
 
 bool ToolCollisionChecker::isFree(const Point3& tip) const {
@@ -64,6 +111,29 @@ bool ToolCollisionChecker::isFree(const Point3& tip) const {
         tip.z > hi.z + eps)
         return false;
     if (!impl_->tree) return true;
+    if (impl_->plane && std::abs(tip.z - impl_->plane->z) < 1e-12) {
+        // The tool (axis-aligned box, or cylinder) against the voxel squares of its columns:
+        // positive-area overlap, as FCL's box/cylinder-versus-voxel test.
+        const TravelPlane& p = *impl_->plane;
+        const ToolShape& tool = impl_->workcell.tool;
+        const bool box = tool.kind == ToolShape::Kind::Box;
+        const double ex = (box ? 0.5 * tool.sizeX : tool.radius) + impl_->margin;
+        const double ey = (box ? 0.5 * tool.sizeY : tool.radius) + impl_->margin;
+        const long ia = static_cast<long>(std::floor((tip.x - ex) / p.res)), ib = static_cast<long>(std::floor((tip.x + ex) / p.res));
+        const long ja = static_cast<long>(std::floor((tip.y - ey) / p.res)), jb = static_cast<long>(std::floor((tip.y + ey) / p.res));
+        for (long i = ia; i <= ib; ++i)
+            for (long j = ja; j <= jb; ++j) {
+                if (!p.at(i, j)) continue;
+                const double x0 = i * p.res, x1 = x0 + p.res, y0 = j * p.res, y1 = y0 + p.res;
+                if (box) {
+                    if (tip.x + ex > x0 && tip.x - ex < x1 && tip.y + ey > y0 && tip.y - ey < y1) return false;
+                } else {
+                    const double dx = std::max({x0 - tip.x, 0.0, tip.x - x1}), dy = std::max({y0 - tip.y, 0.0, tip.y - y1});
+                    if (dx * dx + dy * dy < ex * ex) return false;
+                }
+            }
+        return true;
+    }
     fcl::Transform3<double> pose = fcl::Transform3<double>::Identity();
     pose.translation() = fcl::Vector3<double>(tip.x, tip.y, tip.z + impl_->toolHeight / 2);
     fcl::CollisionObject<double> toolObject(impl_->tool, pose);
