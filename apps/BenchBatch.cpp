@@ -1,5 +1,7 @@
 #include "BenchBatch.h"
 
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 #include "CliSupport.h"
@@ -12,6 +14,28 @@ std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names, cons
     std::vector<BenchEntry> out;
     for (const std::string& n : names) out.push_back({n, std::shared_ptr<const Solver>(registry.create(n))});
     return out;
+}
+
+SummaryTables summaryTables(const std::vector<BenchEntry>& entries, const std::map<std::string, SolverSummary>& summary,
+                            bool withMaxTime) {
+    std::ostringstream md, csv;
+    md << "| solver | distance (m) | gap to optimum | equal to optimum | proven optimal | mean time (s) |"
+       << (withMaxTime ? " max time (s) |" : "") << "\n| --- | --- | --- | --- | --- | --- |" << (withMaxTime ? " --- |" : "") << "\n";
+    csv << "solver,mean_distance_m,mean_gap,equal_to_optimum,proven_optimal,mean_time_s," << (withMaxTime ? "max_time_s," : "")
+        << "instances\n";
+    for (const BenchEntry& e : entries) {
+        const SolverSummary& s = summary.at(e.label);
+        md << std::fixed << "| " << e.label << " | " << std::setprecision(4) << s.distance << " | " << std::setprecision(3)
+           << 100 * s.gap << " % | " << s.equalToOptimum << "/" << s.count << " | " << s.optimal << "/" << s.count << " | "
+           << std::setprecision(4) << s.time << " |";
+        if (withMaxTime) md << " " << s.maxTime << " |";
+        md << "\n";
+        csv << std::setprecision(6) << e.label << "," << s.distance << "," << s.gap << "," << s.equalToOptimum << "," << s.optimal
+            << "," << s.time << ",";
+        if (withMaxTime) csv << s.maxTime << ",";
+        csv << s.count << "\n";
+    }
+    return {md.str(), csv.str()};
 }
 
 std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<BenchEntry>& entries,

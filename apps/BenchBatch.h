@@ -27,6 +27,14 @@ struct BenchEntry {
 std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names);
 std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names, const SolverRegistry& registry);
 
+// The per-solver table of a batch (entries in order), Markdown and CSV; `withMaxTime` adds the
+// column of the slowest instance.
+struct SummaryTables {
+    std::string markdown, csv;
+};
+SummaryTables summaryTables(const std::vector<BenchEntry>& entries, const std::map<std::string, SolverSummary>& summary,
+                            bool withMaxTime);
+
 std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<BenchEntry>& entries,
                                               double timeLimit, const std::string& progressLabel);
 

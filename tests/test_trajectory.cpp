@@ -143,7 +143,6 @@ TEST(Stitching, PreservesTourOrderAndNailCounts) {
 TEST(Stitching, TrajectoryIsContinuousAndInsideTheWorkspace) {
     const Stitched s = stitchedMixed(2);
     const auto samples = s.trajectory.sample(0.02);
-    const AxisLimits limits;
     const double vmax = std::sqrt(2.0 + 0.25);
     for (size_t k = 1; k < samples.size(); ++k) {
         const double dt = samples[k].time - samples[k - 1].time;
@@ -155,7 +154,6 @@ TEST(Stitching, TrajectoryIsContinuousAndInsideTheWorkspace) {
         EXPECT_TRUE(p.z >= s.cell.workspaceMin.z - 1e-9 && p.z <= s.cell.workspaceMax.z + 1e-9);
     }
     EXPECT_NEAR(samples.back().time, s.trajectory.duration(), 1e-12);
-    (void)limits;
 }
 
 TEST(Stitching, RejectsStopsAndPathsThatDoNotFit) {

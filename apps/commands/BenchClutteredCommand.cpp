@@ -68,23 +68,14 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
                 batch.push_back(OracleCostBuilder().build(w, {}).instance(w));
             }
             const auto summary = runBatch(batch, entries, a->timeLimit, "cluttered");
-            std::ostringstream md, csv;
-            md << "| solver | distance (m) | gap to optimum | equal to optimum | proven optimal | mean time (s) |\n"
-               << "| --- | --- | --- | --- | --- | --- |\n";
-            csv << "solver,mean_distance_m,mean_gap,equal_to_optimum,proven_optimal,mean_time_s,instances\n";
-            for (const BenchEntry& e : entries) {
-                const SolverSummary& s = summary.at(e.label);
-                md << std::fixed << "| " << e.label << " | " << std::setprecision(4) << s.distance << " | " << std::setprecision(3)
-                   << 100 * s.gap << " % | " << s.equalToOptimum << "/" << s.count << " | " << s.optimal << "/" << s.count << " | "
-                   << std::setprecision(4) << s.time << " |\n";
-                csv << std::setprecision(6) << e.label << "," << s.distance << "," << s.gap << "," << s.equalToOptimum << ","
-                    << s.optimal << "," << s.time << "," << s.count << "\n";
-            }
+            const SummaryTables tables = summaryTables(entries, summary, false);
+            std::ostringstream md;
+            md << tables.markdown;
             md << "\n" << a->count << " workcells (" << a->families << " in turn), seed " << a->generator.seed
                << ", exact oracle path costs.\n";
             const std::filesystem::path out(a->out);
             writeFileAtomically(out / "cluttered.md", md.str());
-            writeFileAtomically(out / "cluttered.csv", csv.str());
+            writeFileAtomically(out / "cluttered.csv", tables.csv);
             std::cout << md.str() << "wrote " << (out / "cluttered.md").string() << " and cluttered.csv\n";
             return 0;
         });

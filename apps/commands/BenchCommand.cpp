@@ -51,23 +51,14 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
             const auto entries = benchEntries(solvers);  // fails fast on a bad name
             const auto batch = FloorFrameGenerator(t2->generator.rules()).batch(t2->generator.seed, t2->count);
             const auto summary = runBatch(batch, entries, t2->timeLimit, "table2");
-            std::ostringstream md, csv;
-            md << "| solver | distance (m) | gap to optimum | equal to optimum | proven optimal | mean time (s) | max time (s) |\n"
-               << "| --- | --- | --- | --- | --- | --- | --- |\n";
-            csv << "solver,mean_distance_m,mean_gap,equal_to_optimum,proven_optimal,mean_time_s,max_time_s,instances\n";
-            for (const auto& name : solvers) {
-                const SolverSummary& s = summary.at(name);
-                md << std::fixed << "| " << name << " | " << std::setprecision(4) << s.distance << " | " << std::setprecision(3)
-                   << 100 * s.gap << " % | " << s.equalToOptimum << "/" << s.count << " | " << s.optimal << "/" << s.count
-                   << " | " << std::setprecision(4) << s.time << " | " << s.maxTime << " |\n";
-                csv << std::setprecision(6) << name << "," << s.distance << "," << s.gap << "," << s.equalToOptimum << ","
-                    << s.optimal << "," << s.time << "," << s.maxTime << "," << s.count << "\n";
-            }
+            const SummaryTables tables = summaryTables(entries, summary, true);
+            std::ostringstream md;
+            md << tables.markdown;
             md << "\nPaper (Table 2): Gurobi 20.0429 m / 1.374 s; DRL greedy 20.4682 (2.12 %); DRL sampling 20.4518 (2.04 %); "
                   "GA 20.4631 (2.10 %, 9.1 s); NN 21.9632 (9.58 %).\n";
             const std::filesystem::path out(t2->out);
             writeFileAtomically(out / "table2.md", md.str());
-            writeFileAtomically(out / "table2.csv", csv.str());
+            writeFileAtomically(out / "table2.csv", tables.csv);
             std::cout << md.str() << "wrote " << (out / "table2.md").string() << " and table2.csv\n";
             return 0;
         });

@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "BenchBatch.h"
 #include "CliSupport.h"
 #include "PlanPicture.h"
 #include "costmap/CostMatrixCache.h"
@@ -28,7 +29,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     CLI::App* cmd = app.add_subcommand(
         "compare", "sequence each workcell with Euclidean and with path costs; evaluate both on the path costs");
     a->generator.addTo(*cmd);
-    cmd->add_option("--suite", a->suite, "workcell family: open | columns | stacks | clamps | mixed | beams")
+    cmd->add_option("--suite", a->suite, "workcell family: " + workcellFamilyNames(" | "))
         ->capture_default_str();
     cmd->add_option("--count", a->count, "workcells of the suite")->capture_default_str();
     cmd->add_option("--scenario", a->scenarios, "compare these workcell files instead of a generated suite (repeatable)");
@@ -44,7 +45,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
                 solverRegistryWithPolicy(a->model.empty() ? defaultPathAwarePolicyFile() : std::filesystem::path(a->model));
             const std::vector<std::string> solvers = splitCommaList(a->solvers);
             if (solvers.empty()) throw InputError("--solvers names no solver");
-            for (const auto& s : solvers) registry.create(s);  // fail fast on a bad name
+            const std::vector<BenchEntry> entries = benchEntries(solvers, registry);  // fails fast on a bad name
             const auto builder = makeCostMatrixBuilder(a->costs);
             std::vector<Workcell> cells;
             if (!a->scenarios.empty()) {
@@ -71,13 +72,13 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
             double worstExtra = -1e18;
             Solution worstEuclid, worstPath;
             for (size_t s = 0; s < solvers.size(); ++s) {
-                const auto solver = registry.create(solvers[s]);
+                const Solver& solver = *entries[s].solver;
                 double sumExtra = 0, maxExtra = -1e18;
                 int differs = 0;
                 for (int i = 0; i < n; ++i) {
                     const Instance pathInstance = matrices[i].instance(cells[i]);
-                    const SolveResult byEuclid = solveValidated(*solver, cells[i].euclideanInstance(), {});
-                    const SolveResult byPath = solveValidated(*solver, pathInstance, {});
+                    const SolveResult byEuclid = solveValidated(solver, cells[i].euclideanInstance(), {});
+                    const SolveResult byPath = solveValidated(solver, pathInstance, {});
                     const double euclidOnPath = solutionCost(pathInstance, byEuclid.solution);
                     const double extra = euclidOnPath / byPath.cost - 1.0;
                     const bool diff = !(byEuclid.solution == byPath.solution);

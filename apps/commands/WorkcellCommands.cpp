@@ -109,9 +109,9 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
         int count = 10;
     };
     auto g = std::make_shared<GenArgs>();
-    CLI::App* gen = app.add_subcommand("workcells", "write random cluttered workcells (open, columns, stacks, clamps, mixed, beams)");
+    CLI::App* gen = app.add_subcommand("workcells", "write random cluttered workcells (" + workcellFamilyNames(", ") + ")");
     g->generator.addTo(*gen);
-    gen->add_option("--family", g->family, "open | columns | stacks | clamps | mixed | beams")->capture_default_str();
+    gen->add_option("--family", g->family, workcellFamilyNames(" | "))->capture_default_str();
     gen->add_option("--count", g->count, "number of workcells")->capture_default_str();
     gen->add_option("--out", g->out, "output folder")->required();
     gen->add_option("--map", g->map, "place the frames in the free space of this OctoMap (.bt/.ot) instead of adding primitives");

@@ -27,10 +27,16 @@ std::vector<WorkcellFamily> allWorkcellFamilies() {
             WorkcellFamily::Mixed, WorkcellFamily::Beams};
 }
 
+std::string workcellFamilyNames(const std::string& separator) {
+    std::string out;
+    for (WorkcellFamily f : allWorkcellFamilies()) out += (out.empty() ? "" : separator) + toString(f);
+    return out;
+}
+
 WorkcellFamily parseWorkcellFamily(const std::string& text) {
     for (WorkcellFamily f : allWorkcellFamilies())
         if (toString(f) == text) return f;
-    throw std::invalid_argument("workcell family '" + text + "' is not one of open, columns, stacks, clamps, mixed, beams");
+    throw std::invalid_argument("workcell family '" + text + "' is not one of " + workcellFamilyNames(", "));
 }
 
 bool blocksTravel(const Workcell& w, double zMin, double zMax) {

@@ -21,6 +21,8 @@ enum class WorkcellFamily {
 std::string toString(WorkcellFamily f);
 WorkcellFamily parseWorkcellFamily(const std::string& text);  // throws std::invalid_argument
 std::vector<WorkcellFamily> allWorkcellFamilies();
+// Every family's name, joined by `separator` (help texts, error messages).
+std::string workcellFamilyNames(const std::string& separator);
 
 struct WorkcellRules {
     FloorFrameRules frame;
