@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <octomap/OcTree.h>
@@ -225,6 +226,37 @@ TEST(WorkcellMap, TravelBlockingFootprintHoldsTallObstaclesOnly) {
     EXPECT_NEAR(static_cast<double>(cells.size()), 2 * 20, 4);  // 2 x 20 voxel columns
 }
 
+TEST(ToolCollision, TravelPlaneCornersOfOneWallByHand) {
+    Workcell w = emptyCell();
+    w.boxes.push_back({{2.0, 1.0, 0.0}, {2.1, 2.0, 1.5}, "wall"});  // voxels x in [2.0, 2.1], y in [1.0, 2.0]
+    const auto map = buildOccupancyMap(w);
+    EXPECT_TRUE(ToolCollisionChecker(map, w).travelPlaneCorners(1e-3).empty());  // no travel plane
+    const auto plane = ToolCollisionChecker(map, w, 0.01).withTravelPlane(w.travelHeight);
+    // Box tool: half width 0.05 + margin 0.01 -> the four corners of [1.94, 2.16] x [0.94, 2.06], pushed 1 mm.
+    auto corners = plane->travelPlaneCorners(1e-3);
+    ASSERT_EQ(corners.size(), 4u);
+    std::sort(corners.begin(), corners.end(), [](const Point3& a, const Point3& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    const double expected[4][2] = {{1.939, 0.939}, {1.939, 2.061}, {2.161, 0.939}, {2.161, 2.061}};
+    for (int k = 0; k < 4; ++k) {
+        EXPECT_NEAR(corners[k].x, expected[k][0], 1e-9);
+        EXPECT_NEAR(corners[k].y, expected[k][1], 1e-9);
+        EXPECT_NEAR(corners[k].z, w.travelHeight, 1e-12);
+        EXPECT_TRUE(plane->isFree(corners[k]));
+        // Just inside the corner, towards the wall, the tool collides: the corner is tight.
+        EXPECT_FALSE(plane->isFree({corners[k].x + (corners[k].x < 2.05 ? 0.002 : -0.002),
+                                    corners[k].y + (corners[k].y < 1.5 ? 0.002 : -0.002), w.travelHeight}));
+    }
+    // A cylinder tool adds the middle of each rounded corner: radius 0.06 at 45 degrees.
+    w.tool.kind = ToolShape::Kind::Cylinder;
+    w.tool.radius = 0.05;
+    const auto round = ToolCollisionChecker(map, w, 0.01).withTravelPlane(w.travelHeight)->travelPlaneCorners(1e-3);
+    ASSERT_EQ(round.size(), 8u);
+    int diagonal = 0;
+    for (const Point3& c : round)
+        diagonal += std::abs(std::abs(c.x - (c.x < 2.05 ? 2.0 : 2.1)) - (0.06 / std::sqrt(2.0) + 1e-3)) < 1e-9;
+    EXPECT_EQ(diagonal, 4);
+}
+
 TEST(ToolCollision, TravelPlaneAgreesWithFclEverywhere) {
     // Random tips at travel height on every shipped scene (the real map included), box and
     // cylinder tools, with and without margin: the grid answer must equal FCL's.
@@ -234,11 +266,9 @@ TEST(ToolCollision, TravelPlaneAgreesWithFclEverywhere) {
         for (int shape = 0; shape < 2; ++shape) {
             if (shape == 1) w.tool.kind = ToolShape::Kind::Cylinder, w.tool.radius = 0.07;
             const auto map = buildOccupancyMap(w);
-            for (double margin : {0.0, 0.0125}) {
+            for (double margin : {0.0, 0.0125, 0.0375}) {
                 const ToolCollisionChecker fcl(map, w, margin);
                 const auto plane = fcl.withTravelPlane(w.travelHeight);
-                const auto grownPlane = plane->grown(0.025);
-                const auto grownFcl = fcl.grown(0.025);
                 int collisions = 0;
                 for (int k = 0; k < 4000; ++k) {
                     const Point3 p{rng.uniformReal(w.workspaceMin.x - 0.1, w.workspaceMax.x + 0.1),
@@ -246,7 +276,6 @@ TEST(ToolCollision, TravelPlaneAgreesWithFclEverywhere) {
                     const bool expected = fcl.isFree(p);
                     collisions += !expected;
                     ASSERT_EQ(plane->isFree(p), expected) << name << " shape " << shape << " margin " << margin << " at " << p.x << "," << p.y;
-                    ASSERT_EQ(grownPlane->isFree(p), grownFcl->isFree(p)) << name << " grown at " << p.x << "," << p.y;
                 }
                 EXPECT_GT(collisions, 40) << name;  // the scenes do block the plane
                 // Off the plane it is FCL again.

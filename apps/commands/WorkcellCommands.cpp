@@ -159,6 +159,9 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
     costs->add_option("--rrt-after", c->planner.iterationsAfterSolution, "RRT* iterations after the first solution")
         ->capture_default_str();
     costs->add_option("--rrt-range", c->planner.range, "RRT* steering distance, m (0: 15 % of the diagonal)")->capture_default_str();
+    costs->add_option("--rrt-corner-bias", c->planner.cornerBias, "share of RRT* samples at the obstacles' convex corners")
+        ->check(CLI::Range(0.0, 0.95))
+        ->capture_default_str();
     costs->callback([c, &exitCode] {
         exitCode = runGuarded([&] {
             const Workcell w = readWorkcellFile(c->workcell);

@@ -15,10 +15,10 @@ namespace gantryplan {
 
 std::string RrtStarCostBuilder::settingsKey(const CostMapOptions& o) const {
     std::ostringstream os;
-    os << "rrtstar-v1 margin=" << o.toolMargin << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
+    os << "rrtstar-v2 margin=" << o.toolMargin << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
        << " attempts=" << o.planner.attempts << " bestof=" << o.planner.bestOf << " step=" << o.planner.checkStep << " bias=" << o.planner.goalBias
        << " range=" << o.planner.range << " naive=" << o.planner.naiveSeconds << " extra=" << o.planner.extraIfDisagree << "@"
-       << o.planner.disagreement;
+       << o.planner.disagreement << " corners=" << o.planner.cornerBias;
     return os.str();
 }
 

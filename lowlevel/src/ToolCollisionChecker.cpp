@@ -35,7 +35,7 @@ struct ToolCollisionChecker::Impl {
     std::unique_ptr<fcl::CollisionObject<double>> treeObject;
     double toolHeight;
     double margin = 0;
-    Workcell workcell;  // bounds and tool, for grown()
+    Workcell workcell;  // bounds and tool
     Point3 min, max;
 };
 
@@ -69,12 +69,6 @@ ToolCollisionChecker::~ToolCollisionChecker() = default;
 double ToolCollisionChecker::mapResolution() const { return impl_->map->getResolution(); }
 double ToolCollisionChecker::margin() const { return impl_->margin; }
 
-std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::grown(double extra) const {
-    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin + extra);
-    out->impl_->plane = impl_->plane;  // the columns do not depend on the margin
-    return out;
-}
-
 std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlane(double z) const {
     auto out = std::make_shared<ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin);
     auto plane = std::make_shared<TravelPlane>();
@@ -101,6 +95,34 @@ std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlan
                 plane->occupied[static_cast<size_t>((i - plane->i0) * plane->ny + (j - plane->j0))] = 1;
     }
     out->impl_->plane = plane;
+    return out;
+}
+
+std::vector<Point3> ToolCollisionChecker::travelPlaneCorners(double push) const {
+    std::vector<Point3> out;
+    if (!impl_->plane || !impl_->tree) return out;
+    const TravelPlane& p = *impl_->plane;
+    const ToolShape& tool = impl_->workcell.tool;
+    const bool box = tool.kind == ToolShape::Kind::Box;
+    const double ex = (box ? 0.5 * tool.sizeX : tool.radius) + impl_->margin;
+    const double ey = (box ? 0.5 * tool.sizeY : tool.radius) + impl_->margin;
+    for (long i = p.i0; i < p.i0 + p.nx; ++i)
+        for (long j = p.j0; j < p.j0 + p.ny; ++j) {
+            if (!p.at(i, j)) continue;
+            for (const int sx : {-1, 1})
+                for (const int sy : {-1, 1}) {
+                    // A corner where the occupied set continues sideways is on a straight edge, not convex.
+                    if (p.at(i + sx, j) || p.at(i, j + sy)) continue;
+                    const double cx = (i + (sx > 0 ? 1 : 0)) * p.res, cy = (j + (sy > 0 ? 1 : 0)) * p.res;
+                    std::vector<Point3> candidates{{cx + sx * (ex + push), cy + sy * (ey + push), p.z}};
+                    if (!box) {
+                        const double d = ex / std::sqrt(2.0) + push;
+                        candidates.push_back(Point3{cx + sx * d, cy + sy * d, p.z});
+                    }
+                    for (const Point3& c : candidates)
+                        if (isFree(c)) out.push_back(c);
+                }
+        }
     return out;
 }
 

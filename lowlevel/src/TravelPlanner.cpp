@@ -84,8 +84,9 @@ namespace {
 // Uniform sampling with goal bias from the project's own seeded generator.
 class SeededSampler : public ob::StateSampler {
 public:
-    SeededSampler(const ob::StateSpace* space, std::uint64_t seed, const double* goal, double goalBias)
-        : ob::StateSampler(space), rng_(seed), goalBias_(goalBias) {
+    SeededSampler(const ob::StateSpace* space, std::uint64_t seed, const double* goal, double goalBias,
+                  const std::vector<Point3>* corners, double cornerBias)
+        : ob::StateSampler(space), rng_(seed), goalBias_(goalBias), corners_(corners), cornerBias_(cornerBias) {
         goal_[0] = goal[0];
         goal_[1] = goal[1];
     }
@@ -95,6 +96,12 @@ public:
         if (rng_.uniform01() < goalBias_) {
             s->values[0] = goal_[0];
             s->values[1] = goal_[1];
+            return;
+        }
+        if (corners_ && !corners_->empty() && rng_.uniform01() < cornerBias_) {
+            const Point3& c = (*corners_)[static_cast<size_t>(rng_.uniformInt(0, static_cast<int>(corners_->size()) - 1))];
+            s->values[0] = c.x;
+            s->values[1] = c.y;
             return;
         }
         s->values[0] = rng_.uniformReal(b.low[0], b.high[0]);
@@ -114,13 +121,15 @@ private:
     Rng rng_;
     double goalBias_;
     double goal_[2];
+    const std::vector<Point3>* corners_;
+    double cornerBias_;
 };
 }  // namespace
 
 struct TravelPlanner::Impl {
-    std::shared_ptr<const ToolCollisionChecker> checker;      // fine checks: shortening, final path
-    std::shared_ptr<const ToolCollisionChecker> treeChecker;  // RRT*'s coarse edge checks
-    const ToolCollisionChecker* activeTree = nullptr;        // treeChecker, or checker near obstacles
+    std::shared_ptr<const ToolCollisionChecker> checker;  // the tree's edges, shortening, final path
+    std::vector<Point3> corners;                          // convex obstacle corners at travel height
+    const std::vector<Point3>* activeCorners = nullptr;   // what the sampler draws from (none: uniform only)
     double z = 0, step = 0, range = 0;
     std::shared_ptr<ob::RealVectorStateSpace> space;
     ob::SpaceInformationPtr si;
@@ -148,20 +157,22 @@ TravelPlanner::TravelPlanner(std::shared_ptr<const ToolCollisionChecker> checker
     bounds.setHigh(1, w.workspaceMax.y);
     impl_->space->setBounds(bounds);
     Impl* impl = impl_.get();
-    const double goalBias = settings.goalBias;
-    impl_->space->setStateSamplerAllocator([impl, goalBias](const ob::StateSpace* s) {
-        return std::make_shared<SeededSampler>(s, impl->seed, impl->goal, goalBias);
+    const double goalBias = settings.goalBias, cornerBias = settings.cornerBias;
+    impl_->space->setStateSamplerAllocator([impl, goalBias, cornerBias](const ob::StateSpace* s) {
+        return std::make_shared<SeededSampler>(s, impl->seed, impl->goal, goalBias, impl->activeCorners, cornerBias);
     });
     impl_->si = std::make_shared<ob::SpaceInformation>(impl_->space);
-    impl_->treeChecker = impl_->checker->grown(impl_->step);
+    // A millimetre outside: free for the tool, and a straight move between two corners along one
+    // obstacle edge stays clear of it.
+    if (settings.cornerBias > 0) impl_->corners = impl_->checker->travelPlaneCorners(1e-3);
     impl_->si->setStateValidityChecker([impl](const ob::State* state) {
         const auto* s = state->as<ob::RealVectorStateSpace::StateType>();
-        return impl->activeTree->isFree(Point3{s->values[0], s->values[1], impl->z});
+        return impl->checker->isFree(Point3{s->values[0], s->values[1], impl->z});
     });
-    // The tree's edges are checked at twice the fine step with the tool grown by that step more:
-    // every point of a tree edge is then free for the fine checker's tool, so a path RRT* returns
-    // always passes the fine checks, at the price of a slightly fatter tool inside RRT*.
-    impl_->si->setStateValidityCheckingResolution(2 * impl_->step / impl_->space->getMaximumExtent());
+    // The tree checks its edges with the fine checker at the fine step, so a passage the tool fits
+    // through is open to the tree too. (A tree tool grown by one more step, checked at twice the
+    // step, was cheaper but closed passages a few millimetres wider than the tool: 6 % worst pair.)
+    impl_->si->setStateValidityCheckingResolution(impl_->step / impl_->space->getMaximumExtent());
     impl_->si->setup();
 }
 
@@ -174,7 +185,7 @@ PlannedPath TravelPlanner::planNaive(const Point3& from, const Point3& to, std::
     impl_->seed = seed;
     impl_->goal[0] = to.x;
     impl_->goal[1] = to.y;
-    impl_->activeTree = impl_->checker.get();
+    impl_->activeCorners = nullptr;  // the naive baseline samples uniformly
     auto pdef = std::make_shared<ob::ProblemDefinition>(impl_->si);
     pdef->setStartAndGoalStates(start, goal, 1e-9);
     pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(impl_->si));
@@ -211,9 +222,7 @@ PlannedPath TravelPlanner::plan(const Point3& fromTip, const Point3& toTip, std:
     }
     impl_->goal[0] = to.x;
     impl_->goal[1] = to.y;
-    // An end closer to an obstacle than the grown tool allows: grow the tree's tool less.
-    impl_->activeTree = impl_->treeChecker->isFree(from) && impl_->treeChecker->isFree(to) ? impl_->treeChecker.get()
-                                                                                         : impl_->checker.get();
+    impl_->activeCorners = &impl_->corners;
     int successes = 0, wanted = settings_.bestOf;
     double worstFound = 0;
     for (int attempt = 0; attempt < settings_.attempts + wanted - 1 && successes < wanted; ++attempt) {

@@ -27,13 +27,18 @@ public:
     bool isPathFree(const std::vector<Point3>& path, double step) const;
     double mapResolution() const;
     double margin() const;
-    // The same map and tool with the margin grown by `extraMetres` (keeps a travel plane).
-    std::shared_ptr<const ToolCollisionChecker> grown(double extraMetres) const;
     // The same checker answering tips at height `z` from a precomputed plan-view grid of the voxel
     // columns that meet the tool body there (exact for the axis-aligned tool against voxel cubes,
     // about 100x faster than FCL); other heights still go to FCL. Planners use it; independent
     // re-validation uses the plain FCL checker (tests compare the two).
     std::shared_ptr<const ToolCollisionChecker> withTravelPlane(double z) const;
+
+    // With a travel plane: tip positions `push` metres outside every convex corner of the tool's
+    // configuration-space obstacles at that height (the voxel squares grown by the tool and the
+    // margin; for a cylinder tool also the middle of each rounded corner), kept when free. Shortest
+    // collision-free moves bend only at such corners, so they are the samples that find narrow
+    // passages. Empty without a travel plane.
+    std::vector<Point3> travelPlaneCorners(double push) const;
 
 private:
     struct Impl;

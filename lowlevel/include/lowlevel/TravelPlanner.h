@@ -21,6 +21,10 @@ struct PlannerSettings {
     double disagreement = 0.005;
     double checkStep = 0.0;         // m between collision checks; 0 = half the map resolution (<= 0.025)
     double goalBias = 0.05;
+    // Share of samples drawn at the convex corners of the tool's obstacles at travel height
+    // (ToolCollisionChecker::travelPlaneCorners): the points shortest moves bend at, including
+    // both mouths of passages barely wider than the tool, which uniform samples practically never hit.
+    double cornerBias = 0.5;
     double range = 0.0;             // RRT* steering distance, m; 0 = 15 % of the workspace diagonal
     // Naive baseline for benchmarks: > 0 runs plain RRT* for this many seconds per pair, without
     // the straight-segment test and without shortening (OMPL's path as it comes).
