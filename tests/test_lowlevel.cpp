@@ -133,6 +133,23 @@ TEST(CostMatrices, RrtStarAgreesWithOracleAndPathsRecheckFree) {
     EXPECT_LT(std::fabs(sum / pairs), 0.01);  // mean agreement within 1 %
 }
 
+TEST(CostMatrices, RrtStarThreadsAPassageMillimetresWiderThanTheTool) {
+    Workcell w = emptyCell();
+    w.tool.sizeX = w.tool.sizeY = 0.12;  // grown by the 1.25 cm margin: 0.145 m wide
+    // One wall across x = 2 with a 0.15 m gap at y 1.4..1.55 (5 mm of play) and open ends.
+    w.boxes.push_back({{1.95, 0.3, 0.0}, {2.05, 1.4, 1.5}, "south wall"});
+    w.boxes.push_back({{1.95, 1.55, 0.0}, {2.05, 2.7, 1.5}, "north wall"});
+    w.tasks = {{{1.0, 1.0, 0.2}, 5}, {{3.0, 2.0, 0.2}, 5}};
+    const PathCostMatrix oracle = OracleCostBuilder().build(w, {});
+    // Through the gap about 2.26 m, around either end of the wall more than 3.3 m.
+    ASSERT_LT(oracle.cost[1][2], 2.3);
+    const PathCostMatrix rrt = RrtStarCostBuilder().build(w, {});
+    // Within 1 % either way: sampled checks with the margin-grown tool may graze a corner by less
+    // than the margin, which the oracle's continuous geometry does not.
+    EXPECT_NEAR(rrt.cost[1][2], oracle.cost[1][2], 0.01 * oracle.cost[1][2]);
+    EXPECT_TRUE(checkerFor(w).isPathFree(rrt.paths[1][2], 0.002));  // the real tool, 2 mm re-check
+}
+
 TEST(CostMatrices, UnreachableTaskIsReportedByIdAndPosition) {
     Workcell w = emptyCell();
     // A closed ring of tall boxes around task 2 at (3.0, 1.5).
