@@ -183,3 +183,68 @@ TEST(Policy, ShortTrainingRunClearlyLowersGreedyCost) {
     const double after = greedyMean(trained);
     EXPECT_LT(after, 0.85 * before) << "before " << before << " after " << after;
 }
+
+TEST(Policy, DetoursAreZeroOnEuclideanMatricesAndAPathDetourFlipsAGreedyChoice) {
+    torch::manual_seed(21);
+    AttentionModel model(tinyConfig());
+    model->eval();
+    torch::NoGradGuard noGrad;
+    const Instance open = Instance::fromCoordinates(
+        "open", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}, {0.3, 0.8, 0}}, {3, 3, 3, 3, 3}, 30);
+    const PolicyBatch openBatch = makeBatch({&open});
+    EXPECT_LT(openBatch.detour.abs().max().item<float>(), 1e-6f);
+    const int first = static_cast<int>(rollout(model, model->encode(openBatch), openBatch, {}).actions[0][0].item<int64_t>());
+    ASSERT_GE(first, 1);
+
+    // Same geometry, but the straight move between storage and that task is blocked: its path
+    // cost is three scene extents longer. The bounded (tanh-clipped) logits cannot outweigh it.
+    auto rows = open.matrixRows();
+    rows[0][first] = rows[first][0] = rows[0][first] + 3.0;
+    const Instance blocked = Instance::fromMatrix("blocked", rows, {3, 3, 3, 3, 3}, 30, open.coordinates());
+    const PolicyBatch blockedBatch = makeBatch({&blocked});
+    EXPECT_NEAR(blockedBatch.detour[0][0][first].item<float>(), 3.0f, 1e-5f);
+    EXPECT_NEAR(blockedBatch.detour[0][first][0].item<float>(), 3.0f, 1e-5f);
+    const int detoured =
+        static_cast<int>(rollout(model, model->encode(blockedBatch), blockedBatch, {}).actions[0][0].item<int64_t>());
+    EXPECT_NE(detoured, first);
+
+    // A coordinate-only model (both biases off) cannot tell the two instances apart: the flip
+    // above comes from the matrix inputs.
+    PolicyConfig plain = tinyConfig();
+    plain.detourBias = false;
+    plain.matrixBias = false;
+    torch::manual_seed(21);
+    AttentionModel coordinatesOnly(plain);
+    coordinatesOnly->eval();
+    const auto a = rollout(coordinatesOnly, coordinatesOnly->encode(openBatch), openBatch, {}).actions[0][0];
+    const auto b = rollout(coordinatesOnly, coordinatesOnly->encode(blockedBatch), blockedBatch, {}).actions[0][0];
+    EXPECT_EQ(a.item<int64_t>(), b.item<int64_t>()) << "a coordinate-only model cannot see the matrix";
+}
+
+TEST(Policy, FineTuningStartsADetourModelFromAnOlderArchitectureWithIdenticalOpenOutputs) {
+    const auto dir = test::freshTempDir("finetune");
+    PolicyConfig old = tinyConfig();
+    old.detourBias = false;
+    torch::manual_seed(3);
+    AttentionModel oldModel(old);
+    oldModel->eval();
+    saveModel(oldModel, dir / "old.pt");
+    AttentionModel widened = loadModelForFineTuning(dir / "old.pt", tinyConfig());
+    widened->eval();
+    EXPECT_TRUE(widened->config().detourBias);
+    // On Euclidean matrices every detour is zero, so the widened model decodes exactly as the old one.
+    const auto instances = randomBatch(8, 6, 7, 12, 6);
+    const PolicyBatch batch = makeBatch(ptrs(instances));
+    torch::NoGradGuard noGrad;
+    const Rollout a = rollout(oldModel, oldModel->encode(batch), batch, {});
+    const Rollout b = rollout(widened, widened->encode(batch), batch, {});
+    EXPECT_TRUE(torch::allclose(a.cost, b.cost));
+    ASSERT_EQ(a.actions.size(), b.actions.size());
+    for (size_t s = 0; s < a.actions.size(); ++s) EXPECT_TRUE(torch::equal(a.actions[s], b.actions[s]));
+    // Other differences are still refused.
+    PolicyConfig wider = tinyConfig();
+    wider.feedForwardDim = 64;
+    EXPECT_THROW(loadModelForFineTuning(dir / "old.pt", wider), InputError);
+    // An old file loads as what it is: detour bias off.
+    EXPECT_FALSE(loadModel(dir / "old.pt")->config().detourBias);
+}

@@ -101,13 +101,16 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--train-seed", a->seed, "training seed (instances, sampling, initial weights)")->capture_default_str();
     cmd->add_flag("--resume", a->resume, "continue from PREFIX.ckpt if it exists");
     cmd->add_flag("--export", a->exportOnly, "only write PREFIX.pt from PREFIX.ckpt (e.g. while a run goes on)");
-    cmd->add_option("--init", a->init, "a fresh run starts from this policy file (fine-tuning; same architecture)")
+    cmd->add_option("--init", a->init, "a fresh run starts from this policy file (fine-tuning; same architecture, or one without the detour bias)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--embedding", a->config.embeddingDim, "embedding width")->capture_default_str();
     cmd->add_option("--heads", a->config.heads, "attention heads")->capture_default_str();
     cmd->add_option("--layers", a->config.encoderLayers, "encoder layers")->capture_default_str();
     cmd->add_option("--feed-forward", a->config.feedForwardDim, "feed-forward width")->capture_default_str();
     cmd->add_option("--matrix-bias", a->config.matrixBias, "cost-matrix bias in encoder and decoder (true/false)")
+        ->capture_default_str();
+    cmd->add_option("--detour-bias", a->config.detourBias,
+                    "bias on path cost minus straight-line distance in encoder and decoder (true/false)")
         ->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {

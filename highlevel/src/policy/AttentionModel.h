@@ -25,7 +25,7 @@ public:
     const PolicyConfig& config() const { return config_; }
 
 private:
-    torch::Tensor multiHeadAttention(const torch::Tensor& h, const torch::Tensor& dist, int layer);
+    torch::Tensor multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer);
 
     PolicyConfig config_;
     torch::nn::Linear initDepot{nullptr}, initTask{nullptr};
@@ -35,6 +35,10 @@ private:
     torch::nn::Linear projectNodeEmbeddings{nullptr}, projectFixedContext{nullptr}, projectStepContext{nullptr},
         projectNodeStep{nullptr}, projectOut{nullptr};
     torch::Tensor decoderDistanceWeight_;  // scalar
+    // Detour biases (config.detourBias), stored divided by their gains so that Adam, whose steps
+    // are about one learning rate in the stored unit, can move them as far as a detour needs.
+    torch::Tensor encoderDetourScale_;  // (layers, heads), starts at 0
+    torch::Tensor decoderDetourWeight_;  // scalar
 };
 TORCH_MODULE(AttentionModel);
 

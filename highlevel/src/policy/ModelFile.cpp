@@ -59,4 +59,22 @@ AttentionModel loadModel(const std::filesystem::path& path, const std::optional<
     return readModule(archive, path.string(), expected);
 }
 
+AttentionModel loadModelForFineTuning(const std::filesystem::path& path, const PolicyConfig& target) {
+    AttentionModel stored = loadModel(path);
+    if (stored->config() == target) return stored;
+    PolicyConfig widened = stored->config();
+    widened.detourBias = target.detourBias;
+    if (!(widened == target) || stored->config().detourBias)
+        throw InputError(path.string() + ": weights are for architecture " + stored->config().toJson() +
+                         ", cannot start " + target.toJson() + " from them");
+    AttentionModel model(target);
+    torch::NoGradGuard noGrad;
+    const auto from = stored->named_parameters(), fromBuffers = stored->named_buffers();
+    for (auto& p : model->named_parameters())
+        if (const torch::Tensor* source = from.find(p.key())) p.value().copy_(*source);
+    for (auto& b : model->named_buffers())
+        if (const torch::Tensor* source = fromBuffers.find(b.key())) b.value().copy_(*source);
+    return model;
+}
+
 }  // namespace gantryplan::policy

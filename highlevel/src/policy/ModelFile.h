@@ -15,6 +15,11 @@ void saveModel(AttentionModel& model, const std::filesystem::path& path);
 // `expected`) of another architecture.
 AttentionModel loadModel(const std::filesystem::path& path, const std::optional<PolicyConfig>& expected = std::nullopt);
 
+// The start of a fine-tuning run: the weights in `path` in a model of architecture `target`. The
+// stored architecture must equal `target` except that it may lack the detour bias; the added
+// parameters then keep their initial values (zero encoder scales: the stored model's encoder).
+AttentionModel loadModelForFineTuning(const std::filesystem::path& path, const PolicyConfig& target);
+
 // Module parameters to/from an archive (checkpoints reuse this).
 void writeModule(AttentionModel& model, torch::serialize::OutputArchive& archive);
 AttentionModel readModule(torch::serialize::InputArchive& archive, const std::string& file,

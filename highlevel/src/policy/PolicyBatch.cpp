@@ -9,14 +9,14 @@ PolicyBatch PolicyBatch::repeatEach(int times) const {
     if (times == 1) return *this;
     return PolicyBatch{coords.repeat_interleave(times, 0), demand.repeat_interleave(times, 0),
                        capacity.repeat_interleave(times, 0), dist.repeat_interleave(times, 0),
-                       scale.repeat_interleave(times, 0)};
+                       detour.repeat_interleave(times, 0), scale.repeat_interleave(times, 0)};
 }
 
 PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation) {
     if (instances.empty()) throw std::invalid_argument("policy: empty batch");
     const int B = static_cast<int>(instances.size()), N = instances[0]->numNodes();
     std::vector<float> coords(static_cast<size_t>(B) * N * 2), demand(static_cast<size_t>(B) * N), capacity(B),
-        dist(static_cast<size_t>(B) * N * N), scale(B);
+        dist(static_cast<size_t>(B) * N * N), detour(dist.size()), scale(B);
     for (int b = 0; b < B; ++b) {
         const Instance& inst = *instances[b];
         if (!inst.hasCoordinates())
@@ -36,15 +36,20 @@ PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augment
             coords[(static_cast<size_t>(b) * N + i) * 2] = static_cast<float>(x);
             coords[(static_cast<size_t>(b) * N + i) * 2 + 1] = static_cast<float>(y);
             demand[static_cast<size_t>(b) * N + i] = static_cast<float>(inst.demand(i));
-            for (int j = 0; j < N; ++j)
-                dist[(static_cast<size_t>(b) * N + i) * N + j] = static_cast<float>(inst.cost(i, j) / s);
+            for (int j = 0; j < N; ++j) {
+                const size_t at = (static_cast<size_t>(b) * N + i) * N + j;
+                const Point3& p = inst.coordinates()[i];
+                const Point3& q = inst.coordinates()[j];
+                dist[at] = static_cast<float>(inst.cost(i, j) / s);
+                detour[at] = static_cast<float>((inst.cost(i, j) - euclideanDistance(p, q, inst.dimensions())) / s);
+            }
         }
     }
     auto make = [](std::vector<float>& v, std::vector<int64_t> shape) {
         return torch::from_blob(v.data(), shape, torch::kFloat32).clone();
     };
     return PolicyBatch{make(coords, {B, N, 2}), make(demand, {B, N}), make(capacity, {B}), make(dist, {B, N, N}),
-                       make(scale, {B})};
+                       make(detour, {B, N, N}), make(scale, {B})};
 }
 
 }  // namespace gantryplan::policy

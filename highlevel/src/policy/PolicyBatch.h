@@ -2,7 +2,8 @@
 // Instances -> the tensors the attention model reads. Per instance the coordinates are moved to
 // the origin and divided by their largest extent (so the model is unit-free) and the cost matrix
 // is divided by the same scale; an augmentation index 0..7 applies one of the 8 symmetries of the
-// unit square to the coordinates only (the matrix is the scene's and does not change).
+// unit square to the coordinates only (the matrix is the scene's and does not change, nor do the
+// straight-line distances the detours are measured against).
 #include <torch/torch.h>
 
 #include <vector>
@@ -16,6 +17,7 @@ struct PolicyBatch {
     torch::Tensor demand;    // (B, N) nails, depot 0
     torch::Tensor capacity;  // (B) nails
     torch::Tensor dist;      // (B, N, N) matrix / scale
+    torch::Tensor detour;    // (B, N, N) dist minus the straight-line distance of the scaled coordinates
     torch::Tensor scale;     // (B) metres per unit
     int size() const { return static_cast<int>(coords.size(0)); }
     int nodes() const { return static_cast<int>(coords.size(1)); }

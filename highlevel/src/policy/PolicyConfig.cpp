@@ -9,6 +9,7 @@ std::string PolicyConfig::toJson() const {
     return nlohmann::json{{"embedding_dim", embeddingDim},     {"heads", heads},
                           {"encoder_layers", encoderLayers},   {"feed_forward_dim", feedForwardDim},
                           {"tanh_clip", tanhClip},             {"matrix_bias", matrixBias},
+                          {"detour_bias", detourBias},
                           {"model", "kool-attention-sdvrp-v1"}}
         .dump();
 }
@@ -24,6 +25,7 @@ PolicyConfig PolicyConfig::fromJson(const std::string& text) {
         c.feedForwardDim = j.at("feed_forward_dim");
         c.tanhClip = j.at("tanh_clip");
         c.matrixBias = j.at("matrix_bias");
+        c.detourBias = j.value("detour_bias", false);
         if (c.embeddingDim <= 0 || c.heads <= 0 || c.embeddingDim % c.heads != 0 || c.encoderLayers < 0 ||
             c.feedForwardDim <= 0)
             throw std::invalid_argument("inconsistent dimensions");

@@ -110,7 +110,7 @@ TrainSummary trainPolicy(const TrainOptions& o) {
         }
     }
     AttentionModel model = resuming                     ? readModule(archive, o.checkpoint.string(), o.config)
-                           : !o.initialModel.empty() ? loadModel(o.initialModel, o.config)
+                           : !o.initialModel.empty() ? loadModelForFineTuning(o.initialModel, o.config)
                                                      : AttentionModel(o.config);
     AttentionModel baseline{nullptr};
     if (o.baseline == BaselineKind::Rollout) baseline = AttentionModel(o.config);

@@ -15,6 +15,11 @@ struct PolicyConfig {
     // Cost-matrix awareness: a learnable per-head bias -beta * c_ij on encoder attention and a
     // learnable -alpha * c(current, j) on the decoder's logits (docs/policy.md).
     bool matrixBias = true;
+    // Detour awareness: the same two biases on the detour D_ij = c_ij - |x_i - x_j| (scaled), which
+    // is zero on Euclidean matrices, so an open workcell sees plain Kool + matrix bias while a
+    // blocked pair is pushed down hard enough to flip greedy choices (docs/policy.md). Files
+    // written before it existed load with it off.
+    bool detourBias = true;
 
     std::string toJson() const;
     static PolicyConfig fromJson(const std::string& text);  // throws std::invalid_argument
