@@ -15,7 +15,8 @@ namespace gantryplan::cli {
 namespace {
 // The training distributions: "paper" = §4.1 with the given Q; "broad" = Q uniform in 50..150 and
 // standard demands 2..20 nails, drawn per instance or per task at random (the paper's §5.1 idea).
-std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std::string& name, const FloorFrameRules& paper) {
+std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std::string& name, const FloorFrameRules& paper,
+                                                                      const std::vector<WorkcellFamily>& families) {
     if (name == "paper") {
         return [paper](std::uint64_t seed, int count) { return FloorFrameGenerator(paper).batch(seed, count); };
     }
@@ -36,16 +37,13 @@ std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std:
     }
     if (name == "cluttered") {
         // Path-cost matrices of random cluttered workcells around the paper's frames (exact
-        // oracle, ~1 ms each): every family but open, the hold-down arms twice as often since
-        // theirs are the long detours that change the best order.
-        return [paper](std::uint64_t seed, int count) {
+        // oracle, ~1 ms each), the families drawn uniformly from the list (repeats weigh more).
+        if (families.empty()) throw InputError("--families: at least one workcell family");
+        return [paper, families](std::uint64_t seed, int count) {
             WorkcellRules rules;
             rules.frame = paper;
             const WorkcellGenerator generator(rules);
             const OracleCostBuilder oracle;
-            const std::vector<WorkcellFamily> families = {WorkcellFamily::Columns, WorkcellFamily::Stacks,
-                                                          WorkcellFamily::Clamps,  WorkcellFamily::Mixed,
-                                                          WorkcellFamily::Beams,   WorkcellFamily::Beams};
             std::vector<Instance> out;
             Rng rng(seed, 0xC);
             CostMapOptions options;
@@ -71,6 +69,8 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     struct Args {
         GeneratorOptions generator;
         std::string distribution = "paper", out = "models/paper-q100", baseline = "pomo", reference = "ls", init;
+        // Every family but open; the hold-down arms twice: theirs are the long detours that change the best order.
+        std::string families = "columns,stacks,clamps,mixed,beams,beams";
         long long steps = 1000;
         int batch = 64, validation = 200, evalEvery = 50, threads = 1;
         double lr = 1e-4, minutes = 1e9, checkpointMinutes = 5;
@@ -84,6 +84,8 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--distribution", a->distribution,
                     "paper (the §4.1 rules, --capacity) | broad (Q 50..150, demands 2..20) | cluttered (oracle "
                     "path costs of random cluttered workcells)")
+        ->capture_default_str();
+    cmd->add_option("--families", a->families, "cluttered: comma-separated workcell families to draw from (repeats weigh more)")
         ->capture_default_str();
     cmd->add_option("--out", a->out, "prefix: PREFIX.pt (model), PREFIX.ckpt (checkpoint), PREFIX.log.csv")->capture_default_str();
     cmd->add_option("--baseline", a->baseline, "pomo (shared multi-start) | rollout (Kool's greedy rollout + t-test)")
@@ -124,7 +126,9 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             if (a->baseline != "pomo" && a->baseline != "rollout") throw InputError("--baseline must be pomo or rollout");
             TrainOptions o;
             o.config = a->config;
-            o.generate = distribution(a->distribution, a->generator.rules());
+            std::vector<WorkcellFamily> families;
+            for (const auto& f : splitCommaList(a->families)) families.push_back(parseWorkcellFamily(f));
+            o.generate = distribution(a->distribution, a->generator.rules(), families);
             o.baseline = a->baseline == "pomo" ? BaselineKind::Pomo : BaselineKind::Rollout;
             o.batchSize = a->batch;
             o.learningRate = a->lr;
