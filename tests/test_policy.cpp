@@ -33,6 +33,12 @@ std::vector<Instance> randomBatch(std::uint64_t seed, int count, int tasks, int 
     return out;
 }
 
+// Both rollouts took the same action at every step.
+void expectSameActions(const Rollout& a, const Rollout& b) {
+    ASSERT_EQ(a.actions.size(), b.actions.size());
+    for (size_t s = 0; s < a.actions.size(); ++s) EXPECT_TRUE(torch::equal(a.actions[s], b.actions[s]));
+}
+
 std::vector<const Instance*> ptrs(const std::vector<Instance>& v) {
     std::vector<const Instance*> p;
     for (const auto& i : v) p.push_back(&i);
@@ -115,8 +121,7 @@ TEST(Policy, SaveLoadGivesIdenticalOutputsAndOtherArchitecturesAreRefused) {
     const Rollout a = rollout(model, model->encode(batch), batch, {});
     const Rollout b = rollout(loaded, loaded->encode(batch), batch, {});
     EXPECT_TRUE(torch::equal(a.cost, b.cost));
-    ASSERT_EQ(a.actions.size(), b.actions.size());
-    for (size_t s = 0; s < a.actions.size(); ++s) EXPECT_TRUE(torch::equal(a.actions[s], b.actions[s]));
+    ASSERT_NO_FATAL_FAILURE(expectSameActions(a, b));
 
     PolicyConfig other = tinyConfig();
     other.embeddingDim = 32;
@@ -239,8 +244,7 @@ TEST(Policy, FineTuningStartsADetourModelFromAnOlderArchitectureWithIdenticalOpe
     const Rollout a = rollout(oldModel, oldModel->encode(batch), batch, {});
     const Rollout b = rollout(widened, widened->encode(batch), batch, {});
     EXPECT_TRUE(torch::allclose(a.cost, b.cost));
-    ASSERT_EQ(a.actions.size(), b.actions.size());
-    for (size_t s = 0; s < a.actions.size(); ++s) EXPECT_TRUE(torch::equal(a.actions[s], b.actions[s]));
+    ASSERT_NO_FATAL_FAILURE(expectSameActions(a, b));
     // Other differences are still refused.
     PolicyConfig wider = tinyConfig();
     wider.feedForwardDim = 64;

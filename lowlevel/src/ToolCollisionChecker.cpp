@@ -35,6 +35,7 @@ struct ToolCollisionChecker::Impl {
     std::unique_ptr<fcl::CollisionObject<double>> treeObject;
     double toolHeight;
     double margin = 0;
+    double reachX = 0, reachY = 0;  // tool half extents plus the margin, the plane tests' reach
     Workcell workcell;  // bounds and tool
     Point3 min, max;
 };
@@ -43,6 +44,8 @@ ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree
     : impl_(std::make_unique<Impl>()) {
     if (margin < 0) throw std::invalid_argument("collision margin must be >= 0");
     impl_->margin = margin;
+    impl_->reachX = w.tool.halfExtentX() + margin;
+    impl_->reachY = w.tool.halfExtentY() + margin;
     impl_->workcell = w;
     impl_->map = std::move(map);
     impl_->min = w.workspaceMin;
@@ -102,10 +105,8 @@ std::vector<Point3> ToolCollisionChecker::travelPlaneCorners(double push) const 
     std::vector<Point3> out;
     if (!impl_->plane || !impl_->tree) return out;
     const TravelPlane& p = *impl_->plane;
-    const ToolShape& tool = impl_->workcell.tool;
-    const bool box = tool.kind == ToolShape::Kind::Box;
-    const double ex = (box ? 0.5 * tool.sizeX : tool.radius) + impl_->margin;
-    const double ey = (box ? 0.5 * tool.sizeY : tool.radius) + impl_->margin;
+    const bool box = impl_->workcell.tool.kind == ToolShape::Kind::Box;
+    const double ex = impl_->reachX, ey = impl_->reachY;
     for (long i = p.i0; i < p.i0 + p.nx; ++i)
         for (long j = p.j0; j < p.j0 + p.ny; ++j) {
             if (!p.at(i, j)) continue;
@@ -137,10 +138,8 @@ bool ToolCollisionChecker::isFree(const Point3& tip) const {
         // The tool (axis-aligned box, or cylinder) against the voxel squares of its columns:
         // positive-area overlap, as FCL's box/cylinder-versus-voxel test.
         const TravelPlane& p = *impl_->plane;
-        const ToolShape& tool = impl_->workcell.tool;
-        const bool box = tool.kind == ToolShape::Kind::Box;
-        const double ex = (box ? 0.5 * tool.sizeX : tool.radius) + impl_->margin;
-        const double ey = (box ? 0.5 * tool.sizeY : tool.radius) + impl_->margin;
+        const bool box = impl_->workcell.tool.kind == ToolShape::Kind::Box;
+        const double ex = impl_->reachX, ey = impl_->reachY;
         const long ia = static_cast<long>(std::floor((tip.x - ex) / p.res)), ib = static_cast<long>(std::floor((tip.x + ex) / p.res));
         const long ja = static_cast<long>(std::floor((tip.y - ey) / p.res)), jb = static_cast<long>(std::floor((tip.y + ey) / p.res));
         for (long i = ia; i <= ib; ++i)
