@@ -18,9 +18,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-# Where tests and benchmarks find the read-only shared data (benchmarks, paper).
-set(GANTRYPLAN_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Path to the project's shared/ data folder")
-
 add_subdirectory(highlevel)
 add_subdirectory(lowlevel)
 add_subdirectory(costmap)

@@ -17,7 +17,7 @@ add_executable(gantryplan_tests
 )
 target_include_directories(gantryplan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gantryplan_tests PRIVATE gantryplan_highlevel gantryplan_environments GTest::gtest GTest::gtest_main)
-target_compile_definitions(gantryplan_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}")
+target_compile_definitions(gantryplan_tests PRIVATE GANTRYPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(gantryplan_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gantryplan_cli_tests test_cli.cpp)
@@ -33,13 +33,13 @@ add_executable(gantryplan_policy_tests TestHelpers.cpp test_policy.cpp)
 target_include_directories(gantryplan_policy_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/highlevel/src/policy)
 target_link_libraries(gantryplan_policy_tests PRIVATE gantryplan_policy ${TORCH_LIBRARIES} GTest::gtest GTest::gtest_main)
 target_compile_options(gantryplan_policy_tests PRIVATE -Wno-unused-parameter)
-target_compile_definitions(gantryplan_policy_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}")
+target_compile_definitions(gantryplan_policy_tests PRIVATE GANTRYPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(gantryplan_policy_tests DISCOVERY_TIMEOUT 120)
 
 # Low level (FCL, OMPL, OctoMap) and cost matrices.
 add_executable(gantryplan_lowlevel_tests TestHelpers.cpp test_lowlevel.cpp test_trajectory.cpp)
 target_include_directories(gantryplan_lowlevel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gantryplan_lowlevel_tests PRIVATE gantryplan_costmap GTest::gtest GTest::gtest_main)
-target_compile_definitions(gantryplan_lowlevel_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}"
+target_compile_definitions(gantryplan_lowlevel_tests PRIVATE GANTRYPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                            GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(gantryplan_lowlevel_tests DISCOVERY_TIMEOUT 60)

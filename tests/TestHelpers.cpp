@@ -7,7 +7,7 @@
 
 namespace gantryplan::test {
 
-std::filesystem::path sharedDir() { return std::filesystem::path(GANTRYPLAN_SHARED_DIR); }
+std::filesystem::path testDataDir() { return std::filesystem::path(GANTRYPLAN_TEST_DATA_DIR); }
 
 std::filesystem::path freshTempDir(const std::string& tag) {
     static std::atomic<int> counter{0};

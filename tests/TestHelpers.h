@@ -9,7 +9,8 @@
 
 namespace gantryplan::test {
 
-std::filesystem::path sharedDir();
+// tests/data of the source tree: the public benchmark files (with their licences) the tests read.
+std::filesystem::path testDataDir();
 // A fresh empty folder under the system temp dir, unique per call.
 std::filesystem::path freshTempDir(const std::string& tag);
 

@@ -23,7 +23,7 @@ std::vector<fs::path> filesWithExtension(const fs::path& dir, const std::string&
 }  // namespace
 
 TEST(BenchmarkReaders, EveryDimacsFileParsesWithFileTotals) {
-    const auto files = filesWithExtension(test::sharedDir() / "benchmarks" / "sdvrp", ".sd");
+    const auto files = filesWithExtension(test::testDataDir() / "benchmarks" / "sdvrp", ".sd");
     ASSERT_EQ(files.size(), 25u);
     for (const auto& file : files) {
         SCOPED_TRACE(file.string());
@@ -49,7 +49,7 @@ TEST(BenchmarkReaders, EveryDimacsFileParsesWithFileTotals) {
 }
 
 TEST(BenchmarkReaders, EveryCvrpFileMatchesOptimaTable) {
-    const fs::path dir = test::sharedDir() / "benchmarks" / "cvrp";
+    const fs::path dir = test::testDataDir() / "benchmarks" / "cvrp";
     const auto rows = test::readCsvByFirstColumn(dir / "optima.csv");
     const auto files = filesWithExtension(dir, ".vrp");
     ASSERT_EQ(files.size(), rows.size());

@@ -15,7 +15,7 @@ using namespace gantryplan;
 // A CVRP solution is a feasible SDVRP solution, so the local search must reach the proven CVRP
 // optimum (optima.csv, the expected reference) or better.
 TEST(LocalSearch, ReachesCvrpOptimumOrBetterOnSmallAugeratFiles) {
-    const auto dir = test::sharedDir() / "benchmarks" / "cvrp";
+    const auto dir = test::testDataDir() / "benchmarks" / "cvrp";
     std::map<std::string, double> optimum;
     for (const auto& [name, row] : test::readCsvByFirstColumn(dir / "optima.csv")) optimum[name] = std::stod(row[6]);
     int checked = 0;

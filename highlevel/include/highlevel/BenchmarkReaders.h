@@ -1,5 +1,5 @@
 #pragma once
-// Readers for public benchmark files (see ../shared/benchmarks/README.md). Both produce instances
+// Readers for public benchmark files (see tests/data/benchmarks/README.md). Both produce instances
 // with rounded Euclidean costs: round-half-away-from-zero of the 2D distance.
 #include <filesystem>
 
