@@ -1,16 +1,26 @@
 #include "CliSupport.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <iostream>
+#include <new>
 #include <sstream>
 
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/InputError.h"
-#include "highlevel/Validator.h"
-#include "highlevel/policy/PolicySolver.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/Solvers.h"
 
 namespace gantryplan::cli {
+
+int exitCodeFor(ErrorCategory category) {
+    switch (category) {
+        case ErrorCategory::Input: return kExitInput;
+        case ErrorCategory::Infeasible: return kExitInfeasible;
+        case ErrorCategory::Io: return kExitIo;
+        case ErrorCategory::Internal: return kExitInternal;
+    }
+    return kExitInternal;
+}
 
 void GeneratorOptions::addTo(CLI::App& command) {
     command.add_option("--seed", seed, "batch seed (instance k uses the stream (seed, k))")->capture_default_str();
@@ -43,12 +53,34 @@ void printProgress(const std::string& what, int done, int total) {
     if (done == total) std::cerr << "\n";
 }
 
-std::vector<std::string> splitCommaList(const std::string& text) {
+std::function<void(int, int)> progressPrinter(const std::string& what) {
+    return [what](int done, int total) { printProgress(what, done, total); };
+}
+
+void printWarning(const std::string& line) { std::cerr << "gantryplan: warning: " << line << "\n"; }
+
+std::vector<std::string> splitCommaList(const std::string& text, const std::string& option) {
     std::vector<std::string> out;
     std::stringstream ss(text);
     std::string item;
-    while (std::getline(ss, item, ','))
-        if (!item.empty()) out.push_back(item);
+    while (std::getline(ss, item, ',')) {
+        if (item.empty()) throw InputError(option + ": empty item in '" + text + "'");
+        out.push_back(item);
+    }
+    return out;
+}
+
+std::vector<int> parseIntList(const std::string& text, const std::string& option) {
+    std::vector<int> out;
+    for (const std::string& item : splitCommaList(text, option)) {
+        errno = 0;
+        char* end = nullptr;
+        const long value = std::strtol(item.c_str(), &end, 10);
+        if (end != item.c_str() + item.size()) throw InputError(option + ": '" + item + "' is not an integer");
+        if (errno == ERANGE || value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+            throw InputError(option + ": '" + item + "' is out of range");
+        out.push_back(static_cast<int>(value));
+    }
     return out;
 }
 
@@ -67,60 +99,57 @@ std::vector<std::filesystem::path> instanceFiles(const std::filesystem::path& pa
     return files;
 }
 
-SolveResult solveValidated(const Solver& solver, const Instance& instance, const SolveOptions& options) {
-    SolveResult result = solver.solve(instance, options);
-    if (result.stats.status == SolveStatus::NoSolution) return result;
-    const ValidationReport report = validateSolution(instance, result.solution);
-    if (!report.valid())
-        throw InvalidSolutionError("solver '" + solver.name() + "' returned an invalid solution for '" +
-                                   instance.name() + "': " + report.summary());
-    result.cost = solutionCost(instance, result.solution);
-    return result;
-}
-
-SolverRegistry solverRegistryWithPolicy(const std::filesystem::path& modelFile) {
-    SolverRegistry r;
-    registerBuiltinSolvers(r);
-    registerPolicySolvers(r, modelFile);
-    return r;
-}
-
 const SolverRegistry& solverRegistry() {
-    static const SolverRegistry registry = solverRegistryWithPolicy(defaultPolicyFile());
+    static const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
     return registry;
-}
-
-std::filesystem::path defaultPolicyFile() {
-    if (const char* env = std::getenv("GANTRYPLAN_POLICY")) return env;
-    return std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "paper-q100.pt";
-}
-
-std::filesystem::path defaultPathAwarePolicyFile() {
-    if (std::getenv("GANTRYPLAN_POLICY")) return defaultPolicyFile();
-    const auto pathAware = std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "path-aware.pt";
-    return std::filesystem::exists(pathAware) ? pathAware : defaultPolicyFile();
-}
-
-std::filesystem::path defaultScenarioFile() {
-    return std::filesystem::path(GANTRYPLAN_SCENARIO_DIR) / "beams-s123-000.json";
 }
 
 int runGuarded(const std::function<int()>& body) {
     try {
         return body();
-    } catch (const InputError& e) {
-        std::cerr << "gantryplan: error: " << e.what() << "\n";
-        return kExitBadInput;
-    } catch (const std::invalid_argument& e) {
-        std::cerr << "gantryplan: error: " << e.what() << "\n";
-        return kExitBadInput;
-    } catch (const InvalidSolutionError& e) {
-        std::cerr << "gantryplan: error: " << e.what() << "\n";
-        return kExitInvalidSolution;
+    } catch (const Error& e) {
+        std::cerr << "gantryplan: " << (e.category() == ErrorCategory::Internal ? "internal error: " : "error: ") << e.what()
+                  << "\n";
+        return exitCodeFor(e.category());
+    } catch (const std::bad_alloc&) {
+        std::cerr << "gantryplan: error: out of memory\n";
+        return kExitInternal;
     } catch (const std::exception& e) {
         std::cerr << "gantryplan: internal error: " << e.what() << "\n";
         return kExitInternal;
     }
+}
+
+int runCommandLine(CLI::App& app, int argc, char** argv, const int& commandExitCode) {
+    if (argc > 1 && argv[1][0] != '-') {
+        const std::string word = argv[1];
+        std::string known;
+        bool found = false;
+        for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+            known += (known.empty() ? "" : ", ") + sub->get_name();
+            found = found || sub->get_name() == word;
+        }
+        if (!found) {
+            std::cerr << "gantryplan: error: unknown command '" << word << "' (commands: " << known << ")\n";
+            return kExitInput;
+        }
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // One line, naming the option or argument CLI11 complains about.
+        std::string message = e.what();
+        std::replace(message.begin(), message.end(), '\n', ' ');
+        std::cerr << "gantryplan: error: " << message << " (see --help)\n";
+        return kExitInput;
+    }
+    return commandExitCode;
 }
 
 }  // namespace gantryplan::cli

@@ -1,22 +1,25 @@
 #pragma once
-// Pieces every gantryplan sub-command shares: generator options, instance discovery, solving
-// with validation, and the one error convention (one line on stderr, non-zero exit).
+// Pieces every gantryplan sub-command shares: option groups, option-value parsing that names the
+// option, instance discovery, progress lines, and the one error convention (one line on stderr,
+// the exit code of the error's category).
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "core/Error.h"
 #include "environments/FloorFrameGenerator.h"
-#include "highlevel/Instance.h"
-#include "highlevel/Solver.h"
 #include "highlevel/SolverRegistry.h"
 
 namespace gantryplan::cli {
 
-// Exit codes: 0 ok, 1 usage (CLI11), 2 bad input, 3 a solver produced an invalid solution, 4 internal error.
-inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitInvalidSolution = 3;
+// Exit codes, one per error category (README "Exit codes"); usage errors count as input.
+inline constexpr int kExitInput = 2;
+inline constexpr int kExitInfeasible = 3;
 inline constexpr int kExitInternal = 4;
+inline constexpr int kExitIo = 5;
+int exitCodeFor(ErrorCategory category);
 
 struct GeneratorOptions {
     std::uint64_t seed = 123;
@@ -27,31 +30,31 @@ struct GeneratorOptions {
     int demandMin = 5, demandMax = 11;
 
     void addTo(CLI::App& command);
-    FloorFrameRules rules() const;  // throws std::invalid_argument on a bad option value
+    FloorFrameRules rules() const;  // InputError on a bad option value
 };
 
 // One progress line on stderr, rewritten in place: "what [#####.....] done/total".
 void printProgress(const std::string& what, int done, int total);
+std::function<void(int, int)> progressPrinter(const std::string& what);
+// "warning: ..." on stderr.
+void printWarning(const std::string& line);
 
-// "a,b,,c" -> {"a", "b", "c"}.
-std::vector<std::string> splitCommaList(const std::string& text);
+// The items of a comma-separated option value, e.g. --solvers exact,ls. An empty item is an
+// InputError naming the option.
+std::vector<std::string> splitCommaList(const std::string& text, const std::string& option);
+// The same, each item an integer (InputError naming the option and the item otherwise).
+std::vector<int> parseIntList(const std::string& text, const std::string& option);
 
 // Instance files under `path`: the file itself, or every .json/.sd/.vrp in the folder, sorted.
 std::vector<std::filesystem::path> instanceFiles(const std::filesystem::path& path);
 
-// Solves and checks the result with the independent validator; an invalid solution throws
-// InvalidSolutionError with the validator's summary.
-struct InvalidSolutionError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-SolveResult solveValidated(const Solver& solver, const Instance& instance, const SolveOptions& options);
-
+// The CLI's registry: the built-in solvers plus the policy solvers on the default policy file.
 const SolverRegistry& solverRegistry();
-// The built-in solvers plus the policy solvers reading `modelFile`.
-SolverRegistry solverRegistryWithPolicy(const std::filesystem::path& modelFile);
 
 // Runs a command body, turning exceptions into the documented message + exit code.
 int runGuarded(const std::function<int()>& body);
+// Parses and runs the command line; returns the process's exit code (usage errors: one line, 2).
+int runCommandLine(CLI::App& app, int argc, char** argv, const int& commandExitCode);
 
 void addGenerateCommand(CLI::App& app, int& exitCode);
 void addSolveCommand(CLI::App& app, int& exitCode);
@@ -62,13 +65,5 @@ void addWorkcellCommands(CLI::App& app, int& exitCode);
 void addBenchCostsCommand(CLI::App& bench, int& exitCode);
 void addBenchClutteredCommand(CLI::App& bench, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);
-
-// The policy model the `policy*` solvers read: $GANTRYPLAN_POLICY, else models/paper-q100.pt of the source tree.
-std::filesystem::path defaultPolicyFile();
-// The policy for path-cost matrices: $GANTRYPLAN_POLICY, else models/path-aware.pt when shipped,
-// else the paper model.
-std::filesystem::path defaultPathAwarePolicyFile();
-// The main job's default workcell (a shipped cluttered scenario).
-std::filesystem::path defaultScenarioFile();
 
 }  // namespace gantryplan::cli

@@ -15,6 +15,5 @@ int main(int argc, char** argv) {
     gantryplan::cli::addTrainCommand(app, exitCode);
     gantryplan::cli::addWorkcellCommands(app, exitCode);
     gantryplan::cli::addCompareCommand(app, exitCode);
-    CLI11_PARSE(app, argc, argv);
-    return exitCode;
+    return gantryplan::cli::runCommandLine(app, argc, argv, exitCode);
 }

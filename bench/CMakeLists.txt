@@ -1,5 +1,4 @@
 # Google Benchmark timings of the solvers on the paper's first seed-123 instance.
 find_package(benchmark REQUIRED)
 add_executable(gantryplan_benchmarks solvers_benchmark.cpp)
-target_link_libraries(gantryplan_benchmarks PRIVATE gantryplan_policy gantryplan_environments benchmark::benchmark)
-target_compile_definitions(gantryplan_benchmarks PRIVATE GANTRYPLAN_MODEL_DIR="${CMAKE_SOURCE_DIR}/models")
+target_link_libraries(gantryplan_benchmarks PRIVATE gantryplan_pipeline benchmark::benchmark)

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "environments/FloorFrameGenerator.h"
-#include "highlevel/SolverRegistry.h"
-#include "highlevel/policy/PolicySolver.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/Solvers.h"
 
 using namespace gantryplan;
 
@@ -17,16 +17,9 @@ const Instance& paperInstance() {
     return inst;
 }
 
-std::filesystem::path policyFile() {
-    if (const char* env = std::getenv("GANTRYPLAN_POLICY")) return env;
-    return std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "paper-q100.pt";
-}
-
 void runSolver(benchmark::State& state, const std::string& name) {
-    SolverRegistry registry;
-    registerBuiltinSolvers(registry);
-    registerPolicySolvers(registry, policyFile());
-    if (name.rfind("policy", 0) == 0 && !std::filesystem::exists(policyFile())) {
+    const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
+    if (registry.traits(name).readsPolicyModel && !std::filesystem::exists(defaultPolicyFile())) {
         state.SkipWithError("no policy model file (set GANTRYPLAN_POLICY)");
         return;
     }

@@ -5,7 +5,11 @@ add_library(gantryplan_costmap
   src/EuclideanCostBuilder.cpp
   src/OracleCostBuilder.cpp
   src/PathCostMatrix.cpp
+  src/RandomTasks.cpp
   src/RrtStarCostBuilder.cpp
 )
-target_include_directories(gantryplan_costmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gantryplan_costmap PUBLIC gantryplan_lowlevel gantryplan_model)
+target_include_directories(gantryplan_costmap PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+find_package(octomap REQUIRED)
+target_include_directories(gantryplan_costmap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gantryplan_costmap PUBLIC gantryplan_lowlevel gantryplan_model PRIVATE ${OCTOMAP_LIBRARIES})

@@ -6,6 +6,7 @@ add_library(gantryplan_environments
   src/WorkcellGenerator.cpp
   src/WorkcellMap.cpp
 )
-target_include_directories(gantryplan_environments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(gantryplan_environments SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(gantryplan_environments PUBLIC gantryplan_model ${OCTOMAP_LIBRARIES})
+target_include_directories(gantryplan_environments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+target_include_directories(gantryplan_environments SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gantryplan_environments PUBLIC gantryplan_model PRIVATE ${OCTOMAP_LIBRARIES})

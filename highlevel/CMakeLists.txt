@@ -3,20 +3,18 @@
 #   everything else in the project may depend on it.
 # gantryplan_highlevel: the solvers; only apps and tests depend on it.
 add_library(gantryplan_model
-  src/AtomicFile.cpp
   src/BenchmarkReaders.cpp
   src/CostEvaluator.cpp
   src/Instance.cpp
   src/InstanceJson.cpp
-  src/JsonView.cpp
-  src/Random.cpp
   src/Solution.cpp
   src/SolutionJson.cpp
   src/Solver.cpp
   src/Validator.cpp
 )
-target_include_directories(gantryplan_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gantryplan_model PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(gantryplan_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+target_link_libraries(gantryplan_model PUBLIC gantryplan_core)
 
 pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 add_library(gantryplan_highlevel
@@ -45,5 +43,5 @@ add_library(gantryplan_policy
   src/policy/Trainer.cpp
 )
 target_include_directories(gantryplan_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/policy)
-target_link_libraries(gantryplan_policy PUBLIC gantryplan_highlevel PRIVATE ${TORCH_LIBRARIES})
+target_link_libraries(gantryplan_policy PUBLIC gantryplan_highlevel PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
 target_compile_options(gantryplan_policy PRIVATE -Wno-unused-parameter)

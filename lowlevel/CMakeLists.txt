@@ -6,13 +6,16 @@ find_package(octomap REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(gantryplan_lowlevel
   src/ToolCollisionChecker.cpp
+  src/TravelPlane.cpp
   src/TravelPlanner.cpp
+  src/NaiveTravelPlanner.cpp
   src/AxisLimits.cpp
   src/Trajectory.cpp
   src/TrajectoryStitcher.cpp
   src/TrajectoryValidator.cpp
   src/TrajectoryExport.cpp
 )
-target_include_directories(gantryplan_lowlevel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(gantryplan_lowlevel SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(gantryplan_lowlevel PUBLIC gantryplan_environments PRIVATE ${OMPL_LIBRARIES} fcl Eigen3::Eigen)
+target_include_directories(gantryplan_lowlevel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+target_include_directories(gantryplan_lowlevel SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gantryplan_lowlevel PUBLIC gantryplan_environments PRIVATE ${OMPL_LIBRARIES} fcl Eigen3::Eigen ${OCTOMAP_LIBRARIES})

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "highlevel/Instance.h"
-#include "highlevel/Random.h"
+#include "core/Random.h"
 
 namespace gantryplan::test {
 

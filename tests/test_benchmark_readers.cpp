@@ -6,7 +6,7 @@
 
 #include "TestHelpers.h"
 #include "highlevel/BenchmarkReaders.h"
-#include "highlevel/InputError.h"
+#include "core/Error.h"
 #include "highlevel/InstanceJson.h"
 
 using namespace gantryplan;

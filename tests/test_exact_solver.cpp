@@ -3,6 +3,7 @@
 #include <map>
 #include <queue>
 
+#include "core/Error.h"
 #include "TestHelpers.h"
 #include "environments/FloorFrameGenerator.h"
 #include "highlevel/CostEvaluator.h"
@@ -123,5 +124,5 @@ TEST(ExactSolver, FirstPaperInstanceIsProvenAndWarmStartIsAccepted) {
 TEST(ExactSolver, RefusesTooManyTasks) {
     Rng rng(1);
     const Instance inst = test::randomInstance(rng, 21, 10, 5);
-    EXPECT_THROW(ExactSolver().solve(inst, {}), std::invalid_argument);
+    EXPECT_THROW(ExactSolver().solve(inst, {}), InputError);
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/Error.h"
 #include "environments/FloorFrameGenerator.h"
 #include "highlevel/InstanceJson.h"
 
@@ -130,9 +131,9 @@ TEST(FloorFrameGenerator, CapacityOptionAndBadRules) {
     rules.capacityNails = 60;
     EXPECT_EQ(FloorFrameGenerator(rules).instance(1, 0).capacity(), 60);
     rules.capacityNails = 0;
-    EXPECT_THROW(FloorFrameGenerator{rules}, std::invalid_argument);
+    EXPECT_THROW(FloorFrameGenerator{rules}, InputError);
     FloorFrameRules wide;
     wide.spacingMax = 0.9;  // 8 x 0.9 m no longer fits the 4 m workspace
-    EXPECT_THROW(FloorFrameGenerator{wide}, std::invalid_argument);
-    EXPECT_THROW(parseStoragePlacement("middle"), std::invalid_argument);
+    EXPECT_THROW(FloorFrameGenerator{wide}, InputError);
+    EXPECT_THROW(parseStoragePlacement("middle"), InputError);
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/Error.h"
 #include "highlevel/Instance.h"
 
 using namespace gantryplan;
@@ -14,7 +15,7 @@ void expectRejected(const std::function<void()>& build, const std::string& fragm
     try {
         build();
         FAIL() << "expected rejection mentioning '" << fragment << "'";
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
 }

@@ -4,7 +4,7 @@
 
 #include "TestHelpers.h"
 #include "environments/FloorFrameGenerator.h"
-#include "highlevel/InputError.h"
+#include "core/Error.h"
 #include "highlevel/InstanceJson.h"
 #include "highlevel/NearestNeighbourSolver.h"
 #include "highlevel/SolutionJson.h"

@@ -12,7 +12,7 @@
 #include "environments/WorkcellGenerator.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
-#include "highlevel/Random.h"
+#include "core/Random.h"
 
 using namespace gantryplan;
 
@@ -105,8 +105,8 @@ TEST(CostMatrices, OpenWorkcellRrtStarEqualsEuclidean) {
     const PathCostMatrix m = RrtStarCostBuilder().build(w, {});
     const Instance e = w.euclideanInstance();
     for (int i = 0; i < m.nodes(); ++i)
-        for (int j = 0; j < m.nodes(); ++j) EXPECT_NEAR(m.cost[i][j], e.cost(i, j), 1e-9);
-    EXPECT_EQ(m.detourPairs, 0);
+        for (int j = 0; j < m.nodes(); ++j) EXPECT_NEAR(m.cost(i, j), e.cost(i, j), 1e-9);
+    EXPECT_EQ(m.detourPairs(), 0);
 }
 
 TEST(CostMatrices, RrtStarAgreesWithOracleAndPathsRecheckFree) {
@@ -119,14 +119,14 @@ TEST(CostMatrices, RrtStarAgreesWithOracleAndPathsRecheckFree) {
     const Instance e = w.euclideanInstance();
     for (int i = 0; i < rrt.nodes(); ++i)
         for (int j = i + 1; j < rrt.nodes(); ++j) {
-            ASSERT_TRUE(std::isfinite(rrt.cost[i][j]));
-            EXPECT_NEAR(rrt.cost[i][j], rrt.cost[j][i], 1e-12);
-            EXPECT_GE(rrt.cost[i][j], e.cost(i, j) - 1e-9);
+            ASSERT_TRUE(std::isfinite(rrt.cost(i, j)));
+            EXPECT_NEAR(rrt.cost(i, j), rrt.cost(j, i), 1e-12);
+            EXPECT_GE(rrt.cost(i, j), e.cost(i, j) - 1e-9);
             // Independent re-check at 5 mm (not OMPL's motion validator).
-            EXPECT_TRUE(checker.isPathFree(rrt.paths[i][j], 0.005)) << i << "-" << j;
-            EXPECT_NEAR(pathLength(rrt.paths[i][j]), rrt.cost[i][j], 1e-6);
-            sum += (rrt.cost[i][j] - oracle.cost[i][j]) / oracle.cost[i][j];
-            blocked += oracle.cost[i][j] > e.cost(i, j) + 1e-9;
+            EXPECT_TRUE(checker.isPathFree(rrt.path(i, j), 0.005)) << i << "-" << j;
+            EXPECT_NEAR(pathLength(rrt.path(i, j)), rrt.cost(i, j), 1e-6);
+            sum += (rrt.cost(i, j) - oracle.cost(i, j)) / oracle.cost(i, j);
+            blocked += oracle.cost(i, j) > e.cost(i, j) + 1e-9;
             ++pairs;
         }
     EXPECT_GT(blocked, 0);
@@ -142,12 +142,12 @@ TEST(CostMatrices, RrtStarThreadsAPassageMillimetresWiderThanTheTool) {
     w.tasks = {{{1.0, 1.0, 0.2}, 5}, {{3.0, 2.0, 0.2}, 5}};
     const PathCostMatrix oracle = OracleCostBuilder().build(w, {});
     // Through the gap about 2.26 m, around either end of the wall more than 3.3 m.
-    ASSERT_LT(oracle.cost[1][2], 2.3);
+    ASSERT_LT(oracle.cost(1, 2), 2.3);
     const PathCostMatrix rrt = RrtStarCostBuilder().build(w, {});
     // Within 1 % either way: sampled checks with the margin-grown tool may graze a corner by less
     // than the margin, which the oracle's continuous geometry does not.
-    EXPECT_NEAR(rrt.cost[1][2], oracle.cost[1][2], 0.01 * oracle.cost[1][2]);
-    EXPECT_TRUE(checkerFor(w).isPathFree(rrt.paths[1][2], 0.002));  // the real tool, 2 mm re-check
+    EXPECT_NEAR(rrt.cost(1, 2), oracle.cost(1, 2), 0.01 * oracle.cost(1, 2));
+    EXPECT_TRUE(checkerFor(w).isPathFree(rrt.path(1, 2), 0.002));  // the real tool, 2 mm re-check
 }
 
 TEST(CostMatrices, UnreachableTaskIsReportedByIdAndPosition) {
@@ -181,9 +181,9 @@ TEST(CostMatrices, DiskCacheReturnsTheSameMatrix) {
     const PathCostMatrix second = buildCached(builder, w, {}, dir);
     EXPECT_FALSE(first.fromCache);
     EXPECT_TRUE(second.fromCache);
-    EXPECT_EQ(first.cost, second.cost);
-    EXPECT_EQ(first.paths.size(), second.paths.size());
-    EXPECT_EQ(first.paths[0][5].size(), second.paths[0][5].size());
+    EXPECT_EQ(first.costs(), second.costs());
+    EXPECT_EQ(first.paths().size(), second.paths().size());
+    EXPECT_EQ(first.path(0, 5).size(), second.path(0, 5).size());
     CostMapOptions other;
     other.seed = 2;
     EXPECT_NE(costMatrixCacheKey(builder, w, {}), costMatrixCacheKey(builder, w, other));
@@ -215,7 +215,7 @@ TEST(WorkcellGenerator, BeamsForceLongDetoursBetweenTheHeaderRows) {
             for (int b = a + 1; b < m.nodes(); ++b) {
                 const Point3 p = w.travelPoint(a), q = w.travelPoint(b);
                 const double straight = std::hypot(p.x - q.x, p.y - q.y);
-                if (m.cost[a][b] > straight * (1 + 1e-9)) ratioSum += m.cost[a][b] / straight, ++blocked;
+                if (m.cost(a, b) > straight * (1 + 1e-9)) ratioSum += m.cost(a, b) / straight, ++blocked;
             }
     }
     ASSERT_GT(blocked, 8 * 20);  // of 8 x 153 task pairs

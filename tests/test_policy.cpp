@@ -8,7 +8,7 @@
 #include "SdvrpState.h"
 #include "TestHelpers.h"
 #include "highlevel/CostEvaluator.h"
-#include "highlevel/InputError.h"
+#include "core/Error.h"
 #include "highlevel/Validator.h"
 #include "highlevel/policy/PolicySolver.h"
 #include "highlevel/policy/Trainer.h"

@@ -2,7 +2,7 @@
 
 #include <set>
 
-#include "highlevel/Random.h"
+#include "core/Random.h"
 
 using namespace gantryplan;
 

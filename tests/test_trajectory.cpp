@@ -6,6 +6,7 @@
 #include <regex>
 #include <sstream>
 
+#include "core/Error.h"
 #include "costmap/OracleCostBuilder.h"
 #include "costmap/RrtStarCostBuilder.h"
 #include "environments/WorkcellGenerator.h"
@@ -39,12 +40,11 @@ struct Stitched {
 };
 
 Stitched stitchedMixed(int index) {
-    Stitched s;
-    s.cell = WorkcellGenerator().generate(WorkcellFamily::Mixed, 123, index);
-    s.matrix = OracleCostBuilder().build(s.cell, {});
-    s.tours = splitTours(s.cell);
-    s.trajectory = stitchTrajectory(s.cell, s.tours, s.matrix.paths, StitchSettings{});
-    return s;
+    Workcell cell = WorkcellGenerator().generate(WorkcellFamily::Mixed, 123, index);
+    PathCostMatrix matrix = OracleCostBuilder().build(cell, {});
+    auto tours = splitTours(cell);
+    Trajectory trajectory = stitchTrajectory(cell, tours, matrix.paths(), StitchSettings{});
+    return Stitched{std::move(cell), std::move(matrix), std::move(tours), std::move(trajectory)};
 }
 
 std::vector<std::string> splitCsvLine(const std::string& line) {
@@ -134,8 +134,8 @@ TEST(Stitching, PreservesTourOrderAndNailCounts) {
     double cost = 0;
     for (const auto& tour : s.tours) {
         int at = 0;
-        for (const StitchStop& stop : tour) cost += s.matrix.cost[static_cast<size_t>(at)][static_cast<size_t>(stop.node)], at = stop.node;
-        cost += s.matrix.cost[static_cast<size_t>(at)][0];
+        for (const StitchStop& stop : tour) cost += s.matrix.cost(at, stop.node), at = stop.node;
+        cost += s.matrix.cost(at, 0);
     }
     EXPECT_NEAR(s.trajectory.travelLength(), cost, 1e-9);
 }
@@ -158,13 +158,13 @@ TEST(Stitching, TrajectoryIsContinuousAndInsideTheWorkspace) {
 
 TEST(Stitching, RejectsStopsAndPathsThatDoNotFit) {
     const Stitched s = stitchedMixed(0);
-    EXPECT_THROW(stitchTrajectory(s.cell, {{{99, 1}}}, s.matrix.paths, {}), std::invalid_argument);
-    auto broken = s.matrix.paths;
+    EXPECT_THROW(stitchTrajectory(s.cell, {{{99, 1}}}, s.matrix.paths(), {}), InputError);
+    auto broken = s.matrix.paths();
     broken[0][1] = {s.cell.travelPoint(0)};
-    EXPECT_THROW(stitchTrajectory(s.cell, {{{1, 1}}}, broken, {}), std::invalid_argument);
+    EXPECT_THROW(stitchTrajectory(s.cell, {{{1, 1}}}, broken, {}), InputError);
     StitchSettings bad;
     bad.limits.maxVelocity.z = 0;
-    EXPECT_THROW(stitchTrajectory(s.cell, s.tours, s.matrix.paths, bad), std::invalid_argument);
+    EXPECT_THROW(stitchTrajectory(s.cell, s.tours, s.matrix.paths(), bad), InputError);
 }
 
 TEST(Revalidation, ShippedScenariosPassAndAPathThroughAnObstacleFails) {
@@ -179,7 +179,7 @@ TEST(Revalidation, ShippedScenariosPassAndAPathThroughAnObstacleFails) {
             tours.back().push_back({static_cast<int>(i) + 1, w.tasks[i].demandNails});
             loaded += w.tasks[i].demandNails;
         }
-        const Trajectory t = stitchTrajectory(w, tours, m.paths, {});
+        const Trajectory t = stitchTrajectory(w, tours, m.paths(), {});
         const ToolCollisionChecker realTool(buildOccupancyMap(w), w, 0.0);
         const TrajectoryCheck check = validateTrajectory(t, realTool, AxisLimits{}, 0.25 * realTool.mapResolution());
         EXPECT_TRUE(check.valid) << name << ": " << check.problem;
@@ -187,17 +187,18 @@ TEST(Revalidation, ShippedScenariosPassAndAPathThroughAnObstacleFails) {
     }
     // The straight line between two tasks of a cluttered cell, where the matrix detours, collides.
     const Workcell w = readWorkcellFile(std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/beams-s123-000.json");
-    PathCostMatrix m = OracleCostBuilder().build(w, {});
+    const PathCostMatrix m = OracleCostBuilder().build(w, {});
     int a = -1, b = -1;
     for (int i = 1; i < m.nodes() && a < 0; ++i)
         for (int j = i + 1; j < m.nodes(); ++j)
-            if (m.paths[static_cast<size_t>(i)][static_cast<size_t>(j)].size() > 2) {
+            if (m.path(i, j).size() > 2) {
                 a = i, b = j;
                 break;
             }
     ASSERT_GT(a, 0);
-    m.paths[static_cast<size_t>(a)][static_cast<size_t>(b)] = {w.travelPoint(a), w.travelPoint(b)};
-    const Trajectory t = stitchTrajectory(w, {{{a, 1}, {b, 1}}}, m.paths, {});
+    PathTable paths = m.paths();
+    paths[static_cast<size_t>(a)][static_cast<size_t>(b)] = {w.travelPoint(a), w.travelPoint(b)};
+    const Trajectory t = stitchTrajectory(w, {{{a, 1}, {b, 1}}}, paths, {});
     const ToolCollisionChecker realTool(buildOccupancyMap(w), w, 0.0);
     const TrajectoryCheck check = validateTrajectory(t, realTool, AxisLimits{}, 0.0125);
     EXPECT_FALSE(check.valid);
@@ -205,7 +206,7 @@ TEST(Revalidation, ShippedScenariosPassAndAPathThroughAnObstacleFails) {
     // Limits tighter than the ones it was timed with are caught too.
     AxisLimits slower;
     slower.maxVelocity = {0.5, 0.5, 0.25};
-    const Trajectory ok = stitchTrajectory(w, {{{a, 1}}}, m.paths, {});
+    const Trajectory ok = stitchTrajectory(w, {{{a, 1}}}, m.paths(), {});
     EXPECT_FALSE(validateTrajectory(ok, realTool, slower, 0.0125).valid);
 }
 

@@ -6,12 +6,14 @@
 #include <memory>
 #include <sstream>
 
-#include "BenchBatch.h"
+#include "pipeline/BenchBatch.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/Solvers.h"
 #include "CliSupport.h"
 #include "costmap/OracleCostBuilder.h"
 #include "environments/WorkcellGenerator.h"
-#include "highlevel/AtomicFile.h"
-#include "highlevel/InputError.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
 
 namespace gantryplan::cli {
 
@@ -36,28 +38,27 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
         exitCode = runGuarded([&] {
             if (a->count <= 0) throw InputError("--count must be positive");
             std::vector<std::filesystem::path> models;
-            for (const auto& m : splitCommaList(a->models)) models.emplace_back(m);
+            if (!a->models.empty())
+                for (const auto& m : splitCommaList(a->models, "--models")) models.emplace_back(m);
             if (models.empty()) {
-                models.push_back(std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "paper-q100.pt");
-                if (std::filesystem::exists(std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "path-aware.pt"))
-                    models.push_back(std::filesystem::path(GANTRYPLAN_MODEL_DIR) / "path-aware.pt");
+                models.push_back(shippedModel("paper-q100.pt"));
+                if (std::filesystem::exists(shippedModel("path-aware.pt"))) models.push_back(shippedModel("path-aware.pt"));
             }
             std::vector<BenchEntry> entries;
-            for (const std::string& name : splitCommaList(a->solvers)) {
-                if (name.rfind("policy", 0) != 0) {
-                    entries.push_back(benchEntries({name}).front());
+            for (const std::string& name : splitCommaList(a->solvers, "--solvers")) {
+                if (!solverRegistry().traits(name).readsPolicyModel) {
+                    entries.push_back(benchEntries({name}, solverRegistry()).front());
                     continue;
                 }
                 for (const auto& model : models) {
-                    if (!std::filesystem::exists(model)) throw InputError(model.string() + ": no such policy file");
-                    BenchEntry e = benchEntries({name}, solverRegistryWithPolicy(model)).front();
+                    BenchEntry e = benchEntries({name}, shippedSolvers(model)).front();
                     e.label = name + " (" + model.stem().string() + ")";
                     entries.push_back(e);
                 }
             }
             if (entries.empty()) throw InputError("--solvers names no solver");
             std::vector<WorkcellFamily> families;
-            for (const auto& f : splitCommaList(a->families)) families.push_back(parseWorkcellFamily(f));
+            for (const auto& f : splitCommaList(a->families, "--families")) families.push_back(parseWorkcellFamily(f));
             if (families.empty()) throw InputError("--families names no family");
             WorkcellRules rules;
             rules.frame = a->generator.rules();
@@ -67,7 +68,7 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
                 const Workcell w = generator.generate(families[static_cast<size_t>(i) % families.size()], a->generator.seed, i);
                 batch.push_back(OracleCostBuilder().build(w, {}).instance(w));
             }
-            const auto summary = runBatch(batch, entries, a->timeLimit, "cluttered");
+            const auto summary = runBatch(batch, entries, a->timeLimit, progressPrinter("cluttered"));
             const SummaryTables tables = summaryTables(entries, summary, false);
             std::ostringstream md;
             md << tables.markdown;

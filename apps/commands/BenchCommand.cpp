@@ -5,13 +5,17 @@
 #include <memory>
 #include <sstream>
 
-#include "BenchBatch.h"
+#include "core/Csv.h"
+#include "pipeline/BenchBatch.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/PaperReference.h"
+#include "pipeline/Solvers.h"
 #include "CliSupport.h"
-#include "highlevel/AtomicFile.h"
-#include "highlevel/InputError.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
 #include "highlevel/InstanceJson.h"
-#include "highlevel/JsonView.h"
-#include "highlevel/Stopwatch.h"
+#include "core/JsonView.h"
+#include "core/Stopwatch.h"
 
 namespace gantryplan::cli {
 
@@ -47,15 +51,13 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     table2->callback([t2, &exitCode] {
         exitCode = runGuarded([&] {
             if (t2->count <= 0) throw InputError("--count must be positive");
-            const auto solvers = splitCommaList(t2->solvers);
-            const auto entries = benchEntries(solvers);  // fails fast on a bad name
+            const auto solvers = splitCommaList(t2->solvers, "--solvers");
+            const auto entries = benchEntries(solvers, solverRegistry());  // fails fast on a bad name
             const auto batch = FloorFrameGenerator(t2->generator.rules()).batch(t2->generator.seed, t2->count);
-            const auto summary = runBatch(batch, entries, t2->timeLimit, "table2");
+            const auto summary = runBatch(batch, entries, t2->timeLimit, progressPrinter("table2"));
             const SummaryTables tables = summaryTables(entries, summary, true);
             std::ostringstream md;
-            md << tables.markdown;
-            md << "\nPaper (Table 2): Gurobi 20.0429 m / 1.374 s; DRL greedy 20.4682 (2.12 %); DRL sampling 20.4518 (2.04 %); "
-                  "GA 20.4631 (2.10 %, 9.1 s); NN 21.9632 (9.58 %).\n";
+            md << tables.markdown << "\n" << paper::table2Summary() << "\n";
             const std::filesystem::path out(t2->out);
             writeFileAtomically(out / "table2.md", md.str());
             writeFileAtomically(out / "table2.csv", tables.csv);
@@ -72,11 +74,10 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     capacity->callback([cap, &exitCode] {
         exitCode = runGuarded([&] {
             if (cap->count <= 0) throw InputError("--count must be positive");
-            const auto solvers = splitCommaList(cap->solvers);
-            const auto entries = benchEntries(solvers);  // fails fast on a bad name
-            const std::map<int, double> paper{{150, 15.6065}, {140, 16.1545}, {130, 16.9889}, {120, 17.2348},
-                                              {110, 18.9855}, {100, 20.0429}, {90, 21.0676},  {80, 22.8803},
-                                              {70, 25.1728},  {60, 27.2099},  {50, 31.5817}};
+            const auto solvers = splitCommaList(cap->solvers, "--solvers");
+            const auto entries = benchEntries(solvers, solverRegistry());  // fails fast on a bad name
+            const std::vector<int> capacities = parseIntList(cap->capacities, "--capacities");  // before any work
+            const std::map<int, double>& gurobi = paper::table3Optimum();
             std::ostringstream md, csv;
             md << "| Q (nails) | paper Gurobi (m) |";
             for (const auto& s : solvers) md << " " << s << " mean (m) | " << s << " gap | " << s << " proven | " << s << " time (s) |";
@@ -84,13 +85,12 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
             for (size_t k = 0; k < 2 + 4 * solvers.size(); ++k) md << " | ---";
             md << " |\n";
             csv << "capacity_nails,paper_gurobi_m,solver,mean_distance_m,mean_gap,proven_optimal,mean_time_s,instances\n";
-            for (const std::string& qText : splitCommaList(cap->capacities)) {
-                const int q = std::stoi(qText);
+            for (const int q : capacities) {
                 GeneratorOptions g = cap->generator;
                 g.capacity = q;
                 const auto batch = FloorFrameGenerator(g.rules()).batch(g.seed, cap->count);
-                const auto summary = runBatch(batch, entries, cap->timeLimit, "Q=" + qText);
-                const double ref = paper.count(q) ? paper.at(q) : 0.0;
+                const auto summary = runBatch(batch, entries, cap->timeLimit, progressPrinter("Q=" + std::to_string(q)));
+                const double ref = gurobi.count(q) ? gurobi.at(q) : 0.0;
                 md << std::fixed << "| " << q << " | " << (ref > 0 ? std::to_string(ref).substr(0, 7) : "-") << " |";
                 for (const auto& s : solvers) {
                     const SolverSummary& r = summary.at(s);
@@ -120,7 +120,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     CLI::App* files = bench->add_subcommand("files", "one solver on benchmark files against a CSV of reference values (DIMACS bks.csv, CVRP optima.csv)");
     files->add_option("--instances", fa->instances, "folder (searched recursively) of .sd/.vrp/.json instances")->required();
     files->add_option("--reference", fa->reference, "CSV: first column instance name, one column of reference costs")->required();
-    files->add_option("--column", fa->column, "reference column name (default: the last column holding numbers)");
+    files->add_option("--column", fa->column, "reference column name (default: the last column)");
     files->add_option("--solver", fa->solver, "solver name")->capture_default_str();
     files->add_option("--time-limit", fa->timeLimit, "seconds per instance")->capture_default_str();
     files->add_option("--iterations", fa->iterations, "iteration budget (large: the time limit decides)")->capture_default_str();
@@ -128,27 +128,14 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     files->callback([fa, &exitCode] {
         exitCode = runGuarded([&] {
             const auto solver = solverRegistry().create(fa->solver);
-            // Reference table.
-            std::istringstream csvText(readTextFile(fa->reference));
-            std::string line;
-            std::getline(csvText, line);
-            std::vector<std::string> header = splitCommaList(line);
-            int column = -1;
-            for (size_t c = 0; c < header.size(); ++c)
-                if (header[c] == fa->column) column = static_cast<int>(c);
-            if (!fa->column.empty() && column < 0) throw InputError(fa->reference + ": no column '" + fa->column + "'");
+            // Reference table: instance name in the first column, the costs in --column (default: the last).
+            const CsvTable table = CsvTable::read(fa->reference);
+            if (table.header().empty()) throw InputError(fa->reference + ": no columns");
+            const size_t column = fa->column.empty() ? table.header().size() - 1 : table.requireColumn(fa->column);
             std::map<std::string, double> reference;
-            while (std::getline(csvText, line)) {
-                const auto cells = splitCommaList(line);
-                if (cells.empty()) continue;
-                const int c = column >= 0 ? column : static_cast<int>(cells.size()) - 1;
-                if (c >= static_cast<int>(cells.size())) throw InputError(fa->reference + ": short row '" + line + "'");
-                try {
-                    reference[cells[0]] = std::stod(cells[c]);
-                } catch (const std::exception&) {
-                    throw InputError(fa->reference + ": '" + cells[c] + "' is not a number (use --column)");
-                }
-            }
+            for (size_t r = 0; r < table.rows(); ++r) reference[table.cell(r, 0)] = table.number(r, column);
+            std::error_code ec;
+            if (!std::filesystem::is_directory(fa->instances, ec)) throw InputError(fa->instances + ": no such folder");
             std::vector<std::filesystem::path> paths;
             for (const auto& e : std::filesystem::recursive_directory_iterator(fa->instances)) {
                 const auto ext = e.path().extension().string();

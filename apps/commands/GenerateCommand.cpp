@@ -2,7 +2,7 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "highlevel/InputError.h"
+#include "core/Error.h"
 #include "highlevel/InstanceJson.h"
 
 namespace gantryplan::cli {

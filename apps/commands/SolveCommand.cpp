@@ -3,9 +3,10 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "highlevel/InputError.h"
+#include "core/Error.h"
 #include "highlevel/InstanceJson.h"
 #include "highlevel/SolutionJson.h"
+#include "pipeline/Solvers.h"
 
 namespace gantryplan::cli {
 
@@ -54,7 +55,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
             for (const Instance& inst : instances) {
                 const SolveResult result = solveValidated(*solver, inst, options);
                 if (result.stats.status == SolveStatus::NoSolution)
-                    throw InputError(inst.name() + ": solver '" + args->solver + "' found no solution within the limits");
+                    throw InfeasibleError(inst.name() + ": solver '" + args->solver + "' found no solution within the limits");
                 sumCost += result.cost;
                 sumTime += result.stats.seconds;
                 std::cout << std::fixed << std::setprecision(4) << inst.name() << ": distance " << result.cost

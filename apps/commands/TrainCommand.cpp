@@ -3,67 +3,12 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "costmap/OracleCostBuilder.h"
-#include "environments/WorkcellGenerator.h"
-#include "highlevel/InputError.h"
-#include "highlevel/LocalSearchSolver.h"
-#include "highlevel/Random.h"
+#include "core/Error.h"
 #include "highlevel/policy/Trainer.h"
+#include "pipeline/TrainingDistributions.h"
 
 namespace gantryplan::cli {
 
-namespace {
-// The training distributions: "paper" = §4.1 with the given Q; "broad" = Q uniform in 50..150 and
-// standard demands 2..20 nails, drawn per instance or per task at random (the paper's §5.1 idea).
-std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std::string& name, const FloorFrameRules& paper,
-                                                                      const std::vector<WorkcellFamily>& families) {
-    if (name == "paper") {
-        return [paper](std::uint64_t seed, int count) { return FloorFrameGenerator(paper).batch(seed, count); };
-    }
-    if (name == "broad") {
-        return [paper](std::uint64_t seed, int count) {
-            std::vector<Instance> out;
-            Rng rng(seed, 0xB);
-            for (int i = 0; i < count; ++i) {
-                FloorFrameRules r = paper;
-                r.capacityNails = rng.uniformInt(50, 150);
-                r.demandMin = 2;
-                r.demandMax = 20;
-                r.demandDraw = rng.bernoulli(0.5) ? DemandDraw::PerInstance : DemandDraw::PerTask;
-                out.push_back(FloorFrameGenerator(r).instance(seed, i));
-            }
-            return out;
-        };
-    }
-    if (name == "cluttered") {
-        // Path-cost matrices of random cluttered workcells around the paper's frames (exact
-        // oracle, ~1 ms each), the families drawn uniformly from the list (repeats weigh more).
-        if (families.empty()) throw InputError("--families: at least one workcell family");
-        return [paper, families](std::uint64_t seed, int count) {
-            WorkcellRules rules;
-            rules.frame = paper;
-            const WorkcellGenerator generator(rules);
-            const OracleCostBuilder oracle;
-            std::vector<Instance> out;
-            Rng rng(seed, 0xC);
-            CostMapOptions options;
-            options.threads = 1;
-            for (int i = 0; static_cast<int>(out.size()) < count; ++i) {
-                const WorkcellFamily f = families[static_cast<size_t>(rng.uniformInt(0, static_cast<int>(families.size()) - 1))];
-                const Workcell w = generator.generate(f, seed, i);
-                try {
-                    out.push_back(oracle.build(w, options).instance(w));
-                } catch (const InputError&) {
-                    // A rare draw whose voxel-snapped obstacles close a gap the generator's grid
-                    // check saw open: skip it (the training stream stays deterministic).
-                }
-            }
-            return out;
-        };
-    }
-    throw InputError("--distribution must be 'paper', 'broad' or 'cluttered', got '" + name + "'");
-}
-}  // namespace
 
 void addTrainCommand(CLI::App& app, int& exitCode) {
     struct Args {
@@ -127,8 +72,8 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             TrainOptions o;
             o.config = a->config;
             std::vector<WorkcellFamily> families;
-            for (const auto& f : splitCommaList(a->families)) families.push_back(parseWorkcellFamily(f));
-            o.generate = distribution(a->distribution, a->generator.rules(), families);
+            for (const auto& f : splitCommaList(a->families, "--families")) families.push_back(parseWorkcellFamily(f));
+            o.generate = trainingDistribution(a->distribution, a->generator.rules(), families);
             o.baseline = a->baseline == "pomo" ? BaselineKind::Pomo : BaselineKind::Rollout;
             o.batchSize = a->batch;
             o.learningRate = a->lr;

@@ -1,16 +1,19 @@
 #include "costmap/CostMatrixCache.h"
 
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "highlevel/AtomicFile.h"
+#include "core/AtomicFile.h"
+#include "core/JsonView.h"
 
 namespace gantryplan {
 
 namespace {
+inline constexpr const char* kCacheSchema = "gantryplan.cost_cache";
+inline constexpr int kCacheVersion = 1;
+
 std::uint64_t fnv1a(const std::string& bytes, std::uint64_t h = 1469598103934665603ULL) {
     for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
     return h;
@@ -21,10 +24,43 @@ nlohmann::json pointsJson(const std::vector<Point3>& path) {
     for (const Point3& p : path) out.push_back({p.x, p.y, p.z});
     return out;
 }
+
+// The entry as a matrix: every field read through JsonView (file and field named on error) and
+// the result held to the same post-conditions as a fresh build (PathCostMatrix::finish).
+PathCostMatrix readEntry(const std::filesystem::path& file, const std::string& key, const std::string& builder,
+                         const Workcell& w) {
+    const nlohmann::json doc = parseJsonText(readTextFile(file), file.string());
+    const JsonView j(doc, file.string());
+    j.requireSchema(kCacheSchema, kCacheVersion);
+    if (j.string("key") != key) j.at("key").fail("is not this entry's key");
+    if (j.string("builder") != builder) j.at("builder").fail("is not '" + builder + "'");
+    PathCostMatrix m(builder, w);
+    const JsonView paths = j.at("paths");
+    const long long n = m.nodes();
+    if (static_cast<long long>(paths.size()) > n * (n - 1) / 2) paths.fail("has more entries than the workcell has pairs");
+    for (size_t k = 0; k < paths.size(); ++k) {
+        const JsonView entry = paths.at(k);
+        const long long a = entry.integer("from"), b = entry.integer("to");
+        if (a < 0 || b <= a || b >= n) entry.fail("names nodes outside 0.." + std::to_string(n - 1));
+        const JsonView points = entry.at("waypoints_m");
+        std::vector<Point3> path;
+        for (size_t p = 0; p < points.size(); ++p) {
+            const JsonView xyz = points.at(p);
+            if (xyz.size() != 3) xyz.fail("must be [x, y, z]");
+            path.push_back(Point3{xyz.at(0).number(), xyz.at(1).number(), xyz.at(2).number()});
+        }
+        m.setPath(static_cast<int>(a), static_cast<int>(b), std::move(path));
+    }
+    m.finish(w);
+    m.fromCache = true;
+    return m;
+}
 }  // namespace
 
 std::string costMatrixCacheKey(const CostMatrixBuilder& builder, const Workcell& w, const CostMapOptions& o) {
-    std::uint64_t h = fnv1a(workcellToJsonText(w));
+    // The entry format is part of the key: entries of another format are never even opened.
+    std::uint64_t h = fnv1a(std::string(kCacheSchema) + " v" + std::to_string(kCacheVersion));
+    h = fnv1a(workcellToJsonText(w), h);
     h = fnv1a(builder.settingsKey(o), h);
     if (w.octomapFile) h = fnv1a(readTextFile(*w.octomapFile), h);
     std::ostringstream os;
@@ -38,52 +74,25 @@ PathCostMatrix buildCached(const CostMatrixBuilder& builder, const Workcell& w, 
     const std::string key = costMatrixCacheKey(builder, w, o);
     const auto file = cacheDir / (key + ".json");
     std::error_code ec;
-    if (std::filesystem::is_regular_file(file, ec)) {
+    if (std::filesystem::exists(file, ec)) {
         try {
-            const auto j = nlohmann::json::parse(readTextFile(file));
-            if (j.at("key") == key) {
-                PathCostMatrix m;
-                m.builder = j.at("builder");
-                const auto& cost = j.at("cost_m");
-                for (const auto& row : cost) {
-                    m.cost.emplace_back();
-                    for (const auto& v : row) m.cost.back().push_back(v.is_null() ? INFINITY : v.get<double>());
-                }
-                const size_t n = m.cost.size();
-                m.paths.assign(n, std::vector<std::vector<Point3>>(n));
-                for (const auto& entry : j.at("paths")) {
-                    const int a = entry.at("from"), b = entry.at("to");
-                    for (const auto& p : entry.at("waypoints_m")) m.paths[a][b].push_back(Point3{p[0], p[1], p[2]});
-                    m.paths[b][a].assign(m.paths[a][b].rbegin(), m.paths[a][b].rend());
-                }
-                for (size_t i = 0; i < n; ++i) m.paths[i][i] = {w.travelPoint(static_cast<int>(i))};
-                m.straightPairs = j.at("straight_pairs");
-                m.detourPairs = j.at("detour_pairs");
-                m.fromCache = true;
-                return m;
-            }
-        } catch (const std::exception&) {
-            // unreadable cache entry: rebuild and overwrite
+            return readEntry(file, key, builder.name(), w);
+        } catch (const Error& e) {
+            // A damaged or foreign entry is never used: say which and rebuild it.
+            if (o.warn) o.warn("cost cache: " + std::string(e.what()) + "; rebuilding " + file.string());
         }
     }
     PathCostMatrix m = builder.build(w, o);
     nlohmann::json j;
+    j["schema"] = kCacheSchema;
+    j["version"] = kCacheVersion;
     j["key"] = key;
-    j["builder"] = m.builder;
-    nlohmann::json cost = nlohmann::json::array();
-    for (const auto& row : m.cost) {
-        nlohmann::json r = nlohmann::json::array();
-        for (double v : row) r.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json());
-        cost.push_back(r);
-    }
-    j["cost_m"] = cost;
+    j["builder"] = m.builder();
     nlohmann::json paths = nlohmann::json::array();
     for (int a = 0; a < m.nodes(); ++a)
         for (int b = a + 1; b < m.nodes(); ++b)
-            paths.push_back({{"from", a}, {"to", b}, {"waypoints_m", pointsJson(m.paths[a][b])}});
+            paths.push_back({{"from", a}, {"to", b}, {"waypoints_m", pointsJson(m.path(a, b))}});
     j["paths"] = paths;
-    j["straight_pairs"] = m.straightPairs;
-    j["detour_pairs"] = m.detourPairs;
     writeFileAtomically(file, j.dump() + "\n");
     return m;
 }

@@ -1,20 +1,16 @@
 #include "costmap/EuclideanCostBuilder.h"
 
-#include "highlevel/Stopwatch.h"
+#include "core/Stopwatch.h"
 
 namespace gantryplan {
 
 PathCostMatrix EuclideanCostBuilder::build(const Workcell& w, const CostMapOptions&) const {
     Stopwatch clock;
-    const Instance inst = w.euclideanInstance();
-    PathCostMatrix m;
-    m.builder = name();
-    m.cost = inst.matrixRows();
-    const int n = inst.numNodes();
-    m.paths.assign(n, std::vector<std::vector<Point3>>(n));
+    PathCostMatrix m(name(), w);
+    const int n = m.nodes();
     for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) m.paths[i][j] = {w.travelPoint(i), w.travelPoint(j)};
-    m.straightPairs = n * (n - 1) / 2;
+        for (int j = i + 1; j < n; ++j) m.setPath(i, j, {w.travelPoint(i), w.travelPoint(j)});
+    m.finish(w);
     m.seconds = clock.seconds();
     return m;
 }

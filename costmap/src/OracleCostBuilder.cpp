@@ -4,8 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "environments/WorkcellGenerator.h"
-#include "highlevel/Stopwatch.h"
+#include "environments/Workcell.h"
+#include "core/Stopwatch.h"
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -117,10 +118,7 @@ PathCostMatrix OracleCostBuilder::build(const Workcell& w, const CostMapOptions&
                           std::hypot(nodes[a].x - nodes[b].x, nodes[a].y - nodes[b].y);
         }
     }
-    PathCostMatrix m;
-    m.builder = name();
-    m.cost.assign(n, std::vector<double>(n, inf));
-    m.paths.assign(n, std::vector<std::vector<Point3>>(n));
+    PathCostMatrix m(name(), w);
     for (int s = 0; s < n; ++s) {  // dense Dijkstra from every terminal
         std::vector<double> dist(V, inf);
         std::vector<int> prev(V, -1);
@@ -137,16 +135,14 @@ PathCostMatrix OracleCostBuilder::build(const Workcell& w, const CostMapOptions&
                 if (d < dist[v] - 1e-12) dist[v] = d, prev[v] = u;
             }
         }
-        for (int t = 0; t < n; ++t) {
-            m.cost[s][t] = dist[t];
+        for (int t = s + 1; t < n; ++t) {
             if (dist[t] == inf) continue;
             std::vector<Point3> path;
             for (int v = t; v >= 0; v = prev[v]) path.push_back(nodes[v]);
-            m.paths[s][t].assign(path.rbegin(), path.rend());
-            if (s < t) (m.paths[s][t].size() == 2 ? m.straightPairs : m.detourPairs)++;
+            m.setPath(s, t, {path.rbegin(), path.rend()});
         }
     }
-    requireAllReachable(m, w);
+    m.finish(w);
     m.seconds = clock.seconds();
     return m;
 }

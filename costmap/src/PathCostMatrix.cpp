@@ -4,50 +4,114 @@
 #include <limits>
 #include <sstream>
 
+#include "core/Error.h"
 #include "costmap/EuclideanCostBuilder.h"
 #include "costmap/OracleCostBuilder.h"
 #include "costmap/RrtStarCostBuilder.h"
 
 namespace gantryplan {
 
+namespace {
+bool near(const Point3& a, const Point3& b) { return euclideanDistance(a, b) <= 1e-9 * (1.0 + std::fabs(a.x) + std::fabs(a.y)); }
+}  // namespace
+
+PathCostMatrix::PathCostMatrix(std::string builder, const Workcell& workcell) : builder_(std::move(builder)) {
+    const size_t n = workcell.tasks.size() + 1;
+    cost_.assign(n, std::vector<double>(n, std::numeric_limits<double>::infinity()));
+    paths_.assign(n, std::vector<std::vector<Point3>>(n));
+    for (size_t i = 0; i < n; ++i) cost_[i][i] = 0, paths_[i][i] = {workcell.travelPoint(static_cast<int>(i))};
+}
+
+void PathCostMatrix::setPath(int i, int j, std::vector<Point3> path) {
+    const double length = pathLength(path);
+    cost_[static_cast<size_t>(i)][static_cast<size_t>(j)] = cost_[static_cast<size_t>(j)][static_cast<size_t>(i)] = length;
+    paths_[static_cast<size_t>(j)][static_cast<size_t>(i)].assign(path.rbegin(), path.rend());
+    paths_[static_cast<size_t>(i)][static_cast<size_t>(j)] = std::move(path);
+}
+
+void PathCostMatrix::finish(const Workcell& w) {
+    const int n = nodes();
+    if (n != static_cast<int>(w.tasks.size()) + 1)
+        throw InternalError("path-cost matrix of " + std::to_string(n) + " nodes for workcell '" + w.name + "' with " +
+                            std::to_string(w.tasks.size()) + " tasks");
+    // Floyd–Warshall, concatenating paths where a detour through another node is shorter (RRT*
+    // may miss a route that exists through another task's point; a solver must never see a
+    // matrix that breaks the triangle inequality between its own moves).
+    for (int k = 0; k < n; ++k)
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                if (i == j || i == k || j == k) continue;
+                const double via = cost_[i][k] + cost_[k][j], direct = cost_[i][j];
+                const bool shorter = std::isfinite(direct) ? via < direct - 1e-9 * (1 + direct) : std::isfinite(via);
+                if (!shorter) continue;
+                cost_[i][j] = via;
+                std::vector<Point3> path = paths_[i][k];
+                path.insert(path.end(), paths_[k][j].begin() + 1, paths_[k][j].end());
+                paths_[i][j] = std::move(path);
+            }
+    // One canonical form: every cost is its forward path's length, the reverse move its mirror
+    // (so a matrix read back from its paths, e.g. from a cache, is identical to the one built).
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+            if (std::isfinite(cost_[i][j])) setPath(i, j, paths_[i][j]);
+    straightPairs_ = detourPairs_ = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            if (i == j || !std::isfinite(cost_[i][j])) continue;
+            const auto& p = paths_[i][j];
+            const double length = pathLength(p);
+            if (p.size() < 2 || !near(p.front(), w.travelPoint(i)) || !near(p.back(), w.travelPoint(j)) ||
+                std::fabs(length - cost_[i][j]) > 1e-7 * (1.0 + length) || std::fabs(cost_[i][j] - cost_[j][i]) > 1e-9 * (1.0 + length))
+                throw InternalError("path-cost matrix (" + builder_ + "): the path " + std::to_string(i) + " -> " +
+                                    std::to_string(j) + " does not match its entry");
+            if (i < j) (p.size() == 2 ? straightPairs_ : detourPairs_)++;
+        }
+    std::ostringstream bad;
+    int count = 0;
+    for (int i = 1; i < n; ++i)
+        if (!std::isfinite(cost_[0][i])) {
+            const Point3& p = w.tasks[static_cast<size_t>(i - 1)].position;
+            bad << (count++ ? "; " : "") << "task " << i << " at (" << p.x << ", " << p.y << ")";
+        }
+    if (count)
+        throw UnreachableTaskError("workcell '" + w.name + "': no collision-free path from the storage reaches " + bad.str());
+}
+
 Instance PathCostMatrix::instance(const Workcell& workcell) const {
-    return workcell.euclideanInstance().withCostMatrix(cost, builder);
+    return workcell.euclideanInstance().withCostMatrix(cost_, builder_);
 }
 
 std::unique_ptr<CostMatrixBuilder> makeCostMatrixBuilder(const std::string& name) {
     if (name == "euclidean") return std::make_unique<EuclideanCostBuilder>();
     if (name == "rrtstar") return std::make_unique<RrtStarCostBuilder>();
     if (name == "oracle") return std::make_unique<OracleCostBuilder>();
-    throw std::invalid_argument("cost builder '" + name + "' is not one of euclidean, rrtstar, oracle");
+    throw InputError("cost builder '" + name + "' is not one of euclidean, rrtstar, oracle");
 }
 
-void closeUnderShortestPaths(PathCostMatrix& m) {
-    const int n = m.nodes();
-    for (int k = 0; k < n; ++k)
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n; ++j) {
-                if (i == j || i == k || j == k) continue;
-                const double via = m.cost[i][k] + m.cost[k][j], direct = m.cost[i][j];
-                const bool shorter = std::isfinite(direct) ? via < direct - 1e-9 * (1 + direct) : std::isfinite(via);
-                if (shorter) {
-                    m.cost[i][j] = via;
-                    std::vector<Point3> path = m.paths[i][k];
-                    path.insert(path.end(), m.paths[k][j].begin() + 1, m.paths[k][j].end());
-                    m.paths[i][j] = std::move(path);
-                }
-            }
-}
-
-void requireAllReachable(const PathCostMatrix& m, const Workcell& w) {
-    std::ostringstream bad;
-    int count = 0;
-    for (int i = 1; i < m.nodes(); ++i)
-        if (!std::isfinite(m.cost[0][i])) {
-            const Point3& p = w.tasks[i - 1].position;
-            bad << (count++ ? "; " : "") << "task " << i << " at (" << p.x << ", " << p.y << ")";
+MatrixDifference compareMatrices(const PathCostMatrix& m, const PathCostMatrix& reference) {
+    if (m.nodes() != reference.nodes()) throw InternalError("compareMatrices: matrices of different workcells");
+    MatrixDifference d;
+    int pairs = 0;
+    for (int i = 0; i < m.nodes(); ++i)
+        for (int j = i + 1; j < m.nodes(); ++j, ++pairs) {
+            const double rel = (m.cost(i, j) - reference.cost(i, j)) / reference.cost(i, j);
+            d.mean += rel;
+            if (std::fabs(rel) > d.maxAbsolute) d.maxAbsolute = std::fabs(rel), d.worstFrom = i, d.worstTo = j;
         }
-    if (count)
-        throw UnreachableTaskError("workcell '" + w.name + "': no collision-free path from the storage reaches " + bad.str());
+    if (pairs) d.mean /= pairs;
+    return d;
+}
+
+DetourSummary detourSummary(const PathCostMatrix& m, const Workcell& w) {
+    DetourSummary s;
+    double ratio = 0;
+    for (int i = 0; i < m.nodes(); ++i)
+        for (int j = i + 1; j < m.nodes(); ++j, ++s.pairs) {
+            const double straight = euclideanDistance(w.travelPoint(i), w.travelPoint(j), 2);
+            if (m.cost(i, j) > straight * (1 + 1e-9)) ++s.blocked, ratio += m.cost(i, j) / straight;
+        }
+    if (s.blocked) s.meanRatioBlocked = ratio / s.blocked;
+    return s;
 }
 
 }  // namespace gantryplan

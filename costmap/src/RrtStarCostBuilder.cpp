@@ -8,16 +8,23 @@
 #include <thread>
 
 #include "environments/WorkcellMap.h"
-#include "highlevel/Stopwatch.h"
+#include "lowlevel/NaiveTravelPlanner.h"
+#include "core/Stopwatch.h"
 #include <octomap/OcTree.h>
 
 namespace gantryplan {
+
+RrtStarCostBuilder RrtStarCostBuilder::naive(double secondsPerPair) {
+    RrtStarCostBuilder b;
+    b.naiveSeconds_ = secondsPerPair;
+    return b;
+}
 
 std::string RrtStarCostBuilder::settingsKey(const CostMapOptions& o) const {
     std::ostringstream os;
     os << "rrtstar-v2 margin=" << o.toolMargin << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
        << " attempts=" << o.planner.attempts << " bestof=" << o.planner.bestOf << " step=" << o.planner.checkStep << " bias=" << o.planner.goalBias
-       << " range=" << o.planner.range << " naive=" << o.planner.naiveSeconds << " extra=" << o.planner.extraIfDisagree << "@"
+       << " range=" << o.planner.range << " naive=" << naiveSeconds_ << " extra=" << o.planner.extraIfDisagree << "@"
        << o.planner.disagreement << " corners=" << o.planner.cornerBias;
     return os.str();
 }
@@ -40,29 +47,24 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
             }
         if (count) throw UnreachableTaskError("workcell '" + w.name + "': the tool collides at travel height above " + bad.str());
     }
-    PathCostMatrix m;
-    m.builder = name();
-    const double inf = std::numeric_limits<double>::infinity();
-    m.cost.assign(n, std::vector<double>(n, inf));
-    m.paths.assign(n, std::vector<std::vector<Point3>>(n));
-    for (int i = 0; i < n; ++i) m.cost[i][i] = 0, m.paths[i][i] = {w.travelPoint(i)};
+    PathCostMatrix m(name(), w);
     std::vector<std::pair<int, int>> pairs;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
     std::atomic<size_t> next{0};
-    std::atomic<int> done{0}, straight{0};
-    std::mutex progressMutex;
+    std::atomic<int> done{0};
+    std::mutex progressMutex, resultMutex;
     auto worker = [&] {
-        TravelPlanner planner(checker, w, options.planner);
+        std::unique_ptr<PairPlanner> planner;
+        if (naiveSeconds_ > 0) planner = std::make_unique<NaiveTravelPlanner>(checker, w, options.planner, naiveSeconds_);
+        else planner = std::make_unique<TravelPlanner>(checker, w, options.planner);
         for (size_t k = next++; k < pairs.size(); k = next++) {
             const auto [i, j] = pairs[k];
-            const PlannedPath p = planner.plan(w.travelPoint(i), w.travelPoint(j),
+            const PlannedPath p = planner->plan(w.travelPoint(i), w.travelPoint(j),
                                                options.seed * 1000003ULL + static_cast<std::uint64_t>(i) * 1009 + j);
             if (p.found) {
-                m.cost[i][j] = m.cost[j][i] = p.length;
-                m.paths[i][j] = p.waypoints;
-                m.paths[j][i].assign(p.waypoints.rbegin(), p.waypoints.rend());
-                straight += p.straight;
+                std::lock_guard<std::mutex> lock(resultMutex);
+                m.setPath(i, j, p.waypoints);
             }
             const int d = ++done;
             if (options.progress && (d % 16 == 0 || d == static_cast<int>(pairs.size()))) {
@@ -75,10 +77,7 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
     for (int t = 1; t < std::max(1, options.threads); ++t) threads.emplace_back(worker);
     worker();
     for (auto& t : threads) t.join();
-    m.straightPairs = straight;
-    m.detourPairs = static_cast<int>(pairs.size()) - straight;
-    closeUnderShortestPaths(m);
-    requireAllReachable(m, w);
+    m.finish(w);
     m.seconds = clock.seconds();
     return m;
 }

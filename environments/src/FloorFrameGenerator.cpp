@@ -3,7 +3,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "highlevel/Random.h"
+#include "core/Random.h"
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -21,23 +22,23 @@ std::string toString(StoragePlacement v) {
 DemandDraw parseDemandDraw(const std::string& text) {
     if (text == "per-instance") return DemandDraw::PerInstance;
     if (text == "per-task") return DemandDraw::PerTask;
-    throw std::invalid_argument("demand draw '" + text + "' is not one of per-instance, per-task");
+    throw InputError("demand draw '" + text + "' is not one of per-instance, per-task");
 }
 FramePlacement parseFramePlacement(const std::string& text) {
     if (text == "centered") return FramePlacement::Centered;
     if (text == "random") return FramePlacement::Random;
-    throw std::invalid_argument("frame placement '" + text + "' is not one of centered, random");
+    throw InputError("frame placement '" + text + "' is not one of centered, random");
 }
 StoragePlacement parseStoragePlacement(const std::string& text) {
     for (auto v : {StoragePlacement::PerimeterOutsideSpan, StoragePlacement::PerimeterAny, StoragePlacement::SideEdges})
         if (toString(v) == text) return v;
-    throw std::invalid_argument("storage placement '" + text +
+    throw InputError("storage placement '" + text +
                                 "' is not one of perimeter-outside-span, perimeter-any, side-edges");
 }
 
 void FloorFrameRules::validate() const {
     auto require = [](bool ok, const std::string& what) {
-        if (!ok) throw std::invalid_argument("floor-frame rules: " + what);
+        if (!ok) throw InputError("floor-frame rules: " + what);
     };
     require(crossJoists >= 2, "need at least 2 cross joists");
     require(joistLengthMin > 0 && joistLengthMin <= joistLengthMax, "joist length range must be positive and ordered");
@@ -103,7 +104,7 @@ Point3 placeStorage(const FloorFrame& f, StoragePlacement placement, Rng& rng) {
 }  // namespace
 
 FloorFrame FloorFrameGenerator::frame(std::uint64_t seed, int index) const {
-    if (index < 0) throw std::invalid_argument("instance index must be >= 0");
+    if (index < 0) throw InputError("instance index must be >= 0");
     const FloorFrameRules& r = rules_;
     Rng rng(seed, static_cast<std::uint64_t>(index));
     FloorFrame f;

@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "highlevel/AtomicFile.h"
-#include "highlevel/InputError.h"
-#include "highlevel/JsonView.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "core/JsonView.h"
 
 namespace gantryplan {
 
@@ -34,7 +34,7 @@ Instance Workcell::euclideanInstance() const {
 
 void Workcell::validate() const {
     auto require = [&](bool ok, const std::string& what) {
-        if (!ok) throw std::invalid_argument("workcell '" + name + "': " + what);
+        if (!ok) throw InputError("workcell '" + name + "': " + what);
     };
     require(workspaceMin.x < workspaceMax.x && workspaceMin.y < workspaceMax.y && workspaceMin.z < workspaceMax.z,
             "workspace min must be below max on every axis");
@@ -159,10 +159,14 @@ Workcell readWorkcellFile(const std::filesystem::path& path) {
     }
     try {
         w.validate();
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
         throw InputError(file + ": " + e.what());
     }
     return w;
+}
+
+bool blocksTravel(const Workcell& w, double zMin, double zMax) {
+    return zMax > w.travelHeight && zMin < w.travelHeight + w.tool.height;
 }
 
 }  // namespace gantryplan

@@ -6,7 +6,8 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "highlevel/Random.h"
+#include "core/Random.h"
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -36,11 +37,7 @@ std::string workcellFamilyNames(const std::string& separator) {
 WorkcellFamily parseWorkcellFamily(const std::string& text) {
     for (WorkcellFamily f : allWorkcellFamilies())
         if (toString(f) == text) return f;
-    throw std::invalid_argument("workcell family '" + text + "' is not one of " + workcellFamilyNames(", "));
-}
-
-bool blocksTravel(const Workcell& w, double zMin, double zMax) {
-    return zMax > w.travelHeight && zMin < w.travelHeight + w.tool.height;
+    throw InputError("workcell family '" + text + "' is not one of " + workcellFamilyNames(", "));
 }
 
 WorkcellGenerator::WorkcellGenerator(WorkcellRules rules) : rules_(rules) {}
@@ -165,7 +162,7 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
     const bool clamps = family == WorkcellFamily::Clamps || family == WorkcellFamily::Mixed;
     const bool mixed = family == WorkcellFamily::Mixed;
     if (family == WorkcellFamily::Beams && rules_.connectionHeight + 0.1 >= rules_.travelHeight)
-        throw std::invalid_argument("beams workcells need the travel height at least 0.1 m above the connection plane");
+        throw InputError("beams workcells need the travel height at least 0.1 m above the connection plane");
 
     for (int attempt = 0; attempt < 200; ++attempt) {
         w.boxes.clear();
@@ -252,7 +249,7 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
         // Grown by one voxel: the planners see voxel-snapped footprints.
         if (allReachable(w, w.resolution)) return w;
     }
-    throw std::runtime_error("workcell generator: no reachable layout for " + w.name + " after 200 draws");
+    throw InfeasibleError("workcell generator: no reachable layout for " + w.name + " after 200 draws");
 }
 
 }  // namespace gantryplan

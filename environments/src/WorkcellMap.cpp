@@ -8,7 +8,7 @@
 #include <fstream>
 #include <map>
 
-#include "highlevel/InputError.h"
+#include "core/Error.h"
 
 namespace gantryplan {
 

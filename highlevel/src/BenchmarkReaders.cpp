@@ -3,8 +3,8 @@
 #include <map>
 #include <sstream>
 
-#include "highlevel/AtomicFile.h"
-#include "highlevel/InputError.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -15,7 +15,7 @@ Instance buildRounded(const std::filesystem::path& path, std::vector<Point3> nod
     try {
         return Instance::fromCoordinates(path.stem().string(), std::move(nodes), std::move(demands),
                                          static_cast<int>(capacity), 2, DistanceRounding::Nearest);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
         throw InputError(path.string() + ": " + e.what());
     }
 }

@@ -17,9 +17,10 @@
 #include "highlevel/DeliveryFlow.h"
 #include "highlevel/LocalSearchSolver.h"
 #include "highlevel/ShortestPaths.h"
-#include "highlevel/Stopwatch.h"
+#include "core/Stopwatch.h"
 #include "highlevel/SubsetTsp.h"
 #include "highlevel/Validator.h"
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -144,7 +145,7 @@ LpBound columnGeneration(const Problem& p, const std::vector<Subset>& seeds, con
     std::vector<double> pi(m);
     while (true) {
         ++bound.iterations;
-        if (!lp.isProvenOptimal()) throw std::runtime_error("exact solver: column-generation LP not solved to optimality");
+        if (!lp.isProvenOptimal()) throw InternalError("exact solver: column-generation LP not solved to optimality");
         const double* price = lp.getRowPrice();
         for (int i = 0; i < m; ++i) pi[i] = std::max(0.0, price[i]);
         bound.pi = pi;
@@ -341,7 +342,7 @@ SolveResult ExactSolver::solve(const Instance& instance, const SolveOptions& opt
     for (int i = 1; i <= instance.numTasks(); ++i)
         if (instance.demand(i) > 0) bitOfNode[i] = static_cast<int>(customers.size()), customers.push_back(i);
     if (customers.size() > static_cast<size_t>(SubsetTsp::kMaxCustomers))
-        throw std::invalid_argument("exact solver handles at most " + std::to_string(SubsetTsp::kMaxCustomers) +
+        throw InputError("exact solver handles at most " + std::to_string(SubsetTsp::kMaxCustomers) +
                                     " tasks with demand; '" + instance.name() + "' has " +
                                     std::to_string(customers.size()));
     if (customers.empty()) {

@@ -4,9 +4,9 @@
 #include <numeric>
 
 #include "highlevel/CostEvaluator.h"
-#include "highlevel/Random.h"
+#include "core/Random.h"
 #include "highlevel/ShortestPaths.h"
-#include "highlevel/Stopwatch.h"
+#include "core/Stopwatch.h"
 
 namespace gantryplan {
 

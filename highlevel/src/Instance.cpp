@@ -3,12 +3,13 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include "core/Error.h"
 
 namespace gantryplan {
 
 namespace {
-std::invalid_argument instanceError(const std::string& name, const std::string& what) {
-    return std::invalid_argument("instance '" + name + "': " + what);
+InputError instanceError(const std::string& name, const std::string& what) {
+    return InputError("instance '" + name + "': " + what);
 }
 
 std::vector<int> withDepotDemand(const std::vector<int>& taskDemands) {
@@ -19,11 +20,6 @@ std::vector<int> withDepotDemand(const std::vector<int>& taskDemands) {
     return demands;
 }
 }  // namespace
-
-double euclideanDistance(const Point3& a, const Point3& b, int dimensions) {
-    const double dx = a.x - b.x, dy = a.y - b.y, dz = dimensions == 3 ? a.z - b.z : 0.0;
-    return std::sqrt(dx * dx + dy * dy + dz * dz);
-}
 
 double roundHalfAwayFromZero(double value) { return std::round(value); }
 

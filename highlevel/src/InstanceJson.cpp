@@ -2,10 +2,10 @@
 
 #include <stdexcept>
 
-#include "highlevel/AtomicFile.h"
+#include "core/AtomicFile.h"
 #include "highlevel/BenchmarkReaders.h"
-#include "highlevel/InputError.h"
-#include "highlevel/JsonView.h"
+#include "core/Error.h"
+#include "core/JsonView.h"
 
 namespace gantryplan {
 
@@ -104,7 +104,7 @@ Instance instanceFromJson(const nlohmann::json& document, const std::string& fil
                                         source)
                 .withMetadata(metadata);
         }
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
         throw InputError(file + ": " + e.what());
     }
     cost.at("type").fail("is '" + type + "', expected 'euclidean', 'euclidean-rounded' or 'matrix'");

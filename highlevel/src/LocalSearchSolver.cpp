@@ -6,9 +6,9 @@
 
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/NearestNeighbourSolver.h"
-#include "highlevel/Random.h"
+#include "core/Random.h"
 #include "highlevel/ShortestPaths.h"
-#include "highlevel/Stopwatch.h"
+#include "core/Stopwatch.h"
 #include "highlevel/Validator.h"
 
 namespace gantryplan {

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "highlevel/CostEvaluator.h"
-#include "highlevel/Stopwatch.h"
+#include "core/Stopwatch.h"
 
 namespace gantryplan {
 

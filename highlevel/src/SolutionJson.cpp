@@ -1,8 +1,8 @@
 #include "highlevel/SolutionJson.h"
 
-#include "highlevel/AtomicFile.h"
+#include "core/AtomicFile.h"
 #include "highlevel/CostEvaluator.h"
-#include "highlevel/JsonView.h"
+#include "core/JsonView.h"
 
 namespace gantryplan {
 

@@ -2,13 +2,14 @@
 
 #include <limits>
 #include <stdexcept>
+#include "core/Error.h"
 
 namespace gantryplan {
 
 SubsetTsp::SubsetTsp(const Instance& instance, std::vector<int> customers)
     : instance_(instance), customers_(std::move(customers)), m_(static_cast<int>(customers_.size())) {
     if (m_ > kMaxCustomers)
-        throw std::invalid_argument("subset TSP supports at most " + std::to_string(kMaxCustomers) + " customers, got " +
+        throw InputError("subset TSP supports at most " + std::to_string(kMaxCustomers) + " customers, got " +
                                     std::to_string(m_));
     const std::uint32_t full = 1u << m_;
     const double inf = std::numeric_limits<double>::infinity();

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <vector>
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -42,7 +43,7 @@ struct ToolCollisionChecker::Impl {
 
 ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& w, double margin)
     : impl_(std::make_unique<Impl>()) {
-    if (margin < 0) throw std::invalid_argument("collision margin must be >= 0");
+    if (margin < 0) throw InputError("collision margin must be >= 0");
     impl_->margin = margin;
     impl_->reachX = w.tool.halfExtentX() + margin;
     impl_->reachY = w.tool.halfExtentY() + margin;

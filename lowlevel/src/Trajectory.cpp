@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -59,7 +60,7 @@ void Trajectory::appendMove(SegmentKind kind, int node, int tour, const Point3& 
 }
 
 void Trajectory::appendDwell(SegmentKind kind, int node, int tour, double seconds) {
-    if (!(seconds >= 0)) throw std::invalid_argument("dwell time must not be negative");
+    if (!(seconds >= 0)) throw InputError("dwell time must not be negative");
     TrajectorySegment s;
     s.kind = kind, s.node = node, s.tour = tour;
     s.from = s.to = endPosition();
@@ -119,7 +120,7 @@ TrajectoryState Trajectory::stateAt(double time) const {
 }
 
 std::vector<TrajectorySample> Trajectory::sample(double dt) const {
-    if (!(dt > 0)) throw std::invalid_argument("sample interval must be positive");
+    if (!(dt > 0)) throw InputError("sample interval must be positive");
     std::vector<TrajectorySample> out;
     for (size_t k = 0; k < segments_.size(); ++k) {
         const TrajectorySegment& s = segments_[k];

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -14,16 +15,16 @@ bool near(const Point3& a, const Point3& b) {
 
 void StitchSettings::validate() const {
     limits.validate();
-    if (!(approachSpeed > 0) || !std::isfinite(approachSpeed)) throw std::invalid_argument("approach speed must be positive");
-    if (!(nailSeconds >= 0) || !(refillSeconds >= 0)) throw std::invalid_argument("dwell times must not be negative");
-    if (!(approachStandoff >= 0) || !std::isfinite(approachStandoff)) throw std::invalid_argument("approach standoff must not be negative");
+    if (!(approachSpeed > 0) || !std::isfinite(approachSpeed)) throw InputError("approach speed must be positive");
+    if (!(nailSeconds >= 0) || !(refillSeconds >= 0)) throw InputError("dwell times must not be negative");
+    if (!(approachStandoff >= 0) || !std::isfinite(approachStandoff)) throw InputError("approach standoff must not be negative");
 }
 
 Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<StitchStop>>& tours,
                             const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings) {
     settings.validate();
     const int nodes = static_cast<int>(w.tasks.size()) + 1;
-    if (static_cast<int>(paths.size()) != nodes) throw std::invalid_argument("path table does not match the workcell's tasks");
+    if (static_cast<int>(paths.size()) != nodes) throw InputError("path table does not match the workcell's tasks");
     auto workPoint = [&](int node) { return node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position; };
     Trajectory trajectory(w.storage);
     const AxisLimits& limits = settings.limits;
@@ -38,7 +39,7 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
         const std::vector<Point3>& path = paths[static_cast<size_t>(from)].at(static_cast<size_t>(to));
         if (from == to) return;
         if (path.size() < 2 || !near(path.front(), w.travelPoint(from)) || !near(path.back(), w.travelPoint(to)))
-            throw std::invalid_argument("no cached path from node " + std::to_string(from) + " to node " + std::to_string(to));
+            throw InputError("no cached path from node " + std::to_string(from) + " to node " + std::to_string(to));
         for (size_t k = 1; k < path.size(); ++k) trajectory.appendMove(SegmentKind::Travel, to, tour, path[k], limits, 0);
     };
     for (size_t t = 0; t < tours.size(); ++t) {
@@ -47,8 +48,8 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
         trajectory.appendMove(SegmentKind::Retract, 0, tour, w.travelPoint(0), limits, 0);
         int at = 0;
         for (const StitchStop& stop : tours[t]) {
-            if (stop.node < 1 || stop.node >= nodes) throw std::invalid_argument("stop at unknown task " + std::to_string(stop.node));
-            if (stop.nails < 0) throw std::invalid_argument("negative nail count at task " + std::to_string(stop.node));
+            if (stop.node < 1 || stop.node >= nodes) throw InputError("stop at unknown task " + std::to_string(stop.node));
+            if (stop.nails < 0) throw InputError("negative nail count at task " + std::to_string(stop.node));
             travel(at, stop.node, tour);
             at = stop.node;
             if (stop.nails == 0) continue;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -16,7 +17,7 @@ std::string describe(const Point3& p) {
 
 TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolCollisionChecker& checker,
                                    const AxisLimits& limits, double step) {
-    if (!(step > 0)) throw std::invalid_argument("validation step must be positive");
+    if (!(step > 0)) throw InputError("validation step must be positive");
     TrajectoryCheck check;
     auto fail = [&](const std::string& what) {
         if (check.valid) check.valid = false, check.problem = what;

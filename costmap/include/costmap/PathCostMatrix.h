@@ -1,28 +1,55 @@
 #pragma once
 // A travel-cost matrix between the storage (node 0) and the tasks of a workcell, with the
-// collision-free path behind every entry (kept for trajectory stitching).
+// collision-free path behind every entry (kept for trajectory stitching). Builders fill a draft
+// and `finish` it: the one place that enforces what every matrix guarantees — symmetric,
+// closed under shortest paths, every path running from the point above its first node to the
+// point above its last with the length its cost says, and every task reachable from the storage.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/Error.h"
 #include "environments/Workcell.h"
-#include "highlevel/InputError.h"
 #include "highlevel/Instance.h"
 #include "lowlevel/TravelPlanner.h"
 
 namespace gantryplan {
 
-struct PathCostMatrix {
-    std::string builder;
-    std::vector<std::vector<double>> cost;                 // metres, symmetric
-    std::vector<std::vector<std::vector<Point3>>> paths;   // paths[i][j]: travelPoint(i) .. travelPoint(j)
-    double seconds = 0;
-    int straightPairs = 0, detourPairs = 0;
-    bool fromCache = false;
+// paths[i][j]: the travel-height polyline from travelPoint(i) to travelPoint(j).
+using PathTable = std::vector<std::vector<std::vector<Point3>>>;
 
-    int nodes() const { return static_cast<int>(cost.size()); }
+class PathCostMatrix {
+public:
+    // A draft for `workcell`: every pair unknown (infinite) but i -> i (cost 0, one point).
+    PathCostMatrix(std::string builder, const Workcell& workcell);
+
+    // Sets the move i -> j and its reverse; the cost is the path's length.
+    void setPath(int i, int j, std::vector<Point3> path);
+    // Closes the draft under shortest paths (concatenating paths), counts straight and detour
+    // pairs, and checks the post-conditions above: UnreachableTaskError naming every task the
+    // storage cannot reach; InternalError when a path does not match its entry.
+    void finish(const Workcell& workcell);
+
+    const std::string& builder() const { return builder_; }
+    int nodes() const { return static_cast<int>(cost_.size()); }
+    double cost(int i, int j) const { return cost_[static_cast<size_t>(i)][static_cast<size_t>(j)]; }
+    const std::vector<std::vector<double>>& costs() const { return cost_; }
+    const std::vector<Point3>& path(int i, int j) const { return paths_[static_cast<size_t>(i)][static_cast<size_t>(j)]; }
+    const PathTable& paths() const { return paths_; }
+    int straightPairs() const { return straightPairs_; }  // pairs whose path is one straight segment
+    int detourPairs() const { return detourPairs_; }
     // The workcell's SDVRP instance with this matrix (every solver runs on it unchanged).
     Instance instance(const Workcell& workcell) const;
+
+    double seconds = 0;      // build time
+    bool fromCache = false;  // read from a cache entry instead of built
+
+private:
+    std::string builder_;
+    std::vector<std::vector<double>> cost_;
+    PathTable paths_;
+    int straightPairs_ = 0, detourPairs_ = 0;
 };
 
 struct CostMapOptions {
@@ -35,6 +62,7 @@ struct CostMapOptions {
     std::uint64_t seed = 1;
     PlannerSettings planner;
     std::function<void(int done, int total)> progress;
+    std::function<void(const std::string& line)> warn;  // e.g. a cache entry that had to be rebuilt; null = silent
 };
 
 // Tasks no collision-free path reaches from the storage, by id and position.
@@ -52,12 +80,21 @@ public:
     virtual PathCostMatrix build(const Workcell& workcell, const CostMapOptions& options) const = 0;
 };
 
-// "euclidean", "rrtstar" or "oracle"; throws std::invalid_argument otherwise.
+// "euclidean", "rrtstar" or "oracle"; throws InputError otherwise.
 std::unique_ptr<CostMatrixBuilder> makeCostMatrixBuilder(const std::string& name);
 
-// Floyd–Warshall on the matrix, concatenating paths where a detour through another node is shorter.
-void closeUnderShortestPaths(PathCostMatrix& matrix);
-// Throws UnreachableTaskError naming every task whose cost from the storage is infinite.
-void requireAllReachable(const PathCostMatrix& matrix, const Workcell& workcell);
+// How one matrix differs from a reference of the same workcell: relative differences per pair.
+struct MatrixDifference {
+    double mean = 0, maxAbsolute = 0;  // of (cost - reference) / reference over the pairs i < j
+    int worstFrom = 0, worstTo = 0;
+};
+MatrixDifference compareMatrices(const PathCostMatrix& matrix, const PathCostMatrix& reference);
+
+// Pairs whose path is longer than the straight line, and their mean ratio path / straight line.
+struct DetourSummary {
+    int pairs = 0, blocked = 0;
+    double meanRatioBlocked = 1.0;
+};
+DetourSummary detourSummary(const PathCostMatrix& matrix, const Workcell& workcell);
 
 }  // namespace gantryplan

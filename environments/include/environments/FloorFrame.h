@@ -5,7 +5,7 @@
 // cross joist, and the nail storage location on the workspace boundary. Metres throughout.
 #include <vector>
 
-#include "highlevel/Instance.h"
+#include "core/Point3.h"
 
 namespace gantryplan {
 

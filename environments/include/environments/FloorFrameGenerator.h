@@ -39,13 +39,13 @@ struct FloorFrameRules {
     FramePlacement framePlacement = FramePlacement::Centered;
     StoragePlacement storagePlacement = StoragePlacement::PerimeterOutsideSpan;
 
-    void validate() const;  // throws std::invalid_argument naming the bad rule
+    void validate() const;  // throws InputError naming the bad rule
 };
 
 std::string toString(DemandDraw v);
 std::string toString(FramePlacement v);
 std::string toString(StoragePlacement v);
-DemandDraw parseDemandDraw(const std::string& text);          // throws std::invalid_argument
+DemandDraw parseDemandDraw(const std::string& text);          // throws InputError
 FramePlacement parseFramePlacement(const std::string& text);
 StoragePlacement parseStoragePlacement(const std::string& text);
 

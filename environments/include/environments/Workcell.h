@@ -54,8 +54,12 @@ struct Workcell {
     Instance euclideanInstance() const;
     // Tip position above a node (0 = storage, i = task i) at travel height.
     Point3 travelPoint(int node) const;
-    void validate() const;  // throws std::invalid_argument naming the problem
+    void validate() const;  // throws InputError naming the problem
 };
+
+// Whether an obstacle spanning [zMin, zMax] meets the tool's body at travel height: the ones that
+// block a move at travel height. The others are passed over.
+bool blocksTravel(const Workcell& workcell, double zMin, double zMax);
 
 Workcell readWorkcellFile(const std::filesystem::path& path);  // throws InputError naming file and field
 void writeWorkcellFile(const std::filesystem::path& path, const Workcell& workcell);

@@ -19,7 +19,7 @@ enum class WorkcellFamily {
               // tool's way at travel height: moves between the two header rows detour around their ends
 };
 std::string toString(WorkcellFamily f);
-WorkcellFamily parseWorkcellFamily(const std::string& text);  // throws std::invalid_argument
+WorkcellFamily parseWorkcellFamily(const std::string& text);  // throws InputError
 std::vector<WorkcellFamily> allWorkcellFamilies();
 // Every family's name, joined by `separator` (help texts, error messages).
 std::string workcellFamilyNames(const std::string& separator);
@@ -45,9 +45,5 @@ public:
 private:
     WorkcellRules rules_;
 };
-
-// Obstacles whose vertical extent meets the tool's body at travel height: the ones that block a
-// move at travel height. The others are passed over.
-bool blocksTravel(const Workcell& w, double zMin, double zMax);
 
 }  // namespace gantryplan

@@ -7,11 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace gantryplan {
+#include "core/Point3.h"
 
-struct Point3 {
-    double x = 0.0, y = 0.0, z = 0.0;  // metres
-};
+namespace gantryplan {
 
 // How a matrix was derived from coordinates. DIMACS/TSPLIB use round-half-away-from-zero.
 enum class DistanceRounding { None, Nearest };
@@ -61,7 +59,7 @@ public:
 
 private:
     Instance() = default;
-    void validate();  // throws std::invalid_argument; also computes totalDemand_
+    void validate();  // throws InputError; also computes totalDemand_
 
     std::string name_;
     std::vector<int> demands_;
@@ -76,7 +74,6 @@ private:
     std::map<std::string, std::string> metadata_;
 };
 
-double euclideanDistance(const Point3& a, const Point3& b, int dimensions);
 // Round half away from zero (the DIMACS/TSPLIB "nint" convention for non-negative distances).
 double roundHalfAwayFromZero(double value);
 

@@ -12,21 +12,31 @@
 
 namespace gantryplan {
 
+// What callers may need to know of a solver before running it.
+struct SolverTraits {
+    bool provesOptimality = false;  // may return SolveStatus::Optimal
+    bool readsPolicyModel = false;  // runs a trained policy file (benchmarks run it once per model)
+    int maxTasks = 0;               // largest instance it accepts (tasks with demand); 0 = any
+};
+
 class SolverRegistry {
 public:
     using Factory = std::function<std::unique_ptr<Solver>()>;
 
-    void add(const std::string& name, const std::string& description, Factory factory);
+    void add(const std::string& name, const std::string& description, SolverTraits traits, Factory factory);
     bool contains(const std::string& name) const;
-    std::unique_ptr<Solver> create(const std::string& name) const;  // throws std::invalid_argument
+    std::unique_ptr<Solver> create(const std::string& name) const;  // throws InputError
     std::vector<std::string> names() const;
     std::string description(const std::string& name) const;
+    const SolverTraits& traits(const std::string& name) const;  // throws InputError
 
 private:
     struct Entry {
         std::string description;
+        SolverTraits traits;
         Factory factory;
     };
+    const Entry& entry(const std::string& name) const;
     std::map<std::string, Entry> entries_;
 };
 

@@ -1,6 +1,6 @@
 #include "ModelFile.h"
 
-#include "highlevel/InputError.h"
+#include "core/Error.h"
 
 namespace gantryplan::policy {
 
@@ -22,7 +22,7 @@ AttentionModel readModule(torch::serialize::InputArchive& archive, const std::st
     PolicyConfig stored;
     try {
         stored = PolicyConfig::fromJson(config.toStringRef());
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
         throw InputError(file + ": " + e.what());
     }
     if (expected && !(*expected == stored))

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include "core/Error.h"
 
 namespace gantryplan::policy {
 
@@ -13,15 +14,15 @@ PolicyBatch PolicyBatch::repeatEach(int times) const {
 }
 
 PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation) {
-    if (instances.empty()) throw std::invalid_argument("policy: empty batch");
+    if (instances.empty()) throw InternalError("policy: empty batch");
     const int B = static_cast<int>(instances.size()), N = instances[0]->numNodes();
     std::vector<float> coords(static_cast<size_t>(B) * N * 2), demand(static_cast<size_t>(B) * N), capacity(B),
         dist(static_cast<size_t>(B) * N * N), detour(dist.size()), scale(B);
     for (int b = 0; b < B; ++b) {
         const Instance& inst = *instances[b];
         if (!inst.hasCoordinates())
-            throw std::invalid_argument("policy: instance '" + inst.name() + "' has no coordinates");
-        if (inst.numNodes() != N) throw std::invalid_argument("policy: a batch needs instances of one size");
+            throw InputError("policy: instance '" + inst.name() + "' has no coordinates");
+        if (inst.numNodes() != N) throw InternalError("policy: a batch needs instances of one size");
         double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
         for (const Point3& p : inst.coordinates())
             minX = std::min(minX, p.x), minY = std::min(minY, p.y), maxX = std::max(maxX, p.x), maxY = std::max(maxY, p.y);

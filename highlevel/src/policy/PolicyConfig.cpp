@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -17,7 +18,7 @@ std::string PolicyConfig::toJson() const {
 PolicyConfig PolicyConfig::fromJson(const std::string& text) {
     try {
         const auto j = nlohmann::json::parse(text);
-        if (j.at("model") != "kool-attention-sdvrp-v1") throw std::invalid_argument("unknown model type");
+        if (j.at("model") != "kool-attention-sdvrp-v1") throw InputError("unknown model type");
         PolicyConfig c;
         c.embeddingDim = j.at("embedding_dim");
         c.heads = j.at("heads");
@@ -28,10 +29,10 @@ PolicyConfig PolicyConfig::fromJson(const std::string& text) {
         c.detourBias = j.value("detour_bias", false);
         if (c.embeddingDim <= 0 || c.heads <= 0 || c.embeddingDim % c.heads != 0 || c.encoderLayers < 0 ||
             c.feedForwardDim <= 0)
-            throw std::invalid_argument("inconsistent dimensions");
+            throw InputError("inconsistent dimensions");
         return c;
     } catch (const nlohmann::json::exception& e) {
-        throw std::invalid_argument(std::string("policy configuration: ") + e.what());
+        throw InputError(std::string("policy configuration: ") + e.what());
     }
 }
 

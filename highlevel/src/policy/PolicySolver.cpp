@@ -1,34 +1,48 @@
 #include "highlevel/policy/PolicySolver.h"
 
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <mutex>
+
 #include "ComputeThreads.h"
 #include "ModelFile.h"
 #include "Rollout.h"
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/SolverRegistry.h"
-#include "highlevel/Stopwatch.h"
+#include "core/Stopwatch.h"
 
 namespace gantryplan {
 
+namespace {
+std::once_flag defaultThreads;
+}  // namespace
+
+void setPolicyComputeThreads(int threads) {
+    std::call_once(defaultThreads, [] {});  // an explicit choice wins over the default
+    policy::setComputeThreads(threads);
+}
+
 struct PolicySolver::Model {
+    // The module holder is a shared handle: inference through a const Model is fine (eval mode,
+    // no gradients, nothing cached in the module).
     policy::AttentionModel net{nullptr};
 };
 
-PolicySolver::PolicySolver(std::string name, std::filesystem::path modelFile, DecodeOptions decode)
-    : name_(std::move(name)), modelFile_(std::move(modelFile)), decode_(decode) {}
+PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode)
+    : name_(std::move(name)), decode_(decode) {
+    std::call_once(defaultThreads, [] { policy::setComputeThreads(1); });
+    auto m = std::make_shared<Model>();
+    m->net = policy::loadModel(modelFile);
+    m->net->eval();
+    model_ = std::move(m);
+}
 
 PolicySolver::~PolicySolver() = default;
 
 SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& options) const {
-    if (!model_) {
-        auto m = std::make_shared<Model>();
-        m->net = policy::loadModel(modelFile_);
-        m->net->eval();
-        model_ = m;
-        policy::setComputeThreads(1);  // inference is per instance: one thread is fastest and deterministic
-    }
-    Stopwatch clock;  // after the one-time model load
+    Stopwatch clock;
     torch::NoGradGuard noGrad;
-    torch::manual_seed(options.seed ^ decode_.seed);
+    at::Generator generator = at::detail::createCPUGenerator(options.seed ^ decode_.seed);
     const std::vector<int64_t> starts = [&] {
         std::vector<int64_t> s;
         for (int i = 1; i <= instance.numTasks(); ++i)
@@ -64,6 +78,7 @@ SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& op
             policy::RolloutOptions o;
             o.choice = policy::Choice::Sample;
             o.topP = decode_.topP;
+            o.generator = &generator;
             const policy::PolicyBatch many = batch.repeatEach(decode_.samples);
             consider(policy::rollout(model_->net, policy::repeatEach(encoded, decode_.samples), many, o), many);
         }
@@ -75,16 +90,18 @@ SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& op
 }
 
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile) {
-    registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + ")",
+    SolverTraits traits;
+    traits.readsPolicyModel = true;
+    registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + ")", traits,
                  [modelFile] { return std::make_unique<PolicySolver>("policy", modelFile, DecodeOptions{}); });
-    registry.add("policy-multistart", "attention policy: best greedy rollout over every start task x 8 symmetries",
+    registry.add("policy-multistart", "attention policy: best greedy rollout over every start task x 8 symmetries", traits,
                  [modelFile] {
                      DecodeOptions d;
                      d.multiStart = true;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-multistart", modelFile, d);
                  });
-    registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept",
+    registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept", traits,
                  [modelFile] {
                      DecodeOptions d;
                      d.samples = 16;

@@ -1,6 +1,7 @@
 #include "Rollout.h"
 
 #include <stdexcept>
+#include "core/Error.h"
 
 namespace gantryplan::policy {
 
@@ -11,7 +12,7 @@ EncodedBatch repeatEach(const EncodedBatch& e, int times) {
 }
 
 namespace {
-torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP) {
+torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP, at::Generator* generator) {
     torch::Tensor probs = logProb.exp();
     if (topP < 1.0) {
         auto sorted = probs.sort(-1, /*descending=*/true);
@@ -21,6 +22,7 @@ torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP) {
         const torch::Tensor kept = values.masked_fill(drop, 0.0);
         probs = torch::zeros_like(probs).scatter(1, indices, kept);
     }
+    if (generator) return at::multinomial(probs, 1, false, *generator).squeeze(1);
     return probs.multinomial(1).squeeze(1);
 }
 }  // namespace
@@ -35,13 +37,13 @@ Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const Policy
     // work remains: this bounds the episode length.
     const int maxSteps = static_cast<int>(2 * (totalDemand + totalDemand / minCapacity) + 2 * batch.nodes() + 4);
     for (int step = 0; !state.allDone(); ++step) {
-        if (step > maxSteps) throw std::logic_error("policy rollout did not terminate");
+        if (step > maxSteps) throw InternalError("policy rollout did not terminate");
         torch::Tensor action;
         if (step == 0 && options.forcedFirst.defined()) {
             action = options.forcedFirst;
         } else {
             const torch::Tensor lp = model->nextLogProbabilities(encoded, batch, state);
-            action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp.detach(), options.topP);
+            action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp.detach(), options.topP, options.generator);
             logProb = logProb + lp.gather(1, action.unsqueeze(1)).squeeze(1);
         }
         state.step(action);

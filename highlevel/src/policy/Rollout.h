@@ -15,6 +15,7 @@ struct RolloutOptions {
     Choice choice = Choice::Greedy;
     double topP = 1.0;           // nucleus sampling mass (sampling only)
     torch::Tensor forcedFirst;   // optional (R) long: first node of every rollout (POMO starts)
+    at::Generator* generator = nullptr;  // sampling's random source; null = torch's global generator
 };
 
 struct Rollout {

@@ -8,8 +8,8 @@
 #include "ComputeThreads.h"
 #include "ModelFile.h"
 #include "Rollout.h"
-#include "highlevel/InputError.h"
-#include "highlevel/Stopwatch.h"
+#include "core/Error.h"
+#include "core/Stopwatch.h"
 
 namespace gantryplan {
 
@@ -95,8 +95,8 @@ void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem
 }
 
 TrainSummary trainPolicy(const TrainOptions& o) {
-    if (!o.generate) throw std::invalid_argument("training needs an instance generator");
-    if (o.batchSize <= 0 || o.learningRate <= 0) throw std::invalid_argument("batch size and learning rate must be positive");
+    if (!o.generate) throw InputError("training needs an instance generator");
+    if (o.batchSize <= 0 || o.learningRate <= 0) throw InputError("batch size and learning rate must be positive");
     setComputeThreads(o.threads);
     torch::manual_seed(o.seed);
     Stopwatch clock;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "highlevel/Instance.h"
+#include "core/Point3.h"
 #include "lowlevel/AxisLimits.h"
 
 namespace gantryplan {

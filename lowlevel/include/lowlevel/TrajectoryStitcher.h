@@ -21,11 +21,11 @@ struct StitchSettings {
     double approachStandoff = 0.05;  // m above the work point where the fast descent hands over to the feed
     double nailSeconds = 0.4;     // s per nail shot
     double refillSeconds = 5.0;   // s to refill the magazine at the storage
-    void validate() const;        // throws std::invalid_argument
+    void validate() const;        // throws InputError
 };
 
 // `paths[i][j]` is the travel-height polyline from workcell.travelPoint(i) to travelPoint(j)
-// (PathCostMatrix::paths). Throws std::invalid_argument when a stop or a path does not fit.
+// (PathCostMatrix::paths). Throws InputError when a stop or a path does not fit.
 Trajectory stitchTrajectory(const Workcell& workcell, const std::vector<std::vector<StitchStop>>& tours,
                             const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings);
 

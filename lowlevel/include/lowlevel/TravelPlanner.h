@@ -25,10 +25,7 @@ struct PlannerSettings {
     // (ToolCollisionChecker::travelPlaneCorners): the points shortest moves bend at, including
     // both mouths of passages barely wider than the tool, which uniform samples practically never hit.
     double cornerBias = 0.5;
-    double range = 0.0;             // RRT* steering distance, m; 0 = 15 % of the workspace diagonal
-    // Naive baseline for benchmarks: > 0 runs plain RRT* for this many seconds per pair, without
-    // the straight-segment test and without shortening (OMPL's path as it comes).
-    double naiveSeconds = 0.0;
+    double range = 0.0;             // RRT* steering distance, m; 0 = defaultSteeringRange
     // The check step for a map of this resolution; plan with a checker of margin step / 2 so
     // that every accepted move is free continuously.
     double resolvedStep(double mapResolution) const;
@@ -42,20 +39,31 @@ struct PlannedPath {
     int iterations = 0;
 };
 
-class TravelPlanner {
+// What a cost-matrix builder asks of a planner: one collision-free move between two tips.
+class PairPlanner {
+public:
+    virtual ~PairPlanner() = default;
+    // Deterministic by `seed`. Not thread-safe: use one planner per thread.
+    virtual PlannedPath plan(const Point3& from, const Point3& to, std::uint64_t seed) = 0;
+};
+
+// The production planner: the straight move when free, else RRT* with corner samples, shortened,
+// best of several seeds.
+class TravelPlanner final : public PairPlanner {
 public:
     TravelPlanner(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& workcell, PlannerSettings settings);
-    ~TravelPlanner();
-    // Not thread-safe: use one planner per thread.
-    PlannedPath plan(const Point3& from, const Point3& to, std::uint64_t seed);
+    ~TravelPlanner() override;
+    PlannedPath plan(const Point3& from, const Point3& to, std::uint64_t seed) override;
     const PlannerSettings& settings() const { return settings_; }
 
 private:
-    PlannedPath planNaive(const Point3& from, const Point3& to, std::uint64_t seed);
     struct Impl;
     std::unique_ptr<Impl> impl_;
     PlannerSettings settings_;
 };
+
+// 15 % of the workspace's plan-view diagonal.
+double defaultSteeringRange(const Workcell& workcell);
 
 double pathLength(const std::vector<Point3>& path);
 // Greedy string pulling (from each waypoint jump to the farthest later one reachable in a straight

@@ -22,7 +22,7 @@ struct PolicyConfig {
     bool detourBias = true;
 
     std::string toJson() const;
-    static PolicyConfig fromJson(const std::string& text);  // throws std::invalid_argument
+    static PolicyConfig fromJson(const std::string& text);  // throws InputError
     bool operator==(const PolicyConfig& o) const { return toJson() == o.toJson(); }
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 // The attention policy as an SDVRP solver. No torch in this header: the model lives behind a
-// pointer and is loaded on first use.
+// pointer, loaded when the solver is created.
 #include <filesystem>
 #include <memory>
 
@@ -11,20 +11,26 @@ namespace gantryplan {
 
 class PolicySolver final : public Solver {
 public:
-    PolicySolver(std::string name, std::filesystem::path modelFile, DecodeOptions decode);
+    // Loads `modelFile` (InputError naming the file when it is missing or not a policy file).
+    PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode);
     ~PolicySolver() override;
 
     std::string name() const override { return name_; }
-    // Uses options.seed for sampling; decodes with the instance's own matrix (coordinates required).
+    // Decodes with the instance's own matrix (coordinates required); sampling draws from a
+    // generator seeded by options.seed and the decode seed, so calls never share random state.
     SolveResult solve(const Instance& instance, const SolveOptions& options) const override;
 
 private:
     struct Model;
     std::string name_;
-    std::filesystem::path modelFile_;
+    std::shared_ptr<Model> model_;  // set once at construction; inference does not change it
     DecodeOptions decode_;
-    mutable std::shared_ptr<Model> model_;
 };
+
+// Threads of torch's CPU pool for every policy in this process (process-wide by torch's design;
+// also OpenBLAS's). Until an application sets it, the first policy created sets 1: inference is
+// per instance, where one thread is fastest and deterministic.
+void setPolicyComputeThreads(int threads);
 
 class SolverRegistry;
 // "policy" (greedy), "policy-multistart" (best greedy over every start task and the 8

@@ -1,14 +1,14 @@
-#include "PlanPicture.h"
+#include "pipeline/PlanPicture.h"
 
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
-#include "environments/WorkcellGenerator.h"
+#include "environments/Workcell.h"
 #include "environments/WorkcellMap.h"
 
-namespace gantryplan::cli {
+namespace gantryplan {
 
 std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const Solution& solution) {
     std::vector<std::vector<Point3>> out;
@@ -16,7 +16,7 @@ std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const S
         std::vector<Point3> line;
         int at = 0;
         auto follow = [&](int to) {
-            const auto& path = matrix.paths[static_cast<size_t>(at)][static_cast<size_t>(to)];
+            const auto& path = matrix.path(at, to);
             for (size_t k = line.empty() ? 0 : 1; k < path.size(); ++k) line.push_back(path[k]);
             at = to;
         };
@@ -134,4 +134,4 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
     return s.str();
 }
 
-}  // namespace gantryplan::cli
+}  // namespace gantryplan

@@ -1,6 +1,7 @@
-#include "highlevel/Random.h"
+#include "core/Random.h"
 
 #include <stdexcept>
+#include "core/Error.h"
 
 namespace gantryplan {
 
@@ -37,7 +38,7 @@ double Rng::uniform01() { return static_cast<double>(nextU64() >> 11) * 0x1.0p-5
 double Rng::uniformReal(double low, double high) { return low + (high - low) * uniform01(); }
 
 int Rng::uniformInt(int low, int high) {
-    if (high < low) throw std::invalid_argument("Rng::uniformInt: empty range");
+    if (high < low) throw InternalError("Rng::uniformInt: empty range");
     const std::uint64_t span = static_cast<std::uint64_t>(static_cast<std::int64_t>(high) - low) + 1;
     const std::uint64_t limit = max() - (max() % span);  // reject the biased tail
     std::uint64_t draw;

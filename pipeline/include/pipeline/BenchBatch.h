@@ -1,6 +1,7 @@
 #pragma once
 // Runs solvers over a batch of instances for the bench tables; an entry labelled "exact" gives
 // the gap reference (its costs are the proven optima).
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -10,7 +11,7 @@
 #include "highlevel/Solver.h"
 #include "highlevel/SolverRegistry.h"
 
-namespace gantryplan::cli {
+namespace gantryplan {
 
 struct SolverSummary {
     double distance = 0, time = 0, gap = 0, maxTime = 0;  // means (maxTime: max), metres / seconds
@@ -23,8 +24,7 @@ struct BenchEntry {
     std::shared_ptr<const Solver> solver;
 };
 
-// One entry per name, labelled by it, from `registry` (default: the CLI's).
-std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names);
+// One entry per name, labelled by it, from `registry`.
 std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names, const SolverRegistry& registry);
 
 // The per-solver table of a batch (entries in order), Markdown and CSV; `withMaxTime` adds the
@@ -35,7 +35,9 @@ struct SummaryTables {
 SummaryTables summaryTables(const std::vector<BenchEntry>& entries, const std::map<std::string, SolverSummary>& summary,
                             bool withMaxTime);
 
+// Every entry on every instance (seed 1, `timeLimit` seconds each), validated; gaps against the
+// entry labelled "exact" when there is one.
 std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<BenchEntry>& entries,
-                                              double timeLimit, const std::string& progressLabel);
+                                              double timeLimit, const std::function<void(int done, int total)>& progress = {});
 
-}  // namespace gantryplan::cli
+}  // namespace gantryplan

@@ -10,7 +10,7 @@
 #include "environments/Workcell.h"
 #include "highlevel/Solution.h"
 
-namespace gantryplan::cli {
+namespace gantryplan {
 
 struct PlanPanel {
     std::string title;
@@ -23,4 +23,4 @@ std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const S
 
 std::string planSvg(const Workcell& workcell, const std::vector<PlanPanel>& panels);
 
-}  // namespace gantryplan::cli
+}  // namespace gantryplan

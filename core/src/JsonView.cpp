@@ -1,8 +1,8 @@
-#include "highlevel/JsonView.h"
+#include "core/JsonView.h"
 
 #include <cmath>
 
-#include "highlevel/InputError.h"
+#include "core/Error.h"
 
 namespace gantryplan {
 

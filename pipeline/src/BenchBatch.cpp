@@ -1,14 +1,13 @@
-#include "BenchBatch.h"
+#include "pipeline/BenchBatch.h"
 
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
-#include "CliSupport.h"
+#include "core/Error.h"
+#include "pipeline/Solvers.h"
 
-namespace gantryplan::cli {
-
-std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names) { return benchEntries(names, solverRegistry()); }
+namespace gantryplan {
 
 std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names, const SolverRegistry& registry) {
     std::vector<BenchEntry> out;
@@ -39,7 +38,7 @@ SummaryTables summaryTables(const std::vector<BenchEntry>& entries, const std::m
 }
 
 std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<BenchEntry>& entries,
-                                              double timeLimit, const std::string& label) {
+                                              double timeLimit, const std::function<void(int, int)>& progress) {
     std::map<std::string, SolverSummary> summary;
     const int total = static_cast<int>(batch.size() * entries.size());
     int done = 0;
@@ -50,14 +49,15 @@ std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch
             options.timeLimitSeconds = timeLimit;
             options.seed = 1;
             const SolveResult r = solveValidated(*e.solver, inst, options);
-            if (r.stats.status == SolveStatus::NoSolution) throw std::runtime_error(e.label + " found no solution for " + inst.name());
+            if (r.stats.status == SolveStatus::NoSolution) throw InfeasibleError(e.label + " found no solution for " + inst.name());
             s.costs.push_back(r.cost);
             s.distance += r.cost;
             s.time += r.stats.seconds;
             s.maxTime = std::max(s.maxTime, r.stats.seconds);
             s.optimal += r.stats.status == SolveStatus::Optimal;
             ++s.count;
-            printProgress(label, ++done, total);
+            ++done;
+            if (progress) progress(done, total);
         }
     }
     const auto exact = summary.find("exact");
@@ -75,4 +75,4 @@ std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch
     return summary;
 }
 
-}  // namespace gantryplan::cli
+}  // namespace gantryplan

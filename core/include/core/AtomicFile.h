@@ -1,0 +1,32 @@
+#pragma once
+// Files as the project reads and writes them: whole, bounded, and never half-written.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gantryplan {
+
+// Writes `content` to a temporary file beside `path`, then renames it over `path`, so readers
+// never see a half-written file. Creates missing parent folders. `path` must be missing or a
+// regular file: a folder, device, FIFO or symbolic link there is refused (InputError), never
+// replaced. Failures of the file system are IoError naming the path.
+void writeFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+// A set of files that belong together (a plan's outputs), written so that a reader never sees a
+// folder that mixes two sets: into a fresh folder renamed into place when `folder` is missing,
+// empty, or holds nothing but files of an earlier set of the same names (swapped in atomically);
+// otherwise (other files live there) each file atomically with `lastFile` removed first and
+// written last, so its presence still means a complete set. Leftover temporaries of earlier runs
+// that were killed are removed.
+using NamedFile = std::pair<std::string, std::string>;  // file name, content
+void writeFileSetAtomically(const std::filesystem::path& folder, const std::vector<NamedFile>& files,
+                            const std::string& lastFile);
+
+// Whole regular file as a string. Missing files, folders, devices, FIFOs and files larger than
+// `maxBytes` are an InputError naming the file (so /dev/zero or a FIFO never hangs a reader).
+inline constexpr std::uintmax_t kDefaultMaxReadBytes = std::uintmax_t{1} << 30;  // 1 GiB
+std::string readTextFile(const std::filesystem::path& path, std::uintmax_t maxBytes = kDefaultMaxReadBytes);
+
+}  // namespace gantryplan

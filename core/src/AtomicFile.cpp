@@ -1,0 +1,189 @@
+#include "core/AtomicFile.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/Error.h"
+
+namespace gantryplan {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string systemMessage(int error) { return std::strerror(error); }
+
+// What lies at `path` without following a symbolic link: nothing, a regular file, or something else.
+enum class Node { Missing, Regular, Folder, Other };
+Node nodeAt(const fs::path& path) {
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) != 0) return Node::Missing;
+    if (S_ISREG(st.st_mode)) return Node::Regular;
+    if (S_ISDIR(st.st_mode)) return Node::Folder;
+    return Node::Other;
+}
+
+void requireReplaceable(const fs::path& path) {
+    switch (nodeAt(path)) {
+        case Node::Missing:
+        case Node::Regular: return;
+        case Node::Folder: throw InputError(path.string() + ": is a folder, expected a file name to write");
+        case Node::Other:
+            throw InputError(path.string() + ": is not a regular file (a device, FIFO, socket or symbolic link); refusing to replace it");
+    }
+}
+
+void createFolders(const fs::path& folder) {
+    if (folder.empty()) return;
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec) throw IoError(folder.string() + ": cannot create folder: " + ec.message());
+}
+
+std::string tempSuffix() { return ".tmp." + std::to_string(::getpid()); }
+
+// Writes and flushes `content` to a new file; removes it on failure.
+void writeNewFile(const fs::path& path, const std::string& content, const fs::path& reported) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw IoError(reported.string() + ": cannot write: " + systemMessage(errno));
+    size_t done = 0;
+    while (done < content.size()) {
+        const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int error = errno;
+            ::close(fd);
+            ::unlink(path.c_str());
+            throw IoError(reported.string() + ": write failed: " + systemMessage(error));
+        }
+        done += static_cast<size_t>(n);
+    }
+    if (::close(fd) != 0) {
+        const int error = errno;
+        ::unlink(path.c_str());
+        throw IoError(reported.string() + ": write failed: " + systemMessage(error));
+    }
+}
+
+void renameInto(const fs::path& from, const fs::path& to) {
+    if (::rename(from.c_str(), to.c_str()) != 0) {
+        const int error = errno;
+        std::error_code ec;
+        fs::remove_all(from, ec);
+        throw IoError(to.string() + ": cannot replace: " + systemMessage(error));
+    }
+}
+
+// "NAME.tmp.PID" of a process that no longer runs.
+bool staleTemporary(const std::string& name, const std::string& base) {
+    const std::string prefix = base + ".tmp.";
+    if (name.rfind(prefix, 0) != 0) return false;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.empty() || !std::all_of(pid.begin(), pid.end(), ::isdigit) || pid.size() > 9) return false;
+    const long p = std::stol(pid);
+    return p != ::getpid() && ::kill(static_cast<pid_t>(p), 0) != 0 && errno == ESRCH;
+}
+
+void removeStaleTemporaries(const fs::path& folder, const std::set<std::string>& bases) {
+    std::error_code ec;
+    for (fs::directory_iterator it(folder.empty() ? fs::path(".") : folder, ec), end; !ec && it != end; it.increment(ec))
+        for (const std::string& base : bases)
+            if (staleTemporary(it->path().filename().string(), base)) {
+                std::error_code ignored;
+                fs::remove_all(it->path(), ignored);
+            }
+}
+}  // namespace
+
+void writeFileAtomically(const fs::path& path, const std::string& content) {
+    requireReplaceable(path);
+    createFolders(path.parent_path());
+    const fs::path temp = path.string() + tempSuffix();
+    writeNewFile(temp, content, path);
+    renameInto(temp, path);
+}
+
+void writeFileSetAtomically(const fs::path& folder, const std::vector<NamedFile>& files, const std::string& lastFile) {
+    std::set<std::string> names;
+    for (const auto& [name, content] : files) names.insert(name);
+    const fs::path parent = folder.parent_path();
+    const std::string folderName = folder.filename().string();
+    if (folderName.empty() || folderName == "." || folderName == "..")
+        throw InputError(folder.string() + ": name the output folder itself (e.g. plan-out), not '" + folderName + "'");
+    const Node node = nodeAt(folder);
+    if (node == Node::Other) throw InputError(folder.string() + ": is not a folder");
+    if (node == Node::Regular) throw InputError(folder.string() + ": is a file, expected an output folder");
+    createFolders(parent);
+    removeStaleTemporaries(parent, {folderName});
+
+    // Holds the folder only files a set of these names may hold (and temporaries)?
+    bool onlyOurs = true;
+    if (node == Node::Folder) {
+        removeStaleTemporaries(folder, names);
+        std::error_code ec;
+        for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
+            if (!names.count(it->path().filename().string()) || nodeAt(it->path()) != Node::Regular) onlyOurs = false;
+        if (ec) throw IoError(folder.string() + ": cannot list folder: " + ec.message());
+    }
+    if (onlyOurs) {
+        const fs::path temp = (parent.empty() ? fs::path(".") : parent) / (folderName + tempSuffix());
+        std::error_code ec;
+        fs::remove_all(temp, ec);
+        createFolders(temp);
+        for (const auto& [name, content] : files) writeNewFile(temp / name, content, folder / name);
+        if (node == Node::Missing) {
+            renameInto(temp, folder);
+            return;
+        }
+        // Swap the complete new set in with one system call; then drop the old set.
+        if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, folder.c_str(), RENAME_EXCHANGE) != 0) {
+            const int error = errno;
+            fs::remove_all(temp, ec);
+            throw IoError(folder.string() + ": cannot replace the earlier outputs: " + systemMessage(error));
+        }
+        fs::remove_all(temp, ec);
+        return;
+    }
+    // Other files share the folder: it cannot be swapped. The last file goes first and comes last.
+    const fs::path last = folder / lastFile;
+    requireReplaceable(last);
+    for (const auto& [name, content] : files) requireReplaceable(folder / name);
+    std::error_code ec;
+    if (nodeAt(last) == Node::Regular && !fs::remove(last, ec))
+        throw IoError(last.string() + ": cannot remove the earlier file: " + ec.message());
+    for (const auto& [name, content] : files)
+        if (name != lastFile) writeFileAtomically(folder / name, content);
+    for (const auto& [name, content] : files)
+        if (name == lastFile) writeFileAtomically(folder / name, content);
+}
+
+std::string readTextFile(const fs::path& path, std::uintmax_t maxBytes) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+        if (errno == ENOENT || errno == ENOTDIR) throw InputError(path.string() + ": no such file");
+        throw IoError(path.string() + ": cannot open: " + systemMessage(errno));
+    }
+    if (S_ISDIR(st.st_mode)) throw InputError(path.string() + ": is a folder, expected a file");
+    if (!S_ISREG(st.st_mode)) throw InputError(path.string() + ": is not a regular file (a device, FIFO or socket)");
+    if (static_cast<std::uintmax_t>(st.st_size) > maxBytes)
+        throw InputError(path.string() + ": " + std::to_string(st.st_size) + " bytes, more than the " +
+                         std::to_string(maxBytes) + " this reader accepts");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw IoError(path.string() + ": cannot open: " + systemMessage(errno));
+    std::string content(static_cast<size_t>(st.st_size), '\0');
+    in.read(content.data(), static_cast<std::streamsize>(content.size()));
+    if (!in && !in.eof()) throw IoError(path.string() + ": read failed");
+    content.resize(static_cast<size_t>(in.gcount()));
+    return content;
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,45 @@
+#pragma once
+// What Euclidean sequencing costs in cluttered workcells: each workcell is sequenced by the same
+// solver on its Euclidean matrix and on its path-cost matrix, and both sequences are priced on
+// the path costs (what the robot really travels).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/AtomicFile.h"
+#include "costmap/PathCostMatrix.h"
+#include "pipeline/BenchBatch.h"
+
+namespace gantryplan {
+
+struct CompareRow {
+    std::string workcell, solver;
+    double euclideanSequenceOnPathCosts = 0, pathSequence = 0;  // metres, both on the path costs
+    double extra = 0;                                            // euclidean / path - 1
+    bool orderDiffers = false;
+};
+
+struct CompareSummary {
+    std::string solver;
+    int workcells = 0, orderDiffers = 0;
+    double meanExtra = 0, maxExtra = 0;
+};
+
+struct Comparison {
+    std::vector<CompareRow> rows;
+    std::vector<CompareSummary> summaries;  // one per solver, in order
+    // The workcell where the first solver's Euclidean sequence loses most, with both sequences.
+    int worst = 0;
+    Solution worstEuclidean, worstPath;
+};
+
+// `matrices[i]` is the path-cost matrix of `cells[i]`.
+Comparison compareSequencing(const std::vector<Workcell>& cells, const std::vector<PathCostMatrix>& matrices,
+                             const std::vector<BenchEntry>& solvers, const std::function<void(int done, int total)>& progress = {});
+
+// compare.md (summary table + `description`), compare.csv (one row per workcell and solver) and
+// compare.svg (the worst workcell, both sequences side by side).
+std::vector<NamedFile> renderComparisonFiles(const Comparison& comparison, const std::vector<Workcell>& cells,
+                                             const std::vector<PathCostMatrix>& matrices, const std::string& description);
+
+}  // namespace gantryplan

@@ -1,0 +1,23 @@
+#pragma once
+// Where gantryplan finds its shipped data (trained policies, scenarios): $GANTRYPLAN_DATA_DIR
+// when set, else the data folder installed beside this library (PREFIX/share/gantryplan for a
+// library in PREFIX/lib; the build tree mirrors that layout). Never a source path baked in.
+#include <filesystem>
+#include <string>
+
+namespace gantryplan {
+
+std::filesystem::path dataDirectory();
+// dataDirectory()/models/NAME and dataDirectory()/scenarios/NAME.
+std::filesystem::path shippedModel(const std::string& fileName);
+std::filesystem::path shippedScenario(const std::string& fileName);
+
+// The policy the `policy*` solvers read by default: $GANTRYPLAN_POLICY, else the paper model.
+std::filesystem::path defaultPolicyFile();
+// The policy for path-cost matrices: $GANTRYPLAN_POLICY, else the path-aware model when
+// shipped, else the paper model.
+std::filesystem::path defaultPathAwarePolicyFile();
+// The main job's default workcell (a shipped cluttered scenario).
+std::filesystem::path defaultScenarioFile();
+
+}  // namespace gantryplan

@@ -1,0 +1,64 @@
+#pragma once
+// The main job as a library call: workcell -> collision-free path-cost matrix (cached) -> SDVRP
+// sequence -> stitched, time-parameterised trajectory -> independent re-validation. The exports
+// of a plan are in pipeline/PlanFiles.h. Commands, Python and other programs all call this.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "costmap/PathCostMatrix.h"
+#include "environments/Workcell.h"
+#include "highlevel/Solver.h"
+#include "lowlevel/TrajectoryStitcher.h"
+#include "lowlevel/TrajectoryValidator.h"
+
+namespace gantryplan {
+
+struct PlanSettings {
+    std::string costs = "rrtstar";                        // euclidean | rrtstar | oracle
+    std::filesystem::path cache = ".gantryplan-cache";    // cost-matrix cache folder; empty = none
+    std::string solver = "policy-multistart";
+    std::filesystem::path model;                          // policy file; empty = defaultPathAwarePolicyFile()
+    double timeLimitSeconds = 60.0;                       // solver budget
+    double polishSeconds = 0.0;                           // then this much local search from its sequence
+    std::uint64_t seed = 1;                               // planner and solver seed
+    int threads = 2;                                      // path-planning threads
+    StitchSettings stitch;
+    double validationStep = 0.0;                          // re-validation spacing, m; 0 = a quarter voxel
+    void validate() const;                                // InputError naming the setting
+    std::filesystem::path resolvedModel() const;
+};
+
+// Optional observers of a long plan.
+struct PlanCallbacks {
+    std::function<void(int done, int total)> pathPairs;  // path-cost pairs planned
+    std::function<void(const std::string& line)> warn;   // e.g. a damaged cache entry rebuilt
+};
+
+struct PlanStageSeconds {
+    double map = 0, costMatrix = 0, solve = 0, stitch = 0, validate = 0, total = 0;
+};
+
+struct Plan {
+    Workcell workcell;
+    PlanSettings settings;
+    std::filesystem::path model;  // the policy file the solver read; empty when it reads none
+    PathCostMatrix matrix;
+    Instance instance;            // the workcell's SDVRP instance on `matrix`
+    SolveResult result;           // the sequence (after polishing)
+    std::string solverLabel;      // e.g. "policy-multistart+ls"
+    Trajectory trajectory;
+    TrajectoryCheck check;        // re-validation with the real tool, no margin
+    PlanStageSeconds seconds;
+};
+
+// Plans `workcell` end to end. InputError for bad settings or workcells, InfeasibleError when a
+// task cannot be reached or no sequence is found within the limits, InternalError when the
+// stitched trajectory fails the independent re-validation.
+Plan planWorkcell(const Workcell& workcell, const PlanSettings& settings, const PlanCallbacks& callbacks = {});
+
+// The tours as the stitcher takes them.
+std::vector<std::vector<StitchStop>> stitchStops(const Solution& solution);
+
+}  // namespace gantryplan

@@ -1,0 +1,73 @@
+#include "pipeline/Compare.h"
+
+#include <iomanip>
+#include <sstream>
+
+#include "highlevel/CostEvaluator.h"
+#include "pipeline/PlanPicture.h"
+#include "pipeline/Solvers.h"
+
+namespace gantryplan {
+
+Comparison compareSequencing(const std::vector<Workcell>& cells, const std::vector<PathCostMatrix>& matrices,
+                             const std::vector<BenchEntry>& solvers, const std::function<void(int, int)>& progress) {
+    Comparison c;
+    double worstExtra = -1e18;
+    const int n = static_cast<int>(cells.size());
+    int done = 0;
+    for (size_t s = 0; s < solvers.size(); ++s) {
+        const Solver& solver = *solvers[s].solver;
+        CompareSummary summary;
+        summary.solver = solvers[s].label;
+        summary.maxExtra = -1e18;
+        for (int i = 0; i < n; ++i) {
+            const Instance pathInstance = matrices[static_cast<size_t>(i)].instance(cells[static_cast<size_t>(i)]);
+            const SolveResult byEuclid = solveValidated(solver, cells[static_cast<size_t>(i)].euclideanInstance(), {});
+            const SolveResult byPath = solveValidated(solver, pathInstance, {});
+            CompareRow row{cells[static_cast<size_t>(i)].name, summary.solver, solutionCost(pathInstance, byEuclid.solution),
+                           byPath.cost, 0, !(byEuclid.solution == byPath.solution)};
+            row.extra = row.euclideanSequenceOnPathCosts / row.pathSequence - 1.0;
+            summary.meanExtra += row.extra;
+            summary.maxExtra = std::max(summary.maxExtra, row.extra);
+            summary.orderDiffers += row.orderDiffers;
+            ++summary.workcells;
+            if (s == 0 && row.extra > worstExtra)
+                worstExtra = row.extra, c.worst = i, c.worstEuclidean = byEuclid.solution, c.worstPath = byPath.solution;
+            c.rows.push_back(row);
+            if (progress) progress(++done, n * static_cast<int>(solvers.size()));
+        }
+        if (summary.workcells) summary.meanExtra /= summary.workcells;
+        c.summaries.push_back(summary);
+    }
+    return c;
+}
+
+std::vector<NamedFile> renderComparisonFiles(const Comparison& c, const std::vector<Workcell>& cells,
+                                             const std::vector<PathCostMatrix>& matrices, const std::string& description) {
+    std::ostringstream md, csv;
+    csv << "workcell,solver,euclidean_sequence_on_path_costs_m,path_sequence_m,extra,order_differs\n";
+    for (const CompareRow& r : c.rows)
+        csv << r.workcell << "," << r.solver << "," << std::setprecision(8) << r.euclideanSequenceOnPathCosts << ","
+            << r.pathSequence << "," << r.extra << "," << r.orderDiffers << "\n";
+    md << "| solver | workcells | mean extra travel of Euclidean sequencing | max extra | order differs |\n"
+       << "| --- | --- | --- | --- | --- |\n";
+    for (const CompareSummary& s : c.summaries)
+        md << std::fixed << std::setprecision(2) << "| " << s.solver << " | " << s.workcells << " | " << 100 * s.meanExtra
+           << " % | " << 100 * s.maxExtra << " % | " << s.orderDiffers << "/" << s.workcells << " |\n";
+    md << "\n" << description << "; negative extra means the heuristic happened to do better on the Euclidean matrix.\n";
+    const Workcell& cell = cells[static_cast<size_t>(c.worst)];
+    const PathCostMatrix& matrix = matrices[static_cast<size_t>(c.worst)];
+    const Instance worstInstance = matrix.instance(cell);
+    auto legend = [&](const Solution& s) {
+        std::ostringstream l;
+        l << std::fixed << std::setprecision(2) << "travel " << solutionCost(worstInstance, s) << " m (path costs)";
+        return std::vector<std::string>{l.str()};
+    };
+    const std::string first = c.summaries.empty() ? std::string() : c.summaries.front().solver;
+    const std::string svg =
+        planSvg(cell, {PlanPanel{cell.name + ": " + first + " on Euclidean costs", tourPaths(matrix, c.worstEuclidean), legend(c.worstEuclidean)},
+                       PlanPanel{cell.name + ": " + first + " on path costs", tourPaths(matrix, c.worstPath), legend(c.worstPath)}});
+    return {{"compare.md", md.str()}, {"compare.csv", csv.str()}, {"compare.svg", svg}};
+}
+
+}  // namespace gantryplan

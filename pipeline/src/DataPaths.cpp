@@ -1,0 +1,44 @@
+#include "pipeline/DataPaths.h"
+
+#include <dlfcn.h>
+
+#include <cstdlib>
+
+namespace gantryplan {
+
+namespace {
+// The file this function's code was loaded from: the shared library (or the program it is linked into).
+std::filesystem::path thisBinary() {
+    Dl_info info{};
+    if (dladdr(reinterpret_cast<void*>(&thisBinary), &info) && info.dli_fname) return std::filesystem::path(info.dli_fname);
+    return std::filesystem::read_symlink("/proc/self/exe");
+}
+}  // namespace
+
+std::filesystem::path dataDirectory() {
+    if (const char* env = std::getenv("GANTRYPLAN_DATA_DIR"); env && *env) return env;
+    // GANTRYPLAN_DATA_FROM_LIBRARY: the data folder relative to the library folder, fixed by the
+    // install layout at configure time (e.g. "../share/gantryplan").
+    static const std::filesystem::path dir =
+        (std::filesystem::absolute(thisBinary()).parent_path() / GANTRYPLAN_DATA_FROM_LIBRARY).lexically_normal();
+    return dir;
+}
+
+std::filesystem::path shippedModel(const std::string& fileName) { return dataDirectory() / "models" / fileName; }
+
+std::filesystem::path shippedScenario(const std::string& fileName) { return dataDirectory() / "scenarios" / fileName; }
+
+std::filesystem::path defaultPolicyFile() {
+    if (const char* env = std::getenv("GANTRYPLAN_POLICY"); env && *env) return env;
+    return shippedModel("paper-q100.pt");
+}
+
+std::filesystem::path defaultPathAwarePolicyFile() {
+    if (const char* env = std::getenv("GANTRYPLAN_POLICY"); env && *env) return env;
+    const auto pathAware = shippedModel("path-aware.pt");
+    return std::filesystem::exists(pathAware) ? pathAware : defaultPolicyFile();
+}
+
+std::filesystem::path defaultScenarioFile() { return shippedScenario("beams-s123-000.json"); }
+
+}  // namespace gantryplan

@@ -1,0 +1,104 @@
+#include "pipeline/Plan.h"
+
+#include <cmath>
+
+#include "core/Error.h"
+#include "core/Stopwatch.h"
+#include "costmap/CostMatrixCache.h"
+#include "environments/WorkcellMap.h"
+#include "lowlevel/ToolCollisionChecker.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/Solvers.h"
+
+namespace gantryplan {
+
+void PlanSettings::validate() const {
+    stitch.validate();
+    if (!(timeLimitSeconds > 0) || !std::isfinite(timeLimitSeconds)) throw InputError("time limit must be a positive number of seconds");
+    if (!(polishSeconds >= 0) || !std::isfinite(polishSeconds)) throw InputError("polish time must be zero or a positive number of seconds");
+    if (threads < 1) throw InputError("threads must be at least 1");
+    if (!(validationStep >= 0) || !std::isfinite(validationStep)) throw InputError("validation step must be zero (a quarter voxel) or positive");
+    makeCostMatrixBuilder(costs);  // names the builder when it is unknown
+}
+
+std::filesystem::path PlanSettings::resolvedModel() const { return model.empty() ? defaultPathAwarePolicyFile() : model; }
+
+std::vector<std::vector<StitchStop>> stitchStops(const Solution& solution) {
+    std::vector<std::vector<StitchStop>> tours;
+    for (const Tour& t : solution.tours) {
+        tours.emplace_back();
+        for (const Visit& v : t.visits) tours.back().push_back({v.task, v.passThrough ? 0 : v.nails});
+    }
+    return tours;
+}
+
+Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCallbacks& callbacks) {
+    settings.validate();
+    w.validate();
+    Stopwatch total;
+    const std::filesystem::path model = settings.resolvedModel();
+    const SolverRegistry registry = shippedSolvers(model);
+    const auto solver = registry.create(settings.solver);  // before any long work: a bad name or model fails fast
+
+    Stopwatch stage;
+    const auto map = buildOccupancyMap(w);
+    PlanStageSeconds seconds;
+    seconds.map = stage.seconds();
+
+    stage = Stopwatch();
+    CostMapOptions costOptions;
+    costOptions.seed = settings.seed;
+    costOptions.threads = settings.threads;
+    costOptions.progress = callbacks.pathPairs;
+    costOptions.warn = callbacks.warn;
+    PathCostMatrix matrix = buildCached(*makeCostMatrixBuilder(settings.costs), w, costOptions, settings.cache);
+    seconds.costMatrix = stage.seconds();
+    Instance instance = matrix.instance(w);
+
+    stage = Stopwatch();
+    SolveOptions solveOptions;
+    solveOptions.timeLimitSeconds = settings.timeLimitSeconds;
+    solveOptions.seed = settings.seed;
+    SolveResult result = solveValidated(*solver, instance, solveOptions);
+    if (result.stats.status == SolveStatus::NoSolution)
+        throw InfeasibleError(w.name + ": solver '" + settings.solver + "' found no sequence within " +
+                              std::to_string(settings.timeLimitSeconds) + " s");
+    std::string label = result.stats.solver;
+    if (settings.polishSeconds > 0) {
+        SolveOptions polish = solveOptions;
+        polish.timeLimitSeconds = settings.polishSeconds;
+        polish.warmStart = result.solution;
+        const SolveResult better = solveValidated(*registry.create("ls"), instance, polish);
+        if (better.stats.status != SolveStatus::NoSolution && better.cost < result.cost - 1e-9)
+            result.solution = better.solution, result.cost = better.cost;
+        label += "+ls";
+    }
+    seconds.solve = stage.seconds();
+
+    stage = Stopwatch();
+    Trajectory trajectory = stitchTrajectory(w, stitchStops(result.solution), matrix.paths(), settings.stitch);
+    seconds.stitch = stage.seconds();
+
+    stage = Stopwatch();
+    const ToolCollisionChecker realTool(map, w, 0.0);
+    PlanSettings used = settings;
+    if (used.validationStep <= 0) used.validationStep = 0.25 * realTool.mapResolution();
+    TrajectoryCheck check = validateTrajectory(trajectory, realTool, settings.stitch.limits, used.validationStep);
+    seconds.validate = stage.seconds();
+    if (!check.valid) throw InternalError(w.name + ": the stitched trajectory failed re-validation: " + check.problem);
+    if (std::abs(trajectory.travelLength() - result.cost) > 1e-6 * std::max(1.0, result.cost))
+        throw InternalError(w.name + ": the stitched travel length differs from the sequence's cost");
+    seconds.total = total.seconds();
+    return Plan{w,
+                used,
+                registry.traits(settings.solver).readsPolicyModel ? model : std::filesystem::path(),
+                std::move(matrix),
+                std::move(instance),
+                std::move(result),
+                std::move(label),
+                std::move(trajectory),
+                std::move(check),
+                seconds};
+}
+
+}  // namespace gantryplan
