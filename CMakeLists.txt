@@ -12,7 +12,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 option(GANTRYPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GANTRYPLAN_BUILD_BENCH "Build the Google Benchmark timings" ON)
-option(GANTRYPLAN_BUILD_PYTHON "Build the Python bindings (pybind11)" OFF)
+option(GANTRYPLAN_BUILD_PYTHON "Build the Python bindings (pybind11)" ON)
 # Shared libraries: other programs, the Python module and the CLI load one copy, and the shipped
 # data is found beside the library wherever it is installed.
 option(BUILD_SHARED_LIBS "Build gantryplan's libraries as shared libraries" ON)

@@ -1,9 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# Labels (ctest -L ...): fast (unit tests, seconds), slow (planning and policy, tens of seconds),
+# cli (runs the built binary), browser (headless Chromium), install (the installed package).
 
-# One executable for the model and solvers, one for the CLI (it runs the built binary).
+add_library(gantryplan_test_helpers STATIC TestHelpers.cpp)
+target_include_directories(gantryplan_test_helpers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gantryplan_test_helpers PUBLIC gantryplan_model GTest::gtest)
+target_compile_definitions(gantryplan_test_helpers PUBLIC GANTRYPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                           GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The model, the solvers and core: fast.
 add_executable(gantryplan_tests
-  TestHelpers.cpp
+  test_core.cpp
   test_instance.cpp
   test_validator.cpp
   test_random.cpp
@@ -15,31 +23,43 @@ add_executable(gantryplan_tests
   test_exact_solver.cpp
   test_local_search.cpp
 )
-target_include_directories(gantryplan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gantryplan_tests PRIVATE gantryplan_highlevel gantryplan_environments GTest::gtest GTest::gtest_main)
-target_compile_definitions(gantryplan_tests PRIVATE GANTRYPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(gantryplan_tests DISCOVERY_TIMEOUT 60)
+target_link_libraries(gantryplan_tests PRIVATE gantryplan_test_helpers gantryplan_highlevel gantryplan_environments GTest::gtest_main)
+gtest_discover_tests(gantryplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)
 
+# The command line as a user runs it: one process per call (each loads libtorch), so only what
+# needs the binary itself — parsing, exit codes, messages — lives here.
 add_executable(gantryplan_cli_tests test_cli.cpp)
 target_link_libraries(gantryplan_cli_tests PRIVATE gantryplan_model GTest::gtest GTest::gtest_main)
 target_compile_definitions(gantryplan_cli_tests PRIVATE GANTRYPLAN_BINARY="$<TARGET_FILE:gantryplan>"
                            GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(gantryplan_cli_tests gantryplan)
-gtest_discover_tests(gantryplan_cli_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(gantryplan_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 
 # The policy tests include torch (slow to compile): their own executable.
 find_package(Torch REQUIRED)
-add_executable(gantryplan_policy_tests TestHelpers.cpp test_policy.cpp)
-target_include_directories(gantryplan_policy_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/highlevel/src/policy)
-target_link_libraries(gantryplan_policy_tests PRIVATE gantryplan_policy ${TORCH_LIBRARIES} GTest::gtest GTest::gtest_main)
+add_executable(gantryplan_policy_tests test_policy.cpp)
+target_include_directories(gantryplan_policy_tests PRIVATE ${CMAKE_SOURCE_DIR}/highlevel/src/policy)
+target_link_libraries(gantryplan_policy_tests PRIVATE gantryplan_test_helpers gantryplan_policy ${TORCH_LIBRARIES} GTest::gtest_main)
 target_compile_options(gantryplan_policy_tests PRIVATE -Wno-unused-parameter)
-target_compile_definitions(gantryplan_policy_tests PRIVATE GANTRYPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(gantryplan_policy_tests DISCOVERY_TIMEOUT 120)
+gtest_discover_tests(gantryplan_policy_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS slow)
 
-# Low level (FCL, OMPL, OctoMap) and cost matrices.
-add_executable(gantryplan_lowlevel_tests TestHelpers.cpp test_lowlevel.cpp test_trajectory.cpp)
-target_include_directories(gantryplan_lowlevel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gantryplan_lowlevel_tests PRIVATE gantryplan_costmap GTest::gtest GTest::gtest_main)
-target_compile_definitions(gantryplan_lowlevel_tests PRIVATE GANTRYPLAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                           GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(gantryplan_lowlevel_tests DISCOVERY_TIMEOUT 60)
+# Low level (FCL, OMPL, OctoMap), cost matrices and the pipeline library.
+add_executable(gantryplan_lowlevel_tests test_lowlevel.cpp test_trajectory.cpp test_pipeline.cpp)
+target_link_libraries(gantryplan_lowlevel_tests PRIVATE gantryplan_test_helpers gantryplan_pipeline GTest::gtest_main)
+find_package(octomap REQUIRED)
+target_include_directories(gantryplan_lowlevel_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gantryplan_lowlevel_tests PRIVATE ${OCTOMAP_LIBRARIES})
+gtest_discover_tests(gantryplan_lowlevel_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)
+
+# The installed package, as another project uses it.
+add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(Install.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES LABELS install TIMEOUT 600)
+
+# The Python bindings (python/tests), with Debian's pytest.
+if(GANTRYPLAN_BUILD_PYTHON)
+  add_test(NAME Python.Bindings
+           COMMAND ${GANTRYPLAN_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.Bindings PROPERTIES LABELS slow ENVIRONMENT "PYTHONPATH=${GANTRYPLAN_PYTHON_BUILD_ROOT}"
+                       TIMEOUT 600)
+endif()

@@ -50,7 +50,8 @@ int lineCount(const std::string& s) { return static_cast<int>(std::count(s.begin
 
 TEST(Cli, HelpEverywhere) {
     const fs::path dir = tempDir("help");
-    for (const std::string sub : {"", "generate ", "solve ", "plan ", "bench ", "bench table2 ", "bench capacity "}) {
+    for (const std::string sub : {"", "generate ", "solve ", "plan ", "bench ", "bench table2 ", "bench capacity ", "compare ",
+                                  "train ", "workcells ", "costs "}) {
         const CliRun r = run(sub + "--help", dir);
         EXPECT_EQ(r.exitCode, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -102,7 +103,19 @@ TEST(Cli, BadInputGivesOneLineErrorNonZeroExitAndNoOutputFile) {
     EXPECT_EQ(storage.exitCode, 2);
     EXPECT_NE(storage.err.find("storage placement 'middle'"), std::string::npos);
 
-    EXPECT_NE(run("solve", dir).exitCode, 0);  // --instance is required
+    // Usage errors: one line naming what is wrong, exit code 2, for every way of getting it wrong.
+    for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
+             {"solve", "--instance"},
+             {"frobnicate", "frobnicate"},
+             {"generate --count abc --out g", "--count"},
+             {"bench capacity --capacities 60,abc", "--capacities"},
+             {"bench capacity --capacities 99999999999", "--capacities"},
+             {"plan --no-such-option", "--no-such-option"}}) {
+        const CliRun u = run(args, dir);
+        EXPECT_EQ(u.exitCode, 2) << args;
+        EXPECT_EQ(lineCount(u.err), 1) << args << ": " << u.err;
+        EXPECT_NE(u.err.find(words), std::string::npos) << args << ": " << u.err;
+    }
     for (const auto& e : fs::directory_iterator(dir))
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left a temp file: " << e.path();
 }
@@ -132,36 +145,12 @@ TEST(Cli, BenchWritesTablesAndRejectsUnknownSolvers) {
     const CliRun bad = run("bench table2 --count 2 --solvers nope --out d", dir);
     EXPECT_EQ(bad.exitCode, 2);
     EXPECT_FALSE(fs::exists(dir / "d"));
-}
-
-TEST(Cli, PlanSequencesAWorkcellOnItsPathCostsAndRejectsBadScenarios) {
-    const fs::path dir = tempDir("scenario");
-    const std::string scenario = std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/stacks-s123-000.json";
-    const CliRun r = run("plan --scenario '" + scenario + "' --costs oracle --cache cache", dir);
-    ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.out.find("path costs (oracle)"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("travel "), std::string::npos);
-    EXPECT_FALSE(fs::is_empty(dir / "cache"));
-    const CliRun again = run("plan --scenario '" + scenario + "' --costs oracle --cache cache --solver ls", dir);
-    EXPECT_NE(again.out.find("cached"), std::string::npos) << again.out;
-    // --polish: the local search from the solver's sequence never travels more.
-    auto travel = [](const std::string& out) {
-        const auto at = out.find("\ntravel ");
-        return at == std::string::npos ? -1.0 : std::stod(out.substr(at + 8));
-    };
-    const CliRun nn = run("plan --scenario '" + scenario + "' --costs oracle --cache cache --solver nn --out nn", dir);
-    const CliRun polished = run("plan --scenario '" + scenario + "' --costs oracle --cache cache --solver nn --polish 1 --out p", dir);
-    ASSERT_EQ(polished.exitCode, 0) << polished.err;
-    ASSERT_GT(travel(nn.out), 0) << nn.out;
-    EXPECT_LT(travel(polished.out), travel(nn.out) - 0.01) << polished.out;
-    EXPECT_NE(polished.out.find("nn+ls"), std::string::npos) << polished.out;
-    EXPECT_EQ(run("plan --scenario '" + scenario + "' --max-velocity 1 0 1", dir).exitCode, 2);
-    EXPECT_EQ(run("plan --scenario '" + scenario + "' --solver nope", dir).exitCode, 2);
-    std::ofstream(dir / "bad.json") << "{\"schema\": \"gantryplan.workcell\", \"version\": 1}";
-    const CliRun bad = run("plan --scenario bad.json", dir);
-    EXPECT_EQ(bad.exitCode, 2);
-    EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
-    EXPECT_EQ(run("plan --scenario missing.json", dir).exitCode, 2);
+    // bench files reads its reference table with the CSV reader: empty cells keep their column.
+    ASSERT_EQ(run("generate --count 2 --out inst", dir).exitCode, 0);
+    std::ofstream(dir / "ref.csv") << "instance,a,b,c\nframe-s123-000,,19.5,5\nframe-s123-001,1,20.5,5\n";
+    const CliRun f = run("bench files --instances inst --reference ref.csv --column b --solver nn --out f", dir);
+    ASSERT_EQ(f.exitCode, 0) << f.err;
+    EXPECT_NE(slurp(dir / "f" / "files.csv").find("frame-s123-000,19.5,"), std::string::npos) << slurp(dir / "f" / "files.csv");
 }
 
 TEST(Cli, TrainWritesModelLogAndCheckpointAndThePolicySolvesWithIt) {
@@ -193,32 +182,3 @@ TEST(Cli, TrainWritesModelLogAndCheckpointAndThePolicySolvesWithIt) {
     EXPECT_NE(missing.err.find("no such policy file"), std::string::npos) << missing.err;
 }
 
-TEST(Cli, CompareDetectsWhereEuclideanSequencingLosesOnPathCosts) {
-    // beams-s123-000: hold-down arms cut the straight moves between the two header rows, so the
-    // Euclidean-optimal order pays long detours; the open cell has nothing to detour around.
-    const fs::path dir = tempDir("compare");
-    const std::string scenarios = std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/";
-    const CliRun r = run("compare --scenario '" + scenarios + "beams-s123-000.json' --scenario '" + scenarios +
-                             "open-s123-000.json' --solvers exact --cache '' --out c",
-                         dir);
-    ASSERT_EQ(r.exitCode, 0) << r.err;
-    std::stringstream csv(slurp(dir / "c" / "compare.csv"));
-    std::string line;
-    std::getline(csv, line);
-    std::map<std::string, std::pair<double, int>> rows;  // workcell -> (extra, order differs)
-    while (std::getline(csv, line)) {
-        std::vector<std::string> c;
-        std::stringstream ss(line);
-        for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
-        ASSERT_EQ(c.size(), 6u) << line;
-        rows[c[0]] = {std::stod(c[4]), std::stoi(c[5])};
-    }
-    ASSERT_EQ(rows.size(), 2u);
-    EXPECT_GT(rows["beams-s123-000"].first, 0.05);
-    EXPECT_EQ(rows["beams-s123-000"].second, 1);
-    EXPECT_NEAR(rows["open-s123-000"].first, 0.0, 1e-9);
-    EXPECT_EQ(rows["open-s123-000"].second, 0);
-    EXPECT_NE(slurp(dir / "c" / "compare.svg").find("on path costs"), std::string::npos);
-    EXPECT_EQ(run("compare --scenario missing.json --out d", dir).exitCode, 2);
-    EXPECT_FALSE(fs::exists(dir / "d"));
-}

@@ -37,11 +37,15 @@ PathCostMatrix readEntry(const std::filesystem::path& file, const std::string& k
     PathCostMatrix m(builder, w);
     const JsonView paths = j.at("paths");
     const long long n = m.nodes();
-    if (static_cast<long long>(paths.size()) > n * (n - 1) / 2) paths.fail("has more entries than the workcell has pairs");
+    // Every pair exactly once: a missing pair would be filled by the closure with a detour.
+    if (static_cast<long long>(paths.size()) != n * (n - 1) / 2)
+        paths.fail("has " + std::to_string(paths.size()) + " moves, the workcell has " + std::to_string(n * (n - 1) / 2) + " pairs");
+    std::vector<char> seen(static_cast<size_t>(n * n), 0);
     for (size_t k = 0; k < paths.size(); ++k) {
         const JsonView entry = paths.at(k);
         const long long a = entry.integer("from"), b = entry.integer("to");
         if (a < 0 || b <= a || b >= n) entry.fail("names nodes outside 0.." + std::to_string(n - 1));
+        if (seen[static_cast<size_t>(a * n + b)]++) entry.fail("repeats the pair " + std::to_string(a) + "-" + std::to_string(b));
         const JsonView points = entry.at("waypoints_m");
         std::vector<Point3> path;
         for (size_t p = 0; p < points.size(); ++p) {

@@ -34,6 +34,20 @@ void PathCostMatrix::finish(const Workcell& w) {
     if (n != static_cast<int>(w.tasks.size()) + 1)
         throw InternalError("path-cost matrix of " + std::to_string(n) + " nodes for workcell '" + w.name + "' with " +
                             std::to_string(w.tasks.size()) + " tasks");
+    // Every move a builder (or a cache entry) set must run between its own nodes' points: checked
+    // before the closure, which would otherwise route around a bad entry and hide it.
+    auto requireMatching = [&](const char* stage) {
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                if (i == j || !std::isfinite(cost_[i][j])) continue;
+                const auto& p = paths_[i][j];
+                if (p.size() < 2 || !near(p.front(), w.travelPoint(i)) || !near(p.back(), w.travelPoint(j)) ||
+                    std::fabs(pathLength(p) - cost_[i][j]) > 1e-7 * (1.0 + cost_[i][j]))
+                    throw InternalError("path-cost matrix (" + builder_ + "): " + stage + " path " + std::to_string(i) +
+                                        " -> " + std::to_string(j) + " does not run between its nodes' points");
+            }
+    };
+    requireMatching("the");
     // Floyd–Warshall, concatenating paths where a detour through another node is shorter (RRT*
     // may miss a route that exists through another task's point; a solver must never see a
     // matrix that breaks the triangle inequality between its own moves).
@@ -54,18 +68,11 @@ void PathCostMatrix::finish(const Workcell& w) {
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j)
             if (std::isfinite(cost_[i][j])) setPath(i, j, paths_[i][j]);
+    requireMatching("the closed");
     straightPairs_ = detourPairs_ = 0;
     for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            if (i == j || !std::isfinite(cost_[i][j])) continue;
-            const auto& p = paths_[i][j];
-            const double length = pathLength(p);
-            if (p.size() < 2 || !near(p.front(), w.travelPoint(i)) || !near(p.back(), w.travelPoint(j)) ||
-                std::fabs(length - cost_[i][j]) > 1e-7 * (1.0 + length) || std::fabs(cost_[i][j] - cost_[j][i]) > 1e-9 * (1.0 + length))
-                throw InternalError("path-cost matrix (" + builder_ + "): the path " + std::to_string(i) + " -> " +
-                                    std::to_string(j) + " does not match its entry");
-            if (i < j) (p.size() == 2 ? straightPairs_ : detourPairs_)++;
-        }
+        for (int j = i + 1; j < n; ++j)
+            if (std::isfinite(cost_[i][j])) (paths_[i][j].size() == 2 ? straightPairs_ : detourPairs_)++;
     std::ostringstream bad;
     int count = 0;
     for (int i = 1; i < n; ++i)

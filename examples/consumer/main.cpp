@@ -1,0 +1,29 @@
+// Plans a workcell with gantryplan from C++: plan_workcell [WORKCELL.json [OUT_FOLDER]]
+// (default: the shipped beams scenario; writes plan.json, trajectories, G-code and SVG).
+#include <iostream>
+
+#include "pipeline/DataPaths.h"
+#include "pipeline/PlanFiles.h"
+
+int main(int argc, char** argv) {
+    using namespace gantryplan;
+    try {
+        const std::filesystem::path file = argc > 1 ? argv[1] : defaultScenarioFile();
+        const Workcell workcell = readWorkcellFile(file);
+        PlanSettings settings;            // RRT* path costs, the path-aware policy, exact stops
+        settings.cache = "";              // no cost-matrix cache in this example
+        settings.polishSeconds = 0.5;     // then half a second of local search
+        const Plan plan = planWorkcell(workcell, settings);
+        PlanFileOptions files;
+        files.scenarioFile = file;
+        writePlanFiles(plan, argc > 2 ? argv[2] : "consumer-out", files);
+        std::cout << workcell.name << ": " << plan.result.solution.tours.size() << " tours, travel " << plan.result.cost
+                  << " m, execution " << plan.trajectory.duration() << " s, re-validated "
+                  << (plan.check.valid ? "collision-free" : "with a collision") << "\n"
+                  << formatSolution(plan.result.solution);
+        return plan.check.valid ? 0 : 1;
+    } catch (const Error& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;
+    }
+}

@@ -1,0 +1,322 @@
+// The compiled half of `import gantryplan`: thin bindings over the library's value types. Arrays
+// cross as numpy arrays (metres, seconds, nails); gantryplan's errors become Python exceptions of
+// the matching kind (docs/python.md).
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "core/Error.h"
+#include "costmap/CostMatrixCache.h"
+#include "environments/FloorFrameGenerator.h"
+#include "environments/WorkcellGenerator.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/InstanceJson.h"
+#include "highlevel/SolutionJson.h"
+#include "highlevel/Validator.h"
+#include "highlevel/policy/PolicySolver.h"
+#include "lowlevel/TrajectoryExport.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/PlanFiles.h"
+#include "pipeline/Solvers.h"
+
+namespace py = pybind11;
+using namespace gantryplan;
+
+namespace {
+py::array_t<double> matrixArray(const std::vector<std::vector<double>>& rows) {
+    const size_t n = rows.size(), m = n ? rows[0].size() : 0;
+    py::array_t<double> out({n, m});
+    auto a = out.mutable_unchecked<2>();
+    for (size_t i = 0; i < n; ++i)
+        for (size_t j = 0; j < m; ++j) a(i, j) = rows[i][j];
+    return out;
+}
+
+py::array_t<double> pointsArray(const std::vector<Point3>& points) {
+    py::array_t<double> out({points.size(), size_t{3}});
+    auto a = out.mutable_unchecked<2>();
+    for (size_t i = 0; i < points.size(); ++i) a(i, 0) = points[i].x, a(i, 1) = points[i].y, a(i, 2) = points[i].z;
+    return out;
+}
+
+std::vector<std::vector<double>> matrixFrom(const py::array_t<double, py::array::c_style | py::array::forcecast>& array) {
+    if (array.ndim() != 2 || array.shape(0) != array.shape(1)) throw InputError("cost matrix must be a square 2-D array");
+    std::vector<std::vector<double>> rows(static_cast<size_t>(array.shape(0)), std::vector<double>(static_cast<size_t>(array.shape(1))));
+    auto a = array.unchecked<2>();
+    for (py::ssize_t i = 0; i < array.shape(0); ++i)
+        for (py::ssize_t j = 0; j < array.shape(1); ++j) rows[static_cast<size_t>(i)][static_cast<size_t>(j)] = a(i, j);
+    return rows;
+}
+
+std::vector<Point3> pointsFrom(const py::array_t<double, py::array::c_style | py::array::forcecast>& array) {
+    if (array.ndim() != 2 || (array.shape(1) != 2 && array.shape(1) != 3))
+        throw InputError("coordinates must be an (n, 2) or (n, 3) array");
+    std::vector<Point3> out;
+    auto a = array.unchecked<2>();
+    for (py::ssize_t i = 0; i < array.shape(0); ++i) out.push_back(Point3{a(i, 0), a(i, 1), array.shape(1) == 3 ? a(i, 2) : 0.0});
+    return out;
+}
+
+SolverRegistry registryFor(const std::string& model) {
+    return shippedSolvers(model.empty() ? defaultPolicyFile() : std::filesystem::path(model));
+}
+
+py::dict trajectorySamples(const Trajectory& t, double dt) {
+    if (!(dt > 0)) throw InputError("sample interval must be positive");
+    const auto samples = t.sample(dt);
+    const size_t n = samples.size();
+    py::array_t<double> time(n), position({n, size_t{3}}), velocity({n, size_t{3}});
+    py::array_t<int> segment(n), node(n), tour(n);
+    std::vector<std::string> kind(n);
+    auto ti = time.mutable_unchecked<1>();
+    auto p = position.mutable_unchecked<2>(), v = velocity.mutable_unchecked<2>();
+    auto si = segment.mutable_unchecked<1>(), ni = node.mutable_unchecked<1>(), ri = tour.mutable_unchecked<1>();
+    for (size_t k = 0; k < n; ++k) {
+        const TrajectorySample& s = samples[k];
+        ti(k) = s.time;
+        p(k, 0) = s.position.x, p(k, 1) = s.position.y, p(k, 2) = s.position.z;
+        v(k, 0) = s.velocity.x, v(k, 1) = s.velocity.y, v(k, 2) = s.velocity.z;
+        si(k) = s.segment;
+        const bool has = s.segment >= 0 && s.segment < static_cast<int>(t.segments().size());
+        const TrajectorySegment* seg = has ? &t.segments()[static_cast<size_t>(s.segment)] : nullptr;
+        ni(k) = seg ? seg->node : 0;
+        ri(k) = seg ? seg->tour : 0;
+        kind[k] = seg ? toString(seg->kind) : "";
+    }
+    py::dict d;
+    d["t"] = time;
+    d["position"] = position;
+    d["velocity"] = velocity;
+    d["segment"] = segment;
+    d["node"] = node;
+    d["tour"] = tour;
+    d["kind"] = kind;
+    return d;
+}
+}  // namespace
+
+PYBIND11_MODULE(_gantryplan, m) {
+    m.doc() = "gantryplan: obstacle-aware task planning for gantry nailing robots (SDVRP)";
+
+    // Errors by category (core/Error.h): Python callers catch the kind they can act on.
+    static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
+    static py::exception<InputError> inputError(m, "InputError", PyExc_ValueError);
+    static py::exception<InfeasibleError> infeasibleError(m, "InfeasibleError", error.ptr());
+    static py::exception<IoError> ioError(m, "IoError", PyExc_OSError);
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const Error& e) {
+            switch (e.category()) {
+                case ErrorCategory::Input: PyErr_SetString(inputError.ptr(), e.what()); return;
+                case ErrorCategory::Infeasible: PyErr_SetString(infeasibleError.ptr(), e.what()); return;
+                case ErrorCategory::Io: PyErr_SetString(ioError.ptr(), e.what()); return;
+                case ErrorCategory::Internal: PyErr_SetString(error.ptr(), e.what()); return;
+            }
+        }
+    });
+
+    py::class_<Visit>(m, "Visit")
+        .def_readonly("task", &Visit::task)
+        .def_readonly("nails", &Visit::nails)
+        .def_readonly("pass_through", &Visit::passThrough)
+        .def("__repr__", [](const Visit& v) { return "Visit(task=" + std::to_string(v.task) + ", nails=" + std::to_string(v.nails) + ")"; });
+
+    py::class_<Solution>(m, "Solution")
+        .def(py::init([](const std::vector<std::vector<std::pair<int, int>>>& tours) {
+                 Solution s;
+                 for (const auto& t : tours) {
+                     s.tours.emplace_back();
+                     for (const auto& [task, nails] : t) s.tours.back().visits.push_back(Visit::delivery(task, nails));
+                 }
+                 return s;
+             }),
+             py::arg("tours"), "tours as lists of (task, nails) pairs")
+        .def_property_readonly("tours",
+                               [](const Solution& s) {
+                                   std::vector<std::vector<Visit>> out;
+                                   for (const Tour& t : s.tours) out.push_back(t.visits);
+                                   return out;
+                               })
+        .def("__str__", &formatSolution)
+        .def("__eq__", [](const Solution& a, const Solution& b) { return a == b; });
+
+    py::class_<Instance>(m, "Instance")
+        .def_static(
+            "from_coordinates",
+            [](const std::string& name, const py::array_t<double>& nodes, const std::vector<int>& demands, int capacity) {
+                return Instance::fromCoordinates(name, pointsFrom(nodes), demands, capacity);
+            },
+            py::arg("name"), py::arg("nodes"), py::arg("demands"), py::arg("capacity"),
+            "node 0 is the storage; demands of tasks 1..n in nails; 2-D Euclidean costs")
+        .def_static(
+            "from_matrix",
+            [](const std::string& name, const py::array_t<double>& matrix, const std::vector<int>& demands, int capacity,
+               const std::optional<py::array_t<double>>& nodes) {
+                return Instance::fromMatrix(name, matrixFrom(matrix), demands, capacity, nodes ? pointsFrom(*nodes) : std::vector<Point3>{});
+            },
+            py::arg("name"), py::arg("matrix"), py::arg("demands"), py::arg("capacity"), py::arg("nodes") = py::none())
+        .def_property_readonly("name", &Instance::name)
+        .def_property_readonly("num_tasks", &Instance::numTasks)
+        .def_property_readonly("capacity", &Instance::capacity)
+        .def_property_readonly("demands", &Instance::demands)
+        .def_property_readonly("total_demand", &Instance::totalDemand)
+        .def_property_readonly("cost_matrix", [](const Instance& i) { return matrixArray(i.matrixRows()); })
+        .def_property_readonly("coordinates", [](const Instance& i) { return pointsArray(i.coordinates()); })
+        .def_property_readonly("cost_source", &Instance::costSource)
+        .def("with_capacity", &Instance::withCapacity, py::arg("capacity"))
+        .def("cost", [](const Instance& i, const Solution& s) { return solutionCost(i, s); }, py::arg("solution"),
+             "travel of a solution, metres (the one cost evaluation)")
+        .def("validate", [](const Instance& i, const Solution& s) { return validateSolution(i, s).errors; }, py::arg("solution"),
+             "the independent feasibility check: an empty list when the solution is valid")
+        .def("__repr__", [](const Instance& i) {
+            return "Instance('" + i.name() + "', tasks=" + std::to_string(i.numTasks()) + ", Q=" + std::to_string(i.capacity()) + ")";
+        });
+    m.def("read_instance", &readInstanceFile, py::arg("path"), "gantryplan JSON, DIMACS .sd or TSPLIB .vrp");
+    m.def("write_instance", &writeInstanceFile, py::arg("path"), py::arg("instance"));
+    m.def(
+        "paper_instances",
+        [](std::uint64_t seed, int count, int capacity) {
+            FloorFrameRules rules;
+            rules.capacityNails = capacity;
+            return FloorFrameGenerator(rules).batch(seed, count);
+        },
+        py::arg("seed") = 123, py::arg("count") = 100, py::arg("capacity") = 100, "the paper's §4.1 floor frames");
+
+    py::class_<SolveResult>(m, "SolveResult")
+        .def_readonly("solution", &SolveResult::solution)
+        .def_readonly("cost", &SolveResult::cost)
+        .def_property_readonly("status", [](const SolveResult& r) { return toString(r.stats.status); })
+        .def_property_readonly("seconds", [](const SolveResult& r) { return r.stats.seconds; })
+        .def_property_readonly("lower_bound", [](const SolveResult& r) { return r.stats.lowerBound; })
+        .def_property_readonly("solver", [](const SolveResult& r) { return r.stats.solver; });
+    m.def("solvers", [] { return registryFor("").names(); }, "names of the shipped solvers");
+    m.def(
+        "solve",
+        [](const Instance& instance, const std::string& solver, double timeLimit, std::uint64_t seed, const std::string& model,
+           const std::optional<Solution>& warmStart) {
+            const SolverRegistry registry = registryFor(model);
+            const auto s = registry.create(solver);
+            SolveOptions options;
+            options.timeLimitSeconds = timeLimit;
+            options.seed = seed;
+            options.warmStart = warmStart;
+            py::gil_scoped_release release;
+            return solveValidated(*s, instance, options);
+        },
+        py::arg("instance"), py::arg("solver") = "ls", py::arg("time_limit") = 60.0, py::arg("seed") = 1, py::arg("model") = "",
+        py::arg("warm_start") = py::none(), "solve and validate; model: policy file for the policy solvers");
+    m.def("set_policy_threads", &setPolicyComputeThreads, py::arg("threads"));
+
+    py::class_<Workcell>(m, "Workcell")
+        .def_readonly("name", &Workcell::name)
+        .def_readonly("family", &Workcell::family)
+        .def_readonly("capacity", &Workcell::capacityNails)
+        .def_readonly("travel_height", &Workcell::travelHeight)
+        .def_property_readonly("storage", [](const Workcell& w) { return pointsArray({w.storage}); })
+        .def_property_readonly("tasks",
+                               [](const Workcell& w) {
+                                   std::vector<Point3> p;
+                                   for (const auto& t : w.tasks) p.push_back(t.position);
+                                   return pointsArray(p);
+                               })
+        .def_property_readonly("demands",
+                               [](const Workcell& w) {
+                                   std::vector<int> d;
+                                   for (const auto& t : w.tasks) d.push_back(t.demandNails);
+                                   return d;
+                               })
+        .def_property_readonly("boxes",
+                               [](const Workcell& w) {
+                                   std::vector<std::pair<py::array_t<double>, py::array_t<double>>> out;
+                                   for (const BoxObstacle& b : w.boxes) out.push_back({pointsArray({b.min}), pointsArray({b.max})});
+                                   return out;
+                               })
+        .def("euclidean_instance", &Workcell::euclideanInstance)
+        .def("write", [](const Workcell& w, const std::filesystem::path& path) { writeWorkcellFile(path, w); }, py::arg("path"));
+    m.def("read_workcell", &readWorkcellFile, py::arg("path"));
+    m.def(
+        "generate_workcell",
+        [](const std::string& family, std::uint64_t seed, int index) {
+            return WorkcellGenerator().generate(parseWorkcellFamily(family), seed, index);
+        },
+        py::arg("family"), py::arg("seed") = 123, py::arg("index") = 0, "a random cluttered workcell (docs/workcells.md)");
+    m.def("default_scenario", [] { return defaultScenarioFile(); });
+    m.def("shipped_scenario", &shippedScenario, py::arg("file_name"));
+    m.def("data_directory", &dataDirectory);
+
+    py::class_<PathCostMatrix>(m, "PathCostMatrix")
+        .def_property_readonly("builder", &PathCostMatrix::builder)
+        .def_property_readonly("costs", [](const PathCostMatrix& c) { return matrixArray(c.costs()); })
+        .def("path", [](const PathCostMatrix& c, int i, int j) { return pointsArray(c.path(i, j)); }, py::arg("i"), py::arg("j"))
+        .def_property_readonly("detour_pairs", &PathCostMatrix::detourPairs)
+        .def_property_readonly("straight_pairs", &PathCostMatrix::straightPairs)
+        .def_readonly("seconds", &PathCostMatrix::seconds)
+        .def_readonly("from_cache", &PathCostMatrix::fromCache)
+        .def("instance", &PathCostMatrix::instance, py::arg("workcell"), "the workcell's SDVRP instance on these costs");
+    m.def(
+        "cost_matrix",
+        [](const Workcell& w, const std::string& builder, std::uint64_t seed, int threads, const std::string& cache) {
+            CostMapOptions o;
+            o.seed = seed;
+            o.threads = threads;
+            const auto b = makeCostMatrixBuilder(builder);
+            py::gil_scoped_release release;
+            return buildCached(*b, w, o, cache);
+        },
+        py::arg("workcell"), py::arg("builder") = "rrtstar", py::arg("seed") = 1, py::arg("threads") = 2, py::arg("cache") = "",
+        "collision-free path costs between the storage and every task: euclidean | rrtstar | oracle");
+
+    py::class_<Trajectory>(m, "Trajectory")
+        .def_property_readonly("duration", &Trajectory::duration)
+        .def_property_readonly("travel_length", &Trajectory::travelLength)
+        .def_property_readonly("path_length", &Trajectory::pathLength)
+        .def_property_readonly("segment_count", [](const Trajectory& t) { return t.segments().size(); })
+        .def("samples", &trajectorySamples, py::arg("dt") = 0.05,
+             "dict of arrays: t (s), position and velocity (n x 3, m and m/s), segment, node, tour, kind")
+        .def("csv", &trajectoryToCsv, py::arg("dt") = 0.05)
+        .def("gcode", [](const Trajectory& t, const std::string& title) { return trajectoryToGcode(t, title); },
+             py::arg("title") = "gantryplan");
+
+    py::class_<Plan>(m, "Plan")
+        .def_readonly("workcell", &Plan::workcell)
+        .def_readonly("matrix", &Plan::matrix)
+        .def_readonly("instance", &Plan::instance)
+        .def_readonly("result", &Plan::result)
+        .def_readonly("solver", &Plan::solverLabel)
+        .def_readonly("trajectory", &Plan::trajectory)
+        .def_property_readonly("valid", [](const Plan& p) { return p.check.valid; })
+        .def_property_readonly("stage_seconds",
+                               [](const Plan& p) {
+                                   const PlanStageSeconds& s = p.seconds;
+                                   return std::map<std::string, double>{{"map", s.map},       {"cost_matrix", s.costMatrix},
+                                                                        {"solve", s.solve},   {"stitch", s.stitch},
+                                                                        {"validate", s.validate}, {"total", s.total}};
+                               })
+        .def("write", [](const Plan& p, const std::filesystem::path& folder, double sampleSeconds) {
+                PlanFileOptions o;
+                o.sampleSeconds = sampleSeconds;
+                writePlanFiles(p, folder, o);
+            },
+            py::arg("folder"), py::arg("sample_seconds") = 0.05, "plan.json, trajectory.csv/.json, program.gcode, plan.svg");
+    m.def(
+        "plan",
+        [](const Workcell& w, const std::string& costs, const std::string& solver, const std::string& model, double timeLimit,
+           double polish, std::uint64_t seed, const std::string& cache) {
+            PlanSettings s;
+            s.costs = costs;
+            s.solver = solver;
+            s.model = model;
+            s.timeLimitSeconds = timeLimit;
+            s.polishSeconds = polish;
+            s.seed = seed;
+            s.cache = cache;
+            py::gil_scoped_release release;
+            return planWorkcell(w, s);
+        },
+        py::arg("workcell"), py::arg("costs") = "rrtstar", py::arg("solver") = "policy-multistart", py::arg("model") = "",
+        py::arg("time_limit") = 60.0, py::arg("polish") = 0.0, py::arg("seed") = 1, py::arg("cache") = "",
+        "the main job: path costs, sequence, stitched and re-validated trajectory");
+}

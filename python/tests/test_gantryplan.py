@@ -1,0 +1,74 @@
+"""pytest: the Python bindings do what the C++ library does, with numpy arrays."""
+import os
+import json
+
+import numpy as np
+import pytest
+
+import gantryplan as gp
+
+
+def test_solvers_on_paper_instances_are_valid_and_exact_is_best():
+    instances = gp.paper_instances(seed=123, count=3)
+    assert [i.num_tasks for i in instances] == [18, 18, 18]
+    for inst in instances:
+        exact = gp.solve(inst, "exact")
+        assert exact.status == "optimal"
+        for name in ("nn", "ls", "policy"):
+            r = gp.solve(inst, name, time_limit=5)
+            assert inst.validate(r.solution) == []
+            assert r.cost == pytest.approx(inst.cost(r.solution))
+            assert r.cost >= exact.cost - 1e-9
+
+
+def test_instances_from_numpy_round_trip_and_bad_input_raises_input_error(tmp_path):
+    nodes = np.array([[0, 0], [3, 0], [3, 4], [0, 4]], dtype=float)
+    inst = gp.Instance.from_coordinates("square", nodes, [5, 6, 7], 10)
+    assert inst.cost_matrix.shape == (4, 4)
+    assert inst.cost_matrix[1, 2] == pytest.approx(4.0)
+    gp.write_instance(str(tmp_path / "sq.json"), inst)
+    back = gp.read_instance(str(tmp_path / "sq.json"))
+    assert np.array_equal(back.cost_matrix, inst.cost_matrix)
+    by_matrix = gp.Instance.from_matrix("m", inst.cost_matrix, [5, 6, 7], 10)
+    assert gp.solve(by_matrix, "exact").cost == pytest.approx(gp.solve(inst, "exact").cost)
+    with pytest.raises(gp.InputError, match="capacity"):
+        gp.Instance.from_coordinates("bad", nodes, [5, 6, 7], 0)
+    with pytest.raises(gp.InputError, match="nowhere.json"):
+        gp.read_instance(str(tmp_path / "nowhere.json"))
+    with pytest.raises(ValueError, match="unknown solver 'magic'"):
+        gp.solve(inst, "magic")
+    bad = gp.Solution([[(1, 5), (2, 6)]])  # task 3 never served
+    assert any("task 3" in e for e in inst.validate(bad))
+
+
+def test_cost_matrix_of_a_cluttered_workcell_detours_and_drives_the_sequence():
+    w = gp.generate_workcell("beams", seed=123, index=0)
+    straight = gp.cost_matrix(w, "euclidean")
+    oracle = gp.cost_matrix(w, "oracle")
+    assert oracle.costs.shape == straight.costs.shape == (w.tasks.shape[0] + 1,) * 2
+    assert np.all(oracle.costs >= straight.costs - 1e-9)
+    assert oracle.detour_pairs > 0
+    i, j = np.unravel_index(np.argmax(oracle.costs - straight.costs), oracle.costs.shape)
+    path = oracle.path(int(i), int(j))
+    assert path.shape[1] == 3 and path.shape[0] > 2
+    assert np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)) == pytest.approx(oracle.costs[i, j])
+    inst = oracle.instance(w)
+    assert inst.cost_source == "oracle"
+
+
+def test_plan_end_to_end_gives_arrays_and_writes_the_exports(tmp_path):
+    plan = gp.plan(gp.read_workcell(str(gp.default_scenario())), costs="oracle", solver="ls", time_limit=2)
+    assert plan.valid
+    assert plan.workcell.name == "beams-s123-000"
+    assert plan.trajectory.travel_length == pytest.approx(plan.result.cost, rel=1e-9)
+    s = plan.trajectory.samples(0.1)
+    assert s["position"].shape == (len(s["t"]), 3)
+    assert np.all(np.diff(s["t"]) >= 0)
+    assert s["t"][-1] == pytest.approx(plan.trajectory.duration)
+    assert "nail" in set(s["kind"])
+    plan.write(str(tmp_path / "out"))
+    doc = json.loads((tmp_path / "out" / "plan.json").read_text())
+    assert doc["schema"] == "gantryplan.plan"
+    assert set(os.listdir(tmp_path / "out")) >= {"plan.json", "trajectory.csv", "program.gcode", "plan.svg"}
+    with pytest.raises(gp.InputError):
+        gp.plan(plan.workcell, costs="teleport")

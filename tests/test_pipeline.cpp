@@ -1,0 +1,216 @@
+// The pipeline library in-process: what `plan` and `compare` do, without starting the CLI.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "TestHelpers.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "costmap/CostMatrixCache.h"
+#include "costmap/OracleCostBuilder.h"
+#include "environments/FloorFrameGenerator.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/Validator.h"
+#include "pipeline/Compare.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/PlanFiles.h"
+#include "pipeline/Solvers.h"
+
+using namespace gantryplan;
+namespace fs = std::filesystem;
+
+namespace {
+Workcell shipped(const std::string& name) { return readWorkcellFile(shippedScenario(name + "-s123-000.json")); }
+
+PlanSettings oracleSettings(const std::string& solver) {
+    PlanSettings s;
+    s.costs = "oracle";
+    s.cache = "";
+    s.solver = solver;
+    return s;
+}
+}  // namespace
+
+TEST(DataPaths, ShippedDataIsFoundBesideTheLibraryOrWhereTheEnvironmentSays) {
+    EXPECT_TRUE(fs::exists(defaultScenarioFile())) << defaultScenarioFile();
+    EXPECT_TRUE(fs::exists(defaultPolicyFile())) << defaultPolicyFile();
+    EXPECT_EQ(defaultScenarioFile().filename(), "beams-s123-000.json");
+    const fs::path dir = test::freshTempDir("datadir");
+    ASSERT_EQ(setenv("GANTRYPLAN_DATA_DIR", dir.c_str(), 1), 0);
+    EXPECT_EQ(shippedModel("x.pt"), dir / "models" / "x.pt");
+    unsetenv("GANTRYPLAN_DATA_DIR");
+    EXPECT_NE(shippedModel("x.pt").parent_path().parent_path(), dir);
+}
+
+TEST(Plan, DefaultScenarioEndToEndIsValidAndMatchesItsSequence) {
+    PlanSettings settings;
+    settings.cache = "";
+    const Plan plan = planWorkcell(readWorkcellFile(defaultScenarioFile()), settings);
+    EXPECT_EQ(plan.workcell.name, "beams-s123-000");
+    EXPECT_EQ(plan.matrix.builder(), "rrtstar");
+    EXPECT_GT(plan.matrix.detourPairs(), 0);
+    EXPECT_TRUE(validateSolution(plan.instance, plan.result.solution).valid());
+    EXPECT_NEAR(plan.trajectory.travelLength(), solutionCost(plan.instance, plan.result.solution), 1e-6);
+    EXPECT_TRUE(plan.check.valid) << plan.check.problem;
+    EXPECT_LE(plan.check.maxVelocityRatio, 1.0 + 1e-9);
+    EXPECT_EQ(plan.model, defaultPathAwarePolicyFile());
+    const fs::path out = test::freshTempDir("plan") / "plan-out";
+    PlanFileOptions files;
+    files.scenarioFile = defaultScenarioFile();
+    writePlanFiles(plan, out, files);
+    for (const char* f : {"plan.json", "trajectory.csv", "trajectory.json", "program.gcode", "plan.svg"})
+        EXPECT_FALSE(readTextFile(out / f).empty()) << f;
+    const nlohmann::json j = nlohmann::json::parse(readTextFile(out / "plan.json"));
+    EXPECT_EQ(j.at("schema"), "gantryplan.plan");
+    EXPECT_EQ(j.at("scenario").at("name"), "beams-s123-000");
+    EXPECT_NEAR(j.at("trajectory").at("travel_m").get<double>(), plan.result.cost, 1e-9);
+    EXPECT_NE(readTextFile(out / "plan.svg").find("</svg>"), std::string::npos);
+}
+
+TEST(Plan, PolishNeverTravelsMoreAndBadSettingsNameTheSetting) {
+    const Workcell w = shipped("stacks");
+    const Plan nn = planWorkcell(w, oracleSettings("nn"));
+    PlanSettings polish = oracleSettings("nn");
+    polish.polishSeconds = 1;
+    const Plan polished = planWorkcell(w, polish);
+    EXPECT_LT(polished.result.cost, nn.result.cost - 0.01);
+    EXPECT_EQ(polished.solverLabel, "nn+ls");
+    EXPECT_TRUE(polished.model.empty());  // nn reads no policy
+
+    auto expectInput = [&](PlanSettings s, const std::string& words) {
+        try {
+            planWorkcell(w, s);
+            FAIL() << "expected an InputError mentioning " << words;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.category(), ErrorCategory::Input) << e.what();
+            EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+        }
+    };
+    PlanSettings slow = oracleSettings("nn");
+    slow.stitch.limits.maxVelocity.y = 0;
+    expectInput(slow, "velocity");
+    expectInput(oracleSettings("nope"), "unknown solver 'nope'");
+    PlanSettings builder = oracleSettings("nn");
+    builder.costs = "teleport";
+    expectInput(builder, "teleport");
+    PlanSettings model = oracleSettings("policy");
+    model.model = "/nonexistent/model.pt";
+    expectInput(model, "/nonexistent/model.pt");
+}
+
+TEST(PlanFiles, AFolderNeverMixesTwoPlansAndForeignFilesSurvive) {
+    const Workcell w = shipped("columns");
+    const Plan first = planWorkcell(w, oracleSettings("nn"));
+    const Plan second = planWorkcell(w, oracleSettings("ls"));
+    const fs::path root = test::freshTempDir("planfiles");
+    // A folder that holds only an earlier plan is swapped whole.
+    writePlanFiles(first, root / "out", {});
+    writePlanFiles(second, root / "out", {});
+    const auto names = [](const fs::path& dir) {
+        std::vector<std::string> out;
+        for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+        std::sort(out.begin(), out.end());
+        return out;
+    };
+    EXPECT_EQ(names(root / "out"),
+              (std::vector<std::string>{"plan.json", "plan.svg", "program.gcode", "trajectory.csv", "trajectory.json"}));
+    const auto settings = nlohmann::json::parse(readTextFile(root / "out" / "plan.json")).at("settings");
+    EXPECT_EQ(settings.at("solver"), "ls");
+    EXPECT_EQ(names(root), std::vector<std::string>{"out"});  // no temporary left beside it
+    // A folder with other files keeps them; the plan's files are replaced, plan.json last.
+    fs::create_directories(root / "shared");
+    std::ofstream(root / "shared" / "notes.txt") << "mine";
+    writePlanFiles(first, root / "shared", {});
+    writePlanFiles(second, root / "shared", {});
+    EXPECT_EQ(readTextFile(root / "shared" / "notes.txt"), "mine");
+    EXPECT_EQ(nlohmann::json::parse(readTextFile(root / "shared" / "plan.json")).at("settings").at("solver"), "ls");
+    // Temporaries of a killed run (a process that no longer exists) are cleaned up.
+    fs::create_directories(root / "out.tmp.999999999");
+    writePlanFiles(first, root / "out", {});
+    EXPECT_EQ(names(root), (std::vector<std::string>{"out", "shared"}));
+    // '.' or a file are refused before anything is written.
+    EXPECT_THROW(writePlanFiles(first, root / ".", {}), InputError);
+    std::ofstream(root / "afile") << "x";
+    EXPECT_THROW(writePlanFiles(first, root / "afile", {}), InputError);
+    PlanFileOptions tiny;
+    tiny.sampleSeconds = 1e-9;
+    EXPECT_THROW(writePlanFiles(first, root / "tiny", tiny), InputError);
+    EXPECT_FALSE(fs::exists(root / "tiny"));
+}
+
+TEST(Compare, EuclideanSequencingLosesOnTheBeamsCellAndNothingOnTheOpenOne) {
+    // beams-s123-000: hold-down arms cut the straight moves between the two header rows, so the
+    // Euclidean-optimal order pays long detours; the open cell has nothing to detour around.
+    const std::vector<Workcell> cells{shipped("beams"), shipped("open")};
+    std::vector<PathCostMatrix> matrices;
+    for (const Workcell& w : cells) matrices.push_back(OracleCostBuilder().build(w, {}));
+    const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
+    const Comparison c = compareSequencing(cells, matrices, benchEntries({"exact"}, registry));
+    ASSERT_EQ(c.rows.size(), 2u);
+    EXPECT_GT(c.rows[0].extra, 0.05);
+    EXPECT_TRUE(c.rows[0].orderDiffers);
+    EXPECT_NEAR(c.rows[1].extra, 0.0, 1e-9);
+    EXPECT_FALSE(c.rows[1].orderDiffers);
+    EXPECT_EQ(c.worst, 0);
+    const auto files = renderComparisonFiles(c, cells, matrices, "test");
+    ASSERT_EQ(files.size(), 3u);
+    EXPECT_NE(files[2].second.find("on path costs"), std::string::npos);
+}
+
+TEST(BenchBatch, GapsAreMeasuredAgainstTheProvenOptimum) {
+    const auto batch = FloorFrameGenerator().batch(123, 3);
+    const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
+    const auto entries = benchEntries({"exact", "nn"}, registry);
+    int calls = 0;
+    const auto summary = runBatch(batch, entries, 60, [&](int, int) { ++calls; });
+    EXPECT_EQ(calls, 6);
+    EXPECT_EQ(summary.at("exact").optimal, 3);
+    EXPECT_DOUBLE_EQ(summary.at("exact").gap, 0.0);
+    EXPECT_GT(summary.at("nn").gap, 0.0);
+    EXPECT_GE(summary.at("nn").distance, summary.at("exact").distance);
+    const SummaryTables tables = summaryTables(entries, summary, true);
+    EXPECT_NE(tables.markdown.find("| nn |"), std::string::npos);
+    EXPECT_THROW(benchEntries({"nope"}, registry), InputError);
+}
+
+TEST(CostCache, DamagedEntriesAreReportedByFileAndRebuilt) {
+    const Workcell w = shipped("mixed");
+    const OracleCostBuilder oracle;
+    const fs::path dir = test::freshTempDir("poisoned");
+    const PathCostMatrix clean = buildCached(oracle, w, {}, dir);
+    const fs::path entry = dir / (costMatrixCacheKey(oracle, w, {}) + ".json");
+    ASSERT_TRUE(fs::exists(entry));
+    const std::string good = readTextFile(entry);
+    nlohmann::json doc = nlohmann::json::parse(good);
+    std::vector<std::pair<std::string, std::string>> poisons;
+    {
+        nlohmann::json d = doc;
+        d["paths"][0]["to"] = 999;  // a node the workcell does not have
+        poisons.push_back({"node out of range", d.dump()});
+    }
+    {
+        nlohmann::json d = doc;
+        d["paths"] = nlohmann::json::array({d["paths"][0], d["paths"][1], d["paths"][2]});  // 3 of the pairs
+        poisons.push_back({"missing pairs", d.dump()});
+    }
+    {
+        nlohmann::json d = doc;
+        d["paths"][4]["waypoints_m"][0][0] = 1e9;  // a path that does not start where its node is
+        poisons.push_back({"wrong path", d.dump()});
+    }
+    poisons.push_back({"truncated", good.substr(0, good.size() / 2)});
+    poisons.push_back({"not json", "\x01\x02garbage"});
+    for (const auto& [what, text] : poisons) {
+        std::ofstream(entry) << text;
+        std::vector<std::string> warnings;
+        CostMapOptions o;
+        o.warn = [&](const std::string& line) { warnings.push_back(line); };
+        const PathCostMatrix rebuilt = buildCached(oracle, w, o, dir);
+        EXPECT_FALSE(rebuilt.fromCache) << what;
+        EXPECT_EQ(rebuilt.costs(), clean.costs()) << what;
+        ASSERT_EQ(warnings.size(), 1u) << what;
+        EXPECT_NE(warnings[0].find(entry.string()), std::string::npos) << what << ": " << warnings[0];
+        EXPECT_TRUE(buildCached(oracle, w, o, dir).fromCache) << what;  // the rebuilt entry is good again
+    }
+}
