@@ -16,6 +16,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread
   coinor-libcbc-dev coinor-libcgl-dev coinor-libclp-dev coinor-libosi-dev coinor-libcoinutils-dev
   libtbb-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 if [[ "${SKIP_APT:-0}" != "1" ]]; then
