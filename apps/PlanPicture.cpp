@@ -27,12 +27,7 @@ std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const S
     return out;
 }
 
-namespace {
-constexpr double kPixelsPerMetre = 100.0, kMargin = 30.0, kLegendWidth = 230.0;
-const char* kTourColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
-                              "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
-
-std::string escape(const std::string& text) {
+std::string escapeMarkup(const std::string& text) {
     std::string out;
     for (char c : text) {
         if (c == '<') out += "&lt;";
@@ -42,6 +37,11 @@ std::string escape(const std::string& text) {
     }
     return out;
 }
+
+namespace {
+constexpr double kPixelsPerMetre = 100.0, kMargin = 30.0, kLegendWidth = 230.0;
+const char* kTourColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                              "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
 
 // Grey by height: taller is darker.
 std::string shade(double zMax, double ceiling) {
@@ -68,7 +68,7 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
         auto X = [&](double x) { return ox + (x - w.workspaceMin.x) * kPixelsPerMetre; };
         auto Y = [&](double y) { return oy + (w.workspaceMax.y - y) * kPixelsPerMetre; };  // y up
         const PlanPanel& panel = panels[p];
-        s << "<g>\n<text x=\"" << ox << "\" y=\"" << kMargin << "\" font-size=\"14\" font-weight=\"bold\">" << escape(panel.title)
+        s << "<g>\n<text x=\"" << ox << "\" y=\"" << kMargin << "\" font-size=\"14\" font-weight=\"bold\">" << escapeMarkup(panel.title)
           << "</text>\n";
         s << "<rect x=\"" << X(w.workspaceMin.x) << "\" y=\"" << Y(w.workspaceMax.y) << "\" width=\"" << width << "\" height=\""
           << height << "\" fill=\"#fbfbf7\" stroke=\"black\"/>\n";
@@ -85,13 +85,13 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
             s << "<rect x=\"" << X(b.min.x) << "\" y=\"" << Y(b.max.y) << "\" width=\"" << (b.max.x - b.min.x) * kPixelsPerMetre
               << "\" height=\"" << (b.max.y - b.min.y) * kPixelsPerMetre << "\" fill=\"" << shade(b.max.z, ceiling) << "\""
               << (blocks ? " stroke=\"#333\"" : " stroke=\"#888\" stroke-dasharray=\"4 3\" fill-opacity=\"0.5\"") << "><title>"
-              << escape(b.label) << " (top " << b.max.z << " m)</title></rect>\n";
+              << escapeMarkup(b.label) << " (top " << b.max.z << " m)</title></rect>\n";
         }
         for (const CylinderObstacle& c : w.cylinders) {
             const bool blocks = blocksTravel(w, c.zMin, c.zMax);
             s << "<circle cx=\"" << X(c.x) << "\" cy=\"" << Y(c.y) << "\" r=\"" << c.radius * kPixelsPerMetre << "\" fill=\""
               << shade(c.zMax, ceiling) << "\"" << (blocks ? " stroke=\"#333\"" : " stroke=\"#888\" stroke-dasharray=\"4 3\"")
-              << "><title>" << escape(c.label) << "</title></circle>\n";
+              << "><title>" << escapeMarkup(c.label) << "</title></circle>\n";
         }
         if (!w.tasks.empty()) {  // the frame: the box the connections span
             double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
@@ -123,7 +123,7 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
               << kTourColours[t % 10] << "\" stroke-width=\"3\"/><text x=\"" << lx + 26 << "\" y=\"" << ly << "\">tour " << t + 1
               << "</text>\n";
         for (const std::string& line : panel.legend) {
-            s << "<text x=\"" << lx << "\" y=\"" << ly << "\">" << escape(line) << "</text>\n";
+            s << "<text x=\"" << lx << "\" y=\"" << ly << "\">" << escapeMarkup(line) << "</text>\n";
             ly += 16;
         }
         s << "<text x=\"" << lx << "\" y=\"" << ly + 8 << "\" fill=\"#555\">grey: obstacles, darker = taller;</text>\n"

@@ -23,4 +23,7 @@ std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const S
 
 std::string planSvg(const Workcell& workcell, const std::vector<PlanPanel>& panels);
 
+// Text for SVG or HTML element content: <, > and & escaped.
+std::string escapeMarkup(const std::string& text);
+
 }  // namespace gantryplan::cli

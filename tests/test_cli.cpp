@@ -114,10 +114,12 @@ TEST(Cli, PlanDefaultRunsTheShippedScenarioEndToEnd) {
     EXPECT_NE(r.out.find("scenario beams-s123-000"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("path costs (rrtstar)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("re-validated"), std::string::npos) << r.out;
-    for (const char* f : {"plan.json", "trajectory.csv", "trajectory.json", "program.gcode", "plan.svg"})
+    for (const char* f : {"plan.json", "trajectory.csv", "trajectory.json", "program.gcode", "plan.svg", "plan.html"})
         EXPECT_FALSE(slurp(dir / "plan-out" / f).empty()) << f;
     EXPECT_NE(slurp(dir / "plan-out" / "plan.json").find("\"gantryplan.plan\""), std::string::npos);
     EXPECT_NE(slurp(dir / "plan-out" / "plan.svg").find("</svg>"), std::string::npos);
+    EXPECT_NE(slurp(dir / "plan-out" / "plan.html").find("id=\"plan-scene\""), std::string::npos);
+    EXPECT_NE(r.out.find("plan.html}"), std::string::npos) << r.out;
 }
 
 TEST(Cli, BenchWritesTablesAndRejectsUnknownSolvers) {

@@ -6,6 +6,7 @@
 
 #include "CliSupport.h"
 #include "PlanPicture.h"
+#include "PlanViewer.h"
 #include "costmap/CostMatrixCache.h"
 #include "environments/WorkcellMap.h"
 #include "highlevel/AtomicFile.h"
@@ -169,9 +170,10 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             std::ostringstream distance, time;
             distance << std::fixed << std::setprecision(2) << "travel " << result.cost << " m";
             time << std::fixed << std::setprecision(1) << "execution " << trajectory.duration() << " s";
-            const std::string svg =
-                planSvg(w, {PlanPanel{w.name + " — " + result.stats.solver + " on " + matrix.builder + " costs",
-                                      tourPaths(matrix, result.solution), {distance.str(), time.str()}}});
+            const PlanPanel panel{w.name + " — " + result.stats.solver + " on " + matrix.builder + " costs",
+                                  tourPaths(matrix, result.solution), {distance.str(), time.str()}};
+            const std::string svg = planSvg(w, {panel});
+            const std::string html = planHtml(planViewScene(w, *map, matrix, result.solution, trajectory, panel.title, panel.legend));
             const double exportSeconds = stage.seconds();
             plan["stages_s"] = {{"load", loadSeconds},       {"cost_matrix", costSeconds}, {"solve", solveSeconds},
                                 {"stitch", stitchSeconds},   {"validate", validateSeconds}, {"export", exportSeconds},
@@ -180,6 +182,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             writeFileAtomically(out / "trajectory.json", joint);
             writeFileAtomically(out / "program.gcode", gcode);
             writeFileAtomically(out / "plan.svg", svg);
+            writeFileAtomically(out / "plan.html", html);
             writeFileAtomically(out / "plan.json", plan.dump(1) + "\n");  // last: its presence means a complete plan
 
             std::cout << std::fixed << std::setprecision(2);
@@ -196,7 +199,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             std::cout << std::setprecision(3) << "stages: load " << loadSeconds << " s, path costs " << costSeconds << " s, solve "
                       << solveSeconds << " s, stitch " << stitchSeconds << " s, validate " << validateSeconds << " s, export "
                       << exportSeconds << " s; total " << total.seconds() << " s\n";
-            std::cout << "wrote " << out.string() << "/{plan.json, trajectory.csv, trajectory.json, program.gcode, plan.svg}\n";
+            std::cout << "wrote " << out.string() << "/{plan.json, trajectory.csv, trajectory.json, program.gcode, plan.svg, plan.html}\n";
             return 0;
         });
     });
