@@ -16,6 +16,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread
   coinor-libcbc-dev coinor-libcgl-dev coinor-libclp-dev coinor-libosi-dev coinor-libcoinutils-dev
   libtbb-dev
+  zlib1g-dev chromium  # the plan viewer's browser test: headless page load, PNG decoding
 )
 
 if [[ "${SKIP_APT:-0}" != "1" ]]; then

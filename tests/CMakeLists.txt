@@ -52,3 +52,13 @@ target_compile_definitions(gantryplan_apps_tests PRIVATE GANTRYPLAN_SHARED_DIR="
                            GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(gantryplan_apps_tests DISCOVERY_TIMEOUT 60)
 
+# plan.html in headless Chromium (label "browser"; `ctest -L browser`). Chromium is a dependency
+# (scripts/setup.sh): when configure cannot find it the tests fail and say so.
+find_package(ZLIB REQUIRED)
+find_program(GANTRYPLAN_CHROMIUM NAMES chromium chromium-browser google-chrome DOC "Chromium for the plan viewer's browser tests")
+add_executable(gantryplan_browser_tests TestHelpers.cpp PlanFixture.cpp test_plan_viewer_browser.cpp)
+target_include_directories(gantryplan_browser_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gantryplan_browser_tests PRIVATE gantryplan_cli ZLIB::ZLIB GTest::gtest GTest::gtest_main)
+target_compile_definitions(gantryplan_browser_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}"
+                           GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GANTRYPLAN_CHROMIUM="${GANTRYPLAN_CHROMIUM}")
+gtest_discover_tests(gantryplan_browser_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS browser TIMEOUT 120)
