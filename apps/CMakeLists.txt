@@ -18,6 +18,7 @@ add_library(gantryplan_cli STATIC
   CliSupport.cpp
   PlanPicture.cpp
   PlanViewer.cpp
+  TrainingCurve.cpp
   ViewerAssets.cpp
   ${viewer_assets_cpp}
   BenchBatch.cpp
@@ -28,6 +29,7 @@ add_library(gantryplan_cli STATIC
   commands/BenchCostsCommand.cpp
   commands/BenchClutteredCommand.cpp
   commands/CompareCommand.cpp
+  commands/ReportCommand.cpp
   commands/TrainCommand.cpp
   commands/WorkcellCommands.cpp
 )

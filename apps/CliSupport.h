@@ -62,6 +62,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode);
 void addBenchCostsCommand(CLI::App& bench, int& exitCode);
 void addBenchClutteredCommand(CLI::App& bench, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);
+void addReportCommand(CLI::App& app, int& exitCode);
 
 // The policy model the `policy*` solvers read: $GANTRYPLAN_POLICY, else models/paper-q100.pt of the source tree.
 std::filesystem::path defaultPolicyFile();

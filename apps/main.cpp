@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
     gantryplan::cli::addTrainCommand(app, exitCode);
     gantryplan::cli::addWorkcellCommands(app, exitCode);
     gantryplan::cli::addCompareCommand(app, exitCode);
+    gantryplan::cli::addReportCommand(app, exitCode);
     CLI11_PARSE(app, argc, argv);
     return exitCode;
 }

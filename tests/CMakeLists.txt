@@ -44,8 +44,8 @@ target_compile_definitions(gantryplan_lowlevel_tests PRIVATE GANTRYPLAN_SHARED_D
                            GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(gantryplan_lowlevel_tests DISCOVERY_TIMEOUT 60)
 
-# The CLI's own pieces in-process: the plan viewer's scene and page.
-add_executable(gantryplan_apps_tests TestHelpers.cpp PlanFixture.cpp test_plan_viewer.cpp)
+# The CLI's own pieces in-process: the plan viewer's scene and page, training-log pictures.
+add_executable(gantryplan_apps_tests TestHelpers.cpp PlanFixture.cpp test_plan_viewer.cpp test_training_curve.cpp)
 target_include_directories(gantryplan_apps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gantryplan_apps_tests PRIVATE gantryplan_cli GTest::gtest GTest::gtest_main)
 target_compile_definitions(gantryplan_apps_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}"

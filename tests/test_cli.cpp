@@ -50,7 +50,7 @@ int lineCount(const std::string& s) { return static_cast<int>(std::count(s.begin
 
 TEST(Cli, HelpEverywhere) {
     const fs::path dir = tempDir("help");
-    for (const std::string sub : {"", "generate ", "solve ", "plan ", "bench ", "bench table2 ", "bench capacity "}) {
+    for (const std::string sub : {"", "generate ", "solve ", "plan ", "bench ", "bench table2 ", "bench capacity ", "report "}) {
         const CliRun r = run(sub + "--help", dir);
         EXPECT_EQ(r.exitCode, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -120,6 +120,27 @@ TEST(Cli, PlanDefaultRunsTheShippedScenarioEndToEnd) {
     EXPECT_NE(slurp(dir / "plan-out" / "plan.svg").find("</svg>"), std::string::npos);
     EXPECT_NE(slurp(dir / "plan-out" / "plan.html").find("id=\"plan-scene\""), std::string::npos);
     EXPECT_NE(r.out.find("plan.html}"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ReportDrawsATrainingLogAndRefusesBadOnes) {
+    const fs::path dir = tempDir("report");
+    const std::string log = std::string(GANTRYPLAN_SOURCE_DIR) + "/models/paper-q100.log.csv";
+    const CliRun r = run("report --log '" + log + "' --out curve.svg", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("wrote curve.svg"), std::string::npos) << r.out;
+    EXPECT_NE(slurp(dir / "curve.svg").find("<polyline class=\"series validation\""), std::string::npos);
+
+    std::ofstream(dir / "bad.log.csv") << "step,instances,elapsed_s,instances_per_s,train_cost,baseline_cost,val_greedy_cost,val_gap\n"
+                                          "10,512,1,512,30,31,25,0.1\n20,1024,2,512,30,31,oops,0.1\n";
+    const CliRun bad = run("report --log bad.log.csv --out bad.svg", dir);
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_EQ(lineCount(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("bad.log.csv: line 3, column 'val_greedy_cost'"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "bad.svg"));
+    const CliRun missing = run("report --log nowhere.log.csv --out none.svg", dir);
+    EXPECT_EQ(missing.exitCode, 2);
+    EXPECT_NE(missing.err.find("nowhere.log.csv: no such file"), std::string::npos) << missing.err;
+    EXPECT_FALSE(fs::exists(dir / "none.svg"));
 }
 
 TEST(Cli, BenchWritesTablesAndRejectsUnknownSolvers) {
