@@ -8,6 +8,7 @@ add_library(gantryplan_cli STATIC
   commands/BenchCostsCommand.cpp
   commands/BenchClutteredCommand.cpp
   commands/CompareCommand.cpp
+  commands/ReportCommand.cpp
   commands/TrainCommand.cpp
   commands/WorkcellCommands.cpp
 )

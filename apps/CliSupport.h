@@ -65,5 +65,6 @@ void addWorkcellCommands(CLI::App& app, int& exitCode);
 void addBenchCostsCommand(CLI::App& bench, int& exitCode);
 void addBenchClutteredCommand(CLI::App& bench, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);
+void addReportCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gantryplan::cli

@@ -15,5 +15,6 @@ int main(int argc, char** argv) {
     gantryplan::cli::addTrainCommand(app, exitCode);
     gantryplan::cli::addWorkcellCommands(app, exitCode);
     gantryplan::cli::addCompareCommand(app, exitCode);
+    gantryplan::cli::addReportCommand(app, exitCode);
     return gantryplan::cli::runCommandLine(app, argc, argv, exitCode);
 }

@@ -8,7 +8,8 @@ find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(_gantryplan bindings.cpp)
+# NO_EXTRAS: no link-time optimisation (minutes of serial LTO for a thin binding layer) and no strip.
+pybind11_add_module(_gantryplan NO_EXTRAS bindings.cpp)
 target_link_libraries(_gantryplan PRIVATE gantryplan_pipeline)
 set(GANTRYPLAN_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/gantryplan)
 set_target_properties(_gantryplan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GANTRYPLAN_PYTHON_DIR}

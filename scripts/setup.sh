@@ -17,6 +17,7 @@ PACKAGES=(
   coinor-libcbc-dev coinor-libcgl-dev coinor-libclp-dev coinor-libosi-dev coinor-libcoinutils-dev
   libtbb-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
+  zlib1g-dev chromium  # the plan viewer's browser test: headless page load, PNG decoding
 )
 
 if [[ "${SKIP_APT:-0}" != "1" ]]; then

@@ -63,3 +63,18 @@ if(GANTRYPLAN_BUILD_PYTHON)
   set_tests_properties(Python.Bindings PROPERTIES LABELS slow ENVIRONMENT "PYTHONPATH=${GANTRYPLAN_PYTHON_BUILD_ROOT}"
                        TIMEOUT 600)
 endif()
+
+# The pipeline's pictures in-process: the plan viewer's scene and page, training-log pictures.
+add_executable(gantryplan_apps_tests PlanFixture.cpp test_plan_viewer.cpp test_training_curve.cpp)
+target_link_libraries(gantryplan_apps_tests PRIVATE gantryplan_test_helpers gantryplan_pipeline GTest::gtest_main)
+target_include_directories(gantryplan_apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/pipeline/src)  # the embedded viewer files
+gtest_discover_tests(gantryplan_apps_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)
+
+# plan.html in headless Chromium (label "browser"; `ctest -L browser`). Chromium is a dependency
+# (scripts/setup.sh): when configure cannot find it the tests fail and say so.
+find_package(ZLIB REQUIRED)
+find_program(GANTRYPLAN_CHROMIUM NAMES chromium chromium-browser google-chrome DOC "Chromium for the plan viewer's browser tests")
+add_executable(gantryplan_browser_tests PlanFixture.cpp test_plan_viewer_browser.cpp)
+target_link_libraries(gantryplan_browser_tests PRIVATE gantryplan_test_helpers gantryplan_pipeline ZLIB::ZLIB GTest::gtest_main)
+target_compile_definitions(gantryplan_browser_tests PRIVATE GANTRYPLAN_CHROMIUM="${GANTRYPLAN_CHROMIUM}")
+gtest_discover_tests(gantryplan_browser_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS browser TIMEOUT 120)

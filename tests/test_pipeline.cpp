@@ -59,7 +59,7 @@ TEST(Plan, DefaultScenarioEndToEndIsValidAndMatchesItsSequence) {
     PlanFileOptions files;
     files.scenarioFile = defaultScenarioFile();
     writePlanFiles(plan, out, files);
-    for (const char* f : {"plan.json", "trajectory.csv", "trajectory.json", "program.gcode", "plan.svg"})
+    for (const char* f : {"plan.json", "trajectory.csv", "trajectory.json", "program.gcode", "plan.svg", "plan.html"})
         EXPECT_FALSE(readTextFile(out / f).empty()) << f;
     const nlohmann::json j = nlohmann::json::parse(readTextFile(out / "plan.json"));
     EXPECT_EQ(j.at("schema"), "gantryplan.plan");
@@ -114,7 +114,7 @@ TEST(PlanFiles, AFolderNeverMixesTwoPlansAndForeignFilesSurvive) {
         return out;
     };
     EXPECT_EQ(names(root / "out"),
-              (std::vector<std::string>{"plan.json", "plan.svg", "program.gcode", "trajectory.csv", "trajectory.json"}));
+              (std::vector<std::string>{"plan.html", "plan.json", "plan.svg", "program.gcode", "trajectory.csv", "trajectory.json"}));
     const auto settings = nlohmann::json::parse(readTextFile(root / "out" / "plan.json")).at("settings");
     EXPECT_EQ(settings.at("solver"), "ls");
     EXPECT_EQ(names(root), std::vector<std::string>{"out"});  // no temporary left beside it

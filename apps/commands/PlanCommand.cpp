@@ -90,7 +90,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             std::cout << std::setprecision(3) << "stages: map " << st.map << " s, path costs " << st.costMatrix << " s, solve "
                       << st.solve << " s, stitch " << st.stitch << " s, validate " << st.validate << " s, export "
                       << exportSeconds << " s; total " << clock.seconds() << " s\n";
-            std::cout << "wrote " << a->out << "/{plan.json, trajectory.csv, trajectory.json, program.gcode, plan.svg}\n";
+            std::cout << "wrote " << a->out << "/{plan.json, trajectory.csv, trajectory.json, program.gcode, plan.svg, plan.html}\n";
             return 0;
         });
     });

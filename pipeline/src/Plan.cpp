@@ -90,6 +90,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
         throw InternalError(w.name + ": the stitched travel length differs from the sequence's cost");
     seconds.total = total.seconds();
     return Plan{w,
+                map,
                 used,
                 registry.traits(settings.solver).readsPolicyModel ? model : std::filesystem::path(),
                 std::move(matrix),

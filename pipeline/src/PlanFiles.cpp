@@ -9,6 +9,7 @@
 #include "highlevel/SolutionJson.h"
 #include "lowlevel/TrajectoryExport.h"
 #include "pipeline/PlanPicture.h"
+#include "pipeline/PlanViewer.h"
 
 namespace gantryplan {
 
@@ -73,13 +74,16 @@ std::vector<NamedFile> renderPlanFiles(const Plan& plan, const PlanFileOptions& 
     std::ostringstream distance, time;
     distance << std::fixed << std::setprecision(2) << "travel " << plan.result.cost << " m";
     time << std::fixed << std::setprecision(1) << "execution " << plan.trajectory.duration() << " s";
-    const std::string svg = planSvg(w, {PlanPanel{w.name + " — " + plan.solverLabel + " on " + plan.matrix.builder() + " costs",
-                                                  tourPaths(plan.matrix, plan.result.solution), {distance.str(), time.str()}}});
+    const PlanPanel panel{w.name + " — " + plan.solverLabel + " on " + plan.matrix.builder() + " costs",
+                          tourPaths(plan.matrix, plan.result.solution), {distance.str(), time.str()}};
+    const std::string html =
+        planHtml(planViewScene(w, *plan.map, plan.matrix, plan.result.solution, plan.trajectory, panel.title, panel.legend));
     return {{"plan.json", planToJson(plan, options).dump(1) + "\n"},
             {"trajectory.csv", trajectoryToCsv(plan.trajectory, options.sampleSeconds)},
             {"trajectory.json", trajectoryToJointTrajectoryJson(plan.trajectory, options.sampleSeconds, "workcell").dump(1) + "\n"},
             {"program.gcode", trajectoryToGcode(plan.trajectory, w.name + ", " + plan.solverLabel)},
-            {"plan.svg", svg}};
+            {"plan.svg", planSvg(w, {panel})},
+            {"plan.html", html}};
 }
 
 void writePlanFiles(const Plan& plan, const std::filesystem::path& folder, const PlanFileOptions& options) {

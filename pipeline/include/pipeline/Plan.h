@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "costmap/PathCostMatrix.h"
@@ -12,6 +13,10 @@
 #include "highlevel/Solver.h"
 #include "lowlevel/TrajectoryStitcher.h"
 #include "lowlevel/TrajectoryValidator.h"
+
+namespace octomap {
+class OcTree;
+}
 
 namespace gantryplan {
 
@@ -42,6 +47,7 @@ struct PlanStageSeconds {
 
 struct Plan {
     Workcell workcell;
+    std::shared_ptr<const octomap::OcTree> map;  // the workcell's occupancy map (primitives and/or the real map)
     PlanSettings settings;
     std::filesystem::path model;  // the policy file the solver read; empty when it reads none
     PathCostMatrix matrix;

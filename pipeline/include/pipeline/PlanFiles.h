@@ -1,6 +1,6 @@
 #pragma once
 // A plan's output files (docs/formats.md): plan.json (schema "gantryplan.plan" v1), the sampled
-// trajectory as CSV and as ROS-style JSON, G-code, and the plan-view SVG. Rendered in memory, then
+// trajectory as CSV and as ROS-style JSON, G-code, the plan-view SVG and the 3D viewer page. Rendered in memory, then
 // written as one set: a reader never sees a folder that mixes two plans.
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -22,7 +22,7 @@ struct PlanFileOptions {
 };
 
 nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options);
-// plan.json, trajectory.csv, trajectory.json, program.gcode, plan.svg, in that order.
+// plan.json, trajectory.csv, trajectory.json, program.gcode, plan.svg, plan.html, in that order.
 std::vector<NamedFile> renderPlanFiles(const Plan& plan, const PlanFileOptions& options);
 // Writes them under `folder` (see writeFileSetAtomically; plan.json is the set's last file).
 void writePlanFiles(const Plan& plan, const std::filesystem::path& folder, const PlanFileOptions& options);

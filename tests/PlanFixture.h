@@ -1,0 +1,15 @@
+#pragma once
+// A whole plan of a shipped scenario made in-process, for the tests of what `plan` writes from one
+// (the viewer page): nearest-neighbour sequences;
+// the pipeline's own tests cover RRT* and the solvers.
+#include <string>
+
+#include "pipeline/Plan.h"
+
+namespace gantryplan::test {
+
+// `scenario`: a shipped scenario's file name; `costs`: a builder ("rrtstar" for a real map). `edit` may change
+// the workcell before anything is built from it.
+Plan planScenario(const std::string& scenario, const std::string& costs, void (*edit)(Workcell&) = nullptr);
+
+}  // namespace gantryplan::test
