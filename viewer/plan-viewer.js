@@ -1,10 +1,10 @@
-// The plan viewer's script: draws the scene that apps/PlanViewer.cpp embedded as JSON (workcell,
+// The plan viewer's script: draws the scene that pipeline/src/PlanViewer.cpp embedded as JSON (workcell,
 // obstacles, map cells, tasks, tours' collision-free paths) and moves the tool along the sampled
 // trajectory. Z is up; metres and seconds. Open with #t=SECONDS to start at that time.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
-// The same palette as plan.svg (apps/PlanPicture.cpp), so both pictures of a plan agree.
+// The same palette as plan.svg (pipeline/src/PlanPicture.cpp), so both pictures of a plan agree.
 const TOUR_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#bcbd22', '#7f7f7f'];
 const BACKGROUND = '#f3f4f6';
 const TOOL_COLOUR = '#f0a020';
