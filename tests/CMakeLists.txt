@@ -8,6 +8,7 @@ add_executable(gantryplan_tests
   test_validator.cpp
   test_random.cpp
   test_generator.cpp
+  test_paper_frame_pins.cpp
   test_nearest_neighbour.cpp
   test_benchmark_readers.cpp
   test_json_formats.cpp
@@ -17,7 +18,8 @@ add_executable(gantryplan_tests
 )
 target_include_directories(gantryplan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gantryplan_tests PRIVATE gantryplan_highlevel gantryplan_environments GTest::gtest GTest::gtest_main)
-target_compile_definitions(gantryplan_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}")
+target_compile_definitions(gantryplan_tests PRIVATE GANTRYPLAN_SHARED_DIR="${GANTRYPLAN_SHARED_DIR}"
+                           GANTRYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(gantryplan_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gantryplan_cli_tests test_cli.cpp)

@@ -222,3 +222,19 @@ TEST(Cli, CompareDetectsWhereEuclideanSequencingLosesOnPathCosts) {
     EXPECT_EQ(run("compare --scenario missing.json --out d", dir).exitCode, 2);
     EXPECT_FALSE(fs::exists(dir / "d"));
 }
+
+TEST(Cli, TheShippedMapScenarioRegeneratesUnchanged) {
+    // The map placement starts from the paper frame's open workcell; only the map path differs
+    // (written relative to the output folder).
+    const fs::path dir = tempDir("map");
+    const std::string scenarios = std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/";
+    const CliRun r = run("workcells --map '" + scenarios + "maps/geb079.bt' --map-window -2 1.7 8 6.9 --count 1 --out cells", dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto withoutMapPath = [](std::string text) {
+        const auto at = text.find("\"file\":");
+        return at == std::string::npos ? text : text.substr(0, at) + text.substr(text.find('\n', at));
+    };
+    const std::string shipped = slurp(scenarios + "map-geb079-s123-000.json");
+    ASSERT_NE(shipped.find("\"file\": \"maps/geb079.bt\""), std::string::npos);
+    EXPECT_EQ(withoutMapPath(slurp(dir / "cells" / "map-geb079-s123-000.json")), withoutMapPath(shipped));
+}
