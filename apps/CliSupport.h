@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "environments/FloorFrameGenerator.h"
+#include "environments/TaskCountTarget.h"
 #include "highlevel/Instance.h"
 #include "highlevel/Solver.h"
 #include "highlevel/SolverRegistry.h"
@@ -28,6 +29,35 @@ struct GeneratorOptions {
 
     void addTo(CLI::App& command);
     FloorFrameRules rules() const;  // throws std::invalid_argument on a bad option value
+};
+
+// Which frame to generate and its size (`generate`, `workcells`): --frame floor|wall|multi, the
+// size options of each kind, a --tasks target that picks them, and the workspace sizing
+// (docs/generator.md). Ranges take one value (fixed) or two (min max).
+struct FrameOptions {
+    std::string frame = "floor";
+    int tasks = 0;  // 0: no target
+    int joists = 9;
+    std::vector<double> joistSpacing{0.3, 0.5}, joistLength{1.0, 2.0};
+    std::string strongJoists = "ends-middle";
+    bool doubledStrongJoists = false;
+    int blockingRows = 0;
+    std::vector<double> wallLength{3.0, 6.0}, wallHeight{2.4, 3.0};
+    double studSpacing = 0.6;
+    int openings = 1;
+    double doorShare = 0.3;
+    bool doubledTopPlate = false;
+    int nogginRows = 0;
+    std::vector<int> frames{2, 4};
+    std::string multiKinds = "mixed";
+    std::vector<double> frameGap{0.4, 1.0};
+    std::string workspace = "auto";
+    std::vector<double> workspaceMargin{0.5, 2.0};
+
+    void addTo(CLI::App& command);
+    // The rules for `generator`'s seed-independent options (Q, demands, placements) and these;
+    // throws std::invalid_argument naming the bad option.
+    SizedFrameRules rules(const GeneratorOptions& generator) const;
 };
 
 // One progress line on stderr, rewritten in place: "what [#####.....] done/total".

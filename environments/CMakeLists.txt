@@ -1,7 +1,14 @@
-# environments: workcells (tasks, tool, obstacles, OctoMap), generators and shipped scenarios.
+# environments: frames (floor, wall, multi) and their generators, workcells (tasks, tool, obstacles,
+# OctoMap) and shipped scenarios.
 find_package(octomap REQUIRED)
 add_library(gantryplan_environments
+  src/Frame.cpp
   src/FloorFrameGenerator.cpp
+  src/FrameGenerator.cpp
+  src/MultiFrameLayout.cpp
+  src/TaskCountTarget.cpp
+  src/WallFrameGenerator.cpp
+  src/WorkspaceLayout.cpp
   src/Workcell.cpp
   src/WorkcellGenerator.cpp
   src/WorkcellMap.cpp

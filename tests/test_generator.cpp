@@ -11,37 +11,48 @@ using namespace gantryplan;
 namespace {
 constexpr double kEps = 1e-9;
 
-bool onBoundary(const FloorFrame& f, const Point3& p) {
+bool onBoundary(const Frame& f, const Point3& p) {
     const bool inside = p.x >= -kEps && p.x <= f.workspaceWidth + kEps && p.y >= -kEps && p.y <= f.workspaceDepth + kEps;
     const bool onEdge = std::fabs(p.x) < kEps || std::fabs(p.x - f.workspaceWidth) < kEps || std::fabs(p.y) < kEps ||
                         std::fabs(p.y - f.workspaceDepth) < kEps;
     return inside && onEdge;
 }
 
-void checkPaperRules(const FloorFrame& f, const FloorFrameRules& rules) {
+std::vector<double> joistXs(const Frame& f) {
+    std::vector<double> xs;
+    for (const FrameMember& m : f.members)
+        if (m.kind == MemberKind::Joist) xs.push_back(m.start.x);
+    return xs;
+}
+
+void checkPaperRules(const Frame& f, const FloorFrameRules& rules) {
     ASSERT_EQ(f.tasks.size(), 18u);
-    ASSERT_EQ(f.joistX.size(), 9u);
-    EXPECT_GE(f.joistLength, 1.0);
-    EXPECT_LE(f.joistLength, 2.0);
-    for (size_t j = 1; j < f.joistX.size(); ++j) {
-        const double spacing = f.joistX[j] - f.joistX[j - 1];
+    ASSERT_EQ(f.frames.size(), 1u);
+    const std::vector<double> joistX = joistXs(f);
+    ASSERT_EQ(joistX.size(), 9u);
+    const FrameBox box = f.bounds();
+    EXPECT_GE(box.depth, 1.0);
+    EXPECT_LE(box.depth, 2.0);
+    for (size_t j = 1; j < joistX.size(); ++j) {
+        const double spacing = joistX[j] - joistX[j - 1];
         EXPECT_GE(spacing, 0.3 - kEps);
         EXPECT_LE(spacing, 0.5 + kEps);
     }
-    EXPECT_GE(f.frameWidth, 2.4 - kEps);
-    EXPECT_LE(f.frameWidth, 4.0 + kEps);
+    EXPECT_GE(box.width, 2.4 - kEps);
+    EXPECT_LE(box.width, 4.0 + kEps);
+    EXPECT_NEAR(box.width, joistX.back() - joistX.front(), kEps);
     EXPECT_GE(f.workspaceWidth, 4.0);
     EXPECT_LE(f.workspaceWidth, 8.0);
     EXPECT_GE(f.workspaceDepth, 2.0);
     EXPECT_LE(f.workspaceDepth, 6.0);
     // Frame inside the workspace.
-    EXPECT_GE(f.frameMin.x, -kEps);
-    EXPECT_GE(f.frameMin.y, -kEps);
-    EXPECT_LE(f.frameMin.x + f.frameWidth, f.workspaceWidth + kEps);
-    EXPECT_LE(f.frameMin.y + f.joistLength, f.workspaceDepth + kEps);
+    EXPECT_GE(box.min.x, -kEps);
+    EXPECT_GE(box.min.y, -kEps);
+    EXPECT_LE(box.maxX(), f.workspaceWidth + kEps);
+    EXPECT_LE(box.maxY(), f.workspaceDepth + kEps);
     // Storage on the workspace boundary and outside the frame's range.
     EXPECT_TRUE(onBoundary(f, f.storage)) << f.storage.x << "," << f.storage.y;
-    const double fx0 = f.frameMin.x, fx1 = fx0 + f.frameWidth, fy0 = f.frameMin.y, fy1 = fy0 + f.joistLength;
+    const double fx0 = box.min.x, fx1 = box.maxX(), fy0 = box.min.y, fy1 = box.maxY();
     const bool insideBox = f.storage.x > fx0 + kEps && f.storage.x < fx1 - kEps && f.storage.y > fy0 + kEps &&
                            f.storage.y < fy1 - kEps;
     EXPECT_FALSE(insideBox);
@@ -51,17 +62,24 @@ void checkPaperRules(const FloorFrame& f, const FloorFrameRules& rules) {
         const bool facesY = f.storage.y > fy0 + kEps && f.storage.y < fy1 - kEps;
         EXPECT_FALSE(onHorizontalEdge ? facesX : facesY) << "storage faces the frame";
     }
-    // Tasks at both ends of every cross joist; strengthened = 4 corners + 2 mid-span.
+    // Tasks at both ends of every cross joist (bottom header left to right, then the top header);
+    // strengthened = 4 corners + 2 mid-span.
     int strengthened = 0;
     std::set<int> standardDemands;
-    for (const ConnectionTask& t : f.tasks) {
-        EXPECT_DOUBLE_EQ(t.position.x, f.joistX[t.joist]);
-        EXPECT_DOUBLE_EQ(t.position.y, t.topHeader ? f.frameMin.y + f.joistLength : f.frameMin.y);
-        const bool shouldBe = t.joist == 0 || t.joist == 8 || t.joist == 4;
-        EXPECT_EQ(t.strengthened, shouldBe);
-        strengthened += t.strengthened;
-        const int standard = t.strengthened ? t.demandNails / 2 : t.demandNails;
-        if (t.strengthened) {
+    for (size_t i = 0; i < f.tasks.size(); ++i) {
+        const FrameConnection& t = f.tasks[i];
+        const size_t joist = i % 9;
+        const bool top = i >= 9;
+        EXPECT_DOUBLE_EQ(t.position.x, joistX[joist]);
+        EXPECT_DOUBLE_EQ(t.position.y, top ? fy1 : fy0);
+        EXPECT_EQ(f.members.at(t.members[0]).kind, MemberKind::HeaderJoist);
+        EXPECT_EQ(f.members.at(t.members[1]).kind, MemberKind::Joist);
+        const bool shouldBe = joist == 0 || joist == 8 || joist == 4;
+        EXPECT_EQ(t.strengthened(), shouldBe);
+        EXPECT_EQ(t.type, shouldBe ? ConnectionType::StrongJoistToHeader : ConnectionType::JoistToHeader);
+        strengthened += t.strengthened();
+        const int standard = t.strengthened() ? t.demandNails / 2 : t.demandNails;
+        if (t.strengthened()) {
             EXPECT_EQ(t.demandNails % 2, 0);
         }
         EXPECT_GE(standard, 5);
@@ -110,7 +128,7 @@ TEST(FloorFrameGenerator, EveryPaperRuleHoldsOnThousandInstances) {
 
 TEST(FloorFrameGenerator, InstanceMirrorsFrame) {
     const FloorFrameGenerator gen;
-    const FloorFrame f = gen.frame(123, 0);
+    const Frame f = gen.frame(123, 0);
     const Instance inst = gen.instance(123, 0);
     ASSERT_EQ(inst.numTasks(), 18);
     EXPECT_EQ(inst.capacity(), 100);
@@ -132,7 +150,11 @@ TEST(FloorFrameGenerator, CapacityOptionAndBadRules) {
     rules.capacityNails = 0;
     EXPECT_THROW(FloorFrameGenerator{rules}, std::invalid_argument);
     FloorFrameRules wide;
-    wide.spacingMax = 0.9;  // 8 x 0.9 m no longer fits the 4 m workspace
+    wide.spacingMax = 0.9;  // 8 x 0.9 m no longer fits the paper's 4 m workspace
+    wide.workspaceSizing = WorkspaceSizing::Ranges;
     EXPECT_THROW(FloorFrameGenerator{wide}, std::invalid_argument);
+    wide.workspaceSizing = WorkspaceSizing::Auto;  // a workspace around the frame instead
+    const Frame f = FloorFrameGenerator(wide).frame(1, 0);
+    EXPECT_GT(f.workspaceWidth, f.bounds().width + 2 * 0.5 - kEps);
     EXPECT_THROW(parseStoragePlacement("middle"), std::invalid_argument);
 }

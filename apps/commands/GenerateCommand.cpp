@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "CliSupport.h"
+#include "environments/FrameGenerator.h"
 #include "highlevel/InputError.h"
 #include "highlevel/InstanceJson.h"
 
@@ -10,25 +11,35 @@ namespace gantryplan::cli {
 void addGenerateCommand(CLI::App& app, int& exitCode) {
     struct Args {
         GeneratorOptions generator;
+        FrameOptions frame;
         int count = 100;
         std::string out;
     };
     auto args = std::make_shared<Args>();
-    CLI::App* cmd = app.add_subcommand("generate", "write paper §4.1 floor-frame instances as JSON files");
+    CLI::App* cmd = app.add_subcommand(
+        "generate", "write frame instances as JSON files: the paper's §4.1 floor frame by default, floor cassettes, wall panels, several frames on a table");
     args->generator.addTo(*cmd);
+    args->frame.addTo(*cmd);
     cmd->add_option("--count", args->count, "number of instances")->capture_default_str();
     cmd->add_option("--out", args->out, "output folder (created if missing)")->required();
     cmd->callback([args, &exitCode] {
         exitCode = runGuarded([&] {
             if (args->count <= 0) throw InputError("--count must be positive");
-            const FloorFrameGenerator generator(args->generator.rules());
+            const SizedFrameRules sized = args->frame.rules(args->generator);
+            const FrameGenerator generator(sized.rules);
             const std::filesystem::path out(args->out);
+            int tasksMin = 1 << 30, tasksMax = 0;
             for (int i = 0; i < args->count; ++i) {
                 const Instance inst = generator.instance(args->generator.seed, i);
                 writeInstanceFile(out / (inst.name() + ".json"), inst);
+                tasksMin = std::min(tasksMin, inst.numTasks()), tasksMax = std::max(tasksMax, inst.numTasks());
             }
-            std::cout << "wrote " << args->count << " instances (seed " << args->generator.seed << ", Q "
-                      << args->generator.capacity << ") to " << out.string() << "\n";
+            std::cout << "wrote " << args->count << " " << toString(sized.rules.kind) << " instances (seed "
+                      << args->generator.seed << ", Q " << args->generator.capacity << ", " << tasksMin
+                      << (tasksMin == tasksMax ? "" : ".." + std::to_string(tasksMax)) << " tasks) to " << out.string() << "\n";
+            if (args->frame.tasks)
+                std::cout << "--tasks " << args->frame.tasks << ": " << sized.description << " (mean " << sized.meanTasks
+                          << " tasks over the calibration draws)\n";
             return 0;
         });
     });

@@ -104,13 +104,15 @@ Workcell placeInMap(const WorkcellGenerator& generator, std::uint64_t seed, int 
 void addWorkcellCommands(CLI::App& app, int& exitCode) {
     struct GenArgs {
         GeneratorOptions generator;
+        FrameOptions frame;
         std::string family = "mixed", out, map;
         std::vector<double> window;
         int count = 10;
     };
     auto g = std::make_shared<GenArgs>();
-    CLI::App* gen = app.add_subcommand("workcells", "write random cluttered workcells (" + workcellFamilyNames(", ") + ")");
+    CLI::App* gen = app.add_subcommand("workcells", "write random cluttered workcells (" + workcellFamilyNames(", ") + ") around frames of any kind and size");
     g->generator.addTo(*gen);
+    g->frame.addTo(*gen);
     gen->add_option("--family", g->family, workcellFamilyNames(" | "))->capture_default_str();
     gen->add_option("--count", g->count, "number of workcells")->capture_default_str();
     gen->add_option("--out", g->out, "output folder")->required();
@@ -120,7 +122,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
         exitCode = runGuarded([&] {
             if (g->count <= 0) throw InputError("--count must be positive");
             WorkcellRules rules;
-            rules.frame = g->generator.rules();
+            rules.frame = g->frame.rules(g->generator).rules;
             const WorkcellGenerator generator(rules);
             if (!g->map.empty()) {
                 if (g->window.size() != 4) throw InputError("--map needs --map-window x0 y0 x1 y1");

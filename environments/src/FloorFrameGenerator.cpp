@@ -1,19 +1,17 @@
 #include "environments/FloorFrameGenerator.h"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include "highlevel/Random.h"
 
 namespace gantryplan {
 
 std::string toString(DemandDraw v) { return v == DemandDraw::PerInstance ? "per-instance" : "per-task"; }
-std::string toString(FramePlacement v) { return v == FramePlacement::Centered ? "centered" : "random"; }
-std::string toString(StoragePlacement v) {
+std::string toString(StrongJoists v) {
     switch (v) {
-        case StoragePlacement::PerimeterOutsideSpan: return "perimeter-outside-span";
-        case StoragePlacement::PerimeterAny: return "perimeter-any";
-        case StoragePlacement::SideEdges: return "side-edges";
+        case StrongJoists::EndsAndMiddle: return "ends-middle";
+        case StrongJoists::Ends: return "ends";
+        case StrongJoists::None: return "none";
     }
     return "?";
 }
@@ -23,33 +21,46 @@ DemandDraw parseDemandDraw(const std::string& text) {
     if (text == "per-task") return DemandDraw::PerTask;
     throw std::invalid_argument("demand draw '" + text + "' is not one of per-instance, per-task");
 }
-FramePlacement parseFramePlacement(const std::string& text) {
-    if (text == "centered") return FramePlacement::Centered;
-    if (text == "random") return FramePlacement::Random;
-    throw std::invalid_argument("frame placement '" + text + "' is not one of centered, random");
-}
-StoragePlacement parseStoragePlacement(const std::string& text) {
-    for (auto v : {StoragePlacement::PerimeterOutsideSpan, StoragePlacement::PerimeterAny, StoragePlacement::SideEdges})
+StrongJoists parseStrongJoists(const std::string& text) {
+    for (auto v : {StrongJoists::EndsAndMiddle, StrongJoists::Ends, StrongJoists::None})
         if (toString(v) == text) return v;
-    throw std::invalid_argument("storage placement '" + text +
-                                "' is not one of perimeter-outside-span, perimeter-any, side-edges");
+    throw std::invalid_argument("strong joists '" + text + "' is not one of ends-middle, ends, none");
+}
+
+WorkspaceRules FloorFrameRules::workspace() const {
+    WorkspaceRules w;
+    w.sizing = workspaceSizing;
+    w.widthMin = workspaceWidthMin, w.widthMax = workspaceWidthMax;
+    w.depthMin = workspaceDepthMin, w.depthMax = workspaceDepthMax;
+    w.marginMin = workspaceMarginMin, w.marginMax = workspaceMarginMax;
+    w.framePlacement = framePlacement;
+    w.storagePlacement = storagePlacement;
+    return w;
+}
+
+bool FloorFrameRules::isPaperFrame() const {
+    const FloorFrameRules paper;
+    return crossJoists == paper.crossJoists && joistLengthMin == paper.joistLengthMin &&
+           joistLengthMax == paper.joistLengthMax && spacingMin == paper.spacingMin && spacingMax == paper.spacingMax &&
+           strongJoists == paper.strongJoists && !doubledStrongJoists && blockingRows == 0;
 }
 
 void FloorFrameRules::validate() const {
     auto require = [](bool ok, const std::string& what) {
         if (!ok) throw std::invalid_argument("floor-frame rules: " + what);
     };
-    require(crossJoists >= 2, "need at least 2 cross joists");
-    require(joistLengthMin > 0 && joistLengthMin <= joistLengthMax, "joist length range must be positive and ordered");
-    require(spacingMin > 0 && spacingMin <= spacingMax, "joist spacing range must be positive and ordered");
-    require(workspaceWidthMin <= workspaceWidthMax && workspaceDepthMin <= workspaceDepthMax,
-            "workspace ranges must be ordered");
-    require(spacingMax * (crossJoists - 1) <= workspaceWidthMin + 1e-12,
-            "the widest frame must fit the narrowest workspace");
-    require(joistLengthMax <= workspaceDepthMin + 1e-12, "the longest joist must fit the shallowest workspace");
+    require(crossJoists >= 2 && crossJoists <= 40, "cross joists (--joists) must be 2..40, got " + std::to_string(crossJoists));
+    require(joistLengthMin > 0 && joistLengthMin <= joistLengthMax,
+            "joist length range (--joist-length) must be positive and ordered");
+    require(spacingMin > 0 && spacingMin <= spacingMax, "joist spacing range (--joist-spacing) must be positive and ordered");
+    require(memberThickness > 0 && 3 * memberThickness <= spacingMin,
+            "member thickness must be positive and a third of the smallest joist spacing at most");
+    workspace().validate(maxFrameWidth(), joistLengthMax, "floor-frame rules");
     require(demandMin >= 0 && demandMin <= demandMax, "demand range must be non-negative and ordered");
     require(strengthenedFactor >= 1, "strengthened factor must be >= 1");
     require(capacityNails > 0, "capacity must be positive");
+    require(blockingRows >= 0 && blockingRows <= 6, "blocking rows (--blocking-rows) must be 0..6, got " + std::to_string(blockingRows));
+    require(blockingNails >= 1 && plyNails >= 1 && plyNailSpacing > 0, "blocking and ply nailing need at least one nail");
 }
 
 FloorFrameGenerator::FloorFrameGenerator(FloorFrameRules rules) : rules_(rules) { rules_.validate(); }
@@ -60,111 +71,120 @@ std::string FloorFrameGenerator::instanceName(std::uint64_t seed, int index) {
     return os.str();
 }
 
-namespace {
-// Storage on the boundary, per the placement rule. Draw order is fixed: one uniform for the
-// position along the allowed boundary length.
-Point3 placeStorage(const FloorFrame& f, StoragePlacement placement, Rng& rng) {
-    const double W = f.workspaceWidth, D = f.workspaceDepth;
-    const double fx0 = f.frameMin.x, fx1 = f.frameMin.x + f.frameWidth;
-    const double fy0 = f.frameMin.y, fy1 = f.frameMin.y + f.joistLength;
-    // Boundary pieces as (start point, direction, length).
-    struct Piece { double x, y, dx, dy, length; };
-    std::vector<Piece> pieces;
-    auto add = [&](double x, double y, double dx, double dy, double length) {
-        if (length > 1e-12) pieces.push_back({x, y, dx, dy, length});
-    };
-    switch (placement) {
-        case StoragePlacement::PerimeterAny:
-            add(0, 0, 1, 0, W); add(0, D, 1, 0, W); add(0, 0, 0, 1, D); add(W, 0, 0, 1, D);
-            break;
-        case StoragePlacement::SideEdges:
-            add(0, 0, 0, 1, D); add(W, 0, 0, 1, D);
-            break;
-        case StoragePlacement::PerimeterOutsideSpan:
-            for (double y : {0.0, D}) { add(0, y, 1, 0, fx0); add(fx1, y, 1, 0, W - fx1); }
-            for (double x : {0.0, W}) { add(x, 0, 0, 1, fy0); add(x, fy1, 0, 1, D - fy1); }
-            break;
-    }
-    double total = 0;
-    for (const Piece& p : pieces) total += p.length;
-    const double u = rng.uniform01();
-    if (total <= 1e-12) {  // the frame spans the whole workspace: only the corners face nothing
-        const int corner = static_cast<int>(u * 4) % 4;
-        return Point3{(corner & 1) ? W : 0.0, (corner & 2) ? D : 0.0, 0.0};
-    }
-    double s = u * total;
-    for (const Piece& p : pieces) {
-        if (s <= p.length) return Point3{p.x + p.dx * s, p.y + p.dy * s, 0.0};
-        s -= p.length;
-    }
-    const Piece& last = pieces.back();
-    return Point3{last.x + last.dx * last.length, last.y + last.dy * last.length, 0.0};
-}
-}  // namespace
-
-FloorFrame FloorFrameGenerator::frame(std::uint64_t seed, int index) const {
-    if (index < 0) throw std::invalid_argument("instance index must be >= 0");
+Frame FloorFrameGenerator::panel(Rng& rng) const {
     const FloorFrameRules& r = rules_;
-    Rng rng(seed, static_cast<std::uint64_t>(index));
-    FloorFrame f;
-    f.capacityNails = r.capacityNails;
-    // Draw order (fixed; changing it changes every instance): joist length, spacings, workspace
-    // width and depth, frame position (random placement only), storage, demands.
-    f.joistLength = rng.uniformReal(r.joistLengthMin, r.joistLengthMax);
-    f.joistX.assign(1, 0.0);
-    for (int j = 1; j < r.crossJoists; ++j) f.joistX.push_back(f.joistX.back() + rng.uniformReal(r.spacingMin, r.spacingMax));
-    f.frameWidth = f.joistX.back();
-    f.workspaceWidth = rng.uniformReal(r.workspaceWidthMin, r.workspaceWidthMax);
-    f.workspaceDepth = rng.uniformReal(r.workspaceDepthMin, r.workspaceDepthMax);
-    if (r.framePlacement == FramePlacement::Centered) {
-        f.frameMin = Point3{(f.workspaceWidth - f.frameWidth) / 2, (f.workspaceDepth - f.joistLength) / 2, 0.0};
-    } else {
-        f.frameMin.x = rng.uniformReal(0.0, f.workspaceWidth - f.frameWidth);
-        f.frameMin.y = rng.uniformReal(0.0, f.workspaceDepth - f.joistLength);
-    }
-    for (double& x : f.joistX) x += f.frameMin.x;
-    f.storage = placeStorage(f, r.storagePlacement, rng);
+    const double b = r.memberThickness;
+    // Draw order (fixed; changing it changes every instance): joist length, spacings.
+    const double length = rng.uniformReal(r.joistLengthMin, r.joistLengthMax);
+    std::vector<double> joistX(1, 0.0);
+    for (int j = 1; j < r.crossJoists; ++j) joistX.push_back(joistX.back() + rng.uniformReal(r.spacingMin, r.spacingMax));
 
-    const int standard = r.demandDraw == DemandDraw::PerInstance ? rng.uniformInt(r.demandMin, r.demandMax) : 0;
-    const int middle = r.crossJoists / 2;
+    Frame f;
+    f.kind = FrameKind::Floor;
+    f.generator = r.isPaperFrame() ? "paper-4.1-floor-frame" : "floor-frame";
+    f.capacityNails = r.capacityNails;
+    f.frames.push_back(FrameBox{FrameKind::Floor, Point3{0.0, 0.0, 0.0}, joistX.back(), length});
+    f.members.push_back({MemberKind::HeaderJoist, Point3{0.0, 0.0, 0.0}, Point3{joistX.back(), 0.0, 0.0}});
+    f.members.push_back({MemberKind::HeaderJoist, Point3{0.0, length, 0.0}, Point3{joistX.back(), length, 0.0}});
+
+    const int last = r.crossJoists - 1, middle = r.crossJoists / 2;
     const bool hasMidSpan = r.crossJoists % 2 == 1;  // an even count has no single mid-span joist
+    auto strong = [&](int j) {
+        switch (r.strongJoists) {
+            case StrongJoists::EndsAndMiddle: return j == 0 || j == last || (hasMidSpan && j == middle);
+            case StrongJoists::Ends: return j == 0 || j == last;
+            case StrongJoists::None: return false;
+        }
+        return false;
+    };
+    // Plies of every joist, left to right; a doubled joist's second ply lies inside the frame.
+    std::vector<std::vector<int>> plies(r.crossJoists);
+    for (int j = 0; j < r.crossJoists; ++j) {
+        std::vector<double> xs{joistX[j]};
+        if (strong(j) && r.doubledStrongJoists) {
+            if (j == last) xs.insert(xs.begin(), joistX[j] - b);
+            else xs.push_back(joistX[j] + b);
+        }
+        for (double x : xs) {
+            plies[j].push_back(static_cast<int>(f.members.size()));
+            f.members.push_back({MemberKind::Joist, Point3{x, 0.0, 0.0}, Point3{x, length, 0.0}});
+        }
+    }
+    auto plyX = [&](int member) { return f.members[member].start.x; };
+
+    // Both ends of every joist ply: the bottom header left to right, then the top header.
     for (int row = 0; row < 2; ++row)
-        for (int j = 0; j < r.crossJoists; ++j) {
-            ConnectionTask t;
-            t.joist = j;
-            t.topHeader = row == 1;
-            t.position = Point3{f.joistX[j], f.frameMin.y + (row ? f.joistLength : 0.0), 0.0};
-            t.strengthened = j == 0 || j == r.crossJoists - 1 || (hasMidSpan && j == middle);
-            const int base = r.demandDraw == DemandDraw::PerInstance ? standard : rng.uniformInt(r.demandMin, r.demandMax);
-            t.demandNails = t.strengthened ? base * r.strengthenedFactor : base;
+        for (int j = 0; j < r.crossJoists; ++j)
+            for (int ply : plies[j]) {
+                FrameConnection t;
+                t.type = strong(j) ? ConnectionType::StrongJoistToHeader : ConnectionType::JoistToHeader;
+                t.position = Point3{plyX(ply), row ? length : 0.0, 0.0};
+                t.members = {row, ply};
+                f.tasks.push_back(t);
+            }
+    // Blocking rows at equal intervals along the span; neighbouring bays are staggered by one
+    // member thickness so each block can be end-nailed through its joist.
+    std::vector<std::vector<double>> bayCrossings(r.crossJoists - 1);
+    for (int row = 0; row < r.blockingRows; ++row)
+        for (int j = 0; j + 1 < r.crossJoists; ++j) {
+            const double y = length * (row + 1) / (r.blockingRows + 1) + (j % 2 ? 0.5 : -0.5) * b;
+            const int left = plies[j].back(), right = plies[j + 1].front();
+            const int block = static_cast<int>(f.members.size());
+            f.members.push_back({MemberKind::Blocking, Point3{plyX(left), y, 0.0}, Point3{plyX(right), y, 0.0}});
+            for (int joist : {left, right}) {
+                FrameConnection t;
+                t.type = ConnectionType::BlockingToJoist;
+                t.position = Point3{plyX(joist), y, 0.0};
+                t.members = {joist, block};
+                t.demandNails = r.blockingNails;
+                f.tasks.push_back(t);
+            }
+            bayCrossings[j].push_back(y);
+        }
+    // Plies of a doubled joist face-nailed together in every stretch between the header joists and
+    // blocking rows (clear of the blocks' end nails), at equal intervals no longer than the spacing.
+    std::vector<double> plyPoints;
+    for (int stretch = 0; stretch <= r.blockingRows; ++stretch) {
+        const double from = length * stretch / (r.blockingRows + 1), to = length * (stretch + 1) / (r.blockingRows + 1);
+        const int points = std::max(1, static_cast<int>(std::ceil((to - from) / r.plyNailSpacing - 1e-9)) - 1);
+        for (int k = 1; k <= points; ++k) plyPoints.push_back(from + (to - from) * k / (points + 1));
+    }
+    for (int j = 0; j < r.crossJoists; ++j) {
+        if (plies[j].size() < 2) continue;
+        for (double y : plyPoints) {
+            FrameConnection t;
+            t.type = ConnectionType::JoistPlies;
+            t.position = Point3{0.5 * (plyX(plies[j][0]) + plyX(plies[j][1])), y, 0.0};
+            t.members = {plies[j][0], plies[j][1]};
+            t.demandNails = r.plyNails;
             f.tasks.push_back(t);
         }
+    }
+    for (int j = 0; j + 1 < r.crossJoists; ++j)
+        f.bays.push_back(FrameBay{plyX(plies[j].back()), plyX(plies[j + 1].front()), 0.0, length, bayCrossings[j]});
     return f;
 }
 
-Instance frameToInstance(const FloorFrame& frame, const std::string& name) {
-    std::vector<Point3> nodes{frame.storage};
-    std::vector<int> demands;
-    std::string strengthened;
-    for (size_t i = 0; i < frame.tasks.size(); ++i) {
-        nodes.push_back(frame.tasks[i].position);
-        demands.push_back(frame.tasks[i].demandNails);
-        if (frame.tasks[i].strengthened) strengthened += (strengthened.empty() ? "" : ",") + std::to_string(i + 1);
+void FloorFrameGenerator::drawDemands(Frame& f, Rng& rng) const {
+    const FloorFrameRules& r = rules_;
+    const int standard = r.demandDraw == DemandDraw::PerInstance ? rng.uniformInt(r.demandMin, r.demandMax) : 0;
+    for (FrameConnection& t : f.tasks) {
+        if (t.type != ConnectionType::JoistToHeader && !t.strengthened()) continue;  // fixed counts
+        const int base = r.demandDraw == DemandDraw::PerInstance ? standard : rng.uniformInt(r.demandMin, r.demandMax);
+        t.demandNails = t.strengthened() ? base * r.strengthenedFactor : base;
     }
-    auto fmt = [](double v) {
-        std::ostringstream os;
-        os.precision(17);
-        os << v;
-        return os.str();
-    };
-    std::map<std::string, std::string> meta{
-        {"generator", "paper-4.1-floor-frame"},
-        {"workspace_m", fmt(frame.workspaceWidth) + "x" + fmt(frame.workspaceDepth)},
-        {"frame_min_m", fmt(frame.frameMin.x) + "," + fmt(frame.frameMin.y)},
-        {"frame_size_m", fmt(frame.frameWidth) + "x" + fmt(frame.joistLength)},
-        {"strengthened_tasks", strengthened},
-    };
-    return Instance::fromCoordinates(name, nodes, demands, frame.capacityNails, 2).withMetadata(meta);
+}
+
+Frame FloorFrameGenerator::frame(std::uint64_t seed, int index) const {
+    if (index < 0) throw std::invalid_argument("instance index must be >= 0");
+    Rng rng(seed, static_cast<std::uint64_t>(index));
+    // Draw order (fixed; changing it changes every instance): joist length, spacings, workspace
+    // width and depth, frame position (random placement only), storage, demands.
+    Frame f = panel(rng);
+    const WorkspaceRules workspace = rules_.workspace();
+    placeOnTable(f, workspace, workspace.resolved(rules_.maxFrameWidth(), rules_.joistLengthMax), rng);
+    drawDemands(f, rng);
+    return f;
 }
 
 Instance FloorFrameGenerator::instance(std::uint64_t seed, int index) const {
@@ -175,6 +195,14 @@ Instance FloorFrameGenerator::instance(std::uint64_t seed, int index) const {
     meta["demand_draw"] = toString(rules_.demandDraw);
     meta["frame_placement"] = toString(rules_.framePlacement);
     meta["storage_placement"] = toString(rules_.storagePlacement);
+    if (!rules_.isPaperFrame()) {
+        std::ostringstream size;
+        size << "joists=" << rules_.crossJoists << " spacing=" << rules_.spacingMin << "-" << rules_.spacingMax
+             << " length=" << rules_.joistLengthMin << "-" << rules_.joistLengthMax
+             << " strong=" << toString(rules_.strongJoists) << (rules_.doubledStrongJoists ? " doubled" : "")
+             << " blocking_rows=" << rules_.blockingRows;
+        meta["floor_rules"] = size.str();
+    }
     return inst.withMetadata(meta);
 }
 

@@ -46,7 +46,12 @@ bool blocksTravel(const Workcell& w, double zMin, double zMax) {
 WorkcellGenerator::WorkcellGenerator(WorkcellRules rules) : rules_(rules) {}
 
 std::string WorkcellGenerator::name(WorkcellFamily family, std::uint64_t seed, int index) {
-    return toString(family) + "-" + FloorFrameGenerator::instanceName(seed, index).substr(6);  // "s123-000"
+    return name(family, FrameKind::Floor, seed, index);
+}
+
+std::string WorkcellGenerator::name(WorkcellFamily family, FrameKind kind, std::uint64_t seed, int index) {
+    const std::string suffix = FloorFrameGenerator::instanceName(seed, index).substr(6);  // "s123-000"
+    return toString(family) + "-" + (kind == FrameKind::Floor ? "" : toString(kind) + "-") + suffix;
 }
 
 namespace {
@@ -58,6 +63,39 @@ double footprintDistance(const BoxObstacle& b, double x, double y) {
 double footprintDistance(const CylinderObstacle& c, double x, double y) {
     return std::max(0.0, std::hypot(x - c.x, y - c.y) - c.radius);
 }
+
+// Mid-way along a bay, or when members cross it there (blocking, noggins, a header), the middle
+// of its longest stretch between crossings.
+double clearMiddle(const FrameBay& bay) {
+    const double middle = 0.5 * (bay.y0 + bay.y1);
+    std::vector<double> stops{bay.y0, bay.y1};
+    stops.insert(stops.end(), bay.crossings.begin(), bay.crossings.end());
+    std::sort(stops.begin(), stops.end());
+    bool crossed = false;
+    for (double y : bay.crossings) crossed |= std::fabs(y - middle) < 0.1;
+    if (!crossed) return middle;
+    size_t longest = 0;
+    for (size_t i = 1; i + 1 < stops.size(); ++i)
+        if (stops[i + 1] - stops[i] > stops[longest + 1] - stops[longest]) longest = i;
+    return 0.5 * (stops[longest] + stops[longest + 1]);
+}
+
+// The widest gap between the rows of connections (distinct task y) inside one frame's box.
+std::pair<double, double> longestStretch(const Frame& frame, const FrameBox& box) {
+    std::vector<double> rows;
+    for (const FrameConnection& t : frame.tasks)
+        if (t.position.x >= box.min.x - 1e-9 && t.position.x <= box.maxX() + 1e-9 && t.position.y >= box.min.y - 1e-9 &&
+            t.position.y <= box.maxY() + 1e-9)
+            rows.push_back(t.position.y);
+    if (rows.size() < 2) return {box.min.y, box.maxY()};
+    std::sort(rows.begin(), rows.end());
+    std::pair<double, double> best{rows[0], rows[0]};
+    for (size_t i = 1; i < rows.size(); ++i)
+        if (rows[i] - rows[i - 1] > best.second - best.first) best = {rows[i - 1], rows[i]};
+    return best;
+}
+
+constexpr double kNarrowestArm = 0.03;  // m, half width
 
 // Every task and the storage lie in one free region at travel height: flood fill on a grid of
 // tool positions, blocked where the tool footprint grown by `inflate` would meet a blocking
@@ -117,9 +155,9 @@ bool allReachable(const Workcell& w, double inflate) {
 }  // namespace
 
 Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, int index) const {
-    const FloorFrame frame = FloorFrameGenerator(rules_.frame).frame(seed, index);
+    const Frame frame = FrameGenerator(rules_.frame).frame(seed, index);
     Workcell w;
-    w.name = name(family, seed, index);
+    w.name = name(family, rules_.frame.kind, seed, index);
     w.family = toString(family);
     w.workspaceMin = Point3{0, 0, 0};
     w.workspaceMax = Point3{frame.workspaceWidth, frame.workspaceDepth, rules_.ceiling};
@@ -128,12 +166,14 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
     w.tool = rules_.tool;
     w.capacityNails = frame.capacityNails;
     w.resolution = rules_.resolution;
-    for (const ConnectionTask& t : frame.tasks)
+    for (const FrameConnection& t : frame.tasks)
         w.tasks.push_back({Point3{t.position.x, t.position.y, rules_.connectionHeight}, t.demandNails});
     if (family == WorkcellFamily::Open) return w;
 
     Rng rng(seed ^ 0x5EED0B57ACu, static_cast<std::uint64_t>(index) * 8 + static_cast<std::uint64_t>(family));
-    const double fx0 = frame.frameMin.x, fx1 = fx0 + frame.frameWidth, fy0 = frame.frameMin.y, fy1 = fy0 + frame.joistLength;
+    // The frames' bounding box: stacks stand beside it.
+    const FrameBox bounds = frame.bounds();
+    const double fx0 = bounds.min.x, fx1 = bounds.maxX(), fy0 = bounds.min.y, fy1 = bounds.maxY();
     const double keepOut = std::hypot(w.tool.halfExtentX(), w.tool.halfExtentY()) + rules_.clearance;
     // Also clear of the tool's box grown by one voxel and half the clearance: the planners see
     // voxel-snapped obstacles, which can reach a voxel closer than the primitive.
@@ -157,13 +197,17 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
     auto insideWorkspace = [&](double x0, double y0, double x1, double y1) {
         return x0 >= 0 && y0 >= 0 && x1 <= w.workspaceMax.x && y1 <= w.workspaceMax.y;
     };
+    // On any frame of the table (the gaps between frames are floor space).
     auto overlapsFrame = [&](double x0, double y0, double x1, double y1, double margin) {
-        return x1 > fx0 - margin && x0 < fx1 + margin && y1 > fy0 - margin && y0 < fy1 + margin;
+        for (const FrameBox& b : frame.frames)
+            if (x1 > b.min.x - margin && x0 < b.maxX() + margin && y1 > b.min.y - margin && y0 < b.maxY() + margin) return true;
+        return false;
     };
     const bool columns = family == WorkcellFamily::Columns || family == WorkcellFamily::Mixed;
     const bool stacks = family == WorkcellFamily::Stacks || family == WorkcellFamily::Mixed;
     const bool clamps = family == WorkcellFamily::Clamps || family == WorkcellFamily::Mixed;
     const bool mixed = family == WorkcellFamily::Mixed;
+    if (clamps && frame.bays.empty()) throw std::invalid_argument("clamps workcells need a frame with joists or studs");
     if (family == WorkcellFamily::Beams && rules_.connectionHeight + 0.1 >= rules_.travelHeight)
         throw std::invalid_argument("beams workcells need the travel height at least 0.1 m above the connection plane");
 
@@ -216,11 +260,11 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
         if (clamps) {
             const int count = mixed ? rng.uniformInt(2, 4) : rng.uniformInt(3, 6);
             for (int k = 0, tries = 0; k < count && tries < 300; ++tries) {
-                // Between two neighbouring joists, at a header or at mid-span.
-                const int j = rng.uniformInt(0, static_cast<int>(frame.joistX.size()) - 2);
-                const double x = 0.5 * (frame.joistX[j] + frame.joistX[j + 1]);
+                // Between two neighbouring joists (studs), at one of their ends or mid-way.
+                const FrameBay& bay = frame.bays[rng.uniformInt(0, static_cast<int>(frame.bays.size()) - 1)];
+                const double x = 0.5 * (bay.x0 + bay.x1);
                 const int where = rng.uniformInt(0, 2);
-                const double y = where == 0 ? fy0 : where == 1 ? fy1 : 0.5 * (fy0 + fy1);
+                const double y = where == 0 ? bay.y0 : where == 1 ? bay.y1 : clearMiddle(bay);
                 CylinderObstacle c{x, y, rng.uniformReal(0.03, 0.06), 0.0, rng.uniformReal(1.2, rules_.ceiling),
                                    "clamp " + std::to_string(k + 1)};
                 if (!clearOfPoints(c)) continue;
@@ -233,16 +277,32 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
         }
         if (family == WorkcellFamily::Beams) {
             // One or two arms from the workspace's left or right edge across the frame between the
-            // headers, ending short of the frame's far side so the rows stay connected. The arm
-            // clears the joists (it holds them down from above) but not the tool at travel height.
+            // headers (plates), ending short of the frame's far side so the rows stay connected. The
+            // arm clears the joists (it holds them down from above) but not the tool at travel
+            // height. On a table of several frames the arms hold one of them, drawn first.
+            const FrameBox& held =
+                frame.frames.size() == 1 ? frame.frames[0] : frame.frames[rng.uniformInt(0, static_cast<int>(frame.frames.size()) - 1)];
+            const double hx0 = held.min.x, hx1 = held.maxX();
+            // The arms lie in the frame's longest stretch between rows of connections (the paper
+            // frame: between its headers); in a short stretch they move to its middle and narrow.
+            const auto [sy0, sy1] = longestStretch(frame, held);
+            const double armClearance = std::max(keepOut, boxY) + 1e-6;
+            if (0.5 * (sy1 - sy0) - armClearance < kNarrowestArm)
+                throw std::invalid_argument("beams workcells: " + w.name + " has no stretch between rows of connections wide enough "
+                                            "for a hold-down arm (fewer --blocking-rows or --noggin-rows, or longer --joist-length)");
             const int count = rng.uniformInt(1, 2);
             const bool fromLeft = rng.bernoulli(0.5);
             for (int k = 0; k < count; ++k) {
                 const bool left = k == 0 ? fromLeft : !fromLeft;
                 const double u = count == 1 ? rng.uniformReal(0.4, 0.6) : (k == 0 ? rng.uniformReal(0.3, 0.4) : rng.uniformReal(0.6, 0.7));
-                const double yc = fy0 + u * (fy1 - fy0), half = rng.uniformReal(0.05, 0.1);
-                const double reach = rng.uniformReal(0.65, 0.9) * (fx1 - fx0);
-                const double x0 = left ? 0.0 : fx1 - reach, x1 = left ? fx0 + reach : w.workspaceMax.x;
+                double yc = sy0 + u * (sy1 - sy0), half = rng.uniformReal(0.05, 0.1);
+                if (std::min(yc - sy0, sy1 - yc) - armClearance < half) {
+                    const double lowest = sy0 + armClearance + half, highest = sy1 - armClearance - half;
+                    if (lowest <= highest) yc = std::clamp(yc, lowest, highest);
+                    else yc = 0.5 * (sy0 + sy1), half = 0.5 * (sy1 - sy0) - armClearance;
+                }
+                const double reach = rng.uniformReal(0.65, 0.9) * (hx1 - hx0);
+                const double x0 = left ? 0.0 : hx1 - reach, x1 = left ? hx0 + reach : w.workspaceMax.x;
                 const double zMin = rules_.connectionHeight + 0.1, zMax = rules_.travelHeight + rng.uniformReal(0.1, 0.4);
                 BoxObstacle b{{x0, yc - half, zMin}, {x1, yc + half, zMax}, "hold-down arm " + std::to_string(k + 1)};
                 if (clearOfPoints(b)) w.boxes.push_back(b);

@@ -1,12 +1,16 @@
 #pragma once
-// The paper's §4.1 instance generator, deterministic by (seed, index). The places where the paper
+// Floor frames: the paper's §4.1 instance generator and its generalisation to floor cassettes of
+// any size (joist count, spacing and length ranges, strong and doubled joists, blocking rows),
+// deterministic by (seed, index). The defaults are the paper's frame; the places where the paper
 // is ambiguous are options (docs/generator.md explains each choice and the default).
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "environments/FloorFrame.h"
+#include "environments/Frame.h"
+#include "environments/WorkspaceLayout.h"
 #include "highlevel/Instance.h"
+#include "highlevel/Random.h"
 
 namespace gantryplan {
 
@@ -15,19 +19,20 @@ enum class DemandDraw {
     PerTask,      // an independent draw for every task
 };
 
-enum class FramePlacement {
-    Centered,  // frame centred in the workspace
-    Random,    // frame's bounding box uniform inside the workspace
+// Which joists are strong (their ends are strengthened joints).
+enum class StrongJoists {
+    EndsAndMiddle,  // the paper: the outermost joists and the mid-span one (odd joist counts only)
+    Ends,           // the outermost joists
+    None,
 };
 
-enum class StoragePlacement {
-    PerimeterOutsideSpan,  // uniform over the boundary points not facing the frame (see docs)
-    PerimeterAny,          // uniform over the whole boundary
-    SideEdges,             // uniform over the left and right edges (x = 0 or x = width)
-};
+std::string toString(DemandDraw v);
+std::string toString(StrongJoists v);
+DemandDraw parseDemandDraw(const std::string& text);  // throws std::invalid_argument
+StrongJoists parseStrongJoists(const std::string& text);
 
 struct FloorFrameRules {
-    int crossJoists = 9;
+    int crossJoists = 9;                                 // 2..40
     double joistLengthMin = 1.0, joistLengthMax = 2.0;   // m
     double spacingMin = 0.3, spacingMax = 0.5;           // m, centre to centre
     double workspaceWidthMin = 4.0, workspaceWidthMax = 8.0;
@@ -38,25 +43,37 @@ struct FloorFrameRules {
     DemandDraw demandDraw = DemandDraw::PerInstance;
     FramePlacement framePlacement = FramePlacement::Centered;
     StoragePlacement storagePlacement = StoragePlacement::PerimeterOutsideSpan;
+    // Beyond the paper (the defaults leave its frame as it was).
+    WorkspaceSizing workspaceSizing = WorkspaceSizing::Auto;  // Auto: the paper's ranges while the frame fits them
+    double workspaceMarginMin = 0.5, workspaceMarginMax = 2.0;  // m per side, Margin sizing
+    StrongJoists strongJoists = StrongJoists::EndsAndMiddle;
+    bool doubledStrongJoists = false;  // every strong joist is two plies side by side, nailed together
+    int blockingRows = 0;              // rows of blocking across the frame at equal intervals along the span, 0..6
+    double memberThickness = 0.045;    // m: a ply's offset, the blocking's stagger
+    int blockingNails = 3;             // per blocking end
+    int plyNails = 2;                  // per ply-to-ply nailing point
+    double plyNailSpacing = 0.6;       // m, most between ply nailing points along a doubled joist
 
     void validate() const;  // throws std::invalid_argument naming the bad rule
+    WorkspaceRules workspace() const;
+    double maxFrameWidth() const { return spacingMax * (crossJoists - 1); }
+    // The paper's frame: every structural option at its default (demands and Q may differ).
+    bool isPaperFrame() const;
 };
-
-std::string toString(DemandDraw v);
-std::string toString(FramePlacement v);
-std::string toString(StoragePlacement v);
-DemandDraw parseDemandDraw(const std::string& text);          // throws std::invalid_argument
-FramePlacement parseFramePlacement(const std::string& text);
-StoragePlacement parseStoragePlacement(const std::string& text);
 
 class FloorFrameGenerator {
 public:
     explicit FloorFrameGenerator(FloorFrameRules rules = {});
 
     // Instance `index` of the batch `seed`: independent of the other indices.
-    FloorFrame frame(std::uint64_t seed, int index) const;
+    Frame frame(std::uint64_t seed, int index) const;
     Instance instance(std::uint64_t seed, int index) const;
     std::vector<Instance> batch(std::uint64_t seed, int count) const;
+
+    // The two halves of frame(): one frame at the origin (geometry draws), then its demands (the
+    // paper draws the workspace and the storage in between). MultiFrameLayout uses them.
+    Frame panel(Rng& rng) const;
+    void drawDemands(Frame& frame, Rng& rng) const;
 
     const FloorFrameRules& rules() const { return rules_; }
     static std::string instanceName(std::uint64_t seed, int index);
@@ -64,9 +81,5 @@ public:
 private:
     FloorFrameRules rules_;
 };
-
-// The SDVRP instance of a frame: storage = depot, tasks in frame order, 2D Euclidean costs,
-// generator provenance in the metadata.
-Instance frameToInstance(const FloorFrame& frame, const std::string& name);
 
 }  // namespace gantryplan

@@ -1,10 +1,11 @@
 #pragma once
-// Random workcells by (family, seed, index) around the paper's floor frames (docs/workcells.md).
+// Random workcells by (family, seed, index) around generated frames of any kind and size, the
+// paper's floor frame by default (docs/workcells.md).
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "environments/FloorFrameGenerator.h"
+#include "environments/FrameGenerator.h"
 #include "environments/Workcell.h"
 
 namespace gantryplan {
@@ -13,7 +14,7 @@ enum class WorkcellFamily {
     Open,     // the paper's case: no obstacles
     Columns,  // building columns (full-height) standing in the workspace
     Stacks,   // material stacks and fixtures beside the frame, some lower than the travel height
-    Clamps,   // tall clamps / posts at the frame, between the joists
+    Clamps,   // tall clamps / posts at the frame, between the joists (studs)
     Mixed,    // some of each
     Beams,    // cantilevered hold-down arms across the frame at mid-span, above the joists but in the
               // tool's way at travel height: moves between the two header rows detour around their ends
@@ -25,7 +26,7 @@ std::vector<WorkcellFamily> allWorkcellFamilies();
 std::string workcellFamilyNames(const std::string& separator);
 
 struct WorkcellRules {
-    FloorFrameRules frame;
+    FrameRules frame;               // the paper's floor frame by default
     double connectionHeight = 0.2;  // m, top of the joists = nailing plane
     double travelHeight = 0.6;      // m, tool tip while travelling
     double ceiling = 2.0;           // m, top of the workspace
@@ -40,7 +41,9 @@ public:
     // Obstacles never touch the tool at a task or the storage, and every task is reachable from
     // the storage at travel height (checked on a 2D grid; redrawn otherwise).
     Workcell generate(WorkcellFamily family, std::uint64_t seed, int index) const;
+    // "<family>-s<seed>-<index>" around floor frames, "<family>-<wall|multi>-s..." otherwise.
     static std::string name(WorkcellFamily family, std::uint64_t seed, int index);
+    static std::string name(WorkcellFamily family, FrameKind kind, std::uint64_t seed, int index);
 
 private:
     WorkcellRules rules_;
