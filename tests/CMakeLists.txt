@@ -9,6 +9,7 @@ add_executable(gantryplan_tests
   test_random.cpp
   test_generator.cpp
   test_paper_frame_pins.cpp
+  test_frames.cpp
   test_nearest_neighbour.cpp
   test_benchmark_readers.cpp
   test_json_formats.cpp

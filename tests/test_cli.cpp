@@ -54,6 +54,10 @@ TEST(Cli, HelpEverywhere) {
         const CliRun r = run(sub + "--help", dir);
         EXPECT_EQ(r.exitCode, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
+        if (sub == "generate ") {
+            for (const char* option : {"--frame", "--tasks", "--joists", "--blocking-rows", "--stud-spacing", "--openings", "--frames"})
+                EXPECT_NE(r.out.find(option), std::string::npos) << option;
+        }
     }
 }
 
@@ -237,4 +241,26 @@ TEST(Cli, TheShippedMapScenarioRegeneratesUnchanged) {
     const std::string shipped = slurp(scenarios + "map-geb079-s123-000.json");
     ASSERT_NE(shipped.find("\"file\": \"maps/geb079.bt\""), std::string::npos);
     EXPECT_EQ(withoutMapPath(slurp(dir / "cells" / "map-geb079-s123-000.json")), withoutMapPath(shipped));
+}
+
+TEST(Cli, GenerateAndWorkcellsTakeFramesOfEveryKindAndSize) {
+    const fs::path dir = tempDir("frames");
+    const CliRun wall = run("generate --frame wall --openings 2 --wall-length 7 --count 2 --out w", dir);
+    ASSERT_EQ(wall.exitCode, 0) << wall.err;
+    const std::string panel = slurp(dir / "w" / "wall-s123-001.json");
+    EXPECT_NE(panel.find("wall-panel"), std::string::npos);
+    EXPECT_NE(panel.find("king-header=4"), std::string::npos) << "two openings, two header ends each";
+    const CliRun multi = run("generate --frame multi --tasks 100 --count 1 --out m", dir);
+    ASSERT_EQ(multi.exitCode, 0) << multi.err;
+    EXPECT_NE(multi.out.find("--tasks 100: 2 frames"), std::string::npos) << multi.out;
+    EXPECT_TRUE(fs::exists(dir / "m" / "multi-s123-000.json"));
+    const CliRun cells = run("workcells --frame wall --family clamps --count 1 --out c", dir);
+    ASSERT_EQ(cells.exitCode, 0) << cells.err;
+    EXPECT_NE(slurp(dir / "c" / "clamps-wall-s123-000.json").find("\"clamp 1\""), std::string::npos);
+    // A bad size: one line naming the option, exit code 2, nothing written.
+    const CliRun bad = run("workcells --frame floor --joists 41 --out bad", dir);
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_EQ(lineCount(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("--joists"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
 }

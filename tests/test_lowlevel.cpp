@@ -9,6 +9,7 @@
 #include "costmap/CostMatrixCache.h"
 #include "costmap/OracleCostBuilder.h"
 #include "costmap/RrtStarCostBuilder.h"
+#include "environments/FrameGenerator.h"
 #include "environments/WorkcellGenerator.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
@@ -315,5 +316,39 @@ TEST(WorkcellFiles, RoundTripAndBadFields) {
         FAIL();
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("workspace_m.min"), std::string::npos) << e.what();
+    }
+}
+
+TEST(WorkcellGenerator, EveryFamilyMeetsWallAndMultiFramesOfEverySize) {
+    // Obstacles placed relative to any frame: every task clear of them and reachable, inside the
+    // workspace, for walls, tables of several frames and a large floor cassette.
+    std::vector<std::pair<std::string, FrameRules>> frames;
+    for (FrameKind kind : {FrameKind::Wall, FrameKind::Multi, FrameKind::Floor}) {
+        FrameRules r;
+        r.kind = kind;
+        if (kind == FrameKind::Floor) r.floor.crossJoists = 25, r.floor.blockingRows = 1;
+        if (kind == FrameKind::Wall) r.wall.nogginRows = 1, r.wall.openings = 2, r.wall.lengthMin = 6, r.wall.lengthMax = 8;
+        frames.push_back({toString(kind), r});
+    }
+    for (const auto& [label, frame] : frames) {
+        WorkcellRules rules;
+        rules.frame = frame;
+        const WorkcellGenerator gen(rules);
+        const Frame plan = FrameGenerator(frame).frame(7, 0);
+        for (WorkcellFamily f : allWorkcellFamilies()) {
+            const Workcell w = gen.generate(f, 7, 0);
+            SCOPED_TRACE(w.name);
+            EXPECT_EQ(w.name, WorkcellGenerator::name(f, frame.kind, 7, 0));
+            ASSERT_EQ(w.tasks.size(), plan.tasks.size());
+            for (const WorkcellTask& t : w.tasks)
+                EXPECT_TRUE(t.position.x > 0 && t.position.x < w.workspaceMax.x && t.position.y > 0 && t.position.y < w.workspaceMax.y);
+            const ToolCollisionChecker c = checkerFor(w);
+            for (int node = 0; node <= static_cast<int>(w.tasks.size()); ++node)
+                ASSERT_TRUE(c.isFree(w.travelPoint(node))) << "node " << node;
+            EXPECT_NO_THROW(OracleCostBuilder().build(w, {}));  // throws if a task is unreachable
+            if (f != WorkcellFamily::Open) {
+                EXPECT_FALSE(w.boxes.empty() && w.cylinders.empty());
+            }
+        }
     }
 }

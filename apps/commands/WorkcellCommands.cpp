@@ -18,7 +18,7 @@ namespace {
 // The open workcell of (seed, index) moved into a window of a real map: the frame keeps its
 // place relative to the window, and every task or storage point where the tool would collide
 // at travel height moves to the nearest free point (rings of 5 cm).
-Workcell placeInMap(const WorkcellGenerator& generator, std::uint64_t seed, int index, const std::string& mapFile,
+Workcell placeInMap(const WorkcellGenerator& generator, FrameKind kind, std::uint64_t seed, int index, const std::string& mapFile,
                     const std::vector<double>& window) {
     Workcell w = generator.generate(WorkcellFamily::Open, seed, index);
     const double sx = (window[2] - window[0]) / w.workspaceMax.x, sy = (window[3] - window[1]) / w.workspaceMax.y;
@@ -27,7 +27,7 @@ Workcell placeInMap(const WorkcellGenerator& generator, std::uint64_t seed, int 
     const double ox = window[0] + 0.5 * ((window[2] - window[0]) - scale * w.workspaceMax.x);
     const double oy = window[1] + 0.5 * ((window[3] - window[1]) - scale * w.workspaceMax.y);
     auto move = [&](Point3 p) { return Point3{ox + scale * p.x, oy + scale * p.y, p.z}; };
-    w.name = "map-" + std::filesystem::path(mapFile).stem().string() + "-" + WorkcellGenerator::name(WorkcellFamily::Open, seed, index).substr(5);
+    w.name = "map-" + std::filesystem::path(mapFile).stem().string() + "-" + WorkcellGenerator::name(WorkcellFamily::Open, kind, seed, index).substr(5);
     w.family = "map";
     w.storage = move(w.storage);
     for (WorkcellTask& t : w.tasks) t.position = move(t.position);
@@ -127,7 +127,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
             if (!g->map.empty()) {
                 if (g->window.size() != 4) throw InputError("--map needs --map-window x0 y0 x1 y1");
                 for (int i = 0; i < g->count; ++i) {
-                    const Workcell w = placeInMap(generator, g->generator.seed, i, g->map, g->window);
+                    const Workcell w = placeInMap(generator, rules.frame.kind, g->generator.seed, i, g->map, g->window);
                     writeWorkcellFile(std::filesystem::path(g->out) / (w.name + ".json"), w);
                 }
             } else {

@@ -24,7 +24,7 @@ DemandDraw parseDemandDraw(const std::string& text) {
 StrongJoists parseStrongJoists(const std::string& text) {
     for (auto v : {StrongJoists::EndsAndMiddle, StrongJoists::Ends, StrongJoists::None})
         if (toString(v) == text) return v;
-    throw std::invalid_argument("strong joists '" + text + "' is not one of ends-middle, ends, none");
+    throw std::invalid_argument("strong joists (--strong-joists) '" + text + "' is not one of ends-middle, ends, none");
 }
 
 WorkspaceRules FloorFrameRules::workspace() const {
@@ -154,8 +154,8 @@ Frame FloorFrameGenerator::panel(Rng& rng) const {
         for (double y : plyPoints) {
             FrameConnection t;
             t.type = ConnectionType::JoistPlies;
-            t.position = Point3{0.5 * (plyX(plies[j][0]) + plyX(plies[j][1])), y, 0.0};
-            t.members = {plies[j][0], plies[j][1]};
+            t.position = Point3{plyX(plies[j][1]), y, 0.0};  // through the right ply into the left
+            t.members = {plies[j][1], plies[j][0]};
             t.demandNails = r.plyNails;
             f.tasks.push_back(t);
         }

@@ -18,7 +18,7 @@ std::string toString(FrameKind kind) {
 FrameKind parseFrameKind(const std::string& text) {
     for (FrameKind k : {FrameKind::Floor, FrameKind::Wall, FrameKind::Multi})
         if (toString(k) == text) return k;
-    throw std::invalid_argument("frame kind '" + text + "' is not one of floor, wall, multi");
+    throw std::invalid_argument("frame kind (--frame) '" + text + "' is not one of floor, wall, multi");
 }
 
 std::string toString(MemberKind kind) {

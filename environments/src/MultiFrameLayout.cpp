@@ -18,7 +18,7 @@ std::string toString(MultiFrameKinds v) {
 MultiFrameKinds parseMultiFrameKinds(const std::string& text) {
     for (auto v : {MultiFrameKinds::Mixed, MultiFrameKinds::Floor, MultiFrameKinds::Wall})
         if (toString(v) == text) return v;
-    throw std::invalid_argument("multi-frame kinds '" + text + "' is not one of mixed, floor, wall");
+    throw std::invalid_argument("multi-frame kinds (--multi-kinds) '" + text + "' is not one of mixed, floor, wall");
 }
 
 void MultiFrameRules::validate(const FloorFrameRules& floor, const WallFrameRules& wall) const {

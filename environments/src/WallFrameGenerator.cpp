@@ -73,8 +73,10 @@ void WallFrameRules::validate() const {
     }
     require(nogginRows >= 0 && nogginRows <= 4, "noggin rows (--noggin-rows) must be 0..4, got " + std::to_string(nogginRows));
     require(capNailSpacing > 0, "cap-plate nail spacing must be positive");
-    for (ConnectionType t : allConnectionTypes())
-        require(nails.nails(t) >= 0, "nail counts must be non-negative");
+    for (ConnectionType t : {ConnectionType::StudToPlate, ConnectionType::KingToHeader, ConnectionType::JackToKing,
+                             ConnectionType::CrippleToHeader, ConnectionType::CrippleToSill, ConnectionType::SillToJack,
+                             ConnectionType::NogginToStud, ConnectionType::CapToTopPlate})
+        require(nails.nails(t) >= 1, "every connection type needs at least one nail (" + toString(t) + ")");
     require(capacityNails > 0, "capacity must be positive");
     workspace.validate(lengthMax, heightMax, "wall rules");
 }

@@ -39,7 +39,7 @@ StoragePlacement parseStoragePlacement(const std::string& text) {
 WorkspaceSizing parseWorkspaceSizing(const std::string& text) {
     for (auto v : {WorkspaceSizing::Auto, WorkspaceSizing::Ranges, WorkspaceSizing::Margin})
         if (toString(v) == text) return v;
-    throw std::invalid_argument("workspace sizing '" + text + "' is not one of auto, ranges, margin");
+    throw std::invalid_argument("workspace sizing (--workspace) '" + text + "' is not one of auto, ranges, margin");
 }
 
 WorkspaceSizing WorkspaceRules::resolved(double maxWidth, double maxDepth) const {
@@ -56,8 +56,8 @@ void WorkspaceRules::validate(double maxWidth, double maxDepth, const std::strin
             "workspace ranges must be positive and ordered");
     require(marginMin >= 0 && marginMin <= marginMax, "workspace margin (--workspace-margin) must be non-negative and ordered");
     if (resolved(maxWidth, maxDepth) == WorkspaceSizing::Ranges) {
-        require(maxWidth <= widthMin + 1e-12, "the widest frame must fit the narrowest workspace");
-        require(maxDepth <= depthMin + 1e-12, "the deepest frame must fit the shallowest workspace");
+        require(maxWidth <= widthMin + 1e-12, "the widest frame must fit the narrowest workspace (--workspace ranges)");
+        require(maxDepth <= depthMin + 1e-12, "the deepest frame must fit the shallowest workspace (--workspace ranges)");
     }
 }
 
