@@ -1,6 +1,7 @@
 // The paper's frame must not move while the generators grow: its seed-123 instances, the
 // workcells around it and the shipped scenarios are pinned to what the generator produced before
 // other frame kinds existed (tests/data/*.csv, written by that generator; see tests/data/README.md).
+// The shipped wall and multi-frame scenarios must regenerate too.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -63,13 +64,19 @@ TEST(PaperFramePins, WorkcellsAroundThePaperFrameAreUnchanged) {
 
 TEST(PaperFramePins, ShippedScenariosRegenerateByteForByte) {
     const auto scenarios = std::filesystem::path(GANTRYPLAN_SOURCE_DIR) / "environments" / "scenarios";
-    const WorkcellGenerator generator;
-    for (WorkcellFamily family : allWorkcellFamilies()) {
-        const Workcell w = generator.generate(family, 123, 0);
+    auto expectShipped = [&](const Workcell& w) {
         std::ifstream in(scenarios / (w.name + ".json"));
         ASSERT_TRUE(in) << w.name;
         std::stringstream shipped;
         shipped << in.rdbuf();
         EXPECT_EQ(workcellToJsonText(w) + "\n", shipped.str()) << w.name;  // what writeWorkcellFile writes
+    };
+    const WorkcellGenerator generator;
+    for (WorkcellFamily family : allWorkcellFamilies()) expectShipped(generator.generate(family, 123, 0));
+    // The two shipped around frames beyond the paper's.
+    for (const auto& [kind, family] : {std::pair{FrameKind::Wall, WorkcellFamily::Mixed}, std::pair{FrameKind::Multi, WorkcellFamily::Beams}}) {
+        WorkcellRules rules;
+        rules.frame.kind = kind;
+        expectShipped(WorkcellGenerator(rules).generate(family, 123, 0));
     }
 }
