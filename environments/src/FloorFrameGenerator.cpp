@@ -54,7 +54,7 @@ void FloorFrameRules::validate() const {
             "joist length range (--joist-length) must be positive and ordered");
     require(spacingMin > 0 && spacingMin <= spacingMax, "joist spacing range (--joist-spacing) must be positive and ordered");
     require(memberThickness > 0 && 3 * memberThickness <= spacingMin,
-            "member thickness must be positive and a third of the smallest joist spacing at most");
+            "joist spacing (--joist-spacing) must leave room for a doubled ply and blocking: at least 3 member widths");
     workspace().validate(maxFrameWidth(), joistLengthMax, "floor-frame rules");
     require(demandMin >= 0 && demandMin <= demandMax, "demand range must be non-negative and ordered");
     require(strengthenedFactor >= 1, "strengthened factor must be >= 1");
