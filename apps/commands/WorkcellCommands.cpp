@@ -17,13 +17,15 @@ namespace gantryplan::cli {
 void addWorkcellCommands(CLI::App& app, int& exitCode) {
     struct GenArgs {
         GeneratorOptions generator;
+        FrameOptions frame;
         std::string family = "mixed", out, map;
         std::vector<double> window;
         int count = 10;
     };
     auto g = std::make_shared<GenArgs>();
-    CLI::App* gen = app.add_subcommand("workcells", "write random cluttered workcells (" + workcellFamilyNames(", ") + ")");
+    CLI::App* gen = app.add_subcommand("workcells", "write random cluttered workcells (" + workcellFamilyNames(", ") + ") around frames of any kind and size");
     g->generator.addTo(*gen);
+    g->frame.addTo(*gen);
     gen->add_option("--family", g->family, workcellFamilyNames(" | "))->capture_default_str();
     gen->add_option("--count", g->count, "number of workcells")->capture_default_str();
     gen->add_option("--out", g->out, "output folder")->required();
@@ -33,12 +35,12 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
         exitCode = runGuarded([&] {
             if (g->count <= 0) throw InputError("--count must be positive");
             WorkcellRules rules;
-            rules.frame = g->generator.rules();
+            rules.frame = g->frame.rules(g->generator).rules;
             const WorkcellGenerator generator(rules);
             if (!g->map.empty()) {
                 if (g->window.size() != 4) throw InputError("--map needs --map-window x0 y0 x1 y1");
                 for (int i = 0; i < g->count; ++i) {
-                    const Workcell w = placeFrameInMap(generator, g->generator.seed, i, g->map, g->window);
+                    const Workcell w = placeFrameInMap(generator, rules.frame.kind, g->generator.seed, i, g->map, g->window);
                     writeWorkcellFile(std::filesystem::path(g->out) / (w.name + ".json"), w);
                 }
             } else {

@@ -15,7 +15,7 @@ struct EmbeddedFile {
 extern const EmbeddedFile kViewerAssets[];
 extern const std::size_t kViewerAssetsCount;
 
-// The bytes of viewer/<name>; throws std::logic_error when the build did not embed that file.
+// The bytes of viewer/<name>; throws InternalError when the build did not embed that file.
 std::string_view viewerAsset(std::string_view name);
 
 }  // namespace gantryplan
