@@ -7,6 +7,7 @@ add_library(gantryplan_cli STATIC
   commands/BenchCommand.cpp
   commands/BenchCostsCommand.cpp
   commands/BenchClutteredCommand.cpp
+  commands/BenchSizesCommand.cpp
   commands/CompareCommand.cpp
   commands/ReportCommand.cpp
   commands/TrainCommand.cpp

@@ -94,6 +94,7 @@ void addTrainCommand(CLI::App& app, int& exitCode);
 void addWorkcellCommands(CLI::App& app, int& exitCode);
 void addBenchCostsCommand(CLI::App& bench, int& exitCode);
 void addBenchClutteredCommand(CLI::App& bench, int& exitCode);
+void addBenchSizesCommand(CLI::App& bench, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);
 void addReportCommand(CLI::App& app, int& exitCode);
 

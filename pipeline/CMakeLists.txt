@@ -17,6 +17,7 @@ add_custom_command(OUTPUT ${viewer_assets_cpp}
 
 add_library(gantryplan_pipeline
   ${viewer_assets_cpp}
+  src/AutoSolver.cpp
   src/BenchBatch.cpp
   src/Compare.cpp
   src/DataPaths.cpp
@@ -26,6 +27,7 @@ add_library(gantryplan_pipeline
   src/PlanFiles.cpp
   src/PlanPicture.cpp
   src/PlanViewer.cpp
+  src/SizeSweep.cpp
   src/Solvers.cpp
   src/TrainingCurve.cpp
   src/TrainingDistributions.cpp

@@ -316,7 +316,7 @@ PYBIND11_MODULE(_gantryplan, m) {
             py::gil_scoped_release release;
             return planWorkcell(w, s);
         },
-        py::arg("workcell"), py::arg("costs") = "rrtstar", py::arg("solver") = "policy-multistart", py::arg("model") = "",
+        py::arg("workcell"), py::arg("costs") = "rrtstar", py::arg("solver") = "auto", py::arg("model") = "",
         py::arg("time_limit") = 60.0, py::arg("polish") = 0.0, py::arg("seed") = 1, py::arg("cache") = "",
         "the main job: path costs, sequence, stitched and re-validated trajectory");
 }

@@ -16,6 +16,10 @@
 #include "pipeline/DataPaths.h"
 #include "pipeline/PlanFiles.h"
 #include "pipeline/Solvers.h"
+#include "pipeline/TrainingDistributions.h"
+#include "environments/FrameGenerator.h"
+
+#include <set>
 
 using namespace gantryplan;
 namespace fs = std::filesystem;
@@ -213,4 +217,60 @@ TEST(CostCache, DamagedEntriesAreReportedByFileAndRebuilt) {
         EXPECT_NE(warnings[0].find(entry.string()), std::string::npos) << what << ": " << warnings[0];
         EXPECT_TRUE(buildCached(oracle, w, o, dir).fromCache) << what;  // the rebuilt entry is good again
     }
+}
+
+TEST(AutoSolver, ProvesSmallInstancesAndIsNeverWorseThanTheLocalSearchAlone) {
+    const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
+    const auto solver = registry.create("auto");
+    const Instance paper = FloorFrameGenerator().instance(123, 0);
+    const SolveResult proven = solveValidated(*solver, paper, {});
+    EXPECT_EQ(proven.stats.status, SolveStatus::Optimal);
+    EXPECT_EQ(proven.stats.solver, "auto: exact (proven)");
+    EXPECT_NEAR(proven.cost, solveValidated(*registry.create("exact"), paper, {}).cost, 1e-9);
+    // 50-task cassettes: beyond the exact solver, so the policy's decode and the local search.
+    FrameRules rules;
+    rules.floor.crossJoists = 25;
+    const auto instances = FrameGenerator(rules).batch(7, 3);
+    for (const Instance& inst : instances) {
+        ASSERT_EQ(inst.numTasks(), 50);
+        SolveOptions o;
+        o.timeLimitSeconds = 2;
+        const SolveResult a = solveValidated(*solver, inst, o);
+        const SolveResult ls = solveValidated(*registry.create("ls"), inst, o);
+        EXPECT_LE(a.cost, ls.cost * 1.005) << inst.name();
+        EXPECT_NE(a.stats.solver.find("-> ls"), std::string::npos) << a.stats.solver;
+        EXPECT_LE(a.stats.seconds, 2.5);
+    }
+}
+
+TEST(TrainingDistributions, GeneralBatchesHaveOneSizeAndMixKindsAndClutter) {
+    GeneralDistribution g;
+    g.minTasks = 10;
+    g.maxTasks = 40;
+    g.clutteredShare = 0.5;
+    const auto stream = trainingDistribution("general", FloorFrameRules{}, {WorkcellFamily::Columns, WorkcellFamily::Beams}, g);
+    std::set<int> sizes;
+    std::set<std::string> kinds;
+    int cluttered = 0, total = 0;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+        const auto batch = stream(seed, 6);
+        ASSERT_FALSE(batch.empty());
+        for (const Instance& i : batch) {
+            EXPECT_EQ(i.numTasks(), batch.front().numTasks());
+            // Walls and tables vary around their target (docs/generator.md): within a quarter of the range.
+            EXPECT_GE(i.numTasks(), 8);
+            EXPECT_LE(i.numTasks(), 50);
+            EXPECT_GE(i.capacity(), 50);
+            EXPECT_LE(i.capacity(), 150);
+            cluttered += i.costSource() == "oracle";
+            ++total;
+            kinds.insert(i.name().substr(0, i.name().find('-')));
+        }
+        sizes.insert(batch.front().numTasks());
+        EXPECT_EQ(stream(seed, 6).front().matrixRows(), batch.front().matrixRows());  // deterministic by seed
+    }
+    EXPECT_GE(sizes.size(), 3u);
+    EXPECT_GE(kinds.size(), 2u);
+    EXPECT_GT(cluttered, 0);
+    EXPECT_LT(cluttered, total);
 }

@@ -252,3 +252,83 @@ TEST(Policy, FineTuningStartsADetourModelFromAnOlderArchitectureWithIdenticalOpe
     // An old file loads as what it is: detour bias off.
     EXPECT_FALSE(loadModel(dir / "old.pt")->config().detourBias);
 }
+
+TEST(Policy, BatchedDecodingGivesTheToursOfOneAtATime) {
+    const auto dir = test::freshTempDir("policybatch");
+    torch::manual_seed(5);
+    AttentionModel model(tinyConfig());
+    saveModel(model, dir / "m.pt");
+    // Two sizes mixed, so the batch splits into groups; one instance with a task owed nothing.
+    std::vector<Instance> instances = randomBatch(21, 5, 9, 12, 8);
+    for (const Instance& i : randomBatch(22, 4, 6, 10, 8)) instances.push_back(i);
+    std::vector<int> demands = instances[2].demands();
+    demands.erase(demands.begin());
+    demands[3] = 0;
+    instances[2] = Instance::fromMatrix("zero", instances[2].matrixRows(), demands, instances[2].capacity(), instances[2].coordinates());
+    for (int variant = 0; variant < 3; ++variant) {
+        DecodeOptions d;
+        d.augmentations = 8;
+        d.multiStart = variant == 1;
+        d.samples = variant == 2 ? 6 : 0;
+        const PolicySolver solver("p", dir / "m.pt", d);
+        SolveOptions o;
+        o.seed = 3;
+        const auto batched = solver.solveBatch(ptrs(instances), o);
+        ASSERT_EQ(batched.size(), instances.size());
+        for (size_t i = 0; i < instances.size(); ++i) {
+            const SolveResult alone = solver.solve(instances[i], o);
+            EXPECT_EQ(batched[i].solution, alone.solution) << "variant " << variant << " instance " << i;
+            EXPECT_DOUBLE_EQ(batched[i].cost, alone.cost);
+            EXPECT_TRUE(validateSolution(instances[i], batched[i].solution).valid());
+        }
+    }
+}
+
+TEST(Policy, CandidatesRestrictTheChoiceToTheNearestOwedTasks) {
+    torch::manual_seed(8);
+    PolicyConfig c = tinyConfig();
+    AttentionModel model(c);
+    model->eval();
+    torch::NoGradGuard noGrad;
+    const auto instances = randomBatch(31, 6, 15, 30, 6);
+    const PolicyBatch batch = makeBatch(ptrs(instances));
+    for (int k : {1, 3}) {
+        RolloutOptions o;
+        o.candidates = k;
+        const Rollout r = rollout(model, model->encode(batch), batch, o);
+        // Replay: every task chosen was among the k nearest tasks still owed nails.
+        SdvrpState state(batch);
+        for (size_t s = 0; s < r.actions.size(); ++s) {
+            const torch::Tensor owed = state.remaining() > 0;
+            for (int b = 0; b < batch.size(); ++b) {
+                const int64_t at = state.current()[b].item<int64_t>(), next = r.actions[s][b].item<int64_t>();
+                if (next == 0) continue;
+                const double chosen = batch.dist[b][at][next].item<double>();
+                int nearer = 0;
+                for (int j = 1; j < batch.nodes(); ++j)
+                    nearer += owed[b][j].item<bool>() && batch.dist[b][at][j].item<double>() < chosen - 1e-7;
+                EXPECT_LT(nearer, k) << "step " << s << " row " << b;
+            }
+            state.step(r.actions[s]);
+        }
+        for (int b = 0; b < batch.size(); ++b) EXPECT_TRUE(validateSolution(instances[static_cast<size_t>(b)], decodeSolution(r, b)).valid());
+    }
+}
+
+TEST(Policy, LargeInstancesAndMagazinesSmallerThanOneTaskDecodeValidly) {
+    torch::manual_seed(9);
+    const auto dir = test::freshTempDir("policylarge");
+    AttentionModel model(tinyConfig());
+    saveModel(model, dir / "m.pt");
+    Rng rng(77);
+    const Instance big = test::randomInstance(rng, 200, 40, 15);
+    const Instance tight = test::randomInstance(rng, 30, 4, 11);  // demands up to 11 > Q = 4: forced splits
+    for (const Instance* inst : {&big, &tight}) {
+        DecodeOptions d;
+        d.augmentations = 2;
+        const SolveResult r = PolicySolver("p", dir / "m.pt", d).solve(*inst, {});
+        const ValidationReport report = validateSolution(*inst, r.solution);
+        EXPECT_TRUE(report.valid()) << report.summary();
+        EXPECT_NEAR(r.cost, solutionCost(*inst, r.solution), 1e-9);
+    }
+}

@@ -43,6 +43,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     bench->require_subcommand(1);
     addBenchCostsCommand(*bench, exitCode);
     addBenchClutteredCommand(*bench, exitCode);
+    addBenchSizesCommand(*bench, exitCode);
 
     auto t2 = std::make_shared<BenchArgs>();
     if (std::filesystem::exists(defaultPolicyFile())) t2->solvers += ",policy,policy-multistart,policy-sample";

@@ -12,7 +12,7 @@ namespace gantryplan::cli {
 
 void addSolveCommand(CLI::App& app, int& exitCode) {
     struct Args {
-        std::string solver = "nn";
+        std::string solver = "auto";
         std::string instance;
         std::string out;
         std::string warmStart;
@@ -61,6 +61,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
                 std::cout << std::fixed << std::setprecision(4) << inst.name() << ": distance " << result.cost
                           << " m, " << result.solution.tours.size() << " tours, " << std::setprecision(3)
                           << result.stats.seconds << " s, " << toString(result.stats.status);
+                if (result.stats.solver != args->solver) std::cout << " (" << result.stats.solver << ")";
                 if (result.stats.lowerBound) std::cout << ", bound " << std::setprecision(4) << *result.stats.lowerBound;
                 if (result.stats.iterations > 0) std::cout << ", " << result.stats.iterations << " iterations";
                 std::cout << "\n";

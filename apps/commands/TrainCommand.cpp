@@ -22,13 +22,21 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
         std::uint64_t seed = 1;
         bool resume = false, exportOnly = false;
         PolicyConfig config;
+        GeneralDistribution general;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand("train", "train the attention policy (REINFORCE, CPU); checkpoints and resumes");
     a->generator.addTo(*cmd);
     cmd->add_option("--distribution", a->distribution,
                     "paper (the §4.1 rules, --capacity) | broad (Q 50..150, demands 2..20) | cluttered (oracle "
-                    "path costs of random cluttered workcells)")
+                    "path costs of random cluttered workcells) | general (floor, wall and multi frames of --min-tasks.."
+                    "--max-tasks tasks, open and cluttered, Q 50..150)")
+        ->capture_default_str();
+    cmd->add_option("--min-tasks", a->general.minTasks, "general: fewest tasks per batch")->capture_default_str();
+    cmd->add_option("--max-tasks", a->general.maxTasks, "general: most tasks per batch")->capture_default_str();
+    cmd->add_option("--cluttered-share", a->general.clutteredShare, "general: share of instances with obstacles (oracle path costs)")
+        ->capture_default_str();
+    cmd->add_option("--candidates", a->config.candidates, "decode among this many nearest tasks (0 = all); saved with the model")
         ->capture_default_str();
     cmd->add_option("--families", a->families, "cluttered: comma-separated workcell families to draw from (repeats weigh more)")
         ->capture_default_str();
@@ -73,7 +81,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             o.config = a->config;
             std::vector<WorkcellFamily> families;
             for (const auto& f : splitCommaList(a->families, "--families")) families.push_back(parseWorkcellFamily(f));
-            o.generate = trainingDistribution(a->distribution, a->generator.rules(), families);
+            o.generate = trainingDistribution(a->distribution, a->generator.rules(), families, a->general);
             o.baseline = a->baseline == "pomo" ? BaselineKind::Pomo : BaselineKind::Rollout;
             o.batchSize = a->batch;
             o.learningRate = a->lr;

@@ -4,6 +4,7 @@
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/Validator.h"
 #include "highlevel/policy/PolicySolver.h"
+#include "pipeline/AutoSolver.h"
 
 namespace gantryplan {
 
@@ -11,6 +12,11 @@ SolverRegistry shippedSolvers(const std::filesystem::path& policyModel) {
     SolverRegistry registry;
     registerBuiltinSolvers(registry);
     registerPolicySolvers(registry, policyModel);
+    SolverTraits traits;
+    traits.provesOptimality = true;
+    traits.readsPolicyModel = true;
+    registry.add("auto", "exact when it proves the optimum quickly, else the policy's best decode polished by ls for the rest of the time limit",
+                 traits, [policyModel] { return std::make_unique<AutoSolver>(policyModel); });
     return registry;
 }
 

@@ -3,13 +3,100 @@
 #include "core/Error.h"
 #include "core/Random.h"
 #include "costmap/OracleCostBuilder.h"
+#include "environments/FrameGenerator.h"
+#include "environments/TaskCountTarget.h"
+
+#include <map>
+#include <memory>
+#include <mutex>
 
 namespace gantryplan {
 
-std::vector<std::string> trainingDistributionNames() { return {"paper", "broad", "cluttered"}; }
+std::vector<std::string> trainingDistributionNames() { return {"paper", "broad", "cluttered", "general"}; }
+
+void GeneralDistribution::validate() const {
+    if (minTasks < 10 || maxTasks < minTasks || maxTasks > 300)
+        throw InputError("general distribution: task counts must satisfy 10 <= min <= max <= 300");
+    if (!(clutteredShare >= 0 && clutteredShare <= 1)) throw InputError("general distribution: cluttered share must be in 0..1");
+    if (minCapacity < 1 || maxCapacity < minCapacity) throw InputError("general distribution: capacities must satisfy 1 <= min <= max");
+}
+
+namespace {
+// The frame rules of each (kind, task count), sized once: sizing draws calibration frames.
+class SizedRulesCache {
+public:
+    const FrameRules& rules(FrameKind kind, int tasks) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        auto key = std::make_pair(static_cast<int>(kind), tasks);
+        auto it = cache_.find(key);
+        if (it == cache_.end()) {
+            FrameRules base;
+            base.kind = kind;
+            it = cache_.emplace(key, sizeForTaskCount(base, tasks).rules).first;
+        }
+        return it->second;
+    }
+
+private:
+    std::mutex mutex_;
+    std::map<std::pair<int, int>, FrameRules> cache_;
+};
+
+std::vector<Instance> generalBatch(std::uint64_t seed, int count, const GeneralDistribution& g,
+                                   const std::vector<WorkcellFamily>& families, SizedRulesCache& sizes) {
+    Rng rng(seed, 0x6E);
+    const double kindDraw = rng.uniform01();
+    const FrameKind kind = kindDraw < 0.5 ? FrameKind::Floor : kindDraw < 0.75 ? FrameKind::Wall : FrameKind::Multi;
+    // Tables of several frames hold at least 2 x 10 tasks.
+    const int tasks = rng.uniformInt(kind == FrameKind::Multi ? std::max(20, g.minTasks) : g.minTasks, std::max(g.maxTasks, 20));
+    FrameRules rules = sizes.rules(kind, tasks);
+    std::vector<Instance> out;
+    const OracleCostBuilder oracle;
+    CostMapOptions options;
+    options.threads = 1;
+    // The batch's size is the first frame's count (floors hit even counts only, walls and tables
+    // vary around the target): later frames join when they have it too. Draws are bounded: a size
+    // that is rarely hit ends the batch with what it has.
+    int size = -1;
+    for (int i = 0; static_cast<int>(out.size()) < count && i < 400 * count; ++i) {
+        Rng own(seed, 0x10000ULL + static_cast<std::uint64_t>(i));
+        FrameRules r = rules;
+        if (kind != FrameKind::Wall) {
+            r.floor.demandMin = 2;
+            r.floor.demandMax = own.uniformInt(8, 20);
+            r.floor.demandDraw = own.bernoulli(0.5) ? DemandDraw::PerInstance : DemandDraw::PerTask;
+        }
+        const int capacity = own.uniformInt(g.minCapacity, g.maxCapacity);
+        const bool cluttered = !families.empty() && own.uniform01() < g.clutteredShare;
+        const WorkcellFamily family = families[static_cast<size_t>(own.uniformInt(0, static_cast<int>(families.size()) - 1))];
+        const Frame frame = FrameGenerator(r).frame(seed, i);
+        if (size < 0) size = static_cast<int>(frame.tasks.size());
+        if (static_cast<int>(frame.tasks.size()) != size) continue;
+        if (!cluttered) {
+            out.push_back(FrameGenerator(r).instance(seed, i).withCapacity(capacity));
+            continue;
+        }
+        WorkcellRules wr;
+        wr.frame = r;
+        try {
+            const Workcell w = WorkcellGenerator(wr).generate(family, seed, i);
+            out.push_back(oracle.build(w, options).instance(w).withCapacity(capacity));
+        } catch (const Error&) {
+            // A frame this family cannot clutter reachably (or voxel-closed gaps): skip it, deterministically.
+        }
+    }
+    if (out.empty()) throw InternalError("general distribution: no frame of " + std::to_string(tasks) + " tasks in the draws");
+    return out;
+}
+}  // namespace
 
 InstanceStream trainingDistribution(const std::string& name, const FloorFrameRules& paper,
-                                    const std::vector<WorkcellFamily>& families) {
+                                    const std::vector<WorkcellFamily>& families, const GeneralDistribution& general) {
+    if (name == "general") {
+        general.validate();
+        auto sizes = std::make_shared<SizedRulesCache>();
+        return [general, families, sizes](std::uint64_t seed, int count) { return generalBatch(seed, count, general, families, *sizes); };
+    }
     if (name == "paper") {
         return [paper](std::uint64_t seed, int count) { return FloorFrameGenerator(paper).batch(seed, count); };
     }

@@ -81,7 +81,7 @@ EncodedBatch AttentionModelImpl::encode(const PolicyBatch& batch) {
 }
 
 torch::Tensor AttentionModelImpl::nextLogProbabilities(const EncodedBatch& e, const PolicyBatch& batch,
-                                                       const SdvrpState& state) {
+                                                       const SdvrpState& state, int candidates) {
     const int64_t R = batch.size(), N = batch.nodes(), D = config_.embeddingDim, H = config_.heads, dk = D / H;
     const torch::Tensor rows = torch::arange(R);
     const torch::Tensor current = e.nodes.index({rows, state.current()});  // (R, D)
@@ -91,7 +91,17 @@ torch::Tensor AttentionModelImpl::nextLogProbabilities(const EncodedBatch& e, co
     // SDVRP dynamic node features: remaining demand shifts keys and values (Kool's node step).
     auto dynamic = projectNodeStep->forward((state.remaining() / batch.capacity.unsqueeze(1)).unsqueeze(2)).chunk(3, -1);
     const torch::Tensor gK = e.glimpseKey + dynamic[0], gV = e.glimpseValue + dynamic[1], lK = e.logitKey + dynamic[2];
-    const torch::Tensor mask = state.infeasible();  // (R, N)
+    torch::Tensor mask = state.infeasible();  // (R, N)
+    if (candidates > 0 && candidates < N - 1) {
+        // Only the nearest feasible tasks compete (ties at the k-th distance all stay), and the depot.
+        const torch::Tensor fromHere = batch.dist.index({rows, state.current()});
+        torch::Tensor ranked = fromHere.masked_fill(mask, std::numeric_limits<float>::infinity());
+        ranked.index_put_({Slice(), 0}, std::numeric_limits<float>::infinity());
+        const torch::Tensor kth = std::get<0>(ranked.topk(candidates, -1, /*largest=*/false, /*sorted=*/true)).index({Slice(), Slice(candidates - 1, candidates)});
+        torch::Tensor far = ranked > kth;
+        far.index_put_({Slice(), 0}, false);
+        mask = mask | far;
+    }
 
     const torch::Tensor qh = query.view({R, H, 1, dk});
     const torch::Tensor kh = gK.view({R, N, H, dk}).permute({0, 2, 1, 3});

@@ -20,8 +20,10 @@ public:
     explicit AttentionModelImpl(const PolicyConfig& config);
 
     EncodedBatch encode(const PolicyBatch& batch);
-    // Log-probabilities (R, N) of the next node; infeasible actions get -inf.
-    torch::Tensor nextLogProbabilities(const EncodedBatch& encoded, const PolicyBatch& batch, const SdvrpState& state);
+    // Log-probabilities (R, N) of the next node; infeasible actions get -inf, and so do tasks
+    // beyond the `candidates` nearest feasible ones (0 = none beyond).
+    torch::Tensor nextLogProbabilities(const EncodedBatch& encoded, const PolicyBatch& batch, const SdvrpState& state,
+                                       int candidates);
     const PolicyConfig& config() const { return config_; }
 
 private:

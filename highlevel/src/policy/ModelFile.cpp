@@ -4,6 +4,18 @@
 
 namespace gantryplan::policy {
 
+namespace {
+// Every parameter and buffer `to` shares by name with `from`; the others keep their initial values.
+void copyWeights(AttentionModel& from, AttentionModel& to) {
+    torch::NoGradGuard noGrad;
+    const auto parameters = from->named_parameters(), buffers = from->named_buffers();
+    for (auto& p : to->named_parameters())
+        if (const torch::Tensor* source = parameters.find(p.key())) p.value().copy_(*source);
+    for (auto& b : to->named_buffers())
+        if (const torch::Tensor* source = buffers.find(b.key())) b.value().copy_(*source);
+}
+}  // namespace
+
 void writeModule(AttentionModel& model, torch::serialize::OutputArchive& archive) {
     archive.write("format", c10::IValue(std::string(kPolicyFormat)));
     archive.write("config", c10::IValue(model->config().toJson()));
@@ -62,18 +74,21 @@ AttentionModel loadModel(const std::filesystem::path& path, const std::optional<
 AttentionModel loadModelForFineTuning(const std::filesystem::path& path, const PolicyConfig& target) {
     AttentionModel stored = loadModel(path);
     if (stored->config() == target) return stored;
+    PolicyConfig sameWeights = stored->config();
+    sameWeights.candidates = target.candidates;
+    if (sameWeights == target) {  // only the decoding setting differs: the same weights, retargeted
+        AttentionModel model(target);
+        copyWeights(stored, model);
+        return model;
+    }
     PolicyConfig widened = stored->config();
     widened.detourBias = target.detourBias;
+    widened.candidates = target.candidates;  // a decoding setting, no weights
     if (!(widened == target) || stored->config().detourBias)
         throw InputError(path.string() + ": weights are for architecture " + stored->config().toJson() +
                          ", cannot start " + target.toJson() + " from them");
     AttentionModel model(target);
-    torch::NoGradGuard noGrad;
-    const auto from = stored->named_parameters(), fromBuffers = stored->named_buffers();
-    for (auto& p : model->named_parameters())
-        if (const torch::Tensor* source = from.find(p.key())) p.value().copy_(*source);
-    for (auto& b : model->named_buffers())
-        if (const torch::Tensor* source = fromBuffers.find(b.key())) b.value().copy_(*source);
+    copyWeights(stored, model);
     return model;
 }
 

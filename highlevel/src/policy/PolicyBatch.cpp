@@ -13,6 +13,27 @@ PolicyBatch PolicyBatch::repeatEach(int times) const {
                        detour.repeat_interleave(times, 0), scale.repeat_interleave(times, 0)};
 }
 
+PolicyBatch makeAugmentedBatch(const std::vector<const Instance*>& instances, int augmentations) {
+    if (augmentations == 1) return makeBatch(instances, 0);
+    std::vector<PolicyBatch> parts;
+    for (int a = 0; a < augmentations; ++a) parts.push_back(makeBatch(instances, a));
+    // Interleave: instance-major, then symmetry.
+    auto interleave = [&](auto field) {
+        std::vector<torch::Tensor> t;
+        for (const PolicyBatch& p : parts) t.push_back(field(p).unsqueeze(1));
+        torch::Tensor stacked = torch::cat(t, 1);  // (B, A, ...)
+        std::vector<int64_t> shape{stacked.size(0) * stacked.size(1)};
+        for (int64_t d = 2; d < stacked.dim(); ++d) shape.push_back(stacked.size(d));
+        return stacked.reshape(shape);
+    };
+    return PolicyBatch{interleave([](const PolicyBatch& p) { return p.coords; }),
+                       interleave([](const PolicyBatch& p) { return p.demand; }),
+                       interleave([](const PolicyBatch& p) { return p.capacity; }),
+                       interleave([](const PolicyBatch& p) { return p.dist; }),
+                       interleave([](const PolicyBatch& p) { return p.detour; }),
+                       interleave([](const PolicyBatch& p) { return p.scale; })};
+}
+
 PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation) {
     if (instances.empty()) throw InternalError("policy: empty batch");
     const int B = static_cast<int>(instances.size()), N = instances[0]->numNodes();

@@ -27,5 +27,7 @@ struct PolicyBatch {
 
 // All instances must have coordinates and the same number of tasks.
 PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation = 0);
+// Every instance under the first `augmentations` symmetries: row i * augmentations + a.
+PolicyBatch makeAugmentedBatch(const std::vector<const Instance*>& instances, int augmentations);
 
 }  // namespace gantryplan::policy

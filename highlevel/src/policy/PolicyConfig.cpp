@@ -10,7 +10,7 @@ std::string PolicyConfig::toJson() const {
     return nlohmann::json{{"embedding_dim", embeddingDim},     {"heads", heads},
                           {"encoder_layers", encoderLayers},   {"feed_forward_dim", feedForwardDim},
                           {"tanh_clip", tanhClip},             {"matrix_bias", matrixBias},
-                          {"detour_bias", detourBias},
+                          {"detour_bias", detourBias},         {"candidates", candidates},
                           {"model", "kool-attention-sdvrp-v1"}}
         .dump();
 }
@@ -27,8 +27,9 @@ PolicyConfig PolicyConfig::fromJson(const std::string& text) {
         c.tanhClip = j.at("tanh_clip");
         c.matrixBias = j.at("matrix_bias");
         c.detourBias = j.value("detour_bias", false);
+        c.candidates = j.value("candidates", 0);
         if (c.embeddingDim <= 0 || c.heads <= 0 || c.embeddingDim % c.heads != 0 || c.encoderLayers < 0 ||
-            c.feedForwardDim <= 0)
+            c.feedForwardDim <= 0 || c.candidates < 0)
             throw InputError("inconsistent dimensions");
         return c;
     } catch (const nlohmann::json::exception& e) {

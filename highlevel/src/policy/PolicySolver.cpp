@@ -2,6 +2,8 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <cmath>
+#include <map>
 #include <mutex>
 
 #include "ComputeThreads.h"
@@ -40,53 +42,99 @@ PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelF
 PolicySolver::~PolicySolver() = default;
 
 SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& options) const {
+    return solveBatch({&instance}, options).front();
+}
+
+namespace {
+// The tasks a multistart rollout may begin with: those owed nails.
+std::vector<int64_t> startTasks(const Instance& instance) {
+    std::vector<int64_t> s;
+    for (int i = 1; i <= instance.numTasks(); ++i)
+        if (instance.demand(i) > 0) s.push_back(i);
+    return s;
+}
+
+// Rows per instance stay together: instance i owns rows [i * perInstance, (i + 1) * perInstance).
+struct Best {
+    double cost = std::numeric_limits<double>::infinity();
+    Solution solution;
+};
+
+void keepBest(const policy::Rollout& r, const policy::PolicyBatch& batch, const std::vector<const Instance*>& instances,
+              int perInstance, std::vector<Best>& best) {
+    const torch::Tensor metres = (r.cost * batch.scale).view({static_cast<int64_t>(instances.size()), perInstance});
+    const torch::Tensor rows = metres.argmin(1);
+    for (size_t i = 0; i < instances.size(); ++i) {
+        const int row = static_cast<int>(i) * perInstance + static_cast<int>(rows[static_cast<int64_t>(i)].item<int64_t>());
+        Solution candidate = policy::decodeSolution(r, row);
+        const double c = solutionCost(*instances[i], candidate);
+        if (c < best[i].cost) best[i].cost = c, best[i].solution = std::move(candidate);
+    }
+}
+}  // namespace
+
+std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     Stopwatch clock;
     torch::NoGradGuard noGrad;
-    at::Generator generator = at::detail::createCPUGenerator(options.seed ^ decode_.seed);
-    const std::vector<int64_t> starts = [&] {
-        std::vector<int64_t> s;
-        for (int i = 1; i <= instance.numTasks(); ++i)
-            if (instance.demand(i) > 0) s.push_back(i);
-        return s;
-    }();
-    SolveResult result;
-    result.stats.solver = name_;
-    double best = std::numeric_limits<double>::infinity();
-    auto consider = [&](const policy::Rollout& r, const policy::PolicyBatch& batch) {
-        const torch::Tensor metres = r.cost * batch.scale;
-        const int row = static_cast<int>(metres.argmin().item<int64_t>());
-        Solution candidate = policy::decodeSolution(r, row);
-        const double c = solutionCost(instance, candidate);
-        if (c < best) best = c, result.solution = std::move(candidate);
-    };
-    if (starts.empty()) {
-        result.stats.status = SolveStatus::Feasible;
-        return result;
+    std::vector<SolveResult> results(instances.size());
+    std::vector<Best> best(instances.size());
+    // Groups decode together when their rows line up: the same number of nodes and the same start tasks.
+    std::map<std::pair<int, std::vector<int64_t>>, std::vector<size_t>> groups;
+    for (size_t i = 0; i < instances.size(); ++i) {
+        std::vector<int64_t> starts = startTasks(*instances[i]);
+        if (starts.empty()) continue;  // nothing to deliver: no tours
+        groups[{instances[i]->numNodes(), std::move(starts)}].push_back(i);
     }
-    for (int a = 0; a < std::max(1, decode_.augmentations); ++a) {
-        const policy::PolicyBatch batch = policy::makeBatch({&instance}, a);
-        const policy::EncodedBatch encoded = model_->net->encode(batch);
-        consider(policy::rollout(model_->net, encoded, batch, {}), batch);
-        if (decode_.multiStart) {
-            const int R = static_cast<int>(starts.size());
-            policy::RolloutOptions o;
-            o.forcedFirst = torch::tensor(starts, torch::kLong);
-            const policy::PolicyBatch many = batch.repeatEach(R);
-            consider(policy::rollout(model_->net, policy::repeatEach(encoded, R), many, o), many);
-        }
-        if (decode_.samples > 0) {
-            policy::RolloutOptions o;
-            o.choice = policy::Choice::Sample;
-            o.topP = decode_.topP;
-            o.generator = &generator;
-            const policy::PolicyBatch many = batch.repeatEach(decode_.samples);
-            consider(policy::rollout(model_->net, policy::repeatEach(encoded, decode_.samples), many, o), many);
+    const int A = std::max(1, decode_.augmentations);
+    for (const auto& [key, members] : groups) {
+        const std::vector<int64_t>& starts = key.second;
+        // Rollout rows per instance bound a chunk (memory): greedy A, multistart A x starts, sampling A x samples.
+        const int rowsPerInstance = A * std::max({1, decode_.multiStart ? static_cast<int>(starts.size()) : 1, decode_.samples});
+        const size_t chunk = std::max<size_t>(1, 4096 / static_cast<size_t>(rowsPerInstance));
+        for (size_t from = 0; from < members.size(); from += chunk) {
+            std::vector<const Instance*> part;
+            std::vector<size_t> index;
+            for (size_t k = from; k < std::min(members.size(), from + chunk); ++k)
+                part.push_back(instances[members[k]]), index.push_back(members[k]);
+            std::vector<Best> partBest(part.size());
+            const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A);  // row i * A + a
+            const policy::EncodedBatch encoded = model_->net->encode(batch);       // one encoder pass
+            policy::RolloutOptions greedy;
+            greedy.candidates = decode_.candidates;
+            keepBest(policy::rollout(model_->net, encoded, batch, greedy), batch, part, A, partBest);
+            if (decode_.multiStart) {
+                const int R = static_cast<int>(starts.size());
+                policy::RolloutOptions o = greedy;
+                o.forcedFirst = torch::tensor(starts, torch::kLong).repeat({static_cast<int64_t>(part.size()) * A});
+                keepBest(policy::rollout(model_->net, policy::repeatEach(encoded, R), batch.repeatEach(R), o), batch.repeatEach(R),
+                         part, A * R, partBest);
+            }
+            if (decode_.samples > 0) {
+                // One random stream per instance (seeded by the options and the decode seed), so an
+                // instance samples the same tours alone or in any batch.
+                std::vector<at::Generator> generators;
+                for (size_t i = 0; i < part.size(); ++i)
+                    generators.push_back(at::detail::createCPUGenerator(options.seed ^ decode_.seed));
+                policy::RolloutOptions o = greedy;
+                o.choice = policy::Choice::Sample;
+                o.topP = decode_.topP;
+                o.rowGenerators = &generators;
+                const int S = decode_.samples;
+                keepBest(policy::rollout(model_->net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part,
+                         A * S, partBest);
+            }
+            for (size_t i = 0; i < part.size(); ++i) best[index[i]] = std::move(partBest[i]);
         }
     }
-    result.cost = best;
-    result.stats.status = SolveStatus::Feasible;
-    result.stats.seconds = clock.seconds();
-    return result;
+    const double seconds = clock.seconds() / std::max<size_t>(1, instances.size());
+    for (size_t i = 0; i < instances.size(); ++i) {
+        results[i].stats.solver = name_;
+        results[i].stats.status = SolveStatus::Feasible;
+        results[i].stats.seconds = seconds;
+        results[i].solution = std::move(best[i].solution);
+        results[i].cost = std::isfinite(best[i].cost) ? best[i].cost : 0.0;
+    }
+    return results;
 }
 
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile) {
@@ -100,6 +148,12 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      d.multiStart = true;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-multistart", modelFile, d);
+                 });
+    registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch)", traits,
+                 [modelFile] {
+                     DecodeOptions d;
+                     d.augmentations = 8;
+                     return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d);
                  });
     registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept", traits,
                  [modelFile] {

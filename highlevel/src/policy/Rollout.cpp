@@ -12,17 +12,26 @@ EncodedBatch repeatEach(const EncodedBatch& e, int times) {
 }
 
 namespace {
-torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP, at::Generator* generator) {
+torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP, std::vector<at::Generator>* generators) {
     torch::Tensor probs = logProb.exp();
-    if (topP < 1.0) {
+    if (topP < 1.0 || generators) {
         auto sorted = probs.sort(-1, /*descending=*/true);
         const torch::Tensor values = std::get<0>(sorted), indices = std::get<1>(sorted);
         // Keep the smallest prefix whose mass reaches topP (always at least the top action).
         const torch::Tensor drop = (values.cumsum(-1) - values) >= topP;
         const torch::Tensor kept = values.masked_fill(drop, 0.0);
+        if (generators) {
+            // Inverse CDF over the kept actions with each row's uniform from its instance's stream.
+            const int64_t rows = probs.size(0), perGenerator = rows / static_cast<int64_t>(generators->size());
+            std::vector<torch::Tensor> u;
+            for (at::Generator& g : *generators) u.push_back(at::rand({perGenerator}, g));
+            const torch::Tensor cdf = kept.cumsum(-1);
+            const torch::Tensor target = (torch::cat(u) * cdf.index({torch::indexing::Slice(), -1})).unsqueeze(1);
+            const torch::Tensor pick = (cdf < target).sum(-1, /*keepdim=*/true).clamp_max(probs.size(1) - 1);
+            return indices.gather(1, pick).squeeze(1);
+        }
         probs = torch::zeros_like(probs).scatter(1, indices, kept);
     }
-    if (generator) return at::multinomial(probs, 1, false, *generator).squeeze(1);
     return probs.multinomial(1).squeeze(1);
 }
 }  // namespace
@@ -36,14 +45,15 @@ Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const Policy
     // Every step delivers at least one nail or refills, and refills never follow refills while
     // work remains: this bounds the episode length.
     const int maxSteps = static_cast<int>(2 * (totalDemand + totalDemand / minCapacity) + 2 * batch.nodes() + 4);
+    const int candidates = options.candidates >= 0 ? options.candidates : model->config().candidates;
     for (int step = 0; !state.allDone(); ++step) {
         if (step > maxSteps) throw InternalError("policy rollout did not terminate");
         torch::Tensor action;
         if (step == 0 && options.forcedFirst.defined()) {
             action = options.forcedFirst;
         } else {
-            const torch::Tensor lp = model->nextLogProbabilities(encoded, batch, state);
-            action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp.detach(), options.topP, options.generator);
+            const torch::Tensor lp = model->nextLogProbabilities(encoded, batch, state, candidates);
+            action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp.detach(), options.topP, options.rowGenerators);
             logProb = logProb + lp.gather(1, action.unsqueeze(1)).squeeze(1);
         }
         state.step(action);

@@ -15,7 +15,10 @@ struct RolloutOptions {
     Choice choice = Choice::Greedy;
     double topP = 1.0;           // nucleus sampling mass (sampling only)
     torch::Tensor forcedFirst;   // optional (R) long: first node of every rollout (POMO starts)
-    at::Generator* generator = nullptr;  // sampling's random source; null = torch's global generator
+    // Sampling's random source: one generator per instance, each drawing for its consecutive rows
+    // (rows / generators of them); null = torch's global generator.
+    std::vector<at::Generator>* rowGenerators = nullptr;
+    int candidates = -1;                 // -1: the model's PolicyConfig::candidates
 };
 
 struct Rollout {

@@ -23,7 +23,7 @@ namespace gantryplan {
 struct PlanSettings {
     std::string costs = "rrtstar";                        // euclidean | rrtstar | oracle
     std::filesystem::path cache = ".gantryplan-cache";    // cost-matrix cache folder; empty = none
-    std::string solver = "policy-multistart";
+    std::string solver = "auto";
     std::filesystem::path model;                          // policy file; empty = defaultPathAwarePolicyFile()
     double timeLimitSeconds = 60.0;                       // solver budget
     double polishSeconds = 0.0;                           // then this much local search from its sequence

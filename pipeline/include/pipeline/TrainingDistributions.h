@@ -14,12 +14,25 @@ namespace gantryplan {
 
 using InstanceStream = std::function<std::vector<Instance>(std::uint64_t seed, int count)>;
 
+// The "general" distribution's knobs: frames of every kind and size, open and cluttered.
+struct GeneralDistribution {
+    int minTasks = 10, maxTasks = 100;  // task count per batch, uniform
+    double clutteredShare = 0.3;        // share of instances with a workcell family's obstacles (oracle path costs)
+    int minCapacity = 50, maxCapacity = 150;  // Q per instance, uniform, nails
+    void validate() const;              // InputError naming the knob
+};
+
 // "paper": the §4.1 rules as given; "broad": Q uniform in 50..150 and standard demands 2..20 nails,
 // drawn per instance or per task at random (the paper's §5.1 idea); "cluttered": exact-oracle
 // path-cost matrices of random workcells around the paper's frames, the families drawn uniformly
-// from `families` (repeats weigh more). InputError for another name or an empty family list.
+// from `families` (repeats weigh more); "general": per batch a frame kind (floor 1/2, wall 1/4,
+// multi 1/4) and a target task count, instances of that kind sized for it (sizeForTaskCount) with
+// one count per batch (the policy's batches need one size: walls and tables vary around the
+// target, so those with the first frame's count are kept), Q and, for floors, the demand draw as in
+// "broad", and `general.clutteredShare` of them cluttered by a family from `families`.
+// InputError for another name or an empty family list.
 InstanceStream trainingDistribution(const std::string& name, const FloorFrameRules& paper,
-                                    const std::vector<WorkcellFamily>& families);
+                                    const std::vector<WorkcellFamily>& families, const GeneralDistribution& general = {});
 std::vector<std::string> trainingDistributionNames();
 
 }  // namespace gantryplan

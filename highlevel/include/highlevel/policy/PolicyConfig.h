@@ -20,6 +20,10 @@ struct PolicyConfig {
     // blocked pair is pushed down hard enough to flip greedy choices (docs/policy.md). Files
     // written before it existed load with it off.
     bool detourBias = true;
+    // Decoding among the `candidates` tasks nearest to the current node (by the matrix, among
+    // those still owed nails) and the storage; 0 = every task. A model is trained with the value
+    // it is decoded with; it holds no weights, so fine-tuning may change it.
+    int candidates = 0;
 
     std::string toJson() const;
     static PolicyConfig fromJson(const std::string& text);  // throws InputError
@@ -27,6 +31,7 @@ struct PolicyConfig {
 };
 
 struct DecodeOptions {
+    int candidates = -1;      // -1: the model's PolicyConfig::candidates; otherwise this many (0 = all)
     int samples = 0;          // 0: greedy only; otherwise this many top-p samples per augmentation
     double topP = 0.95;       // nucleus mass kept when sampling
     int augmentations = 1;    // 1 or 8 symmetric transforms of the coordinates

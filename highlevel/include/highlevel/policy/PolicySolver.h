@@ -3,6 +3,7 @@
 // pointer, loaded when the solver is created.
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "highlevel/Solver.h"
 #include "highlevel/policy/PolicyConfig.h"
@@ -19,6 +20,9 @@ public:
     // Decodes with the instance's own matrix (coordinates required); sampling draws from a
     // generator seeded by options.seed and the decode seed, so calls never share random state.
     SolveResult solve(const Instance& instance, const SolveOptions& options) const override;
+    // Many instances at once: those of one size decode as one batch (one encoder pass for all their
+    // symmetries), with the same tours as one at a time. stats.seconds is the batch's time per instance.
+    std::vector<SolveResult> solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const;
 
 private:
     struct Model;

@@ -1,0 +1,37 @@
+#pragma once
+// The default sequencer: the exact solver when it proves optimality within a small budget,
+// otherwise the policy's best decode as the warm start of the local search, restarted from the
+// best sequence while the time limit lasts. stats.solver names the path taken, e.g.
+// "auto: exact (proven)" or "auto: policy-greedy8 -> ls x2".
+#include <filesystem>
+#include <memory>
+
+#include "highlevel/Solver.h"
+
+namespace gantryplan {
+
+class PolicySolver;
+
+struct AutoSettings {
+    double exactShare = 0.5;        // of the time limit the exact solver may use, at most...
+    double exactMaxSeconds = 10.0;  // ...and never more than this
+    // Multistart decoding (every start x 8 symmetries) up to this many tasks with demand; beyond,
+    // greedy under the 8 symmetries, or one greedy rollout, whichever fits `policyShare` of the time
+    // limit (decoding costs about size^2 x rollouts; see AutoSolver.cpp), or none.
+    int multistartMaxTasks = 20;
+    double policyShare = 0.2;
+};
+
+class AutoSolver final : public Solver {
+public:
+    AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings = {});
+    ~AutoSolver() override;
+    std::string name() const override { return "auto"; }
+    SolveResult solve(const Instance& instance, const SolveOptions& options) const override;
+
+private:
+    AutoSettings settings_;
+    std::unique_ptr<const Solver> exact_, ls_, greedy1_, greedy8_, multistart_;
+};
+
+}  // namespace gantryplan

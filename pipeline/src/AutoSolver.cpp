@@ -1,0 +1,102 @@
+#include "pipeline/AutoSolver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/Stopwatch.h"
+#include "highlevel/ExactSolver.h"
+#include "highlevel/LocalSearchSolver.h"
+#include "highlevel/SubsetTsp.h"
+#include "highlevel/policy/PolicySolver.h"
+
+namespace gantryplan {
+
+namespace {
+int tasksWithDemand(const Instance& instance) {
+    int n = 0;
+    for (int i = 1; i <= instance.numTasks(); ++i) n += instance.demand(i) > 0;
+    return n;
+}
+}  // namespace
+
+AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings)
+    : settings_(settings), exact_(std::make_unique<ExactSolver>()), ls_(std::make_unique<LocalSearchSolver>()) {
+    DecodeOptions symmetries;
+    symmetries.augmentations = 8;
+    greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries);
+    greedy1_ = std::make_unique<PolicySolver>("policy", policyModel, DecodeOptions{});
+    DecodeOptions multistart = symmetries;
+    multistart.multiStart = true;
+    multistart_ = std::make_unique<PolicySolver>("policy-multistart", policyModel, multistart);
+}
+
+AutoSolver::~AutoSolver() = default;
+
+SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& options) const {
+    Stopwatch clock;
+    const double limit = options.timeLimitSeconds > 0 ? options.timeLimitSeconds : 60.0;
+    auto log = [&](const std::string& line) {
+        if (options.log) options.log("auto: " + line);
+    };
+    SolveResult best;
+    best.stats.status = SolveStatus::NoSolution;
+    std::string path;
+    auto consider = [&](SolveResult r, const std::string& step) {
+        if (r.stats.status == SolveStatus::NoSolution) return;
+        if (best.stats.status == SolveStatus::NoSolution || r.cost < best.cost - 1e-9 || r.stats.status == SolveStatus::Optimal) {
+            path = step;
+            best = std::move(r);
+        }
+    };
+    const int tasks = tasksWithDemand(instance);
+    const double exactBudget = std::min(settings_.exactMaxSeconds, settings_.exactShare * limit);
+    // The exact solver's route enumeration (2^k subsets x k^2) runs to its end whatever the time
+    // limit: try it only when that part fits the budget (measured: ~1 s for 20 tasks, 0.2 s for 18).
+    const double enumerationSeconds = 2.5e-9 * std::ldexp(1.0, tasks) * tasks * tasks;
+    if (tasks <= SubsetTsp::kMaxCustomers && enumerationSeconds <= exactBudget) {
+        SolveOptions exact = options;
+        exact.timeLimitSeconds = exactBudget;
+        SolveResult r = exact_->solve(instance, exact);
+        log("exact in " + std::to_string(r.stats.seconds) + " s: " + toString(r.stats.status));
+        const bool proven = r.stats.status == SolveStatus::Optimal;
+        consider(std::move(r), proven ? "exact (proven)" : "exact");
+        if (proven) {
+            best.stats.solver = "auto: " + path;
+            best.stats.seconds = clock.seconds();
+            return best;
+        }
+    }
+    // Decoding time, measured on one core: ~2.7e-6 s x nodes^2 per greedy rollout in a batch of 8,
+    // ~5.4e-6 s x nodes^2 for a rollout alone.
+    const double nodes2 = static_cast<double>(instance.numNodes()) * instance.numNodes();
+    const double decodeBudget = settings_.policyShare * (limit - clock.seconds());
+    const Solver* policy = tasks <= settings_.multistartMaxTasks ? multistart_.get()
+                           : 8 * 2.7e-6 * nodes2 <= decodeBudget ? greedy8_.get()
+                           : 5.4e-6 * nodes2 <= decodeBudget     ? greedy1_.get()
+                                                                 : nullptr;
+    if (policy) {
+        SolveResult decoded = policy->solve(instance, options);
+        log(policy->name() + " in " + std::to_string(decoded.stats.seconds) + " s");
+        consider(std::move(decoded), policy->name());
+    }
+    // The local search from the best sequence so far, restarted (next seed, from the best) while
+    // time is left: one run stops at its iteration budget, long limits buy further runs.
+    const std::string decodedBy = path;
+    for (int run = 0; limit - clock.seconds() > 0.01; ++run) {
+        SolveOptions polish = options;
+        polish.timeLimitSeconds = limit - clock.seconds();
+        polish.seed = options.seed + static_cast<std::uint64_t>(run);
+        if (best.stats.status != SolveStatus::NoSolution) polish.warmStart = best.solution;
+        SolveResult r = ls_->solve(instance, polish);
+        const bool outOfTime = r.stats.hitTimeLimit;
+        log("ls run " + std::to_string(run + 1) + " in " + std::to_string(r.stats.seconds) + " s: " + std::to_string(r.cost) + " m");
+        consider(std::move(r), (decodedBy.empty() ? "" : decodedBy + " -> ") + "ls x" + std::to_string(run + 1));
+        if (outOfTime) break;
+    }
+    if (best.stats.status != SolveStatus::NoSolution && best.stats.status != SolveStatus::Optimal) best.stats.status = SolveStatus::Feasible;
+    best.stats.solver = "auto: " + path;
+    best.stats.seconds = clock.seconds();
+    return best;
+}
+
+}  // namespace gantryplan
