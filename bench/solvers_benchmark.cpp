@@ -1,11 +1,14 @@
 // build/bench/gantryplan_benchmarks [--benchmark_filter=...]
-// Per-instance solve time on frame-s123-000 (18 tasks, Q = 100), one thread.
+// Per-instance solve time on frame-s123-000 (18 tasks, Q = 100), one thread; the policy on a
+// 100-task cassette; greedy throughput one at a time vs batched.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
 
 #include "environments/FloorFrameGenerator.h"
+#include "environments/FrameGenerator.h"
+#include "highlevel/policy/PolicySolver.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/Solvers.h"
 
@@ -28,8 +31,37 @@ void runSolver(benchmark::State& state, const std::string& name) {
     solver->solve(paperInstance(), options);  // warm-up (loads a model once)
     for (auto _ : state) benchmark::DoNotOptimize(solver->solve(paperInstance(), options).cost);
 }
+// One 100-task floor cassette (25 joists, one blocking row), greedy, one thread.
+void policyGreedy100(benchmark::State& state) {
+    FrameRules rules;
+    rules.floor.crossJoists = 25;
+    rules.floor.blockingRows = 1;
+    static const Instance inst = FrameGenerator(rules).instance(123, 0);
+    const PolicySolver solver("policy", defaultPolicyFile(), DecodeOptions{});
+    solver.solve(inst, {});
+    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
+    state.counters["tasks"] = inst.numTasks();
+}
+
+// 256 paper instances greedy: one at a time (argument 0) or as one batch (argument 1);
+// items/s is instances per second.
+void policyGreedyThroughput(benchmark::State& state) {
+    static const std::vector<Instance> batch = FloorFrameGenerator().batch(123, 256);
+    std::vector<const Instance*> all;
+    for (const Instance& i : batch) all.push_back(&i);
+    const PolicySolver solver("policy", defaultPolicyFile(), DecodeOptions{});
+    for (auto _ : state) {
+        if (state.range(0) == 0)
+            for (const Instance* i : all) benchmark::DoNotOptimize(solver.solve(*i, {}).cost);
+        else
+            benchmark::DoNotOptimize(solver.solveBatch(all, {}).size());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(all.size()));
+}
 }  // namespace
 
+BENCHMARK(policyGreedy100)->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyThroughput)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, nn, std::string("nn"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ga, std::string("ga"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ls, std::string("ls"))->Unit(benchmark::kMillisecond);
@@ -37,5 +69,6 @@ BENCHMARK_CAPTURE(runSolver, exact, std::string("exact"))->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(runSolver, policy_greedy, std::string("policy"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, policy_multistart, std::string("policy-multistart"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, policy_sample, std::string("policy-sample"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, policy_greedy8, std::string("policy-greedy8"))->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -14,6 +14,7 @@ namespace gantryplan::cli {
 void addCompareCommand(CLI::App& app, int& exitCode) {
     struct Args {
         GeneratorOptions generator;
+        FrameOptions frame;
         std::string suite = "beams", costs = "oracle", solvers = "exact,ls,policy", out = "compare-out",
                     cache = ".gantryplan-cache", model;
         std::vector<std::string> scenarios;
@@ -23,6 +24,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     CLI::App* cmd = app.add_subcommand(
         "compare", "sequence each workcell with Euclidean and with path costs; evaluate both on the path costs");
     a->generator.addTo(*cmd);
+    a->frame.addTo(*cmd);
     cmd->add_option("--suite", a->suite, "workcell family: " + workcellFamilyNames(" | "))->capture_default_str();
     cmd->add_option("--count", a->count, "workcells of the suite")->capture_default_str();
     cmd->add_option("--scenario", a->scenarios, "compare these workcell files instead of a generated suite (repeatable)");
@@ -44,7 +46,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
                 for (const std::string& f : a->scenarios) cells.push_back(readWorkcellFile(f));
             } else {
                 WorkcellRules rules;
-                rules.frame = a->generator.rules();
+                rules.frame = a->frame.rules(a->generator).rules;
                 const WorkcellGenerator generator(rules);
                 const WorkcellFamily family = parseWorkcellFamily(a->suite);
                 for (int i = 0; i < a->count; ++i) cells.push_back(generator.generate(family, a->generator.seed, i));
