@@ -46,12 +46,17 @@ SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& op
 }
 
 namespace {
-// The tasks a multistart rollout may begin with: those owed nails.
-std::vector<int64_t> startTasks(const Instance& instance) {
+// The tasks a multistart rollout may begin with: those owed nails, at most `maxStarts` of them
+// (0 = all) evenly spread over the task order (generators number tasks along the frame, so the
+// spread covers the frame).
+std::vector<int64_t> startTasks(const Instance& instance, int maxStarts) {
     std::vector<int64_t> s;
     for (int i = 1; i <= instance.numTasks(); ++i)
         if (instance.demand(i) > 0) s.push_back(i);
-    return s;
+    if (maxStarts <= 0 || static_cast<int>(s.size()) <= maxStarts) return s;
+    std::vector<int64_t> spread;
+    for (int k = 0; k < maxStarts; ++k) spread.push_back(s[static_cast<size_t>(k) * s.size() / static_cast<size_t>(maxStarts)]);
+    return spread;
 }
 
 // Rows per instance stay together: instance i owns rows [i * perInstance, (i + 1) * perInstance).
@@ -81,7 +86,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     // Groups decode together when their rows line up: the same number of nodes and the same start tasks.
     std::map<std::pair<int, std::vector<int64_t>>, std::vector<size_t>> groups;
     for (size_t i = 0; i < instances.size(); ++i) {
-        std::vector<int64_t> starts = startTasks(*instances[i]);
+        std::vector<int64_t> starts = startTasks(*instances[i], decode_.maxStarts);
         if (starts.empty()) continue;  // nothing to deliver: no tours
         groups[{instances[i]->numNodes(), std::move(starts)}].push_back(i);
     }
@@ -142,10 +147,11 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     traits.readsPolicyModel = true;
     registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + ")", traits,
                  [modelFile] { return std::make_unique<PolicySolver>("policy", modelFile, DecodeOptions{}); });
-    registry.add("policy-multistart", "attention policy: best greedy rollout over every start task x 8 symmetries", traits,
+    registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks x 8 symmetries", traits,
                  [modelFile] {
                      DecodeOptions d;
                      d.multiStart = true;
+                     d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-multistart", modelFile, d);
                  });

@@ -35,7 +35,8 @@ struct DecodeOptions {
     int samples = 0;          // 0: greedy only; otherwise this many top-p samples per augmentation
     double topP = 0.95;       // nucleus mass kept when sampling
     int augmentations = 1;    // 1 or 8 symmetric transforms of the coordinates
-    bool multiStart = false;  // also one greedy rollout starting from every task (POMO)
+    bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
+    int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
     std::uint64_t seed = 1;
 };
 
