@@ -47,3 +47,23 @@ TEST(LocalSearch, DeterministicBySeedAndExpandsPassThroughs) {
     EXPECT_NEAR(d.cost, 4.0, 1e-9) << formatSolution(d.solution);
     EXPECT_NEAR(d.cost, solutionCost(detour, d.solution), 1e-12);
 }
+
+// A matrix that breaks the triangle inequality: 0 -> 2 costs 10, but 0 -> 1 -> 2 costs 2. With
+// pass-through visits the route to task 2 runs through task 1 without delivering; strict mode
+// forbids that, so its solutions deliver on every visit and cost what the matrix says.
+TEST(LocalSearch, StrictModeNeverPassesThroughAndPricesTheMatrixAsItIs) {
+    const std::vector<std::vector<double>> m{{0, 1, 10}, {1, 0, 1}, {10, 1, 0}};
+    const Instance inst = Instance::fromMatrix("hub", m, {3, 3}, 3);  // Q = 3: one task per tour
+    SolveOptions relaxed;
+    relaxed.timeLimitSeconds = 1;
+    const SolveResult r = LocalSearchSolver().solve(inst, relaxed);
+    EXPECT_TRUE(validateSolution(inst, r.solution).valid());
+    EXPECT_NEAR(r.cost, 2 + 4, 1e-9);  // 0-1-0 and 0-(1)-2-(1)-0
+    SolveOptions strict = relaxed;
+    strict.passThrough = false;
+    const SolveResult s = LocalSearchSolver().solve(inst, strict);
+    EXPECT_TRUE(validateSolution(inst, s.solution, /*allowPassThrough=*/false).valid()) << formatSolution(s.solution);
+    EXPECT_NEAR(s.cost, solutionCost(inst, s.solution), 1e-9);
+    EXPECT_GT(s.cost, r.cost + 1.0);  // the hub cannot be crossed for free
+    EXPECT_FALSE(validateSolution(inst, r.solution, /*allowPassThrough=*/false).valid());
+}

@@ -116,6 +116,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
         std::string instances, reference, column, solver = "ls", out = "bench-out";
         double timeLimit = 60.0;
         long long iterations = 1000000000LL;
+        bool strict = false;
     };
     auto fa = std::make_shared<FilesArgs>();
     CLI::App* files = bench->add_subcommand("files", "one solver on benchmark files against a CSV of reference values (DIMACS bks.csv, CVRP optima.csv)");
@@ -126,6 +127,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     files->add_option("--time-limit", fa->timeLimit, "seconds per instance")->capture_default_str();
     files->add_option("--iterations", fa->iterations, "iteration budget (large: the time limit decides)")->capture_default_str();
     files->add_option("--out", fa->out, "folder for files.md and files.csv")->capture_default_str();
+    files->add_flag("--no-pass-through", fa->strict, "strict: every visit delivers at least one nail");
     files->callback([fa, &exitCode] {
         exitCode = runGuarded([&] {
             const auto solver = solverRegistry().create(fa->solver);
@@ -156,6 +158,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                 SolveOptions options;
                 options.timeLimitSeconds = fa->timeLimit;
                 options.iterationLimit = fa->iterations;
+                options.passThrough = !fa->strict;
                 const SolveResult r = solveValidated(*solver, inst, options);
                 const double ref = reference.at(path.stem().string());
                 const double gap = (r.cost - ref) / ref;

@@ -20,6 +20,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
         std::uint64_t seed = 1;
         bool quiet = false;
         bool verbose = false;
+        bool strict = false;
         long long iterations = -1;
     };
     auto args = std::make_shared<Args>();
@@ -35,6 +36,8 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--iterations", args->iterations, "iteration budget of iterative solvers (default: the solver's)");
     cmd->add_flag("--quiet", args->quiet, "print only the summary line per instance");
     cmd->add_flag("--verbose", args->verbose, "print solver progress on stderr");
+    cmd->add_flag("--no-pass-through", args->strict,
+                  "strict: every visit delivers at least one nail (no pass-through visits along shortest paths)");
     cmd->callback([args, &exitCode] {
         exitCode = runGuarded([&] {
             const auto solver = solverRegistry().create(args->solver);
@@ -49,6 +52,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
             options.timeLimitSeconds = args->timeLimit;
             options.seed = args->seed;
             options.iterationLimit = args->iterations;
+            options.passThrough = !args->strict;
             if (args->verbose) options.log = [](const std::string& line) { std::cerr << line << std::endl; };
             if (!args->warmStart.empty()) options.warmStart = readSolutionFile(args->warmStart);
             double sumCost = 0, sumTime = 0;

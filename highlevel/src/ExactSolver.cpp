@@ -336,7 +336,7 @@ SolveResult ExactSolver::solve(const Instance& instance, const SolveOptions& opt
     result.stats.solver = name();
 
     const ShortestPaths paths(instance);
-    const Instance& metric = paths.closedInstance();
+    const Instance& metric = options.passThrough ? paths.closedInstance() : instance;
     std::vector<int> customers;
     std::map<int, int> bitOfNode;
     for (int i = 1; i <= instance.numTasks(); ++i)
@@ -431,8 +431,17 @@ SolveResult ExactSolver::solve(const Instance& instance, const SolveOptions& opt
             else lower = std::max(lower, std::min(upper, mip.bestBound));
         }
     }
-    result.solution = paths.expand(incumbent);
+    result.solution = (options.passThrough ? paths.expand(incumbent) : incumbent);
     result.cost = solutionCost(instance, result.solution);
+    // Strict mode on a matrix that breaks the triangle inequality: a route may then gain from
+    // delivering to a hub task twice, which subset routes do not enumerate; nothing is proven.
+    if (!options.passThrough && !instance.satisfiesTriangleInequality()) {
+        result.stats.status = SolveStatus::Feasible;
+        result.stats.hitTimeLimit = false;
+        result.stats.iterations = lp.iterations;
+        result.stats.seconds = clock.seconds();
+        return result;
+    }
     result.stats.status = proven ? SolveStatus::Optimal : SolveStatus::Feasible;
     result.stats.lowerBound = proven ? result.cost : std::min(lower, result.cost);
     result.stats.hitTimeLimit = !proven;

@@ -69,7 +69,7 @@ SolveResult GeneticSolver::solve(const Instance& instance, const SolveOptions& o
     SolveResult result;
     result.stats.solver = name();
     const ShortestPaths paths(instance);
-    const Instance& g = paths.closedInstance();
+    const Instance& g = options.passThrough ? paths.closedInstance() : instance;
     Rng rng(options.seed, 0x6A);
     Chromosome tasks;
     for (int i = 1; i <= g.numTasks(); ++i)
@@ -133,7 +133,7 @@ SolveResult GeneticSolver::solve(const Instance& instance, const SolveOptions& o
         cost = std::move(nextCost);
     }
     const int best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
-    result.solution = paths.expand(decode(g, population[best]));
+    result.solution = (options.passThrough ? paths.expand(decode(g, population[best])) : decode(g, population[best]));
     result.cost = solutionCost(instance, result.solution);
     result.stats.status = SolveStatus::Feasible;
     result.stats.iterations = gen;

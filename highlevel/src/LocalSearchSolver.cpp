@@ -175,7 +175,7 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
     SolveResult result;
     result.stats.solver = name();
     const ShortestPaths paths(instance);
-    const Instance& metric = paths.closedInstance();
+    const Instance& metric = options.passThrough ? paths.closedInstance() : instance;
     Rng rng(options.seed, 0x15);
     RuinRecreate rr(metric, rng);
 
@@ -239,7 +239,7 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
     }
     Solution sol;
     for (const Route& r : best) sol.tours.push_back(Tour{r.visits});
-    result.solution = paths.expand(sol);
+    result.solution = (options.passThrough ? paths.expand(sol) : sol);
     result.cost = solutionCost(instance, result.solution);
     result.stats.status = SolveStatus::Feasible;
     result.stats.iterations = it;

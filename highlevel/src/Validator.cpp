@@ -10,7 +10,7 @@ std::string ValidationReport::summary() const {
     return out;
 }
 
-ValidationReport validateSolution(const Instance& instance, const Solution& solution) {
+ValidationReport validateSolution(const Instance& instance, const Solution& solution, bool allowPassThrough) {
     ValidationReport report;
     auto fail = [&report](const std::string& message) {
         if (report.errors.size() < 50) report.errors.push_back(message);
@@ -35,6 +35,7 @@ ValidationReport validateSolution(const Instance& instance, const Solution& solu
                 continue;
             }
             if (v.passThrough) {
+                if (!allowPassThrough) fail(at + " passes through task " + std::to_string(v.task) + " without delivering (strict mode)");
                 if (v.nails != 0) fail(at + " is a pass-through but delivers " + std::to_string(v.nails) + " nails");
                 continue;
             }

@@ -23,7 +23,7 @@ SolverRegistry shippedSolvers(const std::filesystem::path& policyModel) {
 SolveResult solveValidated(const Solver& solver, const Instance& instance, const SolveOptions& options) {
     SolveResult result = solver.solve(instance, options);
     if (result.stats.status == SolveStatus::NoSolution) return result;
-    const ValidationReport report = validateSolution(instance, result.solution);
+    const ValidationReport report = validateSolution(instance, result.solution, options.passThrough);
     if (!report.valid())
         throw InternalError("solver '" + solver.name() + "' returned an invalid solution for '" + instance.name() +
                             "': " + report.summary());

@@ -23,6 +23,12 @@ struct SolveOptions {
     std::uint64_t seed = 1;
     long long iterationLimit = -1;       // solver-specific meaning; < 0 means the solver's default
     std::optional<Solution> warmStart;   // any feasible solution, e.g. from another solver
+    // Pass-through visits (a visit that delivers nothing, along a shortest path through another
+    // task) are allowed: solvers work on the metric closure and expand its shortest paths. false
+    // ("strict", --no-pass-through): every visit delivers at least one nail, so solvers price the
+    // matrix as it is (on DIMACS files, whose rounded distances break the triangle inequality,
+    // this is the track's own rule).
+    bool passThrough = true;
     std::function<void(const std::string&)> log;  // progress lines; null = silent
 };
 

@@ -17,7 +17,7 @@ struct ValidationReport {
 
 // Feasible iff: every visit names a task 1..n; every delivery visit delivers > 0 nails and every
 // pass-through delivers 0; every tour delivers something and at most Q nails; every task receives
-// exactly its demand.
-ValidationReport validateSolution(const Instance& instance, const Solution& solution);
+// exactly its demand; with allowPassThrough false (strict mode), no visit passes through.
+ValidationReport validateSolution(const Instance& instance, const Solution& solution, bool allowPassThrough = true);
 
 }  // namespace gantryplan
