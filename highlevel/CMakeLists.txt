@@ -40,10 +40,17 @@ add_library(gantryplan_policy
   src/policy/PolicyBatch.cpp
   src/policy/PolicyConfig.cpp
   src/policy/PolicySolver.cpp
+  src/policy/RankGroup.cpp
   src/policy/Rollout.cpp
   src/policy/SdvrpState.cpp
+  src/policy/SynchronizedBatchNorm.cpp
   src/policy/Trainer.cpp
 )
 target_include_directories(gantryplan_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/policy)
+# Distributed training uses torch's c10d Gloo process group (RankGroup.cpp). Its header needs
+# Gloo's headers (libgloo-dev) and is guarded by the macro torch was built with.
+find_path(GLOO_INCLUDE_DIR gloo/algorithm.h REQUIRED)
+target_include_directories(gantryplan_policy PRIVATE ${GLOO_INCLUDE_DIR})
+target_compile_definitions(gantryplan_policy PRIVATE USE_C10D_GLOO)
 target_link_libraries(gantryplan_policy PUBLIC gantryplan_highlevel PRIVATE ${TORCH_LIBRARIES})
 target_compile_options(gantryplan_policy PRIVATE -Wno-unused-parameter)

@@ -13,7 +13,7 @@ PACKAGES=(
   libompl-dev libfcl-dev libccd-dev liboctomap-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libboost-program-options-dev
-  libtorch-dev libopenblas0-pthread
+  libtorch-dev libopenblas0-pthread libgloo-dev
   coinor-libcbc-dev coinor-libcgl-dev coinor-libclp-dev coinor-libosi-dev coinor-libcoinutils-dev
   libtbb-dev
 )

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "SynchronizedBatchNorm.h"
+
 namespace gantryplan::policy {
 
 using torch::indexing::Slice;
@@ -58,6 +60,11 @@ torch::Tensor AttentionModelImpl::multiHeadAttention(const torch::Tensor& h, con
     return attnOut_[layer]->forward(out);
 }
 
+torch::Tensor AttentionModelImpl::normalize(torch::nn::BatchNorm1d& norm, const torch::Tensor& rows) {
+    if (batchStatisticsGroup_ && is_training()) return synchronizedBatchNorm(rows, *norm, batchStatisticsGroup_);
+    return norm->forward(rows);
+}
+
 EncodedBatch AttentionModelImpl::encode(const PolicyBatch& batch) {
     const int64_t R = batch.size(), N = batch.nodes(), D = config_.embeddingDim;
     const torch::Tensor depot = initDepot->forward(batch.coords.index({Slice(), Slice(0, 1)}));
@@ -67,8 +74,8 @@ EncodedBatch AttentionModelImpl::encode(const PolicyBatch& batch) {
                    2);
     torch::Tensor h = torch::cat({depot, initTask->forward(taskFeatures)}, 1);
     for (int l = 0; l < config_.encoderLayers; ++l) {
-        h = norm1_[l]->forward((h + multiHeadAttention(h, batch, l)).view({R * N, D})).view({R, N, D});
-        h = norm2_[l]->forward((h + ff2_[l]->forward(torch::relu(ff1_[l]->forward(h)))).view({R * N, D})).view({R, N, D});
+        h = normalize(norm1_[l], (h + multiHeadAttention(h, batch, l)).view({R * N, D})).view({R, N, D});
+        h = normalize(norm2_[l], (h + ff2_[l]->forward(torch::relu(ff1_[l]->forward(h)))).view({R * N, D})).view({R, N, D});
     }
     EncodedBatch e;
     e.nodes = h;

@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include "PolicyBatch.h"
+#include "RankGroup.h"
 #include "SdvrpState.h"
 #include "highlevel/policy/PolicyConfig.h"
 
@@ -23,9 +24,13 @@ public:
     // Log-probabilities (R, N) of the next node; infeasible actions get -inf.
     torch::Tensor nextLogProbabilities(const EncodedBatch& encoded, const PolicyBatch& batch, const SdvrpState& state);
     const PolicyConfig& config() const { return config_; }
+    // Data-parallel training: in training mode the encoder's batch statistics span the ranks of
+    // `group` (synchronizedBatchNorm); null restores per-process statistics.
+    void synchronizeBatchStatistics(c10::intrusive_ptr<RankGroup> group) { batchStatisticsGroup_ = std::move(group); }
 
 private:
     torch::Tensor multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer);
+    torch::Tensor normalize(torch::nn::BatchNorm1d& norm, const torch::Tensor& rows);
 
     PolicyConfig config_;
     torch::nn::Linear initDepot{nullptr}, initTask{nullptr};
@@ -39,6 +44,7 @@ private:
     // are about one learning rate in the stored unit, can move them as far as a detour needs.
     torch::Tensor encoderDetourScale_;  // (layers, heads), starts at 0
     torch::Tensor decoderDetourWeight_;  // scalar
+    c10::intrusive_ptr<RankGroup> batchStatisticsGroup_;
 };
 TORCH_MODULE(AttentionModel);
 

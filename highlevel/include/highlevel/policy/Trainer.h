@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,28 @@ namespace gantryplan {
 enum class BaselineKind {
     Pomo,     // shared baseline: mean over one rollout from every start task (Kwon et al. 2020)
     Rollout,  // Kool et al.: greedy rollout of a frozen copy, replaced after a paired t-test
+};
+
+// Data-parallel training over several processes, one rank each, on libtorch's c10d Gloo process
+// group (docs/distributed-training.md). World size 1 is the single-process trainer.
+struct DistributedOptions {
+    int worldSize = 1;
+    int rank = 0;
+    // Rank 0 serves the rendezvous (a TCP store) here; the others connect to it. Port 0 on rank 0:
+    // any free port, named in the log (the others must be given the real one).
+    std::string masterAddress = "127.0.0.1";
+    int masterPort = 29500;
+    // Instead of TCP: a file every rank can reach (a shared filesystem; tests). It must not exist
+    // when the run starts.
+    std::filesystem::path rendezvousFile;
+    double timeoutSeconds = 60;          // a collective waiting longer for a peer ends the run
+    double connectTimeoutSeconds = 300;  // how long the ranks wait for each other at the start
+};
+
+// A peer rank died, hung past the timeout or could not be reached. The message is one line.
+class DistributedTrainingError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
 };
 
 struct TrainOptions {
