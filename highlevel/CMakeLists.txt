@@ -42,6 +42,7 @@ add_library(gantryplan_policy
   src/policy/PolicySolver.cpp
   src/policy/RankGroup.cpp
   src/policy/Rollout.cpp
+  src/policy/RolloutRandomStreams.cpp
   src/policy/SdvrpState.cpp
   src/policy/SynchronizedBatchNorm.cpp
   src/policy/Trainer.cpp

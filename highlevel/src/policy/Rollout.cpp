@@ -11,7 +11,19 @@ EncodedBatch repeatEach(const EncodedBatch& e, int times) {
 }
 
 namespace {
-torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP) {
+// Row-wise inverse of the cumulative distribution at u (R) in [0, 1): the first action whose
+// cumulative mass exceeds u times the row's mass. Each row reads only its own probabilities and
+// draw. Rounding can put u * mass at the very top: then the last action with mass is taken.
+torch::Tensor invertCumulative(const torch::Tensor& probs, const torch::Tensor& u) {
+    const torch::Tensor cumulative = probs.to(torch::kDouble).cumsum(-1);
+    const torch::Tensor threshold = u.unsqueeze(1) * cumulative.select(1, -1).unsqueeze(1);
+    const torch::Tensor chosen = (cumulative <= threshold).sum(1);
+    const int64_t N = probs.size(1);
+    const torch::Tensor lastWithMass = (N - 1) - (probs > 0).flip(1).to(torch::kLong).argmax(1);
+    return torch::minimum(chosen, lastWithMass);
+}
+
+torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP, RolloutRandomStreams* streams) {
     torch::Tensor probs = logProb.exp();
     if (topP < 1.0) {
         auto sorted = probs.sort(-1, /*descending=*/true);
@@ -21,6 +33,7 @@ torch::Tensor sampleTopP(const torch::Tensor& logProb, double topP) {
         const torch::Tensor kept = values.masked_fill(drop, 0.0);
         probs = torch::zeros_like(probs).scatter(1, indices, kept);
     }
+    if (streams) return invertCumulative(probs, streams->nextUniforms());
     return probs.multinomial(1).squeeze(1);
 }
 }  // namespace
@@ -41,7 +54,7 @@ Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const Policy
             action = options.forcedFirst;
         } else {
             const torch::Tensor lp = model->nextLogProbabilities(encoded, batch, state);
-            action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp.detach(), options.topP);
+            action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp.detach(), options.topP, options.streams);
             logProb = logProb + lp.gather(1, action.unsqueeze(1)).squeeze(1);
         }
         state.step(action);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "AttentionModel.h"
+#include "RolloutRandomStreams.h"
 #include "highlevel/Solution.h"
 
 namespace gantryplan::policy {
@@ -15,6 +16,9 @@ struct RolloutOptions {
     Choice choice = Choice::Greedy;
     double topP = 1.0;           // nucleus sampling mass (sampling only)
     torch::Tensor forcedFirst;   // optional (R) long: first node of every rollout (POMO starts)
+    // Sampling only: one stream per rollout row (one draw per sampled step); without it, torch's
+    // generator.
+    RolloutRandomStreams* streams = nullptr;
 };
 
 struct Rollout {
