@@ -13,10 +13,12 @@
 
 namespace gantryplan::cli {
 
-// Exit codes: 0 ok, 1 usage (CLI11), 2 bad input, 3 a solver produced an invalid solution, 4 internal error.
+// Exit codes: 0 ok, 1 usage (CLI11), 2 bad input, 3 a solver produced an invalid solution, 4 internal error,
+// 5 distributed training lost a peer rank (it died, hung past the timeout or could not be reached).
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInvalidSolution = 3;
 inline constexpr int kExitInternal = 4;
+inline constexpr int kExitPeerFailure = 5;
 
 struct GeneratorOptions {
     std::uint64_t seed = 123;

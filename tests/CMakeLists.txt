@@ -29,7 +29,7 @@ gtest_discover_tests(gantryplan_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The policy tests include torch (slow to compile): their own executable.
 find_package(Torch REQUIRED)
-add_executable(gantryplan_policy_tests TestHelpers.cpp test_policy.cpp)
+add_executable(gantryplan_policy_tests TestHelpers.cpp test_policy.cpp test_distributed_training.cpp)
 target_include_directories(gantryplan_policy_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/highlevel/src/policy)
 target_link_libraries(gantryplan_policy_tests PRIVATE gantryplan_policy ${TORCH_LIBRARIES} GTest::gtest GTest::gtest_main)
 target_compile_options(gantryplan_policy_tests PRIVATE -Wno-unused-parameter)

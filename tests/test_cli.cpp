@@ -4,7 +4,11 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <regex>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -46,6 +50,62 @@ CliRun run(const std::string& args, const fs::path& workDir, const std::string& 
 }
 
 int lineCount(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// A `gantryplan` process in the background, its stdout and stderr in files of the work folder.
+struct Background {
+    pid_t pid = -1;
+    fs::path out, err;
+};
+
+Background start(const std::string& args, const fs::path& workDir, const std::string& tag) {
+    Background b{-1, workDir / (tag + ".out"), workDir / (tag + ".err")};
+    // exec: the shell becomes the binary, so the pid is the binary's (to kill it).
+    const std::string cmd = "cd '" + workDir.string() + "' && exec '" + std::string(GANTRYPLAN_BINARY) + "' " + args +
+                            " >'" + b.out.string() + "' 2>'" + b.err.string() + "'";
+    b.pid = ::fork();
+    if (b.pid == 0) {
+        ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    return b;
+}
+
+using Clock = std::chrono::steady_clock;
+
+// The exit code once the process has ended (128 + signal if killed), or -1 after `seconds`.
+int waitFor(Background& b, double seconds) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < deadline) {
+        int status = 0;
+        if (::waitpid(b.pid, &status, WNOHANG) == b.pid)
+            return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+}
+
+// The file's text once it contains `text`, or "" after `seconds`.
+std::string waitForText(const fs::path& file, const std::string& text, double seconds) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < deadline) {
+        const std::string content = slurp(file);
+        if (content.find(text) != std::string::npos) return content;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return "";
+}
+
+// The port rank 0 chose when asked for port 0, read from its log ("" if it did not say in time).
+std::string rendezvousPort(const Background& rankZero) {
+    const std::string log = waitForText(rankZero.err, ", waiting for the other ranks", 30);
+    std::smatch m;
+    return std::regex_search(log, m, std::regex("rendezvous at 127\\.0\\.0\\.1:([0-9]+)")) ? m[1].str() : "";
+}
+
+std::string fingerprint(const std::string& out) {
+    std::smatch m;
+    return std::regex_search(out, m, std::regex("weights fingerprint ([0-9a-f]+)")) ? m[1].str() : "";
+}
 }  // namespace
 
 TEST(Cli, HelpEverywhere) {
@@ -191,6 +251,84 @@ TEST(Cli, TrainWritesModelLogAndCheckpointAndThePolicySolvesWithIt) {
                                "GANTRYPLAN_POLICY='" + (dir / "none.pt").string() + "'");
     EXPECT_EQ(missing.exitCode, 2);
     EXPECT_NE(missing.err.find("no such policy file"), std::string::npos) << missing.err;
+}
+
+TEST(Cli, TrainDistributedBadInputNamesTheOptionOrVariableWithExitCode2) {
+    const fs::path dir = tempDir("trainbad");
+    const std::string tiny = "--embedding 16 --heads 2 --layers 1 --feed-forward 32 --batch 4 --validation 4 --reference none --steps 1";
+    struct Case {
+        std::string args, env, named;
+    };
+    const std::vector<Case> cases = {
+        {"--world-size 2 --rank 2", "", "--rank"},
+        {"--world-size 2 --rank 1 --master nohost", "", "--master"},
+        {"--world-size 2 --master 127.0.0.1:99999", "", "--master"},
+        {"--world-size 2 --rank 1 --master 127.0.0.1:0", "", "--master"},
+        {"--world-size 2 --sampling batch", "", "--sampling"},
+        {"", "WORLD_SIZE=abc", "WORLD_SIZE"},
+        {"", "WORLD_SIZE=2 RANK=2", "RANK"},
+        {"", "WORLD_SIZE=2 RANK=1 MASTER_PORT=x", "MASTER_PORT"},
+    };
+    for (const Case& c : cases) {
+        const CliRun r = run("train --out m/x " + c.args + " " + tiny, dir, c.env);
+        EXPECT_EQ(r.exitCode, 2) << c.env << " " << c.args << ": " << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << r.err;
+        EXPECT_NE(r.err.find(c.named), std::string::npos) << c.named << ": " << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "m"));
+    // The command line wins over the launchers' variables.
+    const CliRun wins = run("train --out m/x --world-size 1 --rank 0 " + tiny, dir, "WORLD_SIZE=abc RANK=7");
+    EXPECT_EQ(wins.exitCode, 0) << wins.err;
+}
+
+TEST(Cli, TrainKilledRankEndsItsPeerWithinTheTimeoutAndBothRanksResumeFromTheCheckpoint) {
+    const fs::path dir = tempDir("killrank");
+    constexpr int kTimeoutSeconds = 10;
+    const std::string tiny = "--embedding 16 --heads 2 --layers 1 --feed-forward 32 --batch 4 --validation 8 --eval-every 1 "
+                             "--reference none --checkpoint-minutes 0 --world-size 2 --timeout-seconds " +
+                             std::to_string(kTimeoutSeconds);
+    // Rank 1 writes nothing: its own --out prefix stays empty.
+    Background zero = start("train --rank 0 --master 127.0.0.1:0 --out m/run --steps 100000 " + tiny, dir, "rank0");
+    const std::string port = rendezvousPort(zero);
+    ASSERT_FALSE(port.empty()) << slurp(zero.err);
+    Background one = start("train --rank 1 --master 127.0.0.1:" + port + " --out m/rank1 --steps 100000 " + tiny, dir, "rank1");
+    const std::string progress = waitForText(zero.err, "step 3  instances 24", 60);
+    ASSERT_FALSE(progress.empty()) << slurp(zero.err) << slurp(one.err);
+    ::kill(one.pid, SIGKILL);
+    const auto killed = Clock::now();
+    const int code = waitFor(zero, kTimeoutSeconds + 20);
+    const double seconds = std::chrono::duration<double>(Clock::now() - killed).count();
+    EXPECT_EQ(waitFor(one, 10), 128 + SIGKILL);
+    if (code == -1) {  // still running: do not leave it behind
+        ::kill(zero.pid, SIGKILL);
+        waitFor(zero, 10);
+    }
+    EXPECT_EQ(code, 5) << slurp(zero.err);
+    EXPECT_LT(seconds, kTimeoutSeconds);
+    const std::string err = slurp(zero.err);
+    const std::string lastLine = err.substr(err.rfind('\n', err.size() - 2) + 1);
+    EXPECT_NE(lastLine.find("gantryplan: error: rank 0 of 2:"), std::string::npos) << err;
+    EXPECT_EQ(err.find("gantryplan: error"), err.rfind("gantryplan: error")) << "one error line: " << err;
+
+    // The last checkpoint is whole: it exports, and both ranks resume from it.
+    ASSERT_EQ(run("train --export --out m/run", dir).exitCode, 0);
+    EXPECT_TRUE(fs::exists(dir / "m" / "run.pt"));
+    int lastStep = 0;
+    const std::regex stepLine("step ([0-9]+)  instances");
+    for (auto it = std::sregex_iterator(err.begin(), err.end(), stepLine); it != std::sregex_iterator(); ++it)
+        lastStep = std::stoi((*it)[1].str());
+    const std::string more = " --resume --steps " + std::to_string(lastStep + 3) + " ";
+    Background resumedZero = start("train --rank 0 --master 127.0.0.1:0 --out m/run" + more + tiny, dir, "resumed0");
+    const std::string resumePort = rendezvousPort(resumedZero);
+    ASSERT_FALSE(resumePort.empty()) << slurp(resumedZero.err);
+    Background resumedOne = start("train --rank 1 --master 127.0.0.1:" + resumePort + " --out m/rank1" + more + tiny, dir, "resumed1");
+    EXPECT_EQ(waitFor(resumedZero, 60), 0) << slurp(resumedZero.err);
+    EXPECT_EQ(waitFor(resumedOne, 10), 0) << slurp(resumedOne.err);
+    EXPECT_NE(slurp(resumedZero.err).find("resumed m/run.ckpt at step"), std::string::npos) << slurp(resumedZero.err);
+    const std::string rankZeroWeights = fingerprint(slurp(resumedZero.out));
+    EXPECT_FALSE(rankZeroWeights.empty()) << slurp(resumedZero.out);
+    EXPECT_EQ(fingerprint(slurp(resumedOne.out)), rankZeroWeights) << "the ranks ended with different weights";
+    for (const char* suffix : {".ckpt", ".pt", ".log.csv"}) EXPECT_FALSE(fs::exists(dir / "m" / (std::string("rank1") + suffix)));
 }
 
 TEST(Cli, CompareDetectsWhereEuclideanSequencingLosesOnPathCosts) {

@@ -4,9 +4,9 @@
 
 #include "AttentionModel.h"
 #include "ModelFile.h"
+#include "PolicyTestHelpers.h"
 #include "Rollout.h"
 #include "SdvrpState.h"
-#include "TestHelpers.h"
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/InputError.h"
 #include "highlevel/Validator.h"
@@ -17,21 +17,8 @@ using namespace gantryplan;
 using namespace gantryplan::policy;
 
 namespace {
-PolicyConfig tinyConfig() {
-    PolicyConfig c;
-    c.embeddingDim = 16;
-    c.heads = 2;
-    c.encoderLayers = 1;
-    c.feedForwardDim = 32;
-    return c;
-}
-
-std::vector<Instance> randomBatch(std::uint64_t seed, int count, int tasks, int capacity, int maxDemand) {
-    Rng rng(seed);
-    std::vector<Instance> out;
-    for (int i = 0; i < count; ++i) out.push_back(test::randomInstance(rng, tasks, capacity, maxDemand));
-    return out;
-}
+using test::randomBatch;
+PolicyConfig tinyConfig() { return test::tinyPolicyConfig(); }
 
 // Both rollouts took the same action at every step.
 void expectSameActions(const Rollout& a, const Rollout& b) {
@@ -162,7 +149,7 @@ TEST(Policy, ShortTrainingRunClearlyLowersGreedyCost) {
     const auto dir = test::freshTempDir("train");
     TrainOptions o;
     o.config = tinyConfig();
-    o.generate = [](std::uint64_t seed, int count) { return randomBatch(seed, count, 8, 15, 6); };
+    o.generate = [](std::uint64_t seed, int first, int count) { return test::randomBatchSlice(seed, first, count, 8, 15, 6); };
     o.validation = randomBatch(424242, 128, 8, 15, 6);
     o.batchSize = 32;
     o.learningRate = 1e-3;

@@ -1,6 +1,8 @@
 // `gantryplan train`: REINFORCE training of the attention policy on generated floor frames.
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "CliSupport.h"
 #include "costmap/OracleCostBuilder.h"
@@ -13,24 +15,34 @@
 namespace gantryplan::cli {
 
 namespace {
+using InstanceStream = std::function<std::vector<Instance>(std::uint64_t, int, int)>;
+
 // The training distributions: "paper" = §4.1 with the given Q; "broad" = Q uniform in 50..150 and
 // standard demands 2..20 nails, drawn per instance or per task at random (the paper's §5.1 idea).
-std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std::string& name, const FloorFrameRules& paper,
-                                                                      const std::vector<WorkcellFamily>& families) {
+// Each returns instances first .. first + count - 1 of a seed's stream, the same whatever range
+// is asked for (a rank draws only its slice of the global batch).
+InstanceStream distribution(const std::string& name, const FloorFrameRules& paper, const std::vector<WorkcellFamily>& families) {
     if (name == "paper") {
-        return [paper](std::uint64_t seed, int count) { return FloorFrameGenerator(paper).batch(seed, count); };
+        return [paper](std::uint64_t seed, int first, int count) {
+            const FloorFrameGenerator generator(paper);
+            std::vector<Instance> out;
+            for (int i = first; i < first + count; ++i) out.push_back(generator.instance(seed, i));
+            return out;
+        };
     }
     if (name == "broad") {
-        return [paper](std::uint64_t seed, int count) {
+        return [paper](std::uint64_t seed, int first, int count) {
             std::vector<Instance> out;
             Rng rng(seed, 0xB);
-            for (int i = 0; i < count; ++i) {
+            // The rules of instance i come from the i-th draws of one stream: the ones before
+            // `first` are drawn (cheap) and dropped.
+            for (int i = 0; i < first + count; ++i) {
                 FloorFrameRules r = paper;
                 r.capacityNails = rng.uniformInt(50, 150);
                 r.demandMin = 2;
                 r.demandMax = 20;
                 r.demandDraw = rng.bernoulli(0.5) ? DemandDraw::PerInstance : DemandDraw::PerTask;
-                out.push_back(FloorFrameGenerator(r).instance(seed, i));
+                if (i >= first) out.push_back(FloorFrameGenerator(r).instance(seed, i));
             }
             return out;
         };
@@ -39,7 +51,7 @@ std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std:
         // Path-cost matrices of random cluttered workcells around the paper's frames (exact
         // oracle, ~1 ms each), the families drawn uniformly from the list (repeats weigh more).
         if (families.empty()) throw InputError("--families: at least one workcell family");
-        return [paper, families](std::uint64_t seed, int count) {
+        return [paper, families](std::uint64_t seed, int first, int count) {
             WorkcellRules rules;
             rules.frame = paper;
             const WorkcellGenerator generator(rules);
@@ -48,20 +60,114 @@ std::function<std::vector<Instance>(std::uint64_t, int)> distribution(const std:
             Rng rng(seed, 0xC);
             CostMapOptions options;
             options.threads = 1;
-            for (int i = 0; static_cast<int>(out.size()) < count; ++i) {
+            for (int i = 0; i < first + count; ++i) {
                 const WorkcellFamily f = families[static_cast<size_t>(rng.uniformInt(0, static_cast<int>(families.size()) - 1))];
-                const Workcell w = generator.generate(f, seed, i);
-                try {
-                    out.push_back(oracle.build(w, options).instance(w));
-                } catch (const InputError&) {
-                    // A rare draw whose voxel-snapped obstacles close a gap the generator's grid
-                    // check saw open: skip it (the training stream stays deterministic).
+                if (i < first) continue;
+                // A rare draw whose voxel-snapped obstacles close a gap the generator's grid check
+                // saw open (0 of 23 040 since the generator keeps the tool's box clear) is redrawn
+                // in its own slot, from another seed: instance i never depends on earlier slots.
+                for (std::uint64_t attempt = 0;; ++attempt) {
+                    const Workcell w = generator.generate(f, attempt == 0 ? seed : seed ^ (0x9E3779B97F4A7C15ULL * attempt), i);
+                    try {
+                        out.push_back(oracle.build(w, options).instance(w));
+                        break;
+                    } catch (const InputError&) {
+                        if (attempt == 100) throw;  // a family that never generates: not a rare draw
+                    }
                 }
             }
             return out;
         };
     }
     throw InputError("--distribution must be 'paper', 'broad' or 'cluttered', got '" + name + "'");
+}
+
+// The distributed settings from the command line, else from the variables torch's launchers set
+// (WORLD_SIZE, RANK, MASTER_ADDR, MASTER_PORT).
+struct DistributedArgs {
+    int worldSize = 1, rank = 0;
+    std::string master;  // HOST:PORT
+    double timeoutSeconds = 60, connectTimeoutSeconds = 300;
+    std::string sampling = "auto";
+};
+
+int wholeNumber(const std::string& text, const std::string& name) {
+    std::size_t used = 0;
+    long long value = -1;
+    try {
+        value = std::stoll(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (text.empty() || used != text.size() || value < 0 || value > 1000000)
+        throw InputError(name + ": expected a whole number, got '" + text + "'");
+    return static_cast<int>(value);
+}
+
+std::optional<std::string> environment(const char* name) {
+    const char* value = std::getenv(name);
+    if (!value) return std::nullopt;
+    return std::string(value);
+}
+
+// "host:port" or "[v6 address]:port".
+void parseMaster(const std::string& text, const std::string& name, DistributedOptions& d) {
+    const size_t colon = text.rfind(':');
+    if (colon == std::string::npos || colon == 0)
+        throw InputError(name + ": expected HOST:PORT, got '" + text + "'");
+    std::string host = text.substr(0, colon);
+    if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+    const int port = wholeNumber(text.substr(colon + 1), name + " port");
+    if (port > 65535) throw InputError(name + ": port must be 0..65535, got " + std::to_string(port));
+    d.masterAddress = host;
+    d.masterPort = port;
+}
+
+DistributedOptions distributedOptions(const DistributedArgs& a, const CLI::App& cmd) {
+    DistributedOptions d;
+    d.worldSize = a.worldSize;
+    d.rank = a.rank;
+    if (cmd.count("--world-size") == 0)
+        if (auto v = environment("WORLD_SIZE")) d.worldSize = wholeNumber(*v, "WORLD_SIZE");
+    if (cmd.count("--rank") == 0)
+        if (auto v = environment("RANK")) d.rank = wholeNumber(*v, "RANK");
+    const std::string worldName = cmd.count("--world-size") ? "--world-size" : "WORLD_SIZE";
+    const std::string rankName = cmd.count("--rank") ? "--rank" : "RANK";
+    if (d.worldSize < 1) throw InputError(worldName + ": must be at least 1, got " + std::to_string(d.worldSize));
+    if (d.rank < 0 || d.rank >= d.worldSize)
+        throw InputError(rankName + ": must be in 0.." + std::to_string(d.worldSize - 1) + " for world size " +
+                         std::to_string(d.worldSize) + ", got " + std::to_string(d.rank));
+    std::string masterName = "--master";
+    if (cmd.count("--master")) {
+        parseMaster(a.master, "--master", d);
+    } else {
+        masterName = "MASTER_PORT";
+        if (auto host = environment("MASTER_ADDR")) {
+            if (host->empty()) throw InputError("MASTER_ADDR: empty");
+            d.masterAddress = *host;
+        }
+        if (auto port = environment("MASTER_PORT")) {
+            d.masterPort = wholeNumber(*port, "MASTER_PORT");
+            if (d.masterPort > 65535) throw InputError("MASTER_PORT: must be 0..65535, got " + *port);
+        }
+    }
+    if (d.worldSize > 1 && d.masterPort == 0 && d.rank != 0)
+        throw InputError(masterName + ": port 0 (any free port) is for rank 0; give the other ranks the port rank 0 logs");
+    if (!(a.timeoutSeconds > 0)) throw InputError("--timeout-seconds: must be positive");
+    if (!(a.connectTimeoutSeconds > 0)) throw InputError("--connect-timeout-seconds: must be positive");
+    d.timeoutSeconds = a.timeoutSeconds;
+    d.connectTimeoutSeconds = a.connectTimeoutSeconds;
+    return d;
+}
+
+SamplingStreams samplingStreams(const std::string& name, int worldSize) {
+    if (name == "auto") return worldSize > 1 ? SamplingStreams::PerRollout : SamplingStreams::Batch;
+    if (name == "per-rollout") return SamplingStreams::PerRollout;
+    if (name != "batch") throw InputError("--sampling must be auto, batch or per-rollout, got '" + name + "'");
+    if (worldSize > 1)
+        throw InputError("--sampling batch: a distributed run (world size " + std::to_string(worldSize) +
+                         ") needs per-rollout streams");
+    return SamplingStreams::Batch;
 }
 }  // namespace
 
@@ -77,6 +183,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
         std::uint64_t seed = 1;
         bool resume = false, exportOnly = false;
         PolicyConfig config;
+        DistributedArgs distributed;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand("train", "train the attention policy (REINFORCE, CPU); checkpoints and resumes");
@@ -103,8 +210,27 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--train-seed", a->seed, "training seed (instances, sampling, initial weights)")->capture_default_str();
     cmd->add_flag("--resume", a->resume, "continue from PREFIX.ckpt if it exists");
     cmd->add_flag("--export", a->exportOnly, "only write PREFIX.pt from PREFIX.ckpt (e.g. while a run goes on)");
-    cmd->add_option("--init", a->init, "a fresh run starts from this policy file (fine-tuning; same architecture, or one without the detour bias)")
-        ->check(CLI::ExistingFile);
+    // No existence check here: in a distributed run only rank 0 reads it (and names it if missing).
+    cmd->add_option("--init", a->init, "a fresh run starts from this policy file (fine-tuning; same architecture, or one without the detour bias)");
+    cmd->add_option("--sampling", a->distributed.sampling,
+                    "random streams of the sampled rollouts: batch (torch's generator; single process) | per-rollout "
+                    "(one stream per rollout: independent of how the batch is split over ranks) | auto (batch for one "
+                    "rank, per-rollout for several)")
+        ->capture_default_str();
+    cmd->add_option("--world-size", a->distributed.worldSize,
+                    "data-parallel training: number of ranks (default $WORLD_SIZE, else 1); --batch is per rank")
+        ->capture_default_str();
+    cmd->add_option("--rank", a->distributed.rank, "this process's rank, 0..world size - 1 (default $RANK, else 0)")
+        ->capture_default_str();
+    cmd->add_option("--master", a->distributed.master,
+                    "HOST:PORT where rank 0 serves the rendezvous (default $MASTER_ADDR:$MASTER_PORT, else 127.0.0.1:29500; "
+                    "port 0 on rank 0: any free port, logged)");
+    cmd->add_option("--timeout-seconds", a->distributed.timeoutSeconds,
+                    "a collective waiting longer for a peer rank ends the run")
+        ->capture_default_str();
+    cmd->add_option("--connect-timeout-seconds", a->distributed.connectTimeoutSeconds,
+                    "how long the ranks wait for each other at the start")
+        ->capture_default_str();
     cmd->add_option("--embedding", a->config.embeddingDim, "embedding width")->capture_default_str();
     cmd->add_option("--heads", a->config.heads, "attention heads")->capture_default_str();
     cmd->add_option("--layers", a->config.encoderLayers, "encoder layers")->capture_default_str();
@@ -114,7 +240,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--detour-bias", a->config.detourBias,
                     "bias on path cost minus straight-line distance in encoder and decoder (true/false)")
         ->capture_default_str();
-    cmd->callback([a, &exitCode] {
+    cmd->callback([a, cmd, &exitCode] {
         exitCode = runGuarded([&] {
             if (a->exportOnly) {
                 if (!std::filesystem::exists(a->out + ".ckpt")) throw InputError(a->out + ".ckpt: no such checkpoint");
@@ -125,6 +251,9 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             if (a->config.embeddingDim % a->config.heads != 0) throw InputError("--embedding must be a multiple of --heads");
             if (a->baseline != "pomo" && a->baseline != "rollout") throw InputError("--baseline must be pomo or rollout");
             TrainOptions o;
+            o.distributed = distributedOptions(a->distributed, *cmd);
+            o.sampling = samplingStreams(a->distributed.sampling, o.distributed.worldSize);
+            const int rank = o.distributed.rank, ranks = o.distributed.worldSize;
             o.config = a->config;
             std::vector<WorkcellFamily> families;
             for (const auto& f : splitCommaList(a->families)) families.push_back(parseWorkcellFamily(f));
@@ -143,16 +272,30 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             o.seed = a->seed;
             o.threads = a->threads;
             o.log = [](const std::string& line) { std::cerr << line << std::endl; };
-            // Validation: a fixed batch from a seed no training step uses.
-            o.validation = o.generate(0xFFFFFFFFULL + a->seed, a->validation);
+            // Validation: a fixed batch from a seed no training step uses; each rank evaluates
+            // (and solves the references of) its share.
+            const IndexRange share = validationShare(a->validation, rank, ranks);
+            o.validation = o.generate(0xFFFFFFFFULL + a->seed, share.first, share.count);
             if (a->reference != "none") {
                 const auto solver = solverRegistry().create(a->reference);
                 for (const Instance& inst : o.validation) o.validationReference.push_back(solver->solve(inst, {}).cost);
             }
-            const TrainSummary s = trainPolicy(o);
+            TrainSummary s;
+            try {
+                s = trainPolicy(o);
+            } catch (const DistributedTrainingError& e) {
+                std::cerr << "gantryplan: error: " << e.what() << "\n";
+                return kExitPeerFailure;
+            }
+            if (rank != 0) {
+                std::cout << "rank " << rank << " of " << ranks << ": trained " << s.steps << " steps; weights fingerprint "
+                          << std::hex << s.weightsFingerprint << std::dec << "\n";
+                return 0;
+            }
             exportPolicy(o.checkpoint, a->out + ".pt");
             std::cout << "trained " << s.steps << " steps (" << s.instances << " instances); validation greedy cost "
-                      << s.validationCost << " m; wrote " << a->out << ".pt\n";
+                      << s.validationCost << " m; wrote " << a->out << ".pt; weights fingerprint " << std::hex
+                      << s.weightsFingerprint << std::dec << "\n";
             return 0;
         });
     });

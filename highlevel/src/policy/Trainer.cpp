@@ -3,11 +3,14 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "ComputeThreads.h"
 #include "ModelFile.h"
+#include "RankGroup.h"
 #include "Rollout.h"
+#include "highlevel/AtomicFile.h"
 #include "highlevel/InputError.h"
 #include "highlevel/Stopwatch.h"
 
@@ -24,6 +27,7 @@ std::vector<const Instance*> pointers(const std::vector<Instance>& v, size_t fro
 
 // Mean greedy cost in metres (per instance in `costs` if given).
 double greedyCost(AttentionModel& model, const std::vector<Instance>& instances, std::vector<double>* costs = nullptr) {
+    if (instances.empty()) return NAN;  // a rank's share of a validation set smaller than the world
     torch::NoGradGuard noGrad;
     model->eval();
     double sum = 0;
@@ -38,6 +42,21 @@ double greedyCost(AttentionModel& model, const std::vector<Instance>& instances,
     }
     model->train();
     return sum / static_cast<double>(instances.size());
+}
+
+// The greedy costs of the whole validation set in order, and their mean: this process's set, or
+// every rank's share gathered (the same numbers on every rank).
+double validationCosts(AttentionModel& model, const std::vector<Instance>& share, RankGroup* group,
+                       std::vector<double>& costs) {
+    costs.clear();
+    if (!group) return share.empty() ? NAN : greedyCost(model, share, &costs);
+    std::vector<double> mine;
+    greedyCost(model, share, &mine);
+    costs = group->gatherConcatenated(mine);
+    if (costs.empty()) return NAN;
+    double sum = 0;
+    for (double c : costs) sum += c;
+    return sum / static_cast<double>(costs.size());
 }
 
 void copyWeights(AttentionModel& from, AttentionModel& to) {
@@ -87,7 +106,103 @@ void saveCheckpoint(const std::filesystem::path& path, AttentionModel& model, At
     archive.save_to(temp);
     std::filesystem::rename(temp, path);
 }
+
+// FNV-1a over the bytes of every parameter and buffer.
+void mixFingerprint(std::uint64_t& hash, AttentionModel& model) {
+    auto mix = [&hash](const torch::Tensor& t) {
+        const torch::Tensor bytes = t.contiguous();
+        const auto* p = static_cast<const unsigned char*>(bytes.data_ptr());
+        for (size_t i = 0; i < bytes.nbytes(); ++i) hash = (hash ^ p[i]) * 1099511628211ULL;
+    };
+    for (const torch::Tensor& p : model->parameters()) mix(p);
+    for (const torch::Tensor& b : model->buffers()) mix(b);
+}
+
+// Ranks started with different settings would silently train something else than either asked
+// for: every rank refuses to start, naming the ranks that differ from rank 0.
+void requireSameSettings(RankGroup& group, const TrainOptions& o) {
+    std::ostringstream settings;
+    settings << std::setprecision(17) << o.config.toJson() << " baseline " << static_cast<int>(o.baseline) << " batch "
+             << o.batchSize << " lr " << o.learningRate << " steps " << o.maxSteps << " seed " << o.seed << " eval-every "
+             << o.evalEvery << " sampling " << static_cast<int>(o.sampling);
+    const std::string mine = settings.str();
+    const bool differs = group.broadcastFromRankZero(mine) != mine;
+    const std::vector<double> flags = group.gatherConcatenated({differs ? 1.0 : 0.0});
+    std::string ranks;
+    for (size_t r = 0; r < flags.size(); ++r)
+        if (flags[r] != 0) ranks += (ranks.empty() ? "" : ", ") + std::to_string(r);
+    if (!ranks.empty())
+        throw InputError("the ranks were started with different training settings: rank(s) " + ranks +
+                         " differ from rank 0 (architecture, baseline, batch, lr, steps, seed, eval-every, sampling)");
+}
+
+// A distributed run starts from rank 0's state, so only rank 0 needs the checkpoint or the --init
+// file (machines without a shared filesystem): a tag byte and the archive, or rank 0's error,
+// which every rank then reports.
+enum class StartFrom { Fresh, Checkpoint };
+StartFrom shareStartState(RankGroup& group, const TrainOptions& o, torch::serialize::InputArchive& archive) {
+    std::string message;
+    if (group.rank() == 0) {
+        try {
+            if (o.resume && std::filesystem::exists(o.checkpoint)) {
+                message = "C" + readTextFile(o.checkpoint);
+            } else {
+                AttentionModel model = !o.initialModel.empty() ? loadModelForFineTuning(o.initialModel, o.config)
+                                                               : AttentionModel(o.config);
+                torch::serialize::OutputArchive out;
+                writeModule(model, out);
+                std::ostringstream bytes;
+                out.save_to(bytes);
+                message = "F" + bytes.str();
+            }
+        } catch (const InputError& e) {
+            message = std::string("E") + e.what();
+        }
+    }
+    message = group.broadcastFromRankZero(message);
+    if (message.empty()) throw std::logic_error("rank 0 sent no start state");
+    if (message[0] == 'E') throw InputError(message.substr(1));
+    try {
+        archive.load_from(message.data() + 1, message.size() - 1);
+    } catch (const c10::Error&) {
+        throw InputError(o.checkpoint.string() + ": cannot read checkpoint");
+    }
+    return message[0] == 'C' ? StartFrom::Checkpoint : StartFrom::Fresh;
+}
+
+// Sums every rank's gradients, with the step's batch-mean costs and a time-is-up flag, in one
+// all-reduce and divides by the world size: each rank then holds the gradient of the global
+// batch's mean loss and applies the same Adam step. All ranks stop after the step in which any
+// rank's wall time ran out.
+struct StepTotals {
+    double trainCost = 0, baselineCost = 0;
+    bool timeUp = false;
+};
+StepTotals averageOverRanks(RankGroup& group, const std::vector<torch::Tensor>& parameters, const StepTotals& mine) {
+    std::vector<torch::Tensor> parts;
+    for (const torch::Tensor& p : parameters)
+        parts.push_back(p.grad().defined() ? p.grad().reshape({-1}) : torch::zeros({p.numel()}));
+    parts.push_back(torch::tensor({mine.trainCost, mine.baselineCost, mine.timeUp ? 1.0 : 0.0}, torch::kFloat));
+    torch::Tensor flat = torch::cat(parts);
+    group.sumInPlace(flat);
+    flat.div_(group.size());
+    int64_t offset = 0;
+    for (const torch::Tensor& p : parameters) {
+        if (p.grad().defined()) p.grad().copy_(flat.slice(0, offset, offset + p.numel()).view_as(p));
+        offset += p.numel();
+    }
+    StepTotals all;
+    all.trainCost = flat[offset].item<double>();
+    all.baselineCost = flat[offset + 1].item<double>();
+    all.timeUp = flat[offset + 2].item<double>() > 0;
+    return all;
+}
 }  // namespace
+
+IndexRange validationShare(int total, int rank, int worldSize) {
+    const int base = total / worldSize, extra = total % worldSize;
+    return IndexRange{rank * base + std::min(rank, extra), base + (rank < extra ? 1 : 0)};
+}
 
 void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile) {
     AttentionModel model = loadModel(checkpoint);
@@ -97,19 +212,37 @@ void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem
 TrainSummary trainPolicy(const TrainOptions& o) {
     if (!o.generate) throw std::invalid_argument("training needs an instance generator");
     if (o.batchSize <= 0 || o.learningRate <= 0) throw std::invalid_argument("batch size and learning rate must be positive");
+    const DistributedOptions& d = o.distributed;
+    if (d.worldSize < 1 || d.rank < 0 || d.rank >= d.worldSize)
+        throw std::invalid_argument("the rank must be in 0 .. world size - 1");
+    if (d.worldSize > 1 && o.sampling != SamplingStreams::PerRollout)
+        throw std::invalid_argument("a distributed run needs per-rollout sampling streams");
     setComputeThreads(o.threads);
     torch::manual_seed(o.seed);
     Stopwatch clock;
-    const bool resuming = o.resume && std::filesystem::exists(o.checkpoint);
+    const bool rankZero = d.rank == 0;
+    auto log = [&](const std::string& line) {
+        if (rankZero && o.log) o.log(line);
+    };
+    c10::intrusive_ptr<RankGroup> group;
+    if (d.worldSize > 1) {
+        group = RankGroup::join(d, o.log);
+        requireSameSettings(*group, o);
+    }
     torch::serialize::InputArchive archive;
-    if (resuming) {
+    bool resuming = false;
+    if (group) {
+        resuming = shareStartState(*group, o, archive) == StartFrom::Checkpoint;
+    } else if (o.resume && std::filesystem::exists(o.checkpoint)) {
+        resuming = true;
         try {
             archive.load_from(o.checkpoint.string());
         } catch (const c10::Error&) {
             throw InputError(o.checkpoint.string() + ": cannot read checkpoint");
         }
     }
-    AttentionModel model = resuming                     ? readModule(archive, o.checkpoint.string(), o.config)
+    AttentionModel model = resuming                  ? readModule(archive, o.checkpoint.string(), o.config)
+                           : group                   ? readModule(archive, "rank 0's initial weights", o.config)
                            : !o.initialModel.empty() ? loadModelForFineTuning(o.initialModel, o.config)
                                                      : AttentionModel(o.config);
     AttentionModel baseline{nullptr};
@@ -130,16 +263,26 @@ TrainSummary trainPolicy(const TrainOptions& o) {
             if (archive.try_read("baseline", b)) baseline = readModule(b, o.checkpoint.string(), o.config);
             else copyWeights(model, baseline);
         }
-        if (o.log) o.log("resumed " + o.checkpoint.string() + " at step " + std::to_string(state.step));
+        log("resumed " + o.checkpoint.string() + " at step " + std::to_string(state.step));
     } else {
         if (baseline) copyWeights(model, baseline);
-        if (!o.initialModel.empty() && o.log) o.log("fine-tuning from " + o.initialModel.string());
+        if (!o.initialModel.empty()) log("fine-tuning from " + o.initialModel.string());
     }
     model->train();
     if (baseline) baseline->eval();
+    if (group) {
+        model->synchronizeBatchStatistics(group);
+        // greedyCost leaves a model in training mode, so from the first validation on the
+        // baseline's rollouts normalise with their batch's statistics too (as every single-process
+        // run so far has done): those must span the ranks as well.
+        if (baseline) baseline->synchronizeBatchStatistics(group);
+    }
+
+    // The reference costs of the whole validation set, in the order validationCosts returns.
+    const std::vector<double> reference = group ? group->gatherConcatenated(o.validationReference) : o.validationReference;
 
     std::ofstream csv;
-    if (!o.logCsv.empty()) {
+    if (!o.logCsv.empty() && rankZero) {
         const bool fresh = !std::filesystem::exists(o.logCsv);
         if (o.logCsv.has_parent_path()) std::filesystem::create_directories(o.logCsv.parent_path());
         csv.open(o.logCsv, std::ios::app);
@@ -148,19 +291,37 @@ TrainSummary trainPolicy(const TrainOptions& o) {
     double lastCheckpoint = clock.seconds();
     double windowCost = 0, windowBaseline = 0;
     int windowSteps = 0;
+    // Where the steps' wall time went (distributed runs log it): all collectives, and the gradient
+    // all-reduce among them.
+    double windowStart = clock.seconds(), windowCollectives = group ? group->secondsInCollectives() : 0,
+           windowGradientSync = 0;
     TrainSummary summary;
     const long long startInstances = state.instances;
-    while (state.step < o.maxSteps && clock.seconds() < o.maxSeconds) {
+    const int firstInstance = d.rank * o.batchSize;  // this rank's slice of the global batch
+    bool timeUp = false;
+    while (state.step < o.maxSteps && !timeUp) {
+        // Single process: the clock is checked before a step. Distributed: every rank's clock rides
+        // on the gradient all-reduce, so that all stop after the same step.
+        if (!group && clock.seconds() >= o.maxSeconds) break;
         // Instances and sampling depend only on (seed, step): a resumed run continues identically.
-        torch::manual_seed(o.seed * 1000003ULL + static_cast<std::uint64_t>(state.step));
-        const std::vector<Instance> instances = o.generate(o.seed * 7919ULL + static_cast<std::uint64_t>(state.step), o.batchSize);
+        const std::uint64_t samplingSeed = o.seed * 1000003ULL + static_cast<std::uint64_t>(state.step);
+        if (o.sampling == SamplingStreams::Batch) torch::manual_seed(samplingSeed);
+        const std::vector<Instance> instances =
+            o.generate(o.seed * 7919ULL + static_cast<std::uint64_t>(state.step), firstInstance, o.batchSize);
         const PolicyBatch batch = makeBatch(pointers(instances, 0, instances.size()));
+        // Rollout j of global instance k is global rollout k * rolloutsPerInstance + j.
+        const int rolloutsPerInstance = o.baseline == BaselineKind::Pomo ? batch.nodes() - 1 : 1;
+        std::optional<RolloutRandomStreams> streams;
+        if (o.sampling == SamplingStreams::PerRollout)
+            streams.emplace(samplingSeed, static_cast<int64_t>(firstInstance) * rolloutsPerInstance,
+                            static_cast<int64_t>(batch.size()) * rolloutsPerInstance);
         torch::Tensor loss;
         double trainCost = 0, baselineCost = 0;  // metres, batch means
         RolloutOptions sampling;
         sampling.choice = Choice::Sample;
+        sampling.streams = streams ? &*streams : nullptr;
         if (o.baseline == BaselineKind::Pomo) {
-            const int R = batch.nodes() - 1;
+            const int R = rolloutsPerInstance;
             sampling.forcedFirst = torch::arange(1, R + 1, torch::kLong).repeat({batch.size()});
             const PolicyBatch many = batch.repeatEach(R);
             const Rollout r = rollout(model, repeatEach(model->encode(batch), R), many, sampling);
@@ -182,30 +343,43 @@ TrainSummary trainPolicy(const TrainOptions& o) {
         }
         optimizer.zero_grad();
         loss.backward();
+        if (group) {
+            const double before = group->secondsInCollectives();
+            const StepTotals all =
+                averageOverRanks(*group, model->parameters(), {trainCost, baselineCost, clock.seconds() >= o.maxSeconds});
+            windowGradientSync += group->secondsInCollectives() - before;
+            trainCost = all.trainCost;
+            baselineCost = all.baselineCost;
+            timeUp = all.timeUp;
+        }
         torch::nn::utils::clip_grad_norm_(model->parameters(), 1.0);
         optimizer.step();
         ++state.step;
-        state.instances += o.batchSize;
+        state.instances += static_cast<long long>(o.batchSize) * d.worldSize;
         windowCost += trainCost;
         windowBaseline += baselineCost;
         ++windowSteps;
 
         const bool evalNow = state.step % o.evalEvery == 0 || state.step == o.maxSteps;
         if (evalNow) {
+            const double stepSeconds = (clock.seconds() - windowStart) / windowSteps;
+            const double collectiveSeconds =
+                group ? (group->secondsInCollectives() - windowCollectives) / windowSteps : 0.0;
             std::vector<double> valCosts;
-            const double val = o.validation.empty() ? NAN : greedyCost(model, o.validation, &valCosts);
+            const double val = validationCosts(model, o.validation, group.get(), valCosts);
             double gap = NAN;
-            if (!o.validationReference.empty() && o.validationReference.size() == valCosts.size()) {
+            if (!reference.empty() && reference.size() == valCosts.size()) {
                 gap = 0;
-                for (size_t i = 0; i < valCosts.size(); ++i) gap += valCosts[i] / o.validationReference[i] - 1.0;
+                for (size_t i = 0; i < valCosts.size(); ++i) gap += valCosts[i] / reference[i] - 1.0;
                 gap /= valCosts.size();
             }
-            if (baseline && !o.validation.empty()) {
+            if (baseline && !valCosts.empty()) {
                 std::vector<double> baseCosts;
-                greedyCost(baseline, o.validation, &baseCosts);
+                validationCosts(baseline, o.validation, group.get(), baseCosts);
+                // The same gathered costs on every rank: every rank takes the same decision.
                 if (pairedImprovementPValue(valCosts, baseCosts) < 0.05) {
                     copyWeights(model, baseline);
-                    if (o.log) o.log("baseline replaced at step " + std::to_string(state.step));
+                    log("baseline replaced at step " + std::to_string(state.step));
                 }
             }
             const double elapsed = clock.seconds();
@@ -215,7 +389,11 @@ TrainSummary trainPolicy(const TrainOptions& o) {
                  << "  " << std::setprecision(1) << rate << " inst/s  train " << std::setprecision(4)
                  << windowCost / windowSteps << "  baseline " << windowBaseline / windowSteps << "  val greedy " << val;
             if (!std::isnan(gap)) line << "  gap " << std::setprecision(2) << 100 * gap << " %";
-            if (o.log) o.log(line.str());
+            if (group)
+                line << std::setprecision(1) << "  per step " << 1000 * stepSeconds << " ms, in collectives "
+                     << 1000 * collectiveSeconds << " ms (gradient all-reduce " << 1000 * windowGradientSync / windowSteps
+                     << " ms)";
+            log(line.str());
             if (csv) {
                 csv << state.step << "," << state.instances << "," << elapsed << "," << rate << ","
                     << windowCost / windowSteps << "," << windowBaseline / windowSteps << "," << val << "," << gap << "\n";
@@ -224,15 +402,24 @@ TrainSummary trainPolicy(const TrainOptions& o) {
             summary.validationCost = val;
             windowCost = windowBaseline = 0;
             windowSteps = 0;
+            windowGradientSync = 0;
         }
-        if (!o.checkpoint.empty() && clock.seconds() - lastCheckpoint > 60.0 * o.checkpointMinutes) {
+        if (rankZero && !o.checkpoint.empty() && clock.seconds() - lastCheckpoint > 60.0 * o.checkpointMinutes) {
             saveCheckpoint(o.checkpoint, model, baseline ? &baseline : nullptr, optimizer, state);
             lastCheckpoint = clock.seconds();
         }
+        if (evalNow) {
+            windowStart = clock.seconds();
+            if (group) windowCollectives = group->secondsInCollectives();
+        }
     }
-    if (!o.checkpoint.empty()) saveCheckpoint(o.checkpoint, model, baseline ? &baseline : nullptr, optimizer, state);
+    if (rankZero && !o.checkpoint.empty())
+        saveCheckpoint(o.checkpoint, model, baseline ? &baseline : nullptr, optimizer, state);
     summary.steps = state.step;
     summary.instances = state.instances;
+    summary.weightsFingerprint = 1469598103934665603ULL;
+    mixFingerprint(summary.weightsFingerprint, model);
+    if (baseline) mixFingerprint(summary.weightsFingerprint, baseline);
     return summary;
 }
 

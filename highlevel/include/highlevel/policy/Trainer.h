@@ -17,6 +17,17 @@ enum class BaselineKind {
     Rollout,  // Kool et al.: greedy rollout of a frozen copy, replaced after a paired t-test
 };
 
+// Where the random draws of the sampled rollouts come from.
+enum class SamplingStreams {
+    // Torch's generator, seeded by (seed, step): the draws depend on the batch's layout. The
+    // shipped models were trained with it; single-process runs keep it by default.
+    Batch,
+    // One generator per rollout, seeded by (seed, step, global rollout index): a rollout draws the
+    // same numbers whichever rank and batch position it gets, so N ranks of batch B follow one
+    // process of batch N*B (docs/distributed-training.md). Required when worldSize > 1.
+    PerRollout,
+};
+
 // Data-parallel training over several processes, one rank each, on libtorch's c10d Gloo process
 // group (docs/distributed-training.md). World size 1 is the single-process trainer.
 struct DistributedOptions {
@@ -41,12 +52,17 @@ public:
 
 struct TrainOptions {
     PolicyConfig config;
-    // Training distribution: `count` instances for batch seed `seed` (same number of tasks).
-    std::function<std::vector<Instance>(std::uint64_t seed, int count)> generate;
-    std::vector<Instance> validation;             // greedy cost logged every evalEvery steps
-    std::vector<double> validationReference;      // optional: reference costs for a gap column
+    // Training distribution: instances first .. first + count - 1 of the stream of batch seed `seed`
+    // (same number of tasks). A range is the same instances whatever else is asked for: a rank
+    // draws its own slice of the global batch.
+    std::function<std::vector<Instance>(std::uint64_t seed, int first, int count)> generate;
+    // Greedy cost logged every evalEvery steps. With worldSize > 1 each rank holds its share
+    // (validationShare); the trainer gathers the costs, so the log and the rollout baseline's
+    // test see the whole set.
+    std::vector<Instance> validation;
+    std::vector<double> validationReference;      // optional: reference costs for a gap column (same share)
     BaselineKind baseline = BaselineKind::Pomo;
-    int batchSize = 64;              // instances per step (POMO: x tasks rollouts)
+    int batchSize = 64;              // instances per step and rank (POMO: x tasks rollouts)
     double learningRate = 1e-4;
     long long maxSteps = 1000;       // total, counting steps of a resumed run
     double maxSeconds = 1e18;        // wall time of this run
@@ -58,16 +74,29 @@ struct TrainOptions {
     int evalEvery = 50;
     std::uint64_t seed = 1;
     int threads = 1;
-    std::function<void(const std::string&)> log;
+    SamplingStreams sampling = SamplingStreams::Batch;
+    DistributedOptions distributed;
+    std::function<void(const std::string&)> log;  // rank 0 logs the run; other ranks only their connection
 };
 
 struct TrainSummary {
     long long steps = 0;
     long long instances = 0;
     double validationCost = 0;  // mean greedy cost on the validation set, metres
+    // FNV-1a of the final parameters and buffers (the model's, then the rollout baseline's): the
+    // same on every rank of a distributed run.
+    std::uint64_t weightsFingerprint = 0;
 };
 
+// Rank 0 writes the checkpoint and the log. Throws DistributedTrainingError when a peer fails.
 TrainSummary trainPolicy(const TrainOptions& options);
+
+// The slice of `total` validation instances that `rank` evaluates: consecutive, in rank order,
+// sizes differing by at most one.
+struct IndexRange {
+    int first = 0, count = 0;
+};
+IndexRange validationShare(int total, int rank, int worldSize);
 
 // Exports the model inside a checkpoint as a plain policy file.
 void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile);
