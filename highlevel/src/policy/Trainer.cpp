@@ -217,6 +217,8 @@ TrainSummary trainPolicy(const TrainOptions& o) {
         throw std::invalid_argument("the rank must be in 0 .. world size - 1");
     if (d.worldSize > 1 && o.sampling != SamplingStreams::PerRollout)
         throw std::invalid_argument("a distributed run needs per-rollout sampling streams");
+    if (d.worldSize > 1 && (d.masterPort < 0 || d.masterPort > 65535 || !(d.timeoutSeconds > 0) || !(d.connectTimeoutSeconds > 0)))
+        throw std::invalid_argument("the master port must be 0..65535 and the timeouts positive");
     setComputeThreads(o.threads);
     torch::manual_seed(o.seed);
     Stopwatch clock;
