@@ -39,7 +39,7 @@ gtest_discover_tests(gantryplan_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 
 # The policy tests include torch (slow to compile): their own executable.
 find_package(Torch REQUIRED)
-add_executable(gantryplan_policy_tests test_policy.cpp)
+add_executable(gantryplan_policy_tests test_policy.cpp test_distributed_training.cpp)
 target_include_directories(gantryplan_policy_tests PRIVATE ${CMAKE_SOURCE_DIR}/highlevel/src/policy)
 target_link_libraries(gantryplan_policy_tests PRIVATE gantryplan_test_helpers gantryplan_policy ${TORCH_LIBRARIES} GTest::gtest_main)
 target_compile_options(gantryplan_policy_tests PRIVATE -Wno-unused-parameter)

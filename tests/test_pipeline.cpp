@@ -253,7 +253,7 @@ TEST(TrainingDistributions, GeneralBatchesHaveOneSizeAndMixKindsAndClutter) {
     std::set<std::string> kinds;
     int cluttered = 0, total = 0;
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-        const auto batch = stream(seed, 6);
+        const auto batch = stream(seed, 0, 6);
         ASSERT_FALSE(batch.empty());
         for (const Instance& i : batch) {
             EXPECT_EQ(i.numTasks(), batch.front().numTasks());
@@ -267,10 +267,29 @@ TEST(TrainingDistributions, GeneralBatchesHaveOneSizeAndMixKindsAndClutter) {
             kinds.insert(i.name().substr(0, i.name().find('-')));
         }
         sizes.insert(batch.front().numTasks());
-        EXPECT_EQ(stream(seed, 6).front().matrixRows(), batch.front().matrixRows());  // deterministic by seed
+        EXPECT_EQ(stream(seed, 0, 6).front().matrixRows(), batch.front().matrixRows());  // deterministic by seed
+        // A slice (a training rank's share) is the same instances as in the whole batch.
+        const auto slice = stream(seed, 2, 3);
+        ASSERT_EQ(slice.size(), std::min<size_t>(3, batch.size() > 2 ? batch.size() - 2 : 0));
+        for (size_t k = 0; k < slice.size(); ++k) EXPECT_EQ(slice[k].name(), batch[k + 2].name());
     }
     EXPECT_GE(sizes.size(), 3u);
     EXPECT_GE(kinds.size(), 2u);
     EXPECT_GT(cluttered, 0);
     EXPECT_LT(cluttered, total);
+}
+
+TEST(TrainingDistributions, EverySliceIsTheSameInstancesAsTheWholeBatch) {
+    for (const std::string name : {"paper", "broad", "cluttered"}) {
+        const auto stream = trainingDistribution(name, FloorFrameRules{}, {WorkcellFamily::Columns, WorkcellFamily::Mixed});
+        const auto whole = stream(11, 0, 5);
+        const auto tail = stream(11, 3, 2);
+        ASSERT_EQ(whole.size(), 5u) << name;
+        ASSERT_EQ(tail.size(), 2u) << name;
+        for (int k = 0; k < 2; ++k) {
+            EXPECT_EQ(tail[k].capacity(), whole[3 + k].capacity()) << name;
+            EXPECT_EQ(tail[k].demands(), whole[3 + k].demands()) << name;
+            EXPECT_EQ(tail[k].matrixRows(), whole[3 + k].matrixRows()) << name;
+        }
+    }
 }

@@ -95,29 +95,42 @@ InstanceStream trainingDistribution(const std::string& name, const FloorFrameRul
     if (name == "general") {
         general.validate();
         auto sizes = std::make_shared<SizedRulesCache>();
-        return [general, families, sizes](std::uint64_t seed, int count) { return generalBatch(seed, count, general, families, *sizes); };
+        // A batch's size is fixed by its first frame and later frames join only with that size,
+        // so a slice is cut from the batch drawn up to its end.
+        return [general, families, sizes](std::uint64_t seed, int first, int count) {
+            std::vector<Instance> all = generalBatch(seed, first + count, general, families, *sizes);
+            if (static_cast<int>(all.size()) <= first) return std::vector<Instance>{};
+            return std::vector<Instance>(std::make_move_iterator(all.begin() + first), std::make_move_iterator(all.end()));
+        };
     }
     if (name == "paper") {
-        return [paper](std::uint64_t seed, int count) { return FloorFrameGenerator(paper).batch(seed, count); };
+        return [paper](std::uint64_t seed, int first, int count) {
+            const FloorFrameGenerator generator(paper);
+            std::vector<Instance> out;
+            for (int i = first; i < first + count; ++i) out.push_back(generator.instance(seed, i));
+            return out;
+        };
     }
     if (name == "broad") {
-        return [paper](std::uint64_t seed, int count) {
+        return [paper](std::uint64_t seed, int first, int count) {
             std::vector<Instance> out;
             Rng rng(seed, 0xB);
-            for (int i = 0; i < count; ++i) {
+            // The rules of instance i come from the i-th draws of one stream: the ones before
+            // `first` are drawn (cheap) and dropped.
+            for (int i = 0; i < first + count; ++i) {
                 FloorFrameRules r = paper;
                 r.capacityNails = rng.uniformInt(50, 150);
                 r.demandMin = 2;
                 r.demandMax = 20;
                 r.demandDraw = rng.bernoulli(0.5) ? DemandDraw::PerInstance : DemandDraw::PerTask;
-                out.push_back(FloorFrameGenerator(r).instance(seed, i));
+                if (i >= first) out.push_back(FloorFrameGenerator(r).instance(seed, i));
             }
             return out;
         };
     }
     if (name == "cluttered") {
         if (families.empty()) throw InputError("the cluttered distribution needs at least one workcell family");
-        return [paper, families](std::uint64_t seed, int count) {
+        return [paper, families](std::uint64_t seed, int first, int count) {
             WorkcellRules rules;
             rules.frame = paper;
             const WorkcellGenerator generator(rules);
@@ -126,14 +139,20 @@ InstanceStream trainingDistribution(const std::string& name, const FloorFrameRul
             Rng rng(seed, 0xC);
             CostMapOptions options;
             options.threads = 1;
-            for (int i = 0; static_cast<int>(out.size()) < count; ++i) {
+            for (int i = 0; i < first + count; ++i) {
                 const WorkcellFamily f = families[static_cast<size_t>(rng.uniformInt(0, static_cast<int>(families.size()) - 1))];
-                const Workcell w = generator.generate(f, seed, i);
-                try {
-                    out.push_back(oracle.build(w, options).instance(w));
-                } catch (const InputError&) {
-                    // A rare draw whose voxel-snapped obstacles close a gap the generator's grid
-                    // check saw open: skip it (the training stream stays deterministic).
+                if (i < first) continue;
+                // A rare draw whose voxel-snapped obstacles close a gap the generator's grid check
+                // saw open is redrawn in its own slot from another seed: instance i never depends
+                // on earlier slots (a rank draws only its slice).
+                for (std::uint64_t attempt = 0;; ++attempt) {
+                    const Workcell w = generator.generate(f, attempt == 0 ? seed : seed ^ (0x9E3779B97F4A7C15ULL * attempt), i);
+                    try {
+                        out.push_back(oracle.build(w, options).instance(w));
+                        break;
+                    } catch (const InputError&) {
+                        if (attempt == 100) throw;  // a family that never generates: not a rare draw
+                    }
                 }
             }
             return out;

@@ -11,7 +11,7 @@ namespace gantryplan {
 enum class ErrorCategory {
     Input,       // a bad file, field, option or value: the user can fix the input
     Infeasible,  // valid input that admits no answer (no collision-free path, no solution in the limits)
-    Io,          // the file system refused: cannot create, write, rename or read a path
+    Io,          // the file system or network refused: cannot create, write, rename or read a path; a lost peer
     Internal,    // a bug: a broken invariant, a solver's invalid solution
 };
 std::string toString(ErrorCategory category);

@@ -115,16 +115,15 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
                          part, A * R, partBest);
             }
             if (decode_.samples > 0) {
-                // One random stream per instance (seeded by the options and the decode seed), so an
-                // instance samples the same tours alone or in any batch.
-                std::vector<at::Generator> generators;
-                for (size_t i = 0; i < part.size(); ++i)
-                    generators.push_back(at::detail::createCPUGenerator(options.seed ^ decode_.seed));
+                // One random stream per rollout of an instance (seeded by the options and the decode
+                // seed), so an instance samples the same tours alone or in any batch.
+                const int S = decode_.samples;
+                policy::RolloutRandomStreams streams =
+                    policy::RolloutRandomStreams::perBlock(options.seed ^ decode_.seed, static_cast<int64_t>(part.size()), int64_t{A} * S);
                 policy::RolloutOptions o = greedy;
                 o.choice = policy::Choice::Sample;
                 o.topP = decode_.topP;
-                o.rowGenerators = &generators;
-                const int S = decode_.samples;
+                o.streams = &streams;
                 keepBest(policy::rollout(model_->net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part,
                          A * S, partBest);
             }

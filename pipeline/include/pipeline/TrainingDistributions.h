@@ -1,6 +1,7 @@
 #pragma once
 // The instance distributions the policy is trained on (docs/policy.md), as the trainer's
-// generator: (batch seed, count) -> instances, deterministic by seed.
+// generator: (batch seed, first, count) -> instances first .. first + count - 1 of that batch,
+// deterministic by seed and the same whatever range is asked for (a training rank draws its slice).
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -12,7 +13,7 @@
 
 namespace gantryplan {
 
-using InstanceStream = std::function<std::vector<Instance>(std::uint64_t seed, int count)>;
+using InstanceStream = std::function<std::vector<Instance>(std::uint64_t seed, int first, int count)>;
 
 // The "general" distribution's knobs: frames of every kind and size, open and cluttered.
 struct GeneralDistribution {
