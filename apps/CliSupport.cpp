@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <iostream>
 #include <new>
@@ -25,15 +27,15 @@ int exitCodeFor(ErrorCategory category) {
 }
 
 void GeneratorOptions::addTo(CLI::App& command) {
-    command.add_option("--seed", seed, "batch seed (instance k uses the stream (seed, k))")->capture_default_str();
-    command.add_option("--capacity", capacity, "magazine capacity Q, nails")->capture_default_str();
+    command.add_option("--seed", seed, "batch seed (instance k uses the stream (seed, k))")->capture_default_str()->check(seedValue());
+    command.add_option("--capacity", capacity, "magazine capacity Q, nails")->capture_default_str()->check(integerIn(1, InstanceBounds::maxCapacityNails));
     command.add_option("--demand-draw", demandDraw, "per-instance | per-task (docs/generator.md)")->capture_default_str();
     command.add_option("--frame-placement", framePlacement, "centered | random")->capture_default_str();
     command.add_option("--storage-placement", storagePlacement,
                        "perimeter-outside-span | perimeter-any | side-edges")
         ->capture_default_str();
-    command.add_option("--demand-min", demandMin, "smallest standard task demand, nails")->capture_default_str();
-    command.add_option("--demand-max", demandMax, "largest standard task demand, nails")->capture_default_str();
+    command.add_option("--demand-min", demandMin, "smallest standard task demand, nails")->capture_default_str()->check(integerIn(0, 1000000));
+    command.add_option("--demand-max", demandMax, "largest standard task demand, nails")->capture_default_str()->check(integerIn(0, 1000000));
 }
 
 FloorFrameRules GeneratorOptions::rules() const {
@@ -56,38 +58,39 @@ void FrameOptions::addTo(CLI::App& command) {
     command.add_option("--tasks", tasks,
                        "target task count: picks --joists/--blocking-rows (floor), --wall-length/--openings/--noggin-rows "
                        "(wall), --frames unless given and each frame's size (multi); 0 = off")
-        ->capture_default_str();
-    command.add_option("--joists", joists, "cross joists, 2..40")->capture_default_str()->group(floorGroup);
+        ->capture_default_str()
+        ->check(integerIn(0, 1000));
+    command.add_option("--joists", joists, "cross joists, 2..40")->capture_default_str()->check(integerIn(2, 40))->group(floorGroup);
     command.add_option("--joist-spacing", joistSpacing, "centre-to-centre spacing, m: MIN MAX or one value")
-        ->expected(1, 2)->capture_default_str()->group(floorGroup);
+        ->expected(1, 2)->capture_default_str()->check(numberIn(0.01, 10))->group(floorGroup);
     command.add_option("--joist-length", joistLength, "joist length (the span between the header joists), m: MIN MAX or one value")
-        ->expected(1, 2)->capture_default_str()->group(floorGroup);
+        ->expected(1, 2)->capture_default_str()->check(numberIn(0.1, 100))->group(floorGroup);
     command.add_option("--strong-joists", strongJoists, "joists with strengthened ends: ends-middle | ends | none")
         ->capture_default_str()->group(floorGroup);
     command.add_flag("--doubled-strong", doubledStrongJoists, "every strong joist is two plies nailed together")->group(floorGroup);
     command.add_option("--blocking-rows", blockingRows, "rows of blocking between the joists along the span, 0..6")
-        ->capture_default_str()->group(floorGroup);
+        ->capture_default_str()->check(integerIn(0, 6))->group(floorGroup);
     command.add_option("--wall-length", wallLength, "panel length along the plates, m: MIN MAX or one value (at most 20)")
-        ->expected(1, 2)->capture_default_str()->group(wallGroup);
+        ->expected(1, 2)->capture_default_str()->check(numberIn(0.1, 20))->group(wallGroup);
     command.add_option("--wall-height", wallHeight, "panel height, plates included, m: MIN MAX or one value")
-        ->expected(1, 2)->capture_default_str()->group(wallGroup);
+        ->expected(1, 2)->capture_default_str()->check(numberIn(1, 4))->group(wallGroup);
     command.add_option("--stud-spacing", studSpacing, "stud spacing on centre, m (0.4 or 0.6 in practice)")
-        ->capture_default_str()->group(wallGroup);
-    command.add_option("--openings", openings, "door and window openings per panel, 0..12")->capture_default_str()->group(wallGroup);
-    command.add_option("--door-share", doorShare, "probability that an opening is a door")->capture_default_str()->group(wallGroup);
+        ->capture_default_str()->check(numberIn(0.2, 1.2))->group(wallGroup);
+    command.add_option("--openings", openings, "door and window openings per panel, 0..12")->capture_default_str()->check(integerIn(0, 12))->group(wallGroup);
+    command.add_option("--door-share", doorShare, "probability that an opening is a door")->capture_default_str()->check(numberIn(0, 1))->group(wallGroup);
     command.add_flag("--double-top-plate", doubledTopPlate, "a cap plate on the top plate")->group(wallGroup);
-    command.add_option("--noggin-rows", nogginRows, "rows of noggins between the studs, 0..4")->capture_default_str()->group(wallGroup);
+    command.add_option("--noggin-rows", nogginRows, "rows of noggins between the studs, 0..4")->capture_default_str()->check(integerIn(0, 4))->group(wallGroup);
     command.add_option("--frames", frames, "frames per table, 2..4: MIN MAX or one value")
-        ->expected(1, 2)->capture_default_str()->group(multiGroup);
+        ->expected(1, 2)->capture_default_str()->check(integerIn(2, 4))->group(multiGroup);
     command.add_option("--multi-kinds", multiKinds, "mixed (each frame floor or wall) | floor | wall")
         ->capture_default_str()->group(multiGroup);
     command.add_option("--frame-gap", frameGap, "gap between neighbouring frames, m: MIN MAX or one value")
-        ->expected(1, 2)->capture_default_str()->group(multiGroup);
+        ->expected(1, 2)->capture_default_str()->check(numberIn(0.01, 20))->group(multiGroup);
     command.add_option("--workspace", workspace,
                        "auto (the paper's 4-8 x 2-6 m while the frame fits it, else margin) | ranges | margin")
         ->capture_default_str();
     command.add_option("--workspace-margin", workspaceMargin, "free floor around the frames per side, m (margin sizing): MIN MAX or one value")
-        ->expected(1, 2)->capture_default_str();
+        ->expected(1, 2)->capture_default_str()->check(numberIn(0, 50));
 }
 
 namespace {
@@ -141,6 +144,47 @@ SizedFrameRules FrameOptions::rules(const GeneratorOptions& generator) const {
     r.validate();
     return SizedFrameRules{r, 0.0, ""};
 }
+
+namespace {
+std::string shortNumber(double value) {
+    std::ostringstream os;
+    os << value;
+    return os.str();
+}
+}  // namespace
+
+CLI::Validator numberIn(double lo, double hi) {
+    const std::string range = "[" + shortNumber(lo) + ", " + shortNumber(hi) + "]";
+    return CLI::Validator(
+        [lo, hi, range](std::string& input) -> std::string {
+            errno = 0;
+            char* end = nullptr;
+            const double value = std::strtod(input.c_str(), &end);
+            if (input.empty() || end != input.c_str() + input.size() || errno == ERANGE || !std::isfinite(value))
+                return "'" + input + "' is not a finite number";
+            if (value < lo || value > hi) return input + " is outside " + range;
+            return {};
+        },
+        "number in " + range);
+}
+
+CLI::Validator integerIn(long long lo, long long hi) {
+    const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
+    return CLI::Validator(
+        [lo, hi, range](std::string& input) -> std::string {
+            errno = 0;
+            char* end = nullptr;
+            const long long value = std::strtoll(input.c_str(), &end, 10);
+            if (input.empty() || end != input.c_str() + input.size()) return "'" + input + "' is not an integer";
+            if (errno == ERANGE || value < lo || value > hi) return input + " is outside " + range;
+            return {};
+        },
+        "integer in " + range);
+}
+
+CLI::Validator secondsLimit() { return numberIn(1e-6, 1e6); }
+CLI::Validator seedValue() { return integerIn(0, std::numeric_limits<long long>::max()); }
+CLI::Validator threadCount() { return integerIn(1, 256); }
 
 void printProgress(const std::string& what, int done, int total) {
     const int width = 30, filled = total ? done * width / total : width;

@@ -63,6 +63,18 @@ struct FrameOptions {
     SizedFrameRules rules(const GeneratorOptions& generator) const;
 };
 
+// Checks of numeric option values, attached with ->check(...): CLI11 then refuses a bad value in
+// the parse, on one line that names the option ("--time-limit: ..."). The libraries check the
+// same values again (the second line of defence, for callers other than the CLI).
+// A finite number in [lo, hi] (CLI11's own ranges let "nan" through).
+CLI::Validator numberIn(double lo, double hi);
+// A decimal integer in [lo, hi] (also for unsigned options, which CLI11 would wrap: "-1").
+CLI::Validator integerIn(long long lo, long long hi);
+// The ranges several commands share.
+CLI::Validator secondsLimit();   // a time limit: (0, 1e6] s
+CLI::Validator seedValue();      // 0 .. 2^63 - 1
+CLI::Validator threadCount();    // 1 .. 256
+
 // One progress line on stderr, rewritten in place: "what [#####.....] done/total".
 void printProgress(const std::string& what, int done, int total);
 std::function<void(int, int)> progressPrinter(const std::string& what);

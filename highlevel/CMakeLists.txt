@@ -37,6 +37,7 @@ add_library(gantryplan_policy
   src/policy/ModelFile.cpp
   src/policy/PolicyBatch.cpp
   src/policy/PolicyConfig.cpp
+  src/policy/TrainingLog.cpp
   src/policy/PolicySolver.cpp
   src/policy/Rollout.cpp
   src/policy/SdvrpState.cpp

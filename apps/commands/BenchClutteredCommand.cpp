@@ -28,11 +28,11 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
     auto a = std::make_shared<Args>();
     CLI::App* cmd = bench.add_subcommand("cluttered", "solvers and policies on oracle path costs of cluttered workcells vs the proven optimum");
     a->generator.addTo(*cmd);
-    cmd->add_option("--count", a->count, "workcells (families in turn)")->capture_default_str();
+    cmd->add_option("--count", a->count, "workcells (families in turn)")->capture_default_str()->check(integerIn(1, 100000));
     cmd->add_option("--families", a->families, "comma-separated workcell families")->capture_default_str();
     cmd->add_option("--solvers", a->solvers, "comma-separated solvers; policy solvers run once per model")->capture_default_str();
     cmd->add_option("--models", a->models, "comma-separated policy files (default: models/paper-q100.pt and models/path-aware.pt)");
-    cmd->add_option("--time-limit", a->timeLimit, "seconds per instance and solver")->capture_default_str();
+    cmd->add_option("--time-limit", a->timeLimit, "seconds per instance and solver")->capture_default_str()->check(secondsLimit());
     cmd->add_option("--out", a->out, "folder for cluttered.md and cluttered.csv")->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {

@@ -31,10 +31,10 @@ struct BenchArgs {
 
 void addCommonOptions(CLI::App& cmd, BenchArgs& a) {
     a.generator.addTo(cmd);
-    cmd.add_option("--count", a.count, "instances per batch")->capture_default_str();
+    cmd.add_option("--count", a.count, "instances per batch")->capture_default_str()->check(integerIn(1, 100000));
     cmd.add_option("--solvers", a.solvers, "comma-separated solver names; 'exact' gives the gap reference")->capture_default_str();
     cmd.add_option("--out", a.out, "folder for the Markdown and CSV tables")->capture_default_str();
-    cmd.add_option("--time-limit", a.timeLimit, "seconds per instance and solver")->capture_default_str();
+    cmd.add_option("--time-limit", a.timeLimit, "seconds per instance and solver")->capture_default_str()->check(secondsLimit());
 }
 }  // namespace
 
@@ -123,8 +123,10 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     files->add_option("--reference", fa->reference, "CSV: first column instance name, one column of reference costs")->required();
     files->add_option("--column", fa->column, "reference column name (default: the last column)");
     files->add_option("--solver", fa->solver, "solver name")->capture_default_str();
-    files->add_option("--time-limit", fa->timeLimit, "seconds per instance")->capture_default_str();
-    files->add_option("--iterations", fa->iterations, "iteration budget (large: the time limit decides)")->capture_default_str();
+    files->add_option("--time-limit", fa->timeLimit, "seconds per instance")->capture_default_str()->check(secondsLimit());
+    files->add_option("--iterations", fa->iterations, "iteration budget (large: the time limit decides)")
+        ->capture_default_str()
+        ->check(integerIn(1, 1000000000000LL));
     files->add_option("--out", fa->out, "folder for files.md and files.csv")->capture_default_str();
     files->callback([fa, &exitCode] {
         exitCode = runGuarded([&] {

@@ -24,9 +24,11 @@ void addBenchCostsCommand(CLI::App& bench, int& exitCode) {
     auto a = std::make_shared<Args>();
     CLI::App* cmd = bench.add_subcommand("costs", "RRT* path-cost matrices vs the exact oracle: accuracy, build time, blocked share");
     cmd->add_option("workcells", a->workcells, "workcell files (default: the shipped cluttered scenarios)");
-    cmd->add_option("--threads", a->threads, "planner threads")->capture_default_str();
-    cmd->add_option("--tasks", a->tasks, "replace the tasks by this many random reachable ones (scaling runs)");
-    cmd->add_option("--naive-seconds", a->naiveSeconds, "also time naive per-pair RRT* with this fixed budget (no straight test, no shortening)");
+    cmd->add_option("--threads", a->threads, "planner threads")->capture_default_str()->check(threadCount());
+    cmd->add_option("--tasks", a->tasks, "replace the tasks by this many random reachable ones (scaling runs)")
+        ->check(integerIn(0, InstanceBounds::maxTasks));
+    cmd->add_option("--naive-seconds", a->naiveSeconds, "also time naive per-pair RRT* with this fixed budget (no straight test, no shortening)")
+        ->check(numberIn(0, 3600));
     cmd->add_option("--out", a->out, "folder for costs.md and costs.csv")->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {

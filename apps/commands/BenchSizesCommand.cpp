@@ -29,11 +29,11 @@ void addBenchSizesCommand(CLI::App& bench, int& exitCode) {
     cmd->add_option("--families", a->families, "workcell families of the cluttered cells")->capture_default_str();
     cmd->add_option("--solvers", a->solvers, "solvers, NAME@SECONDS for a time budget per instance")->capture_default_str();
     cmd->add_option("--model", a->model, "policy file for the policy solvers (default: the shipped default policy)");
-    cmd->add_option("--count", a->count, "instances per cell")->capture_default_str()->check(CLI::Range(1, 100000));
-    cmd->add_option("--seed", a->seed, "instance seed")->capture_default_str();
-    cmd->add_option("--reference-seconds", a->referenceSeconds, "seconds of each reference ls run")->capture_default_str()->check(CLI::PositiveNumber);
-    cmd->add_option("--reference-runs", a->referenceRuns, "reference ls runs (best kept)")->capture_default_str()->check(CLI::Range(1, 100));
-    cmd->add_option("--exact-seconds", a->exactSeconds, "time the exact solver gets to prove a reference")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--count", a->count, "instances per cell")->capture_default_str()->check(integerIn(1, 100000));
+    cmd->add_option("--seed", a->seed, "instance seed")->capture_default_str()->check(seedValue());
+    cmd->add_option("--reference-seconds", a->referenceSeconds, "seconds of each reference ls run")->capture_default_str()->check(secondsLimit());
+    cmd->add_option("--reference-runs", a->referenceRuns, "reference ls runs (best kept)")->capture_default_str()->check(integerIn(1, 100));
+    cmd->add_option("--exact-seconds", a->exactSeconds, "time the exact solver gets to prove a reference")->capture_default_str()->check(secondsLimit());
     cmd->add_option("--out", a->out, "folder for sizes.md and sizes.csv")->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {

@@ -24,7 +24,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
         "compare", "sequence each workcell with Euclidean and with path costs; evaluate both on the path costs");
     a->generator.addTo(*cmd);
     cmd->add_option("--suite", a->suite, "workcell family: " + workcellFamilyNames(" | "))->capture_default_str();
-    cmd->add_option("--count", a->count, "workcells of the suite")->capture_default_str();
+    cmd->add_option("--count", a->count, "workcells of the suite")->capture_default_str()->check(integerIn(1, 100000));
     cmd->add_option("--scenario", a->scenarios, "compare these workcell files instead of a generated suite (repeatable)");
     cmd->add_option("--costs", a->costs, "path-cost builder: oracle | rrtstar")->capture_default_str();
     cmd->add_option("--solvers", a->solvers, "comma-separated solvers")->capture_default_str();

@@ -20,7 +20,7 @@ void addGenerateCommand(CLI::App& app, int& exitCode) {
         "generate", "write frame instances as JSON files: the paper's §4.1 floor frame by default, floor cassettes, wall panels, several frames on a table");
     args->generator.addTo(*cmd);
     args->frame.addTo(*cmd);
-    cmd->add_option("--count", args->count, "number of instances")->capture_default_str();
+    cmd->add_option("--count", args->count, "number of instances")->capture_default_str()->check(integerIn(1, 100000));
     cmd->add_option("--out", args->out, "output folder (created if missing)")->required();
     cmd->callback([args, &exitCode] {
         exitCode = runGuarded([&] {

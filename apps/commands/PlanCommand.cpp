@@ -36,23 +36,32 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         ->capture_default_str();
     cmd->add_option("--model", a->model, "policy file for the policy solvers (default: the shipped path-aware.pt)");
     cmd->add_option("--polish", s.polishSeconds, "then improve the sequence with the local search for this many seconds")
-        ->capture_default_str();
-    cmd->add_option("--time-limit", s.timeLimitSeconds, "solver time limit, seconds")->capture_default_str();
-    cmd->add_option("--seed", s.seed, "planner and solver seed")->capture_default_str();
-    cmd->add_option("--threads", s.threads, "path-planning threads")->capture_default_str();
-    cmd->add_option("--max-velocity", a->maxVelocity, "per-axis velocity limits x y z, m/s")->expected(3)->capture_default_str();
+        ->capture_default_str()
+        ->check(numberIn(0, PlanSettings::kMaxSeconds));
+    cmd->add_option("--time-limit", s.timeLimitSeconds, "solver time limit, seconds")->capture_default_str()->check(secondsLimit());
+    cmd->add_option("--seed", s.seed, "planner and solver seed")->capture_default_str()->check(seedValue());
+    cmd->add_option("--threads", s.threads, "path-planning threads")->capture_default_str()->check(threadCount());
+    cmd->add_option("--max-velocity", a->maxVelocity, "per-axis velocity limits x y z, m/s")
+        ->expected(3)
+        ->capture_default_str()
+        ->check(numberIn(1e-3, 100));
     cmd->add_option("--max-acceleration", a->maxAcceleration, "per-axis acceleration limits x y z, m/s^2")
         ->expected(3)
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(numberIn(1e-3, 1000));
     cmd->add_option("--approach-speed", s.stitch.approachSpeed, "feed speed of the last part of the descent to the work, m/s")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(numberIn(1e-3, 100));
     cmd->add_option("--approach-standoff", s.stitch.approachStandoff, "height above the work where the feed starts, m")
-        ->capture_default_str();
-    cmd->add_option("--nail-seconds", s.stitch.nailSeconds, "dwell per nail shot, s")->capture_default_str();
-    cmd->add_option("--refill-seconds", s.stitch.refillSeconds, "refill dwell at the storage, s")->capture_default_str();
+        ->capture_default_str()
+        ->check(numberIn(0, 10));
+    cmd->add_option("--nail-seconds", s.stitch.nailSeconds, "dwell per nail shot, s")->capture_default_str()->check(numberIn(0, 3600));
+    cmd->add_option("--refill-seconds", s.stitch.refillSeconds, "refill dwell at the storage, s")->capture_default_str()->check(numberIn(0, 86400));
     cmd->add_option("--sample-seconds", a->files.sampleSeconds, "sample interval of trajectory.csv / trajectory.json, s")
-        ->capture_default_str();
-    cmd->add_option("--validation-step", s.validationStep, "re-validation spacing, m (default: a quarter voxel)");
+        ->capture_default_str()
+        ->check(numberIn(1e-3, 3600));
+    cmd->add_option("--validation-step", s.validationStep, "re-validation spacing, m (default: a quarter voxel)")
+        ->check(numberIn(PlanSettings::kMinValidationStep, 1.0));
     cmd->add_option("--out", a->out, "output folder")->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {

@@ -30,9 +30,10 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--instance", args->instance, "instance file, or a folder of them")->required();
     cmd->add_option("--out", args->out, "solution JSON file (a folder when --instance is a folder)");
     cmd->add_option("--warm-start", args->warmStart, "solution JSON to start from (single instance only)");
-    cmd->add_option("--time-limit", args->timeLimit, "seconds per instance")->capture_default_str();
-    cmd->add_option("--seed", args->seed, "solver seed")->capture_default_str();
-    cmd->add_option("--iterations", args->iterations, "iteration budget of iterative solvers (default: the solver's)");
+    cmd->add_option("--time-limit", args->timeLimit, "seconds per instance")->capture_default_str()->check(secondsLimit());
+    cmd->add_option("--seed", args->seed, "solver seed")->capture_default_str()->check(seedValue());
+    cmd->add_option("--iterations", args->iterations, "iteration budget of iterative solvers (default: the solver's)")
+        ->check(integerIn(1, 1000000000000LL));
     cmd->add_flag("--quiet", args->quiet, "print only the summary line per instance");
     cmd->add_flag("--verbose", args->verbose, "print solver progress on stderr");
     cmd->callback([args, &exitCode] {
@@ -50,7 +51,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
             options.seed = args->seed;
             options.iterationLimit = args->iterations;
             if (args->verbose) options.log = [](const std::string& line) { std::cerr << line << std::endl; };
-            if (!args->warmStart.empty()) options.warmStart = readSolutionFile(args->warmStart);
+            if (!args->warmStart.empty()) options.warmStart = readWarmStartFile(args->warmStart, instances.front());
             double sumCost = 0, sumTime = 0;
             for (const Instance& inst : instances) {
                 const SolveResult result = solveValidated(*solver, inst, options);

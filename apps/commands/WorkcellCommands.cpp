@@ -27,10 +27,12 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
     g->generator.addTo(*gen);
     g->frame.addTo(*gen);
     gen->add_option("--family", g->family, workcellFamilyNames(" | "))->capture_default_str();
-    gen->add_option("--count", g->count, "number of workcells")->capture_default_str();
+    gen->add_option("--count", g->count, "number of workcells")->capture_default_str()->check(integerIn(1, 100000));
     gen->add_option("--out", g->out, "output folder")->required();
     gen->add_option("--map", g->map, "place the frames in the free space of this OctoMap (.bt/.ot) instead of adding primitives");
-    gen->add_option("--map-window", g->window, "x0 y0 x1 y1: the workspace inside the map, m")->expected(4);
+    gen->add_option("--map-window", g->window, "x0 y0 x1 y1: the workspace inside the map, m")
+        ->expected(4)
+        ->check(numberIn(-WorkcellBounds::maxCoordinateMetres, WorkcellBounds::maxCoordinateMetres));
     gen->callback([g, &exitCode] {
         exitCode = runGuarded([&] {
             if (g->count <= 0) throw InputError("--count must be positive");
@@ -68,14 +70,19 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
     costs->add_option("--compare", c->compare, "second builder to compare against (e.g. oracle)");
     costs->add_option("--out", c->out, "write the SDVRP instance with this matrix (JSON)");
     costs->add_option("--cache", c->cache, "cache folder (empty: no cache)");
-    costs->add_option("--threads", c->threads, "planner threads")->capture_default_str();
-    costs->add_option("--seed", c->seed, "planner seed")->capture_default_str();
-    costs->add_option("--rrt-iterations", c->planner.iterations, "RRT* iterations for a first solution")->capture_default_str();
+    costs->add_option("--threads", c->threads, "planner threads")->capture_default_str()->check(threadCount());
+    costs->add_option("--seed", c->seed, "planner seed")->capture_default_str()->check(seedValue());
+    costs->add_option("--rrt-iterations", c->planner.iterations, "RRT* iterations for a first solution")
+        ->capture_default_str()
+        ->check(integerIn(1, 10000000));
     costs->add_option("--rrt-after", c->planner.iterationsAfterSolution, "RRT* iterations after the first solution")
-        ->capture_default_str();
-    costs->add_option("--rrt-range", c->planner.range, "RRT* steering distance, m (0: 15 % of the diagonal)")->capture_default_str();
+        ->capture_default_str()
+        ->check(integerIn(0, 10000000));
+    costs->add_option("--rrt-range", c->planner.range, "RRT* steering distance, m (0: 15 % of the diagonal)")
+        ->capture_default_str()
+        ->check(numberIn(0, 1e4));
     costs->add_option("--rrt-corner-bias", c->planner.cornerBias, "share of RRT* samples at the obstacles' convex corners")
-        ->check(CLI::Range(0.0, 0.95))
+        ->check(numberIn(0.0, 0.95))
         ->capture_default_str();
     costs->callback([c, &exitCode] {
         exitCode = runGuarded([&] {

@@ -42,6 +42,8 @@ void requireReplaceable(const fs::path& path) {
     }
 }
 
+}  // namespace
+
 void createFolders(const fs::path& folder) {
     if (folder.empty()) return;
     std::error_code ec;
@@ -49,6 +51,7 @@ void createFolders(const fs::path& folder) {
     if (ec) throw IoError(folder.string() + ": cannot create folder: " + ec.message());
 }
 
+namespace {
 std::string tempSuffix() { return ".tmp." + std::to_string(::getpid()); }
 
 // Writes and flushes `content` to a new file; removes it on failure.

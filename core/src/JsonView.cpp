@@ -1,6 +1,8 @@
 #include "core/JsonView.h"
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 
 #include "core/Error.h"
 
@@ -35,6 +37,8 @@ size_t JsonView::size() const {
 }
 
 long long JsonView::integer() const {
+    if (value_.is_number_unsigned() && value_.get<std::uint64_t>() > static_cast<std::uint64_t>(LLONG_MAX))
+        fail("is out of range (" + value_.dump() + ")");
     if (value_.is_number_integer()) return value_.get<long long>();
     if (value_.is_number_float()) {
         const double d = value_.get<double>();
@@ -80,12 +84,102 @@ void JsonView::requireSchema(const std::string& expected, int supportedVersion) 
                            std::to_string(supportedVersion));
 }
 
-nlohmann::json parseJsonText(const std::string& text, const std::string& file) {
-    try {
-        return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw InputError(file + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+namespace {
+// Builds the document with nlohmann's DOM builder while keeping track of where in it the parser
+// is, so that a bad token (a number that overflows a double, a syntax error) is reported with
+// the field it belongs to, and refuses nesting deeper than any gantryplan schema needs.
+class LocatingDomBuilder {
+public:
+    using Dom = nlohmann::detail::json_sax_dom_parser<nlohmann::json>;
+
+    LocatingDomBuilder(nlohmann::json& root, const std::string& text, const std::string& file)
+        : dom_(root), text_(text), file_(file) {}
+
+    bool null() { return scalar(dom_.null()); }
+    bool boolean(bool v) { return scalar(dom_.boolean(v)); }
+    bool number_integer(nlohmann::json::number_integer_t v) { return scalar(dom_.number_integer(v)); }
+    bool number_unsigned(nlohmann::json::number_unsigned_t v) { return scalar(dom_.number_unsigned(v)); }
+    bool number_float(nlohmann::json::number_float_t v, const std::string& s) { return scalar(dom_.number_float(v, s)); }
+    bool string(std::string& v) { return scalar(dom_.string(v)); }
+    bool binary(nlohmann::json::binary_t& v) { return scalar(dom_.binary(v)); }
+    bool start_object(std::size_t n) { return open(false) && dom_.start_object(n); }
+    bool start_array(std::size_t n) { return open(true) && dom_.start_array(n); }
+    bool key(std::string& k) {
+        frames_.back().key = k;
+        return dom_.key(k);
     }
+    bool end_object() { return close() && dom_.end_object(); }
+    bool end_array() { return close() && dom_.end_array(); }
+
+    bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) {
+        const std::string where = locationAt(position);
+        if (e.id == 406) fail(where + ": a number too large for a double (at most about 1.8e308)");
+        fail(where + ": not valid JSON");
+    }
+
+private:
+    struct Frame {
+        bool array = false;
+        std::size_t elements = 0;  // array elements completed: the index of the one being read
+        std::string key;           // object member being read
+    };
+
+    bool scalar(bool ok) {
+        completed();
+        return ok;
+    }
+    bool open(bool array) {
+        if (frames_.size() >= kMaxJsonDepth)
+            fail(locationAt(std::string::npos) + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+        frames_.push_back(Frame{array, 0, {}});
+        return true;
+    }
+    bool close() {
+        frames_.pop_back();
+        completed();
+        return true;
+    }
+    void completed() {
+        if (!frames_.empty() && frames_.back().array) ++frames_.back().elements;
+    }
+    std::string fieldPath() const {
+        std::string path;
+        for (const Frame& f : frames_) {
+            if (f.array) path += "[" + std::to_string(f.elements) + "]";
+            else if (!f.key.empty()) path += (path.empty() ? "" : ".") + f.key;
+        }
+        return path;
+    }
+    // "line L, column C, field 'a.b[2]'" for a byte offset (npos: no position).
+    std::string locationAt(std::size_t position) const {
+        std::string out;
+        if (position != std::string::npos) {
+            const std::size_t end = std::min(position > 0 ? position - 1 : 0, text_.size());
+            long line = 1, column = 1;
+            for (std::size_t i = 0; i < end; ++i) {
+                if (text_[i] == '\n') ++line, column = 1;
+                else ++column;
+            }
+            out = "line " + std::to_string(line) + ", column " + std::to_string(column);
+        }
+        const std::string path = fieldPath();
+        if (!path.empty()) out += (out.empty() ? "" : ", ") + std::string("field '") + path + "'";
+        return out.empty() ? "document" : out;
+    }
+    [[noreturn]] void fail(const std::string& what) const { throw InputError(file_ + ": " + what); }
+
+    Dom dom_;
+    const std::string& text_;
+    const std::string& file_;
+    std::vector<Frame> frames_;
+};
+}  // namespace
+
+nlohmann::json parseJsonText(const std::string& text, const std::string& file) {
+    nlohmann::json document;
+    LocatingDomBuilder builder(document, text, file);
+    nlohmann::json::sax_parse(text, &builder);
+    return document;
 }
 
 }  // namespace gantryplan

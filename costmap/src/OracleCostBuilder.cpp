@@ -79,7 +79,7 @@ bool crosses(const Rect& r, double ax, double ay, double bx, double by) {
 
 PathCostMatrix OracleCostBuilder::build(const Workcell& w, const CostMapOptions& options) const {
     if (w.octomapFile)
-        throw InputError("workcell '" + w.name + "': the exact oracle needs primitive obstacles, not an OctoMap file");
+        throw InputError(w.describe() + ": the exact oracle needs primitive obstacles, not an OctoMap file");
     Stopwatch clock;
     const std::vector<Rect> rects = blockingRects(w, options.margin(w.resolution));
     const int n = static_cast<int>(w.tasks.size()) + 1;
@@ -96,7 +96,7 @@ PathCostMatrix OracleCostBuilder::build(const Workcell& w, const CostMapOptions&
     };
     for (int i = 0; i < n; ++i)
         if (blocked(nodes[i].x, nodes[i].y))
-            throw UnreachableTaskError("workcell '" + w.name + "': the tool collides at travel height above " +
+            throw UnreachableTaskError(w.describe() + ": the tool collides at travel height above " +
                                        (i == 0 ? std::string("the storage") : "task " + std::to_string(i)));
     for (const Rect& r : rects)
         for (const auto& [x, y] : {std::pair{r.x0 - push, r.y0 - push}, {r.x1 + push, r.y0 - push}, {r.x0 - push, r.y1 + push},

@@ -32,7 +32,7 @@ void PathCostMatrix::setPath(int i, int j, std::vector<Point3> path) {
 void PathCostMatrix::finish(const Workcell& w) {
     const int n = nodes();
     if (n != static_cast<int>(w.tasks.size()) + 1)
-        throw InternalError("path-cost matrix of " + std::to_string(n) + " nodes for workcell '" + w.name + "' with " +
+        throw InternalError("path-cost matrix of " + std::to_string(n) + " nodes for " + w.describe() + " with " +
                             std::to_string(w.tasks.size()) + " tasks");
     // Every move a builder (or a cache entry) set must run between its own nodes' points: checked
     // before the closure, which would otherwise route around a bad entry and hide it.
@@ -81,7 +81,7 @@ void PathCostMatrix::finish(const Workcell& w) {
             bad << (count++ ? "; " : "") << "task " << i << " at (" << p.x << ", " << p.y << ")";
         }
     if (count)
-        throw UnreachableTaskError("workcell '" + w.name + "': no collision-free path from the storage reaches " + bad.str());
+        throw UnreachableTaskError(w.describe() + ": no collision-free path from the storage reaches " + bad.str());
 }
 
 Instance PathCostMatrix::instance(const Workcell& workcell) const {

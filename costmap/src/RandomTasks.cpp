@@ -16,7 +16,7 @@ Workcell withRandomReachableTasks(Workcell w, int count, std::uint64_t seed) {
     const long long maxDraws = 1000LL * count;
     for (long long draw = 0; static_cast<int>(w.tasks.size()) < count; ++draw) {
         if (draw >= maxDraws)
-            throw InfeasibleError("workcell '" + w.name + "': found only " + std::to_string(w.tasks.size()) + " reachable task points in " +
+            throw InfeasibleError(w.describe() + ": found only " + std::to_string(w.tasks.size()) + " reachable task points in " +
                                   std::to_string(maxDraws) + " draws");
         const WorkcellTask t{{rng.uniformReal(w.workspaceMin.x + 0.1, w.workspaceMax.x - 0.1),
                               rng.uniformReal(w.workspaceMin.y + 0.1, w.workspaceMax.y - 0.1), w.storage.z},

@@ -30,6 +30,8 @@ std::string RrtStarCostBuilder::settingsKey(const CostMapOptions& o) const {
 }
 
 PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions& options) const {
+    options.planner.validate();  // before the map: bad budgets fail fast
+    if (options.threads < 1 || options.threads > 256) throw InputError("path planning threads must be 1..256");
     Stopwatch clock;
     const auto map = buildOccupancyMap(w);
     // Plan with the tool grown by half the check step: the sampled checks then prove every move free.
@@ -45,7 +47,7 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
                 bad << (count++ ? "; " : "") << (i == 0 ? std::string("storage") : "task " + std::to_string(i)) << " at ("
                     << p.x << ", " << p.y << ", " << p.z << ")";
             }
-        if (count) throw UnreachableTaskError("workcell '" + w.name + "': the tool collides at travel height above " + bad.str());
+        if (count) throw UnreachableTaskError(w.describe() + ": the tool collides at travel height above " + bad.str());
     }
     PathCostMatrix m(name(), w);
     std::vector<std::pair<int, int>> pairs;

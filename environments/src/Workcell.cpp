@@ -1,12 +1,15 @@
 #include "environments/Workcell.h"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/JsonView.h"
+#include "environments/WorkcellMap.h"
 
 namespace gantryplan {
 
@@ -32,31 +35,101 @@ Instance Workcell::euclideanInstance() const {
     return Instance::fromCoordinates(name, nodes, demands, capacityNails, 2).withMetadata({{"workcell", name}, {"family", family}});
 }
 
+std::string Workcell::describe() const { return file.empty() ? "workcell '" + name + "'" : file.string(); }
+
+namespace {
+std::string pointText(const Point3& p) {
+    std::ostringstream os;
+    os << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+    return os.str();
+}
+
+// Does the tool's footprint centred at (x, y) meet the plan-view rectangle [lo, hi] (strictly:
+// touching is not meeting)?
+bool footprintMeetsRectangle(const ToolShape& tool, double x, double y, const Point3& lo, const Point3& hi) {
+    constexpr double touch = 1e-9;
+    if (tool.kind == ToolShape::Kind::Box)
+        return lo.x < x + tool.sizeX / 2 - touch && hi.x > x - tool.sizeX / 2 + touch && lo.y < y + tool.sizeY / 2 - touch &&
+               hi.y > y - tool.sizeY / 2 + touch;
+    const double dx = std::max({lo.x - x, 0.0, x - hi.x}), dy = std::max({lo.y - y, 0.0, y - hi.y});
+    return dx * dx + dy * dy < (tool.radius - touch) * (tool.radius - touch);
+}
+
+bool footprintMeetsDisc(const ToolShape& tool, double x, double y, const CylinderObstacle& c) {
+    constexpr double touch = 1e-9;
+    if (tool.kind == ToolShape::Kind::Box) {
+        const Point3 lo{x - tool.sizeX / 2, y - tool.sizeY / 2, 0}, hi{x + tool.sizeX / 2, y + tool.sizeY / 2, 0};
+        const double dx = std::max({lo.x - c.x, 0.0, c.x - hi.x}), dy = std::max({lo.y - c.y, 0.0, c.y - hi.y});
+        return dx * dx + dy * dy < (c.radius - touch) * (c.radius - touch);
+    }
+    return std::hypot(c.x - x, c.y - y) < tool.radius + c.radius - touch;
+}
+}  // namespace
+
 void Workcell::validate() const {
+    using B = WorkcellBounds;
     auto require = [&](bool ok, const std::string& what) {
-        if (!ok) throw InputError("workcell '" + name + "': " + what);
+        if (!ok) throw InputError(describe() + ": " + what);
     };
+    auto bounded = [](const Point3& p) {
+        return std::fabs(p.x) <= B::maxCoordinateMetres && std::fabs(p.y) <= B::maxCoordinateMetres &&
+               std::fabs(p.z) <= B::maxCoordinateMetres;
+    };
+    const std::string coordinateBound = "within +-" + std::to_string(static_cast<long>(B::maxCoordinateMetres)) + " m";
+    require(bounded(workspaceMin) && bounded(workspaceMax), "workspace_m corners must be " + coordinateBound);
     require(workspaceMin.x < workspaceMax.x && workspaceMin.y < workspaceMax.y && workspaceMin.z < workspaceMax.z,
-            "workspace min must be below max on every axis");
-    require(resolution > 0.005 && resolution <= 1.0, "resolution must be in (0.005, 1] m");
-    require(tool.height > 0 && tool.halfExtentX() > 0 && tool.halfExtentY() > 0, "tool dimensions must be positive");
-    require(capacityNails > 0, "capacity must be positive");
-    require(!tasks.empty(), "needs at least one task");
-    require(travelHeight >= workspaceMin.z && travelHeight <= workspaceMax.z, "travel height outside the workspace");
+            "workspace_m: min must be below max on every axis");
+    const Point3 extent{workspaceMax.x - workspaceMin.x, workspaceMax.y - workspaceMin.y, workspaceMax.z - workspaceMin.z};
+    require(std::max({extent.x, extent.y, extent.z}) <= B::maxExtentMetres,
+            "workspace_m is " + pointText(extent) + " m, at most " + std::to_string(static_cast<int>(B::maxExtentMetres)) +
+                " m per axis is supported");
+    require(resolution > B::minResolutionMetres && resolution <= B::maxResolutionMetres, "resolution_m must be in (0.005, 1] m");
+    const double toolDims[] = {tool.height, tool.halfExtentX(), tool.halfExtentY()};
+    for (double d : toolDims)
+        require(d > 0 && d <= B::maxToolMetres, "tool dimensions must be positive and at most 10 m");
+    require(capacityNails > 0 && capacityNails <= InstanceBounds::maxCapacityNails, "capacity_nails must be 1..1000000000");
+    require(!tasks.empty(), "tasks: needs at least one task");
+    require(tasks.size() <= static_cast<size_t>(InstanceBounds::maxTasks),
+            "tasks: " + std::to_string(tasks.size()) + " tasks, at most " + std::to_string(InstanceBounds::maxTasks));
+    require(travelHeight >= workspaceMin.z && travelHeight <= workspaceMax.z, "travel_height_m is outside the workspace");
+    require(boxes.size() + cylinders.size() <= B::maxObstacles,
+            "obstacles: " + std::to_string(boxes.size() + cylinders.size()) + " obstacles, at most " +
+                std::to_string(B::maxObstacles));
     auto inside = [&](const Point3& p) {
         return p.x >= workspaceMin.x - 1e-9 && p.x <= workspaceMax.x + 1e-9 && p.y >= workspaceMin.y - 1e-9 &&
-               p.y <= workspaceMax.y + 1e-9;
+               p.y <= workspaceMax.y + 1e-9 && p.z >= workspaceMin.z - 1e-9 && p.z <= workspaceMax.z + 1e-9;
     };
-    require(inside(storage), "storage outside the workspace");
+    require(inside(storage), "storage_m " + pointText(storage) + " is outside the workspace");
     for (size_t i = 0; i < tasks.size(); ++i) {
-        require(inside(tasks[i].position), "task " + std::to_string(i + 1) + " outside the workspace");
-        require(tasks[i].demandNails >= 0, "task " + std::to_string(i + 1) + " has negative demand");
-        require(tasks[i].position.z <= travelHeight, "task " + std::to_string(i + 1) + " is above the travel height");
+        const std::string task = "task " + std::to_string(i + 1) + " at " + pointText(tasks[i].position);
+        require(inside(tasks[i].position), task + " is outside the workspace");
+        require(tasks[i].demandNails >= 0 && tasks[i].demandNails <= InstanceBounds::maxDemandNails,
+                "task " + std::to_string(i + 1) + " needs 0..1000000000 nails");
+        require(tasks[i].position.z <= travelHeight, task + " is above the travel height");
     }
-    for (const BoxObstacle& b : boxes)
+    for (const BoxObstacle& b : boxes) {
+        require(bounded(b.min) && bounded(b.max), "box '" + b.label + "' must lie " + coordinateBound);
         require(b.min.x < b.max.x && b.min.y < b.max.y && b.min.z < b.max.z, "box '" + b.label + "' has min >= max");
-    for (const CylinderObstacle& c : cylinders)
+    }
+    for (const CylinderObstacle& c : cylinders) {
+        require(bounded(Point3{c.x, c.y, c.zMin}) && bounded(Point3{c.radius, 0, c.zMax}),
+                "cylinder '" + c.label + "' must lie " + coordinateBound);
         require(c.radius > 0 && c.zMin < c.zMax, "cylinder '" + c.label + "' needs radius > 0 and zMin < zMax");
+    }
+    // Every plan moves the tool vertically between travel height and each work point (and the
+    // storage): the column its body sweeps must be free of every primitive.
+    const double columnTop = travelHeight + tool.height;
+    for (size_t node = 0; node <= tasks.size(); ++node) {
+        const Point3& p = node == 0 ? storage : tasks[node - 1].position;
+        const std::string what = node == 0 ? "the storage at " + pointText(p) : "task " + std::to_string(node) + " at " + pointText(p);
+        for (const BoxObstacle& b : boxes)
+            if (b.min.z < columnTop && b.max.z > p.z + 1e-9 && footprintMeetsRectangle(tool, p.x, p.y, b.min, b.max))
+                require(false, "box '" + b.label + "' blocks " + what + ": the tool cannot descend to it from travel height");
+        for (const CylinderObstacle& c : cylinders)
+            if (c.zMin < columnTop && c.zMax > p.z + 1e-9 && footprintMeetsDisc(tool, p.x, p.y, c))
+                require(false, "cylinder '" + c.label + "' blocks " + what + ": the tool cannot descend to it from travel height");
+    }
+    if (!octomapFile) requireBoundedMap(*this, resolution);
 }
 
 std::string workcellToJsonText(const Workcell& w) {
@@ -97,8 +170,11 @@ void writeWorkcellFile(const std::filesystem::path& path, const Workcell& w) {
 }
 
 Workcell readWorkcellFile(const std::filesystem::path& path) {
+    return workcellFromJson(parseJsonText(readTextFile(path), path.string()), path);
+}
+
+Workcell workcellFromJson(const nlohmann::json& doc, const std::filesystem::path& path) {
     const std::string file = path.string();
-    const nlohmann::json doc = parseJsonText(readTextFile(path), file);
     const JsonView root(doc, file);
     root.requireSchema(kWorkcellSchema, 1);
     Workcell w;
@@ -125,17 +201,22 @@ Workcell readWorkcellFile(const std::filesystem::path& path) {
         tool.at("shape").fail("is '" + shape + "', expected 'box' or 'cylinder'");
     }
     const long long capacity = root.integer("capacity_nails");
-    if (capacity <= 0 || capacity > 1000000000) root.at("capacity_nails").fail("must be a positive number of nails");
+    if (capacity <= 0 || capacity > InstanceBounds::maxCapacityNails) root.at("capacity_nails").fail("must be 1..1000000000 nails");
     w.capacityNails = static_cast<int>(capacity);
     w.resolution = root.has("resolution_m") ? root.number("resolution_m") : 0.05;
     const JsonView tasks = root.at("tasks");
+    if (tasks.size() > static_cast<size_t>(InstanceBounds::maxTasks))
+        tasks.fail("lists " + std::to_string(tasks.size()) + " tasks, at most " + std::to_string(InstanceBounds::maxTasks));
     for (size_t i = 0; i < tasks.size(); ++i) {
         const long long d = tasks.at(i).integer("demand_nails");
-        if (d < 0 || d > 1000000000) tasks.at(i).at("demand_nails").fail("must be a non-negative number of nails");
+        if (d < 0 || d > InstanceBounds::maxDemandNails) tasks.at(i).at("demand_nails").fail("must be 0..1000000000 nails");
         w.tasks.push_back({readXyz(tasks.at(i).at("position_m")), static_cast<int>(d)});
     }
     if (root.has("obstacles")) {
         const JsonView obstacles = root.at("obstacles");
+        if (obstacles.size() > WorkcellBounds::maxObstacles)
+            obstacles.fail("lists " + std::to_string(obstacles.size()) + " obstacles, at most " +
+                           std::to_string(WorkcellBounds::maxObstacles));
         for (size_t i = 0; i < obstacles.size(); ++i) {
             const JsonView o = obstacles.at(i);
             const std::string type = o.string("type");
@@ -157,11 +238,8 @@ Workcell readWorkcellFile(const std::filesystem::path& path) {
         if (map.is_relative()) map = std::filesystem::absolute(path).parent_path() / map;
         w.octomapFile = map.lexically_normal();
     }
-    try {
-        w.validate();
-    } catch (const InputError& e) {
-        throw InputError(file + ": " + e.what());
-    }
+    w.file = path;
+    w.validate();
     return w;
 }
 

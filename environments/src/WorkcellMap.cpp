@@ -4,10 +4,15 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
 #include <map>
+#include <sstream>
 
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 
 namespace gantryplan {
@@ -24,51 +29,194 @@ std::vector<double> cellCentres(double lo, double hi, double res) {
     for (long k = static_cast<long>(std::floor(lo / res)); k * res < hi; ++k) out.push_back((k + 0.5) * res);
     return out;
 }
+
+// Cells overlapping [lo, hi] along one axis (what cellCentres returns, counted).
+double cellCount(double lo, double hi, double res) {
+    return hi <= lo ? 0.0 : std::ceil(hi / res) - std::floor(lo / res);
+}
+
+// Where the tool's body can be, with room for a margin of up to a metre (the travel plane's
+// reach): primitives matter only inside it.
+struct Reach {
+    Point3 min, max;
+};
+Reach toolReach(const Workcell& w) {
+    const double r = std::max(w.tool.halfExtentX(), w.tool.halfExtentY()) + 1.0;
+    return Reach{{w.workspaceMin.x - r, w.workspaceMin.y - r, w.workspaceMin.z},
+                 {w.workspaceMax.x + r, w.workspaceMax.y + r, w.workspaceMax.z + w.tool.height}};
+}
+
+// A primitive's bounding box clipped to the reach; false when nothing of it is inside.
+bool clipToReach(const Reach& reach, Point3& lo, Point3& hi) {
+    lo = {std::max(lo.x, reach.min.x), std::max(lo.y, reach.min.y), std::max(lo.z, reach.min.z)};
+    hi = {std::min(hi.x, reach.max.x), std::min(hi.y, reach.max.y), std::min(hi.z, reach.max.z)};
+    return lo.x < hi.x && lo.y < hi.y && lo.z < hi.z;
+}
+
+std::string formatCount(double count) {
+    std::ostringstream os;
+    os << std::setprecision(3) << count;
+    return os.str();
+}
+
+// Holds the library's own diagnostics while it reads a map (it prints them on std::cerr/std::cout
+// and returns only false): they are kept for the error message instead of printed.
+class CapturedLibraryOutput {
+public:
+    CapturedLibraryOutput() : err_(std::cerr.rdbuf(text_.rdbuf())), out_(std::cout.rdbuf(text_.rdbuf())) {}
+    ~CapturedLibraryOutput() {
+        std::cerr.rdbuf(err_);
+        std::cout.rdbuf(out_);
+    }
+    // The last "ERROR: ..." line the library printed, as ": ..." (or "").
+    std::string lastError() const {
+        std::istringstream lines(text_.str());
+        std::string line, last;
+        while (std::getline(lines, line))
+            if (line.rfind("ERROR: ", 0) == 0) last = line.substr(7);
+        for (char& c : last)
+            if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+        return last.empty() ? "" : ": " + last;
+    }
+
+private:
+    std::ostringstream text_;
+    std::streambuf* err_;
+    std::streambuf* out_;
+};
+
+// The header both OctoMap formats share ("id", "size", "res", then "data"), checked before the
+// library sees the file: it trusts the header (a resolution of 1e-300 is taken as given).
+struct OctomapHeader {
+    std::string id;
+    double resolution = 0;
+};
+OctomapHeader readOctomapHeader(std::istream& in, const std::string& file, const std::string& firstLine) {
+    std::string line;
+    if (!std::getline(in, line) || line.rfind(firstLine, 0) != 0)
+        throw InputError(file + ": not an OctoMap file (the first line must be '" + firstLine + "')");
+    OctomapHeader header;
+    bool sawSize = false, sawRes = false;
+    for (int lineNo = 2; std::getline(in, line); ++lineNo) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream words(line);
+        std::string key, value, extra;
+        words >> key >> value;
+        const std::string where = file + ": header line " + std::to_string(lineNo);
+        if (key == "data") {
+            if (header.id.empty() || !sawSize || !sawRes) throw InputError(where + ": 'data' before 'id', 'size' and 'res'");
+            if (header.id != "OcTree")
+                throw InputError(file + ": header 'id' is '" + header.id + "', expected an occupancy map 'OcTree'");
+            return header;
+        }
+        if (value.empty() || (words >> extra)) throw InputError(where + ": expected 'id', 'size', 'res' or 'data' with one value");
+        char* end = nullptr;
+        if (key == "id") {
+            header.id = value;
+        } else if (key == "size") {
+            errno = 0;
+            const long long size = std::strtoll(value.c_str(), &end, 10);
+            if (*end != '\0' || errno == ERANGE || size < 0)
+                throw InputError(where + ": 'size' must be a node count, not '" + value + "'");
+            sawSize = true;
+        } else if (key == "res") {
+            errno = 0;
+            header.resolution = std::strtod(value.c_str(), &end);
+            if (*end != '\0' || errno == ERANGE || !(header.resolution > WorkcellBounds::minResolutionMetres) ||
+                !(header.resolution <= WorkcellBounds::maxResolutionMetres))
+                throw InputError(where + ": 'res' is '" + value + "', must be a resolution in (0.005, 1] m");
+            sawRes = true;
+        } else {
+            throw InputError(where + ": unknown header entry '" + key + "'");
+        }
+    }
+    throw InputError(file + ": the header ends without 'data'");
+}
 }  // namespace
+
+void requireBoundedMap(const Workcell& w, double res) {
+    using B = WorkcellBounds;
+    const Reach reach = toolReach(w);
+    // OctoMap keys address cells -32768..32767 around the origin on every axis.
+    const double addressable = 32767.0 * res;
+    for (double c : {reach.min.x, reach.min.y, reach.min.z, reach.max.x, reach.max.y, reach.max.z})
+        if (std::fabs(c) >= addressable)
+            throw InputError(w.describe() + ": the workspace reaches " + formatCount(c) + " m from the origin; a map of " +
+                             formatCount(res) + " m cells addresses only +-" + formatCount(addressable) + " m");
+    const double columns = cellCount(reach.min.x, reach.max.x, res) * cellCount(reach.min.y, reach.max.y, res);
+    if (columns > B::maxPlanViewCells)
+        throw InputError(w.describe() + ": the workspace covers " + formatCount(columns) + " map columns of " + formatCount(res) +
+                         " m, at most " + formatCount(B::maxPlanViewCells) + " (a smaller workspace or a coarser resolution)");
+    double voxels = 0;
+    for (const BoxObstacle& b : w.boxes) {
+        Point3 lo = b.min, hi = b.max;
+        if (clipToReach(reach, lo, hi))
+            voxels += cellCount(lo.x, hi.x, res) * cellCount(lo.y, hi.y, res) * cellCount(lo.z, hi.z, res);
+    }
+    for (const CylinderObstacle& c : w.cylinders) {
+        Point3 lo{c.x - c.radius, c.y - c.radius, c.zMin}, hi{c.x + c.radius, c.y + c.radius, c.zMax};
+        if (clipToReach(reach, lo, hi))
+            voxels += cellCount(lo.x, hi.x, res) * cellCount(lo.y, hi.y, res) * cellCount(lo.z, hi.z, res);
+    }
+    if (voxels > B::maxObstacleVoxels)
+        throw InputError(w.describe() + ": the obstacles fill about " + formatCount(voxels) + " map voxels of " + formatCount(res) +
+                         " m where the tool can reach, at most " + formatCount(B::maxObstacleVoxels) +
+                         " (smaller obstacles or a coarser resolution_m)");
+}
 
 std::shared_ptr<octomap::OcTree> loadOctomapFile(const std::filesystem::path& path) {
     const std::string file = path.string();
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(file + ": no such OctoMap file");
-    {
-        std::ifstream probe(path, std::ios::binary);
-        std::string first;
-        std::getline(probe, first);
-        if (first.rfind("# Octomap OcTree", 0) != 0)
-            throw InputError(file + ": not an OctoMap file (missing '# Octomap OcTree' header)");
-    }
     const std::string ext = path.extension().string();
+    if (ext != ".bt" && ext != ".ot") throw InputError(file + ": OctoMap files must end in .bt or .ot");
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw InputError(file + ": no such OctoMap file");
+    std::istringstream in(readTextFile(path));
     if (ext == ".bt") {
-        auto tree = std::make_shared<octomap::OcTree>(0.1);
-        if (!tree->readBinary(file) || tree->size() == 0) throw InputError(file + ": cannot read binary OctoMap (.bt)");
+        const OctomapHeader header = readOctomapHeader(in, file, "# Octomap OcTree binary file");
+        in.clear();
+        in.seekg(0);
+        auto tree = std::make_shared<octomap::OcTree>(header.resolution);
+        CapturedLibraryOutput library;
+        if (!tree->readBinary(in) || tree->size() == 0)
+            throw InputError(file + ": cannot read binary OctoMap (.bt)" + library.lastError());
         return tree;
     }
-    if (ext == ".ot") {
-        std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(file));
-        auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
-        if (!tree) throw InputError(file + ": cannot read OctoMap (.ot) as an occupancy OcTree");
-        any.release();
-        return std::shared_ptr<octomap::OcTree>(tree);
-    }
-    throw InputError(file + ": OctoMap files must end in .bt or .ot");
+    readOctomapHeader(in, file, "# Octomap OcTree file");
+    in.clear();
+    in.seekg(0);
+    CapturedLibraryOutput library;
+    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(in));
+    auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
+    if (!tree) throw InputError(file + ": cannot read OctoMap (.ot) as an occupancy OcTree" + library.lastError());
+    any.release();
+    return std::shared_ptr<octomap::OcTree>(tree);
 }
 
 std::shared_ptr<octomap::OcTree> buildOccupancyMap(const Workcell& w) {
     std::shared_ptr<octomap::OcTree> tree =
         w.octomapFile ? loadOctomapFile(*w.octomapFile) : std::make_shared<octomap::OcTree>(w.resolution);
     const double res = tree->getResolution();
-    for (const BoxObstacle& b : w.boxes)
-        for (double x : cellCentres(b.min.x, b.max.x, res))
-            for (double y : cellCentres(b.min.y, b.max.y, res))
-                for (double z : cellCentres(b.min.z, b.max.z, res)) markOccupied(*tree, x, y, z);
-    for (const CylinderObstacle& c : w.cylinders)
-        for (double x : cellCentres(c.x - c.radius, c.x + c.radius, res))
-            for (double y : cellCentres(c.y - c.radius, c.y + c.radius, res)) {
+    requireBoundedMap(w, res);
+    const Reach reach = toolReach(w);
+    for (const BoxObstacle& b : w.boxes) {
+        Point3 lo = b.min, hi = b.max;
+        if (!clipToReach(reach, lo, hi)) continue;
+        for (double x : cellCentres(lo.x, hi.x, res))
+            for (double y : cellCentres(lo.y, hi.y, res))
+                for (double z : cellCentres(lo.z, hi.z, res)) markOccupied(*tree, x, y, z);
+    }
+    for (const CylinderObstacle& c : w.cylinders) {
+        Point3 lo{c.x - c.radius, c.y - c.radius, c.zMin}, hi{c.x + c.radius, c.y + c.radius, c.zMax};
+        if (!clipToReach(reach, lo, hi)) continue;
+        for (double x : cellCentres(lo.x, hi.x, res))
+            for (double y : cellCentres(lo.y, hi.y, res)) {
                 // Cell overlaps the disc when the disc centre is within radius of the cell's box.
                 const double dx = std::max(std::fabs(x - c.x) - res / 2, 0.0), dy = std::max(std::fabs(y - c.y) - res / 2, 0.0);
                 if (dx * dx + dy * dy > c.radius * c.radius) continue;
-                for (double z : cellCentres(c.zMin, c.zMax, res)) markOccupied(*tree, x, y, z);
+                for (double z : cellCentres(lo.z, hi.z, res)) markOccupied(*tree, x, y, z);
             }
+    }
     tree->updateInnerOccupancy();
     return tree;
 }

@@ -12,6 +12,12 @@ InputError instanceError(const std::string& name, const std::string& what) {
     return InputError("instance '" + name + "': " + what);
 }
 
+std::string formatNumber(double value) {
+    std::ostringstream os;
+    os << value;
+    return os.str();
+}
+
 std::vector<int> withDepotDemand(const std::vector<int>& taskDemands) {
     std::vector<int> demands;
     demands.reserve(taskDemands.size() + 1);
@@ -42,10 +48,8 @@ Instance Instance::fromCoordinates(std::string name, std::vector<Point3> nodes,
            << " tasks), got " << nodes.size();
         throw instanceError(inst.name_, os.str());
     }
-    for (size_t i = 0; i < nodes.size(); ++i)
-        if (!std::isfinite(nodes[i].x) || !std::isfinite(nodes[i].y) || !std::isfinite(nodes[i].z))
-            throw instanceError(inst.name_, "coordinate of node " + std::to_string(i) + " is not finite");
     inst.nodes_ = std::move(nodes);
+    inst.validateSizes();  // before the (n+1)^2 matrix is allocated
     const size_t count = inst.nodes_.size();
     inst.matrix_.assign(count * count, 0.0);
     for (size_t i = 0; i < count; ++i)
@@ -86,9 +90,6 @@ Instance Instance::fromMatrix(std::string name, std::vector<std::vector<double>>
         if (nodes.size() != count)
             throw instanceError(inst.name_, "expected " + std::to_string(count) + " node coordinates, got " +
                                                 std::to_string(nodes.size()));
-        for (size_t i = 0; i < nodes.size(); ++i)
-            if (!std::isfinite(nodes[i].x) || !std::isfinite(nodes[i].y) || !std::isfinite(nodes[i].z))
-                throw instanceError(inst.name_, "coordinate of node " + std::to_string(i) + " is not finite");
     }
     inst.nodes_ = std::move(nodes);
     inst.validate();
@@ -96,26 +97,50 @@ Instance Instance::fromMatrix(std::string name, std::vector<std::vector<double>>
 }
 
 void Instance::validate() {
-    if (capacity_ <= 0)
-        throw instanceError(name_, "capacity must be a positive number of nails (got " + std::to_string(capacity_) + ")");
+    validateSizes();
+    validateMatrix();
+}
+
+void Instance::validateSizes() {
+    using B = InstanceBounds;
+    if (capacity_ <= 0 || capacity_ > B::maxCapacityNails)
+        throw instanceError(name_, "capacity must be 1.." + std::to_string(B::maxCapacityNails) + " nails (got " +
+                                       std::to_string(capacity_) + ")");
     if (demands_.size() < 2) throw instanceError(name_, "needs at least one task");
+    if (demands_.size() - 1 > static_cast<size_t>(B::maxTasks))
+        throw instanceError(name_, "has " + std::to_string(demands_.size() - 1) + " tasks, at most " +
+                                       std::to_string(B::maxTasks) + " are supported");
     long long total = 0;
     for (size_t i = 1; i < demands_.size(); ++i) {
         if (demands_[i] < 0)
             throw instanceError(name_, "task " + std::to_string(i) + " has negative demand " + std::to_string(demands_[i]));
         total += demands_[i];
+        if (total > B::maxDemandNails)
+            throw instanceError(name_, "total demand exceeds " + std::to_string(B::maxDemandNails) + " nails");
     }
-    if (total > 2000000000LL) throw instanceError(name_, "total demand overflows");
+    const long long tours = (total + capacity_ - 1) / capacity_;
+    if (tours > B::maxTours)
+        throw instanceError(name_, "needs at least " + std::to_string(tours) + " tours (total demand " + std::to_string(total) +
+                                       " / capacity " + std::to_string(capacity_) + "), at most " +
+                                       std::to_string(B::maxTours) + " are supported");
+    for (size_t i = 0; i < nodes_.size(); ++i)
+        for (double c : {nodes_[i].x, nodes_[i].y, nodes_[i].z})
+            if (!(std::fabs(c) <= B::maxCoordinateMetres))
+                throw instanceError(name_, "coordinate of node " + std::to_string(i) + " is " + formatNumber(c) +
+                                               ", must be finite and within +-" + formatNumber(B::maxCoordinateMetres) + " m");
+    totalDemand_ = static_cast<int>(total);
+}
+
+void Instance::validateMatrix() const {
+    using B = InstanceBounds;
     const size_t count = demands_.size();
     for (size_t i = 0; i < count; ++i)
         for (size_t j = 0; j < count; ++j) {
             const double c = matrix_[i * count + j];
-            if (!std::isfinite(c))
-                throw instanceError(name_, "cost(" + std::to_string(i) + "," + std::to_string(j) + ") is not finite");
-            if (c < 0)
-                throw instanceError(name_, "cost(" + std::to_string(i) + "," + std::to_string(j) + ") is negative");
+            if (!(c >= 0 && c <= B::maxCostMetres))
+                throw instanceError(name_, "cost(" + std::to_string(i) + "," + std::to_string(j) + ") is " + formatNumber(c) +
+                                               ", must be finite, >= 0 and <= " + formatNumber(B::maxCostMetres) + " m");
         }
-    totalDemand_ = static_cast<int>(total);
 }
 
 Instance Instance::withCostMatrix(std::vector<std::vector<double>> costMatrixMetres, std::string costSource) const {

@@ -54,13 +54,16 @@ Instance instanceFromJson(const nlohmann::json& document, const std::string& fil
     root.requireSchema(kInstanceSchema, kInstanceSchemaVersion);
     const std::string name = root.has("name") ? root.string("name") : std::filesystem::path(file).stem().string();
     const long long capacity = root.integer("capacity_nails");
-    if (capacity <= 0 || capacity > 1000000000) root.at("capacity_nails").fail("must be a positive number of nails");
+    if (capacity <= 0 || capacity > InstanceBounds::maxCapacityNails)
+        root.at("capacity_nails").fail("must be 1.." + std::to_string(InstanceBounds::maxCapacityNails) + " nails");
     const int dimensions = root.has("dimensions") ? static_cast<int>(root.integer("dimensions")) : 2;
     if (dimensions != 2 && dimensions != 3) root.at("dimensions").fail("must be 2 or 3");
 
     const JsonView tasks = root.at("tasks");
     const size_t n = tasks.size();
     if (n == 0) tasks.fail("must list at least one task");
+    if (n > static_cast<size_t>(InstanceBounds::maxTasks))
+        tasks.fail("lists " + std::to_string(n) + " tasks, at most " + std::to_string(InstanceBounds::maxTasks) + " are supported");
     std::vector<int> demands(n);
     std::vector<Point3> nodes;
     const bool withCoordinates = root.has("depot");
@@ -70,7 +73,8 @@ Instance instanceFromJson(const nlohmann::json& document, const std::string& fil
         if (t.has("id") && t.integer("id") != static_cast<long long>(i + 1))
             t.at("id").fail("must be " + std::to_string(i + 1) + " (tasks are listed in id order 1..n)");
         const long long d = t.integer("demand_nails");
-        if (d < 0 || d > 1000000000) t.at("demand_nails").fail("must be a non-negative number of nails");
+        if (d < 0 || d > InstanceBounds::maxDemandNails)
+            t.at("demand_nails").fail("must be 0.." + std::to_string(InstanceBounds::maxDemandNails) + " nails");
         demands[i] = static_cast<int>(d);
         if (withCoordinates) nodes.push_back(readPoint(t));
     }

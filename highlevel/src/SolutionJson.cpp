@@ -2,7 +2,9 @@
 
 #include "core/AtomicFile.h"
 #include "highlevel/CostEvaluator.h"
+#include "core/Error.h"
 #include "core/JsonView.h"
+#include "highlevel/Validator.h"
 
 namespace gantryplan {
 
@@ -40,9 +42,17 @@ Solution solutionFromJson(const nlohmann::json& document, const std::string& fil
         Tour tour;
         for (size_t p = 0; p < visits.size(); ++p) {
             const JsonView v = visits.at(p);
-            const int task = static_cast<int>(v.integer("task"));
-            if (v.has("pass_through") && v.at("pass_through").boolean()) tour.visits.push_back(Visit::passingThrough(task));
-            else tour.visits.push_back(Visit::delivery(task, static_cast<int>(v.integer("nails"))));
+            const long long task = v.integer("task");
+            if (task < 1 || task > InstanceBounds::maxTasks)
+                v.at("task").fail("must be a task id 1.." + std::to_string(InstanceBounds::maxTasks));
+            if (v.has("pass_through") && v.at("pass_through").boolean()) {
+                tour.visits.push_back(Visit::passingThrough(static_cast<int>(task)));
+                continue;
+            }
+            const long long nails = v.integer("nails");
+            if (nails < 0 || nails > InstanceBounds::maxCapacityNails)
+                v.at("nails").fail("must be 0.." + std::to_string(InstanceBounds::maxCapacityNails) + " nails");
+            tour.visits.push_back(Visit::delivery(static_cast<int>(task), static_cast<int>(nails)));
         }
         solution.tours.push_back(std::move(tour));
     }
@@ -51,6 +61,20 @@ Solution solutionFromJson(const nlohmann::json& document, const std::string& fil
 
 Solution readSolutionFile(const std::filesystem::path& path) {
     return solutionFromJson(parseJsonText(readTextFile(path), path.string()), path.string());
+}
+
+Solution readWarmStartFile(const std::filesystem::path& path, const Instance& instance) {
+    const std::string file = path.string();
+    const nlohmann::json document = parseJsonText(readTextFile(path), file);
+    const Solution solution = solutionFromJson(document, file);
+    const JsonView root(document, file);
+    if (const auto written = root.optionalString("instance"); written && *written != instance.name())
+        root.at("instance").fail("is '" + *written + "': a solution of another instance cannot start '" + instance.name() + "'");
+    const ValidationReport report = validateSolution(instance, solution);
+    if (!report.valid())
+        throw InputError(file + ": not a feasible solution of instance '" + instance.name() + "': " + report.errors.front() +
+                         (report.errors.size() > 1 ? " (and " + std::to_string(report.errors.size() - 1) + " more)" : ""));
+    return solution;
 }
 
 void writeSolutionFile(const std::filesystem::path& path, const Instance& instance, const SolveResult& result) {

@@ -167,6 +167,8 @@ bool ToolCollisionChecker::isFree(const Point3& tip) const {
 
 bool ToolCollisionChecker::isSegmentFree(const Point3& a, const Point3& b, double step) const {
     const double length = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
+    if (!(length / step < 1e8)) throw InputError("collision checks every " + std::to_string(step) + " m along a move of " +
+                                                 std::to_string(length) + " m: the step is too fine");
     const int pieces = std::max(1, static_cast<int>(std::ceil(length / step)));
     for (int k = 0; k <= pieces; ++k) {
         const double t = static_cast<double>(k) / pieces;

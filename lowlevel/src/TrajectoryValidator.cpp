@@ -18,6 +18,15 @@ std::string describe(const Point3& p) {
 TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolCollisionChecker& checker,
                                    const AxisLimits& limits, double step) {
     if (!(step > 0)) throw InputError("validation step must be positive");
+    // Counted before any is checked: a step too fine for the trajectory is refused, not run.
+    double estimated = 0;
+    for (const TrajectorySegment& s : trajectory.segments()) estimated += std::ceil(s.length() / step) + 1;
+    if (!(estimated <= kMaxValidationPoses)) {
+        std::ostringstream what;
+        what << "re-validating the trajectory every " << step << " m would check " << estimated << " tool poses, at most "
+             << kMaxValidationPoses << " (a larger validation step)";
+        throw InputError(what.str());
+    }
     TrajectoryCheck check;
     auto fail = [&](const std::string& what) {
         if (check.valid) check.valid = false, check.problem = what;
@@ -63,6 +72,16 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
     if (check.maxVelocityRatio > 1 + 1e-9) fail("an axis exceeds its velocity limit");
     if (check.maxAccelerationRatio > 1 + 1e-9) fail("an axis exceeds its acceleration limit");
     return check;
+}
+
+std::vector<int> nodesWithBlockedVerticalMoves(const Workcell& w, const ToolCollisionChecker& checker, double step) {
+    if (!(step > 0)) throw InputError("validation step must be positive");
+    std::vector<int> blocked;
+    for (int node = 0; node <= static_cast<int>(w.tasks.size()); ++node) {
+        const Point3 work = node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position;
+        if (!checker.isSegmentFree(work, w.travelPoint(node), step)) blocked.push_back(node);
+    }
+    return blocked;
 }
 
 }  // namespace gantryplan

@@ -13,6 +13,22 @@ double PlannerSettings::resolvedStep(double mapResolution) const {
     return checkStep > 0 ? checkStep : std::min(0.025, mapResolution / 2);
 }
 
+void PlannerSettings::validate() const {
+    auto require = [](bool ok, const std::string& what) {
+        if (!ok) throw InputError("travel planner: " + what);
+    };
+    require(iterations >= 1 && iterations <= 10000000, "RRT* iterations must be 1..10000000");
+    require(iterationsAfterSolution >= 0 && iterationsAfterSolution <= 10000000, "RRT* iterations after a solution must be 0..10000000");
+    require(maxSeconds > 0 && maxSeconds <= 3600, "seconds per attempt must be in (0, 3600]");
+    require(attempts >= 1 && attempts <= 20 && bestOf >= 1 && bestOf <= 20 && extraIfDisagree >= 0 && extraIfDisagree <= 20,
+            "attempts and solutions per pair must be 1..20");
+    require(disagreement >= 0 && disagreement <= 1, "disagreement must be in [0, 1]");
+    require(checkStep == 0 || (checkStep >= 1e-4 && checkStep <= 1), "check step must be 0 (half a voxel) or in [0.0001, 1] m");
+    require(goalBias >= 0 && goalBias <= 1, "goal bias must be in [0, 1]");
+    require(cornerBias >= 0 && cornerBias <= 0.95, "corner bias must be in [0, 0.95]");
+    require(range >= 0 && range <= 1e4, "steering range must be 0 (15 % of the diagonal) or at most 10 km");
+}
+
 double pathLength(const std::vector<Point3>& path) {
     double length = 0;
     for (size_t i = 1; i < path.size(); ++i)
@@ -77,6 +93,7 @@ struct TravelPlanner::Impl {
 
 TravelPlanner::TravelPlanner(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& w, PlannerSettings settings)
     : impl_(std::make_unique<Impl>()), settings_(settings) {
+    settings.validate();
     // Finer than the thinnest obstacle: voxels are the smallest features of the map.
     impl_->step = settings.resolvedStep(checker->mapResolution());
     if (checker->margin() * 2 < impl_->step - 1e-12)

@@ -1,6 +1,7 @@
 #include "pipeline/Plan.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "core/Error.h"
 #include "core/Stopwatch.h"
@@ -14,10 +15,12 @@ namespace gantryplan {
 
 void PlanSettings::validate() const {
     stitch.validate();
-    if (!(timeLimitSeconds > 0) || !std::isfinite(timeLimitSeconds)) throw InputError("time limit must be a positive number of seconds");
-    if (!(polishSeconds >= 0) || !std::isfinite(polishSeconds)) throw InputError("polish time must be zero or a positive number of seconds");
-    if (threads < 1) throw InputError("threads must be at least 1");
-    if (!(validationStep >= 0) || !std::isfinite(validationStep)) throw InputError("validation step must be zero (a quarter voxel) or positive");
+    if (!(timeLimitSeconds > 0 && timeLimitSeconds <= kMaxSeconds))
+        throw InputError("time limit must be a number of seconds in (0, 1e6]");
+    if (!(polishSeconds >= 0 && polishSeconds <= kMaxSeconds)) throw InputError("polish time must be a number of seconds in [0, 1e6]");
+    if (threads < 1 || threads > kMaxThreads) throw InputError("threads must be 1.." + std::to_string(kMaxThreads));
+    if (!(validationStep == 0 || (validationStep >= kMinValidationStep && validationStep <= 1.0)))
+        throw InputError("validation step must be 0 (a quarter voxel) or in [0.0001, 1] m");
     makeCostMatrixBuilder(costs);  // names the builder when it is unknown
 }
 
@@ -44,6 +47,25 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     const auto map = buildOccupancyMap(w);
     PlanStageSeconds seconds;
     seconds.map = stage.seconds();
+    const ToolCollisionChecker realTool(map, w, 0.0);
+    PlanSettings used = settings;
+    if (used.validationStep <= 0) used.validationStep = 0.25 * realTool.mapResolution();
+    // The descents re-validation will check, checked before any planning: a task under an
+    // obstacle (or in one) is bad input, refused at once and by name.
+    if (const std::vector<int> blocked = nodesWithBlockedVerticalMoves(w, realTool, used.validationStep); !blocked.empty()) {
+        std::string names;
+        for (size_t k = 0; k < blocked.size() && k < 5; ++k) {
+            const int node = blocked[k];
+            const Point3 p = node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position;
+            std::ostringstream os;
+            os << (k ? "; " : "") << (node == 0 ? std::string("the storage") : "task " + std::to_string(node)) << " at (" << p.x
+               << ", " << p.y << ", " << p.z << ")";
+            names += os.str();
+        }
+        if (blocked.size() > 5) names += " and " + std::to_string(blocked.size() - 5) + " more";
+        throw InputError(w.describe() + ": the tool cannot descend from travel height to " + names +
+                         " without meeting occupied map cells");
+    }
 
     stage = Stopwatch();
     CostMapOptions costOptions;
@@ -61,7 +83,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     solveOptions.seed = settings.seed;
     SolveResult result = solveValidated(*solver, instance, solveOptions);
     if (result.stats.status == SolveStatus::NoSolution)
-        throw InfeasibleError(w.name + ": solver '" + settings.solver + "' found no sequence within " +
+        throw InfeasibleError(w.describe() + ": solver '" + settings.solver + "' found no sequence within " +
                               std::to_string(settings.timeLimitSeconds) + " s");
     std::string label = result.stats.solver;
     if (settings.polishSeconds > 0) {
@@ -80,14 +102,11 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     seconds.stitch = stage.seconds();
 
     stage = Stopwatch();
-    const ToolCollisionChecker realTool(map, w, 0.0);
-    PlanSettings used = settings;
-    if (used.validationStep <= 0) used.validationStep = 0.25 * realTool.mapResolution();
     TrajectoryCheck check = validateTrajectory(trajectory, realTool, settings.stitch.limits, used.validationStep);
     seconds.validate = stage.seconds();
-    if (!check.valid) throw InternalError(w.name + ": the stitched trajectory failed re-validation: " + check.problem);
+    if (!check.valid) throw InternalError(w.describe() + ": the stitched trajectory failed re-validation: " + check.problem);
     if (std::abs(trajectory.travelLength() - result.cost) > 1e-6 * std::max(1.0, result.cost))
-        throw InternalError(w.name + ": the stitched travel length differs from the sequence's cost");
+        throw InternalError(w.describe() + ": the stitched travel length differs from the sequence's cost");
     seconds.total = total.seconds();
     return Plan{w,
                 map,

@@ -24,6 +24,10 @@ using NamedFile = std::pair<std::string, std::string>;  // file name, content
 void writeFileSetAtomically(const std::filesystem::path& folder, const std::vector<NamedFile>& files,
                             const std::string& lastFile);
 
+// Creates `folder` and its missing parents; IoError naming it when the file system refuses (a
+// parent that is a file, no permission). Nothing to do for an empty path.
+void createFolders(const std::filesystem::path& folder);
+
 // Whole regular file as a string. Missing files, folders, devices, FIFOs and files larger than
 // `maxBytes` are an InputError naming the file (so /dev/zero or a FIFO never hangs a reader).
 inline constexpr std::uintmax_t kDefaultMaxReadBytes = std::uintmax_t{1} << 30;  // 1 GiB

@@ -42,7 +42,9 @@ private:
     std::string path_;
 };
 
-// Parses text as JSON; a syntax error becomes an InputError naming the file.
+// Parses text as JSON. A syntax error, a number that overflows a double or nesting deeper than
+// kMaxJsonDepth is an InputError naming the file, line, column and the field being read.
+inline constexpr std::size_t kMaxJsonDepth = 64;
 nlohmann::json parseJsonText(const std::string& text, const std::string& file);
 
 }  // namespace gantryplan

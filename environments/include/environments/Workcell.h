@@ -3,6 +3,7 @@
 // the nailing tool's collision shape, the connection tasks and the obstacles (primitives and/or a
 // real OctoMap). Metres and nails. File schema "gantryplan.workcell" v1 (docs/workcells.md).
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,8 +37,22 @@ struct WorkcellTask {
     int demandNails = 0;
 };
 
+// What a workcell may ask for, so that maps, planners and checks do bounded work (docs/formats.md,
+// "Bounds"). The map's size is estimated before it is built (requireBoundedMap).
+struct WorkcellBounds {
+    static constexpr double maxExtentMetres = 200.0;       // workspace size per axis
+    static constexpr double maxCoordinateMetres = 1e4;     // |x|, |y|, |z| of every point and obstacle
+    static constexpr double minResolutionMetres = 0.005;   // exclusive
+    static constexpr double maxResolutionMetres = 1.0;
+    static constexpr double maxToolMetres = 10.0;          // tool sizes, radius and height
+    static constexpr size_t maxObstacles = 10000;          // boxes and cylinders together
+    static constexpr double maxPlanViewCells = 5e7;        // map columns the travel plane covers
+    static constexpr double maxObstacleVoxels = 2e7;       // voxels the primitives fill (inside the reach)
+};
+
 struct Workcell {
     std::string name;
+    std::filesystem::path file;        // where it was read from (messages name it), or empty
     Point3 workspaceMin, workspaceMax;  // tip positions allowed
     Point3 storage;                    // refill point (tip position over the storage)
     double travelHeight = 0.5;         // tip height for moves between tasks
@@ -54,7 +69,12 @@ struct Workcell {
     Instance euclideanInstance() const;
     // Tip position above a node (0 = storage, i = task i) at travel height.
     Point3 travelPoint(int node) const;
-    void validate() const;  // throws InputError naming the problem
+    // Checks values, bounds and that the tool descends freely from travel height to every task
+    // and to the storage past the primitive obstacles; InputError naming the file (or the
+    // workcell) and the field, task or obstacle.
+    void validate() const;
+    // The file when known, else "workcell 'name'": how messages name this workcell.
+    std::string describe() const;
 };
 
 // Whether an obstacle spanning [zMin, zMax] meets the tool's body at travel height: the ones that
@@ -62,6 +82,8 @@ struct Workcell {
 bool blocksTravel(const Workcell& workcell, double zMin, double zMax);
 
 Workcell readWorkcellFile(const std::filesystem::path& path);  // throws InputError naming file and field
+// The same from a parsed document; `file` names it in messages and anchors a relative map path.
+Workcell workcellFromJson(const nlohmann::json& document, const std::filesystem::path& file);
 void writeWorkcellFile(const std::filesystem::path& path, const Workcell& workcell);
 std::string workcellToJsonText(const Workcell& workcell);  // also the cache-key source
 

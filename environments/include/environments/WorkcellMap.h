@@ -15,8 +15,18 @@ class OcTree;
 
 namespace gantryplan {
 
+// Primitives are voxelised only where the tool can be (the workspace grown by the tool and a metre
+// around it, up to the tool's top): the rest of a primitive can never meet it.
 std::shared_ptr<octomap::OcTree> buildOccupancyMap(const Workcell& workcell);
-// .bt (binary) or .ot (full) OctoMap files; InputError naming the file when missing or unreadable.
+
+// The occupancy map of `workcell` at `resolution`, estimated before it is built: the plan-view
+// columns the travel plane covers, the voxels the primitives fill where the tool can reach, and
+// the map's addressable range (OctoMap keys span +-32768 cells around the origin). InputError
+// naming the workcell when over WorkcellBounds.
+void requireBoundedMap(const Workcell& workcell, double resolution);
+// .bt (binary) or .ot (full) OctoMap files; InputError naming the file when missing, unreadable,
+// or when its header (read first) is not an occupancy tree of a resolution within
+// WorkcellBounds. The library's own diagnostics are not printed: the error says what was wrong.
 std::shared_ptr<octomap::OcTree> loadOctomapFile(const std::filesystem::path& path);
 
 // Plan-view footprint of the occupied cells inside the workspace that meet the tool's body at

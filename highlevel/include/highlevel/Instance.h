@@ -11,6 +11,18 @@
 
 namespace gantryplan {
 
+// What an instance may ask of the solvers, so that every one of them (and CBC inside the exact
+// solver) only ever sees numbers it handles and work that is bounded: every factory refuses an
+// instance outside these (docs/formats.md, "Bounds").
+struct InstanceBounds {
+    static constexpr int maxTasks = 5000;                      // the matrix is (n+1)^2 doubles
+    static constexpr long long maxCapacityNails = 1000000000;  // Q
+    static constexpr long long maxDemandNails = 1000000000;    // per task and in total
+    static constexpr long long maxTours = 10000;               // ceil(total demand / Q): bounds the visits
+    static constexpr double maxCostMetres = 1e9;               // every matrix entry, finite and >= 0
+    static constexpr double maxCoordinateMetres = 1e8;         // |x|, |y|, |z| of every node
+};
+
 // How a matrix was derived from coordinates. DIMACS/TSPLIB use round-half-away-from-zero.
 enum class DistanceRounding { None, Nearest };
 
@@ -59,7 +71,9 @@ public:
 
 private:
     Instance() = default;
-    void validate();  // throws InputError; also computes totalDemand_
+    void validate();        // throws InputError naming the instance; both of:
+    void validateSizes();   // capacity, task count, demands, tours, coordinates; computes totalDemand_
+    void validateMatrix() const;  // every cost finite and within InstanceBounds
 
     std::string name_;
     std::vector<int> demands_;

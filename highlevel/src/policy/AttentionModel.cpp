@@ -15,6 +15,7 @@ constexpr double kDecoderDetourGain = 10.0;
 }  // namespace
 
 AttentionModelImpl::AttentionModelImpl(const PolicyConfig& config) : config_(config) {
+    config.validate();
     const int D = config.embeddingDim, F = config.feedForwardDim;
     initDepot = register_module("init_depot", torch::nn::Linear(2, D));
     initTask = register_module("init_task", torch::nn::Linear(3, D));

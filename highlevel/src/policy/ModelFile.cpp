@@ -1,5 +1,8 @@
 #include "ModelFile.h"
 
+#include <sstream>
+
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 
 namespace gantryplan::policy {
@@ -31,12 +34,7 @@ AttentionModel readModule(torch::serialize::InputArchive& archive, const std::st
         throw InputError(file + ": not a gantryplan policy file (format tag missing or not " + kPolicyFormat + ")");
     if (!archive.try_read("config", config) || !config.isString())
         throw InputError(file + ": policy file has no architecture record");
-    PolicyConfig stored;
-    try {
-        stored = PolicyConfig::fromJson(config.toStringRef());
-    } catch (const InputError& e) {
-        throw InputError(file + ": " + e.what());
-    }
+    const PolicyConfig stored = PolicyConfig::fromJson(config.toStringRef(), file + " (architecture record)");
     if (expected && !(*expected == stored))
         throw InputError(file + ": weights are for architecture " + stored.toJson() + ", expected " + expected->toJson());
     AttentionModel model(stored);
@@ -53,22 +51,29 @@ AttentionModel readModule(torch::serialize::InputArchive& archive, const std::st
 void saveModel(AttentionModel& model, const std::filesystem::path& path) {
     torch::serialize::OutputArchive archive;
     writeModule(model, archive);
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    const auto temp = path.string() + ".tmp";
-    archive.save_to(temp);
-    std::filesystem::rename(temp, path);
+    writeArchive(archive, path);
+}
+
+void writeArchive(torch::serialize::OutputArchive& archive, const std::filesystem::path& path) {
+    std::ostringstream bytes;
+    archive.save_to(bytes);
+    writeFileAtomically(path, bytes.str());
 }
 
 AttentionModel loadModel(const std::filesystem::path& path, const std::optional<PolicyConfig>& expected) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string() + ": no such policy file");
+    if (!std::filesystem::exists(path, ec)) throw InputError(path.string() + ": no such policy file");
+    return modelFromBytes(readTextFile(path), path.string(), expected);
+}
+
+AttentionModel modelFromBytes(const std::string& bytes, const std::string& file, const std::optional<PolicyConfig>& expected) {
     torch::serialize::InputArchive archive;
     try {
-        archive.load_from(path.string());
-    } catch (const c10::Error& e) {
-        throw InputError(path.string() + ": cannot read policy file (corrupt or not a torch archive)");
+        archive.load_from(bytes.data(), bytes.size());
+    } catch (const c10::Error&) {
+        throw InputError(file + ": cannot read policy file (corrupt or not a torch archive)");
     }
-    return readModule(archive, path.string(), expected);
+    return readModule(archive, file, expected);
 }
 
 AttentionModel loadModelForFineTuning(const std::filesystem::path& path, const PolicyConfig& target) {

@@ -11,9 +11,15 @@ namespace gantryplan::policy {
 inline constexpr const char* kPolicyFormat = "gantryplan.policy.v1";
 
 void saveModel(AttentionModel& model, const std::filesystem::path& path);
+// An archive written as one file with writeFileAtomically (its folder created, nothing but a
+// regular file ever replaced, IoError naming the path when the file system refuses).
+void writeArchive(torch::serialize::OutputArchive& archive, const std::filesystem::path& path);
 // Throws InputError naming the file when it is missing, corrupt, of another format, or (with
 // `expected`) of another architecture.
 AttentionModel loadModel(const std::filesystem::path& path, const std::optional<PolicyConfig>& expected = std::nullopt);
+// The same from the file's bytes; `file` names them in messages.
+AttentionModel modelFromBytes(const std::string& bytes, const std::string& file,
+                              const std::optional<PolicyConfig>& expected = std::nullopt);
 
 // The start of a fine-tuning run: the weights in `path` in a model of architecture `target`. The
 // stored architecture must equal `target` except that it may lack the detour bias; the added

@@ -8,6 +8,7 @@
 #include "ComputeThreads.h"
 #include "ModelFile.h"
 #include "Rollout.h"
+#include "TrainingLog.h"
 #include "core/Error.h"
 #include "core/Stopwatch.h"
 
@@ -82,10 +83,7 @@ void saveCheckpoint(const std::filesystem::path& path, AttentionModel& model, At
         writeModule(*baseline, b);
         archive.write("baseline", b);
     }
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    const auto temp = path.string() + ".tmp";
-    archive.save_to(temp);
-    std::filesystem::rename(temp, path);
+    writeArchive(archive, path);
 }
 }  // namespace
 
@@ -97,6 +95,7 @@ void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem
 TrainSummary trainPolicy(const TrainOptions& o) {
     if (!o.generate) throw InputError("training needs an instance generator");
     if (o.batchSize <= 0 || o.learningRate <= 0) throw InputError("batch size and learning rate must be positive");
+    o.config.validate();
     setComputeThreads(o.threads);
     torch::manual_seed(o.seed);
     Stopwatch clock;
@@ -139,12 +138,7 @@ TrainSummary trainPolicy(const TrainOptions& o) {
     if (baseline) baseline->eval();
 
     std::ofstream csv;
-    if (!o.logCsv.empty()) {
-        const bool fresh = !std::filesystem::exists(o.logCsv);
-        if (o.logCsv.has_parent_path()) std::filesystem::create_directories(o.logCsv.parent_path());
-        csv.open(o.logCsv, std::ios::app);
-        if (fresh) csv << "step,instances,elapsed_s,instances_per_s,train_cost,baseline_cost,val_greedy_cost,val_gap\n";
-    }
+    if (!o.logCsv.empty()) csv = openTrainingLog(o.logCsv, state.step);
     double lastCheckpoint = clock.seconds();
     double windowCost = 0, windowBaseline = 0;
     int windowSteps = 0;

@@ -4,6 +4,7 @@
 // (with the checker the caller gives, normally the real tool with no safety margin). It does not
 // reuse the planners' motion validators.
 #include <string>
+#include <vector>
 
 #include "lowlevel/ToolCollisionChecker.h"
 #include "lowlevel/Trajectory.h"
@@ -18,7 +19,16 @@ struct TrajectoryCheck {
     std::string problem;          // first violation, empty when valid
 };
 
+// At most this many tool poses are checked; a finer step is an InputError before any check.
+inline constexpr double kMaxValidationPoses = 5e7;
+
 TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolCollisionChecker& checker,
                                    const AxisLimits& limits, double stepMetres);
+
+// The vertical moves every plan makes at each node (0 = storage, i = task i) between its work
+// point and the point above it at travel height (descent, nailing, retract), checked every
+// `stepMetres` like a trajectory: the nodes where `checker` finds the tool colliding. A plan
+// refuses those before it plans anything.
+std::vector<int> nodesWithBlockedVerticalMoves(const Workcell& workcell, const ToolCollisionChecker& checker, double stepMetres);
 
 }  // namespace gantryplan

@@ -29,6 +29,9 @@ struct PlannerSettings {
     // The check step for a map of this resolution; plan with a checker of margin step / 2 so
     // that every accepted move is free continuously.
     double resolvedStep(double mapResolution) const;
+    // Every budget finite and bounded (iterations at most 1e7 per attempt, attempts and solutions
+    // at most 20, a steering range of at most 10 km); InputError naming the setting.
+    void validate() const;
 };
 
 struct PlannedPath {

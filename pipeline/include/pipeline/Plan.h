@@ -21,6 +21,9 @@ class OcTree;
 namespace gantryplan {
 
 struct PlanSettings {
+    static constexpr double kMaxSeconds = 1e6;          // time limits (about 11 days)
+    static constexpr int kMaxThreads = 256;
+    static constexpr double kMinValidationStep = 1e-4;  // m
     std::string costs = "rrtstar";                        // euclidean | rrtstar | oracle
     std::filesystem::path cache = ".gantryplan-cache";    // cost-matrix cache folder; empty = none
     std::string solver = "auto";

@@ -25,8 +25,13 @@ struct PolicyConfig {
     // it is decoded with; it holds no weights, so fine-tuning may change it.
     int candidates = 0;
 
+    // Sizes a CPU model can have: embedding 1..1024 (a multiple of heads 1..64), 0..16 encoder
+    // layers, feed-forward 1..8192, tanh clip in (0, 1000], candidates 0..InstanceBounds::maxTasks.
+    // InputError naming the field of the architecture record.
+    void validate() const;
     std::string toJson() const;
-    static PolicyConfig fromJson(const std::string& text);  // throws InputError
+    // The architecture record; `file` names it in messages. Throws InputError.
+    static PolicyConfig fromJson(const std::string& text, const std::string& file = "policy configuration");
     bool operator==(const PolicyConfig& o) const { return toJson() == o.toJson(); }
 };
 
