@@ -80,13 +80,13 @@ TEST(BenchmarkReaders, BadFilesGiveErrorsNamingTheFile) {
             EXPECT_NE(msg.find(fragment), std::string::npos) << msg;
         }
     };
-    expectError(write("short.sd", "3 10\n1 2\n"), "expected 3 demands");
-    expectError(write("coords.sd", "2 10\n1 2\n0 0\n1 1\n"), "expected coordinates");
+    expectError(write("short.sd", "3 10\n1 2\n"), "line 2: the demand of customer 3 is missing");
+    expectError(write("coords.sd", "2 10\n1 2\n0 0\n1 1\n"), "x of customer 2 is missing");
     expectError(write("cap.sd", "1 0\n1\n0 0\n1 1\n"), "capacity");
     expectError(write("extra.sd", "1 5\n1\n0 0\n1 1\n7\n"), "unexpected data");
     expectError(write("geo.vrp", "DIMENSION : 2\nCAPACITY : 5\nEDGE_WEIGHT_TYPE : GEO\n"), "EUC_2D");
     expectError(write("dim.vrp", "DIMENSION : 3\nCAPACITY : 5\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 1\n"
-                                 "DEMAND_SECTION\n1 0\n2 1\nEOF\n"),
+                                 "DEMAND_SECTION\n1 0\n2 1\nDEPOT_SECTION\n1\n-1\nEOF\n"),
                 "DIMENSION is 3");
     expectError(dir / "missing.sd", "no such file");
 }

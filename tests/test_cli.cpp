@@ -174,12 +174,25 @@ TEST(Cli, BadInputGivesOneLineErrorNonZeroExitAndNoOutputFile) {
              {"generate --count abc --out g", "--count"},
              {"bench capacity --capacities 60,abc", "--capacities"},
              {"bench capacity --capacities 99999999999", "--capacities"},
-             {"plan --no-such-option", "--no-such-option"}}) {
+             {"plan --no-such-option", "--no-such-option"},
+             // Values a library would loop on, wrap or divide by: refused in the parse, by option.
+             {"solve --instance broken.json --time-limit nan", "--time-limit"},
+             {"solve --instance broken.json --time-limit -1", "--time-limit"},
+             {"solve --instance broken.json --iterations -5", "--iterations"},
+             {"generate --seed -1 --out g", "--seed"},
+             {"plan --threads 0", "--threads"},
+             {"plan --sample-seconds 1e-9", "--sample-seconds"},
+             {"plan --validation-step 1e-9", "--validation-step"},
+             {"costs --workcell broken.json --rrt-range -1", "--rrt-range"},
+             {"train --layers -1 --out t", "--layers"},
+             {"train --embedding 0 --out t", "--embedding"}}) {
         const CliRun u = run(args, dir);
         EXPECT_EQ(u.exitCode, 2) << args;
         EXPECT_EQ(lineCount(u.err), 1) << args << ": " << u.err;
         EXPECT_NE(u.err.find(words), std::string::npos) << args << ": " << u.err;
     }
+    EXPECT_FALSE(fs::exists(dir / "t.ckpt"));
+    EXPECT_FALSE(fs::exists(dir / "t.log.csv"));
     for (const auto& e : fs::directory_iterator(dir))
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left a temp file: " << e.path();
 }

@@ -62,11 +62,11 @@ TEST(Instance, RejectsBadData) {
     expectRejected([] { Instance::fromCoordinates("qneg", square(), {1, 2, 3}, -5); }, "capacity");
     expectRejected([] { Instance::fromCoordinates("d", square(), {1, -2, 3}, 10); }, "negative demand");
     expectRejected([] { Instance::fromCoordinates("size", square(), {1, 2}, 10); }, "expected 3 node coordinates");
-    expectRejected([&] { Instance::fromCoordinates("nan", {{0, 0, 0}, {nan, 0, 0}}, {1}, 10); }, "not finite");
+    expectRejected([&] { Instance::fromCoordinates("nan", {{0, 0, 0}, {nan, 0, 0}}, {1}, 10); }, "coordinate of node 1 is nan, must be finite");
     expectRejected([] { Instance::fromMatrix("ns", {{0, 1}, {1}}, {1}, 10); }, "not square");
     expectRejected([] { Instance::fromMatrix("rows", {{0, 1}, {1, 0}}, {1, 1}, 10); }, "rows");
-    expectRejected([] { Instance::fromMatrix("neg", {{0, -1}, {1, 0}}, {1}, 10); }, "negative");
-    expectRejected([&] { Instance::fromMatrix("inf", {{0, inf}, {1, 0}}, {1}, 10); }, "not finite");
-    expectRejected([&] { Instance::fromMatrix("nanm", {{0, nan}, {1, 0}}, {1}, 10); }, "not finite");
+    expectRejected([] { Instance::fromMatrix("neg", {{0, -1}, {1, 0}}, {1}, 10); }, "cost(0,1) is -1, must be finite, >= 0");
+    expectRejected([&] { Instance::fromMatrix("inf", {{0, inf}, {1, 0}}, {1}, 10); }, "cost(0,1) is inf, must be finite");
+    expectRejected([&] { Instance::fromMatrix("nanm", {{0, nan}, {1, 0}}, {1}, 10); }, "cost(0,1) is nan, must be finite");
     expectRejected([] { Instance::fromMatrix("empty", {{0}}, {}, 10); }, "at least one task");
 }

@@ -72,7 +72,7 @@ TEST(InstanceJson, BadDocumentsNameFileAndField) {
         auto rows = FloorFrameGenerator().instance(123, 0).matrixRows();
         rows[1][2] = -3;
         d["cost"] = {{"type", "matrix"}, {"matrix_m", rows}};
-    }, "negative");
+    }, "cost(1,2) is -3, must be finite, >= 0");
     std::ofstream(dir / "syntax.json") << "{ not json";
     EXPECT_THROW(readInstanceFile(dir / "syntax.json"), InputError);
 }

@@ -26,7 +26,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     a->generator.addTo(*cmd);
     a->frame.addTo(*cmd);
     cmd->add_option("--suite", a->suite, "workcell family: " + workcellFamilyNames(" | "))->capture_default_str();
-    cmd->add_option("--count", a->count, "workcells of the suite")->capture_default_str();
+    cmd->add_option("--count", a->count, "workcells of the suite")->capture_default_str()->check(integerIn(1, 100000));
     cmd->add_option("--scenario", a->scenarios, "compare these workcell files instead of a generated suite (repeatable)");
     cmd->add_option("--costs", a->costs, "path-cost builder: oracle | rrtstar")->capture_default_str();
     cmd->add_option("--solvers", a->solvers, "comma-separated solvers")->capture_default_str();

@@ -10,6 +10,7 @@
 #include "ModelFile.h"
 #include "RankGroup.h"
 #include "Rollout.h"
+#include "TrainingLog.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/Stopwatch.h"
@@ -101,10 +102,7 @@ void saveCheckpoint(const std::filesystem::path& path, AttentionModel& model, At
         writeModule(*baseline, b);
         archive.write("baseline", b);
     }
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    const auto temp = path.string() + ".tmp";
-    archive.save_to(temp);
-    std::filesystem::rename(temp, path);
+    writeArchive(archive, path);
 }
 
 // FNV-1a over the bytes of every parameter and buffer.
@@ -160,7 +158,7 @@ StartFrom shareStartState(RankGroup& group, const TrainOptions& o, torch::serial
         }
     }
     message = group.broadcastFromRankZero(message);
-    if (message.empty()) throw std::logic_error("rank 0 sent no start state");
+    if (message.empty()) throw InternalError("rank 0 sent no start state");
     if (message[0] == 'E') throw InputError(message.substr(1));
     try {
         archive.load_from(message.data() + 1, message.size() - 1);
@@ -212,6 +210,7 @@ void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem
 TrainSummary trainPolicy(const TrainOptions& o) {
     if (!o.generate) throw InputError("training needs an instance generator");
     if (o.batchSize <= 0 || o.learningRate <= 0) throw InputError("batch size and learning rate must be positive");
+    o.config.validate();
     const DistributedOptions& d = o.distributed;
     if (d.worldSize < 1 || d.rank < 0 || d.rank >= d.worldSize)
         throw InputError("the rank must be in 0 .. world size - 1");
@@ -284,12 +283,7 @@ TrainSummary trainPolicy(const TrainOptions& o) {
     const std::vector<double> reference = group ? group->gatherConcatenated(o.validationReference) : o.validationReference;
 
     std::ofstream csv;
-    if (!o.logCsv.empty() && rankZero) {
-        const bool fresh = !std::filesystem::exists(o.logCsv);
-        if (o.logCsv.has_parent_path()) std::filesystem::create_directories(o.logCsv.parent_path());
-        csv.open(o.logCsv, std::ios::app);
-        if (fresh) csv << "step,instances,elapsed_s,instances_per_s,train_cost,baseline_cost,val_greedy_cost,val_gap\n";
-    }
+    if (!o.logCsv.empty() && rankZero) csv = openTrainingLog(o.logCsv, state.step);
     double lastCheckpoint = clock.seconds();
     double windowCost = 0, windowBaseline = 0;
     int windowSteps = 0;
