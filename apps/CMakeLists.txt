@@ -9,7 +9,9 @@ add_library(gantryplan_cli STATIC
   commands/BenchClutteredCommand.cpp
   commands/BenchSizesCommand.cpp
   commands/CompareCommand.cpp
+  commands/ReplanCommands.cpp
   commands/ReportCommand.cpp
+  commands/SimulateCommand.cpp
   commands/TrainCommand.cpp
   commands/WorkcellCommands.cpp
 )

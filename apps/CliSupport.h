@@ -97,5 +97,8 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode);
 void addBenchSizesCommand(CLI::App& bench, int& exitCode);
 void addCompareCommand(CLI::App& app, int& exitCode);
 void addReportCommand(CLI::App& app, int& exitCode);
+void addStateCommand(CLI::App& app, int& exitCode);
+void addReplanCommand(CLI::App& app, int& exitCode);
+void addSimulateCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gantryplan::cli

@@ -16,5 +16,8 @@ int main(int argc, char** argv) {
     gantryplan::cli::addWorkcellCommands(app, exitCode);
     gantryplan::cli::addCompareCommand(app, exitCode);
     gantryplan::cli::addReportCommand(app, exitCode);
+    gantryplan::cli::addStateCommand(app, exitCode);
+    gantryplan::cli::addReplanCommand(app, exitCode);
+    gantryplan::cli::addSimulateCommand(app, exitCode);
     return gantryplan::cli::runCommandLine(app, argc, argv, exitCode);
 }

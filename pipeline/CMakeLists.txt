@@ -21,12 +21,15 @@ add_library(gantryplan_pipeline
   src/BenchBatch.cpp
   src/Compare.cpp
   src/DataPaths.cpp
+  src/ExecutionState.cpp
   src/MapPlacement.cpp
   src/PaperReference.cpp
   src/Plan.cpp
   src/PlanFiles.cpp
   src/PlanPicture.cpp
   src/PlanViewer.cpp
+  src/Replan.cpp
+  src/Simulator.cpp
   src/SizeSweep.cpp
   src/Solvers.cpp
   src/TrainingCurve.cpp

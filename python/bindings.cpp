@@ -140,7 +140,7 @@ PYBIND11_MODULE(_gantryplan, m) {
                                    for (const Tour& t : s.tours) out.push_back(t.visits);
                                    return out;
                                })
-        .def("__str__", &formatSolution)
+        .def("__str__", [](const Solution& s) { return formatSolution(s); })
         .def("__eq__", [](const Solution& a, const Solution& b) { return a == b; });
 
     py::class_<Instance>(m, "Instance")

@@ -24,6 +24,7 @@ add_executable(gantryplan_tests
   test_solver_properties.cpp
   test_exact_solver.cpp
   test_local_search.cpp
+  test_start_state.cpp
 )
 target_link_libraries(gantryplan_tests PRIVATE gantryplan_test_helpers gantryplan_highlevel gantryplan_environments GTest::gtest_main)
 gtest_discover_tests(gantryplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)
@@ -46,7 +47,7 @@ target_compile_options(gantryplan_policy_tests PRIVATE -Wno-unused-parameter)
 gtest_discover_tests(gantryplan_policy_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS slow)
 
 # Low level (FCL, OMPL, OctoMap), cost matrices and the pipeline library.
-add_executable(gantryplan_lowlevel_tests test_lowlevel.cpp test_trajectory.cpp test_pipeline.cpp)
+add_executable(gantryplan_lowlevel_tests test_lowlevel.cpp test_trajectory.cpp test_pipeline.cpp test_replan.cpp)
 target_link_libraries(gantryplan_lowlevel_tests PRIVATE gantryplan_test_helpers gantryplan_pipeline GTest::gtest_main)
 find_package(octomap REQUIRED)
 target_include_directories(gantryplan_lowlevel_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -41,4 +41,13 @@ Instance randomInstance(Rng& rng, int n, int capacity, int maxDemand, double sca
     return Instance::fromCoordinates("random", nodes, demands, capacity);
 }
 
+Instance withRandomStart(Rng& rng, const Instance& instance, double scale) {
+    const Point3 at{rng.uniformReal(0, scale), rng.uniformReal(0, scale), 0};
+    StartState start;
+    start.magazineNails = rng.uniformInt(0, instance.capacity());
+    for (const Point3& p : instance.coordinates()) start.costToNodeMetres.push_back(euclideanDistance(at, p, 2));
+    start.position = at;
+    return instance.withStart(start);
+}
+
 }  // namespace gantryplan::test

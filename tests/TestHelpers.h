@@ -19,5 +19,8 @@ std::filesystem::path freshTempDir(const std::string& tag);
 std::map<std::string, std::vector<std::string>> readCsvByFirstColumn(const std::filesystem::path& file);
 
 Instance randomInstance(Rng& rng, int n, int capacity, int maxDemand, double scale = 10.0);
+// `instance` continued from a random start in the square [0, scale]^2 (Euclidean costs to every
+// node) with a random magazine 0..Q.
+Instance withRandomStart(Rng& rng, const Instance& instance, double scale = 10.0);
 
 }  // namespace gantryplan::test

@@ -17,14 +17,18 @@ namespace {
 // Brute force written for the test: Dijkstra over every state (position, nails in the magazine,
 // remaining demand of every task) where a move goes to a task and delivers any amount, or
 // returns to the depot to refill. This is the SDVRP with no assumption on the optimal structure.
+// From a start state the search begins at the start (position n + 1) with its magazine.
 double bruteForceOptimum(const Instance& inst) {
     const int n = inst.numTasks(), Q = inst.capacity();
+    const int startNode = n + 1;
+    auto move = [&](int from, int to) { return from == startNode ? inst.startCost(to) : inst.cost(from, to); };
     using State = std::vector<int>;  // [position, magazine, remaining_1..n]
     std::map<State, double> best;
     using Item = std::pair<double, State>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
     State start(n + 2, 0);
-    start[1] = Q;
+    start[0] = inst.hasStart() ? startNode : 0;
+    start[1] = inst.firstTourCapacity();
     for (int i = 1; i <= n; ++i) start[i + 1] = inst.demand(i);
     best[start] = 0;
     open.push({0.0, start});
@@ -46,7 +50,7 @@ double bruteForceOptimum(const Instance& inst) {
             State t = s;
             t[0] = 0;
             t[1] = Q;
-            relax(t, cost + inst.cost(s[0], 0));
+            relax(t, cost + move(s[0], 0));
         }
         for (int i = 1; i <= n; ++i)
             for (int amount = 1; amount <= std::min(s[1], s[i + 1]); ++amount) {
@@ -54,7 +58,7 @@ double bruteForceOptimum(const Instance& inst) {
                 t[0] = i;
                 t[1] -= amount;
                 t[i + 1] -= amount;
-                relax(t, cost + inst.cost(s[0], i));
+                relax(t, cost + move(s[0], i));
             }
     }
     return -1;
@@ -79,6 +83,39 @@ TEST(ExactSolver, ProvesTheBruteForceOptimumOnTinyInstances) {
         EXPECT_NEAR(*r.stats.lowerBound, r.cost, 1e-6);
     }
     EXPECT_GT(splitsForced, 0);  // some instances had a task above Q
+}
+
+TEST(ExactSolver, FromAStartStateProvesTheBruteForceOptimum) {
+    Rng rng(41);
+    int emptyMagazines = 0, refillFirst = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const int n = rng.uniformInt(1, 4);
+        const int q = rng.uniformInt(2, 7);
+        const Instance inst = test::withRandomStart(rng, test::randomInstance(rng, n, q, rng.uniformInt(1, 5)));
+        emptyMagazines += inst.firstTourCapacity() == 0;
+        SolveOptions options;
+        options.timeLimitSeconds = 30;
+        const SolveResult r = ExactSolver().solve(inst, options);
+        ASSERT_EQ(r.stats.status, SolveStatus::Optimal) << "trial " << trial;
+        ASSERT_TRUE(validateSolution(inst, r.solution).valid()) << validateSolution(inst, r.solution).summary();
+        refillFirst += r.solution.tours.front().visits.empty();
+        EXPECT_NEAR(r.cost, bruteForceOptimum(inst), 1e-6) << "trial " << trial << "\n" << formatSolution(r.solution, true);
+        EXPECT_NEAR(*r.stats.lowerBound, r.cost, 1e-6);
+    }
+    EXPECT_GT(emptyMagazines, 0);  // some starts had nothing left to deliver with
+    EXPECT_GT(refillFirst, 0);     // and some optima went to refill first
+}
+
+TEST(ExactSolver, FromAStartStateOnANonMetricStartRow) {
+    // From the start, task 1 is 10 away directly but 3 through task 2; task 1 to the storage is 4
+    // directly, 2 through task 2. Every cheapest continuation costs 5 (e.g. start -> 2 -> 1 -> 2 -> 0).
+    Instance inst = Instance::fromMatrix("detour", {{0, 4, 1}, {4, 0, 1}, {1, 1, 0}}, {3, 3}, 10);
+    inst = inst.withStart(StartState{6, {1, 10, 2}, std::nullopt});
+    const SolveResult r = ExactSolver().solve(inst, {});
+    ASSERT_EQ(r.stats.status, SolveStatus::Optimal);
+    EXPECT_TRUE(validateSolution(inst, r.solution).valid()) << validateSolution(inst, r.solution).summary();
+    EXPECT_NEAR(r.cost, 5.0, 1e-9) << formatSolution(r.solution, true);
+    EXPECT_NEAR(r.cost, solutionCost(inst, r.solution), 1e-12);
 }
 
 TEST(ExactSolver, NonMetricMatrixUsesPassThroughs) {

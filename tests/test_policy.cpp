@@ -332,3 +332,55 @@ TEST(Policy, LargeInstancesAndMagazinesSmallerThanOneTaskDecodeValidly) {
         EXPECT_NEAR(r.cost, solutionCost(*inst, r.solution), 1e-9);
     }
 }
+
+TEST(SdvrpState, ARowFromAStartStateBeginsThereWithItsMagazine) {
+    // Depot + 2 tasks (demands 4, 7, Q = 5) continued from a start with 2 nails left, batched with
+    // a plain instance of as many nodes (3 tasks).
+    const Instance plain = Instance::fromCoordinates("p", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {4, 7, 3}, 5);
+    const Instance inst = Instance::fromCoordinates("h", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {4, 7}, 5)
+                              .withStart(StartState{2, {1.5, 0.5, 1.2}, Point3{1.5, 0, 0}});
+    const PolicyBatch batch = makeBatch({&plain, &inst});  // the start is one more node
+    ASSERT_EQ(batch.nodes(), 4);
+    SdvrpState s(batch);
+    EXPECT_EQ(s.current()[0].item<int64_t>(), 0);
+    EXPECT_EQ(s.current()[1].item<int64_t>(), 3);  // the start node, owed nothing
+    EXPECT_FLOAT_EQ(s.magazine()[0].item<float>(), 5.0f);
+    EXPECT_FLOAT_EQ(s.magazine()[1].item<float>(), 2.0f);
+    EXPECT_TRUE(s.infeasible()[1][3].item<bool>());   // never back to the start
+    EXPECT_FALSE(s.infeasible()[1][0].item<bool>());  // the storage: refilling first is allowed
+    EXPECT_NEAR(batch.dist[1][3][2].item<float>() * batch.scale[1].item<float>(), 1.2f, 1e-5);
+    s.step(torch::tensor({1, 2}, torch::kLong));
+    EXPECT_FLOAT_EQ(s.lastDelivered()[1].item<float>(), 2.0f);  // min(7, the 2 left)
+    EXPECT_FLOAT_EQ(s.magazine()[1].item<float>(), 0.0f);
+    EXPECT_NEAR(s.cost()[1].item<float>() * batch.scale[1].item<float>(), 1.2f, 1e-5);
+}
+
+TEST(PolicySolver, EveryDecodeContinuesFromAStartState) {
+    torch::manual_seed(12);
+    const auto dir = test::freshTempDir("policystart");
+    AttentionModel model(tinyConfig());
+    saveModel(model, dir / "m.pt");
+    Rng rng(13);
+    std::vector<Instance> instances;
+    for (int i = 0; i < 12; ++i) instances.push_back(test::withRandomStart(rng, test::randomInstance(rng, 8, 12, 9)));
+    instances.push_back(instances[0].withStart(StartState{0, instances[0].start().costToNodeMetres, instances[0].start().position}));
+    int refillFirst = 0;
+    for (int variant = 0; variant < 3; ++variant) {
+        DecodeOptions d;
+        d.augmentations = 8;
+        d.multiStart = variant == 1;
+        d.samples = variant == 2 ? 4 : 0;
+        const PolicySolver solver("p", dir / "m.pt", d);
+        const auto batched = solver.solveBatch(ptrs(instances), {});
+        for (size_t i = 0; i < instances.size(); ++i) {
+            const ValidationReport report = validateSolution(instances[i], batched[i].solution);
+            EXPECT_TRUE(report.valid()) << "variant " << variant << " instance " << i << ": " << report.summary();
+            EXPECT_NEAR(batched[i].cost, solutionCost(instances[i], batched[i].solution), 1e-9);
+            EXPECT_EQ(batched[i].solution, solver.solve(instances[i], {}).solution);  // alone as in the batch
+            refillFirst += batched[i].solution.tours.front().visits.empty();
+        }
+        // An empty magazine: the first tour goes home before anything else.
+        EXPECT_TRUE(batched.back().solution.tours.front().visits.empty());
+    }
+    EXPECT_GT(refillFirst, 2);
+}

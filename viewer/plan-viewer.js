@@ -29,6 +29,9 @@ const workspaceMin = vec(plan.workspace.min), workspaceMax = vec(plan.workspace.
 const workspaceSize = new THREE.Vector3().subVectors(workspaceMax, workspaceMin);
 const workspaceCentre = new THREE.Vector3().addVectors(workspaceMin, workspaceMax).multiplyScalar(0.5);
 
+// A continued plan's obstacles that appeared since the plan it continues: red, like plan.svg.
+const ADDED_MATERIAL = new THREE.MeshLambertMaterial({ color: 0xe06060, transparent: true, opacity: 0.8 });
+
 // Obstacles grey by height like plan.svg: taller is darker.
 function obstacleMaterial(top) {
   const share = Math.min(Math.max(top / Math.max(workspaceMax.z, 1e-9), 0), 1);
@@ -57,7 +60,8 @@ function addObstacles() {
   for (const b of plan.boxes) {
     const min = vec(b.min), max = vec(b.max);
     const size = new THREE.Vector3().subVectors(max, min);
-    const mesh = outlined(new THREE.Mesh(new THREE.BoxGeometry(size.x, size.y, size.z), obstacleMaterial(max.z)));
+    const mesh = outlined(new THREE.Mesh(new THREE.BoxGeometry(size.x, size.y, size.z), b.added ? ADDED_MATERIAL : obstacleMaterial(max.z)),
+      b.added ? 0xd00000 : 0x333333);
     mesh.position.addVectors(min, max).multiplyScalar(0.5);
     mesh.name = b.label;
     scene.add(mesh);
@@ -65,7 +69,7 @@ function addObstacles() {
   for (const c of plan.cylinders) {
     const height = c.z[1] - c.z[0];
     const geometry = new THREE.CylinderGeometry(c.radius, c.radius, height, 40).rotateX(Math.PI / 2);  // y-axis -> z-axis
-    const mesh = outlined(new THREE.Mesh(geometry, obstacleMaterial(c.z[1])));
+    const mesh = outlined(new THREE.Mesh(geometry, c.added ? ADDED_MATERIAL : obstacleMaterial(c.z[1])), c.added ? 0xd00000 : 0x333333);
     mesh.position.set(c.centre[0], c.centre[1], 0.5 * (c.z[0] + c.z[1]));
     mesh.name = c.label;
     scene.add(mesh);
@@ -88,7 +92,8 @@ function addTasks() {
   const dropLines = [];
   for (const t of plan.tasks) {
     const radius = 0.02 + 0.008 * Math.sqrt(Math.max(t.demand_nails, 0));
-    const colour = t.tours.length ? tourColour(t.tours[0]) : '#f5c542';
+    // A continued plan also shows the work done before it (grey) and the tasks cancelled (red).
+    const colour = t.state === 'done' ? '#bbbbbb' : t.state === 'cancelled' ? '#aa0000' : t.tours.length ? tourColour(t.tours[0]) : '#f5c542';
     const marker = new THREE.Mesh(new THREE.SphereGeometry(radius, 20, 12), new THREE.MeshLambertMaterial({ color: colour }));
     marker.position.copy(vec(t.position));
     marker.name = 'task ' + t.id;

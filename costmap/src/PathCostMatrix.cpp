@@ -29,6 +29,18 @@ void PathCostMatrix::setPath(int i, int j, std::vector<Point3> path) {
     paths_[static_cast<size_t>(i)][static_cast<size_t>(j)] = std::move(path);
 }
 
+void PathCostMatrix::setStart(const Point3& travelPoint) {
+    startPoint_ = travelPoint;
+    startCost_.assign(cost_.size(), std::numeric_limits<double>::infinity());
+    startPaths_.assign(cost_.size(), {});
+}
+
+void PathCostMatrix::setStartPath(int j, std::vector<Point3> path) {
+    if (!hasStart()) throw InternalError("path-cost matrix (" + builder_ + "): a start path without a start");
+    startCost_.at(static_cast<size_t>(j)) = pathLength(path);
+    startPaths_.at(static_cast<size_t>(j)) = std::move(path);
+}
+
 void PathCostMatrix::finish(const Workcell& w) {
     const int n = nodes();
     if (n != static_cast<int>(w.tasks.size()) + 1)
@@ -47,7 +59,18 @@ void PathCostMatrix::finish(const Workcell& w) {
                                         " -> " + std::to_string(j) + " does not run between its nodes' points");
             }
     };
+    auto requireMatchingStart = [&](const char* stage) {
+        for (int j = 0; j < n && hasStart(); ++j) {
+            if (!std::isfinite(startCost_[j])) continue;
+            const auto& p = startPaths_[j];
+            if (p.empty() || !near(p.front(), startPoint_) || !near(p.back(), w.travelPoint(j)) ||
+                std::fabs(pathLength(p) - startCost_[j]) > 1e-7 * (1.0 + startCost_[j]))
+                throw InternalError("path-cost matrix (" + builder_ + "): " + stage + " path from the start to " +
+                                    std::to_string(j) + " does not run from the start to its node's point");
+        }
+    };
     requireMatching("the");
+    requireMatchingStart("the");
     // Floyd–Warshall, concatenating paths where a detour through another node is shorter (RRT*
     // may miss a route that exists through another task's point; a solver must never see a
     // matrix that breaks the triangle inequality between its own moves).
@@ -69,19 +92,41 @@ void PathCostMatrix::finish(const Workcell& w) {
         for (int j = i + 1; j < n; ++j)
             if (std::isfinite(cost_[i][j])) setPath(i, j, paths_[i][j]);
     requireMatching("the closed");
+    // The start's ways close over the closed matrix: to j through any node k.
+    if (hasStart()) {
+        const std::vector<double> direct = startCost_;
+        const std::vector<std::vector<Point3>> directPaths = startPaths_;
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) {
+                if (k == j || !std::isfinite(direct[k]) || !std::isfinite(cost_[k][j])) continue;
+                const double via = direct[k] + cost_[k][j];
+                if (std::isfinite(startCost_[j]) && via >= startCost_[j] - 1e-9 * (1 + startCost_[j])) continue;
+                std::vector<Point3> path = directPaths[k];
+                path.insert(path.end(), paths_[k][j].begin() + 1, paths_[k][j].end());
+                startPaths_[j] = std::move(path);
+                startCost_[j] = pathLength(startPaths_[j]);
+            }
+        requireMatchingStart("the closed");
+    }
     straightPairs_ = detourPairs_ = 0;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j)
             if (std::isfinite(cost_[i][j])) (paths_[i][j].size() == 2 ? straightPairs_ : detourPairs_)++;
     std::ostringstream bad;
-    int count = 0;
+    std::vector<int> unreachable;
     for (int i = 1; i < n; ++i)
         if (!std::isfinite(cost_[0][i])) {
             const Point3& p = w.tasks[static_cast<size_t>(i - 1)].position;
-            bad << (count++ ? "; " : "") << "task " << i << " at (" << p.x << ", " << p.y << ")";
+            bad << (unreachable.empty() ? "" : "; ") << "task " << i << " at (" << p.x << ", " << p.y << ")";
+            unreachable.push_back(i);
         }
-    if (count)
-        throw UnreachableTaskError("workcell '" + w.name + "': no collision-free path from the storage reaches " + bad.str());
+    if (!unreachable.empty())
+        throw UnreachableTaskError("workcell '" + w.name + "': no collision-free path from the storage reaches " + bad.str(),
+                                   unreachable);
+    if (hasStart() && !std::isfinite(startCost_[0]))
+        throw UnreachableTaskError("workcell '" + w.name + "': no collision-free path from the tool's position (" +
+                                       std::to_string(startPoint_.x) + ", " + std::to_string(startPoint_.y) + ") reaches the storage",
+                                   {0});
 }
 
 Instance PathCostMatrix::instance(const Workcell& workcell) const {

@@ -2,19 +2,32 @@
 
 namespace gantryplan {
 
-double tourCost(const Instance& instance, const Tour& tour) {
+namespace {
+double costAfterFirstLeg(const Instance& instance, const Tour& tour) {
     double cost = 0.0;
-    int at = 0;
-    for (const Visit& v : tour.visits) {
-        cost += instance.cost(at, v.task);
-        at = v.task;
-    }
-    return cost + instance.cost(at, 0);
+    for (size_t k = 1; k < tour.visits.size(); ++k) cost += instance.cost(tour.visits[k - 1].task, tour.visits[k].task);
+    return cost + instance.cost(tour.visits.back().task, 0);
+}
+}  // namespace
+
+double tourCost(const Instance& instance, const Tour& tour) {
+    if (tour.visits.empty()) return 0.0;
+    return instance.cost(0, tour.visits.front().task) + costAfterFirstLeg(instance, tour);
+}
+
+double firstTourCost(const Instance& instance, const Tour& tour) {
+    if (tour.visits.empty()) return instance.startCost(0);
+    return instance.startCost(tour.visits.front().task) + costAfterFirstLeg(instance, tour);
+}
+
+double tourCost(const Instance& instance, const Solution& solution, size_t index) {
+    const Tour& tour = solution.tours.at(index);
+    return index == 0 && instance.hasStart() ? firstTourCost(instance, tour) : tourCost(instance, tour);
 }
 
 double solutionCost(const Instance& instance, const Solution& solution) {
     double cost = 0.0;
-    for (const Tour& t : solution.tours) cost += tourCost(instance, t);
+    for (size_t k = 0; k < solution.tours.size(); ++k) cost += tourCost(instance, solution, k);
     return cost;
 }
 

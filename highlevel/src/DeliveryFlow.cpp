@@ -72,6 +72,11 @@ private:
 
 std::optional<std::vector<std::vector<int>>> assignDeliveries(const std::vector<std::vector<int>>& routes,
                                                               const std::vector<int>& demand, int capacity) {
+    return assignDeliveries(routes, demand, std::vector<int>(routes.size(), capacity));
+}
+
+std::optional<std::vector<std::vector<int>>> assignDeliveries(const std::vector<std::vector<int>>& routes,
+                                                              const std::vector<int>& demand, const std::vector<int>& capacities) {
     std::map<int, int> taskIndex;
     for (const auto& r : routes)
         for (int node : r) taskIndex.emplace(node, 0);
@@ -90,7 +95,7 @@ std::optional<std::vector<std::vector<int>>> assignDeliveries(const std::vector<
     }
     std::vector<std::vector<int>> edgeOf(R);
     for (int r = 0; r < R; ++r) {
-        flow.addEdge(source, r, capacity);
+        flow.addEdge(source, r, capacities.at(static_cast<size_t>(r)));
         for (int node : routes[r]) edgeOf[r].push_back(flow.addEdge(r, R + taskIndex.at(node), demand[node]));
     }
     if (flow.run(source, sink) != needed) return std::nullopt;

@@ -13,10 +13,20 @@ namespace gantryplan {
 namespace {
 using Chromosome = std::vector<int>;
 
+// A continued plan (StartState.h) spends the nails left in the magazine first: its first tour
+// leaves from the start and ends when they are used up (at once when there are none).
 Solution decode(const Instance& g, const Chromosome& order) {
     Solution sol;
     Tour tour;
-    int magazine = g.capacity();
+    bool first = g.hasStart();
+    int magazine = g.firstTourCapacity();
+    auto closeTour = [&] {
+        sol.tours.push_back(std::move(tour));
+        tour = Tour{};
+        magazine = g.capacity();
+        first = false;
+    };
+    if (magazine == 0) closeTour();
     for (int task : order) {
         int remaining = g.demand(task);
         while (remaining > 0) {
@@ -24,14 +34,10 @@ Solution decode(const Instance& g, const Chromosome& order) {
             tour.visits.push_back(Visit::delivery(task, nails));
             remaining -= nails;
             magazine -= nails;
-            if (magazine == 0) {
-                sol.tours.push_back(std::move(tour));
-                tour = Tour{};
-                magazine = g.capacity();
-            }
+            if (magazine == 0) closeTour();
         }
     }
-    if (!tour.visits.empty()) sol.tours.push_back(std::move(tour));
+    if (!tour.visits.empty() || first) sol.tours.push_back(std::move(tour));
     return sol;
 }
 
@@ -75,6 +81,8 @@ SolveResult GeneticSolver::solve(const Instance& instance, const SolveOptions& o
     for (int i = 1; i <= g.numTasks(); ++i)
         if (g.demand(i) > 0) tasks.push_back(i);
     if (tasks.empty()) {
+        result.solution = paths.expand(decode(g, tasks));  // with a start: the way home
+        result.cost = solutionCost(instance, result.solution);
         result.stats.status = SolveStatus::Feasible;
         return result;
     }
@@ -86,10 +94,11 @@ SolveResult GeneticSolver::solve(const Instance& instance, const SolveOptions& o
         Chromosome nn;
         std::vector<char> done(g.numTasks() + 1, 0);
         int at = 0;
+        auto cost = [&](int to) { return at == 0 && nn.empty() && g.hasStart() ? g.startCost(to) : g.cost(at, to); };
         for (size_t k = 0; k < tasks.size(); ++k) {
             int next = -1;
             for (int t : tasks)
-                if (!done[t] && (next < 0 || g.cost(at, t) < g.cost(at, next))) next = t;
+                if (!done[t] && (next < 0 || cost(t) < cost(next))) next = t;
             done[next] = 1;
             nn.push_back(next);
             at = next;

@@ -123,6 +123,7 @@ Instance Instance::withCostMatrix(std::vector<std::vector<double>> costMatrixMet
     Instance inst = fromMatrix(name_, std::move(costMatrixMetres), std::move(tasks), capacity_, nodes_, dimensions_,
                                std::move(costSource));
     inst.metadata_ = metadata_;
+    inst.start_ = start_;  // the start's own costs stay; ShortestPaths closes them with the matrix
     return inst;
 }
 
@@ -130,7 +131,35 @@ Instance Instance::withCapacity(int capacityNails) const {
     Instance inst = *this;
     inst.capacity_ = capacityNails;
     inst.validate();
+    if (inst.start_ && inst.start_->magazineNails > capacityNails)
+        throw instanceError(name_, "the start's magazine holds " + std::to_string(inst.start_->magazineNails) +
+                                       " nails, more than the capacity " + std::to_string(capacityNails));
     return inst;
+}
+
+Instance Instance::withStart(StartState start) const {
+    if (start.magazineNails < 0 || start.magazineNails > capacity_)
+        throw instanceError(name_, "the start's magazine holds " + std::to_string(start.magazineNails) +
+                                       " nails, outside 0.." + std::to_string(capacity_));
+    if (start.costToNodeMetres.size() != demands_.size())
+        throw instanceError(name_, "the start has " + std::to_string(start.costToNodeMetres.size()) +
+                                       " costs, expected one per node (" + std::to_string(demands_.size()) + ")");
+    for (size_t j = 0; j < start.costToNodeMetres.size(); ++j) {
+        const double c = start.costToNodeMetres[j];
+        if (!std::isfinite(c) || c < 0)
+            throw instanceError(name_, "cost(start," + std::to_string(j) + ") must be finite and non-negative");
+    }
+    if (start.position && (!std::isfinite(start.position->x) || !std::isfinite(start.position->y) ||
+                           !std::isfinite(start.position->z)))
+        throw instanceError(name_, "the start's position is not finite");
+    Instance inst = *this;
+    inst.start_ = std::move(start);
+    return inst;
+}
+
+const StartState& Instance::start() const {
+    if (!start_) throw InternalError("instance '" + name_ + "' has no start state");
+    return *start_;
 }
 
 Instance Instance::withMetadata(std::map<std::string, std::string> metadata) const {

@@ -45,6 +45,11 @@ nlohmann::json instanceToJson(const Instance& instance) {
     } else {
         doc["cost"] = {{"type", "matrix"}, {"source", instance.costSource()}, {"matrix_m", instance.matrixRows()}};
     }
+    if (instance.hasStart()) {
+        const StartState& start = instance.start();
+        doc["start"] = {{"magazine_nails", start.magazineNails}, {"cost_m", start.costToNodeMetres}};
+        if (start.position) doc["start"]["position"] = pointJson(*start.position, instance.dimensions());
+    }
     if (!instance.metadata().empty()) doc["metadata"] = instance.metadata();
     return doc;
 }
@@ -84,12 +89,30 @@ Instance instanceFromJson(const nlohmann::json& document, const std::string& fil
         for (const auto& [key, value] : meta.raw().items())
             metadata[key] = value.is_string() ? value.get<std::string>() : value.dump();
     }
+    // A continued plan's start state (StartState.h), checked against the instance once it is built.
+    std::optional<StartState> start;
+    if (root.has("start")) {
+        const JsonView s = root.at("start");
+        start.emplace();
+        const long long magazine = s.integer("magazine_nails");
+        if (magazine < 0 || magazine > capacity) s.at("magazine_nails").fail("must be 0.." + std::to_string(capacity) + " nails");
+        start->magazineNails = static_cast<int>(magazine);
+        const JsonView costs = s.at("cost_m");
+        if (costs.size() != n + 1) costs.fail("must list " + std::to_string(n + 1) + " costs (storage and every task)");
+        for (size_t j = 0; j < costs.size(); ++j) {
+            const double c = costs.at(j).number();
+            if (c < 0) costs.at(j).fail("must not be negative");
+            start->costToNodeMetres.push_back(c);
+        }
+        if (s.has("position")) start->position = readPoint(s.at("position"));
+    }
+    auto withStart = [&](Instance instance) { return start ? instance.withStart(*start) : instance; };
     try {
         if (type == "euclidean" || type == "euclidean-rounded") {
             if (!withCoordinates) cost.at("type").fail("'" + type + "' needs depot and task coordinates");
-            return Instance::fromCoordinates(name, nodes, demands, static_cast<int>(capacity), dimensions,
-                                             type == "euclidean" ? DistanceRounding::None : DistanceRounding::Nearest)
-                .withMetadata(metadata);
+            return withStart(Instance::fromCoordinates(name, nodes, demands, static_cast<int>(capacity), dimensions,
+                                                       type == "euclidean" ? DistanceRounding::None : DistanceRounding::Nearest)
+                                 .withMetadata(metadata));
         }
         if (type == "matrix") {
             const JsonView rowsView = cost.at("matrix_m");
@@ -100,9 +123,9 @@ Instance instanceFromJson(const nlohmann::json& document, const std::string& fil
                 for (size_t j = 0; j < rows[i].size(); ++j) rows[i][j] = row.at(j).number();
             }
             const std::string source = cost.optionalString("source").value_or("matrix");
-            return Instance::fromMatrix(name, std::move(rows), demands, static_cast<int>(capacity), nodes, dimensions,
-                                        source)
-                .withMetadata(metadata);
+            return withStart(Instance::fromMatrix(name, std::move(rows), demands, static_cast<int>(capacity), nodes, dimensions,
+                                                  source)
+                                 .withMetadata(metadata));
         }
     } catch (const InputError& e) {
         throw InputError(file + ": " + e.what());

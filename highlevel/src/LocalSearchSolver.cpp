@@ -20,9 +20,12 @@ struct Route {
     int load = 0;
 };
 
+// With a start state (StartState.h) route 0 is the first tour: it leaves from the start, carries at
+// most the start's magazine and stays in the solution even when it delivers nothing.
 class RuinRecreate {
 public:
-    RuinRecreate(const Instance& metric, Rng& rng) : g_(metric), rng_(rng), n_(metric.numTasks()) {
+    RuinRecreate(const Instance& metric, Rng& rng)
+        : g_(metric), rng_(rng), n_(metric.numTasks()), fromStart_(metric.hasStart()) {
         neighbours_.resize(n_ + 1);
         for (int i = 1; i <= n_; ++i) {
             for (int j = 1; j <= n_; ++j)
@@ -34,15 +37,22 @@ public:
             if (g_.demand(i) > 0) tasks_.push_back(i);
     }
 
-    double routeCost(const Route& r) const {
+    bool hasTasks() const { return !tasks_.empty(); }
+    bool startsAtStart(size_t route) const { return fromStart_ && route == 0; }
+    int capacity(size_t route) const { return startsAtStart(route) ? g_.firstTourCapacity() : g_.capacity(); }
+    // Cost of the move into position `position` of `route` from the node before it (`from`).
+    double leg(size_t route, size_t position, int from, int to) const {
+        return position == 0 && startsAtStart(route) ? g_.startCost(to) : g_.cost(from, to);
+    }
+    double routeCost(const Route& r, size_t index) const {
         double c = 0;
         int at = 0;
-        for (const Visit& v : r.visits) c += g_.cost(at, v.task), at = v.task;
-        return c + g_.cost(at, 0);
+        for (size_t k = 0; k < r.visits.size(); ++k) c += leg(index, k, at, r.visits[k].task), at = r.visits[k].task;
+        return c + leg(index, r.visits.size(), at, 0);
     }
     double cost(const std::vector<Route>& s) const {
         double c = 0;
-        for (const Route& r : s) c += routeCost(r);
+        for (size_t r = 0; r < s.size(); ++r) c += routeCost(s[r], r);
         return c;
     }
 
@@ -76,7 +86,8 @@ public:
                 break;
             }
         }
-        s.erase(std::remove_if(s.begin(), s.end(), [](const Route& r) { return r.visits.empty(); }), s.end());
+        const auto keepFrom = s.begin() + (fromStart_ ? 1 : 0);  // the first tour stays, even empty
+        s.erase(std::remove_if(keepFrom, s.end(), [](const Route& r) { return r.visits.empty(); }), s.end());
         return pending;
     }
 
@@ -98,7 +109,7 @@ public:
                 int bestRoute = -1, bestPos = 0;
                 bool merge = false;
                 for (size_t r = 0; r < s.size(); ++r) {
-                    const int spare = Q - s[r].load;
+                    const int spare = capacity(r) - s[r].load;
                     if (spare <= 0) continue;
                     const double amount = std::min(pending[t], spare);
                     const auto& vs = s[r].visits;
@@ -116,7 +127,7 @@ public:
                     for (size_t k = 0; k <= vs.size(); ++k) {
                         const int next = k < vs.size() ? vs[k].task : 0;
                         if (rng_.uniform01() >= 0.01) {  // SISR "blinks" keep the insertion diverse
-                            const double delta = g_.cost(prev, t) + g_.cost(t, next) - g_.cost(prev, next);
+                            const double delta = leg(r, k, prev, t) + g_.cost(t, next) - leg(r, k, prev, next);
                             const double score = delta / amount;
                             if (score < bestScore) bestScore = score, bestRoute = static_cast<int>(r), bestPos = static_cast<int>(k), merge = false;
                         }
@@ -130,7 +141,7 @@ public:
                     continue;
                 }
                 Route& r = s[bestRoute];
-                const int amount = std::min(pending[t], Q - r.load);
+                const int amount = std::min(pending[t], capacity(static_cast<size_t>(bestRoute)) - r.load);
                 if (merge) r.visits[bestPos].nails += amount;
                 else r.visits.insert(r.visits.begin() + bestPos, Visit::delivery(t, amount));
                 r.load += amount;
@@ -139,7 +150,7 @@ public:
         }
     }
 
-    void twoOpt(Route& r) const {
+    void twoOpt(Route& r, size_t index) const {
         auto& v = r.visits;
         const int size = static_cast<int>(v.size());
         bool improved = true;
@@ -149,7 +160,8 @@ public:
                 const int a = i == 0 ? 0 : v[i - 1].task, b = v[i].task;
                 for (int j = i + 1; j < size; ++j) {
                     const int c = v[j].task, d = j + 1 < size ? v[j + 1].task : 0;
-                    if (g_.cost(a, c) + g_.cost(b, d) < g_.cost(a, b) + g_.cost(c, d) - 1e-12) {
+                    const size_t in = static_cast<size_t>(i);
+                    if (leg(index, in, a, c) + g_.cost(b, d) < leg(index, in, a, b) + g_.cost(c, d) - 1e-12) {
                         std::reverse(v.begin() + i, v.begin() + j + 1);
                         improved = true;
                         break;
@@ -164,6 +176,7 @@ private:
     const Instance& g_;
     Rng& rng_;
     int n_;
+    bool fromStart_;
     std::vector<std::vector<int>> neighbours_;
     std::vector<int> tasks_;
 };
@@ -184,13 +197,13 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
         solutionCost(metric, *options.warmStart) < solutionCost(metric, start))
         start = *options.warmStart;
     std::vector<Route> current;
-    for (const Tour& t : start.tours) {
+    for (size_t k = 0; k < start.tours.size(); ++k) {
         Route r;
-        for (const Visit& v : t.visits)
+        for (const Visit& v : start.tours[k].visits)
             if (!v.passThrough) r.visits.push_back(v), r.load += v.nails;
-        if (!r.visits.empty()) current.push_back(std::move(r));
+        if (!r.visits.empty() || rr.startsAtStart(k)) current.push_back(std::move(r));
     }
-    for (Route& r : current) rr.twoOpt(r);
+    for (size_t r = 0; r < current.size(); ++r) rr.twoOpt(current[r], r);
     const std::vector<Route> initial = current;
     double currentCost = rr.cost(current);
     std::vector<Route> best = current;
@@ -209,7 +222,7 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
     const double searchStart = clock.seconds();
     const bool timed = timeLimit < 1e17;
     long long it = 0;
-    for (int chain = 0; chain < chains; ++chain) {
+    for (int chain = 0; chain < chains && rr.hasTasks(); ++chain) {
         current = initial;
         currentCost = rr.cost(current);
         const double chainStart = clock.seconds();
@@ -228,7 +241,7 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
             std::vector<Route> candidate = current;
             std::vector<int> pending = rr.ruin(candidate, maxRemoved);
             rr.recreate(candidate, pending);
-            for (Route& r : candidate) rr.twoOpt(r);
+            for (size_t r = 0; r < candidate.size(); ++r) rr.twoOpt(candidate[r], r);
             const double c = rr.cost(candidate);
             if (c < currentCost - temperature * std::log(rng.uniform01() + 1e-300)) {
                 current = std::move(candidate);

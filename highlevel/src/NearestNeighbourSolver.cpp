@@ -15,16 +15,20 @@ SolveResult NearestNeighbourSolver::solve(const Instance& instance, const SolveO
     for (int i = 1; i <= n; ++i) tasksLeft += remaining[i] > 0;
 
     SolveResult result;
-    while (tasksLeft > 0) {
+    // A continued plan's first tour leaves from the start with what is left in the magazine
+    // (possibly nothing: then it only returns to the storage).
+    bool fromStart = instance.hasStart();
+    while (tasksLeft > 0 || fromStart) {
         Tour tour;
-        int magazine = instance.capacity();
+        int magazine = fromStart ? instance.firstTourCapacity() : instance.capacity();
         int at = 0;
+        auto cost = [&](int to) { return fromStart && tour.visits.empty() ? instance.startCost(to) : instance.cost(at, to); };
         while (magazine > 0 && tasksLeft > 0) {
             int next = -1;
             for (int i = 1; i <= n; ++i) {
                 if (remaining[i] == 0) continue;
                 // Strictly-less keeps the lowest index on ties.
-                if (next < 0 || instance.cost(at, i) < instance.cost(at, next)) next = i;
+                if (next < 0 || cost(i) < cost(next)) next = i;
             }
             const int nails = std::min(remaining[next], magazine);
             tour.visits.push_back(Visit::delivery(next, nails));
@@ -34,6 +38,7 @@ SolveResult NearestNeighbourSolver::solve(const Instance& instance, const SolveO
             at = next;
         }
         result.solution.tours.push_back(std::move(tour));
+        fromStart = false;
     }
     result.cost = solutionCost(instance, result.solution);
     result.stats.solver = name();

@@ -19,11 +19,30 @@ ShortestPaths::ShortestPaths(const Instance& instance)
                 }
             }
         }
+    std::optional<StartState> closedStart;
+    if (instance.hasStart()) {
+        closedStart = instance.start();
+        std::vector<double>& fromStart = closedStart->costToNodeMetres;
+        const std::vector<double> direct = fromStart;
+        startVia_.resize(static_cast<size_t>(n_));
+        for (int j = 0; j < n_; ++j) {
+            startVia_[static_cast<size_t>(j)] = j;
+            for (int k = 0; k < n_; ++k) {
+                const double via = direct[static_cast<size_t>(k)] + cost(k, j);
+                if (via < fromStart[static_cast<size_t>(j)] - 1e-12 * (1.0 + fromStart[static_cast<size_t>(j)])) {
+                    fromStart[static_cast<size_t>(j)] = via;
+                    startVia_[static_cast<size_t>(j)] = k;
+                    changed_ = true;
+                }
+            }
+        }
+    }
     if (changed_) {
         std::vector<std::vector<double>> rows(n_, std::vector<double>(n_));
         for (int i = 0; i < n_; ++i)
             for (int j = 0; j < n_; ++j) rows[i][j] = cost(i, j);
         closed_ = instance.withCostMatrix(std::move(rows), instance.costSource() + "+closure");
+        if (closedStart) closed_ = closed_.withStart(*closedStart);
     }
 }
 
@@ -37,13 +56,27 @@ std::vector<int> ShortestPaths::intermediates(int from, int to) const {
     return out;
 }
 
-std::vector<Tour> ShortestPaths::expandTour(const Tour& tour) const {
+std::vector<Tour> ShortestPaths::expandTour(const Tour& tour, bool fromStart) const {
     std::vector<Tour> out(1);
     int at = 0;
+    bool atStart = fromStart;
     auto walkTo = [&](int to) {
-        for (int via : intermediates(at, to)) {
+        std::vector<int> hops;
+        if (atStart) {
+            // Straight to the node the start's cheapest way enters, then the closed path from there.
+            atStart = false;
+            const int entry = startVia_.at(static_cast<size_t>(to));
+            if (entry != to) {
+                hops.push_back(entry);
+                for (int via : intermediates(entry, to)) hops.push_back(via);
+            }
+        } else {
+            hops = intermediates(at, to);
+        }
+        for (int via : hops) {
             if (via == 0) {
-                if (!out.back().visits.empty()) out.emplace_back();
+                // The piece from the start ends at the depot even when it delivered nothing.
+                if (!out.back().visits.empty() || (fromStart && out.size() == 1)) out.emplace_back();
             } else {
                 out.back().visits.push_back(Visit::passingThrough(via));
             }
@@ -57,11 +90,12 @@ std::vector<Tour> ShortestPaths::expandTour(const Tour& tour) const {
     walkTo(0);
     // Shortest paths are simple (strict improvement in Floyd–Warshall), so a piece between two
     // depot passes always delivers; the filter only guards the degenerate zero-cost case.
+    // A tour from the start keeps its first piece whatever it delivers: it is the way home.
     std::vector<Tour> kept;
-    for (Tour& t : out) {
+    for (size_t k = 0; k < out.size(); ++k) {
         bool delivers = false;
-        for (const Visit& v : t.visits) delivers |= !v.passThrough;
-        if (delivers) kept.push_back(std::move(t));
+        for (const Visit& v : out[k].visits) delivers |= !v.passThrough;
+        if (delivers || (fromStart && k == 0)) kept.push_back(std::move(out[k]));
     }
     return kept;
 }
@@ -69,8 +103,8 @@ std::vector<Tour> ShortestPaths::expandTour(const Tour& tour) const {
 Solution ShortestPaths::expand(const Solution& solution) const {
     if (!changed_) return solution;
     Solution out;
-    for (const Tour& t : solution.tours)
-        for (Tour& piece : expandTour(t)) out.tours.push_back(std::move(piece));
+    for (size_t k = 0; k < solution.tours.size(); ++k)
+        for (Tour& piece : expandTour(solution.tours[k], k == 0 && closed_.hasStart())) out.tours.push_back(std::move(piece));
     return out;
 }
 

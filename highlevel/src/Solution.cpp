@@ -10,10 +10,10 @@ int Tour::nailsLoaded() const {
     return sum;
 }
 
-std::string formatSolution(const Solution& solution) {
+std::string formatSolution(const Solution& solution, bool firstTourFromStart) {
     std::ostringstream os;
     for (size_t k = 0; k < solution.tours.size(); ++k) {
-        os << "tour " << (k + 1) << ": 0";
+        os << "tour " << (k + 1) << ": " << (k == 0 && firstTourFromStart ? "start" : "0");
         for (const Visit& v : solution.tours[k].visits) {
             os << " -> " << v.task;
             if (v.passThrough) os << "(pass)";

@@ -18,13 +18,16 @@ nlohmann::json solutionToJson(const Instance& instance, const SolveResult& resul
     doc["lower_bound_m"] = result.stats.lowerBound ? nlohmann::json(*result.stats.lowerBound) : nlohmann::json();
     doc["hit_time_limit"] = result.stats.hitTimeLimit;
     nlohmann::json tours = nlohmann::json::array();
-    for (const Tour& tour : result.solution.tours) {
+    for (size_t k = 0; k < result.solution.tours.size(); ++k) {
+        const Tour& tour = result.solution.tours[k];
         nlohmann::json visits = nlohmann::json::array();
         for (const Visit& v : tour.visits) {
             if (v.passThrough) visits.push_back({{"task", v.task}, {"pass_through", true}});
             else visits.push_back({{"task", v.task}, {"nails", v.nails}});
         }
-        tours.push_back({{"distance_m", tourCost(instance, tour)}, {"nails", tour.nailsLoaded()}, {"visits", visits}});
+        nlohmann::json entry = {{"distance_m", tourCost(instance, result.solution, k)}, {"nails", tour.nailsLoaded()}, {"visits", visits}};
+        if (k == 0 && instance.hasStart()) entry["from_start"] = true;
+        tours.push_back(std::move(entry));
     }
     doc["tours"] = tours;
     return doc;

@@ -6,7 +6,7 @@
 
 namespace gantryplan {
 
-SubsetTsp::SubsetTsp(const Instance& instance, std::vector<int> customers)
+SubsetTsp::SubsetTsp(const Instance& instance, std::vector<int> customers, const std::vector<double>* costFromOrigin)
     : instance_(instance), customers_(std::move(customers)), m_(static_cast<int>(customers_.size())) {
     if (m_ > kMaxCustomers)
         throw InputError("subset TSP supports at most " + std::to_string(kMaxCustomers) + " customers, got " +
@@ -15,11 +15,12 @@ SubsetTsp::SubsetTsp(const Instance& instance, std::vector<int> customers)
     const double inf = std::numeric_limits<double>::infinity();
     path_.assign(static_cast<size_t>(full) * m_, inf);
     tour_.assign(full, inf);
-    tour_[0] = 0.0;
+    auto fromOrigin = [&](int node) { return costFromOrigin ? costFromOrigin->at(static_cast<size_t>(node)) : instance.cost(0, node); };
+    tour_[0] = costFromOrigin ? fromOrigin(0) : 0.0;
     std::vector<double> c(static_cast<size_t>(m_) * m_);
     for (int a = 0; a < m_; ++a)
         for (int b = 0; b < m_; ++b) c[a * m_ + b] = instance.cost(customers_[a], customers_[b]);
-    for (int j = 0; j < m_; ++j) path_[(static_cast<size_t>(1u << j)) * m_ + j] = instance.cost(0, customers_[j]);
+    for (int j = 0; j < m_; ++j) path_[(static_cast<size_t>(1u << j)) * m_ + j] = fromOrigin(customers_[j]);
     for (std::uint32_t s = 1; s < full; ++s) {
         const double* row = &path_[static_cast<size_t>(s) * m_];
         double best = inf;

@@ -18,7 +18,11 @@ ValidationReport validateSolution(const Instance& instance, const Solution& solu
     const int n = instance.numTasks();
     std::vector<long long> received(n + 1, 0);
 
+    if (instance.hasStart() && solution.tours.empty())
+        fail("no tour from the start: the first tour brings the tool from where it is to the storage");
     for (size_t k = 0; k < solution.tours.size(); ++k) {
+        const bool fromStart = k == 0 && instance.hasStart();
+        const int capacity = fromStart ? instance.firstTourCapacity() : instance.capacity();
         const std::string where = "tour " + std::to_string(k + 1);
         const Tour& tour = solution.tours[k];
         long long load = 0;
@@ -47,10 +51,10 @@ ValidationReport validateSolution(const Instance& instance, const Solution& solu
             received[v.task] += v.nails;
             ++deliveries;
         }
-        if (deliveries == 0) fail(where + " delivers nothing");
-        if (load > instance.capacity())
-            fail(where + " carries " + std::to_string(load) + " nails, above the capacity " +
-                 std::to_string(instance.capacity()));
+        if (deliveries == 0 && !fromStart) fail(where + " delivers nothing");
+        if (load > capacity)
+            fail(where + " carries " + std::to_string(load) + " nails, above the " +
+                 (fromStart ? "start's magazine " : "capacity ") + std::to_string(capacity));
     }
     for (int i = 1; i <= n; ++i)
         if (received[i] != instance.demand(i))

@@ -21,6 +21,7 @@ std::string toString(SegmentKind kind) {
         case SegmentKind::Retract: return "retract";
         case SegmentKind::Nail: return "nail";
         case SegmentKind::Refill: return "refill";
+        case SegmentKind::Halt: return "halt";
     }
     return "?";
 }
@@ -32,7 +33,7 @@ Trajectory::Trajectory(const Point3& start) : start_(start) {}
 void Trajectory::appendMove(SegmentKind kind, int node, int tour, const Point3& to, const AxisLimits& limits,
                             double speedCap) {
     TrajectorySegment s;
-    s.kind = kind, s.node = node, s.tour = tour;
+    s.kind = kind, s.node = node, s.tour = tour, s.stop = stop_;
     s.from = endPosition(), s.to = to;
     const double length = s.length();
     if (length < 1e-12) return;
@@ -59,10 +60,45 @@ void Trajectory::appendMove(SegmentKind kind, int node, int tour, const Point3& 
     segments_.push_back(s);
 }
 
+void Trajectory::appendHalt(int node, int tour, const Point3& to, double entrySpeed, double peak, double a) {
+    if (!segments_.empty()) throw InternalError("a halt can only begin a trajectory");
+    TrajectorySegment s;
+    s.kind = SegmentKind::Halt, s.node = node, s.tour = tour, s.stop = stop_;
+    s.from = start_, s.to = to;
+    const double length = s.length();
+    if (!(entrySpeed >= 0) || !(a > 0) || !std::isfinite(entrySpeed) || !std::isfinite(a) || length < 1e-12)
+        throw InternalError("a halt needs a positive length and acceleration and a speed >= 0");
+    // Braking from entrySpeed takes v0^2 / 2a; more room lets it speed up towards `peak` first.
+    const double braking = entrySpeed * entrySpeed / (2 * a);
+    if (length < braking * (1 - 1e-6)) throw InternalError("a halt shorter than its braking distance");
+    const double reachable = std::sqrt(a * length + 0.5 * entrySpeed * entrySpeed);  // peak of accelerate-then-brake
+    const double v = std::max(entrySpeed, std::min(peak, reachable));
+    const double accelerating = (v - entrySpeed) / a, brakingTime = v / a;
+    const double cruise = std::max(0.0, length - (v * v - entrySpeed * entrySpeed) / (2 * a) - v * v / (2 * a)) / v;
+    s.entrySpeed = entrySpeed;
+    s.peakSpeed = v;
+    s.acceleration = a;
+    s.duration = accelerating + cruise + brakingTime;
+    s.startTime = 0;
+    segments_.push_back(s);
+}
+
+Point3 Trajectory::startVelocity() const {
+    if (segments_.empty() || segments_.front().entrySpeed <= 0) return {};
+    const TrajectorySegment& s = segments_.front();
+    return scaled(Point3{s.to.x - s.from.x, s.to.y - s.from.y, s.to.z - s.from.z}, s.entrySpeed / s.length());
+}
+
+Trajectory Trajectory::withNodeIds(const std::vector<int>& nodeIds) const {
+    Trajectory out = *this;
+    for (TrajectorySegment& s : out.segments_) s.node = nodeIds.at(static_cast<size_t>(s.node));
+    return out;
+}
+
 void Trajectory::appendDwell(SegmentKind kind, int node, int tour, double seconds) {
     if (!(seconds >= 0)) throw InputError("dwell time must not be negative");
     TrajectorySegment s;
-    s.kind = kind, s.node = node, s.tour = tour;
+    s.kind = kind, s.node = node, s.tour = tour, s.stop = stop_;
     s.from = s.to = endPosition();
     s.startTime = duration();
     s.duration = seconds;
@@ -94,12 +130,13 @@ TrajectoryState Trajectory::stateAt(const TrajectorySegment& s, double t) {
         return st;
     }
     t = std::clamp(t, 0.0, s.duration);
-    const double a = s.acceleration, v = s.peakSpeed, ramp = v / a;
+    // Speed up from the entry speed (0 but for a halt) to the peak, cruise, brake to rest.
+    const double a = s.acceleration, v = s.peakSpeed, v0 = s.entrySpeed, ramp = (v - v0) / a, brake = v / a;
     double pos, speed, acc;
     if (t < ramp) {
-        pos = 0.5 * a * t * t, speed = a * t, acc = a;
-    } else if (t <= s.duration - ramp) {
-        pos = 0.5 * a * ramp * ramp + v * (t - ramp), speed = v, acc = 0;
+        pos = v0 * t + 0.5 * a * t * t, speed = v0 + a * t, acc = a;
+    } else if (t <= s.duration - brake) {
+        pos = v0 * ramp + 0.5 * a * ramp * ramp + v * (t - ramp), speed = v, acc = 0;
     } else {
         const double left = s.duration - t;
         pos = length - 0.5 * a * left * left, speed = a * left, acc = -a;

@@ -49,7 +49,7 @@ nlohmann::json trajectoryToJointTrajectoryJson(const Trajectory& trajectory, dou
             {"events", events}};
 }
 
-std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& title) {
+std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& title, bool fromToolPosition) {
     std::ostringstream g;
     g << std::fixed << std::setprecision(3);
     auto mm = [](double metres) { return metres * 1000.0; };
@@ -59,7 +59,10 @@ std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& t
       << " = refill the magazine; G4 P<s> = dwell in seconds)\n"
       << "G21 G90 G94 G61 (mm, absolute, feed per minute, exact stop)\n";
     const Point3& s0 = trajectory.startPosition();
-    g << "G0 X" << mm(s0.x) << " Y" << mm(s0.y) << " Z" << mm(s0.z) << " (start at the storage)\n";
+    if (fromToolPosition)
+        g << "(continues from where the tool is: X" << mm(s0.x) << " Y" << mm(s0.y) << " Z" << mm(s0.z) << ")\n";
+    else
+        g << "G0 X" << mm(s0.x) << " Y" << mm(s0.y) << " Z" << mm(s0.z) << " (start at the storage)\n";
     int tour = -1, lastTask = -1;
     for (const TrajectorySegment& s : trajectory.segments()) {
         if (s.tour != tour) {
@@ -78,6 +81,7 @@ std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& t
                 lastTask = -1;
                 break;
             case SegmentKind::Approach:
+            case SegmentKind::Halt:
             case SegmentKind::Travel: {
                 g << "G1";
                 if (std::abs(s.to.x - s.from.x) > 1e-12) g << " X" << mm(s.to.x);
@@ -85,6 +89,7 @@ std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& t
                 if (std::abs(s.to.z - s.from.z) > 1e-12) g << " Z" << mm(s.to.z);
                 g << " F" << std::setprecision(0) << mm(s.peakSpeed) * 60.0 << std::setprecision(3);
                 if (s.kind == SegmentKind::Approach) g << (s.node == 0 ? " (down to the storage)" : " (down to task " + std::to_string(s.node) + ")");
+                if (s.kind == SegmentKind::Halt) g << " (halt: the move under way comes to rest here)";
                 g << "\n";
                 break;
             }

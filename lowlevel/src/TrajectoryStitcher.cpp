@@ -21,12 +21,16 @@ void StitchSettings::validate() const {
 }
 
 Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<StitchStop>>& tours,
-                            const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings) {
+                            const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings,
+                            const StitchOrigin* origin) {
     settings.validate();
     const int nodes = static_cast<int>(w.tasks.size()) + 1;
     if (static_cast<int>(paths.size()) != nodes) throw InputError("path table does not match the workcell's tasks");
+    if (origin && static_cast<int>(origin->pathsFromStart.size()) != nodes)
+        throw InputError("the start's paths do not match the workcell's tasks");
+    if (origin && tours.empty()) throw InputError("a continued plan needs its first tour (the way to the storage)");
     auto workPoint = [&](int node) { return node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position; };
-    Trajectory trajectory(w.storage);
+    Trajectory trajectory = origin ? origin->leadIn : Trajectory(w.storage);
     const AxisLimits& limits = settings.limits;
     auto descend = [&](int node, int tour) {
         const Point3 work = workPoint(node);
@@ -35,29 +39,53 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
             trajectory.appendMove(SegmentKind::Approach, node, tour, Point3{work.x, work.y, standoffZ}, limits, 0);
         trajectory.appendMove(SegmentKind::Approach, node, tour, work, limits, settings.approachSpeed);
     };
+    auto follow = [&](const std::vector<Point3>& path, int to, int tour) {
+        for (size_t k = 1; k < path.size(); ++k) trajectory.appendMove(SegmentKind::Travel, to, tour, path[k], limits, 0);
+    };
     auto travel = [&](int from, int to, int tour) {
         const std::vector<Point3>& path = paths[static_cast<size_t>(from)].at(static_cast<size_t>(to));
         if (from == to) return;
         if (path.size() < 2 || !near(path.front(), w.travelPoint(from)) || !near(path.back(), w.travelPoint(to)))
             throw InputError("no cached path from node " + std::to_string(from) + " to node " + std::to_string(to));
-        for (size_t k = 1; k < path.size(); ++k) trajectory.appendMove(SegmentKind::Travel, to, tour, path[k], limits, 0);
+        follow(path, to, tour);
+    };
+    // A continued plan's first tour: from rest up to travel height (or straight down when the
+    // tool works next right below where it rests) and along the start's path to its first node.
+    auto leaveTheStart = [&](int to, bool descendsThere) {
+        const Point3 rest = trajectory.endPosition();
+        const Point3 above{rest.x, rest.y, w.travelHeight};
+        const std::vector<Point3>& path = origin->pathsFromStart[static_cast<size_t>(to)];
+        if (path.empty() || !near(path.front(), above) || !near(path.back(), w.travelPoint(to)))
+            throw InputError("no path from the start to node " + std::to_string(to));
+        const Point3 work = workPoint(to);
+        const bool rightBelow = descendsThere && path.size() == 1 && std::abs(rest.x - work.x) < 1e-9 &&
+                                std::abs(rest.y - work.y) < 1e-9 && rest.z <= w.travelHeight + 1e-9 && rest.z >= work.z - 1e-9;
+        if (rightBelow) return;
+        trajectory.appendMove(SegmentKind::Retract, to, 0, above, limits, 0);
+        follow(path, to, 0);
     };
     for (size_t t = 0; t < tours.size(); ++t) {
         const int tour = static_cast<int>(t);
+        const bool fromStart = origin && t == 0;
+        trajectory.serveStop(-1);
         if (t > 0) trajectory.appendDwell(SegmentKind::Refill, 0, tour, settings.refillSeconds);
-        trajectory.appendMove(SegmentKind::Retract, 0, tour, w.travelPoint(0), limits, 0);
+        if (!fromStart) trajectory.appendMove(SegmentKind::Retract, 0, tour, w.travelPoint(0), limits, 0);
         int at = 0;
         for (const StitchStop& stop : tours[t]) {
+            trajectory.serveStop(static_cast<int>(&stop - tours[t].data()));
             if (stop.node < 1 || stop.node >= nodes) throw InputError("stop at unknown task " + std::to_string(stop.node));
             if (stop.nails < 0) throw InputError("negative nail count at task " + std::to_string(stop.node));
-            travel(at, stop.node, tour);
+            if (fromStart && &stop == &tours[t].front()) leaveTheStart(stop.node, stop.nails > 0);
+            else travel(at, stop.node, tour);
             at = stop.node;
             if (stop.nails == 0) continue;
             descend(at, tour);
             for (int n = 0; n < stop.nails; ++n) trajectory.appendDwell(SegmentKind::Nail, at, tour, settings.nailSeconds);
             trajectory.appendMove(SegmentKind::Retract, at, tour, w.travelPoint(at), limits, 0);
         }
-        travel(at, 0, tour);
+        trajectory.serveStop(-1);
+        if (fromStart && tours[t].empty()) leaveTheStart(0, true);
+        else travel(at, 0, tour);
         descend(0, tour);
     }
     return trajectory;

@@ -16,7 +16,7 @@ std::string describe(const Point3& p) {
 }  // namespace
 
 TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolCollisionChecker& checker,
-                                   const AxisLimits& limits, double step) {
+                                   const AxisLimits& limits, double step, const Point3& initialVelocity) {
     if (!(step > 0)) throw InputError("validation step must be positive");
     TrajectoryCheck check;
     auto fail = [&](const std::string& what) {
@@ -25,12 +25,20 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
     Point3 at = trajectory.startPosition();
     double time = 0;
     const auto& segments = trajectory.segments();
+    {
+        const Point3 v = trajectory.startVelocity();
+        if (std::abs(v.x - initialVelocity.x) > 1e-6 || std::abs(v.y - initialVelocity.y) > 1e-6 ||
+            std::abs(v.z - initialVelocity.z) > 1e-6)
+            fail("the first segment does not continue the tool's velocity " + describe(initialVelocity));
+    }
     for (size_t k = 0; k < segments.size(); ++k) {
         const TrajectorySegment& s = segments[k];
         const std::string name = "segment " + std::to_string(k) + " (" + toString(s.kind) + ")";
         if (std::abs(s.from.x - at.x) > 1e-9 || std::abs(s.from.y - at.y) > 1e-9 || std::abs(s.from.z - at.z) > 1e-9)
             fail(name + " starts away from where the previous one ended");
         if (std::abs(s.startTime - time) > 1e-9 || !(s.duration >= 0)) fail(name + " breaks the time line");
+        if (s.entrySpeed != 0 && (k > 0 || s.entrySpeed < 0 || s.entrySpeed > s.peakSpeed + 1e-12))
+            fail(name + " starts moving where it should start at rest");
         at = s.to;
         time = s.startTime + s.duration;
         const double length = s.length();
@@ -43,10 +51,12 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
                 check.maxVelocityRatio = std::max(check.maxVelocityRatio, s.peakSpeed * u[i] / vmax[i]);
                 check.maxAccelerationRatio = std::max(check.maxAccelerationRatio, s.acceleration * u[i] / amax[i]);
             }
-            // The profile must actually cover the segment in its duration.
-            const double ramp = s.peakSpeed / s.acceleration;
-            const double covered = s.peakSpeed * (s.duration - ramp);
-            if (std::abs(covered - length) > 1e-6 * std::max(1.0, length) || s.duration < 2 * ramp - 1e-9)
+            // The profile (entry speed up to the peak, cruise, brake to rest) must cover the segment
+            // in its duration.
+            const double v = s.peakSpeed, v0 = s.entrySpeed, a = s.acceleration;
+            const double ramp = (v - v0) / a, brake = v / a;
+            const double covered = (v * v - v0 * v0) / (2 * a) + v * (s.duration - ramp - brake) + v * v / (2 * a);
+            if (std::abs(covered - length) > 1e-6 * std::max(1.0, length) || s.duration < ramp + brake - 1e-9)
                 fail(name + " has a speed profile that does not match its length");
         }
         const int poses = std::max(1, static_cast<int>(std::ceil(length / step)));

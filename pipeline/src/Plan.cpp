@@ -2,7 +2,10 @@
 
 #include <cmath>
 
+#include <cstdio>
+
 #include "core/Error.h"
+#include "highlevel/InstanceJson.h"
 #include "core/Stopwatch.h"
 #include "costmap/CostMatrixCache.h"
 #include "environments/WorkcellMap.h"
@@ -89,17 +92,55 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     if (std::abs(trajectory.travelLength() - result.cost) > 1e-6 * std::max(1.0, result.cost))
         throw InternalError(w.name + ": the stitched travel length differs from the sequence's cost");
     seconds.total = total.seconds();
-    return Plan{w,
-                map,
-                used,
-                registry.traits(settings.solver).readsPolicyModel ? model : std::filesystem::path(),
-                std::move(matrix),
-                std::move(instance),
-                std::move(result),
-                std::move(label),
-                std::move(trajectory),
-                std::move(check),
-                seconds};
+    Plan plan{w,
+              map,
+              used,
+              registry.traits(settings.solver).readsPolicyModel ? model : std::filesystem::path(),
+              std::move(matrix),
+              std::move(instance),
+              std::move(result),
+              std::move(label),
+              std::move(trajectory),
+              std::move(check),
+              seconds,
+              firstPlanOrigin(w),
+              std::nullopt,
+              ""};
+    plan.id = planFingerprint(plan);
+    return plan;
+}
+
+PlanOrigin firstPlanOrigin(const Workcell& w) {
+    PlanOrigin origin;
+    origin.taskIds.push_back(0);
+    origin.state.tool.position = w.storage;
+    origin.state.magazineNails = w.capacityNails;
+    for (size_t i = 0; i < w.tasks.size(); ++i) {
+        const int id = static_cast<int>(i) + 1;
+        origin.taskIds.push_back(id);
+        origin.state.tasks.push_back({id, TaskStatus::Pending, w.tasks[i].demandNails, 0, w.tasks[i].demandNails, w.tasks[i].position});
+    }
+    return origin;
+}
+
+std::string planFingerprint(const Plan& plan) {
+    // FNV-1a over what the plan does; two plans share it only when they would run the same.
+    std::uint64_t h = 1469598103934665603ULL;
+    auto mix = [&](const std::string& bytes) {
+        for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
+    };
+    mix(workcellToJsonText(plan.workcell));
+    mix(instanceToJson(plan.instance).dump());
+    mix(formatSolution(plan.result.solution, plan.instance.hasStart()));
+    char summary[128];
+    std::snprintf(summary, sizeof summary, "%.9g %.9g %zu", plan.trajectory.duration(), plan.trajectory.travelLength(),
+                  plan.trajectory.segments().size());
+    mix(summary);
+    mix(executionStateToJson(plan.origin.state).dump());
+    if (plan.replan) mix(plan.replan->fromPlan);
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    return hex;
 }
 
 }  // namespace gantryplan

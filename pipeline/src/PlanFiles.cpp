@@ -5,8 +5,11 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "core/JsonView.h"
+#include "environments/WorkcellMap.h"
 #include "highlevel/InstanceJson.h"
 #include "highlevel/SolutionJson.h"
+#include "highlevel/Validator.h"
 #include "lowlevel/TrajectoryExport.h"
 #include "pipeline/PlanPicture.h"
 #include "pipeline/PlanViewer.h"
@@ -15,6 +18,65 @@ namespace gantryplan {
 
 namespace {
 nlohmann::json pointJson(const Point3& p) { return {p.x, p.y, p.z}; }
+nlohmann::json pathJson(const std::vector<Point3>& path) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const Point3& p : path) out.push_back(pointJson(p));
+    return out;
+}
+Point3 readPoint(const JsonView& v) {
+    if (v.size() != 3) v.fail("must be [x, y, z]");
+    return Point3{v.at(0).number(), v.at(1).number(), v.at(2).number()};
+}
+std::vector<Point3> readPath(const JsonView& v) {
+    std::vector<Point3> path;
+    for (size_t k = 0; k < v.size(); ++k) path.push_back(readPoint(v.at(k)));
+    return path;
+}
+
+// The matrix's paths: each pair once (from < to), and a continued plan's start row.
+nlohmann::json matrixPathsJson(const PathCostMatrix& m) {
+    nlohmann::json paths = nlohmann::json::array();
+    for (int a = 0; a < m.nodes(); ++a)
+        for (int b = a + 1; b < m.nodes(); ++b) paths.push_back({{"from", a}, {"to", b}, {"waypoints_m", pathJson(m.path(a, b))}});
+    return paths;
+}
+
+nlohmann::json replanJson(const Plan& plan) {
+    const ReplanRecord& r = *plan.replan;
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const auto& [a, b] : r.paths.replanned) pairs.push_back({a, b});
+    nlohmann::json j = {{"from_plan", r.fromPlan},
+                        {"state_file", r.stateSource},
+                        {"changes", r.changes},
+                        {"halt", r.halt},
+                        {"paths",
+                         {{"kept", r.paths.keptPairs},
+                          {"replanned", r.paths.replannedPairs},
+                          {"replanned_share", r.paths.replannedShare()},
+                          {"new", r.paths.newPairs},
+                          {"found_around_the_change", r.paths.repairedAround},
+                          {"from_the_tool", r.paths.startPaths},
+                          {"replanned_pairs", pairs},
+                          {"seconds", r.paths.seconds}}},
+                        {"rest_of_plan_m", r.restOfPlanCost ? nlohmann::json(*r.restOfPlanCost) : nlohmann::json()},
+                        {"rest_of_plan_kept", r.restOfPlanKept},
+                        {"stages_s",
+                         {{"paths", r.seconds.paths}, {"solve", r.seconds.solve}, {"stitch", r.seconds.stitch},
+                          {"validate", r.seconds.validate}, {"total", r.seconds.total}}}};
+    // The lead-in, so that a reader stitches the same trajectory again.
+    const Trajectory& t = plan.trajectory;
+    nlohmann::json lead = {{"tool_m", pointJson(t.startPosition())}};
+    if (!t.segments().empty() && t.segments().front().kind == SegmentKind::Halt) {
+        const TrajectorySegment& h = t.segments().front();
+        lead["halt"] = {{"node", h.node},
+                        {"to_m", pointJson(h.to)},
+                        {"entry_speed_m_s", h.entrySpeed},
+                        {"peak_speed_m_s", h.peakSpeed},
+                        {"acceleration_m_s2", h.acceleration}};
+    }
+    j["lead_in"] = lead;
+    return j;
+}
 
 // The trajectory files would hold duration / dt rows: refuse intervals that would make them huge.
 constexpr double kMaxSamples = 5e6;
@@ -43,12 +105,23 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
                      {"nail_s", s.stitch.nailSeconds},
                      {"refill_s", s.stitch.refillSeconds},
                      {"validation_step_m", s.validationStep}};
+    j["plan_id"] = plan.id;
+    j["workcell_file"] = kPlanWorkcellFile;
+    j["solver_label"] = plan.solverLabel;
     j["instance"] = instanceToJson(plan.instance);
     j["solution"] = solutionToJson(plan.instance, plan.result);
     j["cost_matrix"] = {{"builder", plan.matrix.builder()},
                         {"from_cache", plan.matrix.fromCache},
                         {"detour_pairs", plan.matrix.detourPairs()},
-                        {"straight_pairs", plan.matrix.straightPairs()}};
+                        {"straight_pairs", plan.matrix.straightPairs()},
+                        {"paths", matrixPathsJson(plan.matrix)}};
+    if (plan.matrix.hasStart()) {
+        nlohmann::json start = nlohmann::json::array();
+        for (int b = 0; b < plan.matrix.nodes(); ++b) start.push_back(pathJson(plan.matrix.startPath(b)));
+        j["cost_matrix"]["start"] = {{"point_m", pointJson(plan.matrix.startPoint())}, {"paths", start}};
+    }
+    j["origin"] = {{"task_ids", plan.origin.taskIds}, {"state", executionStateToJson(plan.origin.state)}};
+    if (plan.replan) j["replan"] = replanJson(plan);
     const Trajectory& t = plan.trajectory;
     j["trajectory"] = {{"duration_s", t.duration()},
                        {"travel_m", t.travelLength()},
@@ -65,6 +138,21 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
     return j;
 }
 
+namespace {
+PlanProgressView planProgressView(const Plan& plan) {
+    PlanProgressView view;
+    for (size_t k = 1; k < plan.origin.taskIds.size(); ++k) view.taskLabels.push_back(plan.origin.taskIds[k]);
+    for (const TaskProgress& t : plan.origin.state.tasks) {
+        if (t.status == TaskStatus::Cancelled) view.cancelledTasks.push_back({t.task, t.position});
+        else if (t.owedNails == 0) view.doneTasks.push_back({t.task, t.position});
+    }
+    view.tool = plan.origin.state.tool.position;
+    view.addedBoxes = plan.replan->addedBoxes;
+    view.addedCylinders = plan.replan->addedCylinders;
+    return view;
+}
+}  // namespace
+
 std::vector<NamedFile> renderPlanFiles(const Plan& plan, const PlanFileOptions& options) {
     options.validate();
     if (plan.trajectory.duration() / options.sampleSeconds > kMaxSamples)
@@ -74,20 +162,186 @@ std::vector<NamedFile> renderPlanFiles(const Plan& plan, const PlanFileOptions& 
     std::ostringstream distance, time;
     distance << std::fixed << std::setprecision(2) << "travel " << plan.result.cost << " m";
     time << std::fixed << std::setprecision(1) << "execution " << plan.trajectory.duration() << " s";
+    std::vector<std::string> legend{distance.str(), time.str()};
+    std::optional<PlanProgressView> progress;
+    if (plan.replan) {
+        progress = planProgressView(plan);
+        std::ostringstream owed, paths;
+        owed << plan.origin.state.owedNails() << " nails owed, " << progress->doneTasks.size() << " tasks done before";
+        paths << "paths: " << plan.replan->paths.replannedPairs << " of " << plan.replan->paths.keptPairs + plan.replan->paths.replannedPairs
+              << " replanned";
+        legend.insert(legend.begin(), {"continues plan " + plan.replan->fromPlan, owed.str(), paths.str()});
+    }
+    const PlanProgressView* view = progress ? &*progress : nullptr;
     const PlanPanel panel{w.name + " — " + plan.solverLabel + " on " + plan.matrix.builder() + " costs",
-                          tourPaths(plan.matrix, plan.result.solution), {distance.str(), time.str()}};
-    const std::string html =
-        planHtml(planViewScene(w, *plan.map, plan.matrix, plan.result.solution, plan.trajectory, panel.title, panel.legend));
+                          tourPaths(plan.matrix, plan.result.solution), legend};
+    // The exports name tasks by their ids in the job (the same as the plan's own for a first plan).
+    const Trajectory exported = plan.trajectory.withNodeIds(plan.origin.taskIds);
+    const std::string html = planHtml(
+        planViewScene(w, *plan.map, plan.matrix, plan.result.solution, exported, panel.title, panel.legend, {}, view));
     return {{"plan.json", planToJson(plan, options).dump(1) + "\n"},
-            {"trajectory.csv", trajectoryToCsv(plan.trajectory, options.sampleSeconds)},
-            {"trajectory.json", trajectoryToJointTrajectoryJson(plan.trajectory, options.sampleSeconds, "workcell").dump(1) + "\n"},
-            {"program.gcode", trajectoryToGcode(plan.trajectory, w.name + ", " + plan.solverLabel)},
-            {"plan.svg", planSvg(w, {panel})},
+            {kPlanWorkcellFile, workcellToJsonText(w) + "\n"},
+            {"trajectory.csv", trajectoryToCsv(exported, options.sampleSeconds)},
+            {"trajectory.json", trajectoryToJointTrajectoryJson(exported, options.sampleSeconds, "workcell").dump(1) + "\n"},
+            {"program.gcode", trajectoryToGcode(exported, w.name + ", " + plan.solverLabel, plan.replan.has_value())},
+            {"plan.svg", planSvg(w, {panel}, view)},
             {"plan.html", html}};
 }
 
 void writePlanFiles(const Plan& plan, const std::filesystem::path& folder, const PlanFileOptions& options) {
     writeFileSetAtomically(folder, renderPlanFiles(plan, options), "plan.json");
+}
+
+}  // namespace gantryplan
+
+namespace gantryplan {
+
+Plan readPlanFile(const std::filesystem::path& file) {
+    const std::string name = file.string();
+    const nlohmann::json doc = parseJsonText(readTextFile(file), name);
+    const JsonView root(doc, name);
+    root.requireSchema(kPlanSchema, kPlanSchemaVersion);
+    const std::string id = root.string("plan_id");
+    const Workcell workcell = readWorkcellFile(file.parent_path() / root.string("workcell_file"));
+
+    const JsonView set = root.at("settings");
+    PlanSettings settings;
+    settings.costs = set.string("costs");
+    settings.solver = set.string("solver");
+    const std::filesystem::path model = set.string("model");
+    settings.polishSeconds = set.number("polish_s");
+    settings.seed = static_cast<std::uint64_t>(set.integer("seed"));
+    settings.stitch.limits.maxVelocity = readPoint(set.at("max_velocity_m_s"));
+    settings.stitch.limits.maxAcceleration = readPoint(set.at("max_acceleration_m_s2"));
+    settings.stitch.approachSpeed = set.number("approach_speed_m_s");
+    settings.stitch.approachStandoff = set.number("approach_standoff_m");
+    settings.stitch.nailSeconds = set.number("nail_s");
+    settings.stitch.refillSeconds = set.number("refill_s");
+    settings.validationStep = set.number("validation_step_m");
+    try {
+        settings.stitch.validate();
+    } catch (const InputError& e) {
+        set.fail(e.what());
+    }
+
+    const Instance instance = instanceFromJson(root.at("instance").raw(), name + " (instance)");
+    SolveResult result;
+    const JsonView sol = root.at("solution");
+    result.solution = solutionFromJson(sol.raw(), name + " (solution)");
+    result.cost = sol.number("distance_m");
+    result.stats.solver = sol.string("solver");
+    const std::string status = sol.string("status");
+    result.stats.status = status == "optimal" ? SolveStatus::Optimal : status == "feasible" ? SolveStatus::Feasible : SolveStatus::NoSolution;
+    result.stats.seconds = sol.number("time_s");
+    if (sol.optionalNumber("lower_bound_m")) result.stats.lowerBound = sol.number("lower_bound_m");
+    if (const ValidationReport report = validateSolution(instance, result.solution); !report.valid())
+        sol.at("tours").fail("is not a solution of the plan's instance: " + report.summary());
+
+    // The matrix from its own paths, held to every matrix's guarantees, and pricing the instance.
+    const JsonView cm = root.at("cost_matrix");
+    PathCostMatrix matrix(cm.string("builder"), workcell);
+    const JsonView paths = cm.at("paths");
+    const long long n = matrix.nodes();
+    if (static_cast<long long>(paths.size()) != n * (n - 1) / 2)
+        paths.fail("has " + std::to_string(paths.size()) + " moves, the workcell has " + std::to_string(n * (n - 1) / 2) + " pairs");
+    for (size_t k = 0; k < paths.size(); ++k) {
+        const JsonView e = paths.at(k);
+        const long long a = e.integer("from"), b = e.integer("to");
+        if (a < 0 || b <= a || b >= n) e.fail("names nodes outside 0.." + std::to_string(n - 1));
+        matrix.setPath(static_cast<int>(a), static_cast<int>(b), readPath(e.at("waypoints_m")));
+    }
+    if (cm.has("start")) {
+        const JsonView start = cm.at("start");
+        matrix.setStart(readPoint(start.at("point_m")));
+        const JsonView row = start.at("paths");
+        if (static_cast<long long>(row.size()) != n) row.fail("must hold one path to every node");
+        for (size_t k = 0; k < row.size(); ++k) matrix.setStartPath(static_cast<int>(k), readPath(row.at(k)));
+    }
+    try {
+        matrix.finish(workcell);
+    } catch (const Error& e) {
+        paths.fail(std::string("do not make a path-cost matrix: ") + e.what());
+    }
+    for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b)
+            if (std::abs(matrix.cost(a, b) - instance.cost(a, b)) > 1e-6 * (1 + instance.cost(a, b)))
+                paths.fail("do not price the plan's instance (" + std::to_string(a) + " -> " + std::to_string(b) + ")");
+    if (instance.hasStart() != matrix.hasStart()) cm.fail("and the instance disagree on the plan's start");
+
+    const JsonView origin = root.at("origin");
+    PlanOrigin planOrigin;
+    planOrigin.state = executionStateFromJson(origin.at("state").raw(), name + " (origin.state)");
+    planOrigin.state.source.clear();
+    const JsonView ids = origin.at("task_ids");
+    for (size_t k = 0; k < ids.size(); ++k) planOrigin.taskIds.push_back(static_cast<int>(ids.at(k).integer()));
+    if (static_cast<long long>(planOrigin.taskIds.size()) != n) ids.fail("must name the job's task of every node");
+    for (int taskId : planOrigin.taskIds)
+        if (taskId < 0 || taskId > static_cast<int>(planOrigin.state.tasks.size())) ids.fail("names a task the job does not have");
+
+    // The trajectory, stitched again from the sequence (and a continued plan's lead-in).
+    std::optional<ReplanRecord> replan;
+    std::optional<StitchOrigin> stitchOrigin;
+    if (root.has("replan")) {
+        const JsonView r = root.at("replan");
+        replan.emplace();
+        replan->fromPlan = r.string("from_plan");
+        replan->stateSource = r.string("state_file");
+        const JsonView changes = r.at("changes");
+        for (size_t k = 0; k < changes.size(); ++k) replan->changes.push_back(changes.at(k).string());
+        replan->halt = r.string("halt");
+        const JsonView p = r.at("paths");
+        replan->paths.keptPairs = static_cast<int>(p.integer("kept"));
+        replan->paths.replannedPairs = static_cast<int>(p.integer("replanned"));
+        replan->paths.newPairs = static_cast<int>(p.integer("new"));
+        replan->paths.repairedAround = static_cast<int>(p.integer("found_around_the_change"));
+        replan->paths.startPaths = static_cast<int>(p.integer("from_the_tool"));
+        replan->restOfPlanCost = r.optionalNumber("rest_of_plan_m");
+        replan->restOfPlanKept = r.at("rest_of_plan_kept").boolean();
+        const JsonView lead = r.at("lead_in");
+        Trajectory leadIn(readPoint(lead.at("tool_m")));
+        if (lead.has("halt")) {
+            const JsonView h = lead.at("halt");
+            try {
+                leadIn.appendHalt(static_cast<int>(h.integer("node")), 0, readPoint(h.at("to_m")), h.number("entry_speed_m_s"),
+                                  h.number("peak_speed_m_s"), h.number("acceleration_m_s2"));
+            } catch (const Error& e) {
+                h.fail(e.what());
+            }
+        }
+        stitchOrigin = StitchOrigin{leadIn, matrix.startPaths()};
+    }
+    if (replan.has_value() != instance.hasStart()) root.fail("has a start state exactly when it continues a plan ('replan')");
+    Trajectory trajectory = stitchTrajectory(workcell, stitchStops(result.solution), matrix.paths(), settings.stitch,
+                                             stitchOrigin ? &*stitchOrigin : nullptr);
+    const JsonView t = root.at("trajectory");
+    auto same = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
+    if (!same(trajectory.duration(), t.number("duration_s")) || !same(trajectory.travelLength(), t.number("travel_m")) ||
+        static_cast<long long>(trajectory.segments().size()) != t.integer("segments"))
+        t.fail("is not the trajectory of the plan's own sequence (was plan.json edited?)");
+    TrajectoryCheck check;
+    const JsonView v = t.at("validation");
+    check.valid = v.at("valid").boolean();
+    check.poses = v.integer("poses_checked");
+    check.maxVelocityRatio = v.number("max_velocity_ratio");
+    check.maxAccelerationRatio = v.number("max_acceleration_ratio");
+    PlanStageSeconds seconds;
+    const JsonView st = root.at("stages_s");
+    seconds = {st.number("map"), st.number("cost_matrix"), st.number("solve"), st.number("stitch"), st.number("validate"), st.number("total")};
+    Plan plan{workcell,
+              buildOccupancyMap(workcell),
+              settings,
+              model,
+              std::move(matrix),
+              instance,
+              std::move(result),
+              root.string("solver_label"),
+              std::move(trajectory),
+              check,
+              seconds,
+              std::move(planOrigin),
+              std::move(replan),
+              id};
+    return plan;
 }
 
 }  // namespace gantryplan

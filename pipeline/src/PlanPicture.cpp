@@ -14,9 +14,9 @@ std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const S
     std::vector<std::vector<Point3>> out;
     for (const Tour& tour : solution.tours) {
         std::vector<Point3> line;
-        int at = 0;
+        int at = out.empty() && matrix.hasStart() ? -1 : 0;  // -1: a continued plan's start
         auto follow = [&](int to) {
-            const auto& path = matrix.path(at, to);
+            const auto& path = at < 0 ? matrix.startPath(to) : matrix.path(at, to);
             for (size_t k = line.empty() ? 0 : 1; k < path.size(); ++k) line.push_back(path[k]);
             at = to;
         };
@@ -52,7 +52,7 @@ std::string shade(double zMax, double ceiling) {
 }
 }  // namespace
 
-std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
+std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels, const PlanProgressView* progress) {
     const double width = (w.workspaceMax.x - w.workspaceMin.x) * kPixelsPerMetre;
     const double height = (w.workspaceMax.y - w.workspaceMin.y) * kPixelsPerMetre;
     const double panelWidth = width + 2 * kMargin + kLegendWidth;
@@ -93,6 +93,16 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
               << shade(c.zMax, ceiling) << "\"" << (blocks ? " stroke=\"#333\"" : " stroke=\"#888\" stroke-dasharray=\"4 3\"")
               << "><title>" << escapeMarkup(c.label) << "</title></circle>\n";
         }
+        if (progress) {  // what appeared since the continued plan was made: outlined in red
+            s << "<g fill=\"none\" stroke=\"#d00000\" stroke-width=\"2.5\"><title>new obstacles</title>\n";
+            for (const BoxObstacle& b : progress->addedBoxes)
+                s << "<rect x=\"" << X(b.min.x) << "\" y=\"" << Y(b.max.y) << "\" width=\"" << (b.max.x - b.min.x) * kPixelsPerMetre
+                  << "\" height=\"" << (b.max.y - b.min.y) * kPixelsPerMetre << "\"><title>new: " << escapeMarkup(b.label) << "</title></rect>\n";
+            for (const CylinderObstacle& c : progress->addedCylinders)
+                s << "<circle cx=\"" << X(c.x) << "\" cy=\"" << Y(c.y) << "\" r=\"" << c.radius * kPixelsPerMetre << "\"><title>new: "
+                  << escapeMarkup(c.label) << "</title></circle>\n";
+            s << "</g>\n";
+        }
         if (!w.tasks.empty()) {  // the frame: the box the connections span
             double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
             for (const WorkcellTask& t : w.tasks)
@@ -106,12 +116,27 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
             for (const Point3& q : panel.tourPaths[t]) s << X(q.x) << "," << Y(q.y) << " ";
             s << "\"/>\n";
         }
+        if (progress) {  // work done before this plan (grey, ticked) and cancelled (crossed)
+            for (const auto& [id, p] : progress->doneTasks)
+                s << "<g><title>task " << id << ": done</title><circle cx=\"" << X(p.x) << "\" cy=\"" << Y(p.y)
+                  << "\" r=\"5\" fill=\"#cccccc\" stroke=\"#777\"/><path d=\"M" << X(p.x) - 3 << "," << Y(p.y) << " l2,3 l4,-6\" stroke=\"#333\" fill=\"none\"/></g>\n";
+            for (const auto& [id, p] : progress->cancelledTasks)
+                s << "<g><title>task " << id << ": cancelled</title><path d=\"M" << X(p.x) - 5 << "," << Y(p.y) - 5 << " l10,10 m0,-10 l-10,10\" stroke=\"#a00\" stroke-width=\"2\"/></g>\n";
+        }
         for (size_t i = 0; i < w.tasks.size(); ++i) {
             const WorkcellTask& t = w.tasks[i];
+            const int label = progress && i < progress->taskLabels.size() ? progress->taskLabels[i] : static_cast<int>(i) + 1;
+            if (label <= 0) continue;  // a placeholder of a continuation with nothing owed
             s << "<circle cx=\"" << X(t.position.x) << "\" cy=\"" << Y(t.position.y) << "\" r=\""
-              << 3.0 + 1.2 * std::sqrt(std::max(0, t.demandNails)) << "\" fill=\"#f5c542\" stroke=\"black\"><title>task " << i + 1
-              << ": " << t.demandNails << " nails</title></circle>\n<text x=\"" << X(t.position.x) + 6 << "\" y=\""
-              << Y(t.position.y) - 6 << "\">" << i + 1 << "</text>\n";
+              << 3.0 + 1.2 * std::sqrt(std::max(0, t.demandNails)) << "\" fill=\"#f5c542\" stroke=\"black\"><title>task " << label
+              << ": " << t.demandNails << " nails" << (progress ? " owed" : "") << "</title></circle>\n<text x=\"" << X(t.position.x) + 6 << "\" y=\""
+              << Y(t.position.y) - 6 << "\">" << label << "</text>\n";
+        }
+        if (progress && progress->tool) {
+            const Point3& p = *progress->tool;
+            s << "<g><title>the tool when the plan was continued</title><circle cx=\"" << X(p.x) << "\" cy=\"" << Y(p.y)
+              << "\" r=\"7\" fill=\"#ffa500\" stroke=\"#6a4000\" stroke-width=\"2\"/></g>\n<text x=\"" << X(p.x) + 9 << "\" y=\"" << Y(p.y) + 14
+              << "\">tool</text>\n";
         }
         s << "<rect x=\"" << X(w.storage.x) - 7 << "\" y=\"" << Y(w.storage.y) - 7
           << "\" width=\"14\" height=\"14\" fill=\"black\"/>\n<text x=\"" << X(w.storage.x) + 9 << "\" y=\"" << Y(w.storage.y) - 9
@@ -128,6 +153,9 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels) {
         }
         s << "<text x=\"" << lx << "\" y=\"" << ly + 8 << "\" fill=\"#555\">grey: obstacles, darker = taller;</text>\n"
           << "<text x=\"" << lx << "\" y=\"" << ly + 22 << "\" fill=\"#555\">dashed: passed over at travel height</text>\n";
+        if (progress)
+            s << "<text x=\"" << lx << "\" y=\"" << ly + 36 << "\" fill=\"#555\">red: new obstacles; grey dots: done</text>\n"
+              << "<text x=\"" << lx << "\" y=\"" << ly + 50 << "\" fill=\"#555\">orange: the tool; tour 1 starts there</text>\n";
         s << "</g>\n";
     }
     s << "</svg>\n";

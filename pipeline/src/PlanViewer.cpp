@@ -110,7 +110,7 @@ std::string fillTemplate(std::string_view page, const std::map<std::string, std:
 
 PlanViewScene planViewScene(const Workcell& w, const octomap::OcTree& map, const PathCostMatrix& matrix, const Solution& solution,
                             const Trajectory& trajectory, const std::string& title, const std::vector<std::string>& legend,
-                            const PlanViewLimits& limits) {
+                            const PlanViewLimits& limits, const PlanProgressView* progress) {
     PlanViewScene scene;
     scene.title = title;
     scene.legend = legend;
@@ -122,15 +122,36 @@ PlanViewScene planViewScene(const Workcell& w, const octomap::OcTree& map, const
     if (w.octomapFile) addMapVoxels(scene, w, map, limits.maxVoxels);
     scene.tool = w.tool;
     scene.storage = w.storage;
-    for (size_t i = 0; i < w.tasks.size(); ++i)
-        scene.tasks.push_back({static_cast<int>(i) + 1, w.tasks[i].position, w.tasks[i].demandNails, {}});
+    std::vector<int> slot(w.tasks.size() + 1, -1);  // node -> index in scene.tasks
+    for (size_t i = 0; i < w.tasks.size(); ++i) {
+        const int label = progress && i < progress->taskLabels.size() ? progress->taskLabels[i] : static_cast<int>(i) + 1;
+        if (label <= 0) continue;  // a placeholder of a continuation with nothing owed
+        slot[i + 1] = static_cast<int>(scene.tasks.size());
+        scene.tasks.push_back({label, w.tasks[i].position, w.tasks[i].demandNails, {}, progress ? "owed" : ""});
+    }
+    if (progress) {
+        for (const auto& [id, p] : progress->doneTasks) scene.tasks.push_back({id, p, 0, {}, "done"});
+        for (const auto& [id, p] : progress->cancelledTasks) scene.tasks.push_back({id, p, 0, {}, "cancelled"});
+        auto added = [](const auto& all, const auto& fresh, auto same) {
+            std::vector<bool> out;
+            for (const auto& o : all) out.push_back(std::any_of(fresh.begin(), fresh.end(), [&](const auto& f) { return same(o, f); }));
+            return out;
+        };
+        scene.addedBoxes = added(w.boxes, progress->addedBoxes, [](const BoxObstacle& a, const BoxObstacle& b) {
+            return a.min.x == b.min.x && a.min.y == b.min.y && a.min.z == b.min.z && a.max.x == b.max.x && a.max.y == b.max.y && a.max.z == b.max.z;
+        });
+        scene.addedCylinders = added(w.cylinders, progress->addedCylinders, [](const CylinderObstacle& a, const CylinderObstacle& b) {
+            return a.x == b.x && a.y == b.y && a.radius == b.radius && a.zMin == b.zMin && a.zMax == b.zMax;
+        });
+        scene.toolStart = progress->tool;
+    }
     const std::vector<std::vector<Point3>> paths = tourPaths(matrix, solution);
     for (size_t k = 0; k < solution.tours.size(); ++k) {
         PlanViewTour tour{paths[k], 0};
         for (const Visit& v : solution.tours[k].visits) {
             if (v.passThrough || v.nails <= 0) continue;
             tour.nails += v.nails;
-            std::vector<int>& servedBy = scene.tasks.at(static_cast<size_t>(v.task) - 1).tours;
+            std::vector<int>& servedBy = scene.tasks.at(static_cast<size_t>(slot.at(static_cast<size_t>(v.task)))).tours;
             if (servedBy.empty() || servedBy.back() != static_cast<int>(k)) servedBy.push_back(static_cast<int>(k));
         }
         scene.tours.push_back(std::move(tour));
@@ -151,13 +172,20 @@ nlohmann::json planViewJson(const PlanViewScene& scene) {
     j["workspace"] = {{"min", pointJson(scene.workspaceMin)}, {"max", pointJson(scene.workspaceMax)}};
     j["travel_height_m"] = rounded(scene.travelHeight);
     j["boxes"] = nlohmann::json::array();
-    for (const BoxObstacle& b : scene.boxes) j["boxes"].push_back({{"min", pointJson(b.min)}, {"max", pointJson(b.max)}, {"label", b.label}});
+    for (size_t k = 0; k < scene.boxes.size(); ++k) {
+        const BoxObstacle& b = scene.boxes[k];
+        j["boxes"].push_back({{"min", pointJson(b.min)}, {"max", pointJson(b.max)}, {"label", b.label}});
+        if (k < scene.addedBoxes.size() && scene.addedBoxes[k]) j["boxes"].back()["added"] = true;
+    }
     j["cylinders"] = nlohmann::json::array();
-    for (const CylinderObstacle& c : scene.cylinders)
+    for (size_t k = 0; k < scene.cylinders.size(); ++k) {
+        const CylinderObstacle& c = scene.cylinders[k];
         j["cylinders"].push_back({{"centre", {rounded(c.x), rounded(c.y)}},
                                   {"radius", rounded(c.radius)},
                                   {"z", {rounded(c.zMin), rounded(c.zMax)}},
                                   {"label", c.label}});
+        if (k < scene.addedCylinders.size() && scene.addedCylinders[k]) j["cylinders"].back()["added"] = true;
+    }
     j["voxels"] = nlohmann::json::array();
     for (const PlanViewVoxel& v : scene.voxels) {
         nlohmann::json cell = pointJson(v.centre);
@@ -170,8 +198,11 @@ nlohmann::json planViewJson(const PlanViewScene& scene) {
         j["tool"] = {{"shape", "box"}, {"size_m", {scene.tool.sizeX, scene.tool.sizeY, scene.tool.height}}};
     j["storage"] = pointJson(scene.storage);
     j["tasks"] = nlohmann::json::array();
-    for (const PlanViewTask& t : scene.tasks)
+    for (const PlanViewTask& t : scene.tasks) {
         j["tasks"].push_back({{"id", t.id}, {"position", pointJson(t.position)}, {"demand_nails", t.demandNails}, {"tours", t.tours}});
+        if (!t.state.empty()) j["tasks"].back()["state"] = t.state;
+    }
+    if (scene.toolStart) j["tool_start"] = pointJson(*scene.toolStart);
     j["tours"] = nlohmann::json::array();
     for (const PlanViewTour& tour : scene.tours) {
         nlohmann::json path = nlohmann::json::array();

@@ -4,6 +4,8 @@
 // and `finish` it: the one place that enforces what every matrix guarantees — symmetric,
 // closed under shortest paths, every path running from the point above its first node to the
 // point above its last with the length its cost says, and every task reachable from the storage.
+// A continued plan's matrix also has a start (the point above where the tool came to rest) with a
+// one-way path to every node, held to the same guarantees, the storage reachable from it.
 #include <functional>
 #include <memory>
 #include <string>
@@ -26,6 +28,10 @@ public:
 
     // Sets the move i -> j and its reverse; the cost is the path's length.
     void setPath(int i, int j, std::vector<Point3> path);
+    // Gives the draft a start at `travelPoint` (every path from it unknown) / sets the path from
+    // the start to node j.
+    void setStart(const Point3& travelPoint);
+    void setStartPath(int j, std::vector<Point3> path);
     // Closes the draft under shortest paths (concatenating paths), counts straight and detour
     // pairs, and checks the post-conditions above: UnreachableTaskError naming every task the
     // storage cannot reach; InternalError when a path does not match its entry.
@@ -37,6 +43,12 @@ public:
     const std::vector<std::vector<double>>& costs() const { return cost_; }
     const std::vector<Point3>& path(int i, int j) const { return paths_[static_cast<size_t>(i)][static_cast<size_t>(j)]; }
     const PathTable& paths() const { return paths_; }
+    bool hasStart() const { return !startCost_.empty(); }
+    const Point3& startPoint() const { return startPoint_; }
+    double startCost(int j) const { return startCost_.at(static_cast<size_t>(j)); }
+    const std::vector<double>& startCosts() const { return startCost_; }
+    const std::vector<Point3>& startPath(int j) const { return startPaths_.at(static_cast<size_t>(j)); }
+    const std::vector<std::vector<Point3>>& startPaths() const { return startPaths_; }
     int straightPairs() const { return straightPairs_; }  // pairs whose path is one straight segment
     int detourPairs() const { return detourPairs_; }
     // The workcell's SDVRP instance with this matrix (every solver runs on it unchanged).
@@ -49,6 +61,9 @@ private:
     std::string builder_;
     std::vector<std::vector<double>> cost_;
     PathTable paths_;
+    Point3 startPoint_;
+    std::vector<double> startCost_;               // empty without a start
+    std::vector<std::vector<Point3>> startPaths_;
     int straightPairs_ = 0, detourPairs_ = 0;
 };
 
@@ -68,7 +83,11 @@ struct CostMapOptions {
 // Tasks no collision-free path reaches from the storage, by id and position.
 class UnreachableTaskError : public InputError {
 public:
-    using InputError::InputError;
+    UnreachableTaskError(const std::string& message, std::vector<int> nodes = {}) : InputError(message), nodes_(std::move(nodes)) {}
+    const std::vector<int>& nodes() const { return nodes_; }  // the unreachable nodes (0: the storage, from the start)
+
+private:
+    std::vector<int> nodes_;
 };
 
 class CostMatrixBuilder {

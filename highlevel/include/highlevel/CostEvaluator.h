@@ -1,11 +1,18 @@
 #pragma once
-// The one cost evaluation: travel cost in metres read from the instance matrix, depot to depot.
+// The one cost evaluation: travel cost in metres read from the instance matrix. Every tour ends at
+// the depot; it starts there too, except the first tour of an instance with a start state, which
+// starts at the start (StartState.h).
 #include "highlevel/Instance.h"
 #include "highlevel/Solution.h"
 
 namespace gantryplan {
 
+// Depot to depot.
 double tourCost(const Instance& instance, const Tour& tour);
+// From the instance's start (InternalError without one) to the depot.
+double firstTourCost(const Instance& instance, const Tour& tour);
+// Tour `index` of a solution: the first one from the start when the instance has one.
+double tourCost(const Instance& instance, const Solution& solution, size_t index);
 double solutionCost(const Instance& instance, const Solution& solution);
 
 }  // namespace gantryplan

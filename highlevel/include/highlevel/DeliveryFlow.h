@@ -11,5 +11,9 @@ namespace gantryplan {
 // route r delivers to routes[r][p] (may be 0), or nullopt when the routes cannot cover the demand.
 std::optional<std::vector<std::vector<int>>> assignDeliveries(const std::vector<std::vector<int>>& routes,
                                                               const std::vector<int>& demand, int capacity);
+// The same with route r carrying at most capacities[r] nails (a continued plan's first tour
+// carries what is left in the magazine).
+std::optional<std::vector<std::vector<int>>> assignDeliveries(const std::vector<std::vector<int>>& routes,
+                                                              const std::vector<int>& demand, const std::vector<int>& capacities);
 
 }  // namespace gantryplan

@@ -4,10 +4,12 @@
 // travel-cost matrix in metres. Solvers read cost only from the matrix; coordinates are optional
 // and used by coordinate-based models and pictures. Immutable once built; every factory validates.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/Point3.h"
+#include "highlevel/StartState.h"
 
 namespace gantryplan {
 
@@ -32,6 +34,9 @@ public:
                             std::string costSource) const;
     Instance withCapacity(int capacityNails) const;
     Instance withMetadata(std::map<std::string, std::string> metadata) const;
+    // The same instance continued from `start` (StartState.h): its first tour begins there with
+    // start.magazineNails (0..Q). InputError when the start does not fit the instance.
+    Instance withStart(StartState start) const;
 
     const std::string& name() const { return name_; }
     int numTasks() const { return static_cast<int>(demands_.size()) - 1; }
@@ -54,6 +59,12 @@ public:
     const std::map<std::string, std::string>& metadata() const { return metadata_; }
     // Lower bound on the number of tours: ceil(total demand / Q).
     int minimumTours() const { return (totalDemand_ + capacity_ - 1) / capacity_; }
+
+    bool hasStart() const { return start_.has_value(); }
+    const StartState& start() const;  // InternalError without a start
+    // Nails the first tour may carry: the start's magazine, or Q.
+    int firstTourCapacity() const { return start_ ? start_->magazineNails : capacity_; }
+    double startCost(int node) const { return start().costToNodeMetres[static_cast<size_t>(node)]; }
     // True when no cost exceeds the cost of going through an intermediate node (within 1e-9 relative).
     bool satisfiesTriangleInequality() const;
 
@@ -72,6 +83,7 @@ private:
     DistanceRounding rounding_ = DistanceRounding::None;
     std::string costSource_;
     std::map<std::string, std::string> metadata_;
+    std::optional<StartState> start_;
 };
 
 // Round half away from zero (the DIMACS/TSPLIB "nint" convention for non-negative distances).

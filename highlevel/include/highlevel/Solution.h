@@ -29,7 +29,8 @@ struct Solution {
     bool operator==(const Solution& o) const { return tours == o.tours; }
 };
 
-// One line per tour, e.g. "0 -> 3(9) -> 5(4) -> 0".
-std::string formatSolution(const Solution& solution);
+// One line per tour, e.g. "0 -> 3(9) -> 5(4) -> 0"; a first tour from a start state
+// (StartState.h) begins at "start".
+std::string formatSolution(const Solution& solution, bool firstTourFromStart = false);
 
 }  // namespace gantryplan

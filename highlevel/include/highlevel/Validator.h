@@ -17,7 +17,9 @@ struct ValidationReport {
 
 // Feasible iff: every visit names a task 1..n; every delivery visit delivers > 0 nails and every
 // pass-through delivers 0; every tour delivers something and at most Q nails; every task receives
-// exactly its demand.
+// exactly its demand. With a start state (StartState.h) the first tour is the one from the start:
+// it must exist (it brings the tool back to the storage), carries at most the start's magazine
+// and may deliver nothing.
 ValidationReport validateSolution(const Instance& instance, const Solution& solution);
 
 }  // namespace gantryplan

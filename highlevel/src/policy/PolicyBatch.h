@@ -3,7 +3,8 @@
 // the origin and divided by their largest extent (so the model is unit-free) and the cost matrix
 // is divided by the same scale; an augmentation index 0..7 applies one of the 8 symmetries of the
 // unit square to the coordinates only (the matrix is the scene's and does not change, nor do the
-// straight-line distances the detours are measured against).
+// straight-line distances the detours are measured against). A continued plan (StartState.h) gets
+// one more node at the end, the start, owed nothing: rollouts begin there with the start's magazine.
 #include <torch/torch.h>
 
 #include <vector>
@@ -19,13 +20,17 @@ struct PolicyBatch {
     torch::Tensor dist;      // (B, N, N) matrix / scale
     torch::Tensor detour;    // (B, N, N) dist minus the straight-line distance of the scaled coordinates
     torch::Tensor scale;     // (B) metres per unit
+    torch::Tensor startNode;      // (B) long: where rollouts begin (0, or the start's node)
+    torch::Tensor startMagazine;  // (B) nails in the magazine there
     int size() const { return static_cast<int>(coords.size(0)); }
     int nodes() const { return static_cast<int>(coords.size(1)); }
     // Rows of the batch repeated `times` each (rollout r of instance b is row b * times + r).
     PolicyBatch repeatEach(int times) const;
 };
 
-// All instances must have coordinates and the same number of tasks.
+// Nodes of an instance in a batch: its own, and the start's when it has one.
+int policyNodes(const Instance& instance);
+// All instances must have coordinates (and their starts a position) and the same policyNodes.
 PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation = 0);
 // Every instance under the first `augmentations` symmetries: row i * augmentations + a.
 PolicyBatch makeAugmentedBatch(const std::vector<const Instance*>& instances, int augmentations);

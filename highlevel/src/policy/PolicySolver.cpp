@@ -46,12 +46,22 @@ SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& op
 }
 
 namespace {
-// The tasks a multistart rollout may begin with: those owed nails.
+// The first moves a multistart rollout may begin with: to every task owed nails, and from a
+// continued plan's start also straight to the storage (only that when the magazine is empty).
 std::vector<int64_t> startTasks(const Instance& instance) {
     std::vector<int64_t> s;
-    for (int i = 1; i <= instance.numTasks(); ++i)
+    if (instance.hasStart()) s.push_back(0);
+    for (int i = 1; i <= instance.numTasks() && instance.firstTourCapacity() > 0; ++i)
         if (instance.demand(i) > 0) s.push_back(i);
     return s;
+}
+
+// A rollout's tours; from a start state the first tour is the one from the start, empty when the
+// rollout went to the storage first.
+Solution decodeFor(const Instance& instance, const policy::Rollout& r, int row) {
+    Solution solution = policy::decodeSolution(r, row);
+    if (instance.hasStart() && r.actions.front()[row].item<int64_t>() == 0) solution.tours.insert(solution.tours.begin(), Tour{});
+    return solution;
 }
 
 // Rows per instance stay together: instance i owns rows [i * perInstance, (i + 1) * perInstance).
@@ -66,7 +76,7 @@ void keepBest(const policy::Rollout& r, const policy::PolicyBatch& batch, const 
     const torch::Tensor rows = metres.argmin(1);
     for (size_t i = 0; i < instances.size(); ++i) {
         const int row = static_cast<int>(i) * perInstance + static_cast<int>(rows[static_cast<int64_t>(i)].item<int64_t>());
-        Solution candidate = policy::decodeSolution(r, row);
+        Solution candidate = decodeFor(*instances[i], r, row);
         const double c = solutionCost(*instances[i], candidate);
         if (c < best[i].cost) best[i].cost = c, best[i].solution = std::move(candidate);
     }
@@ -83,7 +93,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     for (size_t i = 0; i < instances.size(); ++i) {
         std::vector<int64_t> starts = startTasks(*instances[i]);
         if (starts.empty()) continue;  // nothing to deliver: no tours
-        groups[{instances[i]->numNodes(), std::move(starts)}].push_back(i);
+        groups[{policy::policyNodes(*instances[i]), std::move(starts)}].push_back(i);
     }
     const int A = std::max(1, decode_.augmentations);
     for (const auto& [key, members] : groups) {

@@ -5,8 +5,8 @@ namespace gantryplan::policy {
 SdvrpState::SdvrpState(const PolicyBatch& batch)
     : dist_(batch.dist),
       capacity_(batch.capacity),
-      current_(torch::zeros({batch.size()}, torch::kLong)),
-      magazine_(batch.capacity.clone()),
+      current_(batch.startNode.clone()),
+      magazine_(batch.startMagazine.clone()),
       remaining_(batch.demand.clone()),
       cost_(torch::zeros({batch.size()})),
       delivered_(torch::zeros({batch.size()})) {}

@@ -1,7 +1,8 @@
 #pragma once
 // The SDVRP MDP state for a batch of rollouts, separate from the network (as in Kool et al.):
 // current node, magazine, remaining demand, travelled cost. Actions are node indices; going to a
-// task delivers min(remaining demand, magazine), going to the depot refills.
+// task delivers min(remaining demand, magazine), going to the depot refills. Each row begins at its
+// batch's start node with its start magazine (the depot and Q, or a continued plan's start).
 #include <torch/torch.h>
 
 #include "PolicyBatch.h"

@@ -3,7 +3,8 @@
 // moves and dwells. Every move has a trapezoidal (or triangular) speed profile along its own
 // direction, scaled so that no axis exceeds its velocity or acceleration limit; stopping at every
 // corner keeps the tool exactly on the collision-checked polyline (no corner blending), which is
-// what a controller in exact-stop mode (G61) executes.
+// what a controller in exact-stop mode (G61) executes. A continued plan's trajectory may begin
+// with the tool moving: its first segment then starts at that speed (a halt, below).
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ enum class SegmentKind {
     Retract,   // vertical ascent back to travel height
     Nail,      // dwell: one nail shot
     Refill,    // dwell at the storage: the magazine is refilled
+    Halt,      // a continued plan's first move: the move under way brought to rest (finished, or braked)
 };
 std::string toString(SegmentKind kind);
 
@@ -25,9 +27,11 @@ struct TrajectorySegment {
     SegmentKind kind = SegmentKind::Travel;
     int node = 0;  // 0 = storage, i = task i; for travel the destination node
     int tour = 0;  // 0-based
+    int stop = -1;  // the tour's stop (0-based visit) it serves; -1: the storage's part of the tour
     Point3 from, to;
     double startTime = 0, duration = 0;   // s
     double peakSpeed = 0, acceleration = 0;  // along the segment: m/s, m/s^2
+    double entrySpeed = 0;  // m/s along the segment at its start: 0 except for a halt
     double length() const;
     bool isDwell() const { return kind == SegmentKind::Nail || kind == SegmentKind::Refill; }
 };
@@ -51,13 +55,24 @@ public:
     void appendMove(SegmentKind kind, int node, int tour, const Point3& to, const AxisLimits& limits,
                     double speedCapMetresPerSecond);
     void appendDwell(SegmentKind kind, int node, int tour, double seconds);
+    // Segments appended from now on serve the tour's stop `stop` (-1: the storage).
+    void serveStop(int stop) { stop_ = stop; }
+    // The first segment of a trajectory that starts with the tool moving towards `to` at
+    // `entrySpeed`: it speeds up to at most `peakSpeed` and comes to rest at `to`, accelerating
+    // and braking at `acceleration` (braking from the start when the distance leaves no room for
+    // more). InternalError when the trajectory is not empty or the numbers do not fit.
+    void appendHalt(int node, int tour, const Point3& to, double entrySpeed, double peakSpeed, double acceleration);
 
     const std::vector<TrajectorySegment>& segments() const { return segments_; }
     const Point3& startPosition() const { return start_; }
+    Point3 startVelocity() const;  // the first segment's entry velocity (zero unless it is a halt)
     Point3 endPosition() const { return segments_.empty() ? start_ : segments_.back().to; }
     double duration() const;
     double pathLength() const;    // every move, metres
     double travelLength() const;  // travel moves only (what the cost matrix prices), metres
+    // The same trajectory with every segment's node replaced by nodeIds[node] (e.g. a continued
+    // plan's tasks by the ids of the plan they continue).
+    Trajectory withNodeIds(const std::vector<int>& nodeIds) const;
 
     static TrajectoryState stateAt(const TrajectorySegment& segment, double localTime);
     TrajectoryState stateAt(double time) const;
@@ -67,6 +82,7 @@ public:
 private:
     Point3 start_;
     std::vector<TrajectorySegment> segments_;
+    int stop_ = -1;
 };
 
 }  // namespace gantryplan

@@ -20,7 +20,9 @@ inline constexpr int kJointTrajectorySchemaVersion = 1;
 
 std::string trajectoryToCsv(const Trajectory& trajectory, double sampleSeconds);
 nlohmann::json trajectoryToJointTrajectoryJson(const Trajectory& trajectory, double sampleSeconds, const std::string& frameId);
-std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& title);
+// `fromToolPosition`: a continued plan's program, which starts where the tool already is (no move
+// to the start) and begins with its halt.
+std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& title, bool fromToolPosition = false);
 
 // G-code words this module writes.
 inline constexpr int kNailShotMCode = 100;

@@ -24,9 +24,20 @@ struct StitchSettings {
     void validate() const;        // throws InputError
 };
 
+// Where a continued plan's trajectory begins (docs/replanning.md): the lead-in from the tool's pose
+// to rest (a halt, or nothing when the tool is at rest) and the travel-height paths from the point
+// above where it rests to every node (PathCostMatrix::startPaths). The first tour then rises to
+// travel height (unless its first stop is right below: it goes straight down to it), follows the
+// start's path and carries on like any tour; it has no refill.
+struct StitchOrigin {
+    Trajectory leadIn;
+    std::vector<std::vector<Point3>> pathsFromStart;
+};
+
 // `paths[i][j]` is the travel-height polyline from workcell.travelPoint(i) to travelPoint(j)
 // (PathCostMatrix::paths). Throws InputError when a stop or a path does not fit.
 Trajectory stitchTrajectory(const Workcell& workcell, const std::vector<std::vector<StitchStop>>& tours,
-                            const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings);
+                            const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings,
+                            const StitchOrigin* origin = nullptr);
 
 }  // namespace gantryplan

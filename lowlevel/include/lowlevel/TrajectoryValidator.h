@@ -2,7 +2,8 @@
 // Independent re-validation of a stitched trajectory: continuity in space and time, the per-axis
 // velocity and acceleration limits, and the tool body against the workcell map at fine spacing
 // (with the checker the caller gives, normally the real tool with no safety margin). It does not
-// reuse the planners' motion validators.
+// reuse the planners' motion validators. Every segment starts at rest except the first, which
+// must continue the velocity the tool has when the trajectory begins (zero for a fresh plan).
 #include <string>
 
 #include "lowlevel/ToolCollisionChecker.h"
@@ -19,6 +20,6 @@ struct TrajectoryCheck {
 };
 
 TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolCollisionChecker& checker,
-                                   const AxisLimits& limits, double stepMetres);
+                                   const AxisLimits& limits, double stepMetres, const Point3& initialVelocity = {});
 
 }  // namespace gantryplan

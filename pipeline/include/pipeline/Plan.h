@@ -8,11 +8,13 @@
 #include <memory>
 #include <string>
 
+#include "costmap/IncrementalCosts.h"
 #include "costmap/PathCostMatrix.h"
 #include "environments/Workcell.h"
 #include "highlevel/Solver.h"
 #include "lowlevel/TrajectoryStitcher.h"
 #include "lowlevel/TrajectoryValidator.h"
+#include "pipeline/ExecutionState.h"
 
 namespace octomap {
 class OcTree;
@@ -45,6 +47,31 @@ struct PlanStageSeconds {
     double map = 0, costMatrix = 0, solve = 0, stitch = 0, validate = 0, total = 0;
 };
 
+// Where a plan begins in the job it serves (docs/replanning.md): a first plan at the storage with
+// a full magazine and every task owed; a continued plan wherever the job stood when it was made.
+struct PlanOrigin {
+    ExecutionState state;      // the job at the plan's t = 0
+    std::vector<int> taskIds;  // the job's task id of every node of the plan's workcell ([0] = 0, the storage)
+};
+
+struct ReplanStageSeconds {
+    double paths = 0, solve = 0, stitch = 0, validate = 0, total = 0;
+};
+
+// What a continued plan (pipeline/Replan.h) changed and how it was made.
+struct ReplanRecord {
+    std::string fromPlan;              // id of the plan it continues
+    std::string stateSource;           // the state's file ("" when made in memory)
+    std::vector<std::string> changes;  // one line each: obstacles, map, tasks, magazine
+    std::vector<BoxObstacle> addedBoxes;  // obstacles the continued plan did not have
+    std::vector<CylinderObstacle> addedCylinders;
+    IncrementalCostReport paths;
+    std::string halt;                  // "at rest", "finishes the move under way", "brakes"
+    std::optional<double> restOfPlanCost;  // the continued plan's remaining sequence priced here, when it still fits
+    bool restOfPlanKept = false;       // ...and nothing cheaper was found: the continuation is that rest
+    ReplanStageSeconds seconds;
+};
+
 struct Plan {
     Workcell workcell;
     std::shared_ptr<const octomap::OcTree> map;  // the workcell's occupancy map (primitives and/or the real map)
@@ -57,7 +84,15 @@ struct Plan {
     Trajectory trajectory;
     TrajectoryCheck check;        // re-validation with the real tool, no margin
     PlanStageSeconds seconds;
+    PlanOrigin origin;
+    std::optional<ReplanRecord> replan;  // set for a continued plan
+    std::string id;               // a fingerprint of what the plan does (states name it)
 };
+
+// The origin of a first plan of `workcell`: every task owed, the tool at rest at the storage.
+PlanOrigin firstPlanOrigin(const Workcell& workcell);
+// The fingerprint of a plan's workcell, sequence, trajectory and origin.
+std::string planFingerprint(const Plan& plan);
 
 // Plans `workcell` end to end. InputError for bad settings or workcells, InfeasibleError when a
 // task cannot be reached or no sequence is found within the limits, InternalError when the

@@ -4,6 +4,7 @@
 // the tool moving along the trajectory, with three.js compiled into the binary. The scene is plain
 // data filled from the domain objects, so the page knows nothing of how the plan was made.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "environments/Workcell.h"
 #include "highlevel/Solution.h"
 #include "lowlevel/Trajectory.h"
+#include "pipeline/PlanPicture.h"
 
 namespace octomap {
 class OcTree;
@@ -24,10 +26,11 @@ struct PlanViewVoxel {
 };
 
 struct PlanViewTask {
-    int id = 0;  // 1..n, the node of the instance
+    int id = 0;  // 1..n, the node of the instance (a continued plan: the job's task id)
     Point3 position;
     int demandNails = 0;
     std::vector<int> tours;  // 0-based tours that deliver to it, in tour order (several: split)
+    std::string state;       // a continued plan: "owed", "done" (before it) or "cancelled"; else ""
 };
 
 struct PlanViewTour {
@@ -50,6 +53,8 @@ struct PlanViewScene {
     double travelHeight = 0;
     std::vector<BoxObstacle> boxes;
     std::vector<CylinderObstacle> cylinders;
+    std::vector<bool> addedBoxes, addedCylinders;  // a continued plan: the obstacles that appeared
+    std::optional<Point3> toolStart;                // a continued plan: where the tool was
     std::vector<PlanViewVoxel> voxels;  // a real map's occupied cells in the workspace, primitives' cells left out
     int mapVoxelsInWorkspace = 0;       // before the cap on `voxels`
     ToolShape tool;
@@ -70,7 +75,8 @@ struct PlanViewLimits {
 // workcell with a real map file, since primitives are drawn as solids.
 PlanViewScene planViewScene(const Workcell& workcell, const octomap::OcTree& map, const PathCostMatrix& matrix,
                             const Solution& solution, const Trajectory& trajectory, const std::string& title,
-                            const std::vector<std::string>& legend, const PlanViewLimits& limits = {});
+                            const std::vector<std::string>& legend, const PlanViewLimits& limits = {},
+                            const PlanProgressView* progress = nullptr);
 
 // The scene as the page reads it (positions rounded to 0.1 mm, times to 0.1 ms).
 nlohmann::json planViewJson(const PlanViewScene& scene);

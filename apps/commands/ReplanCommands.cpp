@@ -1,0 +1,129 @@
+// `gantryplan state` (a plan's execution state at a time) and `gantryplan replan` (continue a plan
+// from a state after a change): pipeline/Replan.h, printed and written.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "CliSupport.h"
+#include "core/Error.h"
+#include "core/Stopwatch.h"
+#include "pipeline/PlanFiles.h"
+#include "pipeline/Replan.h"
+
+namespace gantryplan::cli {
+
+namespace {
+void printState(const ExecutionState& s) {
+    int done = 0, partly = 0, owedTasks = 0;
+    for (const TaskProgress& t : s.tasks) {
+        done += t.status == TaskStatus::Done;
+        partly += t.status == TaskStatus::Partial;
+        owedTasks += t.owedNails > 0;
+    }
+    const Point3& p = s.tool.position;
+    const double speed = std::sqrt(s.tool.velocity.x * s.tool.velocity.x + s.tool.velocity.y * s.tool.velocity.y +
+                                   s.tool.velocity.z * s.tool.velocity.z);
+    std::cout << std::fixed << std::setprecision(3) << "tool at (" << p.x << ", " << p.y << ", " << p.z << ")";
+    if (speed > 0) std::cout << " moving at " << speed << " m/s";
+    std::cout << "; magazine " << s.magazineNails << " nails; " << s.owedNails() << " nails owed at " << owedTasks << " tasks (" << done
+              << " done, " << partly << " partly done)\n";
+}
+}  // namespace
+
+void addStateCommand(CLI::App& app, int& exitCode) {
+    struct Args {
+        std::string plan, out;
+        double time = -1;
+        int event = -1;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = app.add_subcommand("state", "a plan's execution state at a time or event, as a replan reads it (docs/replanning.md)");
+    cmd->add_option("--plan", a->plan, "plan.json of the plan that runs")->required();
+    auto* time = cmd->add_option("--time", a->time, "seconds into the plan's trajectory");
+    auto* event = cmd->add_option("--event", a->event, "the plan's event (trajectory.json events[k]): the state as it starts");
+    time->excludes(event);
+    cmd->add_option("--out", a->out, "state file to write")->required();
+    cmd->callback([a, &exitCode] {
+        exitCode = runGuarded([&] {
+            if (a->time < 0 && a->event < 0) throw InputError("state: give --time or --event");
+            const Plan plan = readPlanFile(a->plan);
+            const ExecutionState state = a->event >= 0 ? executionStateAtEvent(plan, a->event) : executionStateAt(plan, a->time);
+            writeExecutionStateFile(a->out, state);
+            std::cout << "plan " << plan.id << " at " << std::fixed << std::setprecision(3) << *state.tool.planTime << " s of "
+                      << plan.trajectory.duration() << " s: ";
+            printState(state);
+            std::cout << "wrote " << a->out << "\n";
+            return 0;
+        });
+    });
+}
+
+void addReplanCommand(CLI::App& app, int& exitCode) {
+    struct Args {
+        std::string plan, state, workcell, map, out = "replan-out";
+        std::vector<std::string> obstacles;
+        ReplanSettings settings;
+        PlanFileOptions files;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = app.add_subcommand(
+        "replan", "continue a plan from an execution state after a change: the plan's files for the rest of the work (docs/replanning.md)");
+    cmd->add_option("--plan", a->plan, "plan.json of the plan that runs")->required();
+    cmd->add_option("--state", a->state, "execution state file (gantryplan state writes one)")->required();
+    cmd->add_option("--workcell", a->workcell, "a workcell whose obstacles and map replace the plan's");
+    cmd->add_option("--add-obstacle", a->obstacles, "box:x0,y0,z0,x1,y1,z1 or cylinder:x,y,radius,z0,z1 [:label] (repeat for more)");
+    cmd->add_option("--map", a->map, "an OctoMap (.bt/.ot) that replaces the plan's");
+    cmd->add_option("--solver", a->settings.solver, "sequencing solver (every solver continues from a state)")->capture_default_str();
+    cmd->add_option("--time-limit", a->settings.timeLimitSeconds,
+                    "solver time limit, s (0: 0.15 s up to 20 tasks owed, 0.6 s beyond; < 0: iteration budgets only)")
+        ->capture_default_str();
+    cmd->add_option("--iterations", a->settings.iterations, "iteration budget of iterative solvers (default: the solver's)");
+    cmd->add_option("--seed", a->settings.seed, "planner and solver seed")->capture_default_str();
+    cmd->add_option("--threads", a->settings.threads, "path-planning threads")->capture_default_str();
+    cmd->add_option("--model", a->settings.model, "policy file (default: the plan's)");
+    cmd->add_option("--sample-seconds", a->files.sampleSeconds, "sample interval of trajectory.csv / trajectory.json, s")->capture_default_str();
+    cmd->add_option("--out", a->out, "output folder")->capture_default_str();
+    cmd->callback([a, &exitCode] {
+        exitCode = runGuarded([&] {
+            Stopwatch clock;
+            a->files.validate();
+            WorldChange change;
+            if (!a->workcell.empty()) change.workcell = readWorkcellFile(a->workcell), change.workcellSource = a->workcell;
+            for (const std::string& o : a->obstacles) parseObstacle(o, "--add-obstacle", change);
+            if (!a->map.empty()) change.map = a->map;
+            const Plan plan = readPlanFile(a->plan);
+            const ExecutionState state = readExecutionStateFile(a->state);
+            const double readSeconds = clock.seconds();
+            PlanCallbacks callbacks;
+            callbacks.warn = printWarning;
+            const Plan next = replanFromState(plan, state, change, a->settings, callbacks);
+            Stopwatch exportClock;
+            writePlanFiles(next, a->out, a->files);
+            const double exportSeconds = exportClock.seconds();
+
+            const ReplanRecord& r = *next.replan;
+            std::cout << std::fixed << std::setprecision(2);
+            std::cout << "continues plan " << r.fromPlan << " from " << a->state << ": ";
+            printState(next.origin.state);
+            for (const std::string& line : r.changes) std::cout << "  change: " << line << "\n";
+            std::cout << "tool: " << r.halt << "\n";
+            std::cout << "path costs: " << r.paths.keptPairs << " kept, " << r.paths.replannedPairs << " replanned ("
+                      << 100 * r.paths.replannedShare() << " % of the cached pairs; " << r.paths.repairedAround << " around the change), "
+                      << r.paths.newPairs << " new, " << r.paths.startPaths << " from the tool\n";
+            std::cout << "sequence (" << next.solverLabel << ", " << toString(next.result.stats.status) << "):\n"
+                      << formatSolution(next.result.solution, true);
+            if (r.restOfPlanCost) std::cout << "the rest of the plan would travel " << *r.restOfPlanCost << " m\n";
+            std::cout << "travel " << next.result.cost << " m in " << next.result.solution.tours.size() << " tours; execution "
+                      << next.trajectory.duration() << " s (" << next.trajectory.segments().size() << " segments), re-validated: "
+                      << next.check.poses << " tool poses collision-free\n";
+            std::cout << std::setprecision(3) << "stages: read " << readSeconds << " s, path costs " << r.seconds.paths << " s, solve "
+                      << r.seconds.solve << " s, stitch " << r.seconds.stitch << " s, validate " << r.seconds.validate << " s; replan "
+                      << r.seconds.total << " s, export " << exportSeconds << " s; total " << clock.seconds() << " s\n";
+            std::cout << "wrote " << a->out << "/{plan.json, workcell.json, trajectory.csv, trajectory.json, program.gcode, plan.svg, plan.html}\n";
+            return 0;
+        });
+    });
+}
+
+}  // namespace gantryplan::cli

@@ -1,0 +1,75 @@
+// `gantryplan simulate`: the replanning simulator (pipeline/Simulator.h), summarised; exits 4 when
+// a check of the history fails.
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "CliSupport.h"
+#include "core/Stopwatch.h"
+#include "pipeline/Simulator.h"
+
+namespace gantryplan::cli {
+
+void addSimulateCommand(CLI::App& app, int& exitCode) {
+    struct Args {
+        SimulationSettings settings;
+        std::vector<std::string> scenarios;
+        std::string cache = ".gantryplan-cache";
+        bool verbose = false;
+    };
+    auto a = std::make_shared<Args>();
+    SimulationSettings& s = a->settings;
+    CLI::App* cmd = app.add_subcommand(
+        "simulate", "run plans, disrupt them at random (obstacles, jams, magazine counts, tasks cancelled or added), replan, check the history");
+    cmd->add_option("--seed", s.seed, "seed of the disruptions (and the plans)")->capture_default_str();
+    cmd->add_option("--disruptions", s.disruptions, "disruptions in all")->capture_default_str();
+    cmd->add_option("--jobs", s.jobs, "plans made from scratch, the disruptions shared among them")->capture_default_str();
+    cmd->add_option("--scenario", a->scenarios, "workcell files, used in turn (default: the shipped default scenario)");
+    cmd->add_option("--family", s.family, "generated workcells instead, by (seed, job): a family, or 'all' (the cluttered ones in turn)");
+    cmd->add_option("--tasks", s.tasks, "generated workcells: frames of about this many tasks")->capture_default_str();
+    cmd->add_option("--costs", s.costs, "the first plans' path costs: rrtstar | oracle | euclidean")->capture_default_str();
+    cmd->add_option("--cache", a->cache, "cost-matrix cache folder ('' = none)")->capture_default_str();
+    cmd->add_option("--solver", s.replan.solver, "continuations' solver")->capture_default_str();
+    cmd->add_option("--iterations", s.replan.iterations, "continuations' iteration budget")->capture_default_str();
+    cmd->add_option("--time-limit", s.replan.timeLimitSeconds, "continuations' time limit, s (< 0: none, deterministic)")->capture_default_str();
+    cmd->add_option("--threads", s.replan.threads, "path-planning threads")->capture_default_str();
+    cmd->add_flag("--verbose", a->verbose, "one line per disruption");
+    cmd->callback([a, &exitCode] {
+        exitCode = runGuarded([&] {
+            Stopwatch clock;
+            SimulationSettings settings = a->settings;
+            for (const std::string& f : a->scenarios) settings.scenarios.push_back(f);
+            settings.cache = a->cache;
+            int seen = 0;
+            const SimulationReport r = simulate(settings, [&](const SimulationEvent& e) {
+                ++seen;
+                if (a->verbose) {
+                    std::cout << std::fixed << std::setprecision(2) << "job " << e.job << " t " << e.time << " s: " << e.kind << ": " << e.what;
+                    if (e.refused) std::cout << " -> refused: " << e.why;
+                    else std::cout << std::setprecision(3) << " -> replanned in " << e.replanSeconds << " s, " << 100 * e.replannedShare << " % of the pairs";
+                    std::cout << "\n";
+                } else if (seen % 50 == 0) {
+                    printProgress("disruptions", seen, settings.disruptions);
+                }
+            });
+            std::map<std::string, int> kinds;
+            for (const SimulationEvent& e : r.events) ++kinds[e.kind];
+            std::cout << std::fixed << std::setprecision(3);
+            std::cout << "simulated " << r.jobs << " jobs, " << r.disruptions << " disruptions (";
+            bool first = true;
+            for (const auto& [kind, count] : kinds) std::cout << (first ? "" : ", ") << count << " " << kind, first = false;
+            std::cout << "), " << r.replans << " replans, " << r.refused << " refused (taken back)\n";
+            std::cout << "nails: " << r.nailsOwed << " owed, " << r.nailsSet << " set; " << r.nailsLost << " lost, " << r.nailsDoubled
+                      << " doubled; " << r.emptyMagazineShots << " shots from an empty magazine\n";
+            std::cout << "continuations: " << r.invalidContinuations << " invalid (" << r.collisions << " collisions, " << r.limitViolations
+                      << " over the limits); replan " << r.meanReplanSeconds << " s mean, " << r.maxReplanSeconds << " s max, "
+                      << 100 * r.meanReplannedShare << " % of the cached pairs replanned on average\n";
+            for (const std::string& p : r.problems) std::cout << "FAILED: " << p << "\n";
+            std::cout << (r.passed() ? "all checks passed" : "checks failed") << " in " << clock.seconds() << " s\n";
+            return r.passed() ? 0 : kExitInternal;
+        });
+    });
+}
+
+}  // namespace gantryplan::cli
