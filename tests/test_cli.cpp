@@ -397,3 +397,28 @@ TEST(Cli, GenerateAndWorkcellsTakeFramesOfEveryKindAndSize) {
     EXPECT_NE(bad.err.find("--joists"), std::string::npos) << bad.err;
     EXPECT_FALSE(fs::exists(dir / "bad"));
 }
+
+TEST(Cli, StateReplanAndSimulateRunFromTheCommandLine) {
+    const fs::path dir = tempDir("replan");
+    ASSERT_EQ(run("plan --costs oracle --cache '' --out p", dir).exitCode, 0);
+    const CliRun state = run("state --plan p/plan.json --time 40 --out s.json", dir);
+    ASSERT_EQ(state.exitCode, 0) << state.err;
+    const CliRun replan = run("replan --plan p/plan.json --state s.json --add-obstacle box:3.0,2.0,0,3.4,2.4,1.0:stack --out r", dir);
+    ASSERT_EQ(replan.exitCode, 0) << replan.err;
+    EXPECT_NE(replan.out.find("change: obstacle 'stack' added"), std::string::npos) << replan.out;
+    EXPECT_TRUE(fs::exists(dir / "r" / "plan.json"));
+    EXPECT_TRUE(fs::exists(dir / "r" / "program.gcode"));
+    // A state of another plan: one line naming the state file and its field, nothing written.
+    std::string text = slurp(dir / "s.json");
+    text.replace(text.find("\"plan_id\": \"") + 12, 4, "beef");
+    std::ofstream(dir / "other.json") << text;
+    const CliRun other = run("replan --plan p/plan.json --state other.json --out bad", dir);
+    EXPECT_EQ(other.exitCode, 2) << other.err;
+    EXPECT_EQ(lineCount(other.err), 1) << other.err;
+    EXPECT_NE(other.err.find("other.json"), std::string::npos) << other.err;
+    EXPECT_NE(other.err.find("plan_id"), std::string::npos) << other.err;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+    const CliRun sim = run("simulate --disruptions 8", dir);
+    EXPECT_EQ(sim.exitCode, 0) << sim.out << sim.err;
+    EXPECT_NE(sim.out.find("all checks passed"), std::string::npos) << sim.out;
+}

@@ -118,7 +118,8 @@ TEST(PlanFiles, AFolderNeverMixesTwoPlansAndForeignFilesSurvive) {
         return out;
     };
     EXPECT_EQ(names(root / "out"),
-              (std::vector<std::string>{"plan.html", "plan.json", "plan.svg", "program.gcode", "trajectory.csv", "trajectory.json"}));
+              (std::vector<std::string>{"plan.html", "plan.json", "plan.svg", "program.gcode", "trajectory.csv", "trajectory.json",
+                                        "workcell.json"}));
     const auto settings = nlohmann::json::parse(readTextFile(root / "out" / "plan.json")).at("settings");
     EXPECT_EQ(settings.at("solver"), "ls");
     EXPECT_EQ(names(root), std::vector<std::string>{"out"});  // no temporary left beside it

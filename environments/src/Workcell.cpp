@@ -67,6 +67,11 @@ bool footprintMeetsDisc(const ToolShape& tool, double x, double y, const Cylinde
 }  // namespace
 
 void Workcell::validate() const {
+    validateValues();
+    requireFreeDescents();
+}
+
+void Workcell::validateValues() const {
     using B = WorkcellBounds;
     auto require = [&](bool ok, const std::string& what) {
         if (!ok) throw InputError(describe() + ": " + what);
@@ -116,6 +121,13 @@ void Workcell::validate() const {
                 "cylinder '" + c.label + "' must lie " + coordinateBound);
         require(c.radius > 0 && c.zMin < c.zMax, "cylinder '" + c.label + "' needs radius > 0 and zMin < zMax");
     }
+    if (!octomapFile) requireBoundedMap(*this, resolution);
+}
+
+void Workcell::requireFreeDescents() const {
+    auto require = [&](bool ok, const std::string& what) {
+        if (!ok) throw InputError(describe() + ": " + what);
+    };
     // Every plan moves the tool vertically between travel height and each work point (and the
     // storage): the column its body sweeps must be free of every primitive.
     const double columnTop = travelHeight + tool.height;
@@ -129,7 +141,6 @@ void Workcell::validate() const {
             if (c.zMin < columnTop && c.zMax > p.z + 1e-9 && footprintMeetsDisc(tool, p.x, p.y, c))
                 require(false, "cylinder '" + c.label + "' blocks " + what + ": the tool cannot descend to it from travel height");
     }
-    if (!octomapFile) requireBoundedMap(*this, resolution);
 }
 
 std::string workcellToJsonText(const Workcell& w) {

@@ -73,6 +73,10 @@ struct Workcell {
     // and to the storage past the primitive obstacles; InputError naming the file (or the
     // workcell) and the field, task or obstacle.
     void validate() const;
+    // validate() without the descent check: a continued plan reports a task that a new obstacle
+    // covers as infeasible, not as bad input (pipeline/Replan.h).
+    void validateValues() const;
+    void requireFreeDescents() const;  // InputError naming the obstacle and the task it covers
     // The file when known, else "workcell 'name'": how messages name this workcell.
     std::string describe() const;
 };

@@ -2,7 +2,8 @@
 // Independent re-validation of a stitched trajectory: continuity in space and time, the per-axis
 // velocity and acceleration limits, and the tool body against the workcell map at fine spacing
 // (with the checker the caller gives, normally the real tool with no safety margin). It does not
-// reuse the planners' motion validators.
+// reuse the planners' motion validators. Every segment starts at rest except the first, which
+// must continue the velocity the tool has when the trajectory begins (zero for a fresh plan).
 #include <string>
 #include <vector>
 
@@ -23,7 +24,7 @@ struct TrajectoryCheck {
 inline constexpr double kMaxValidationPoses = 5e7;
 
 TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolCollisionChecker& checker,
-                                   const AxisLimits& limits, double stepMetres);
+                                   const AxisLimits& limits, double stepMetres, const Point3& initialVelocity = {});
 
 // The vertical moves every plan makes at each node (0 = storage, i = task i) between its work
 // point and the point above it at travel height (descent, nailing, retract), checked every
