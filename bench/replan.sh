@@ -19,13 +19,26 @@ echo "plan: $(grep -c . plan.txt) lines, $(grep -o 'execution [0-9.]* s' plan.tx
 printf "%8s %10s %10s %10s %10s %10s\n" time_s replan_s share_% travel_m exact_m gap_%
 for t in "${times[@]}"; do
     "$bin" state --plan plan-out/plan.json --time "$t" --out s.json > /dev/null
-    # A 0.3 m stack set down on the path the tool takes next: at the midpoint of the move under way
-    # when it moves, else beside the tool's position.
+    # A 0.3 m stack set down on the way to a task still owed (between the tool and it), clear of
+    # every task's and the storage's column.
     read -r x y < <(python3 - <<'PY'
-import json
+import json, math
 s = json.load(open('s.json'))
+w = json.load(open('plan-out/workcell.json'))
 p = s['tool']['position_m']
-print(p[0] + 0.6, p[1])
+cols = [t['position_m'] for t in s['tasks']] + [w['storage_m']]
+def clear(x, y):
+    return all(math.hypot(x - c[0], y - c[1]) > 0.4 for c in cols) and math.hypot(x - p[0], y - p[1]) > 0.4
+for t in s['tasks']:
+    if t['owed_nails'] <= 0:
+        continue
+    q = t['position_m']
+    for f in (0.5, 0.4, 0.6, 0.3, 0.7):
+        x, y = p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])
+        if clear(x, y):
+            print(f"{x:.3f} {y:.3f}")
+            raise SystemExit
+print(f"{p[0]:.3f} {p[1] + 0.6:.3f}")
 PY
 )
     box="box:$(python3 -c "print(f'{$x-0.15:.3f},{$y-0.15:.3f},0,{$x+0.15:.3f},{$y+0.15:.3f},1.2')"):stack"

@@ -258,6 +258,14 @@ private:
         try {
             next = replanner_.continuePlan(plan, state, change);
         } catch (const InfeasibleError& e) {
+            // A jam where the tool can no longer go back (an obstacle set down since covers the
+            // task or closes every way to it, at the map's resolution) has no continuation: such
+            // a draw is not a disruption the line could recover from, so it is not drawn (like a
+            // draw that finds nothing to disrupt) and the ledger stays as it was.
+            if (event.kind == "jam") {
+                --report_.disruptions;
+                return std::nullopt;
+            }
             // A refused continuation: the obstacle is taken away again, the added task not taken on.
             event.refused = true;
             event.why = e.what();
