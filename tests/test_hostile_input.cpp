@@ -7,11 +7,14 @@
 
 #include "TestHelpers.h"
 #include "core/Error.h"
+#include "core/AtomicFile.h"
 #include "core/JsonView.h"
+#include "costmap/CostMatrixCache.h"
 #include "environments/Workcell.h"
 #include "environments/WorkcellMap.h"
 #include "highlevel/BenchmarkReaders.h"
 #include "highlevel/Instance.h"
+#include "highlevel/InstanceJson.h"
 #include "highlevel/SolutionJson.h"
 #include "lowlevel/TrajectoryValidator.h"
 #include "lowlevel/TravelPlanner.h"
@@ -174,6 +177,80 @@ TEST(HostileSettings, PlannerBudgetsAndValidationStepsAreBounded) {
     p = PlanSettings{};
     p.threads = 0;
     expectMentions(inputErrorOf([&] { p.validate(); }), {"threads"});
+}
+
+// Found by the hostile corpus and the fuzzer (docs/robustness.md); each fixed in the reader.
+
+TEST(HostileRegressions, ASecondDimensionInAVrpFileIsRefusedNotAnOutOfRangeCrash) {
+    // Ids read against DIMENSION 4, then DIMENSION 3: node 4 had coordinates but no demand, and
+    // the lookup threw std::out_of_range (exit 4, "internal error") instead of an input error.
+    const std::string text =
+        "NAME : t\nDIMENSION : 4\nCAPACITY : 10\nNODE_COORD_SECTION\n1 0 0\n2 1 1\n4 2 2\nDIMENSION : 3\n"
+        "DEMAND_SECTION\n1 0\n2 1\n3 1\nDEPOT_SECTION\n1\n-1\nEOF\n";
+    expectMentions(inputErrorOf([&] { parseTsplibCvrp(text, "two.vrp"); }), {"two.vrp", "line 8", "DIMENSION is given twice"});
+    const std::string twoCapacities =
+        "NAME : t\nDIMENSION : 3\nCAPACITY : 10\nCAPACITY : 5\nNODE_COORD_SECTION\n1 0 0\n2 1 1\n3 2 2\n"
+        "DEMAND_SECTION\n1 0\n2 1\n3 1\nDEPOT_SECTION\n1\n-1\nEOF\n";
+    expectMentions(inputErrorOf([&] { parseTsplibCvrp(twoCapacities, "cap.vrp"); }), {"cap.vrp", "line 4", "CAPACITY is given twice"});
+    // A word missing from one line of a .vrp is missing from that line, not "the file ends early".
+    const std::string shortLine = "NAME : t\nDIMENSION : 3\nCAPACITY : 10\nNODE_COORD_SECTION\n1 0\n";
+    expectMentions(inputErrorOf([&] { parseTsplibCvrp(shortLine, "short.vrp"); }), {"short.vrp", "line 5", "y of node 1", "the line ends early"});
+}
+
+TEST(HostileRegressions, DimensionsThatWrapThroughAnIntAreRefused) {
+    // 4294967298 = 2^32 + 2 was cast to int before the check and read as a 2D instance.
+    nlohmann::json doc = instanceToJson(Instance::fromCoordinates("d", {Point3{0, 0, 0}, Point3{1, 0, 0}}, {1}, 10));
+    for (long long bad : {4294967298LL, 4294967299LL, -4294967294LL}) {
+        doc["dimensions"] = bad;
+        expectMentions(inputErrorOf([&] { instanceFromJson(doc, "dims.json"); }), {"dims.json", "dimensions", "must be 2 or 3"});
+    }
+    doc["dimensions"] = 3;
+    EXPECT_EQ(instanceFromJson(doc, "dims.json").dimensions(), 3);
+}
+
+TEST(HostileRegressions, AWorkcellWhoseDemandNoInstanceHoldsIsRefusedWhenRead) {
+    // readWorkcellFile accepted a task of 1e9 nails (total above 1e9, 1e7 tours of Q 100); only the
+    // instance built later refused it, naming neither the file nor the field.
+    const std::filesystem::path dir = test::freshTempDir("cell-demand");
+    nlohmann::json doc = nlohmann::json::parse(readTextFile(defaultScenarioFile()));
+    doc["tasks"][0]["demand_nails"] = 1000000000;
+    writeFileAtomically(dir / "big.json", doc.dump());
+    expectMentions(inputErrorOf([&] { readWorkcellFile(dir / "big.json"); }), {"big.json", "total demand_nails", "at most 1000000000"});
+    doc["tasks"][0]["demand_nails"] = 1000000;  // total about 1e6, Q 100: 10 000 tours and more
+    writeFileAtomically(dir / "tours.json", doc.dump());
+    expectMentions(inputErrorOf([&] { readWorkcellFile(dir / "tours.json"); }), {"tours.json", "tours", "capacity_nails 100", "at most 10000"});
+    doc["tasks"][0]["demand_nails"] = 900000;  // 9 000 tours and some: inside the bound
+    writeFileAtomically(dir / "ok.json", doc.dump());
+    EXPECT_NO_THROW(readWorkcellFile(dir / "ok.json").euclideanInstance());
+}
+
+TEST(HostileRegressions, ADamagedCostCacheEntryIsAnInputErrorNamingTheField) {
+    // A cache entry whose path no longer starts at its node was an InternalError ("a bug") from
+    // PathCostMatrix::finish; one with a waypoint at 1e300 had an infinite length, was treated
+    // as a missing pair and silently replaced by a detour.
+    const Workcell w = readWorkcellFile(std::filesystem::path(GANTRYPLAN_SOURCE_DIR) / "environments/scenarios/mixed-s123-000.json");
+    const std::filesystem::path seed = test::testDataDir() / "hostile" / "seeds" / "cost-cache-entry.json";
+    const nlohmann::json entry = nlohmann::json::parse(readTextFile(seed));
+    const std::string key = entry.at("key").get<std::string>();
+    const PathCostMatrix good = readCostMatrixCacheEntry(seed, key, "oracle", w);
+    EXPECT_TRUE(good.fromCache);
+    const std::filesystem::path dir = test::freshTempDir("cache-entry");
+    nlohmann::json moved = entry;
+    moved["paths"][4]["waypoints_m"][0][0] = moved["paths"][4]["waypoints_m"][0][0].get<double>() + 0.5;
+    writeFileAtomically(dir / "moved.json", moved.dump());
+    expectMentions(inputErrorOf([&] { readCostMatrixCacheEntry(dir / "moved.json", key, "oracle", w); }),
+                   {"moved.json", "paths[4].waypoints_m", "does not run from the point above node"});
+    nlohmann::json far = entry;
+    auto& points = far["paths"][7]["waypoints_m"];
+    points.insert(points.begin() + 1, nlohmann::json::array({1e300, 0.0, 0.6}));
+    writeFileAtomically(dir / "far.json", far.dump());
+    expectMentions(inputErrorOf([&] { readCostMatrixCacheEntry(dir / "far.json", key, "oracle", w); }),
+                   {"far.json", "paths[7].waypoints_m[1]", "outside the workspace"});
+    nlohmann::json single = entry;
+    single["paths"][2]["waypoints_m"] = nlohmann::json::array({single["paths"][2]["waypoints_m"][0]});
+    writeFileAtomically(dir / "single.json", single.dump());
+    expectMentions(inputErrorOf([&] { readCostMatrixCacheEntry(dir / "single.json", key, "oracle", w); }),
+                   {"single.json", "paths[2].waypoints_m", "at least 2 points"});
 }
 
 }  // namespace

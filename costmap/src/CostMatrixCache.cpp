@@ -25,10 +25,20 @@ nlohmann::json pointsJson(const std::vector<Point3>& path) {
     return out;
 }
 
+bool insideWorkspace(const Workcell& w, const Point3& p) {
+    constexpr double slack = 1e-6;
+    return p.x >= w.workspaceMin.x - slack && p.x <= w.workspaceMax.x + slack && p.y >= w.workspaceMin.y - slack &&
+           p.y <= w.workspaceMax.y + slack && p.z >= w.workspaceMin.z - slack && p.z <= w.workspaceMax.z + slack;
+}
+
+// The tolerance PathCostMatrix::finish holds every path's ends to.
+bool samePoint(const Point3& a, const Point3& b) { return euclideanDistance(a, b) <= 1e-9 * (1.0 + std::fabs(a.x) + std::fabs(a.y)); }
+}  // namespace
+
 // The entry as a matrix: every field read through JsonView (file and field named on error) and
 // the result held to the same post-conditions as a fresh build (PathCostMatrix::finish).
-PathCostMatrix readEntry(const std::filesystem::path& file, const std::string& key, const std::string& builder,
-                         const Workcell& w) {
+PathCostMatrix readCostMatrixCacheEntry(const std::filesystem::path& file, const std::string& key, const std::string& builder,
+                                        const Workcell& w) {
     const nlohmann::json doc = parseJsonText(readTextFile(file), file.string());
     const JsonView j(doc, file.string());
     j.requireSchema(kCacheSchema, kCacheVersion);
@@ -47,19 +57,25 @@ PathCostMatrix readEntry(const std::filesystem::path& file, const std::string& k
         if (a < 0 || b <= a || b >= n) entry.fail("names nodes outside 0.." + std::to_string(n - 1));
         if (seen[static_cast<size_t>(a * n + b)]++) entry.fail("repeats the pair " + std::to_string(a) + "-" + std::to_string(b));
         const JsonView points = entry.at("waypoints_m");
+        // A damaged path is the file's fault, not a builder's: refused here by field (finish()
+        // would call it an internal error, and a point far outside would make its length infinite).
+        if (points.size() < 2) points.fail("must list at least 2 points");
         std::vector<Point3> path;
         for (size_t p = 0; p < points.size(); ++p) {
             const JsonView xyz = points.at(p);
             if (xyz.size() != 3) xyz.fail("must be [x, y, z]");
-            path.push_back(Point3{xyz.at(0).number(), xyz.at(1).number(), xyz.at(2).number()});
+            const Point3 q{xyz.at(0).number(), xyz.at(1).number(), xyz.at(2).number()};
+            if (!insideWorkspace(w, q)) xyz.fail("is outside the workspace");
+            path.push_back(q);
         }
+        if (!samePoint(path.front(), w.travelPoint(static_cast<int>(a))) || !samePoint(path.back(), w.travelPoint(static_cast<int>(b))))
+            points.fail("does not run from the point above node " + std::to_string(a) + " to the point above node " + std::to_string(b));
         m.setPath(static_cast<int>(a), static_cast<int>(b), std::move(path));
     }
     m.finish(w);
     m.fromCache = true;
     return m;
 }
-}  // namespace
 
 std::string costMatrixCacheKey(const CostMatrixBuilder& builder, const Workcell& w, const CostMapOptions& o) {
     // The entry format is part of the key: entries of another format are never even opened.
@@ -80,7 +96,7 @@ PathCostMatrix buildCached(const CostMatrixBuilder& builder, const Workcell& w, 
     std::error_code ec;
     if (std::filesystem::exists(file, ec)) {
         try {
-            return readEntry(file, key, builder.name(), w);
+            return readCostMatrixCacheEntry(file, key, builder.name(), w);
         } catch (const Error& e) {
             // A damaged or foreign entry is never used: say which and rebuild it.
             if (o.warn) o.warn("cost cache: " + std::string(e.what()) + "; rebuilding " + file.string());

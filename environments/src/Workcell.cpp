@@ -91,6 +91,20 @@ void Workcell::validate() const {
     require(!tasks.empty(), "tasks: needs at least one task");
     require(tasks.size() <= static_cast<size_t>(InstanceBounds::maxTasks),
             "tasks: " + std::to_string(tasks.size()) + " tasks, at most " + std::to_string(InstanceBounds::maxTasks));
+    // The instance every plan of this workcell solves is held to the same bounds (InstanceBounds):
+    // checked here so that the file and its fields are named, not a later instance.
+    long long totalDemand = 0;
+    for (const WorkcellTask& t : tasks) totalDemand += std::max(0, t.demandNails);
+    require(totalDemand <= InstanceBounds::maxDemandNails,
+            "tasks: the total demand_nails is " + std::to_string(totalDemand) + ", at most " +
+                std::to_string(InstanceBounds::maxDemandNails));
+    if (capacityNails > 0) {
+        const long long tours = (totalDemand + capacityNails - 1) / capacityNails;
+        require(tours <= InstanceBounds::maxTours, "tasks: the demand_nails (" + std::to_string(totalDemand) +
+                                                       " in all) need at least " + std::to_string(tours) +
+                                                       " tours of capacity_nails " + std::to_string(capacityNails) +
+                                                       ", at most " + std::to_string(InstanceBounds::maxTours));
+    }
     require(travelHeight >= workspaceMin.z && travelHeight <= workspaceMax.z, "travel_height_m is outside the workspace");
     require(boxes.size() + cylinders.size() <= B::maxObstacles,
             "obstacles: " + std::to_string(boxes.size() + cylinders.size()) + " obstacles, at most " +

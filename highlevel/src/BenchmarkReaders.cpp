@@ -17,9 +17,10 @@ namespace {
 // what the value is, never a silently wrapped or infinite number.
 class Words {
 public:
-    // `firstLine`: the line of the file `text` starts on.
-    Words(const std::string& text, std::string file, int firstLine = 1)
-        : text_(text), file_(std::move(file)), line_(firstLine), wordLine_(firstLine) {}
+    // `firstLine`: the line of the file `text` starts on; `oneLine`: `text` is one line of it
+    // (a word missing there is missing from that line, not from the end of the file).
+    Words(const std::string& text, std::string file, int firstLine = 1, bool oneLine = false)
+        : text_(text), file_(std::move(file)), line_(firstLine), wordLine_(firstLine), oneLine_(oneLine) {}
 
     // The next word, or nullopt at the end of the text.
     std::optional<std::string> next() {
@@ -35,7 +36,7 @@ public:
     }
     std::string required(const std::string& what) {
         auto word = next();
-        if (!word) fail(what + " is missing (the file ends early)");
+        if (!word) fail(what + " is missing (the " + std::string(oneLine_ ? "line" : "file") + " ends early)");
         return *word;
     }
     long long integer(const std::string& what, long long lo, long long hi) { return integerOf(required(what), what, lo, hi); }
@@ -68,6 +69,7 @@ private:
     std::string file_;
     size_t at_ = 0;
     int line_, wordLine_;  // the line `at_` is on; the line of the last word read
+    bool oneLine_;
 };
 
 Instance buildRounded(const std::string& file, std::vector<Point3> nodes, std::vector<int> demands, long long capacity) {
@@ -113,7 +115,7 @@ Instance parseTsplibCvrp(const std::string& text, const std::string& file) {
         const std::string line = text.substr(at, end - at);
         at = end + 1;
         ++lineNo;
-        Words words(line, file, lineNo);
+        Words words(line, file, lineNo, true);
         auto fail = [&](const std::string& what) { words.fail(what); };
         const auto first = words.next();
         if (!first) continue;
@@ -124,7 +126,10 @@ Instance parseTsplibCvrp(const std::string& text, const std::string& file) {
             key.erase(key.find_last_not_of(" \t\r") + 1);
             key.erase(0, key.find_first_not_of(" \t"));
             const std::string value = line.substr(colon + 1);
-            Words valueWords(value, file, lineNo);
+            Words valueWords(value, file, lineNo, true);
+            // A second DIMENSION would change the id range after ids were read against the first
+            // (coordinate and demand ids could then differ); a second CAPACITY is ambiguous.
+            if ((key == "DIMENSION" && dimension) || (key == "CAPACITY" && capacity)) fail(key + " is given twice");
             if (key == "DIMENSION") dimension = valueWords.integer("DIMENSION", 2, B::maxTasks + 1);
             if (key == "CAPACITY") capacity = valueWords.integer("CAPACITY", 1, B::maxCapacityNails);
             if (key == "EDGE_WEIGHT_TYPE") {
@@ -140,7 +145,7 @@ Instance parseTsplibCvrp(const std::string& text, const std::string& file) {
             continue;
         }
         if (!dimension) fail("data before DIMENSION");
-        Words data(line, file, lineNo);
+        Words data(line, file, lineNo, true);
         if (section == "NODE_COORD_SECTION") {
             const long long id = data.integer("a node id", 1, *dimension);
             Point3 p;
@@ -172,6 +177,11 @@ Instance parseTsplibCvrp(const std::string& text, const std::string& file) {
     if (demand.at(*depot) != 0)
         throw InputError(file + ": the depot node " + std::to_string(*depot) + " has demand " +
                          std::to_string(demand.at(*depot)) + ", must be 0");
+    // Both sections list exactly the ids 1..DIMENSION (each id once, within range, as many as
+    // DIMENSION), so every lookup below finds its node; checked again rather than assumed.
+    for (const auto& [id, p] : coords)
+        if (!demand.count(id)) throw InputError(file + ": node " + std::to_string(id) + " has coordinates but no demand line");
+    if (!coords.count(*depot)) throw InputError(file + ": the depot node " + std::to_string(*depot) + " has no coordinates");
     std::vector<Point3> nodes{coords.at(*depot)};
     std::vector<int> demands;
     for (const auto& [id, p] : coords) {

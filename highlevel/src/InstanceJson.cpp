@@ -56,7 +56,8 @@ Instance instanceFromJson(const nlohmann::json& document, const std::string& fil
     const long long capacity = root.integer("capacity_nails");
     if (capacity <= 0 || capacity > InstanceBounds::maxCapacityNails)
         root.at("capacity_nails").fail("must be 1.." + std::to_string(InstanceBounds::maxCapacityNails) + " nails");
-    const int dimensions = root.has("dimensions") ? static_cast<int>(root.integer("dimensions")) : 2;
+    // Checked as read (a long long): 4294967298 must not wrap to 2 through an int.
+    const long long dimensions = root.has("dimensions") ? root.integer("dimensions") : 2;
     if (dimensions != 2 && dimensions != 3) root.at("dimensions").fail("must be 2 or 3");
 
     const JsonView tasks = root.at("tasks");
@@ -91,7 +92,7 @@ Instance instanceFromJson(const nlohmann::json& document, const std::string& fil
     try {
         if (type == "euclidean" || type == "euclidean-rounded") {
             if (!withCoordinates) cost.at("type").fail("'" + type + "' needs depot and task coordinates");
-            return Instance::fromCoordinates(name, nodes, demands, static_cast<int>(capacity), dimensions,
+            return Instance::fromCoordinates(name, nodes, demands, static_cast<int>(capacity), static_cast<int>(dimensions),
                                              type == "euclidean" ? DistanceRounding::None : DistanceRounding::Nearest)
                 .withMetadata(metadata);
         }
@@ -104,7 +105,7 @@ Instance instanceFromJson(const nlohmann::json& document, const std::string& fil
                 for (size_t j = 0; j < rows[i].size(); ++j) rows[i][j] = row.at(j).number();
             }
             const std::string source = cost.optionalString("source").value_or("matrix");
-            return Instance::fromMatrix(name, std::move(rows), demands, static_cast<int>(capacity), nodes, dimensions,
+            return Instance::fromMatrix(name, std::move(rows), demands, static_cast<int>(capacity), nodes, static_cast<int>(dimensions),
                                         source)
                 .withMetadata(metadata);
         }
