@@ -46,7 +46,8 @@ target_compile_options(gantryplan_policy_tests PRIVATE -Wno-unused-parameter)
 gtest_discover_tests(gantryplan_policy_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS slow)
 
 # Low level (FCL, OMPL, OctoMap), cost matrices and the pipeline library.
-add_executable(gantryplan_lowlevel_tests test_lowlevel.cpp test_trajectory.cpp test_pipeline.cpp test_hostile_input.cpp)
+add_executable(gantryplan_lowlevel_tests test_lowlevel.cpp test_trajectory.cpp test_pipeline.cpp test_hostile_input.cpp
+  test_fuzz_readers.cpp)
 target_link_libraries(gantryplan_lowlevel_tests PRIVATE gantryplan_test_helpers gantryplan_pipeline GTest::gtest_main)
 find_package(octomap REQUIRED)
 target_include_directories(gantryplan_lowlevel_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
