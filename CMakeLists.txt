@@ -16,6 +16,15 @@ option(GANTRYPLAN_BUILD_PYTHON "Build the Python bindings (pybind11)" ON)
 # Shared libraries: other programs, the Python module and the CLI load one copy, and the shipped
 # data is found beside the library wherever it is installed.
 option(BUILD_SHARED_LIBS "Build gantryplan's libraries as shared libraries" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer on everything gantryplan compiles (scripts/sanitize.sh
+# builds the fast tests and the fuzzer with it in build-asan/; docs/robustness.md). Any report
+# aborts the test that caused it (-fno-sanitize-recover).
+option(GANTRYPLAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(GANTRYPLAN_SANITIZE)
+  set(GANTRYPLAN_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${GANTRYPLAN_SANITIZE_FLAGS})
+  add_link_options(${GANTRYPLAN_SANITIZE_FLAGS})
+endif()
 
 include(GNUInstallDirs)
 # The build tree mirrors the install layout (PREFIX/lib, PREFIX/share/gantryplan), so the one
