@@ -19,6 +19,8 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:strict_stri
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 # Leaks inside the uninstrumented third-party libraries (torch, OMPL, OctoMap singletons) are not ours.
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp}"
+# ASan and UBSan slow the code several-fold: a fuzz mutant counts as hanging after 60 s, not 5.
+export GANTRYPLAN_FUZZ_SLOW_SECONDS="${GANTRYPLAN_FUZZ_SLOW_SECONDS:-60}"
 cd "$BUILD"
 # Only the programs built above: the placeholders CMake registers for the others ("*_NOT_BUILT").
 ctest -L fast -E "_NOT_BUILT" --output-on-failure "$JOBS" --timeout 900

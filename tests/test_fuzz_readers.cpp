@@ -10,7 +10,8 @@
 //
 // GANTRYPLAN_FUZZ_MUTANTS (default 500) is the count per seed; GANTRYPLAN_FUZZ_SEED (default 1)
 // picks another deterministic stream. A failing mutant is written to GANTRYPLAN_FUZZ_FINDINGS
-// (default: a temp folder) and named in the failure with its seed and index, so it replays alone.
+// (default: a temp folder) and named in the failure with its seed and index, so it replays alone;
+// one slower than GANTRYPLAN_FUZZ_SLOW_SECONDS (default 5) fails as a hang.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -220,6 +221,9 @@ FuzzStats fuzz(const std::string& tag, const std::string& seedText, const std::s
     const std::filesystem::path findings = findingsEnv && *findingsEnv ? std::filesystem::path(findingsEnv) : test::freshTempDir("fuzz-findings");
     const std::filesystem::path work = test::freshTempDir("fuzz-" + tag);
     std::filesystem::create_directories(findings);
+    // A mutant slower than this is a failure (a hang, or work the bounds should have refused);
+    // the sanitizer build sets a longer one (scripts/sanitize.sh).
+    const double slowSeconds = static_cast<double>(envCount("GANTRYPLAN_FUZZ_SLOW_SECONDS", 5));
     FuzzStats stats;
     // The seed itself must be read: otherwise every mutant is refused for the seed's own fault.
     read(seedText, work / ("seed" + extension));
@@ -245,7 +249,7 @@ FuzzStats fuzz(const std::string& tag, const std::string& seedText, const std::s
             failure = "a non-std exception";
         }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (failure.empty() && seconds > 5.0) failure = "took " + std::to_string(seconds) + " s (a hang?)";
+        if (failure.empty() && seconds > slowSeconds) failure = "took " + std::to_string(seconds) + " s (a hang?)";
         if (std::getenv("GANTRYPLAN_FUZZ_VERBOSE")) std::printf("%s %lld: %s\n", tag.c_str(), k, !failure.empty() ? failure.c_str() : refusal.empty() ? "read" : refusal.substr(0, 300).c_str());
         if (!failure.empty()) {
             const std::filesystem::path kept = findings / (tag + "-seed" + std::to_string(streamSeed) + "-" + std::to_string(k) + extension);
