@@ -2,7 +2,7 @@
 # Replanning benchmarks (docs/benchmarks.md "Replanning"): one obstacle dropped mid-tour into a
 # plan's path, at several times; the continuation's time and share of pairs replanned; its
 # travel against the exact solver's from the same state.
-# Usage: bench/replan.sh [BUILD_DIR] [SCENARIO] [TIMES...]
+# Usage: bench/replan.sh [BUILD_DIR] [SCENARIO] [TIMES...]   (EXACT=0: skip the exact comparison)
 set -euo pipefail
 build=${1:-build}
 scenario=${2:-}
@@ -49,6 +49,10 @@ PY
     total=$(grep -o 'total [0-9.]* s' r.txt | grep -o '[0-9.]*')
     share=$(grep -o '([0-9.]* % of the cached pairs' r.txt | grep -o '[0-9.]*' | head -1)
     travel=$(grep -o '^travel [0-9.]* m' r.txt | grep -o '[0-9.]*')
+    if [ "${EXACT:-1}" = 0 ]; then
+        printf "%8s %10s %10s %10s\n" "$t" "$total" "$share" "$travel"
+        continue
+    fi
     "$bin" replan --plan plan-out/plan.json --state s.json --add-obstacle "$box" --solver exact --time-limit 60 --out e > e.txt
     exact=$(grep -o '^travel [0-9.]* m' e.txt | grep -o '[0-9.]*')
     status=$(grep -o 'optimal\|feasible' e.txt | head -1)
