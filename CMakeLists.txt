@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
+# __FILE__ in macros (torch's checks and registrations among them) must not carry the source path
+# into installed binaries: they are found relative to the install prefix, never the source tree.
+add_compile_options(-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
 
 option(GANTRYPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GANTRYPLAN_BUILD_BENCH "Build the Google Benchmark timings" ON)

@@ -12,4 +12,13 @@ namespace gantryplan::test {
 // the workcell before anything is built from it.
 Plan planScenario(const std::string& scenario, const std::string& costs, void (*edit)(Workcell&) = nullptr);
 
+// Plan settings on the exact oracle's path costs, without a cache: fast and deterministic.
+inline PlanSettings oraclePlanSettings(const std::string& solver) {
+    PlanSettings s;
+    s.costs = "oracle";
+    s.cache = "";
+    s.solver = solver;
+    return s;
+}
+
 }  // namespace gantryplan::test

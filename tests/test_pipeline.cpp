@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "PlanFixture.h"
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
@@ -27,13 +28,7 @@ namespace fs = std::filesystem;
 namespace {
 Workcell shipped(const std::string& name) { return readWorkcellFile(shippedScenario(name + "-s123-000.json")); }
 
-PlanSettings oracleSettings(const std::string& solver) {
-    PlanSettings s;
-    s.costs = "oracle";
-    s.cache = "";
-    s.solver = solver;
-    return s;
-}
+PlanSettings oracleSettings(const std::string& solver) { return test::oraclePlanSettings(solver); }
 }  // namespace
 
 TEST(DataPaths, ShippedDataIsFoundBesideTheLibraryOrWhereTheEnvironmentSays) {

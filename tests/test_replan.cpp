@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "PlanFixture.h"
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
@@ -36,13 +37,7 @@ double dist(const Point3& a, const Point3& b) { return euclideanDistance(a, b); 
 
 Workcell beams() { return readWorkcellFile(shippedScenario("beams-s123-000.json")); }
 
-PlanSettings oracle(const std::string& solver) {
-    PlanSettings s;
-    s.costs = "oracle";
-    s.cache = "";
-    s.solver = solver;
-    return s;
-}
+PlanSettings oracle(const std::string& solver) { return test::oraclePlanSettings(solver); }
 
 // The shipped default scenario planned once with a proven-optimal sequence (shared by the tests).
 const Plan& optimalBeamsPlan() {
