@@ -191,22 +191,16 @@ Frame FloorFrameGenerator::frame(std::uint64_t seed, int index) const {
 }
 
 Instance FloorFrameGenerator::instance(std::uint64_t seed, int index) const {
-    Instance inst = frameToInstance(frame(seed, index), instanceName(seed, index));
-    auto meta = inst.metadata();
-    meta["seed"] = std::to_string(seed);
-    meta["index"] = std::to_string(index);
-    meta["demand_draw"] = toString(rules_.demandDraw);
-    meta["frame_placement"] = toString(rules_.framePlacement);
-    meta["storage_placement"] = toString(rules_.storagePlacement);
+    std::map<std::string, std::string> entries{{"demand_draw", toString(rules_.demandDraw)}};
     if (!rules_.isPaperFrame()) {
         std::ostringstream size;
         size << "joists=" << rules_.crossJoists << " spacing=" << rules_.spacingMin << "-" << rules_.spacingMax
              << " length=" << rules_.joistLengthMin << "-" << rules_.joistLengthMax
              << " strong=" << toString(rules_.strongJoists) << (rules_.doubledStrongJoists ? " doubled" : "")
              << " blocking_rows=" << rules_.blockingRows;
-        meta["floor_rules"] = size.str();
+        entries["floor_rules"] = size.str();
     }
-    return inst.withMetadata(meta);
+    return generatedFrameInstance(frame(seed, index), instanceName(seed, index), seed, index, rules_.workspace(), std::move(entries));
 }
 
 std::vector<Instance> FloorFrameGenerator::batch(std::uint64_t seed, int count) const {

@@ -1,6 +1,8 @@
 #include "core/Error.h"
 #include "environments/Frame.h"
 
+#include "environments/WorkspaceLayout.h"
+
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
@@ -156,6 +158,18 @@ Instance frameToInstance(const Frame& frame, const std::string& name) {
         meta["frame_boxes_m"] = boxes;
     }
     return Instance::fromCoordinates(name, nodes, demands, frame.capacityNails, 2).withMetadata(meta);
+}
+
+Instance generatedFrameInstance(const Frame& frame, const std::string& name, std::uint64_t seed, int index,
+                                const WorkspaceRules& workspace, std::map<std::string, std::string> entries) {
+    Instance inst = frameToInstance(frame, name);
+    auto meta = inst.metadata();
+    meta["seed"] = std::to_string(seed);
+    meta["index"] = std::to_string(index);
+    meta["frame_placement"] = toString(workspace.framePlacement);
+    meta["storage_placement"] = toString(workspace.storagePlacement);
+    for (auto& [key, value] : entries) meta[key] = std::move(value);
+    return inst.withMetadata(std::move(meta));
 }
 
 }  // namespace gantryplan

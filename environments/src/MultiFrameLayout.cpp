@@ -100,17 +100,10 @@ Frame MultiFrameLayout::frame(std::uint64_t seed, int index) const {
 
 Instance MultiFrameLayout::instance(std::uint64_t seed, int index) const {
     const Frame f = frame(seed, index);
-    Instance inst = frameToInstance(f, instanceName(seed, index));
-    auto meta = inst.metadata();
-    meta["seed"] = std::to_string(seed);
-    meta["index"] = std::to_string(index);
-    meta["frame_placement"] = toString(rules_.workspace.framePlacement);
-    meta["storage_placement"] = toString(rules_.workspace.storagePlacement);
     std::ostringstream size;
     size << "frames=" << f.frames.size() << " kinds=" << toString(rules_.kinds) << " columns=" << rules_.columns
          << " gap=" << rules_.gapMin << "-" << rules_.gapMax;
-    meta["multi_rules"] = size.str();
-    return inst.withMetadata(meta);
+    return generatedFrameInstance(f, instanceName(seed, index), seed, index, rules_.workspace, {{"multi_rules", size.str()}});
 }
 
 }  // namespace gantryplan

@@ -263,19 +263,13 @@ Frame WallFrameGenerator::frame(std::uint64_t seed, int index) const {
 }
 
 Instance WallFrameGenerator::instance(std::uint64_t seed, int index) const {
-    Instance inst = frameToInstance(frame(seed, index), instanceName(seed, index));
-    auto meta = inst.metadata();
-    meta["seed"] = std::to_string(seed);
-    meta["index"] = std::to_string(index);
-    meta["frame_placement"] = toString(rules_.workspace.framePlacement);
-    meta["storage_placement"] = toString(rules_.workspace.storagePlacement);
     std::ostringstream size;
     size << "length=" << rules_.lengthMin << "-" << rules_.lengthMax << " height=" << rules_.heightMin << "-"
          << rules_.heightMax << " stud_spacing=" << rules_.studSpacing << " openings=" << rules_.openings
          << " door_share=" << rules_.doorShare << " noggin_rows=" << rules_.nogginRows
          << (rules_.doubledTopPlate ? " doubled_top_plate" : "");
-    meta["wall_rules"] = size.str();
-    return inst.withMetadata(meta);
+    return generatedFrameInstance(frame(seed, index), instanceName(seed, index), seed, index, rules_.workspace,
+                                  {{"wall_rules", size.str()}});
 }
 
 }  // namespace gantryplan

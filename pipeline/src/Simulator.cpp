@@ -189,8 +189,8 @@ private:
             // A jam is found where the tool can still go back: a task an obstacle has covered since
             // it was nailed cannot be nailed again (the replan would rightly refuse it).
             std::vector<size_t> open;
+            Workcell probe = plan.workcell;
             for (size_t k : nailed) {
-                Workcell probe = plan.workcell;
                 probe.tasks = {WorkcellTask{state.tasks[k].position, 1}};
                 try {
                     probe.requireFreeDescents();

@@ -2,6 +2,7 @@
 // The gantry workspace around the frames on its table: how big it is drawn, where the frames sit
 // in it and where on its boundary the nail storage goes. The rules are the paper's §4.1 ones,
 // generalised to frames of any size and to several frames (docs/generator.md).
+#include <map>
 #include <string>
 
 #include "core/Error.h"
@@ -47,6 +48,11 @@ struct WorkspaceRules {
     // Throws InputError naming the bad rule; `what` prefixes the message.
     void validate(double maxWidth, double maxDepth, const std::string& what) const;
 };
+
+// frameToInstance of a generated frame with what every generator records in the metadata: seed,
+// index, frame and storage placement, plus the generator's own `entries` (its rules).
+Instance generatedFrameInstance(const Frame& frame, const std::string& name, std::uint64_t seed, int index,
+                                const WorkspaceRules& workspace, std::map<std::string, std::string> entries);
 
 // Draws the workspace around `frame` (its boxes anywhere, e.g. from the origin), moves the frame
 // into it and puts the storage on the boundary. Draw order (fixed): workspace width, depth (Ranges)
