@@ -325,7 +325,9 @@ TEST(Replan, CancelledTasksDisappearFailedOnesAreOwedAgainAddedOnesAreNailed) {
     EXPECT_EQ(nails[failed], state.task(failed).demandNails);  // (c and f dangle after the push_back)
     EXPECT_EQ(nails[added.task], 6);
     for (const TaskProgress& t : state.tasks)
-        if (t.owedNails > 0) EXPECT_EQ(nails[t.task], t.owedNails) << "task " << t.task;
+        if (t.owedNails > 0) {
+            EXPECT_EQ(nails[t.task], t.owedNails) << "task " << t.task;
+        }
     EXPECT_EQ(next.instance.firstTourCapacity(), state.magazineNails);
     EXPECT_FALSE(next.replan->restOfPlanKept);  // the rest of the plan misses the added task
     EXPECT_TRUE(next.check.valid) << next.check.problem;
