@@ -186,6 +186,27 @@ CLI::Validator secondsLimit() { return numberIn(1e-6, 1e6); }
 CLI::Validator seedValue() { return integerIn(0, std::numeric_limits<long long>::max()); }
 CLI::Validator threadCount() { return integerIn(1, 256); }
 
+void addMotionOptions(CLI::App& command, std::string& objective, std::string& moves, double& blendTolerance) {
+    command.add_option("--objective", objective, "what the sequence minimises: distance (m) | time (s of the moves)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"distance", "time"}));
+    command.add_option("--moves", moves, "plane: up, around at travel height, down | 3d: also direct, hop and lift moves")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"plane", "3d"}));
+    command.add_option("--blend-tolerance", blendTolerance, "blend corners within this many m of the checked path (0 = exact stops)")
+        ->capture_default_str()
+        ->check(numberIn(0, 1));
+}
+
+MotionSettings motionSettings(const std::string& objective, const std::string& moves, double blendTolerance) {
+    MotionSettings m;
+    m.objective = parseObjective(objective);
+    m.threeD = moves == "3d";
+    m.blendTolerance = blendTolerance;
+    m.validate();
+    return m;
+}
+
 void printProgress(const std::string& what, int done, int total) {
     const int width = 30, filled = total ? done * width / total : width;
     std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"

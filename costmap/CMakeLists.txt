@@ -4,6 +4,7 @@ add_library(gantryplan_costmap
   src/CostMatrixCache.cpp
   src/EuclideanCostBuilder.cpp
   src/IncrementalCosts.cpp
+  src/MoveTable.cpp
   src/OracleCostBuilder.cpp
   src/PathCostMatrix.cpp
   src/RandomTasks.cpp

@@ -14,6 +14,8 @@ add_library(gantryplan_lowlevel
   src/TrajectoryStitcher.cpp
   src/TrajectoryValidator.cpp
   src/TrajectoryExport.cpp
+  src/BlendedMove.cpp
+  src/MoveShaper.cpp
 )
 target_include_directories(gantryplan_lowlevel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)

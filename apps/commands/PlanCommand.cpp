@@ -24,6 +24,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         PlanSettings settings;
         PlanFileOptions files;
         std::vector<double> maxVelocity{1.0, 1.0, 0.5}, maxAcceleration{2.0, 2.0, 1.0};
+        std::string objective = "distance", moves = "plane";
     };
     auto a = std::make_shared<Args>();
     PlanSettings& s = a->settings;
@@ -62,6 +63,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         ->check(numberIn(1e-3, 3600));
     cmd->add_option("--validation-step", s.validationStep, "re-validation spacing, m (default: a quarter voxel)")
         ->check(numberIn(PlanSettings::kMinValidationStep, 1.0));
+    addMotionOptions(*cmd, a->objective, a->moves, s.motion.blendTolerance);
     cmd->add_option("--out", a->out, "output folder")->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
@@ -71,6 +73,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             settings.stitch.limits.maxAcceleration = vectorOption(a->maxAcceleration, "--max-acceleration");
             settings.cache = a->cache;
             settings.model = a->model;
+            settings.motion = motionSettings(a->objective, a->moves, settings.motion.blendTolerance);
             a->files.validate();
             a->files.scenarioFile = a->scenario.empty() ? defaultScenarioFile() : std::filesystem::path(a->scenario);
             const Workcell w = readWorkcellFile(a->files.scenarioFile);
@@ -91,8 +94,20 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                       << " moves detour around obstacles\n";
             std::cout << "sequence (" << plan.solverLabel << ", " << toString(plan.result.stats.status) << "):\n"
                       << formatSolution(plan.result.solution);
-            std::cout << "travel " << plan.result.cost << " m in " << plan.result.solution.tours.size() << " tours; execution "
-                      << plan.trajectory.duration() << " s (" << plan.trajectory.segments().size() << " segments)\n";
+            if (plan.moves)
+                std::cout << "moves (" << plan.settings.motion.describe() << "): " << plan.moves->count(MoveShape::Direct)
+                          << " direct, " << plan.moves->count(MoveShape::Hop) << " hop, " << plan.moves->count(MoveShape::Lift)
+                          << " lift, " << plan.moves->count(MoveShape::Around) << " around, " << plan.moves->chained()
+                          << " chained; " << plan.moves->stoppedCorners << " corners stop to stay clear\n";
+            std::cout << (plan.moves && plan.settings.motion.objective == Objective::Time ? "moves " : "travel ") << plan.result.cost
+                      << (plan.moves && plan.settings.motion.objective == Objective::Time ? " s" : " m") << " in "
+                      << plan.result.solution.tours.size() << " tours; execution " << plan.trajectory.duration() << " s ("
+                      << plan.trajectory.segments().size() << " segments)\n";
+            std::cout << "execution by segment:";
+            for (const SegmentKind kind : {SegmentKind::Nail, SegmentKind::Approach, SegmentKind::Travel, SegmentKind::Retract,
+                                           SegmentKind::Refill})
+                std::cout << " " << toString(kind) << " " << plan.trajectory.secondsOf(kind) << " s";
+            std::cout << "\n";
             std::cout << "re-validated: " << plan.check.poses << " tool poses collision-free, peak axis velocity "
                       << 100 * plan.check.maxVelocityRatio << " %, acceleration " << 100 * plan.check.maxAccelerationRatio
                       << " % of limits\n";

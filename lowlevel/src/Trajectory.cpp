@@ -26,7 +26,25 @@ std::string toString(SegmentKind kind) {
     return "?";
 }
 
-double TrajectorySegment::length() const { return distance(from, to); }
+double TrajectorySegment::length() const {
+    if (profile == SegmentProfile::Trapezoid) return distance(from, to);
+    // Simpson's rule on the speed; exact for the straight pieces, ample for the short blends.
+    const int n = 16;
+    double sum = 0;
+    for (int k = 0; k <= n; ++k) {
+        const double t = duration * k / n;
+        const Point3 v{startVelocity.x + constantAcceleration.x * t, startVelocity.y + constantAcceleration.y * t,
+                       startVelocity.z + constantAcceleration.z * t};
+        sum += (k == 0 || k == n ? 1 : k % 2 ? 4 : 2) * std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+    }
+    return sum * duration / (3 * n);
+}
+
+Point3 TrajectorySegment::endVelocity() const {
+    if (profile == SegmentProfile::Trapezoid) return {};
+    return {startVelocity.x + constantAcceleration.x * duration, startVelocity.y + constantAcceleration.y * duration,
+            startVelocity.z + constantAcceleration.z * duration};
+}
 
 Trajectory::Trajectory(const Point3& start) : start_(start) {}
 
@@ -83,7 +101,29 @@ void Trajectory::appendHalt(int node, int tour, const Point3& to, double entrySp
     segments_.push_back(s);
 }
 
+void Trajectory::appendBlendedMove(SegmentKind kind, int node, int tour, const BlendedMove& move, double tolerance) {
+    for (const BlendPiece& p : move.pieces) {
+        TrajectorySegment s;
+        s.kind = kind, s.node = node, s.tour = tour, s.stop = stop_;
+        s.profile = SegmentProfile::ConstantAcceleration;
+        s.from = endPosition(), s.to = p.to();
+        if (distance(s.from, p.from) > 1e-9) throw InternalError("a blended move must start where the trajectory ends");
+        s.startVelocity = p.velocity, s.constantAcceleration = p.acceleration;
+        s.corner = p.corner;
+        s.blendTolerance = tolerance;
+        const Point3 v1 = p.endVelocity();
+        s.peakSpeed = std::max(std::sqrt(p.velocity.x * p.velocity.x + p.velocity.y * p.velocity.y + p.velocity.z * p.velocity.z),
+                               std::sqrt(v1.x * v1.x + v1.y * v1.y + v1.z * v1.z));
+        s.acceleration = std::sqrt(p.acceleration.x * p.acceleration.x + p.acceleration.y * p.acceleration.y +
+                                   p.acceleration.z * p.acceleration.z);
+        s.duration = p.duration;
+        s.startTime = duration();
+        segments_.push_back(s);
+    }
+}
+
 Point3 Trajectory::startVelocity() const {
+    if (!segments_.empty() && segments_.front().profile == SegmentProfile::ConstantAcceleration) return segments_.front().startVelocity;
     if (segments_.empty() || segments_.front().entrySpeed <= 0) return {};
     const TrajectorySegment& s = segments_.front();
     return scaled(Point3{s.to.x - s.from.x, s.to.y - s.from.y, s.to.z - s.from.z}, s.entrySpeed / s.length());
@@ -122,8 +162,24 @@ double Trajectory::travelLength() const {
     return sum;
 }
 
+double Trajectory::secondsOf(SegmentKind kind) const {
+    double sum = 0;
+    for (const auto& s : segments_)
+        if (s.kind == kind) sum += s.duration;
+    return sum;
+}
+
 TrajectoryState Trajectory::stateAt(const TrajectorySegment& s, double t) {
     TrajectoryState st;
+    if (s.profile == SegmentProfile::ConstantAcceleration) {
+        t = std::clamp(t, 0.0, s.duration);
+        const Point3 &v = s.startVelocity, &a = s.constantAcceleration;
+        st.position = {s.from.x + v.x * t + 0.5 * a.x * t * t, s.from.y + v.y * t + 0.5 * a.y * t * t, s.from.z + v.z * t + 0.5 * a.z * t * t};
+        if (t >= s.duration) st.position = s.to;
+        st.velocity = {v.x + a.x * t, v.y + a.y * t, v.z + a.z * t};
+        st.acceleration = a;
+        return st;
+    }
     const double length = s.length();
     if (s.isDwell() || length < 1e-12) {
         st.position = s.to;

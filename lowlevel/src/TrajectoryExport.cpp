@@ -64,6 +64,7 @@ std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& t
     else
         g << "G0 X" << mm(s0.x) << " Y" << mm(s0.y) << " Z" << mm(s0.z) << " (start at the storage)\n";
     int tour = -1, lastTask = -1;
+    bool blending = false;
     for (const TrajectorySegment& s : trajectory.segments()) {
         if (s.tour != tour) {
             tour = s.tour;
@@ -83,6 +84,24 @@ std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& t
             case SegmentKind::Approach:
             case SegmentKind::Halt:
             case SegmentKind::Travel: {
+                if (s.profile == SegmentProfile::ConstantAcceleration) {
+                    // A blended move is programmed as its polyline: each corner it rounds, then
+                    // where it comes to rest; the controller blends within the stated tolerance.
+                    const Point3 v = s.endVelocity();
+                    const bool rests = std::abs(v.x) + std::abs(v.y) + std::abs(v.z) < 1e-9;
+                    if (!s.corner && !rests) break;
+                    const bool blends = s.blendTolerance > 0;
+                    if (blends != blending) {
+                        g << (blends ? "G64 P" + std::to_string(mm(s.blendTolerance)) + " (blend corners)" : std::string("G61 (exact stop)"))
+                          << "\n";
+                        blending = blends;
+                    }
+                    const Point3 target = s.corner ? *s.corner : s.to;
+                    g << "G1 X" << mm(target.x) << " Y" << mm(target.y) << " Z" << mm(target.z) << " F" << std::setprecision(0)
+                      << mm(std::max(s.peakSpeed, 1e-3)) * 60.0 << std::setprecision(3) << "\n";
+                    break;
+                }
+                if (blending) g << "G61 (exact stop)\n", blending = false;
                 g << "G1";
                 if (std::abs(s.to.x - s.from.x) > 1e-12) g << " X" << mm(s.to.x);
                 if (std::abs(s.to.y - s.from.y) > 1e-12) g << " Y" << mm(s.to.y);

@@ -91,4 +91,44 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
     return trajectory;
 }
 
+Trajectory stitchMoves(const Workcell& w, const std::vector<std::vector<StitchStop>>& tours,
+                       const std::vector<std::vector<NodeMove>>& moves, const StitchSettings& settings, double blendTolerance) {
+    settings.validate();
+    const int nodes = static_cast<int>(w.tasks.size()) + 1;
+    if (static_cast<int>(moves.size()) != nodes) throw InputError("move table does not match the workcell's tasks");
+    auto workPoint = [&](int node) { return node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position; };
+    auto standoff = [&](int node) { return moves[static_cast<size_t>(node)].at(static_cast<size_t>(node)).waypoints.at(0); };
+    const AxisLimits& limits = settings.limits;
+    Trajectory trajectory(w.storage);
+    auto move = [&](int from, int to, int tour) {
+        if (from == to) return;
+        const NodeMove& m = moves[static_cast<size_t>(from)].at(static_cast<size_t>(to));
+        if (m.waypoints.size() < 2 || !near(m.waypoints.front(), standoff(from)) || !near(m.waypoints.back(), standoff(to)))
+            throw InputError("no move from node " + std::to_string(from) + " to node " + std::to_string(to));
+        trajectory.appendBlendedMove(SegmentKind::Travel, to, tour, blendPolyline(m.waypoints, m.cornerTolerance, limits), blendTolerance);
+    };
+    for (size_t t = 0; t < tours.size(); ++t) {
+        const int tour = static_cast<int>(t);
+        trajectory.serveStop(-1);
+        if (t > 0) trajectory.appendDwell(SegmentKind::Refill, 0, tour, settings.refillSeconds);
+        trajectory.appendMove(SegmentKind::Retract, 0, tour, standoff(0), limits, 0);
+        int at = 0;
+        for (const StitchStop& stop : tours[t]) {
+            trajectory.serveStop(static_cast<int>(&stop - tours[t].data()));
+            if (stop.node < 1 || stop.node >= nodes) throw InputError("stop at unknown task " + std::to_string(stop.node));
+            if (stop.nails < 0) throw InputError("negative nail count at task " + std::to_string(stop.node));
+            move(at, stop.node, tour);
+            at = stop.node;
+            if (stop.nails == 0) continue;
+            trajectory.appendMove(SegmentKind::Approach, at, tour, workPoint(at), limits, settings.approachSpeed);
+            for (int n = 0; n < stop.nails; ++n) trajectory.appendDwell(SegmentKind::Nail, at, tour, settings.nailSeconds);
+            trajectory.appendMove(SegmentKind::Retract, at, tour, standoff(at), limits, 0);
+        }
+        trajectory.serveStop(-1);
+        move(at, 0, tour);
+        trajectory.appendMove(SegmentKind::Approach, 0, tour, w.storage, limits, settings.approachSpeed);
+    }
+    return trajectory;
+}
+
 }  // namespace gantryplan

@@ -40,22 +40,57 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
             std::abs(v.z - initialVelocity.z) > 1e-6)
             fail("the first segment does not continue the tool's velocity " + describe(initialVelocity));
     }
+    Point3 velocity = trajectory.startVelocity();  // where the previous segment left the tool
+    const double vmax[3] = {limits.maxVelocity.x, limits.maxVelocity.y, limits.maxVelocity.z};
+    const double amax[3] = {limits.maxAcceleration.x, limits.maxAcceleration.y, limits.maxAcceleration.z};
+    auto axis = [](const Point3& p, int i) { return i == 0 ? p.x : i == 1 ? p.y : p.z; };
     for (size_t k = 0; k < segments.size(); ++k) {
         const TrajectorySegment& s = segments[k];
         const std::string name = "segment " + std::to_string(k) + " (" + toString(s.kind) + ")";
         if (std::abs(s.from.x - at.x) > 1e-9 || std::abs(s.from.y - at.y) > 1e-9 || std::abs(s.from.z - at.z) > 1e-9)
             fail(name + " starts away from where the previous one ended");
         if (std::abs(s.startTime - time) > 1e-9 || !(s.duration >= 0)) fail(name + " breaks the time line");
-        if (s.entrySpeed != 0 && (k > 0 || s.entrySpeed < 0 || s.entrySpeed > s.peakSpeed + 1e-12))
-            fail(name + " starts moving where it should start at rest");
         at = s.to;
         time = s.startTime + s.duration;
         const double length = s.length();
+        int poses = std::max(1, static_cast<int>(std::ceil(length / step)));
+        if (s.profile == SegmentProfile::ConstantAcceleration) {
+            // A blend piece: velocity linear in time (its extremes at the ends), acceleration constant.
+            const Point3 v0 = s.startVelocity, v1 = s.endVelocity(), a = s.constantAcceleration;
+            if (std::abs(v0.x - velocity.x) > 1e-6 || std::abs(v0.y - velocity.y) > 1e-6 || std::abs(v0.z - velocity.z) > 1e-6)
+                fail(name + " does not continue the velocity the tool has");
+            const Point3 end = Trajectory::stateAt(s, s.duration - 1e-12 * s.duration).position;
+            const Point3 reached{s.from.x + v0.x * s.duration + 0.5 * a.x * s.duration * s.duration,
+                                 s.from.y + v0.y * s.duration + 0.5 * a.y * s.duration * s.duration,
+                                 s.from.z + v0.z * s.duration + 0.5 * a.z * s.duration * s.duration};
+            if (std::abs(reached.x - s.to.x) > 1e-6 || std::abs(reached.y - s.to.y) > 1e-6 || std::abs(reached.z - s.to.z) > 1e-6 ||
+                std::abs(end.x - s.to.x) > 1e-6 || std::abs(end.y - s.to.y) > 1e-6 || std::abs(end.z - s.to.z) > 1e-6)
+                fail(name + " has a speed profile that does not match its ends");
+            for (int i = 0; i < 3; ++i) {
+                check.maxVelocityRatio = std::max({check.maxVelocityRatio, std::abs(axis(v0, i)) / vmax[i], std::abs(axis(v1, i)) / vmax[i]});
+                check.maxAccelerationRatio = std::max(check.maxAccelerationRatio, std::abs(axis(a, i)) / amax[i]);
+            }
+            velocity = v1;
+            // Poses no further apart along the curve than `step`.
+            poses = std::max(1, static_cast<int>(std::ceil(s.peakSpeed * s.duration / step)));
+            for (int i = 0; i <= poses; ++i) {
+                const Point3 p = Trajectory::stateAt(s, s.duration * i / poses).position;
+                ++check.poses;
+                if (!checker.isFree(p)) {
+                    fail(name + ": the tool collides or leaves the workspace at " + describe(p));
+                    break;
+                }
+            }
+            continue;
+        }
+        if (k > 0 && (std::abs(velocity.x) > 1e-6 || std::abs(velocity.y) > 1e-6 || std::abs(velocity.z) > 1e-6))
+            fail(name + " starts at rest where the tool is still moving");
+        if (s.entrySpeed != 0 && (k > 0 || s.entrySpeed < 0 || s.entrySpeed > s.peakSpeed + 1e-12))
+            fail(name + " starts moving where it should start at rest");
+        velocity = {};
         if (length > 0) {
             const double u[3] = {std::abs(s.to.x - s.from.x) / length, std::abs(s.to.y - s.from.y) / length,
                                  std::abs(s.to.z - s.from.z) / length};
-            const double vmax[3] = {limits.maxVelocity.x, limits.maxVelocity.y, limits.maxVelocity.z};
-            const double amax[3] = {limits.maxAcceleration.x, limits.maxAcceleration.y, limits.maxAcceleration.z};
             for (int i = 0; i < 3; ++i) {
                 check.maxVelocityRatio = std::max(check.maxVelocityRatio, s.peakSpeed * u[i] / vmax[i]);
                 check.maxAccelerationRatio = std::max(check.maxAccelerationRatio, s.acceleration * u[i] / amax[i]);
@@ -68,7 +103,6 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
             if (std::abs(covered - length) > 1e-6 * std::max(1.0, length) || s.duration < ramp + brake - 1e-9)
                 fail(name + " has a speed profile that does not match its length");
         }
-        const int poses = std::max(1, static_cast<int>(std::ceil(length / step)));
         for (int i = 0; i <= poses; ++i) {
             const double f = static_cast<double>(i) / poses;
             const Point3 p{s.from.x + f * (s.to.x - s.from.x), s.from.y + f * (s.to.y - s.from.y), s.from.z + f * (s.to.z - s.from.z)};
@@ -79,6 +113,8 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
             }
         }
     }
+    if (std::abs(velocity.x) > 1e-6 || std::abs(velocity.y) > 1e-6 || std::abs(velocity.z) > 1e-6)
+        fail("the trajectory ends with the tool still moving");
     if (check.maxVelocityRatio > 1 + 1e-9) fail("an axis exceeds its velocity limit");
     if (check.maxAccelerationRatio > 1 + 1e-9) fail("an axis exceeds its acceleration limit");
     return check;

@@ -18,6 +18,7 @@ namespace gantryplan {
 
 void PlanSettings::validate() const {
     stitch.validate();
+    motion.validate();
     if (!(timeLimitSeconds > 0 && timeLimitSeconds <= kMaxSeconds))
         throw InputError("time limit must be a number of seconds in (0, 1e6]");
     if (!(polishSeconds >= 0 && polishSeconds <= kMaxSeconds)) throw InputError("polish time must be a number of seconds in [0, 1e6]");
@@ -77,8 +78,17 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     costOptions.progress = callbacks.pathPairs;
     costOptions.warn = callbacks.warn;
     PathCostMatrix matrix = buildCached(*makeCostMatrixBuilder(settings.costs), w, costOptions, settings.cache);
-    seconds.costMatrix = stage.seconds();
     Instance instance = matrix.instance(w);
+    std::shared_ptr<const MoveTable> moves;
+    if (settings.motion.usesMoveTable()) {
+        // The moves are checked like the paths: the tool grown by half the check step.
+        const double step = costOptions.planner.resolvedStep(realTool.mapResolution());
+        auto checker = std::make_shared<const ToolCollisionChecker>(map, w, costOptions.margin(realTool.mapResolution()));
+        const MoveShaper shaper(checker, w, settings.stitch.approachStandoff, step);
+        moves = std::make_shared<const MoveTable>(w, matrix, shaper, settings.motion, settings.stitch.limits, settings.threads);
+        instance = moves->instance(w);
+    }
+    seconds.costMatrix = stage.seconds();
 
     stage = Stopwatch();
     SolveOptions solveOptions;
@@ -101,15 +111,22 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     seconds.solve = stage.seconds();
 
     stage = Stopwatch();
-    Trajectory trajectory = stitchTrajectory(w, stitchStops(result.solution), matrix.paths(), settings.stitch);
+    Trajectory trajectory = moves ? stitchMoves(w, stitchStops(result.solution), moves->moves(), settings.stitch,
+                                                settings.motion.blendTolerance)
+                                  : stitchTrajectory(w, stitchStops(result.solution), matrix.paths(), settings.stitch);
     seconds.stitch = stage.seconds();
 
     stage = Stopwatch();
     TrajectoryCheck check = validateTrajectory(trajectory, realTool, settings.stitch.limits, used.validationStep);
     seconds.validate = stage.seconds();
     if (!check.valid) throw InternalError(w.describe() + ": the stitched trajectory failed re-validation: " + check.problem);
-    if (std::abs(trajectory.travelLength() - result.cost) > 1e-6 * std::max(1.0, result.cost))
-        throw InternalError(w.describe() + ": the stitched travel length differs from the sequence's cost");
+    // The trajectory must execute what the sequencer priced: its moves' length (blends only
+    // shorten it) or their time.
+    const double priced = moves && settings.motion.objective == Objective::Time ? trajectory.secondsOf(SegmentKind::Travel) : trajectory.travelLength();
+    const bool shortenedByBlends = moves && settings.motion.objective == Objective::Distance && settings.motion.blendTolerance > 0;
+    if (shortenedByBlends ? priced > result.cost + 1e-6 * std::max(1.0, result.cost)
+                          : std::abs(priced - result.cost) > 1e-6 * std::max(1.0, result.cost))
+        throw InternalError(w.describe() + ": the stitched moves differ from the sequence's cost");
     seconds.total = total.seconds();
     Plan plan{w,
               map,
@@ -124,7 +141,8 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
               seconds,
               firstPlanOrigin(w),
               std::nullopt,
-              ""};
+              "",
+              std::move(moves)};
     plan.id = planFingerprint(plan);
     return plan;
 }

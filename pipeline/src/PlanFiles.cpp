@@ -104,7 +104,15 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
                      {"approach_standoff_m", s.stitch.approachStandoff},
                      {"nail_s", s.stitch.nailSeconds},
                      {"refill_s", s.stitch.refillSeconds},
-                     {"validation_step_m", s.validationStep}};
+                     {"validation_step_m", s.validationStep},
+                     {"objective", toString(s.motion.objective)},
+                     {"moves", s.motion.threeD ? "3d" : "plane"},
+                     {"blend_tolerance_m", s.motion.blendTolerance}};
+    if (plan.moves)
+        j["moves"] = {{"direct", plan.moves->count(MoveShape::Direct)}, {"hop", plan.moves->count(MoveShape::Hop)},
+                      {"lift", plan.moves->count(MoveShape::Lift)},     {"around", plan.moves->count(MoveShape::Around)},
+                      {"chained", plan.moves->chained()},               {"blended_corners", plan.moves->blendedCorners},
+                      {"stopped_corners", plan.moves->stoppedCorners},  {"seconds", plan.moves->seconds}};
     j["plan_id"] = plan.id;
     j["workcell_file"] = kPlanWorkcellFile;
     j["solver_label"] = plan.solverLabel;
@@ -127,6 +135,13 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
                        {"travel_m", t.travelLength()},
                        {"path_m", t.pathLength()},
                        {"segments", t.segments().size()},
+                       {"seconds_by_segment",
+                        {{"nail", t.secondsOf(SegmentKind::Nail)},
+                         {"approach", t.secondsOf(SegmentKind::Approach)},
+                         {"travel", t.secondsOf(SegmentKind::Travel)},
+                         {"retract", t.secondsOf(SegmentKind::Retract)},
+                         {"refill", t.secondsOf(SegmentKind::Refill)},
+                         {"halt", t.secondsOf(SegmentKind::Halt)}}},
                        {"validation",
                         {{"valid", plan.check.valid},
                          {"poses_checked", plan.check.poses},
@@ -218,6 +233,23 @@ Plan readPlanFile(const std::filesystem::path& file) {
     settings.stitch.nailSeconds = set.number("nail_s");
     settings.stitch.refillSeconds = set.number("refill_s");
     settings.validationStep = set.number("validation_step_m");
+    // Plans made before these settings existed moved in the travel plane, by distance, with stops.
+    if (set.has("objective")) {
+        try {
+            settings.motion.objective = parseObjective(set.string("objective"));
+        } catch (const InputError& e) {
+            set.at("objective").fail(e.what());
+        }
+    }
+    if (set.has("moves")) {
+        const std::string moves = set.string("moves");
+        if (moves != "plane" && moves != "3d") set.at("moves").fail("must be plane or 3d");
+        settings.motion.threeD = moves == "3d";
+    }
+    if (set.has("blend_tolerance_m")) settings.motion.blendTolerance = set.number("blend_tolerance_m");
+    if (settings.motion.usesMoveTable())
+        set.fail("describes a plan with " + settings.motion.describe() +
+                 ": reading such plans back (state, replan) is not supported yet; plan it again with the defaults to continue it");
     try {
         settings.stitch.validate();
     } catch (const InputError& e) {

@@ -4,12 +4,16 @@
 // direction, scaled so that no axis exceeds its velocity or acceleration limit; stopping at every
 // corner keeps the tool exactly on the collision-checked polyline (no corner blending), which is
 // what a controller in exact-stop mode (G61) executes. A continued plan's trajectory may begin
-// with the tool moving: its first segment then starts at that speed (a halt, below).
+// with the tool moving: its first segment then starts at that speed (a halt, below). Moves may
+// instead be blended (appendBlendedMove): pieces of constant acceleration that pass corners
+// without stopping, within a stated tolerance of the checked polyline (lowlevel/BlendedMove.h).
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/Point3.h"
 #include "lowlevel/AxisLimits.h"
+#include "lowlevel/BlendedMove.h"
 
 namespace gantryplan {
 
@@ -20,6 +24,10 @@ enum class SegmentKind {
     Nail,      // dwell: one nail shot
     Refill,    // dwell at the storage: the magazine is refilled
     Halt,      // a continued plan's first move: the move under way brought to rest (finished, or braked)
+};
+enum class SegmentProfile {
+    Trapezoid,             // straight, speed up - cruise - brake along the segment (from rest but for a halt)
+    ConstantAcceleration,  // a piece of a blended move: p(t) = from + startVelocity t + acceleration t^2 / 2
 };
 std::string toString(SegmentKind kind);
 
@@ -32,7 +40,12 @@ struct TrajectorySegment {
     double startTime = 0, duration = 0;   // s
     double peakSpeed = 0, acceleration = 0;  // along the segment: m/s, m/s^2
     double entrySpeed = 0;  // m/s along the segment at its start: 0 except for a halt
-    double length() const;
+    SegmentProfile profile = SegmentProfile::Trapezoid;
+    Point3 startVelocity, constantAcceleration;  // ConstantAcceleration pieces
+    std::optional<Point3> corner;  // the polyline corner a blend piece rounds
+    double blendTolerance = 0;     // m: how far a blended move may leave its polyline (0: exact stops)
+    double length() const;         // along the path (a blend piece's arc, not its chord)
+    Point3 endVelocity() const;    // zero but at the end of a moving blend piece
     bool isDwell() const { return kind == SegmentKind::Nail || kind == SegmentKind::Refill; }
 };
 
@@ -55,6 +68,9 @@ public:
     void appendMove(SegmentKind kind, int node, int tour, const Point3& to, const AxisLimits& limits,
                     double speedCapMetresPerSecond);
     void appendDwell(SegmentKind kind, int node, int tour, double seconds);
+    // The pieces of a blended move (blendPolyline) that starts where the trajectory ends, at rest;
+    // `tolerance` is the largest corner tolerance it was blended with (programs state it).
+    void appendBlendedMove(SegmentKind kind, int node, int tour, const BlendedMove& move, double tolerance);
     // Segments appended from now on serve the tour's stop `stop` (-1: the storage).
     void serveStop(int stop) { stop_ = stop; }
     // The first segment of a trajectory that starts with the tool moving towards `to` at
@@ -70,6 +86,7 @@ public:
     double duration() const;
     double pathLength() const;    // every move, metres
     double travelLength() const;  // travel moves only (what the cost matrix prices), metres
+    double secondsOf(SegmentKind kind) const;  // time spent in segments of that kind
     // The same trajectory with every segment's node replaced by nodeIds[node] (e.g. a continued
     // plan's tasks by the ids of the plan they continue).
     Trajectory withNodeIds(const std::vector<int>& nodeIds) const;

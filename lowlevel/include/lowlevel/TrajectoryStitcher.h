@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "environments/Workcell.h"
+#include "lowlevel/MoveShaper.h"
 #include "lowlevel/Trajectory.h"
 
 namespace gantryplan {
@@ -39,5 +40,13 @@ struct StitchOrigin {
 Trajectory stitchTrajectory(const Workcell& workcell, const std::vector<std::vector<StitchStop>>& tours,
                             const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings,
                             const StitchOrigin* origin = nullptr);
+
+// The same tours with the moves of a move table (costmap/MoveTable.h): from a node's work point the
+// tool retracts to its standoff point, makes the table's move to the next node's standoff point
+// (blended where the table blends it), and feeds down at the approach speed; a pass-through only
+// makes the moves. `moves[i][j]` runs from node i's standoff point to node j's. Every move, retract
+// and feed runs from rest to rest; `blendTolerance` is what programs state for the blends.
+Trajectory stitchMoves(const Workcell& workcell, const std::vector<std::vector<StitchStop>>& tours,
+                       const std::vector<std::vector<NodeMove>>& moves, const StitchSettings& settings, double blendTolerance);
 
 }  // namespace gantryplan

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "costmap/IncrementalCosts.h"
+#include "costmap/MoveTable.h"
 #include "costmap/PathCostMatrix.h"
 #include "environments/Workcell.h"
 #include "highlevel/Solver.h"
@@ -35,6 +36,7 @@ struct PlanSettings {
     std::uint64_t seed = 1;                               // planner and solver seed
     int threads = 2;                                      // path-planning threads
     StitchSettings stitch;
+    MotionSettings motion;                                // 3D moves, objective, blending (default: the paper's model)
     double validationStep = 0.0;                          // re-validation spacing, m; 0 = a quarter voxel
     void validate() const;                                // InputError naming the setting
     std::filesystem::path resolvedModel() const;
@@ -90,6 +92,7 @@ struct Plan {
     PlanOrigin origin;
     std::optional<ReplanRecord> replan;  // set for a continued plan
     std::string id;               // a fingerprint of what the plan does (states name it)
+    std::shared_ptr<const MoveTable> moves;  // what it sequenced on when settings.motion uses one
 };
 
 // The origin of a first plan of `workcell`: every task owed, the tool at rest at the storage.

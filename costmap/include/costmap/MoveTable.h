@@ -1,0 +1,56 @@
+#pragma once
+// What a plan sequences on when it moves in 3D or minimises cycle time: for every pair of nodes
+// the move the plan would make between their standoff points (lowlevel/MoveShaper.h: direct, hop,
+// lift or around the cost matrix's path), blended within a tolerance where the tool stays free
+// (else stopping at that corner), and its cost under the objective: metres along the move, or
+// seconds from rest to rest under the per-axis limits. Closed under shortest paths like every
+// matrix (a cheaper chain through a third node replaces a move, stopping above that node).
+#include <string>
+#include <vector>
+
+#include "costmap/PathCostMatrix.h"
+#include "lowlevel/AxisLimits.h"
+#include "lowlevel/MoveShaper.h"
+
+namespace gantryplan {
+
+enum class Objective { Distance, Time };
+std::string toString(Objective objective);
+Objective parseObjective(const std::string& text);  // "distance" | "time"; InputError otherwise
+
+// How a plan moves between tasks. The default (moves in the travel plane, distance, exact stops)
+// is the paper's model: the cost matrix itself is the sequencing matrix.
+struct MotionSettings {
+    Objective objective = Objective::Distance;
+    bool threeD = false;          // moves in 3D (direct, hop, lift) where they beat going around
+    double blendTolerance = 0.0;  // m a blended corner may pass from the polyline; 0 = exact stops
+    bool usesMoveTable() const { return threeD || objective == Objective::Time || blendTolerance > 0; }
+    void validate() const;        // InputError naming the setting
+    std::string describe() const;  // e.g. "3d moves, time objective, blends within 0.01 m"
+};
+
+class MoveTable {
+public:
+    // The planning checker inside `shaper` decides what is free; `threads` shape pairs at once.
+    MoveTable(const Workcell& workcell, const PathCostMatrix& matrix, const MoveShaper& shaper, const MotionSettings& settings,
+              const AxisLimits& limits, int threads);
+
+    int nodes() const { return static_cast<int>(moves_.size()); }
+    const NodeMove& move(int from, int to) const { return moves_.at(static_cast<size_t>(from)).at(static_cast<size_t>(to)); }
+    const std::vector<std::vector<NodeMove>>& moves() const { return moves_; }
+    double cost(int from, int to) const;  // under the objective
+    const MotionSettings& settings() const { return settings_; }
+    // The workcell's SDVRP instance on these costs (metres or seconds).
+    Instance instance(const Workcell& workcell) const;
+    int count(MoveShape shape) const;  // pairs i < j of that shape
+    int chained() const;               // pairs i < j whose move stops above a third node
+    int blendedCorners = 0, stoppedCorners = 0;  // corners of the moves i < j (not chains): blended, stopped to stay free
+    double seconds = 0;                          // build time
+
+private:
+    MotionSettings settings_;
+    std::string source_;
+    std::vector<std::vector<NodeMove>> moves_;
+};
+
+}  // namespace gantryplan

@@ -1,0 +1,182 @@
+#include "costmap/MoveTable.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "core/Error.h"
+#include "core/Stopwatch.h"
+#include "lowlevel/BlendedMove.h"
+
+namespace gantryplan {
+
+std::string toString(Objective objective) { return objective == Objective::Time ? "time" : "distance"; }
+
+Objective parseObjective(const std::string& text) {
+    if (text == "distance") return Objective::Distance;
+    if (text == "time") return Objective::Time;
+    throw InputError("objective '" + text + "' is not one of distance, time");
+}
+
+void MotionSettings::validate() const {
+    if (!(blendTolerance >= 0 && blendTolerance <= 1.0)) throw InputError("blend tolerance must be in [0, 1] m");
+}
+
+std::string MotionSettings::describe() const {
+    std::ostringstream os;
+    os << (threeD ? "3d moves" : "moves in the travel plane") << ", " << toString(objective) << " objective, ";
+    if (blendTolerance > 0) os << "corners blended within " << blendTolerance << " m";
+    else os << "exact stops";
+    return os.str();
+}
+
+namespace {
+// The move timed and blended where the tool stays free: a blend that meets an obstacle (it cuts
+// the corner towards what the corner bends around) becomes an exact stop.
+NodeMove timed(ShapedMove shaped, const MoveShaper& shaper, double tolerance, const AxisLimits& limits) {
+    NodeMove m;
+    m.shape = shaped.shape;
+    m.waypoints = std::move(shaped.waypoints);
+    m.cornerTolerance.assign(m.waypoints.size() >= 2 ? m.waypoints.size() - 2 : 0, tolerance);
+    m.length = pathLength(m.waypoints);
+    const double step = 0.5 * std::max(1e-3, shaper.checker().mapResolution() / 4);
+    for (size_t round = 0; round <= m.cornerTolerance.size(); ++round) {
+        const BlendedMove blended = blendPolyline(m.waypoints, m.cornerTolerance, limits);
+        m.seconds = blended.duration;
+        bool changed = false;
+        for (const BlendPiece& piece : blended.pieces) {
+            if (!piece.corner) continue;
+            const double speed = std::max(std::sqrt(piece.velocity.x * piece.velocity.x + piece.velocity.y * piece.velocity.y +
+                                                    piece.velocity.z * piece.velocity.z),
+                                          1e-9);
+            const Point3 v1 = piece.endVelocity();
+            const double arc = std::max(speed, std::sqrt(v1.x * v1.x + v1.y * v1.y + v1.z * v1.z)) * piece.duration;
+            const int poses = std::max(2, static_cast<int>(std::ceil(arc / step)));
+            bool free = true;
+            for (int k = 0; k <= poses && free; ++k) free = shaper.isFree(piece.positionAt(piece.duration * k / poses));
+            if (free) continue;
+            for (size_t c = 0; c < m.cornerTolerance.size(); ++c) {
+                const Point3& w = m.waypoints[c + 1];
+                if (std::abs(w.x - piece.corner->x) < 1e-12 && std::abs(w.y - piece.corner->y) < 1e-12 &&
+                    std::abs(w.z - piece.corner->z) < 1e-12 && m.cornerTolerance[c] > 0) {
+                    m.cornerTolerance[c] = 0;
+                    changed = true;
+                }
+            }
+        }
+        if (!changed) break;
+    }
+    return m;
+}
+
+NodeMove reversed(const NodeMove& m) {
+    NodeMove r = m;
+    std::reverse(r.waypoints.begin(), r.waypoints.end());
+    std::reverse(r.cornerTolerance.begin(), r.cornerTolerance.end());
+    return r;
+}
+}  // namespace
+
+MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const MoveShaper& shaper, const MotionSettings& settings,
+                     const AxisLimits& limits, int threads)
+    : settings_(settings) {
+    settings.validate();
+    limits.validate();
+    if (threads < 1 || threads > 256) throw InputError("move shaping threads must be 1..256");
+    Stopwatch clock;
+    const int n = matrix.nodes();
+    if (n != static_cast<int>(w.tasks.size()) + 1) throw InternalError("move table: the matrix is not the workcell's");
+    source_ = matrix.builder() + (settings.threeD ? "+3d" : "") + (settings.objective == Objective::Time ? "+time" : "");
+    moves_.assign(static_cast<size_t>(n), std::vector<NodeMove>(static_cast<size_t>(n)));
+    std::vector<std::pair<int, int>> pairs;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
+    std::atomic<size_t> next{0};
+    std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+    auto worker = [&](int id) {
+        try {
+            for (size_t k; (k = next++) < pairs.size();) {
+                const auto [i, j] = pairs[k];
+                NodeMove best;
+                bool any = false;
+                for (ShapedMove& c : shaper.candidates(i, j, matrix.path(i, j), settings.threeD)) {
+                    NodeMove m = timed(std::move(c), shaper, settings.blendTolerance, limits);
+                    const double cost = settings.objective == Objective::Time ? m.seconds : m.length;
+                    const double bestCost = settings.objective == Objective::Time ? best.seconds : best.length;
+                    if (!any || cost < bestCost - 1e-12) best = std::move(m), any = true;
+                }
+                moves_[static_cast<size_t>(j)][static_cast<size_t>(i)] = reversed(best);
+                moves_[static_cast<size_t>(i)][static_cast<size_t>(j)] = std::move(best);
+            }
+        } catch (...) {
+            errors[static_cast<size_t>(id)] = std::current_exception();
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker, t);
+    for (std::thread& t : pool) t.join();
+    for (const auto& e : errors)
+        if (e) std::rethrow_exception(e);
+    for (int i = 0; i < n; ++i) {
+        NodeMove& self = moves_[static_cast<size_t>(i)][static_cast<size_t>(i)];
+        self.waypoints = {shaper.standoffPoint(i)};
+    }
+    // Closure: a chain through k replaces i -> j when cheaper; it stops above k (both moves run
+    // from rest to rest), so its cost is the sum.
+    for (int k = 0; k < n; ++k)
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j) {
+                if (i == k || j == k) continue;
+                if (cost(i, k) + cost(k, j) >= cost(i, j) - 1e-9 * (1 + cost(i, j))) continue;
+                const NodeMove &a = move(i, k), &b = move(k, j);
+                NodeMove chain;
+                chain.shape = a.shape;
+                chain.waypoints = a.waypoints;
+                chain.waypoints.insert(chain.waypoints.end(), b.waypoints.begin() + 1, b.waypoints.end());
+                chain.cornerTolerance = a.cornerTolerance;
+                chain.cornerTolerance.push_back(0.0);
+                chain.cornerTolerance.insert(chain.cornerTolerance.end(), b.cornerTolerance.begin(), b.cornerTolerance.end());
+                chain.length = a.length + b.length;
+                chain.seconds = a.seconds + b.seconds;
+                chain.via = k;
+                moves_[static_cast<size_t>(j)][static_cast<size_t>(i)] = reversed(chain);
+                moves_[static_cast<size_t>(i)][static_cast<size_t>(j)] = std::move(chain);
+            }
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            const NodeMove& m = move(i, j);
+            if (m.via >= 0 || settings.blendTolerance <= 0) continue;
+            for (double t : m.cornerTolerance) (t > 0 ? blendedCorners : stoppedCorners) += 1;
+        }
+    seconds = clock.seconds();
+}
+
+double MoveTable::cost(int from, int to) const {
+    const NodeMove& m = move(from, to);
+    return settings_.objective == Objective::Time ? m.seconds : m.length;
+}
+
+Instance MoveTable::instance(const Workcell& w) const {
+    std::vector<std::vector<double>> costs(moves_.size(), std::vector<double>(moves_.size(), 0.0));
+    for (int i = 0; i < nodes(); ++i)
+        for (int j = 0; j < nodes(); ++j) costs[static_cast<size_t>(i)][static_cast<size_t>(j)] = i == j ? 0.0 : cost(std::min(i, j), std::max(i, j));
+    return w.euclideanInstance().withCostMatrix(std::move(costs), source_);
+}
+
+int MoveTable::count(MoveShape shape) const {
+    int c = 0;
+    for (int i = 0; i < nodes(); ++i)
+        for (int j = i + 1; j < nodes(); ++j) c += move(i, j).via < 0 && move(i, j).shape == shape;
+    return c;
+}
+
+int MoveTable::chained() const {
+    int c = 0;
+    for (int i = 0; i < nodes(); ++i)
+        for (int j = i + 1; j < nodes(); ++j) c += move(i, j).via >= 0;
+    return c;
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,121 @@
+#include "lowlevel/MoveShaper.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/Error.h"
+
+namespace gantryplan {
+
+std::string toString(MoveShape shape) {
+    switch (shape) {
+        case MoveShape::Direct: return "direct";
+        case MoveShape::Hop: return "hop";
+        case MoveShape::Lift: return "lift";
+        case MoveShape::Around: return "around";
+    }
+    return "?";
+}
+
+struct MoveShaper::Impl {
+    std::shared_ptr<const ToolCollisionChecker> checker;
+    std::map<double, std::shared_ptr<const ToolCollisionChecker>> planes;  // plan-view grids by height
+    std::vector<double> hopHeights;     // ascending
+    std::vector<Point3> standoff;       // by node
+    std::vector<std::vector<char>> riseFree;  // [node][h]: the vertical from the standoff up to hopHeights[h]
+    double step = 0, travelHeight = 0;
+
+    const ToolCollisionChecker& at(double z) const {
+        const auto it = planes.find(z);
+        return it == planes.end() ? *checker : *it->second;
+    }
+    bool segmentFree(const Point3& a, const Point3& b) const {
+        if (a.z == b.z) return at(a.z).isSegmentFree(a, b, step);
+        return checker->isSegmentFree(a, b, step);
+    }
+};
+
+MoveShaper::MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& w, double standoff, double step)
+    : impl_(std::make_unique<Impl>()) {
+    if (!(standoff >= 0) || !(step > 0)) throw InputError("move shaping needs a standoff >= 0 and a positive check step");
+    Impl& m = *impl_;
+    m.checker = std::move(checker);
+    m.step = step;
+    m.travelHeight = w.travelHeight;
+    const int nodes = static_cast<int>(w.tasks.size()) + 1;
+    for (int node = 0; node < nodes; ++node) {
+        const Point3 work = node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position;
+        m.standoff.push_back(Point3{work.x, work.y, std::min(work.z + standoff, std::max(work.z, w.travelHeight))});
+    }
+    // A tip just above an obstacle's top passes over it (and above the top of the voxels it fills).
+    const double above = 1e-3;
+    std::vector<double> heights{w.travelHeight, w.workspaceMax.z};
+    auto top = [&](double z) {
+        heights.push_back(z + above);
+        heights.push_back(std::ceil(z / w.resolution - 1e-9) * w.resolution + above);
+    };
+    for (const BoxObstacle& b : w.boxes) top(b.max.z);
+    for (const CylinderObstacle& c : w.cylinders) top(c.zMax);
+    double lowest = m.standoff.front().z;
+    for (const Point3& s : m.standoff) lowest = std::min(lowest, s.z);
+    std::sort(heights.begin(), heights.end());
+    for (double h : heights)
+        if (h >= lowest && h <= w.workspaceMax.z + 1e-12 && (m.hopHeights.empty() || h > m.hopHeights.back() + 1e-6))
+            m.hopHeights.push_back(h);
+    // Grids where many checks happen: every hop height and every standoff height.
+    std::vector<double> gridHeights = m.hopHeights;
+    for (const Point3& s : m.standoff) gridHeights.push_back(s.z);
+    for (double z : gridHeights)
+        if (!m.planes.count(z)) m.planes[z] = m.checker->withTravelPlane(z);
+    for (int node = 0; node < nodes; ++node) {
+        m.riseFree.emplace_back(m.hopHeights.size(), 0);
+        const Point3& s = m.standoff[static_cast<size_t>(node)];
+        double freeUpTo = s.z;
+        for (size_t h = 0; h < m.hopHeights.size(); ++h) {
+            const double z = m.hopHeights[h];
+            if (z < s.z) continue;
+            // The rise is free up to where it first meets an obstacle: check only the new stretch.
+            if (freeUpTo >= z || m.checker->isSegmentFree(Point3{s.x, s.y, freeUpTo}, Point3{s.x, s.y, z}, step)) {
+                m.riseFree.back()[h] = 1;
+                freeUpTo = z;
+            } else {
+                break;
+            }
+        }
+    }
+}
+
+MoveShaper::~MoveShaper() = default;
+
+const Point3& MoveShaper::standoffPoint(int node) const { return impl_->standoff.at(static_cast<size_t>(node)); }
+const ToolCollisionChecker& MoveShaper::checker() const { return *impl_->checker; }
+bool MoveShaper::isSegmentFree(const Point3& a, const Point3& b) const { return impl_->segmentFree(a, b); }
+bool MoveShaper::isFree(const Point3& tip) const { return impl_->at(tip.z).isFree(tip); }
+
+std::vector<ShapedMove> MoveShaper::candidates(int from, int to, const std::vector<Point3>& aroundPath, bool threeD) const {
+    const Impl& m = *impl_;
+    const Point3 &a = m.standoff.at(static_cast<size_t>(from)), &b = m.standoff.at(static_cast<size_t>(to));
+    std::vector<ShapedMove> out;
+    ShapedMove around{MoveShape::Around, {a}};
+    for (const Point3& p : aroundPath) around.waypoints.push_back(p);
+    around.waypoints.push_back(b);
+    out.push_back(std::move(around));
+    if (!threeD || from == to) return out;
+    if (m.segmentFree(a, b)) {
+        out.push_back(ShapedMove{MoveShape::Direct, {a, b}});
+        return out;  // nothing in 3D is shorter, or quicker
+    }
+    for (size_t h = 0; h < m.hopHeights.size(); ++h) {
+        const double z = m.hopHeights[h];
+        if (z < std::max(a.z, b.z)) continue;
+        if (!m.riseFree[static_cast<size_t>(from)][h] || !m.riseFree[static_cast<size_t>(to)][h]) break;
+        const Point3 up{a.x, a.y, z}, over{b.x, b.y, z};
+        if (!m.segmentFree(up, over)) continue;
+        out.push_back(ShapedMove{z > m.travelHeight + 1e-9 ? MoveShape::Lift : MoveShape::Hop, {a, up, over, b}});
+        break;  // the lowest free hop is the shortest and the quickest of them
+    }
+    return out;
+}
+
+}  // namespace gantryplan

@@ -1,0 +1,272 @@
+// Moves in 3D (direct, hop, lift, around), blended time parameterisation, and the time objective.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "costmap/MoveTable.h"
+#include "costmap/OracleCostBuilder.h"
+#include "environments/WorkcellMap.h"
+#include "highlevel/Validator.h"
+#include "lowlevel/BlendedMove.h"
+#include "lowlevel/ToolCollisionChecker.h"
+#include "lowlevel/TrajectoryStitcher.h"
+#include "lowlevel/TrajectoryValidator.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/Plan.h"
+#include "PlanFixture.h"
+
+using namespace gantryplan;
+
+namespace {
+double dist(const Point3& a, const Point3& b) { return std::sqrt(std::pow(a.x - b.x, 2) + std::pow(a.y - b.y, 2) + std::pow(a.z - b.z, 2)); }
+
+// Distance from p to the polyline.
+double distanceToPolyline(const Point3& p, const std::vector<Point3>& line) {
+    double best = 1e300;
+    for (size_t k = 1; k < line.size(); ++k) {
+        const Point3 &a = line[k - 1], &b = line[k];
+        const Point3 ab{b.x - a.x, b.y - a.y, b.z - a.z};
+        const double len2 = ab.x * ab.x + ab.y * ab.y + ab.z * ab.z;
+        const double t = std::clamp(((p.x - a.x) * ab.x + (p.y - a.y) * ab.y + (p.z - a.z) * ab.z) / len2, 0.0, 1.0);
+        best = std::min(best, dist(p, Point3{a.x + t * ab.x, a.y + t * ab.y, a.z + t * ab.z}));
+    }
+    return best;
+}
+
+Trajectory asTrajectory(const std::vector<Point3>& line, const BlendedMove& move, double tolerance) {
+    Trajectory t(line.front());
+    t.appendBlendedMove(SegmentKind::Travel, 1, 0, move, tolerance);
+    return t;
+}
+
+// Two rows of tasks either side of one box obstacle (a low rail or a tall post), storage in front.
+Workcell twoRows(const BoxObstacle& between) {
+    Workcell w;
+    w.name = "two-rows";
+    w.workspaceMin = {0, 0, 0};
+    w.workspaceMax = {4, 4, 2};
+    w.storage = {2.0, 0.3, 0.2};
+    w.travelHeight = 0.6;
+    w.capacityNails = 30;
+    for (const double y : {1.2, 2.8})
+        for (int i = 0; i < 3; ++i) w.tasks.push_back({Point3{1.4 + 0.6 * i, y, 0.2}, 4});
+    w.boxes.push_back(between);
+    w.validate();
+    return w;
+}
+
+struct Table {
+    Workcell cell;
+    PathCostMatrix matrix;
+    std::shared_ptr<MoveShaper> shaper;
+    std::shared_ptr<MoveTable> table;
+};
+
+Table tableFor(const Workcell& w, MotionSettings settings, const AxisLimits& limits = {}) {
+    PathCostMatrix matrix = OracleCostBuilder().build(w, {});
+    const auto map = buildOccupancyMap(w);
+    const CostMapOptions options;
+    const double step = options.planner.resolvedStep(w.resolution);
+    auto checker = std::make_shared<const ToolCollisionChecker>(map, w, options.margin(w.resolution));
+    auto shaper = std::make_shared<MoveShaper>(checker, w, 0.05, step);
+    auto table = std::make_shared<MoveTable>(w, matrix, *shaper, settings, limits, 2);
+    return Table{w, std::move(matrix), std::move(shaper), std::move(table)};
+}
+}  // namespace
+
+TEST(BlendedMove, AStraightMoveIsTheRestToRestTrapezoid) {
+    const AxisLimits limits;
+    for (const double length : {2.0, 0.1}) {  // cruises / never reaches cruise speed
+        const Point3 a{0, 0, 0.5}, b{length * 0.6, length * 0.8, 0.5};
+        Trajectory reference(a);
+        reference.appendMove(SegmentKind::Travel, 1, 0, b, limits, 0);
+        const BlendedMove move = blendPolyline({a, b}, {}, limits);
+        EXPECT_NEAR(move.duration, reference.duration(), 1e-12) << length;
+        EXPECT_NEAR(dist(move.pieces.back().to(), b), 0.0, 1e-12);
+    }
+}
+
+TEST(BlendedMove, ARightAngleIsRoundedWithinItsToleranceAndTheLimits) {
+    const AxisLimits limits;
+    const std::vector<Point3> line{{0, 0, 0.5}, {1, 0, 0.5}, {1, 1, 0.5}};
+    const double tolerance = 0.01;
+    const BlendedMove move = blendPolyline(line, {tolerance}, limits);
+    const BlendedMove stops = blendPolyline(line, {0.0}, limits);
+    EXPECT_NEAR(stops.duration, 2 * (1.0 / 1.0 + 1.0 / 2.0), 1e-12);
+    // By hand: the corner speed the tolerance allows is sqrt(8 tol / (|du| tau)) with du = (-1, 1, 0)
+    // and tau = 1/2 s per m/s (either axis turns its velocity fully at 2 m/s^2); the blend takes
+    // v tau and eats v^2 tau / 2 of each segment, which speeds up to 1 m/s and slows to v for it.
+    const double cornerSpeed = std::sqrt(8 * tolerance / (std::sqrt(2.0) * 0.5)), blend = cornerSpeed * 0.5;
+    const double room = 1 - cornerSpeed * cornerSpeed * 0.5 / 2;
+    const double up = 1.0 / 2, down = (1 - cornerSpeed) / 2;
+    const double cruise = room - 1.0 / 4 - (1 - cornerSpeed * cornerSpeed) / 4;
+    EXPECT_NEAR(move.duration, 2 * (up + cruise + down) + blend, 1e-9);
+    EXPECT_LT(move.duration, stops.duration);
+    // It passes the corner at the tolerance, never further from the polyline, within the limits.
+    double deepest = 0, nearestToCorner = 1e300;
+    const Trajectory t = asTrajectory(line, move, tolerance);
+    for (const TrajectorySample& s : t.sample(0.0005)) {
+        deepest = std::max(deepest, distanceToPolyline(s.position, line));
+        nearestToCorner = std::min(nearestToCorner, dist(s.position, line[1]));
+        EXPECT_LE(std::abs(s.velocity.x), limits.maxVelocity.x + 1e-9);
+        EXPECT_LE(std::abs(s.velocity.y), limits.maxVelocity.y + 1e-9);
+        EXPECT_LE(std::abs(s.acceleration.x), limits.maxAcceleration.x + 1e-9);
+        EXPECT_LE(std::abs(s.acceleration.y), limits.maxAcceleration.y + 1e-9);
+    }
+    EXPECT_LE(deepest, tolerance + 1e-9);
+    EXPECT_NEAR(nearestToCorner, tolerance, 1e-4);
+    bool cornerPiece = false;
+    for (const BlendPiece& p : move.pieces)
+        if (p.corner) {
+            cornerPiece = true;
+            EXPECT_NEAR(std::hypot(p.velocity.x, p.velocity.y), cornerSpeed, 1e-9);
+        }
+    EXPECT_TRUE(cornerPiece);
+    // The pieces join without a jump in position or velocity and end at rest at the end point.
+    for (size_t k = 1; k < move.pieces.size(); ++k) {
+        EXPECT_NEAR(dist(move.pieces[k - 1].to(), move.pieces[k].from), 0.0, 1e-9);
+        EXPECT_NEAR(dist(move.pieces[k - 1].endVelocity(), move.pieces[k].velocity), 0.0, 1e-9);
+    }
+    EXPECT_NEAR(dist(move.pieces.back().endVelocity(), {}), 0.0, 1e-9);
+    EXPECT_NEAR(dist(move.pieces.back().to(), line.back()), 0.0, 1e-12);
+}
+
+TEST(BlendedMove, AStopAtACornerCostsTheTwoTrapezoidsAndTheReverseTakesTheSameTime) {
+    const AxisLimits limits{{1.0, 0.8, 0.5}, {2.0, 1.5, 1.0}};
+    const std::vector<Point3> line{{0, 0, 0.25}, {0, 0, 0.9}, {0.7, 0.3, 0.9}, {1.5, 0.2, 0.9}, {1.5, 0.2, 0.25}};
+    Trajectory stops(line.front());
+    for (size_t k = 1; k < line.size(); ++k) stops.appendMove(SegmentKind::Travel, 1, 0, line[k], limits, 0);
+    EXPECT_NEAR(blendPolyline(line, {0, 0, 0}, limits).duration, stops.duration(), 1e-12);
+    std::vector<Point3> back(line.rbegin(), line.rend());
+    for (const double tol : {0.005, 0.02, 0.2}) {
+        const double forward = blendPolyline(line, {tol, tol, tol}, limits).duration;
+        EXPECT_NEAR(blendPolyline(back, {tol, tol, tol}, limits).duration, forward, 1e-9) << tol;
+        EXPECT_LT(forward, stops.duration()) << tol;
+    }
+    EXPECT_THROW(blendPolyline(line, {0.01}, limits), InputError);
+    EXPECT_THROW(blendPolyline(line, {0.01, -1, 0.01}, limits), InputError);
+}
+
+TEST(BlendedMove, TheValidatorChecksBlendPiecesForLimitsAndCollisions) {
+    Workcell w = twoRows(BoxObstacle{{1.9, 1.9, 0.0}, {2.1, 2.1, 1.6}, "post"});
+    const auto map = buildOccupancyMap(w);
+    const ToolCollisionChecker realTool(map, w, 0.0);
+    const AxisLimits limits;
+    // A corner next to the post: rounded within 1 cm it stays clear; rounded within 20 cm it cuts into the post.
+    const std::vector<Point3> line{{1.6, 1.6, 0.6}, {2.2, 1.78, 0.6}, {2.3, 2.4, 0.6}};
+    ASSERT_TRUE(realTool.isPathFree(line, 0.002));
+    const Trajectory tight = asTrajectory(line, blendPolyline(line, {0.01}, limits), 0.01);
+    EXPECT_TRUE(validateTrajectory(tight, realTool, limits, 0.005).valid) << validateTrajectory(tight, realTool, limits, 0.005).problem;
+    const Trajectory wide = asTrajectory(line, blendPolyline(line, {0.2}, limits), 0.2);
+    const TrajectoryCheck cut = validateTrajectory(wide, realTool, limits, 0.005);
+    EXPECT_FALSE(cut.valid);
+    EXPECT_NE(cut.problem.find("collides"), std::string::npos) << cut.problem;
+    // Slower limits than the trajectory was made for are caught.
+    AxisLimits slower = limits;
+    slower.maxAcceleration.x = 0.5;
+    const TrajectoryCheck fast = validateTrajectory(tight, realTool, slower, 0.005);
+    EXPECT_FALSE(fast.valid);
+    EXPECT_GT(fast.maxAccelerationRatio, 1.0);
+}
+
+TEST(MoveTable, LiftsOverALowRailWhereThatBeatsGoingAround) {
+    const Workcell w = twoRows(BoxObstacle{{0.3, 1.9, 0.0}, {3.7, 2.1, 0.8}, "rail"});
+    for (const Objective objective : {Objective::Distance, Objective::Time}) {
+        MotionSettings settings;
+        settings.threeD = true, settings.objective = objective;
+        const Table t = tableFor(w, settings);
+        // Task 1 (row 1) to task 4 (row 2, same x): the rail is between them.
+        const NodeMove& m = t.table->move(1, 4);
+        ASSERT_EQ(m.shape, MoveShape::Lift) << toString(m.shape);
+        ASSERT_EQ(m.waypoints.size(), 4u);
+        EXPECT_GT(m.waypoints[1].z, 0.8);                 // over the rail's top
+        EXPECT_LT(m.waypoints[1].z, 0.8 + w.resolution + 0.01);  // and no higher than its voxels need
+        // Decided by the numbers: around (the cost matrix's path) costs more under the objective.
+        const auto candidates = t.shaper->candidates(1, 4, t.matrix.path(1, 4), true);
+        const double around = objective == Objective::Time
+                                  ? blendPolyline(candidates.front().waypoints,
+                                                  std::vector<double>(candidates.front().waypoints.size() - 2, 0.0), AxisLimits{})
+                                        .duration
+                                  : pathLength(candidates.front().waypoints);
+        EXPECT_LT(t.table->cost(1, 4), around);
+        // Task 1 to task 2 (same row) goes straight at the standoff height.
+        EXPECT_EQ(t.table->move(1, 2).shape, MoveShape::Direct);
+        EXPECT_NEAR(t.table->move(1, 2).length, 0.6, 1e-12);
+    }
+}
+
+TEST(MoveTable, GoesAroundATallPostWhereLiftingCostsMore) {
+    const Workcell w = twoRows(BoxObstacle{{1.9, 1.9, 0.0}, {2.1, 2.1, 1.6}, "post"});
+    MotionSettings settings;
+    settings.threeD = true, settings.objective = Objective::Time;
+    const Table t = tableFor(w, settings);
+    // Task 2 (2.0, 1.2) to task 5 (2.0, 2.8): straight through the post.
+    const NodeMove& m = t.table->move(2, 5);
+    EXPECT_NE(m.shape, MoveShape::Lift);
+    EXPECT_TRUE(m.shape == MoveShape::Around || m.via > 0) << toString(m.shape);  // around, or low past another task
+    const auto candidates = t.shaper->candidates(2, 5, t.matrix.path(2, 5), true);
+    for (const ShapedMove& c : candidates)
+        if (c.shape == MoveShape::Lift) {
+            EXPECT_GT(c.waypoints[1].z, 1.6);
+            EXPECT_GT(blendPolyline(c.waypoints, {0.0, 0.0}, AxisLimits{}).duration, t.table->cost(2, 5));
+        }
+    // Closed under shortest paths.
+    for (int i = 0; i < t.table->nodes(); ++i)
+        for (int j = 0; j < t.table->nodes(); ++j)
+            for (int k = 0; k < t.table->nodes(); ++k) EXPECT_LE(t.table->cost(i, j), t.table->cost(i, k) + t.table->cost(k, j) + 1e-9);
+}
+
+TEST(MoveTable, TimeEntriesAreTheTimesOfTheMovesTheTrajectoryMakes) {
+    const Workcell w = twoRows(BoxObstacle{{0.3, 1.9, 0.0}, {3.7, 2.1, 0.8}, "rail"});
+    MotionSettings settings;
+    settings.threeD = true, settings.objective = Objective::Time, settings.blendTolerance = 0.02;
+    const Table t = tableFor(w, settings);
+    const std::vector<std::vector<StitchStop>> tours{{{1, 4}, {4, 4}, {5, 4}}, {{2, 4}, {3, 4}, {6, 4}}};
+    const StitchSettings stitch;
+    const Trajectory trajectory = stitchMoves(w, tours, t.table->moves(), stitch, settings.blendTolerance);
+    // The travel segments of each move, summed, are the table's entry for it.
+    std::vector<std::pair<int, int>> moves;
+    for (const auto& tour : tours) {
+        int at = 0;
+        for (const StitchStop& s : tour) moves.push_back({at, s.node}), at = s.node;
+        moves.push_back({at, 0});
+    }
+    std::vector<double> seconds;
+    int lastNode = -1, lastTour = -1;
+    bool inMove = false;
+    for (const TrajectorySegment& s : trajectory.segments()) {
+        if (s.kind != SegmentKind::Travel) {
+            inMove = false;
+            continue;
+        }
+        if (!inMove || s.node != lastNode || s.tour != lastTour) seconds.push_back(0);
+        seconds.back() += s.duration;
+        inMove = true, lastNode = s.node, lastTour = s.tour;
+    }
+    ASSERT_EQ(seconds.size(), moves.size());
+    double total = 0;
+    for (size_t k = 0; k < moves.size(); ++k) {
+        EXPECT_NEAR(seconds[k], t.table->cost(moves[k].first, moves[k].second), 1e-9) << moves[k].first << " -> " << moves[k].second;
+        total += seconds[k];
+    }
+    EXPECT_NEAR(trajectory.secondsOf(SegmentKind::Travel), total, 1e-9);
+    const auto map = buildOccupancyMap(w);
+    const TrajectoryCheck check = validateTrajectory(trajectory, ToolCollisionChecker(map, w, 0.0), stitch.limits, 0.0125);
+    EXPECT_TRUE(check.valid) << check.problem;
+}
+
+TEST(MotionPlans, TheDefaultScenarioIn3dOnTheTimeObjectiveIsValidAndQuicker) {
+    const Workcell w = readWorkcellFile(defaultScenarioFile());
+    PlanSettings settings = test::oraclePlanSettings("ls");
+    settings.timeLimitSeconds = 1;
+    const Plan before = planWorkcell(w, settings);
+    settings.motion.threeD = true, settings.motion.objective = Objective::Time, settings.motion.blendTolerance = 0.01;
+    const Plan after = planWorkcell(w, settings);
+    ASSERT_TRUE(after.check.valid) << after.check.problem;
+    ASSERT_TRUE(after.moves);
+    EXPECT_TRUE(validateSolution(after.instance, after.result.solution).valid());
+    EXPECT_NEAR(after.trajectory.secondsOf(SegmentKind::Travel), after.result.cost, 1e-6 * after.result.cost);
+    EXPECT_LT(after.trajectory.duration(), before.trajectory.duration());
+    EXPECT_NEAR(after.trajectory.secondsOf(SegmentKind::Nail), before.trajectory.secondsOf(SegmentKind::Nail), 1e-9);
+    EXPECT_GT(after.moves->count(MoveShape::Direct), 0);
+}
