@@ -5,6 +5,7 @@ add_library(gantryplan_costmap
   src/EuclideanCostBuilder.cpp
   src/IncrementalCosts.cpp
   src/OracleCostBuilder.cpp
+  src/TangentGraph.cpp
   src/PathCostMatrix.cpp
   src/RandomTasks.cpp
   src/RrtStarCostBuilder.cpp

@@ -6,6 +6,7 @@ find_package(octomap REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(gantryplan_lowlevel
   src/ToolCollisionChecker.cpp
+  src/GrownFootprint.cpp
   src/TravelPlane.cpp
   src/TravelPlanner.cpp
   src/NaiveTravelPlanner.cpp

@@ -56,6 +56,14 @@ target_include_directories(gantryplan_lowlevel_tests SYSTEM PRIVATE ${OCTOMAP_IN
 target_link_libraries(gantryplan_lowlevel_tests PRIVATE ${OCTOMAP_LIBRARIES})
 gtest_discover_tests(gantryplan_lowlevel_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)
 
+# Geometry "exact" (real boxes and cylinders) against hand-computed geometry and FCL's primitives.
+find_package(fcl REQUIRED)
+add_executable(gantryplan_exact_geometry_tests test_exact_geometry.cpp)
+target_link_libraries(gantryplan_exact_geometry_tests PRIVATE gantryplan_test_helpers gantryplan_costmap fcl GTest::gtest_main)
+target_include_directories(gantryplan_exact_geometry_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(gantryplan_exact_geometry_tests PRIVATE ${OCTOMAP_LIBRARIES})
+gtest_discover_tests(gantryplan_exact_geometry_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)
+
 # The installed package, as another project uses it.
 add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

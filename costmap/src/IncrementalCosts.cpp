@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "core/Stopwatch.h"
+#include "costmap/PrimitiveMargin.h"
 #include "environments/WorkcellMap.h"
 
 namespace gantryplan {
@@ -136,7 +137,8 @@ PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w
     const bool straightOnly = previous.matrix.builder() == "euclidean";  // that builder ignores obstacles
     const auto map = buildOccupancyMap(w);
     const double step = options.planner.resolvedStep(map->getResolution());
-    const auto checker = ToolCollisionChecker(map, w, options.margin(map->getResolution())).withTravelPlane(w.travelHeight);
+    const auto checker = ToolCollisionChecker(map, w, options.margin(map->getResolution()), exactPrimitiveMargin(options))
+                             .withTravelPlane(w.travelHeight);
 
     // Every pair: its cached path when the old matrix has one between the same points.
     struct Pair {
@@ -167,7 +169,8 @@ PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w
     if (!straightOnly && std::any_of(pairs.begin(), pairs.end(), [](const Pair& p) { return p.fate == Pair::Fate::Replan; })) {
         const auto oldMap = previous.map ? previous.map : buildOccupancyMap(previous.workcell);
         const auto oldChecker =
-            ToolCollisionChecker(oldMap, previous.workcell, options.margin(oldMap->getResolution())).withTravelPlane(w.travelHeight);
+            ToolCollisionChecker(oldMap, previous.workcell, options.margin(oldMap->getResolution()), exactPrimitiveMargin(options))
+                .withTravelPlane(w.travelHeight);
         const std::vector<Point3> now = checker->travelPlaneCorners(1e-3);
         const double reach = 4 * std::max(w.tool.halfExtentX(), w.tool.halfExtentY()) + 4 * map->getResolution();
         corners = detourCorners(now, cornersAdded(oldChecker->travelPlaneCorners(1e-3), now), reach);

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "TangentGraph.h"
+#include "costmap/PrimitiveMargin.h"
 #include "environments/Workcell.h"
+#include "lowlevel/GrownFootprint.h"
 #include "core/Stopwatch.h"
 #include "core/Error.h"
 
@@ -56,30 +59,41 @@ bool strictlyInside(const Rect& r, double x, double y, double eps) {
     return x > r.x0 + eps && x < r.x1 - eps && y > r.y0 + eps && y < r.y1 - eps;
 }
 
-// Does the segment pass through the open interior of r? (Liang–Barsky on a slightly shrunk box.)
+// Does the segment pass through the open interior of r?
 bool crosses(const Rect& r, double ax, double ay, double bx, double by) {
-    const double eps = 1e-9;
-    const double x0 = r.x0 + eps, y0 = r.y0 + eps, x1 = r.x1 - eps, y1 = r.y1 - eps;
-    double t0 = 0, t1 = 1;
-    const double dx = bx - ax, dy = by - ay;
-    const double p[4] = {-dx, dx, -dy, dy}, q[4] = {ax - x0, x1 - ax, ay - y0, y1 - ay};
-    for (int k = 0; k < 4; ++k) {
-        if (p[k] == 0) {
-            if (q[k] <= 0) return false;
-            continue;
-        }
-        const double t = q[k] / p[k];
-        if (p[k] < 0) t0 = std::max(t0, t);
-        else t1 = std::min(t1, t);
-        if (t0 >= t1) return false;
-    }
-    return t1 - t0 > 1e-12;
+    return segmentCrossesRectangle(r.x0, r.y0, r.x1, r.y1, ax, ay, bx, by);
+}
+
+// Geometry "exact": the real footprints, unsnapped, of the obstacles that meet the tool body at
+// travel height, and the tangent graph's shortest paths among them.
+PathCostMatrix buildOnExactGeometry(const std::string& builder, const Workcell& w, const CostMapOptions& options) {
+    Stopwatch clock;
+    std::vector<GrownFootprint> blocking;
+    for (const GrownFootprint& f : grownFootprints(w, exactPrimitiveMargin(options)))
+        if (blocksTravel(w, f.zMin, f.zMax)) blocking.push_back(f);
+    const int n = static_cast<int>(w.tasks.size()) + 1;
+    std::vector<Point3> terminals;
+    for (int i = 0; i < n; ++i) terminals.push_back(w.travelPoint(i));
+    for (int i = 0; i < n; ++i)
+        for (const GrownFootprint& f : blocking)
+            if (f.containsStrictly(terminals[i].x, terminals[i].y))
+                throw UnreachableTaskError(w.describe() + ": the tool collides at travel height above " +
+                                           (i == 0 ? std::string("the storage") : "task " + std::to_string(i)));
+    const auto paths = tangentGraphShortestPaths(blocking, terminals, w.workspaceMin, w.workspaceMax);
+    PathCostMatrix m(builder, w);
+    for (int s = 0; s < n; ++s)
+        for (int t = s + 1; t < n; ++t)
+            if (!paths[s][t].empty()) m.setPath(s, t, paths[s][t]);
+    m.finish(w);
+    m.seconds = clock.seconds();
+    return m;
 }
 }  // namespace
 
 PathCostMatrix OracleCostBuilder::build(const Workcell& w, const CostMapOptions& options) const {
     if (w.octomapFile)
         throw InputError(w.describe() + ": the exact oracle needs primitive obstacles, not an OctoMap file");
+    if (w.geometry == ObstacleGeometry::Exact) return buildOnExactGeometry(name(), w, options);
     Stopwatch clock;
     const std::vector<Rect> rects = blockingRects(w, options.margin(w.resolution));
     const int n = static_cast<int>(w.tasks.size()) + 1;

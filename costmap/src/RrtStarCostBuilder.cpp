@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "costmap/PrimitiveMargin.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/NaiveTravelPlanner.h"
 #include "core/Stopwatch.h"
@@ -35,8 +36,9 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
     Stopwatch clock;
     const auto map = buildOccupancyMap(w);
     // Plan with the tool grown by half the check step: the sampled checks then prove every move free.
-    const auto checker =
-        ToolCollisionChecker(map, w, options.margin(map->getResolution())).withTravelPlane(w.travelHeight);
+    // Exact geometry decides moves against the primitives continuously: no growth needed there.
+    const auto checker = ToolCollisionChecker(map, w, options.margin(map->getResolution()), exactPrimitiveMargin(options))
+                             .withTravelPlane(w.travelHeight);
     const int n = static_cast<int>(w.tasks.size()) + 1;
     {
         std::ostringstream bad;

@@ -172,6 +172,8 @@ std::string workcellToJsonText(const Workcell& w) {
         j["tool"] = {{"shape", "cylinder"}, {"radius_m", w.tool.radius}, {"height_m", w.tool.height}};
     j["capacity_nails"] = w.capacityNails;
     j["resolution_m"] = w.resolution;
+    // Only when not the default: files and cache keys of voxel workcells stay as they were.
+    if (w.geometry == ObstacleGeometry::Exact) j["geometry"] = "exact";
     nlohmann::json tasks = nlohmann::json::array();
     for (const WorkcellTask& t : w.tasks) tasks.push_back({{"position_m", xyz(t.position)}, {"demand_nails", t.demandNails}});
     j["tasks"] = tasks;
@@ -229,6 +231,11 @@ Workcell workcellFromJson(const nlohmann::json& doc, const std::filesystem::path
     if (capacity <= 0 || capacity > InstanceBounds::maxCapacityNails) root.at("capacity_nails").fail("must be 1..1000000000 nails");
     w.capacityNails = static_cast<int>(capacity);
     w.resolution = root.has("resolution_m") ? root.number("resolution_m") : 0.05;
+    if (root.has("geometry")) {
+        const std::string geometry = root.string("geometry");
+        if (geometry == "exact") w.geometry = ObstacleGeometry::Exact;
+        else if (geometry != "voxels") root.at("geometry").fail("is '" + geometry + "', expected 'voxels' or 'exact'");
+    }
     const JsonView tasks = root.at("tasks");
     if (tasks.size() > static_cast<size_t>(InstanceBounds::maxTasks))
         tasks.fail("lists " + std::to_string(tasks.size()) + " tasks, at most " + std::to_string(InstanceBounds::maxTasks));

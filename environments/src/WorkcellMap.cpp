@@ -149,12 +149,16 @@ void requireBoundedMap(const Workcell& w, double res) {
         throw InputError(w.describe() + ": the workspace covers " + formatCount(columns) + " map columns of " + formatCount(res) +
                          " m, at most " + formatCount(B::maxPlanViewCells) + " (a smaller workspace or a coarser resolution)");
     double voxels = 0;
+    // Exact geometry voxelises nothing of the primitives (buildOccupancyMap).
+    const bool voxelised = w.geometry == ObstacleGeometry::Voxels;
     for (const BoxObstacle& b : w.boxes) {
+        if (!voxelised) break;
         Point3 lo = b.min, hi = b.max;
         if (clipToReach(reach, lo, hi))
             voxels += cellCount(lo.x, hi.x, res) * cellCount(lo.y, hi.y, res) * cellCount(lo.z, hi.z, res);
     }
     for (const CylinderObstacle& c : w.cylinders) {
+        if (!voxelised) break;
         Point3 lo{c.x - c.radius, c.y - c.radius, c.zMin}, hi{c.x + c.radius, c.y + c.radius, c.zMax};
         if (clipToReach(reach, lo, hi))
             voxels += cellCount(lo.x, hi.x, res) * cellCount(lo.y, hi.y, res) * cellCount(lo.z, hi.z, res);
@@ -198,6 +202,8 @@ std::shared_ptr<octomap::OcTree> buildOccupancyMap(const Workcell& w) {
         w.octomapFile ? loadOctomapFile(*w.octomapFile) : std::make_shared<octomap::OcTree>(w.resolution);
     const double res = tree->getResolution();
     requireBoundedMap(w, res);
+    // Exact geometry: the checker reads the primitives themselves; the map holds only what was sensed.
+    if (w.geometry == ObstacleGeometry::Exact) return tree;
     const Reach reach = toolReach(w);
     for (const BoxObstacle& b : w.boxes) {
         Point3 lo = b.min, hi = b.max;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 #include "core/Error.h"
+#include "lowlevel/GrownFootprint.h"
 
 namespace gantryplan {
 
@@ -28,8 +29,19 @@ struct TravelPlane {
 };
 }  // namespace
 
+// Geometry "exact": the primitives' footprints for point checks (tool grown by the margin) and
+// for continuous segment checks (grown by the exact margin), all of them and those that meet the
+// tool body at the travel plane.
+struct Primitives {
+    std::vector<GrownFootprint> point, segment;
+};
+
 struct ToolCollisionChecker::Impl {
     std::shared_ptr<const TravelPlane> plane;
+    bool exact = false;
+    double exactMargin = 0;
+    Primitives all;
+    std::shared_ptr<const Primitives> atPlane;  // with a travel plane
     std::shared_ptr<const octomap::OcTree> map;
     std::shared_ptr<fcl::OcTree<double>> tree;  // null when the map has no occupied voxel
     std::shared_ptr<fcl::CollisionGeometry<double>> tool;
@@ -39,12 +51,20 @@ struct ToolCollisionChecker::Impl {
     double reachX = 0, reachY = 0;  // tool half extents plus the margin, the plane tests' reach
     Workcell workcell;  // bounds and tool
     Point3 min, max;
+    bool mapFree(const Point3& tip) const;
 };
 
 ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& w, double margin)
+    : ToolCollisionChecker(std::move(map), w, margin, margin) {}
+
+ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& w, double margin,
+                                           double exactMargin)
     : impl_(std::make_unique<Impl>()) {
-    if (margin < 0) throw InputError("collision margin must be >= 0");
+    if (margin < 0 || exactMargin < 0) throw InputError("collision margin must be >= 0");
     impl_->margin = margin;
+    impl_->exactMargin = exactMargin;
+    impl_->exact = w.geometry == ObstacleGeometry::Exact;
+    if (impl_->exact) impl_->all = Primitives{grownFootprints(w, margin), grownFootprints(w, exactMargin)};
     impl_->reachX = w.tool.halfExtentX() + margin;
     impl_->reachY = w.tool.halfExtentY() + margin;
     impl_->workcell = w;
@@ -74,10 +94,24 @@ double ToolCollisionChecker::mapResolution() const { return impl_->map->getResol
 double ToolCollisionChecker::margin() const { return impl_->margin; }
 
 std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlane(double z) const {
-    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin);
+    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin, impl_->exactMargin);
+    if (impl_->exact) {
+        auto atPlane = std::make_shared<Primitives>();
+        const double zTop = z + impl_->toolHeight;
+        for (size_t k = 0; k < impl_->all.point.size(); ++k)
+            if (impl_->all.point[k].meetsToolBody(z, zTop)) {
+                atPlane->point.push_back(impl_->all.point[k]);
+                atPlane->segment.push_back(impl_->all.segment[k]);
+            }
+        out->impl_->atPlane = atPlane;
+    }
     auto plane = std::make_shared<TravelPlane>();
-    const double res = impl_->map->getResolution();
     plane->z = z;
+    if (!impl_->tree) {  // nothing sensed to grid (exact geometry, or an empty map)
+        out->impl_->plane = plane;
+        return out;
+    }
+    const double res = impl_->map->getResolution();
     plane->res = res;
     // Columns that a tool anywhere in the workspace can reach, with room for any margin up to 1 m.
     const double reach = std::max(impl_->workcell.tool.halfExtentX(), impl_->workcell.tool.halfExtentY()) + 1.0;
@@ -104,7 +138,30 @@ std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlan
 
 std::vector<Point3> ToolCollisionChecker::travelPlaneCorners(double push) const {
     std::vector<Point3> out;
-    if (!impl_->plane || !impl_->tree) return out;
+    if (!impl_->plane) return out;
+    if (impl_->atPlane) {
+        const double z = impl_->plane->z;
+        // Around a rounded corner every 11.25 degrees, at the radius where the chord between
+        // neighbours stays `push` clear of the arc.
+        constexpr int kSteps = 8;
+        const double step = M_PI / 2 / kSteps;
+        for (const GrownFootprint& f : impl_->atPlane->point)
+            for (const int sx : {-1, 1})
+                for (const int sy : {-1, 1}) {
+                    const double cx = sx > 0 ? f.x1 : f.x0, cy = sy > 0 ? f.y1 : f.y0;
+                    std::vector<Point3> candidates;
+                    if (f.radius == 0) {
+                        candidates.push_back(Point3{cx + sx * push, cy + sy * push, z});
+                    } else {
+                        const double reach = (f.radius + push) / std::cos(step / 2);
+                        for (int k = 0; k <= kSteps; ++k)
+                            candidates.push_back(Point3{cx + sx * reach * std::cos(k * step), cy + sy * reach * std::sin(k * step), z});
+                    }
+                    for (const Point3& c : candidates)
+                        if (isFree(c)) out.push_back(c);
+                }
+    }
+    if (!impl_->tree) return out;
     const TravelPlane& p = *impl_->plane;
     const bool box = impl_->workcell.tool.kind == ToolShape::Kind::Box;
     const double ex = impl_->reachX, ey = impl_->reachY;
@@ -128,19 +185,41 @@ std::vector<Point3> ToolCollisionChecker::travelPlaneCorners(double push) const 
     return out;
 }
 
-bool ToolCollisionChecker::isFree(const Point3& tip) const {
-    const Point3 &lo = impl_->min, &hi = impl_->max;
+namespace {
+bool insideBox(const Point3& p, const Point3& lo, const Point3& hi) {
     const double eps = 1e-9;
-    if (tip.x < lo.x - eps || tip.y < lo.y - eps || tip.z < lo.z - eps || tip.x > hi.x + eps || tip.y > hi.y + eps ||
-        tip.z > hi.z + eps)
-        return false;
-    if (!impl_->tree) return true;
-    if (impl_->plane && std::abs(tip.z - impl_->plane->z) < 1e-12) {
+    return p.x >= lo.x - eps && p.y >= lo.y - eps && p.z >= lo.z - eps && p.x <= hi.x + eps && p.y <= hi.y + eps && p.z <= hi.z + eps;
+}
+
+// Does the tool body, its tip moving straight from a to b, stay clear of every footprint? Its
+// swept volume lies inside the plan-view sweep of the tip times [lowest tip, highest tip + height]:
+// exact for horizontal and vertical moves (one of the two is then tight), conservative otherwise,
+// where halves are tried down to 0.1 mm so that a slanted move is refused only near an obstacle.
+bool sweepClear(const std::vector<GrownFootprint>& footprints, const Point3& a, const Point3& b, double height, int depth = 0) {
+    const double zLow = std::min(a.z, b.z), zHigh = std::max(a.z, b.z) + height;
+    bool clear = true;
+    for (const GrownFootprint& f : footprints)
+        if (f.meetsToolBody(zLow, zHigh) && f.segmentEntersInterior(a.x, a.y, b.x, b.y)) {
+            clear = false;
+            break;
+        }
+    if (clear) return true;
+    const bool level = a.z == b.z, plumb = a.x == b.x && a.y == b.y;
+    if (level || plumb || depth >= 24 || std::hypot(b.x - a.x, b.y - a.y, b.z - a.z) < 1e-4) return false;
+    const Point3 mid{0.5 * (a.x + b.x), 0.5 * (a.y + b.y), 0.5 * (a.z + b.z)};
+    return sweepClear(footprints, a, mid, height, depth + 1) && sweepClear(footprints, mid, b, height, depth + 1);
+}
+}  // namespace
+
+// The tip against the occupancy map (the voxelised primitives, and/or the sensed map).
+bool ToolCollisionChecker::Impl::mapFree(const Point3& tip) const {
+    if (!tree) return true;
+    if (plane && std::abs(tip.z - plane->z) < 1e-12) {
         // The tool (axis-aligned box, or cylinder) against the voxel squares of its columns:
         // positive-area overlap, as FCL's box/cylinder-versus-voxel test.
-        const TravelPlane& p = *impl_->plane;
-        const bool box = impl_->workcell.tool.kind == ToolShape::Kind::Box;
-        const double ex = impl_->reachX, ey = impl_->reachY;
+        const TravelPlane& p = *plane;
+        const bool box = workcell.tool.kind == ToolShape::Kind::Box;
+        const double ex = reachX, ey = reachY;
         const long ia = static_cast<long>(std::floor((tip.x - ex) / p.res)), ib = static_cast<long>(std::floor((tip.x + ex) / p.res));
         const long ja = static_cast<long>(std::floor((tip.y - ey) / p.res)), jb = static_cast<long>(std::floor((tip.y + ey) / p.res));
         for (long i = ia; i <= ib; ++i)
@@ -157,22 +236,42 @@ bool ToolCollisionChecker::isFree(const Point3& tip) const {
         return true;
     }
     fcl::Transform3<double> pose = fcl::Transform3<double>::Identity();
-    pose.translation() = fcl::Vector3<double>(tip.x, tip.y, tip.z + impl_->toolHeight / 2);
-    fcl::CollisionObject<double> toolObject(impl_->tool, pose);
+    pose.translation() = fcl::Vector3<double>(tip.x, tip.y, tip.z + toolHeight / 2);
+    fcl::CollisionObject<double> toolObject(tool, pose);
     fcl::CollisionRequest<double> request;
     fcl::CollisionResult<double> result;
-    fcl::collide(&toolObject, impl_->treeObject.get(), request, result);
+    fcl::collide(&toolObject, treeObject.get(), request, result);
     return !result.isCollision();
+}
+
+
+bool ToolCollisionChecker::isFree(const Point3& tip) const {
+    if (!insideBox(tip, impl_->min, impl_->max)) return false;
+    if (impl_->exact) {
+        const bool atPlane = impl_->atPlane && std::abs(tip.z - impl_->plane->z) < 1e-12;
+        const std::vector<GrownFootprint>& footprints = atPlane ? impl_->atPlane->point : impl_->all.point;
+        for (const GrownFootprint& f : footprints)
+            if ((atPlane || f.meetsToolBody(tip.z, tip.z + impl_->toolHeight)) && f.containsStrictly(tip.x, tip.y)) return false;
+    }
+    return impl_->mapFree(tip);
 }
 
 bool ToolCollisionChecker::isSegmentFree(const Point3& a, const Point3& b, double step) const {
     const double length = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
     if (!(length / step < 1e8)) throw InputError("collision checks every " + std::to_string(step) + " m along a move of " +
                                                  std::to_string(length) + " m: the step is too fine");
+    if (impl_->exact) {
+        // The workspace is a box: with both ends inside, the whole move is.
+        if (!insideBox(a, impl_->min, impl_->max) || !insideBox(b, impl_->min, impl_->max)) return false;
+        const bool atPlane = impl_->atPlane && std::abs(a.z - impl_->plane->z) < 1e-12 && a.z == b.z;
+        if (!sweepClear(atPlane ? impl_->atPlane->segment : impl_->all.segment, a, b, impl_->toolHeight)) return false;
+        if (!impl_->tree) return true;
+    }
     const int pieces = std::max(1, static_cast<int>(std::ceil(length / step)));
     for (int k = 0; k <= pieces; ++k) {
         const double t = static_cast<double>(k) / pieces;
-        if (!isFree(Point3{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)})) return false;
+        const Point3 p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)};
+        if (!(impl_->exact ? impl_->mapFree(p) : isFree(p))) return false;
     }
     return true;
 }

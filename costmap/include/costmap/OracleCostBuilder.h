@@ -8,6 +8,9 @@ namespace gantryplan {
 // CostMapOptions (the same grown tool the RRT* builder plans for) (the tip's configuration-
 // space obstacles, axis-aligned rectangles), a visibility graph over their corners and Dijkstra.
 // Exact for box tools; for cylinder tools the growth is a square (slightly conservative).
+// Geometry "exact": the real (unsnapped) footprints grown by the real tool (rectangles, rounded
+// rectangles, discs; margin only when asked for, exactPrimitiveMargin) and the tangent graph's
+// shortest paths among them (TangentGraph.h): the true geodesic, arcs followed within 1e-5.
 // Refuses workcells with a real OctoMap file (no primitives to reason about).
 class OracleCostBuilder final : public CostMatrixBuilder {
 public:

@@ -32,6 +32,12 @@ struct CylinderObstacle {  // vertical
     std::string label;
 };
 
+// How the primitives (boxes, cylinders) are collision-checked. Voxels: voxelised into the OctoMap at
+// `resolution`, every touched voxel occupied (conservative: a gap between two boxes can close).
+// Exact: checked as the real boxes and cylinders (ToolCollisionChecker, the oracle); nothing of
+// them is voxelised. A real map (octomapFile) is checked as voxels in both modes.
+enum class ObstacleGeometry { Voxels, Exact };
+
 struct WorkcellTask {
     Point3 position;  // the nailing point on the connection plane
     int demandNails = 0;
@@ -61,7 +67,8 @@ struct Workcell {
     std::vector<WorkcellTask> tasks;
     std::vector<BoxObstacle> boxes;
     std::vector<CylinderObstacle> cylinders;
-    double resolution = 0.05;          // OctoMap voxel size for the primitives
+    double resolution = 0.05;          // OctoMap voxel size for the primitives (and the planners' check step)
+    ObstacleGeometry geometry = ObstacleGeometry::Voxels;  // file field "geometry": "voxels" | "exact"
     std::optional<std::filesystem::path> octomapFile;  // real map (.bt/.ot), absolute after loading
     std::string family;                // generator family, or "" for hand-written files
 

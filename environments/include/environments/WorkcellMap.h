@@ -16,7 +16,9 @@ class OcTree;
 namespace gantryplan {
 
 // Primitives are voxelised only where the tool can be (the workspace grown by the tool and a metre
-// around it, up to the tool's top): the rest of a primitive can never meet it.
+// around it, up to the tool's top): the rest of a primitive can never meet it. With geometry
+// "exact" nothing of the primitives is voxelised: the real map alone, or an empty tree at
+// `resolution`.
 std::shared_ptr<octomap::OcTree> buildOccupancyMap(const Workcell& workcell);
 
 // The occupancy map of `workcell` at `resolution`, estimated before it is built: the plan-view

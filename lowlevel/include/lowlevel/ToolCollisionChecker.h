@@ -5,6 +5,10 @@
 // anything outside the workspace box is never valid. Thread-safe for concurrent queries.
 // A margin grows the tool horizontally: with margin m, checks every 2 m along a straight move prove
 // the whole continuous move free for the real tool (every point of it lies within m of a check).
+// Workcells with geometry "exact" are checked against their real boxes and cylinders (analytic
+// for the axis-aligned vertical tool, GrownFootprint), and segments against them are decided
+// continuously: at any height exactly when horizontal or vertical, conservatively otherwise
+// (docs/lowlevel.md, "Exact geometry"). The sensed map, if any, is sampled as in voxel mode.
 #include <memory>
 #include <vector>
 
@@ -19,10 +23,17 @@ namespace gantryplan {
 class ToolCollisionChecker {
 public:
     ToolCollisionChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell, double marginMetres = 0.0);
+    // Geometry "exact": segment checks against the primitives are continuous, so they need no
+    // margin to be safe; they grow the tool by `exactMarginMetres` instead (planners: 0 unless a
+    // safety margin was asked for). Point checks (isFree: what sampled checks, OMPL's tree edges
+    // among them, are made of) and the sensed map keep `marginMetres`. Voxel mode ignores it.
+    ToolCollisionChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell, double marginMetres,
+                         double exactMarginMetres);
     ~ToolCollisionChecker();
 
     bool isFree(const Point3& tip) const;
     // Samples the segment every `step` metres (and both ends). Independent of OMPL's validator.
+    // Geometry "exact": the primitives are decided continuously instead, only the sensed map is sampled.
     bool isSegmentFree(const Point3& a, const Point3& b, double step) const;
     bool isPathFree(const std::vector<Point3>& path, double step) const;
     double mapResolution() const;
@@ -37,7 +48,9 @@ public:
     // configuration-space obstacles at that height (the voxel squares grown by the tool and the
     // margin; for a cylinder tool also the middle of each rounded corner), kept when free. Shortest
     // collision-free moves bend only at such corners, so they are the samples that find narrow
-    // passages. Empty without a travel plane.
+    // passages. Empty without a travel plane. Geometry "exact": the corners of the grown
+    // rectangles, and around each rounded corner or disc nine points (every 11.25 degrees, far
+    // enough out that the chord between neighbours clears it).
     std::vector<Point3> travelPlaneCorners(double push) const;
 
 private:
