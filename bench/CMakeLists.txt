@@ -2,3 +2,7 @@
 find_package(benchmark REQUIRED)
 add_executable(gantryplan_benchmarks solvers_benchmark.cpp)
 target_link_libraries(gantryplan_benchmarks PRIVATE gantryplan_pipeline benchmark::benchmark)
+
+# RRT* matrices against the true geodesic, voxel vs exact geometry (docs/benchmarks.md, "Exact geometry").
+add_executable(gantryplan_geometry_accuracy geometry_accuracy.cpp)
+target_link_libraries(gantryplan_geometry_accuracy PRIVATE gantryplan_costmap)
