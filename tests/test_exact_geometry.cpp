@@ -199,7 +199,9 @@ TEST(ExactGeometry, ContinuousSegmentsAreNeverFreerThanDenseSamples) {
             const double t = s / 20000.0;
             sampled = checker->isFree({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)});
         }
-        if (exact) EXPECT_TRUE(sampled) << k;
+        if (exact) {
+            EXPECT_TRUE(sampled) << k;
+        }
         (exact ? free : blocked) += 1;
     }
     EXPECT_GT(free, 50);

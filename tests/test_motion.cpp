@@ -5,6 +5,7 @@
 
 #include "costmap/MoveTable.h"
 #include "costmap/OracleCostBuilder.h"
+#include "costmap/RrtStarCostBuilder.h"
 #include "environments/WorkcellMap.h"
 #include "highlevel/Validator.h"
 #include "lowlevel/BlendedMove.h"
@@ -269,4 +270,41 @@ TEST(MotionPlans, TheDefaultScenarioIn3dOnTheTimeObjectiveIsValidAndQuicker) {
     EXPECT_LT(after.trajectory.duration(), before.trajectory.duration());
     EXPECT_NEAR(after.trajectory.secondsOf(SegmentKind::Nail), before.trajectory.secondsOf(SegmentKind::Nail), 1e-9);
     EXPECT_GT(after.moves->count(MoveShape::Direct), 0);
+}
+
+TEST(MotionPlans, EveryShippedScenarioRevalidatesWithTheRealGeometry) {
+    int scenarios = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(GANTRYPLAN_SOURCE_DIR) / "environments/scenarios")) {
+        if (entry.path().extension() != ".json") continue;
+        ++scenarios;
+        const Workcell w = readWorkcellFile(entry.path());
+        const std::string name = entry.path().filename().string();
+        const auto map = buildOccupancyMap(w);
+        const PathCostMatrix m = w.octomapFile ? RrtStarCostBuilder().build(w, {}) : OracleCostBuilder().build(w, {});
+        std::vector<std::vector<StitchStop>> tours(1);
+        int loaded = 0;
+        for (size_t i = 0; i < w.tasks.size(); ++i) {
+            if (loaded + w.tasks[i].demandNails > w.capacityNails) tours.emplace_back(), loaded = 0;
+            tours.back().push_back({static_cast<int>(i) + 1, w.tasks[i].demandNails});
+            loaded += w.tasks[i].demandNails;
+        }
+        MotionSettings motion;
+        motion.threeD = true, motion.objective = Objective::Time, motion.blendTolerance = 0.01;
+        const StitchSettings stitch;
+        const auto table = buildMoveTable(w, map, m, motion, stitch, CostMapOptions{});
+        const Trajectory plane = stitchTrajectory(w, tours, m.paths(), stitch);
+        const Trajectory moves = stitchMoves(w, tours, table->moves(), stitch, motion.blendTolerance);
+        EXPECT_LT(moves.duration(), plane.duration()) << name;
+        // The map the plans were made on, and the real primitives (plus what was sensed).
+        Workcell real = w;
+        real.geometry = ObstacleGeometry::Exact;
+        const ToolCollisionChecker voxels(map, w, 0.0), exact(buildOccupancyMap(real), real, 0.0);
+        for (const ToolCollisionChecker* checker : {&voxels, &exact})
+            for (const Trajectory* t : {&plane, &moves}) {
+                const TrajectoryCheck check = validateTrajectory(*t, *checker, stitch.limits, 0.25 * w.resolution);
+                EXPECT_TRUE(check.valid) << name << (checker == &exact ? " (exact)" : " (voxels)")
+                                         << (t == &moves ? " 3d moves: " : " plane: ") << check.problem;
+            }
+    }
+    EXPECT_GE(scenarios, 11);
 }

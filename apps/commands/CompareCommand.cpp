@@ -19,6 +19,9 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
                     cache = ".gantryplan-cache", model;
         std::vector<std::string> scenarios;
         int count = 20;
+        std::string objective = "distance", moves = "plane";
+        double blendTolerance = 0;
+        StitchSettings stitch;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand(
@@ -33,6 +36,9 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--model", a->model, "policy file for the policy solvers (default: the shipped path-aware.pt)");
     cmd->add_option("--cache", a->cache, "cost-matrix cache folder ('' = none)")->capture_default_str();
     cmd->add_option("--out", a->out, "folder for compare.md, compare.csv and compare.svg")->capture_default_str();
+    addMotionOptions(*cmd, a->objective, a->moves, a->blendTolerance);
+    cmd->footer("--objective time adds Euclidean, distance-optimal and time-optimal sequences, each priced in metres and in\n"
+                "seconds of execution with --moves / --blend-tolerance (compare.md, compare-objectives.csv).");
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
             if (a->count <= 0) throw InputError("--count must be positive");
@@ -62,9 +68,16 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
             const std::string description =
                 (a->scenarios.empty() ? "Suite " + a->suite + ", seed " + std::to_string(a->generator.seed) : "Given scenarios") +
                 ", " + a->costs + " path costs";
-            const auto files = renderComparisonFiles(comparison, cells, matrices, description);
+            auto files = renderComparisonFiles(comparison, cells, matrices, description);
+            const MotionSettings motion = motionSettings(a->objective, a->moves, a->blendTolerance);
+            if (motion.objective == Objective::Time) {
+                const ObjectiveComparison objectives = compareObjectives(cells, matrices, entries, motion, a->stitch, progressPrinter("cycle times"));
+                files.front().second += "\n## Distance vs cycle time\n\n" + objectiveComparisonMarkdown(objectives);
+                files.push_back({"compare-objectives.csv", objectiveComparisonCsv(objectives)});
+            }
             writeFileSetAtomically(a->out, files, "compare.md");
-            std::cout << files.front().second << "wrote " << a->out << "/{compare.md, compare.csv, compare.svg}\n";
+            std::cout << files.front().second << "wrote " << a->out << "/{compare.md, compare.csv, compare.svg"
+                      << (motion.objective == Objective::Time ? ", compare-objectives.csv" : "") << "}\n";
             return 0;
         });
     });

@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "CliSupport.h"
+#include "environments/WorkcellMap.h"
+#include "pipeline/Plan.h"
 #include "core/Error.h"
 #include "costmap/CostMatrixCache.h"
 #include "environments/WorkcellGenerator.h"
@@ -62,6 +64,9 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
         int threads = 2;
         std::uint64_t seed = 1;
         PlannerSettings planner;
+        std::string objective = "distance", moves = "plane";
+        double blendTolerance = 0;
+        StitchSettings stitch;
     };
     auto c = std::make_shared<CostArgs>();
     CLI::App* costs = app.add_subcommand("costs", "build the travel-cost matrix of a workcell and report it");
@@ -84,6 +89,10 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
     costs->add_option("--rrt-corner-bias", c->planner.cornerBias, "share of RRT* samples at the obstacles' convex corners")
         ->check(numberIn(0.0, 0.95))
         ->capture_default_str();
+    addMotionOptions(*costs, c->objective, c->moves, c->blendTolerance);
+    costs->add_option("--approach-standoff", c->stitch.approachStandoff, "height above the work where 3d moves start and end, m")
+        ->capture_default_str()
+        ->check(numberIn(0, 10));
     costs->callback([c, &exitCode] {
         exitCode = runGuarded([&] {
             const Workcell w = readWorkcellFile(c->workcell);
@@ -108,7 +117,17 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
                 std::cout << "vs " << c->compare << ": mean " << 100 * d.mean << " %, max |diff| " << 100 * d.maxAbsolute << " % ("
                           << ref.seconds << " s)\n";
             }
-            if (!c->out.empty()) writeInstanceFile(c->out, m.instance(w));
+            const MotionSettings motion = motionSettings(c->objective, c->moves, c->blendTolerance);
+            if (motion.usesMoveTable()) {
+                const auto table = buildMoveTable(w, buildOccupancyMap(w), m, motion, c->stitch, o);
+                std::cout << "moves (" << motion.describe() << "): " << table->count(MoveShape::Direct) << " direct, "
+                          << table->count(MoveShape::Hop) << " hop, " << table->count(MoveShape::Lift) << " lift, "
+                          << table->count(MoveShape::Around) << " around, " << table->chained() << " chained; built in "
+                          << table->seconds << " s\n";
+                if (!c->out.empty()) writeInstanceFile(c->out, table->instance(w));
+            } else if (!c->out.empty()) {
+                writeInstanceFile(c->out, m.instance(w));
+            }
             return 0;
         });
     });

@@ -1,9 +1,12 @@
 #include "pipeline/Compare.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
 #include "highlevel/CostEvaluator.h"
+#include "environments/WorkcellMap.h"
+#include "pipeline/Plan.h"
 #include "pipeline/PlanPicture.h"
 #include "pipeline/Solvers.h"
 
@@ -68,6 +71,78 @@ std::vector<NamedFile> renderComparisonFiles(const Comparison& c, const std::vec
         planSvg(cell, {PlanPanel{cell.name + ": " + first + " on Euclidean costs", tourPaths(matrix, c.worstEuclidean), legend(c.worstEuclidean)},
                        PlanPanel{cell.name + ": " + first + " on path costs", tourPaths(matrix, c.worstPath), legend(c.worstPath)}});
     return {{"compare.md", md.str()}, {"compare.csv", csv.str()}, {"compare.svg", svg}};
+}
+
+std::string toString(SequenceSource source) {
+    switch (source) {
+        case SequenceSource::Euclidean: return "euclidean";
+        case SequenceSource::Distance: return "distance-optimal";
+        case SequenceSource::Time: return "time-optimal";
+    }
+    return "?";
+}
+
+ObjectiveComparison compareObjectives(const std::vector<Workcell>& cells, const std::vector<PathCostMatrix>& matrices,
+                                      const std::vector<BenchEntry>& solvers, const MotionSettings& motion,
+                                      const StitchSettings& stitch, const std::function<void(int, int)>& progress) {
+    ObjectiveComparison c;
+    c.motion = motion;
+    c.motion.objective = Objective::Time;
+    const int total = static_cast<int>(cells.size() * solvers.size());
+    int done = 0;
+    for (size_t i = 0; i < cells.size(); ++i) {
+        const Workcell& cell = cells[i];
+        const Instance pathInstance = matrices[i].instance(cell);
+        const auto table = buildMoveTable(cell, buildOccupancyMap(cell), matrices[i], c.motion, stitch, CostMapOptions{});
+        const Instance timeInstance = table->instance(cell);
+        for (const BenchEntry& entry : solvers) {
+            ObjectiveRow row{cell.name, entry.label, {}, {}};
+            const Instance* sources[3] = {nullptr, &pathInstance, &timeInstance};
+            for (int s = 0; s < 3; ++s) {
+                const Instance euclidean = cell.euclideanInstance();
+                const SolveResult result = solveValidated(*entry.solver, sources[s] ? *sources[s] : euclidean, {});
+                row.metres[s] = solutionCost(pathInstance, result.solution);
+                row.seconds[s] = stitchMoves(cell, stitchStops(result.solution), table->moves(), stitch, c.motion.blendTolerance).duration();
+            }
+            c.rows.push_back(row);
+            if (progress) progress(++done, total);
+        }
+    }
+    return c;
+}
+
+std::string objectiveComparisonMarkdown(const ObjectiveComparison& c) {
+    std::ostringstream md;
+    md << "Executed with " << c.motion.describe() << ".\n\n"
+       << "| solver | sequenced on | workcells | mean distance (path costs) | mean cycle time | cycle time over the time-optimal sequence (mean / max) |\n"
+       << "| --- | --- | --- | --- | --- | --- |\n";
+    std::vector<std::string> solvers;
+    for (const ObjectiveRow& r : c.rows)
+        if (std::find(solvers.begin(), solvers.end(), r.solver) == solvers.end()) solvers.push_back(r.solver);
+    for (const std::string& solver : solvers)
+        for (int s = 0; s < 3; ++s) {
+            double metres = 0, seconds = 0, extra = 0, worst = -1e18;
+            int n = 0;
+            for (const ObjectiveRow& r : c.rows) {
+                if (r.solver != solver) continue;
+                metres += r.metres[s], seconds += r.seconds[s];
+                const double e = r.seconds[s] / r.seconds[2] - 1;
+                extra += e, worst = std::max(worst, e), ++n;
+            }
+            md << std::fixed << std::setprecision(2) << "| " << solver << " | " << toString(static_cast<SequenceSource>(s)) << " | " << n
+               << " | " << metres / n << " m | " << seconds / n << " s | " << 100 * extra / n << " % / " << 100 * worst << " % |\n";
+        }
+    return md.str();
+}
+
+std::string objectiveComparisonCsv(const ObjectiveComparison& c) {
+    std::ostringstream csv;
+    csv << "workcell,solver,sequenced_on,distance_m,cycle_time_s\n" << std::setprecision(10);
+    for (const ObjectiveRow& r : c.rows)
+        for (int s = 0; s < 3; ++s)
+            csv << r.workcell << "," << r.solver << "," << toString(static_cast<SequenceSource>(s)) << "," << r.metres[s] << ","
+                << r.seconds[s] << "\n";
+    return csv.str();
 }
 
 }  // namespace gantryplan

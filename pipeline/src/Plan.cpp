@@ -9,6 +9,7 @@
 #include "highlevel/InstanceJson.h"
 #include "core/Stopwatch.h"
 #include "costmap/CostMatrixCache.h"
+#include "costmap/PrimitiveMargin.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
 #include "pipeline/DataPaths.h"
@@ -81,11 +82,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     Instance instance = matrix.instance(w);
     std::shared_ptr<const MoveTable> moves;
     if (settings.motion.usesMoveTable()) {
-        // The moves are checked like the paths: the tool grown by half the check step.
-        const double step = costOptions.planner.resolvedStep(realTool.mapResolution());
-        auto checker = std::make_shared<const ToolCollisionChecker>(map, w, costOptions.margin(realTool.mapResolution()));
-        const MoveShaper shaper(checker, w, settings.stitch.approachStandoff, step);
-        moves = std::make_shared<const MoveTable>(w, matrix, shaper, settings.motion, settings.stitch.limits, settings.threads);
+        moves = buildMoveTable(w, map, matrix, settings.motion, settings.stitch, costOptions);
         instance = moves->instance(w);
     }
     seconds.costMatrix = stage.seconds();
@@ -145,6 +142,16 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
               std::move(moves)};
     plan.id = planFingerprint(plan);
     return plan;
+}
+
+std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& w, const std::shared_ptr<const octomap::OcTree>& map,
+                                                const PathCostMatrix& matrix, const MotionSettings& motion,
+                                                const StitchSettings& stitch, const CostMapOptions& costOptions) {
+    const ToolCollisionChecker plain(map, w, 0.0);
+    const double resolution = plain.mapResolution();
+    auto checker = std::make_shared<const ToolCollisionChecker>(map, w, costOptions.margin(resolution), exactPrimitiveMargin(costOptions));
+    const MoveShaper shaper(checker, w, stitch.approachStandoff, costOptions.planner.resolvedStep(resolution));
+    return std::make_shared<const MoveTable>(w, matrix, shaper, motion, stitch.limits, costOptions.threads);
 }
 
 PlanOrigin firstPlanOrigin(const Workcell& w) {

@@ -372,7 +372,8 @@ Plan readPlanFile(const std::filesystem::path& file) {
               seconds,
               std::move(planOrigin),
               std::move(replan),
-              id};
+              id,
+              nullptr};
     return plan;
 }
 

@@ -505,7 +505,8 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
              seconds,
              PlanOrigin{state, std::move(taskIds)},
              std::move(record),
-             ""};
+             "",
+             nullptr};
     out.id = planFingerprint(out);
     return out;
 }

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "core/AtomicFile.h"
+#include "costmap/MoveTable.h"
 #include "costmap/PathCostMatrix.h"
+#include "lowlevel/TrajectoryStitcher.h"
 #include "pipeline/BenchBatch.h"
 
 namespace gantryplan {
@@ -36,6 +38,33 @@ struct Comparison {
 // `matrices[i]` is the path-cost matrix of `cells[i]`.
 Comparison compareSequencing(const std::vector<Workcell>& cells, const std::vector<PathCostMatrix>& matrices,
                              const std::vector<BenchEntry>& solvers, const std::function<void(int done, int total)>& progress = {});
+
+// Euclidean, distance-optimal and time-optimal sequencing side by side (`compare --objective
+// time`): each workcell is sequenced by each solver on its Euclidean matrix, its path-cost matrix
+// and the time matrix of `motion` (MoveTable), and each sequence is priced in metres on the path
+// costs and in seconds of execution (the whole stitched trajectory under `motion`: moves, feeds,
+// nails, refills).
+enum class SequenceSource { Euclidean, Distance, Time };
+std::string toString(SequenceSource source);
+
+struct ObjectiveRow {
+    std::string workcell, solver;
+    double metres[3] = {0, 0, 0};   // by SequenceSource
+    double seconds[3] = {0, 0, 0};
+};
+
+struct ObjectiveComparison {
+    MotionSettings motion;
+    std::vector<ObjectiveRow> rows;
+};
+
+ObjectiveComparison compareObjectives(const std::vector<Workcell>& cells, const std::vector<PathCostMatrix>& matrices,
+                                      const std::vector<BenchEntry>& solvers, const MotionSettings& motion,
+                                      const StitchSettings& stitch, const std::function<void(int done, int total)>& progress = {});
+// A markdown table (means per solver and sequence, with the cycle time over the time-optimal
+// sequence's) and a CSV with one row per workcell, solver and sequence.
+std::string objectiveComparisonMarkdown(const ObjectiveComparison& comparison);
+std::string objectiveComparisonCsv(const ObjectiveComparison& comparison);
 
 // compare.md (summary table + `description`), compare.csv (one row per workcell and solver) and
 // compare.svg (the worst workcell, both sequences side by side).

@@ -105,6 +105,12 @@ std::string planFingerprint(const Plan& plan);
 // stitched trajectory fails the independent re-validation.
 Plan planWorkcell(const Workcell& workcell, const PlanSettings& settings, const PlanCallbacks& callbacks = {});
 
+// The move table a plan with `motion` sequences on (costmap/MoveTable.h): the moves are checked
+// like the cost matrix's paths (the tool grown as `costOptions` grows it, at its check step).
+std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& workcell, const std::shared_ptr<const octomap::OcTree>& map,
+                                                const PathCostMatrix& matrix, const MotionSettings& motion,
+                                                const StitchSettings& stitch, const CostMapOptions& costOptions);
+
 // The tours as the stitcher takes them.
 std::vector<std::vector<StitchStop>> stitchStops(const Solution& solution);
 
