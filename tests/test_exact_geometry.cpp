@@ -238,3 +238,17 @@ TEST(ExactGeometry, AnUnknownGeometryIsRefusedNamingTheFileAndField) {
     doc["geometry"] = 3;
     EXPECT_THROW(workcellFromJson(doc, "cells/bad.json"), InputError);
 }
+
+TEST(ExactGeometry, RrtStarThreadsAGapThreeMillimetresWiderThanTheToolAtTheDefaultStep) {
+    // Tasks off the gap's line: the shortest move bends through the 0.103 m gap. The tree's edges
+    // are decided continuously for the real tool, so the default 2.5 cm check step does not close it.
+    Workcell w = wallsWithGap(0.103);
+    w.tasks = {{{1.0, 1.2, 0.2}, 5}, {{3.0, 1.8, 0.2}, 5}};
+    const PathCostMatrix oracle = OracleCostBuilder().build(w, {});
+    ASSERT_LT(oracle.cost(1, 2), 2.3);  // through the gap; around a wall's end is longer than 2.6 m
+    for (int seed = 1; seed <= 5; ++seed) {
+        const PathCostMatrix rrt = RrtStarCostBuilder().build(w, seeded(seed));
+        EXPECT_NEAR(rrt.cost(1, 2), oracle.cost(1, 2), 0.005 * oracle.cost(1, 2)) << "seed " << seed;
+        EXPECT_TRUE(realTool(w).isPathFree(rrt.path(1, 2), 1e-3)) << "seed " << seed;
+    }
+}

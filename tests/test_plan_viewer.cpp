@@ -17,7 +17,7 @@ using namespace gantryplan;
 
 namespace {
 PlanViewScene sceneOf(const Plan& p, const PlanViewLimits& limits = {}) {
-    return planViewScene(p.workcell, *p.map, p.matrix, p.result.solution, p.trajectory, "title", {"legend line"}, limits);
+    return planViewScene(p.workcell, *p.map, tourPaths(p.matrix, p.result.solution), p.result.solution, p.trajectory, "title", {"legend line"}, limits);
 }
 
 double gapToTravelBand(const Workcell& w, const PlanViewVoxel& v) {

@@ -14,6 +14,7 @@
 #include <regex>
 
 #include "PlanFixture.h"
+#include "pipeline/PlanPicture.h"
 #include "pipeline/PlanViewer.h"
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
@@ -152,7 +153,7 @@ std::filesystem::path writePage(const PlanViewScene& scene, const std::filesyste
 TEST(PlanViewerBrowser, DefaultScenarioRendersWithoutErrorsAndTheToolFollowsTheSlider) {
     const Plan p = test::planScenario("beams-s123-000.json", "oracle");
     const PlanViewScene scene =
-        planViewScene(p.workcell, *p.map, p.matrix, p.result.solution, p.trajectory, "beams test", {"travel", "execution"});
+        planViewScene(p.workcell, *p.map, tourPaths(p.matrix, p.result.solution), p.result.solution, p.trajectory, "beams test", {"travel", "execution"});
     // A time in the middle of a travel move of the second tour, away from any sample.
     size_t probe = 0;
     for (size_t i = 0; i + 1 < scene.samples.size() && !probe; ++i)
@@ -197,7 +198,7 @@ TEST(PlanViewerBrowser, MapCellsAndACylinderToolRender) {
         w.tool.kind = ToolShape::Kind::Cylinder;
         w.tool.radius = 0.07;
     });
-    const PlanViewScene scene = planViewScene(p.workcell, *p.map, p.matrix, p.result.solution, p.trajectory, "map test", {});
+    const PlanViewScene scene = planViewScene(p.workcell, *p.map, tourPaths(p.matrix, p.result.solution), p.result.solution, p.trajectory, "map test", {});
     ASSERT_GT(scene.voxels.size(), 1000u);
     const auto dir = test::freshTempDir("browser-map");
     const Page page = openInChromium(writePage(scene, dir), "t=30", dir);

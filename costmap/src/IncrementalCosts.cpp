@@ -137,7 +137,7 @@ PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w
     const bool straightOnly = previous.matrix.builder() == "euclidean";  // that builder ignores obstacles
     const auto map = buildOccupancyMap(w);
     const double step = options.planner.resolvedStep(map->getResolution());
-    const auto checker = ToolCollisionChecker(map, w, options.margin(map->getResolution()), exactPrimitiveMargin(options))
+    const auto checker = ToolCollisionChecker(map, w, plannerPointMargin(w, options, map->getResolution()), exactPrimitiveMargin(options))
                              .withTravelPlane(w.travelHeight);
 
     // Every pair: its cached path when the old matrix has one between the same points.
@@ -169,7 +169,7 @@ PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w
     if (!straightOnly && std::any_of(pairs.begin(), pairs.end(), [](const Pair& p) { return p.fate == Pair::Fate::Replan; })) {
         const auto oldMap = previous.map ? previous.map : buildOccupancyMap(previous.workcell);
         const auto oldChecker =
-            ToolCollisionChecker(oldMap, previous.workcell, options.margin(oldMap->getResolution()), exactPrimitiveMargin(options))
+            ToolCollisionChecker(oldMap, previous.workcell, plannerPointMargin(previous.workcell, options, oldMap->getResolution()), exactPrimitiveMargin(options))
                 .withTravelPlane(w.travelHeight);
         const std::vector<Point3> now = checker->travelPlaneCorners(1e-3);
         const double reach = 4 * std::max(w.tool.halfExtentX(), w.tool.halfExtentY()) + 4 * map->getResolution();

@@ -23,7 +23,8 @@ RrtStarCostBuilder RrtStarCostBuilder::naive(double secondsPerPair) {
 
 std::string RrtStarCostBuilder::settingsKey(const CostMapOptions& o) const {
     std::ostringstream os;
-    os << "rrtstar-v2 margin=" << o.toolMargin << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
+    // v3: exact-geometry workcells plan with continuous tree edges and no margin.
+    os << "rrtstar-v3 margin=" << o.toolMargin << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
        << " attempts=" << o.planner.attempts << " bestof=" << o.planner.bestOf << " step=" << o.planner.checkStep << " bias=" << o.planner.goalBias
        << " range=" << o.planner.range << " naive=" << naiveSeconds_ << " extra=" << o.planner.extraIfDisagree << "@"
        << o.planner.disagreement << " corners=" << o.planner.cornerBias;
@@ -37,7 +38,7 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
     const auto map = buildOccupancyMap(w);
     // Plan with the tool grown by half the check step: the sampled checks then prove every move free.
     // Exact geometry decides moves against the primitives continuously: no growth needed there.
-    const auto checker = ToolCollisionChecker(map, w, options.margin(map->getResolution()), exactPrimitiveMargin(options))
+    const auto checker = ToolCollisionChecker(map, w, plannerPointMargin(w, options, map->getResolution()), exactPrimitiveMargin(options))
                              .withTravelPlane(w.travelHeight);
     const int n = static_cast<int>(w.tasks.size()) + 1;
     {

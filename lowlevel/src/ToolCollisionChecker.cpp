@@ -160,6 +160,28 @@ std::vector<Point3> ToolCollisionChecker::travelPlaneCorners(double push) const 
                     for (const Point3& c : candidates)
                         if (isFree(c)) out.push_back(c);
                 }
+        // The middle of every narrow gap between two footprints: where a shortest move between
+        // two discs (or a disc and a box) passes, and where neither footprint's own corner samples
+        // reach when the gap is barely wider than the tool.
+        const auto& f = impl_->atPlane->point;
+        const double narrow = 0.5;  // m of free width; wider gaps are found by uniform samples
+        for (size_t a = 0; a < f.size(); ++a)
+            for (size_t b = a + 1; b < f.size(); ++b) {
+                // Closest points of the two cores, axis by axis (the middle of an overlap).
+                double pa[2], pb[2];
+                const double lo[2][2] = {{f[a].x0, f[a].x1}, {f[a].y0, f[a].y1}}, lob[2][2] = {{f[b].x0, f[b].x1}, {f[b].y0, f[b].y1}};
+                for (int axis = 0; axis < 2; ++axis) {
+                    const double from = std::max(lo[axis][0], lob[axis][0]), to = std::min(lo[axis][1], lob[axis][1]);
+                    if (from <= to) pa[axis] = pb[axis] = 0.5 * (from + to);
+                    else if (lo[axis][1] < lob[axis][0]) pa[axis] = lo[axis][1], pb[axis] = lob[axis][0];
+                    else pa[axis] = lo[axis][0], pb[axis] = lob[axis][1];
+                }
+                const double d = std::hypot(pb[0] - pa[0], pb[1] - pa[1]), gap = d - f[a].radius - f[b].radius;
+                if (d <= 0 || gap <= 2 * push || gap > narrow) continue;
+                const double t = (f[a].radius + 0.5 * gap) / d;
+                const Point3 c{pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]), z};
+                if (isFree(c)) out.push_back(c);
+            }
     }
     if (!impl_->tree) return out;
     const TravelPlane& p = *impl_->plane;
@@ -244,6 +266,8 @@ bool ToolCollisionChecker::Impl::mapFree(const Point3& tip) const {
     return !result.isCollision();
 }
 
+
+bool ToolCollisionChecker::decidesSegmentsExactly() const { return impl_->exact && !impl_->tree; }
 
 bool ToolCollisionChecker::isFree(const Point3& tip) const {
     if (!insideBox(tip, impl_->min, impl_->max)) return false;

@@ -92,8 +92,8 @@ std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& t
                     if (!s.corner && !rests) break;
                     const bool blends = s.blendTolerance > 0;
                     if (blends != blending) {
-                        g << (blends ? "G64 P" + std::to_string(mm(s.blendTolerance)) + " (blend corners)" : std::string("G61 (exact stop)"))
-                          << "\n";
+                        if (blends) g << "G64 P" << mm(s.blendTolerance) << " (blend corners)\n";
+                        else g << "G61 (exact stop)\n";
                         blending = blends;
                     }
                     const Point3 target = s.corner ? *s.corner : s.to;

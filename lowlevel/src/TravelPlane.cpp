@@ -1,5 +1,6 @@
 #include "TravelPlane.h"
 
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -51,6 +52,32 @@ private:
     Rng rng_;
 };
 
+// Tree edges decided by the checker's continuous segment test (exact geometry): the tree then
+// enters every gap the real tool fits through, with no margin to close the narrow ones.
+class ExactMotionValidator : public ob::MotionValidator {
+public:
+    ExactMotionValidator(const ob::SpaceInformationPtr& si, const ToolCollisionChecker* checker, double z, double step)
+        : ob::MotionValidator(si), checker_(checker), z_(z), step_(step) {}
+    bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+        const auto* a = s1->as<ob::RealVectorStateSpace::StateType>();
+        const auto* b = s2->as<ob::RealVectorStateSpace::StateType>();
+        const bool free = checker_->isSegmentFree(Point3{a->values[0], a->values[1], z_}, Point3{b->values[0], b->values[1], z_}, step_);
+        free ? ++valid_ : ++invalid_;
+        return free;
+    }
+    bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& lastValid) const override {
+        // Only RRT*'s approximate paths ask where a blocked edge stops; none is kept as a solution.
+        if (checkMotion(s1, s2)) return true;
+        if (lastValid.first) si_->copyState(lastValid.first, s1);
+        lastValid.second = 0.0;
+        return false;
+    }
+
+private:
+    const ToolCollisionChecker* checker_;
+    double z_, step_;
+};
+
 // RRT* drawing from a sampler handed to it, so the seed travels with each run instead of living
 // in state the space's sampler allocator reads.
 class SeededRrtStar : public og::RRTstar {
@@ -78,6 +105,7 @@ TravelPlane::TravelPlane(std::shared_ptr<const ToolCollisionChecker> checker, co
         return c->isFree(Point3{s->values[0], s->values[1], z});
     });
     si_->setStateValidityCheckingResolution(step / space_->getMaximumExtent());
+    if (c->decidesSegmentsExactly()) si_->setMotionValidator(std::make_shared<ExactMotionValidator>(si_, c, z, step));
     si_->setup();
 }
 

@@ -85,6 +85,7 @@ std::vector<Point3> shortenPath(const std::vector<Point3>& input, const ToolColl
     return path;
 }
 
+
 struct TravelPlanner::Impl {
     std::unique_ptr<travel::TravelPlane> plane;
     std::vector<Point3> corners;  // convex obstacle corners at travel height
@@ -96,7 +97,7 @@ TravelPlanner::TravelPlanner(std::shared_ptr<const ToolCollisionChecker> checker
     settings.validate();
     // Finer than the thinnest obstacle: voxels are the smallest features of the map.
     impl_->step = settings.resolvedStep(checker->mapResolution());
-    if (checker->margin() * 2 < impl_->step - 1e-12)
+    if (!checker->decidesSegmentsExactly() && checker->margin() * 2 < impl_->step - 1e-12)
         throw InternalError("travel planner: the collision checker's margin must be at least half the check step");
     settings_.checkStep = impl_->step;
     impl_->range = settings.range > 0 ? settings.range : defaultSteeringRange(w);

@@ -175,7 +175,8 @@ std::vector<NamedFile> renderPlanFiles(const Plan& plan, const PlanFileOptions& 
                          std::to_string(static_cast<long long>(kMaxSamples)) + " trajectory samples");
     const Workcell& w = plan.workcell;
     std::ostringstream distance, time;
-    distance << std::fixed << std::setprecision(2) << "travel " << plan.result.cost << " m";
+    const bool seconds = plan.moves && plan.settings.motion.objective == Objective::Time;
+    distance << std::fixed << std::setprecision(2) << (seconds ? "moves " : "travel ") << plan.result.cost << (seconds ? " s" : " m");
     time << std::fixed << std::setprecision(1) << "execution " << plan.trajectory.duration() << " s";
     std::vector<std::string> legend{distance.str(), time.str()};
     std::optional<PlanProgressView> progress;
@@ -188,12 +189,13 @@ std::vector<NamedFile> renderPlanFiles(const Plan& plan, const PlanFileOptions& 
         legend.insert(legend.begin(), {"continues plan " + plan.replan->fromPlan, owed.str(), paths.str()});
     }
     const PlanProgressView* view = progress ? &*progress : nullptr;
-    const PlanPanel panel{w.name + " — " + plan.solverLabel + " on " + plan.matrix.builder() + " costs",
-                          tourPaths(plan.matrix, plan.result.solution), legend};
+    const std::string costs = plan.moves ? plan.instance.costSource() + " (" + plan.settings.motion.describe() + ")" : plan.matrix.builder();
+    const PlanPanel panel{w.name + " — " + plan.solverLabel + " on " + costs + " costs",
+                          plan.moves ? tourPaths(*plan.moves, plan.result.solution) : tourPaths(plan.matrix, plan.result.solution), legend};
     // The exports name tasks by their ids in the job (the same as the plan's own for a first plan).
     const Trajectory exported = plan.trajectory.withNodeIds(plan.origin.taskIds);
     const std::string html = planHtml(
-        planViewScene(w, *plan.map, plan.matrix, plan.result.solution, exported, panel.title, panel.legend, {}, view));
+        planViewScene(w, *plan.map, panel.tourPaths, plan.result.solution, exported, panel.title, panel.legend, {}, view));
     return {{"plan.json", planToJson(plan, options).dump(1) + "\n"},
             {kPlanWorkcellFile, workcellToJsonText(w) + "\n"},
             {"trajectory.csv", trajectoryToCsv(exported, options.sampleSeconds)},

@@ -27,6 +27,23 @@ std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const S
     return out;
 }
 
+std::vector<std::vector<Point3>> tourPaths(const MoveTable& moves, const Solution& solution) {
+    std::vector<std::vector<Point3>> out;
+    for (const Tour& tour : solution.tours) {
+        std::vector<Point3> line;
+        int at = 0;
+        auto follow = [&](int to) {
+            const auto& path = moves.move(at, to).waypoints;
+            for (size_t k = line.empty() ? 0 : 1; k < path.size(); ++k) line.push_back(path[k]);
+            at = to;
+        };
+        for (const Visit& v : tour.visits) follow(v.task);
+        follow(0);
+        out.push_back(std::move(line));
+    }
+    return out;
+}
+
 std::string escapeMarkup(const std::string& text) {
     std::string out;
     for (char c : text) {

@@ -108,7 +108,7 @@ std::string fillTemplate(std::string_view page, const std::map<std::string, std:
 }
 }  // namespace
 
-PlanViewScene planViewScene(const Workcell& w, const octomap::OcTree& map, const PathCostMatrix& matrix, const Solution& solution,
+PlanViewScene planViewScene(const Workcell& w, const octomap::OcTree& map, const std::vector<std::vector<Point3>>& paths, const Solution& solution,
                             const Trajectory& trajectory, const std::string& title, const std::vector<std::string>& legend,
                             const PlanViewLimits& limits, const PlanProgressView* progress) {
     PlanViewScene scene;
@@ -145,7 +145,7 @@ PlanViewScene planViewScene(const Workcell& w, const octomap::OcTree& map, const
         });
         scene.toolStart = progress->tool;
     }
-    const std::vector<std::vector<Point3>> paths = tourPaths(matrix, solution);
+    if (paths.size() != solution.tours.size()) throw InternalError("plan viewer: one polyline per tour");
     for (size_t k = 0; k < solution.tours.size(); ++k) {
         PlanViewTour tour{paths[k], 0};
         for (const Visit& v : solution.tours[k].visits) {

@@ -11,4 +11,12 @@ namespace gantryplan {
 
 inline double exactPrimitiveMargin(const CostMapOptions& options) { return options.toolMargin >= 0 ? options.toolMargin : 0.0; }
 
+// The margin of the planners' point checks: half the check step, so that sampled checks are safe,
+// unless the workcell is decided exactly everywhere (geometry "exact", no sensed map): then tree
+// edges are checked continuously too (TravelPlane) and the planners see the real tool.
+inline double plannerPointMargin(const Workcell& workcell, const CostMapOptions& options, double mapResolution) {
+    if (workcell.geometry == ObstacleGeometry::Exact && !workcell.octomapFile) return exactPrimitiveMargin(options);
+    return options.margin(mapResolution);
+}
+
 }  // namespace gantryplan

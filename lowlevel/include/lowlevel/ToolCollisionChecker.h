@@ -38,6 +38,9 @@ public:
     bool isPathFree(const std::vector<Point3>& path, double step) const;
     double mapResolution() const;
     double margin() const;
+    // Whether isSegmentFree decides every move continuously (geometry "exact" and nothing sensed):
+    // then no margin is needed to make its answers safe, and planners check tree edges with it.
+    bool decidesSegmentsExactly() const;
     // The same checker answering tips at height `z` from a precomputed plan-view grid of the voxel
     // columns that meet the tool body there (exact for the axis-aligned tool against voxel cubes,
     // about 100x faster than FCL); other heights still go to FCL. Planners use it; independent

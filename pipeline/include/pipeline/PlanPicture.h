@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "costmap/MoveTable.h"
 #include "costmap/PathCostMatrix.h"
 #include "environments/Workcell.h"
 #include "highlevel/Solution.h"
@@ -33,6 +34,8 @@ struct PlanProgressView {
 // The travel polyline of every tour, along the matrix's cached paths (a continued plan's first
 // tour from its start).
 std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const Solution& solution);
+// The same along a move table's moves (standoff point to standoff point, 3D).
+std::vector<std::vector<Point3>> tourPaths(const MoveTable& moves, const Solution& solution);
 
 std::string planSvg(const Workcell& workcell, const std::vector<PlanPanel>& panels, const PlanProgressView* progress = nullptr);
 

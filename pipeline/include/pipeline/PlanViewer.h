@@ -73,7 +73,8 @@ struct PlanViewLimits {
 
 // `map` is the workcell's occupancy map (buildOccupancyMap); its cells are drawn only for a
 // workcell with a real map file, since primitives are drawn as solids.
-PlanViewScene planViewScene(const Workcell& workcell, const octomap::OcTree& map, const PathCostMatrix& matrix,
+// `tourPaths` holds each tour's polyline, storage to storage (tourPaths() in PlanPicture.h).
+PlanViewScene planViewScene(const Workcell& workcell, const octomap::OcTree& map, const std::vector<std::vector<Point3>>& tourPaths,
                             const Solution& solution, const Trajectory& trajectory, const std::string& title,
                             const std::vector<std::string>& legend, const PlanViewLimits& limits = {},
                             const PlanProgressView* progress = nullptr);
