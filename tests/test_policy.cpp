@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "AttentionModel.h"
 #include "ModelFile.h"
 #include "PolicyTestHelpers.h"
 #include "Rollout.h"
+#include "RolloutRandomStreams.h"
 #include "SdvrpState.h"
 #include "highlevel/CostEvaluator.h"
 #include "core/Error.h"
@@ -370,4 +373,120 @@ TEST(PolicySolver, EveryDecodeContinuesFromAStartState) {
         EXPECT_TRUE(batched.back().solution.tours.front().visits.empty());
     }
     EXPECT_GT(refillFirst, 2);
+}
+
+namespace {
+// The reference decode (rollout: SdvrpState and the training step nextLogProbabilities, unchanged
+// by the fast decoder) and the solvers' inferenceRollout agree bit for bit: every action and
+// delivery, the costs and the summed log-probabilities.
+void expectSameRollout(AttentionModel& model, const PolicyBatch& batch, const RolloutOptions& o, const std::string& what,
+                       const RolloutOptions* second = nullptr) {
+    torch::NoGradGuard noGrad;
+    const EncodedBatch encoded = model->encode(batch);
+    const Rollout reference = rollout(model, encoded, batch, o);
+    Rollout fast;
+    {
+        c10::InferenceMode inference;
+        fast = inferenceRollout(model, encoded, batch, second ? *second : o);
+    }
+    ASSERT_EQ(reference.actions.size(), fast.actions.size()) << what;
+    for (size_t s = 0; s < reference.actions.size(); ++s) {
+        ASSERT_TRUE(torch::equal(reference.actions[s], fast.actions[s])) << what << " step " << s;
+        ASSERT_TRUE(torch::equal(reference.delivered[s], fast.delivered[s])) << what << " step " << s;
+    }
+    EXPECT_TRUE(torch::equal(reference.cost, fast.cost)) << what;
+    EXPECT_TRUE(torch::equal(reference.logProb, fast.logProb)) << what;
+    for (int b = 0; b < batch.size(); ++b) EXPECT_EQ(decodeSolution(reference, b), decodeSolution(fast, b)) << what;
+}
+
+// The trained paper model when the checkout has it (realistic, sharp logits), else none.
+std::optional<AttentionModel> shippedPaperModel() {
+    const std::filesystem::path file = std::filesystem::path(GANTRYPLAN_SOURCE_DIR) / "models" / "paper-q100.pt";
+    if (!std::filesystem::exists(file)) return std::nullopt;
+    AttentionModel m = loadModel(file);
+    m->eval();
+    return m;
+}
+}  // namespace
+
+TEST(Policy, FastGreedyDecodingGivesTheReferenceToursOnFixedInstances) {
+    std::vector<std::pair<std::string, AttentionModel>> models;
+    torch::manual_seed(21);
+    models.emplace_back("tiny", AttentionModel(tinyConfig()));
+    PolicyConfig plain = tinyConfig();
+    plain.matrixBias = false;
+    plain.detourBias = false;
+    models.emplace_back("tiny-plain", AttentionModel(plain));
+    if (auto paper = shippedPaperModel()) models.emplace_back("paper-q100", *paper);
+    for (auto& [name, model] : models) model->eval();
+
+    Rng rng(2024);
+    const Instance hundred = test::randomInstance(rng, 100, 40, 15);
+    const Instance twoHundred = test::randomInstance(rng, 200, 40, 15);  // as LargeInstances...
+    const Instance tight = test::randomInstance(rng, 30, 4, 11);         // forced splits
+    const auto small = randomBatch(41, 6, 18, 100, 20);                  // paper-sized, batched
+    std::vector<Instance> started;
+    for (int i = 0; i < 4; ++i) started.push_back(test::withRandomStart(rng, test::randomInstance(rng, 12, 12, 9)));
+    for (auto& [name, model] : models) {
+        for (const Instance* inst : {&hundred, &twoHundred, &tight})
+            expectSameRollout(model, makeBatch({inst}), {}, name + " " + std::to_string(inst->numTasks()) + " tasks");
+        expectSameRollout(model, makeAugmentedBatch(ptrs(small), 8), {}, name + " batch of 18-task instances x 8");
+        expectSameRollout(model, makeBatch(ptrs(started)), {}, name + " from start states");
+        for (int k : {1, 3}) {
+            RolloutOptions o;
+            o.candidates = k;
+            expectSameRollout(model, makeBatch({&hundred}), o, name + " candidates " + std::to_string(k));
+        }
+        // Multistart: every row forced to its first task.
+        const PolicyBatch one = makeBatch({&small[0]});
+        const int starts = small[0].numTasks();
+        RolloutOptions forced;
+        forced.forcedFirst = torch::arange(1, starts + 1, torch::kLong);
+        expectSameRollout(model, one.repeatEach(starts), forced, name + " multistart");
+        // Sampling: the same draws from the same distributions.
+        RolloutOptions sample;
+        sample.choice = Choice::Sample;
+        sample.topP = 0.95;
+        RolloutRandomStreams a = RolloutRandomStreams::perBlock(7, 6, 4), b = RolloutRandomStreams::perBlock(7, 6, 4);
+        sample.streams = &a;
+        RolloutOptions sampleFast = sample;
+        sampleFast.streams = &b;
+        expectSameRollout(model, makeBatch(ptrs(small)).repeatEach(4), sample, name + " sampling", &sampleFast);
+    }
+}
+
+TEST(Policy, CachedDecoderStepGivesTheReferenceLogProbabilitiesBitForBit) {
+    // Step by step on the full distributions, not only on the chosen actions: the cached step
+    // (startDecoding, updateNodes, nextLogProbabilities on a DecodingCache) against the
+    // reference nextLogProbabilities on SdvrpState.
+    torch::manual_seed(22);
+    std::vector<AttentionModel> models{AttentionModel(tinyConfig())};
+    if (auto paper = shippedPaperModel()) models.push_back(*paper);
+    Rng rng(99);
+    const Instance hundred = test::randomInstance(rng, 100, 40, 15);
+    for (AttentionModel& model : models) {
+        model->eval();
+        torch::NoGradGuard noGrad;
+        const PolicyBatch batch = makeBatch({&hundred});
+        const EncodedBatch encoded = model->encode(batch);
+        const int64_t N = batch.nodes();
+        SdvrpState state(batch);
+        DecodingCache cache = model->startDecoding(encoded, batch, state.remaining());
+        for (int step = 0; !state.allDone(); ++step) {
+            ASSERT_LT(step, 1000);
+            const torch::Tensor reference = model->nextLogProbabilities(encoded, batch, state, 0);
+            DecodingStep in;
+            const torch::Tensor rows = torch::arange(batch.size());
+            in.context = torch::cat({encoded.nodes.index({rows, state.current()}), (state.magazine() / batch.capacity).unsqueeze(1)}, 1);
+            in.mask = state.infeasible().contiguous();
+            in.distRows = batch.dist.index({rows, state.current()}).contiguous();
+            in.detourRows = batch.detour.index({rows, state.current()}).contiguous();
+            const torch::Tensor cached = model->nextLogProbabilities(cache, in);
+            ASSERT_TRUE(torch::equal(reference, cached)) << "step " << step;
+            const torch::Tensor action = reference.argmax(1);
+            state.step(action);
+            model->updateNodes(cache, rows * N + action,
+                               state.remaining().gather(1, action.unsqueeze(1)).squeeze(1) / batch.capacity);
+        }
+    }
 }

@@ -1,6 +1,8 @@
 #include "AttentionModel.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "SynchronizedBatchNorm.h"
 
@@ -124,6 +126,63 @@ torch::Tensor AttentionModelImpl::nextLogProbabilities(const EncodedBatch& e, co
     if (config_.detourBias)
         logits = logits - kDecoderDetourGain * decoderDetourWeight_ * batch.detour.index({rows, state.current()});
     logits = logits.masked_fill(mask, -std::numeric_limits<float>::infinity());
+    return torch::log_softmax(logits, -1);
+}
+
+DecodingCache AttentionModelImpl::startDecoding(const EncodedBatch& e, const PolicyBatch& batch, const torch::Tensor& remaining) {
+    const int64_t R = batch.size(), N = batch.nodes(), D = config_.embeddingDim, H = config_.heads, dk = D / H;
+    DecodingCache c;
+    c.rows = R;
+    c.nodes = N;
+    c.nodeEmbeddings = e.nodes.reshape({R * N, D}).contiguous();
+    c.fixedContext = e.fixedContext;
+    c.nodeProjections = torch::cat({e.glimpseKey, e.glimpseValue, e.logitKey}, 2).view({R * N, 3 * D});
+    // The node step of every node, as nextLogProbabilities computes it; then the layouts its
+    // matmuls would copy the keys (transposed) and values into.
+    auto dynamic = projectNodeStep->forward((remaining / batch.capacity.unsqueeze(1)).unsqueeze(2)).chunk(3, -1);
+    c.glimpseKeysT = (e.glimpseKey + dynamic[0]).view({R, N, H, dk}).permute({0, 2, 3, 1}).contiguous();
+    c.glimpseValues = (e.glimpseValue + dynamic[1]).view({R, N, H, dk}).permute({0, 2, 1, 3}).contiguous();
+    c.logitKeys = (e.logitKey + dynamic[2]).contiguous();
+    if (config_.matrixBias) c.distanceWeight = decoderDistanceWeight_.detach();
+    if (config_.detourBias) c.detourWeight = (kDecoderDetourGain * decoderDetourWeight_).detach();
+    return c;
+}
+
+void AttentionModelImpl::updateNodes(DecodingCache& c, const torch::Tensor& at, const torch::Tensor& remainingOverCapacity) {
+    const int64_t R = c.rows, N = c.nodes, D = config_.embeddingDim, H = config_.heads, dk = D / H;
+    // A linear layer of one input multiplies and sums nothing, so this row's node step is the
+    // element of the full (R, N) one, and the sum with the projections is the same sum.
+    const torch::Tensor fresh =
+        (c.nodeProjections.index_select(0, at) + projectNodeStep->forward(remainingOverCapacity.view({R, 1}))).contiguous();
+    const float* src = fresh.data_ptr<float>();
+    const int64_t* flat = at.data_ptr<int64_t>();
+    float* keysT = c.glimpseKeysT.data_ptr<float>();
+    float* values = c.glimpseValues.data_ptr<float>();
+    float* logitKeys = c.logitKeys.data_ptr<float>();
+    for (int64_t r = 0; r < R; ++r) {
+        const int64_t node = flat[r] - r * N;
+        const float* row = src + r * 3 * D;
+        for (int64_t h = 0; h < H; ++h)
+            for (int64_t j = 0; j < dk; ++j) {
+                keysT[((r * H + h) * dk + j) * N + node] = row[h * dk + j];
+                values[((r * H + h) * N + node) * dk + j] = row[D + h * dk + j];
+            }
+        std::copy(row + 2 * D, row + 3 * D, logitKeys + (r * N + node) * D);
+    }
+}
+
+torch::Tensor AttentionModelImpl::nextLogProbabilities(const DecodingCache& c, const DecodingStep& step) {
+    // nextLogProbabilities above, operation for operation, on the cached operands.
+    const int64_t R = c.rows, N = c.nodes, D = config_.embeddingDim, H = config_.heads, dk = D / H;
+    const torch::Tensor query = c.fixedContext + projectStepContext->forward(step.context);  // (R, D)
+    torch::Tensor compat = torch::matmul(query.view({R, H, 1, dk}), c.glimpseKeysT) / std::sqrt(static_cast<double>(dk));
+    compat.masked_fill_(step.mask.view({R, 1, 1, N}), -1e9);
+    const torch::Tensor glimpse = projectOut->forward(torch::matmul(torch::softmax(compat, -1), c.glimpseValues).view({R, D}));
+    torch::Tensor logits = torch::matmul(c.logitKeys, glimpse.unsqueeze(2)).squeeze(2) / std::sqrt(static_cast<double>(D));
+    logits = config_.tanhClip * torch::tanh(logits);
+    if (config_.matrixBias) logits = logits - c.distanceWeight * step.distRows;
+    if (config_.detourBias) logits = logits - c.detourWeight * step.detourRows;
+    logits.masked_fill_(step.mask, -std::numeric_limits<float>::infinity());
     return torch::log_softmax(logits, -1);
 }
 

@@ -16,6 +16,30 @@ struct EncodedBatch {
     torch::Tensor glimpseKey, glimpseValue, logitKey;  // (R, N, D)
 };
 
+// Inference decoding (no autograd): what nextLogProbabilities recomputes at every step, kept
+// between steps. The node step (remaining demand) changes one node per row and step, so keys,
+// values and logit keys are updated at that node only, and they are stored in the layouts that
+// nextLogProbabilities' matmuls copy theirs into: the same BLAS calls on the same operands, so
+// the log-probabilities are bit for bit the same (tests/test_policy.cpp checks it step by step).
+struct DecodingCache {
+    int64_t rows = 0, nodes = 0;
+    torch::Tensor nodeEmbeddings;    // (R * N, D)
+    torch::Tensor fixedContext;      // (R, D)
+    torch::Tensor nodeProjections;   // (R * N, 3D): glimpse key | value | logit key, before the node step
+    torch::Tensor glimpseKeysT;      // (R, H, dk, N) contiguous, with the node step
+    torch::Tensor glimpseValues;     // (R, H, N, dk) contiguous, with the node step
+    torch::Tensor logitKeys;         // (R, N, D) contiguous, with the node step
+    torch::Tensor distanceWeight, detourWeight;  // the decoder's bias weights, gains applied (1)
+};
+
+// One decoding step's inputs, filled by the caller (Rollout.cpp) without torch ops.
+struct DecodingStep {
+    torch::Tensor context;     // (R, D + 1): current node embedding, magazine / Q
+    torch::Tensor mask;        // (R, N) bool: infeasible or beyond the candidates
+    torch::Tensor distRows;    // (R, N): dist[current, :]
+    torch::Tensor detourRows;  // (R, N): detour[current, :] (detour bias only)
+};
+
 class AttentionModelImpl : public torch::nn::Module {
 public:
     explicit AttentionModelImpl(const PolicyConfig& config);
@@ -25,6 +49,13 @@ public:
     // beyond the `candidates` nearest feasible ones (0 = none beyond).
     torch::Tensor nextLogProbabilities(const EncodedBatch& encoded, const PolicyBatch& batch, const SdvrpState& state,
                                        int candidates);
+    // The same log-probabilities as nextLogProbabilities, from a cache (inference only: call under
+    // torch::InferenceMode or NoGradGuard). startDecoding applies the node step of `remaining`
+    // (R, N) to every node; updateNodes re-applies it at node at[r] - r * N of every row r, whose
+    // remaining demand over Q is `remainingOverCapacity` (R).
+    DecodingCache startDecoding(const EncodedBatch& encoded, const PolicyBatch& batch, const torch::Tensor& remaining);
+    void updateNodes(DecodingCache& cache, const torch::Tensor& at, const torch::Tensor& remainingOverCapacity);
+    torch::Tensor nextLogProbabilities(const DecodingCache& cache, const DecodingStep& step);
     const PolicyConfig& config() const { return config_; }
     // Data-parallel training: in training mode the encoder's batch statistics span the ranks of
     // `group` (synchronizedBatchNorm); null restores per-process statistics.

@@ -90,7 +90,8 @@ void keepBest(const policy::Rollout& r, const policy::PolicyBatch& batch, const 
 
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     Stopwatch clock;
-    torch::NoGradGuard noGrad;
+    // Inference mode: no autograd bookkeeping (version counters, views) on any tensor of the decode.
+    c10::InferenceMode inference;
     std::vector<SolveResult> results(instances.size());
     std::vector<Best> best(instances.size());
     // Groups decode together when their rows line up: the same number of nodes and the same start tasks.
@@ -116,12 +117,12 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
             const policy::EncodedBatch encoded = model_->net->encode(batch);       // one encoder pass
             policy::RolloutOptions greedy;
             greedy.candidates = decode_.candidates;
-            keepBest(policy::rollout(model_->net, encoded, batch, greedy), batch, part, A, partBest);
+            keepBest(policy::inferenceRollout(model_->net, encoded, batch, greedy), batch, part, A, partBest);
             if (decode_.multiStart) {
                 const int R = static_cast<int>(starts.size());
                 policy::RolloutOptions o = greedy;
                 o.forcedFirst = torch::tensor(starts, torch::kLong).repeat({static_cast<int64_t>(part.size()) * A});
-                keepBest(policy::rollout(model_->net, policy::repeatEach(encoded, R), batch.repeatEach(R), o), batch.repeatEach(R),
+                keepBest(policy::inferenceRollout(model_->net, policy::repeatEach(encoded, R), batch.repeatEach(R), o), batch.repeatEach(R),
                          part, A * R, partBest);
             }
             if (decode_.samples > 0) {
@@ -134,7 +135,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
                 o.choice = policy::Choice::Sample;
                 o.topP = decode_.topP;
                 o.streams = &streams;
-                keepBest(policy::rollout(model_->net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part,
+                keepBest(policy::inferenceRollout(model_->net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part,
                          A * S, partBest);
             }
             for (size_t i = 0; i < part.size(); ++i) best[index[i]] = std::move(partBest[i]);

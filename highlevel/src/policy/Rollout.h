@@ -30,6 +30,11 @@ struct Rollout {
 
 EncodedBatch repeatEach(const EncodedBatch& e, int times);
 Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const PolicyBatch& batch, const RolloutOptions& options);
+// rollout() for decoding without gradients (the solvers): the same actions, deliveries, costs and
+// log-probabilities, bit for bit, with the state in plain arrays and the decoder's per-batch work
+// done once (DecodingCache). Call under torch::InferenceMode or NoGradGuard.
+Rollout inferenceRollout(AttentionModel& model, const EncodedBatch& encoded, const PolicyBatch& batch,
+                         const RolloutOptions& options);
 // Tours of rollout `row` as a Solution (depot visits close tours).
 Solution decodeSolution(const Rollout& r, int row);
 
