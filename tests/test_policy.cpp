@@ -490,3 +490,29 @@ TEST(Policy, CachedDecoderStepGivesTheReferenceLogProbabilitiesBitForBit) {
         }
     }
 }
+
+TEST(Policy, EncoderWithoutGradientsGivesTheEmbeddingsOfTheTrainingPath) {
+    // Without gradients the encoder updates its temporaries in place; the values must not move.
+    torch::manual_seed(23);
+    std::vector<AttentionModel> models{AttentionModel(tinyConfig())};
+    if (auto paper = shippedPaperModel()) models.push_back(*paper);
+    Rng rng(5);
+    const Instance hundred = test::randomInstance(rng, 100, 40, 15);
+    const auto small = randomBatch(43, 16, 18, 100, 20);
+    for (AttentionModel& model : models) {
+        model->eval();
+        for (const PolicyBatch& batch : {makeBatch({&hundred}), makeAugmentedBatch(ptrs(small), 8)}) {
+            const EncodedBatch withGrad = model->encode(batch);
+            EncodedBatch without;
+            {
+                c10::InferenceMode inference;
+                without = model->encode(batch);
+            }
+            EXPECT_TRUE(torch::equal(withGrad.nodes, without.nodes));
+            EXPECT_TRUE(torch::equal(withGrad.fixedContext, without.fixedContext));
+            EXPECT_TRUE(torch::equal(withGrad.glimpseKey, without.glimpseKey));
+            EXPECT_TRUE(torch::equal(withGrad.glimpseValue, without.glimpseValue));
+            EXPECT_TRUE(torch::equal(withGrad.logitKey, without.logitKey));
+        }
+    }
+}

@@ -55,10 +55,13 @@ torch::Tensor AttentionModelImpl::multiHeadAttention(const torch::Tensor& h, con
     auto heads = [&](const torch::Tensor& t) { return t.view({R, N, H, dk}).permute({0, 2, 1, 3}); };
     const torch::Tensor q = heads(parts[0]), k = heads(parts[1]), v = heads(parts[2]);
     torch::Tensor scores = torch::matmul(q, k.transpose(-1, -2)) / std::sqrt(static_cast<double>(dk));
-    if (config_.matrixBias)
-        scores = scores - encoderDistanceScale_[layer].view({1, H, 1, 1}) * batch.dist.unsqueeze(1);
+    // Without gradients the (R, H, N, N) temporaries are updated in place: the same kernels and
+    // values, fewer fresh pages (a batch of 256 paper instances: 3 MB per temporary).
+    const bool inPlace = !torch::GradMode::is_enabled();
+    auto subtract = [&](const torch::Tensor& bias) { scores = inPlace ? scores.sub_(bias) : scores - bias; };
+    if (config_.matrixBias) subtract(encoderDistanceScale_[layer].view({1, H, 1, 1}) * batch.dist.unsqueeze(1));
     if (config_.detourBias)
-        scores = scores - kEncoderDetourGain * encoderDetourScale_[layer].view({1, H, 1, 1}) * batch.detour.unsqueeze(1);
+        subtract(kEncoderDetourGain * encoderDetourScale_[layer].view({1, H, 1, 1}) * batch.detour.unsqueeze(1));
     const torch::Tensor out = torch::matmul(torch::softmax(scores, -1), v).permute({0, 2, 1, 3}).reshape({R, N, H * dk});
     return attnOut_[layer]->forward(out);
 }
@@ -78,7 +81,10 @@ EncodedBatch AttentionModelImpl::encode(const PolicyBatch& batch) {
     torch::Tensor h = torch::cat({depot, initTask->forward(taskFeatures)}, 1);
     for (int l = 0; l < config_.encoderLayers; ++l) {
         h = normalize(norm1_[l], (h + multiHeadAttention(h, batch, l)).view({R * N, D})).view({R, N, D});
-        h = normalize(norm2_[l], (h + ff2_[l]->forward(torch::relu(ff1_[l]->forward(h)))).view({R * N, D})).view({R, N, D});
+        // In place without gradients: the widest temporary (R * N x 512, 10 MB at batch 256).
+        torch::Tensor hidden = ff1_[l]->forward(h);
+        hidden = torch::GradMode::is_enabled() ? torch::relu(hidden) : hidden.relu_();
+        h = normalize(norm2_[l], (h + ff2_[l]->forward(hidden)).view({R * N, D})).view({R, N, D});
     }
     EncodedBatch e;
     e.nodes = h;
