@@ -3,8 +3,13 @@
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <mutex>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "ComputeThreads.h"
 #include "ModelFile.h"
@@ -16,7 +21,23 @@
 namespace gantryplan {
 
 namespace {
-std::once_flag defaultThreads;
+std::once_flag defaultThreads, allocatorSettings;
+
+// A batch of 256 paper instances makes about 50 MB of encoder temporaries per layer (the widest
+// 10 MB). glibc serves them from fresh mmap'd pages or trims its heap after them, so every batch
+// page-faults its temporaries in again: measured on this project's 2-core VM, greedy on that batch
+// took 150 ms or 400 ms (bimodal) by default and 150 ms every time with these two settings.
+// Process-wide (as the compute threads are); left alone when the user tuned malloc themselves.
+void keepFreedMemoryForTheNextBatch() {
+#if defined(__GLIBC__)
+    const char* tunables = std::getenv("GLIBC_TUNABLES");
+    if (std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_") ||
+        (tunables && std::strstr(tunables, "malloc")))
+        return;
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);   // blocks below 32 MB from the heap (the default adapts up to that)
+    mallopt(M_TRIM_THRESHOLD, 128 << 20);  // keep up to 128 MB freed at the top of the heap
+#endif
+}
 }  // namespace
 
 void setPolicyComputeThreads(int threads) {
@@ -33,6 +54,7 @@ struct PolicySolver::Model {
 PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode)
     : name_(std::move(name)), decode_(decode) {
     std::call_once(defaultThreads, [] { policy::setComputeThreads(1); });
+    std::call_once(allocatorSettings, keepFreedMemoryForTheNextBatch);
     auto m = std::make_shared<Model>();
     m->net = policy::loadModel(modelFile);
     m->net->eval();
