@@ -1,6 +1,7 @@
 // build/bench/gantryplan_benchmarks [--benchmark_filter=...]
 // Per-instance solve time on frame-s123-000 (18 tasks, Q = 100), one thread; the policy on a
-// 100-task cassette; greedy throughput one at a time vs batched.
+// 100-task cassette (issue #11: greedy <= 20 ms) and a 200-task one; greedy throughput one at a time
+// vs batched in the same run (issue #11: batched >= 1000 instances/s).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -31,17 +32,20 @@ void runSolver(benchmark::State& state, const std::string& name) {
     solver->solve(paperInstance(), options);  // warm-up (loads a model once)
     for (auto _ : state) benchmark::DoNotOptimize(solver->solve(paperInstance(), options).cost);
 }
-// One 100-task floor cassette (25 joists, one blocking row), greedy, one thread.
-void policyGreedy100(benchmark::State& state) {
+// Greedy on one floor cassette of 25 cross joists and `blockingRows` blocking rows, one thread.
+void policyGreedyCassette(benchmark::State& state, int blockingRows) {
     FrameRules rules;
     rules.floor.crossJoists = 25;
-    rules.floor.blockingRows = 1;
-    static const Instance inst = FrameGenerator(rules).instance(123, 0);
+    rules.floor.blockingRows = blockingRows;
+    const Instance inst = FrameGenerator(rules).instance(123, 0);
     const PolicySolver solver("policy", defaultPolicyFile(), DecodeOptions{});
     solver.solve(inst, {});
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
 }
+// One blocking row: 98 tasks (the issue's "100-task instance"); three: 194.
+void policyGreedy100(benchmark::State& state) { policyGreedyCassette(state, 1); }
+void policyGreedy200(benchmark::State& state) { policyGreedyCassette(state, 3); }
 
 // 256 paper instances greedy: one at a time (argument 0) or as one batch (argument 1);
 // items/s is instances per second.
@@ -61,6 +65,7 @@ void policyGreedyThroughput(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(policyGreedy100)->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedy200)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyThroughput)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, nn, std::string("nn"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ga, std::string("ga"))->Unit(benchmark::kMillisecond);
