@@ -35,7 +35,8 @@ double greedyCost(AttentionModel& model, const std::vector<Instance>& instances,
     for (size_t from = 0; from < instances.size(); from += 256) {
         const size_t to = std::min(instances.size(), from + 256);
         const PolicyBatch batch = makeBatch(pointers(instances, from, to));
-        const Rollout r = rollout(model, model->encode(batch), batch, {});
+        // Greedy without gradients: the solvers' decoder (the same tours and costs, bit for bit).
+        const Rollout r = inferenceRollout(model, model->encode(batch), batch, {});
         const torch::Tensor metres = r.cost * batch.scale;
         sum += metres.sum().item<double>();
         if (costs)
@@ -331,7 +332,7 @@ TrainSummary trainPolicy(const TrainOptions& o) {
             torch::Tensor base;
             {
                 torch::NoGradGuard noGrad;
-                base = rollout(baseline, baseline->encode(batch), batch, {}).cost;
+                base = inferenceRollout(baseline, baseline->encode(batch), batch, {}).cost;
             }
             loss = ((r.cost - base).detach() * r.logProb).mean();
             trainCost = (r.cost * batch.scale).mean().item<double>();
