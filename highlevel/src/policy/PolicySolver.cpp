@@ -3,8 +3,13 @@
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <mutex>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "ComputeThreads.h"
 #include "ModelFile.h"
@@ -16,7 +21,23 @@
 namespace gantryplan {
 
 namespace {
-std::once_flag defaultThreads;
+std::once_flag defaultThreads, allocatorSettings;
+
+// A batch of 256 paper instances makes about 50 MB of encoder temporaries per layer (the widest
+// 10 MB). glibc serves them from fresh mmap'd pages or trims its heap after them, so every batch
+// page-faults its temporaries in again: measured on this project's 2-core VM, greedy on that batch
+// took 150 ms or 400 ms (bimodal) by default and 150 ms every time with these two settings.
+// Process-wide (as the compute threads are); left alone when the user tuned malloc themselves.
+void keepFreedMemoryForTheNextBatch() {
+#if defined(__GLIBC__)
+    const char* tunables = std::getenv("GLIBC_TUNABLES");
+    if (std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_") ||
+        (tunables && std::strstr(tunables, "malloc")))
+        return;
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);   // blocks below 32 MB from the heap (the default adapts up to that)
+    mallopt(M_TRIM_THRESHOLD, 128 << 20);  // keep up to 128 MB freed at the top of the heap
+#endif
+}
 }  // namespace
 
 void setPolicyComputeThreads(int threads) {
@@ -33,6 +54,7 @@ struct PolicySolver::Model {
 PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode)
     : name_(std::move(name)), decode_(decode) {
     std::call_once(defaultThreads, [] { policy::setComputeThreads(1); });
+    std::call_once(allocatorSettings, keepFreedMemoryForTheNextBatch);
     auto m = std::make_shared<Model>();
     m->net = policy::loadModel(modelFile);
     m->net->eval();
@@ -90,7 +112,8 @@ void keepBest(const policy::Rollout& r, const policy::PolicyBatch& batch, const 
 
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     Stopwatch clock;
-    torch::NoGradGuard noGrad;
+    // Inference mode: no autograd bookkeeping (version counters, views) on any tensor of the decode.
+    c10::InferenceMode inference;
     std::vector<SolveResult> results(instances.size());
     std::vector<Best> best(instances.size());
     // Groups decode together when their rows line up: the same number of nodes and the same start tasks.
@@ -116,12 +139,12 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
             const policy::EncodedBatch encoded = model_->net->encode(batch);       // one encoder pass
             policy::RolloutOptions greedy;
             greedy.candidates = decode_.candidates;
-            keepBest(policy::rollout(model_->net, encoded, batch, greedy), batch, part, A, partBest);
+            keepBest(policy::inferenceRollout(model_->net, encoded, batch, greedy), batch, part, A, partBest);
             if (decode_.multiStart) {
                 const int R = static_cast<int>(starts.size());
                 policy::RolloutOptions o = greedy;
                 o.forcedFirst = torch::tensor(starts, torch::kLong).repeat({static_cast<int64_t>(part.size()) * A});
-                keepBest(policy::rollout(model_->net, policy::repeatEach(encoded, R), batch.repeatEach(R), o), batch.repeatEach(R),
+                keepBest(policy::inferenceRollout(model_->net, policy::repeatEach(encoded, R), batch.repeatEach(R), o), batch.repeatEach(R),
                          part, A * R, partBest);
             }
             if (decode_.samples > 0) {
@@ -134,7 +157,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
                 o.choice = policy::Choice::Sample;
                 o.topP = decode_.topP;
                 o.streams = &streams;
-                keepBest(policy::rollout(model_->net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part,
+                keepBest(policy::inferenceRollout(model_->net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part,
                          A * S, partBest);
             }
             for (size_t i = 0; i < part.size(); ++i) best[index[i]] = std::move(partBest[i]);
