@@ -14,6 +14,9 @@
 #include "lowlevel/TrajectoryValidator.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/Plan.h"
+#include "pipeline/PlanFiles.h"
+#include "pipeline/Replan.h"
+#include <unistd.h>
 #include "PlanFixture.h"
 
 using namespace gantryplan;
@@ -177,19 +180,32 @@ TEST(MoveTable, LiftsOverALowRailWhereThatBeatsGoingAround) {
         settings.threeD = true, settings.objective = objective;
         const Table t = tableFor(w, settings);
         // Task 1 (row 1) to task 4 (row 2, same x): the rail is between them.
-        const NodeMove& m = t.table->move(1, 4);
-        ASSERT_EQ(m.shape, MoveShape::Lift) << toString(m.shape);
-        ASSERT_EQ(m.waypoints.size(), 4u);
-        EXPECT_GT(m.waypoints[1].z, 0.8);                 // over the rail's top
-        EXPECT_LT(m.waypoints[1].z, 0.8 + w.resolution + 0.01);  // and no higher than its voxels need
-        // Decided by the numbers: around (the cost matrix's path) costs more under the objective.
         const auto candidates = t.shaper->candidates(1, 4, t.matrix.path(1, 4), true);
-        const double around = objective == Objective::Time
-                                  ? blendPolyline(candidates.front().waypoints,
-                                                  std::vector<double>(candidates.front().waypoints.size() - 2, 0.0), AxisLimits{})
-                                        .duration
-                                  : pathLength(candidates.front().waypoints);
-        EXPECT_LT(t.table->cost(1, 4), around);
+        auto cost = [&](const ShapedMove& c) {
+            return objective == Objective::Time
+                       ? blendPolyline(c.waypoints, std::vector<double>(c.waypoints.size() - 2, 0.0), AxisLimits{}).duration
+                       : pathLength(c.waypoints);
+        };
+        const ShapedMove* lift = nullptr;
+        double cheapest = 1e300;
+        for (const ShapedMove& c : candidates) {
+            if (c.shape == MoveShape::Lift) lift = &c;
+            cheapest = std::min(cheapest, cost(c));
+        }
+        ASSERT_NE(lift, nullptr);
+        ASSERT_EQ(lift->waypoints.size(), 4u);
+        EXPECT_GT(lift->waypoints[1].z, 0.8);                          // over the rail's top
+        EXPECT_LT(lift->waypoints[1].z, 0.8 + w.resolution + 0.01);    // and no higher than its voxels need
+        // Decided by the numbers: the table keeps the cheapest candidate under the objective.
+        EXPECT_NEAR(t.table->cost(1, 4), cheapest, 1e-12);
+        if (objective == Objective::Distance) {
+            // By hand: 2 x 0.551 m up and down + 1.6 m across, against >= 2.9 m round the rail's end.
+            EXPECT_EQ(t.table->move(1, 4).shape, MoveShape::Lift) << toString(t.table->move(1, 4).shape);
+            EXPECT_NEAR(t.table->cost(1, 4), 2 * (lift->waypoints[1].z - 0.25) + 1.6, 1e-9);
+        } else {
+            // Climbing runs at 0.5 m/s, the detour at 1 m/s: round the end at the standoff height is quicker.
+            EXPECT_EQ(t.table->move(1, 4).shape, MoveShape::Skirt) << toString(t.table->move(1, 4).shape);
+        }
         // Task 1 to task 2 (same row) goes straight at the standoff height.
         EXPECT_EQ(t.table->move(1, 2).shape, MoveShape::Direct);
         EXPECT_NEAR(t.table->move(1, 2).length, 0.6, 1e-12);
@@ -204,7 +220,7 @@ TEST(MoveTable, GoesAroundATallPostWhereLiftingCostsMore) {
     // Task 2 (2.0, 1.2) to task 5 (2.0, 2.8): straight through the post.
     const NodeMove& m = t.table->move(2, 5);
     EXPECT_NE(m.shape, MoveShape::Lift);
-    EXPECT_TRUE(m.shape == MoveShape::Around || m.via > 0) << toString(m.shape);  // around, or low past another task
+    EXPECT_TRUE(m.shape == MoveShape::Around || m.shape == MoveShape::Skirt || m.via > 0) << toString(m.shape);  // round it
     const auto candidates = t.shaper->candidates(2, 5, t.matrix.path(2, 5), true);
     for (const ShapedMove& c : candidates)
         if (c.shape == MoveShape::Lift) {
@@ -307,4 +323,26 @@ TEST(MotionPlans, EveryShippedScenarioRevalidatesWithTheRealGeometry) {
             }
     }
     EXPECT_GE(scenarios, 11);
+}
+
+TEST(MotionPlans, AMotionPlanReadsBackForItsStateButIsNotContinued) {
+    const Workcell w = twoRows(BoxObstacle{{0.3, 1.9, 0.0}, {3.7, 2.1, 0.8}, "rail"});
+    PlanSettings settings = test::oraclePlanSettings("ls");
+    settings.timeLimitSeconds = 0.5;
+    settings.motion.threeD = true, settings.motion.objective = Objective::Time, settings.motion.blendTolerance = 0.02;
+    const Plan plan = planWorkcell(w, settings);
+    ASSERT_TRUE(plan.moves);
+    EXPECT_GT(plan.moves->count(MoveShape::Lift), 0);
+    const auto folder = std::filesystem::temp_directory_path() / ("gantryplan-motion-" + std::to_string(::getpid()));
+    writePlanFiles(plan, folder, {});
+    const Plan back = readPlanFile(folder / "plan.json");
+    EXPECT_EQ(back.id, plan.id);
+    ASSERT_TRUE(back.moves);
+    EXPECT_NEAR(back.trajectory.duration(), plan.trajectory.duration(), 1e-9);
+    EXPECT_EQ(back.trajectory.segments().size(), plan.trajectory.segments().size());
+    // The state in the middle of a blended move: the tool between the polyline's ends, moving.
+    const ExecutionState mid = executionStateAt(back, 0.5 * back.trajectory.duration());
+    EXPECT_EQ(mid.tasks.size(), w.tasks.size());
+    EXPECT_THROW(replanFromState(back, mid, WorldChange{}), InputError);
+    std::filesystem::remove_all(folder);
 }

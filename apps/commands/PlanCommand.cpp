@@ -97,7 +97,8 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             if (plan.moves)
                 std::cout << "moves (" << plan.settings.motion.describe() << "): " << plan.moves->count(MoveShape::Direct)
                           << " direct, " << plan.moves->count(MoveShape::Hop) << " hop, " << plan.moves->count(MoveShape::Lift)
-                          << " lift, " << plan.moves->count(MoveShape::Around) << " around, " << plan.moves->chained()
+                          << " lift, " << plan.moves->count(MoveShape::Skirt) << " skirt, " << plan.moves->count(MoveShape::Around)
+                          << " around, " << plan.moves->chained()
                           << " chained; " << plan.moves->stoppedCorners << " corners stop to stay clear\n";
             std::cout << (plan.moves && plan.settings.motion.objective == Objective::Time ? "moves " : "travel ") << plan.result.cost
                       << (plan.moves && plan.settings.motion.objective == Objective::Time ? " s" : " m") << " in "

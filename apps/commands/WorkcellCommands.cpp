@@ -122,6 +122,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
                 const auto table = buildMoveTable(w, buildOccupancyMap(w), m, motion, c->stitch, o);
                 std::cout << "moves (" << motion.describe() << "): " << table->count(MoveShape::Direct) << " direct, "
                           << table->count(MoveShape::Hop) << " hop, " << table->count(MoveShape::Lift) << " lift, "
+                          << table->count(MoveShape::Skirt) << " skirt, "
                           << table->count(MoveShape::Around) << " around, " << table->chained() << " chained; built in "
                           << table->seconds << " s\n";
                 if (!c->out.empty()) writeInstanceFile(c->out, table->instance(w));

@@ -14,6 +14,7 @@ std::string toString(MoveShape shape) {
         case MoveShape::Hop: return "hop";
         case MoveShape::Lift: return "lift";
         case MoveShape::Around: return "around";
+        case MoveShape::Skirt: return "skirt";
     }
     return "?";
 }
@@ -105,6 +106,16 @@ std::vector<ShapedMove> MoveShaper::candidates(int from, int to, const std::vect
     if (m.segmentFree(a, b)) {
         out.push_back(ShapedMove{MoveShape::Direct, {a, b}});
         return out;  // nothing in 3D is shorter, or quicker
+    }
+    if (aroundPath.size() > 2) {
+        // The detour at the standoff height (the higher end's, reached by a vertical move).
+        const double z = std::max(a.z, b.z);
+        ShapedMove skirt{MoveShape::Skirt, {a}};
+        for (const Point3& p : aroundPath) skirt.waypoints.push_back(Point3{p.x, p.y, z});
+        skirt.waypoints.push_back(b);
+        bool free = true;
+        for (size_t k = 1; k < skirt.waypoints.size() && free; ++k) free = m.segmentFree(skirt.waypoints[k - 1], skirt.waypoints[k]);
+        if (free) out.push_back(std::move(skirt));
     }
     for (size_t h = 0; h < m.hopHeights.size(); ++h) {
         const double z = m.hopHeights[h];

@@ -110,7 +110,8 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
                      {"blend_tolerance_m", s.motion.blendTolerance}};
     if (plan.moves)
         j["moves"] = {{"direct", plan.moves->count(MoveShape::Direct)}, {"hop", plan.moves->count(MoveShape::Hop)},
-                      {"lift", plan.moves->count(MoveShape::Lift)},     {"around", plan.moves->count(MoveShape::Around)},
+                      {"lift", plan.moves->count(MoveShape::Lift)},     {"skirt", plan.moves->count(MoveShape::Skirt)},
+                      {"around", plan.moves->count(MoveShape::Around)},
                       {"chained", plan.moves->chained()},               {"blended_corners", plan.moves->blendedCorners},
                       {"stopped_corners", plan.moves->stoppedCorners},  {"seconds", plan.moves->seconds}};
     j["plan_id"] = plan.id;
@@ -249,9 +250,6 @@ Plan readPlanFile(const std::filesystem::path& file) {
         settings.motion.threeD = moves == "3d";
     }
     if (set.has("blend_tolerance_m")) settings.motion.blendTolerance = set.number("blend_tolerance_m");
-    if (settings.motion.usesMoveTable())
-        set.fail("describes a plan with " + settings.motion.describe() +
-                 ": reading such plans back (state, replan) is not supported yet; plan it again with the defaults to continue it");
     try {
         settings.stitch.validate();
     } catch (const InputError& e) {
@@ -296,10 +294,25 @@ Plan readPlanFile(const std::filesystem::path& file) {
     } catch (const Error& e) {
         paths.fail(std::string("do not make a path-cost matrix: ") + e.what());
     }
+    // A plan that moved in 3D or by time sequenced on the move table its settings make of the
+    // matrix (deterministic: made again here).
+    const auto map = buildOccupancyMap(workcell);
+    std::shared_ptr<const MoveTable> moves;
+    if (settings.motion.usesMoveTable()) {
+        try {
+            settings.motion.validate();
+            moves = buildMoveTable(workcell, map, matrix, settings.motion, settings.stitch, CostMapOptions{});
+        } catch (const InputError& e) {
+            set.fail(e.what());
+        }
+    }
     for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b)
-            if (std::abs(matrix.cost(a, b) - instance.cost(a, b)) > 1e-6 * (1 + instance.cost(a, b)))
-                paths.fail("do not price the plan's instance (" + std::to_string(a) + " -> " + std::to_string(b) + ")");
+        for (int b = 0; b < n; ++b) {
+            const double priced = moves ? (a == b ? 0.0 : moves->cost(std::min(a, b), std::max(a, b))) : matrix.cost(a, b);
+            if (std::abs(priced - instance.cost(a, b)) > 1e-6 * (1 + instance.cost(a, b)))
+                paths.fail(std::string(moves ? "and the plan's moves" : "") + " do not price the plan's instance (" + std::to_string(a) +
+                           " -> " + std::to_string(b) + ")");
+        }
     if (instance.hasStart() != matrix.hasStart()) cm.fail("and the instance disagree on the plan's start");
 
     const JsonView origin = root.at("origin");
@@ -345,8 +358,11 @@ Plan readPlanFile(const std::filesystem::path& file) {
         stitchOrigin = StitchOrigin{leadIn, matrix.startPaths()};
     }
     if (replan.has_value() != instance.hasStart()) root.fail("has a start state exactly when it continues a plan ('replan')");
-    Trajectory trajectory = stitchTrajectory(workcell, stitchStops(result.solution), matrix.paths(), settings.stitch,
-                                             stitchOrigin ? &*stitchOrigin : nullptr);
+    if (moves && stitchOrigin) root.fail("continues a plan with " + settings.motion.describe() + ", which replanning does not make");
+    Trajectory trajectory = moves ? stitchMoves(workcell, stitchStops(result.solution), moves->moves(), settings.stitch,
+                                                settings.motion.blendTolerance)
+                                  : stitchTrajectory(workcell, stitchStops(result.solution), matrix.paths(), settings.stitch,
+                                                     stitchOrigin ? &*stitchOrigin : nullptr);
     const JsonView t = root.at("trajectory");
     auto same = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
     if (!same(trajectory.duration(), t.number("duration_s")) || !same(trajectory.travelLength(), t.number("travel_m")) ||
@@ -362,7 +378,7 @@ Plan readPlanFile(const std::filesystem::path& file) {
     const JsonView st = root.at("stages_s");
     seconds = {st.number("map"), st.number("cost_matrix"), st.number("solve"), st.number("stitch"), st.number("validate"), st.number("total")};
     Plan plan{workcell,
-              buildOccupancyMap(workcell),
+              map,
               settings,
               model,
               std::move(matrix),
@@ -375,7 +391,7 @@ Plan readPlanFile(const std::filesystem::path& file) {
               std::move(planOrigin),
               std::move(replan),
               id,
-              nullptr};
+              std::move(moves)};
     return plan;
 }
 

@@ -335,6 +335,12 @@ Replanner::Replanner(ReplanSettings settings) : settings_(std::move(settings)) {
 Replanner::~Replanner() = default;
 
 Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, const WorldChange& change, const PlanCallbacks& callbacks) const {
+    // Its continuation would have to bring a blended or 3D move to rest and carry on in 3D:
+    // not made yet (docs/replanning.md). `state` reads such plans.
+    if (plan.moves)
+        throw InputError("plan " + plan.id + " was made with " + plan.settings.motion.describe() +
+                         ": continuing it is not supported yet (plan with --moves plane --objective distance "
+                         "--blend-tolerance 0 to replan during execution)");
     Stopwatch total;
     const ExecutionState state = fitState(plan, given);
     ReplanRecord record;

@@ -7,6 +7,7 @@
 //             free, across, and down: a low hop over the free table, or a lift over an obstacle
 //             lower than the gantry's reach (heights: the tops of the obstacles, the travel
 //             height, the top of the workspace);
+//   skirt   - the cost matrix's path at the standoff height, when it is free there too;
 //   around  - up to the travel height, the cost matrix's collision-free path there, and down.
 // Which one a plan takes is the objective's choice (costmap/MoveTable.h). The gantry's Z range is
 // the workspace box's.
@@ -19,7 +20,9 @@
 
 namespace gantryplan {
 
-enum class MoveShape { Direct, Hop, Lift, Around };  // Lift: a hop above the travel height
+// Lift: a hop above the travel height; Skirt: the travel-height path followed low, at the
+// standoff height, where it is free there too (round a column without climbing).
+enum class MoveShape { Direct, Hop, Lift, Around, Skirt };
 std::string toString(MoveShape shape);
 
 struct ShapedMove {
