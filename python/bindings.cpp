@@ -304,7 +304,8 @@ PYBIND11_MODULE(_gantryplan, m) {
     m.def(
         "plan",
         [](const Workcell& w, const std::string& costs, const std::string& solver, const std::string& model, double timeLimit,
-           double polish, std::uint64_t seed, const std::string& cache) {
+           double polish, std::uint64_t seed, const std::string& cache, const std::string& objective, const std::string& moves,
+           double blendTolerance) {
             PlanSettings s;
             s.costs = costs;
             s.solver = solver;
@@ -313,10 +314,16 @@ PYBIND11_MODULE(_gantryplan, m) {
             s.polishSeconds = polish;
             s.seed = seed;
             s.cache = cache;
+            s.motion.objective = parseObjective(objective);
+            if (moves != "plane" && moves != "3d") throw InputError("moves '" + moves + "' is not one of plane, 3d");
+            s.motion.threeD = moves == "3d";
+            s.motion.blendTolerance = blendTolerance;
             py::gil_scoped_release release;
             return planWorkcell(w, s);
         },
         py::arg("workcell"), py::arg("costs") = "rrtstar", py::arg("solver") = "auto", py::arg("model") = "",
         py::arg("time_limit") = 60.0, py::arg("polish") = 0.0, py::arg("seed") = 1, py::arg("cache") = "",
-        "the main job: path costs, sequence, stitched and re-validated trajectory");
+        py::arg("objective") = "distance", py::arg("moves") = "plane", py::arg("blend_tolerance") = 0.0,
+        "the main job: path costs, sequence, stitched and re-validated trajectory (objective distance|time, "
+        "moves plane|3d, blend_tolerance in m: docs/trajectories.md)");
 }

@@ -12,6 +12,7 @@
 #include "lowlevel/ToolCollisionChecker.h"
 #include "lowlevel/TrajectoryStitcher.h"
 #include "lowlevel/TrajectoryValidator.h"
+#include "TourHelpers.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/Plan.h"
 #include "pipeline/PlanFiles.h"
@@ -297,13 +298,7 @@ TEST(MotionPlans, EveryShippedScenarioRevalidatesWithTheRealGeometry) {
         const std::string name = entry.path().filename().string();
         const auto map = buildOccupancyMap(w);
         const PathCostMatrix m = w.octomapFile ? RrtStarCostBuilder().build(w, {}) : OracleCostBuilder().build(w, {});
-        std::vector<std::vector<StitchStop>> tours(1);
-        int loaded = 0;
-        for (size_t i = 0; i < w.tasks.size(); ++i) {
-            if (loaded + w.tasks[i].demandNails > w.capacityNails) tours.emplace_back(), loaded = 0;
-            tours.back().push_back({static_cast<int>(i) + 1, w.tasks[i].demandNails});
-            loaded += w.tasks[i].demandNails;
-        }
+        const std::vector<std::vector<StitchStop>> tours = test::toursInTaskOrder(w);
         MotionSettings motion;
         motion.threeD = true, motion.objective = Objective::Time, motion.blendTolerance = 0.01;
         const StitchSettings stitch;

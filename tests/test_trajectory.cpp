@@ -15,6 +15,7 @@
 #include "lowlevel/TrajectoryExport.h"
 #include "lowlevel/TrajectoryStitcher.h"
 #include "lowlevel/TrajectoryValidator.h"
+#include "TourHelpers.h"
 
 using namespace gantryplan;
 
@@ -172,13 +173,7 @@ TEST(Revalidation, ShippedScenariosPassAndAPathThroughAnObstacleFails) {
         const Workcell w = readWorkcellFile(std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/" + name + "-s123-000.json");
         const bool map = w.octomapFile.has_value();
         const PathCostMatrix m = map ? RrtStarCostBuilder().build(w, {}) : OracleCostBuilder().build(w, {});
-        std::vector<std::vector<StitchStop>> tours(1);
-        int loaded = 0;
-        for (size_t i = 0; i < w.tasks.size(); ++i) {
-            if (loaded + w.tasks[i].demandNails > w.capacityNails) tours.emplace_back(), loaded = 0;
-            tours.back().push_back({static_cast<int>(i) + 1, w.tasks[i].demandNails});
-            loaded += w.tasks[i].demandNails;
-        }
+        const std::vector<std::vector<StitchStop>> tours = test::toursInTaskOrder(w);
         const Trajectory t = stitchTrajectory(w, tours, m.paths(), {});
         const ToolCollisionChecker realTool(buildOccupancyMap(w), w, 0.0);
         const TrajectoryCheck check = validateTrajectory(t, realTool, AxisLimits{}, 0.25 * realTool.mapResolution());

@@ -7,6 +7,7 @@
 #include "environments/TaskCountTarget.h"
 
 #include <map>
+#include <optional>
 #include <memory>
 #include <mutex>
 
@@ -42,23 +43,18 @@ private:
     std::map<std::pair<int, int>, FrameRules> cache_;
 };
 
-std::vector<Instance> generalBatch(std::uint64_t seed, int count, const GeneralDistribution& g,
-                                   const std::vector<WorkcellFamily>& families, SizedRulesCache& sizes) {
-    Rng rng(seed, 0x6E);
-    const double kindDraw = rng.uniform01();
-    const FrameKind kind = kindDraw < 0.5 ? FrameKind::Floor : kindDraw < 0.75 ? FrameKind::Wall : FrameKind::Multi;
-    // Tables of several frames hold at least 2 x 10 tasks.
-    const int tasks = rng.uniformInt(kind == FrameKind::Multi ? std::max(20, g.minTasks) : g.minTasks, std::max(g.maxTasks, 20));
-    FrameRules rules = sizes.rules(kind, tasks);
-    std::vector<Instance> out;
+// Slot `slot` of a general batch: the first of its own draws whose frame has the batch's size
+// (floors hit even counts only, walls and tables vary around the target), or nothing when a
+// rarely hit size is not met within the bounded draws. Every slot draws from streams of its own,
+// so any slice of a batch is made without the slots before it.
+constexpr int kDrawsPerSlot = 400;
+std::optional<Instance> generalSlot(std::uint64_t seed, int slot, int size, const FrameRules& rules, FrameKind kind,
+                                    const GeneralDistribution& g, const std::vector<WorkcellFamily>& families) {
     const OracleCostBuilder oracle;
     CostMapOptions options;
     options.threads = 1;
-    // The batch's size is the first frame's count (floors hit even counts only, walls and tables
-    // vary around the target): later frames join when they have it too. Draws are bounded: a size
-    // that is rarely hit ends the batch with what it has.
-    int size = -1;
-    for (int i = 0; static_cast<int>(out.size()) < count && i < 400 * count; ++i) {
+    for (int attempt = 0; attempt < kDrawsPerSlot; ++attempt) {
+        const int i = slot * kDrawsPerSlot + attempt;
         Rng own(seed, 0x10000ULL + static_cast<std::uint64_t>(i));
         FrameRules r = rules;
         if (kind != FrameKind::Wall) {
@@ -70,22 +66,36 @@ std::vector<Instance> generalBatch(std::uint64_t seed, int count, const GeneralD
         const bool cluttered = !families.empty() && own.uniform01() < g.clutteredShare;
         const WorkcellFamily family = families[static_cast<size_t>(own.uniformInt(0, static_cast<int>(families.size()) - 1))];
         const Frame frame = FrameGenerator(r).frame(seed, i);
-        if (size < 0) size = static_cast<int>(frame.tasks.size());
-        if (static_cast<int>(frame.tasks.size()) != size) continue;
-        if (!cluttered) {
-            out.push_back(FrameGenerator(r).instance(seed, i).withCapacity(capacity));
-            continue;
-        }
+        if (size >= 0 && static_cast<int>(frame.tasks.size()) != size) continue;
+        if (!cluttered) return FrameGenerator(r).instance(seed, i).withCapacity(capacity);
         WorkcellRules wr;
         wr.frame = r;
         try {
             const Workcell w = WorkcellGenerator(wr).generate(family, seed, i);
-            out.push_back(oracle.build(w, options).instance(w).withCapacity(capacity));
+            return oracle.build(w, options).instance(w).withCapacity(capacity);
         } catch (const Error&) {
-            // A frame this family cannot clutter reachably (or voxel-closed gaps): skip it, deterministically.
+            // A frame this family cannot clutter reachably (or voxel-closed gaps): the next draw, deterministically.
         }
     }
-    if (out.empty()) throw InternalError("general distribution: no frame of " + std::to_string(tasks) + " tasks in the draws");
+    return std::nullopt;
+}
+
+// Slots first .. first + count - 1 of the batch of `seed`: one frame kind and size for the whole
+// batch (the size of slot 0's first frame).
+std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g,
+                                   const std::vector<WorkcellFamily>& families, SizedRulesCache& sizes) {
+    Rng rng(seed, 0x6E);
+    const double kindDraw = rng.uniform01();
+    const FrameKind kind = kindDraw < 0.5 ? FrameKind::Floor : kindDraw < 0.75 ? FrameKind::Wall : FrameKind::Multi;
+    // Tables of several frames hold at least 2 x 10 tasks.
+    const int tasks = rng.uniformInt(kind == FrameKind::Multi ? std::max(20, g.minTasks) : g.minTasks, std::max(g.maxTasks, 20));
+    const FrameRules rules = sizes.rules(kind, tasks);
+    const int size = static_cast<int>(FrameGenerator(rules).frame(seed, 0).tasks.size());
+    std::vector<Instance> out;
+    for (int slot = first; slot < first + count; ++slot)
+        if (std::optional<Instance> instance = generalSlot(seed, slot, size, rules, kind, g, families)) out.push_back(std::move(*instance));
+    if (out.empty() && count > 0 && first == 0)
+        throw InternalError("general distribution: no frame of " + std::to_string(tasks) + " tasks in the draws");
     return out;
 }
 }  // namespace
@@ -95,12 +105,9 @@ InstanceStream trainingDistribution(const std::string& name, const FloorFrameRul
     if (name == "general") {
         general.validate();
         auto sizes = std::make_shared<SizedRulesCache>();
-        // A batch's size is fixed by its first frame and later frames join only with that size,
-        // so a slice is cut from the batch drawn up to its end.
+        // Every slot draws on its own: a rank makes its slice alone.
         return [general, families, sizes](std::uint64_t seed, int first, int count) {
-            std::vector<Instance> all = generalBatch(seed, first + count, general, families, *sizes);
-            if (static_cast<int>(all.size()) <= first) return std::vector<Instance>{};
-            return std::vector<Instance>(std::make_move_iterator(all.begin() + first), std::make_move_iterator(all.end()));
+            return generalBatch(seed, first, count, general, families, *sizes);
         };
     }
     if (name == "paper") {

@@ -72,3 +72,17 @@ def test_plan_end_to_end_gives_arrays_and_writes_the_exports(tmp_path):
     assert set(os.listdir(tmp_path / "out")) >= {"plan.json", "trajectory.csv", "program.gcode", "plan.svg"}
     with pytest.raises(gp.InputError):
         gp.plan(plan.workcell, costs="teleport")
+
+
+def test_plan_in_3d_on_the_time_objective_is_quicker_and_says_how_it_moved(tmp_path):
+    w = gp.read_workcell(str(gp.default_scenario()))
+    plane = gp.plan(w, costs="oracle", solver="ls", time_limit=1)
+    moves = gp.plan(w, costs="oracle", solver="ls", time_limit=1, objective="time", moves="3d", blend_tolerance=0.01)
+    assert moves.valid
+    assert moves.trajectory.duration < plane.trajectory.duration
+    moves.write(str(tmp_path / "out"))
+    doc = json.loads((tmp_path / "out" / "plan.json").read_text())
+    assert doc["settings"]["objective"] == "time" and doc["settings"]["moves"] == "3d"
+    assert doc["moves"]["direct"] > 0
+    with pytest.raises(gp.InputError):
+        gp.plan(w, costs="oracle", solver="ls", time_limit=1, moves="teleport")
