@@ -190,7 +190,7 @@ void addMotionOptions(CLI::App& command, std::string& objective, std::string& mo
     command.add_option("--objective", objective, "what the sequence minimises: distance (m) | time (s of the moves)")
         ->capture_default_str()
         ->check(CLI::IsMember({"distance", "time"}));
-    command.add_option("--moves", moves, "plane: up, around at travel height, down | 3d: also direct, hop and lift moves")
+    command.add_option("--moves", moves, "plane: up, around at travel height, down | 3d: also direct, hop, lift and skirt moves")
         ->capture_default_str()
         ->check(CLI::IsMember({"plane", "3d"}));
     command.add_option("--blend-tolerance", blendTolerance, "blend corners within this many m of the checked path (0 = exact stops)")
