@@ -103,6 +103,7 @@ each(W, "/tool", ['{"shape": "cylinder", "height_m": 0.5}'], "tool.radius_m", "m
 each(W, "/capacity_nails", ["0", "-1", "1000000001", "4294967301", "4294967396"] + NOT_INTEGERS, "capacity_nails")
 each(W, "/resolution_m", ["0", "0.005", "1e-300", "-1", "1.5", "1e9"], "resolution_m")
 each(W, "/resolution_m", NOT_NUMBERS, "resolution_m")
+each(W, "/geometry", ['"exakt"', '""', "1", "null", '["exact"]'], "geometry")
 each(W, "/tasks/0/demand_nails", ["-1", "1000000001", "4294967301", "-4294967295"] + NOT_INTEGERS, "tasks[0].demand_nails")
 each(W, "/tasks/0/demand_nails", ["1000000000", "999999999"], "demand")       # 1e9 nails, Q 100: 1e7 tours
 each(W, "/tasks/0/position_m/0", ["1e5", "-3", "9"], "task 1")
@@ -254,6 +255,12 @@ for opt, vals in [("--approach-speed", ["0", "-1", "nan", "101"]), ("--approach-
     for v in vals:
         cli("plan --out {out} " + opt + " " + v, opt)
 cli("plan --out {out} --scenario /nonexistent/cell.json", "/nonexistent/cell.json")
+for opt, vals in [("--objective", ["fastest", "''"]), ("--moves", ["teleport", "2d"]),
+                  ("--blend-tolerance", ["-1", "1.5", "nan", "inf"])]:
+    for v in vals:
+        cli("plan --out {out} " + opt + " " + v, opt)
+        cli("costs --workcell {workcell} " + opt + " " + v, opt)
+        cli("compare --count 1 " + opt + " " + v, opt)
 for opt, vals in [("--count", ["0", "-1", "100001", "abc", "1.5"]), ("--capacity", ["0", "-1", "1000000001", "1e400", "4294967396"]),
                   ("--seed", ["-1", "abc"]), ("--demand-min", ["-1", "1000001"]), ("--joists", ["1", "41", "nan"]),
                   ("--tasks", ["-1", "1001", "abc"]), ("--openings", ["-1", "13"]), ("--door-share", ["-0.1", "1.5", "nan"]),
