@@ -198,15 +198,6 @@ void addMotionOptions(CLI::App& command, std::string& objective, std::string& mo
         ->check(numberIn(0, 1));
 }
 
-MotionSettings motionSettings(const std::string& objective, const std::string& moves, double blendTolerance) {
-    MotionSettings m;
-    m.objective = parseObjective(objective);
-    m.threeD = moves == "3d";
-    m.blendTolerance = blendTolerance;
-    m.validate();
-    return m;
-}
-
 void printProgress(const std::string& what, int done, int total) {
     const int width = 30, filled = total ? done * width / total : width;
     std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"

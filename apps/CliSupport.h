@@ -75,10 +75,9 @@ CLI::Validator integerIn(long long lo, long long hi);
 CLI::Validator secondsLimit();   // a time limit: (0, 1e6] s
 CLI::Validator seedValue();      // 0 .. 2^63 - 1
 CLI::Validator threadCount();    // 1 .. 256
-// --objective distance|time, --moves plane|3d, --blend-tolerance M (costmap/MoveTable.h), and the
-// settings they name.
+// --objective distance|time, --moves plane|3d, --blend-tolerance M (costmap/MoveTable.h;
+// MotionSettings::fromNames makes the settings).
 void addMotionOptions(CLI::App& command, std::string& objective, std::string& moves, double& blendTolerance);
-MotionSettings motionSettings(const std::string& objective, const std::string& moves, double blendTolerance);
 
 // One progress line on stderr, rewritten in place: "what [#####.....] done/total".
 void printProgress(const std::string& what, int done, int total);

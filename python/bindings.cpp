@@ -314,10 +314,7 @@ PYBIND11_MODULE(_gantryplan, m) {
             s.polishSeconds = polish;
             s.seed = seed;
             s.cache = cache;
-            s.motion.objective = parseObjective(objective);
-            if (moves != "plane" && moves != "3d") throw InputError("moves '" + moves + "' is not one of plane, 3d");
-            s.motion.threeD = moves == "3d";
-            s.motion.blendTolerance = blendTolerance;
+            s.motion = MotionSettings::fromNames(objective, moves, blendTolerance);
             py::gil_scoped_release release;
             return planWorkcell(w, s);
         },

@@ -69,7 +69,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
                 (a->scenarios.empty() ? "Suite " + a->suite + ", seed " + std::to_string(a->generator.seed) : "Given scenarios") +
                 ", " + a->costs + " path costs";
             auto files = renderComparisonFiles(comparison, cells, matrices, description);
-            const MotionSettings motion = motionSettings(a->objective, a->moves, a->blendTolerance);
+            const MotionSettings motion = MotionSettings::fromNames(a->objective, a->moves, a->blendTolerance);
             if (motion.objective == Objective::Time) {
                 const ObjectiveComparison objectives = compareObjectives(cells, matrices, entries, motion, a->stitch, progressPrinter("cycle times"));
                 files.front().second += "\n## Distance vs cycle time\n\n" + objectiveComparisonMarkdown(objectives);

@@ -73,7 +73,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             settings.stitch.limits.maxAcceleration = vectorOption(a->maxAcceleration, "--max-acceleration");
             settings.cache = a->cache;
             settings.model = a->model;
-            settings.motion = motionSettings(a->objective, a->moves, settings.motion.blendTolerance);
+            settings.motion = MotionSettings::fromNames(a->objective, a->moves, settings.motion.blendTolerance);
             a->files.validate();
             a->files.scenarioFile = a->scenario.empty() ? defaultScenarioFile() : std::filesystem::path(a->scenario);
             const Workcell w = readWorkcellFile(a->files.scenarioFile);
@@ -95,11 +95,8 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             std::cout << "sequence (" << plan.solverLabel << ", " << toString(plan.result.stats.status) << "):\n"
                       << formatSolution(plan.result.solution);
             if (plan.moves)
-                std::cout << "moves (" << plan.settings.motion.describe() << "): " << plan.moves->count(MoveShape::Direct)
-                          << " direct, " << plan.moves->count(MoveShape::Hop) << " hop, " << plan.moves->count(MoveShape::Lift)
-                          << " lift, " << plan.moves->count(MoveShape::Skirt) << " skirt, " << plan.moves->count(MoveShape::Around)
-                          << " around, " << plan.moves->chained()
-                          << " chained; " << plan.moves->stoppedCorners << " corners stop to stay clear\n";
+                std::cout << "moves (" << plan.settings.motion.describe() << "): " << plan.moves->shapeSummary() << "; "
+                          << plan.moves->stoppedCorners << " corners stop to stay clear\n";
             std::cout << (plan.moves && plan.settings.motion.objective == Objective::Time ? "moves " : "travel ") << plan.result.cost
                       << (plan.moves && plan.settings.motion.objective == Objective::Time ? " s" : " m") << " in "
                       << plan.result.solution.tours.size() << " tours; execution " << plan.trajectory.duration() << " s ("

@@ -117,14 +117,11 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
                 std::cout << "vs " << c->compare << ": mean " << 100 * d.mean << " %, max |diff| " << 100 * d.maxAbsolute << " % ("
                           << ref.seconds << " s)\n";
             }
-            const MotionSettings motion = motionSettings(c->objective, c->moves, c->blendTolerance);
+            const MotionSettings motion = MotionSettings::fromNames(c->objective, c->moves, c->blendTolerance);
             if (motion.usesMoveTable()) {
                 const auto table = buildMoveTable(w, buildOccupancyMap(w), m, motion, c->stitch, o);
-                std::cout << "moves (" << motion.describe() << "): " << table->count(MoveShape::Direct) << " direct, "
-                          << table->count(MoveShape::Hop) << " hop, " << table->count(MoveShape::Lift) << " lift, "
-                          << table->count(MoveShape::Skirt) << " skirt, "
-                          << table->count(MoveShape::Around) << " around, " << table->chained() << " chained; built in "
-                          << table->seconds << " s\n";
+                std::cout << "moves (" << motion.describe() << "): " << table->shapeSummary() << "; built in " << table->seconds
+                          << " s\n";
                 if (!c->out.empty()) writeInstanceFile(c->out, table->instance(w));
             } else if (!c->out.empty()) {
                 writeInstanceFile(c->out, m.instance(w));

@@ -20,6 +20,23 @@ Objective parseObjective(const std::string& text) {
     throw InputError("objective '" + text + "' is not one of distance, time");
 }
 
+std::string movesName(bool threeD) { return threeD ? "3d" : "plane"; }
+
+bool parseMoves(const std::string& text) {
+    if (text == "3d") return true;
+    if (text == "plane") return false;
+    throw InputError("moves '" + text + "' is not one of plane, 3d");
+}
+
+MotionSettings MotionSettings::fromNames(const std::string& objective, const std::string& moves, double blendTolerance) {
+    MotionSettings m;
+    m.objective = parseObjective(objective);
+    m.threeD = parseMoves(moves);
+    m.blendTolerance = blendTolerance;
+    m.validate();
+    return m;
+}
+
 void MotionSettings::validate() const {
     if (!(blendTolerance >= 0 && blendTolerance <= 1.0)) throw InputError("blend tolerance must be in [0, 1] m");
 }
@@ -170,6 +187,14 @@ int MoveTable::count(MoveShape shape) const {
     for (int i = 0; i < nodes(); ++i)
         for (int j = i + 1; j < nodes(); ++j) c += move(i, j).via < 0 && move(i, j).shape == shape;
     return c;
+}
+
+std::string MoveTable::shapeSummary() const {
+    std::ostringstream os;
+    for (const MoveShape shape : {MoveShape::Direct, MoveShape::Hop, MoveShape::Lift, MoveShape::Skirt, MoveShape::Around})
+        os << count(shape) << " " << toString(shape) << ", ";
+    os << chained() << " chained";
+    return os.str();
 }
 
 int MoveTable::chained() const {

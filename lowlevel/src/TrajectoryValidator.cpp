@@ -59,12 +59,10 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
             const Point3 v0 = s.startVelocity, v1 = s.endVelocity(), a = s.constantAcceleration;
             if (std::abs(v0.x - velocity.x) > 1e-6 || std::abs(v0.y - velocity.y) > 1e-6 || std::abs(v0.z - velocity.z) > 1e-6)
                 fail(name + " does not continue the velocity the tool has");
-            const Point3 end = Trajectory::stateAt(s, s.duration - 1e-12 * s.duration).position;
             const Point3 reached{s.from.x + v0.x * s.duration + 0.5 * a.x * s.duration * s.duration,
                                  s.from.y + v0.y * s.duration + 0.5 * a.y * s.duration * s.duration,
                                  s.from.z + v0.z * s.duration + 0.5 * a.z * s.duration * s.duration};
-            if (std::abs(reached.x - s.to.x) > 1e-6 || std::abs(reached.y - s.to.y) > 1e-6 || std::abs(reached.z - s.to.z) > 1e-6 ||
-                std::abs(end.x - s.to.x) > 1e-6 || std::abs(end.y - s.to.y) > 1e-6 || std::abs(end.z - s.to.z) > 1e-6)
+            if (std::abs(reached.x - s.to.x) > 1e-6 || std::abs(reached.y - s.to.y) > 1e-6 || std::abs(reached.z - s.to.z) > 1e-6)
                 fail(name + " has a speed profile that does not match its ends");
             for (int i = 0; i < 3; ++i) {
                 check.maxVelocityRatio = std::max({check.maxVelocityRatio, std::abs(axis(v0, i)) / vmax[i], std::abs(axis(v1, i)) / vmax[i]});

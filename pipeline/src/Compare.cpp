@@ -94,13 +94,11 @@ ObjectiveComparison compareObjectives(const std::vector<Workcell>& cells, const 
         const Workcell& cell = cells[i];
         const Instance pathInstance = matrices[i].instance(cell);
         const auto table = buildMoveTable(cell, buildOccupancyMap(cell), matrices[i], c.motion, stitch, CostMapOptions{});
-        const Instance timeInstance = table->instance(cell);
+        const Instance sources[3] = {cell.euclideanInstance(), pathInstance, table->instance(cell)};  // by SequenceSource
         for (const BenchEntry& entry : solvers) {
             ObjectiveRow row{cell.name, entry.label, {}, {}};
-            const Instance* sources[3] = {nullptr, &pathInstance, &timeInstance};
             for (int s = 0; s < 3; ++s) {
-                const Instance euclidean = cell.euclideanInstance();
-                const SolveResult result = solveValidated(*entry.solver, sources[s] ? *sources[s] : euclidean, {});
+                const SolveResult result = solveValidated(*entry.solver, sources[s], {});
                 row.metres[s] = solutionCost(pathInstance, result.solution);
                 row.seconds[s] = stitchMoves(cell, stitchStops(result.solution), table->moves(), stitch, c.motion.blendTolerance).duration();
             }

@@ -1,5 +1,7 @@
 #include "pipeline/Plan.h"
 
+#include <octomap/OcTree.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -147,8 +149,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
 std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& w, const std::shared_ptr<const octomap::OcTree>& map,
                                                 const PathCostMatrix& matrix, const MotionSettings& motion,
                                                 const StitchSettings& stitch, const CostMapOptions& costOptions) {
-    const ToolCollisionChecker plain(map, w, 0.0);
-    const double resolution = plain.mapResolution();
+    const double resolution = map->getResolution();
     auto checker = std::make_shared<const ToolCollisionChecker>(map, w, costOptions.margin(resolution), exactPrimitiveMargin(costOptions));
     const MoveShaper shaper(checker, w, stitch.approachStandoff, costOptions.planner.resolvedStep(resolution));
     return std::make_shared<const MoveTable>(w, matrix, shaper, motion, stitch.limits, costOptions.threads);

@@ -106,7 +106,7 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
                      {"refill_s", s.stitch.refillSeconds},
                      {"validation_step_m", s.validationStep},
                      {"objective", toString(s.motion.objective)},
-                     {"moves", s.motion.threeD ? "3d" : "plane"},
+                     {"moves", movesName(s.motion.threeD)},
                      {"blend_tolerance_m", s.motion.blendTolerance}};
     if (plan.moves)
         j["moves"] = {{"direct", plan.moves->count(MoveShape::Direct)}, {"hop", plan.moves->count(MoveShape::Hop)},
@@ -245,9 +245,11 @@ Plan readPlanFile(const std::filesystem::path& file) {
         }
     }
     if (set.has("moves")) {
-        const std::string moves = set.string("moves");
-        if (moves != "plane" && moves != "3d") set.at("moves").fail("must be plane or 3d");
-        settings.motion.threeD = moves == "3d";
+        try {
+            settings.motion.threeD = parseMoves(set.string("moves"));
+        } catch (const InputError& e) {
+            set.at("moves").fail(e.what());
+        }
     }
     if (set.has("blend_tolerance_m")) settings.motion.blendTolerance = set.number("blend_tolerance_m");
     try {

@@ -1,5 +1,7 @@
 #include "pipeline/PlanPicture.h"
 
+#include <functional>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -10,13 +12,17 @@
 
 namespace gantryplan {
 
-std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const Solution& solution) {
+namespace {
+// Each tour's moves joined into one polyline; `move(from, to)` is a move's polyline, from -1 for a
+// continued plan's start.
+std::vector<std::vector<Point3>> chainTours(const Solution& solution, bool fromStart,
+                                            const std::function<const std::vector<Point3>&(int, int)>& move) {
     std::vector<std::vector<Point3>> out;
     for (const Tour& tour : solution.tours) {
         std::vector<Point3> line;
-        int at = out.empty() && matrix.hasStart() ? -1 : 0;  // -1: a continued plan's start
+        int at = out.empty() && fromStart ? -1 : 0;
         auto follow = [&](int to) {
-            const auto& path = at < 0 ? matrix.startPath(to) : matrix.path(at, to);
+            const auto& path = move(at, to);
             for (size_t k = line.empty() ? 0 : 1; k < path.size(); ++k) line.push_back(path[k]);
             at = to;
         };
@@ -26,22 +32,16 @@ std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const S
     }
     return out;
 }
+}  // namespace
+
+std::vector<std::vector<Point3>> tourPaths(const PathCostMatrix& matrix, const Solution& solution) {
+    return chainTours(solution, matrix.hasStart(), [&](int from, int to) -> const std::vector<Point3>& {
+        return from < 0 ? matrix.startPath(to) : matrix.path(from, to);
+    });
+}
 
 std::vector<std::vector<Point3>> tourPaths(const MoveTable& moves, const Solution& solution) {
-    std::vector<std::vector<Point3>> out;
-    for (const Tour& tour : solution.tours) {
-        std::vector<Point3> line;
-        int at = 0;
-        auto follow = [&](int to) {
-            const auto& path = moves.move(at, to).waypoints;
-            for (size_t k = line.empty() ? 0 : 1; k < path.size(); ++k) line.push_back(path[k]);
-            at = to;
-        };
-        for (const Visit& v : tour.visits) follow(v.task);
-        follow(0);
-        out.push_back(std::move(line));
-    }
-    return out;
+    return chainTours(solution, false, [&](int from, int to) -> const std::vector<Point3>& { return moves.move(from, to).waypoints; });
 }
 
 std::string escapeMarkup(const std::string& text) {

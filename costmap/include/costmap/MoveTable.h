@@ -17,6 +17,8 @@ namespace gantryplan {
 enum class Objective { Distance, Time };
 std::string toString(Objective objective);
 Objective parseObjective(const std::string& text);  // "distance" | "time"; InputError otherwise
+std::string movesName(bool threeD);                 // "3d" | "plane"
+bool parseMoves(const std::string& text);           // "3d" -> true, "plane" -> false; InputError otherwise
 
 // How a plan moves between tasks. The default (moves in the travel plane, distance, exact stops)
 // is the paper's model: the cost matrix itself is the sequencing matrix.
@@ -27,6 +29,8 @@ struct MotionSettings {
     bool usesMoveTable() const { return threeD || objective == Objective::Time || blendTolerance > 0; }
     void validate() const;        // InputError naming the setting
     std::string describe() const;  // e.g. "3d moves, time objective, blends within 0.01 m"
+    // From the names the command line, files and Python use; validated.
+    static MotionSettings fromNames(const std::string& objective, const std::string& moves, double blendTolerance);
 };
 
 class MoveTable {
@@ -43,6 +47,7 @@ public:
     // The workcell's SDVRP instance on these costs (metres or seconds).
     Instance instance(const Workcell& workcell) const;
     int count(MoveShape shape) const;  // pairs i < j of that shape
+    std::string shapeSummary() const;  // "97 direct, 0 hop, ..., 2 chained"
     int chained() const;               // pairs i < j whose move stops above a third node
     int blendedCorners = 0, stoppedCorners = 0;  // corners of the moves i < j (not chains): blended, stopped to stay free
     double seconds = 0;                          // build time
