@@ -10,7 +10,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev
-  libompl-dev libfcl-dev libccd-dev liboctomap-dev
+  libompl-dev libfcl-dev libccd-dev liboctomap-dev libassimp-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libboost-program-options-dev
   libtorch-dev libopenblas0-pthread libgloo-dev

@@ -56,9 +56,10 @@ target_include_directories(gantryplan_lowlevel_tests SYSTEM PRIVATE ${OCTOMAP_IN
 target_link_libraries(gantryplan_lowlevel_tests PRIVATE ${OCTOMAP_LIBRARIES})
 gtest_discover_tests(gantryplan_lowlevel_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)
 
-# Geometry "exact" (real boxes and cylinders) against hand-computed geometry and FCL's primitives.
+# Geometry "exact" (real boxes and cylinders) against hand-computed geometry and FCL's primitives;
+# mesh obstacles against the same solids as boxes.
 find_package(fcl REQUIRED)
-add_executable(gantryplan_exact_geometry_tests test_exact_geometry.cpp)
+add_executable(gantryplan_exact_geometry_tests test_exact_geometry.cpp test_meshes.cpp)
 target_link_libraries(gantryplan_exact_geometry_tests PRIVATE gantryplan_test_helpers gantryplan_costmap fcl GTest::gtest_main)
 target_include_directories(gantryplan_exact_geometry_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(gantryplan_exact_geometry_tests PRIVATE ${OCTOMAP_LIBRARIES})

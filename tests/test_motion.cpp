@@ -297,7 +297,8 @@ TEST(MotionPlans, EveryShippedScenarioRevalidatesWithTheRealGeometry) {
         const Workcell w = readWorkcellFile(entry.path());
         const std::string name = entry.path().filename().string();
         const auto map = buildOccupancyMap(w);
-        const PathCostMatrix m = w.octomapFile ? RrtStarCostBuilder().build(w, {}) : OracleCostBuilder().build(w, {});
+        // The oracle takes primitives only: maps and meshes get RRT*.
+        const PathCostMatrix m = w.octomapFile || !w.meshes.empty() ? RrtStarCostBuilder().build(w, {}) : OracleCostBuilder().build(w, {});
         const std::vector<std::vector<StitchStop>> tours = test::toursInTaskOrder(w);
         MotionSettings motion;
         motion.threeD = true, motion.objective = Objective::Time, motion.blendTolerance = 0.01;
@@ -317,7 +318,7 @@ TEST(MotionPlans, EveryShippedScenarioRevalidatesWithTheRealGeometry) {
                                          << (t == &moves ? " 3d moves: " : " plane: ") << check.problem;
             }
     }
-    EXPECT_GE(scenarios, 11);
+    EXPECT_GE(scenarios, 12);
 }
 
 TEST(MotionPlans, AMotionPlanReadsBackForItsStateButIsNotContinued) {

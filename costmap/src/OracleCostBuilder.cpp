@@ -93,6 +93,9 @@ PathCostMatrix buildOnExactGeometry(const std::string& builder, const Workcell& 
 PathCostMatrix OracleCostBuilder::build(const Workcell& w, const CostMapOptions& options) const {
     if (w.octomapFile)
         throw InputError(w.describe() + ": the exact oracle needs primitive obstacles, not an OctoMap file");
+    if (!w.meshes.empty())
+        throw InputError(w.describe() + ": the exact oracle takes boxes and cylinders; mesh '" + w.meshes.front().label +
+                         "' needs the rrtstar builder");
     if (w.geometry == ObstacleGeometry::Exact) return buildOnExactGeometry(name(), w, options);
     Stopwatch clock;
     const std::vector<Rect> rects = blockingRects(w, options.margin(w.resolution));

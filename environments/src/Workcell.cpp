@@ -9,6 +9,7 @@
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/JsonView.h"
+#include "environments/TriangleMesh.h"
 #include "environments/WorkcellMap.h"
 
 namespace gantryplan {
@@ -111,9 +112,13 @@ void Workcell::validateValues() const {
                                                        ", at most " + std::to_string(InstanceBounds::maxTours));
     }
     require(travelHeight >= workspaceMin.z && travelHeight <= workspaceMax.z, "travel_height_m is outside the workspace");
-    require(boxes.size() + cylinders.size() <= B::maxObstacles,
-            "obstacles: " + std::to_string(boxes.size() + cylinders.size()) + " obstacles, at most " +
-                std::to_string(B::maxObstacles));
+    const size_t obstacleCount = boxes.size() + cylinders.size() + meshes.size();
+    require(obstacleCount <= B::maxObstacles,
+            "obstacles: " + std::to_string(obstacleCount) + " obstacles, at most " + std::to_string(B::maxObstacles));
+    size_t triangles = 0;
+    for (const MeshObstacle& m : meshes) triangles += m.triangles.size();
+    require(triangles <= B::maxMeshTriangles, "obstacles: the meshes hold " + std::to_string(triangles) + " triangles, at most " +
+                                                  std::to_string(B::maxMeshTriangles));
     auto inside = [&](const Point3& p) {
         return p.x >= workspaceMin.x - 1e-9 && p.x <= workspaceMax.x + 1e-9 && p.y >= workspaceMin.y - 1e-9 &&
                p.y <= workspaceMax.y + 1e-9 && p.z >= workspaceMin.z - 1e-9 && p.z <= workspaceMax.z + 1e-9;
@@ -135,6 +140,8 @@ void Workcell::validateValues() const {
                 "cylinder '" + c.label + "' must lie " + coordinateBound);
         require(c.radius > 0 && c.zMin < c.zMax, "cylinder '" + c.label + "' needs radius > 0 and zMin < zMax");
     }
+    for (const MeshObstacle& m : meshes)
+        require(!m.triangles.empty() && bounded(m.min) && bounded(m.max), "mesh '" + m.label + "' must hold triangles lying " + coordinateBound);
     if (!octomapFile) requireBoundedMap(*this, resolution);
 }
 
@@ -154,6 +161,9 @@ void Workcell::requireFreeDescents() const {
         for (const CylinderObstacle& c : cylinders)
             if (c.zMin < columnTop && c.zMax > p.z + 1e-9 && footprintMeetsDisc(tool, p.x, p.y, c))
                 require(false, "cylinder '" + c.label + "' blocks " + what + ": the tool cannot descend to it from travel height");
+        for (const MeshObstacle& m : meshes)
+            if (meshMeetsToolColumn(m, tool, p.x, p.y, p.z + 1e-9, columnTop))
+                require(false, "mesh '" + m.label + "' blocks " + what + ": the tool cannot descend to it from travel height");
     }
 }
 
@@ -183,6 +193,10 @@ std::string workcellToJsonText(const Workcell& w) {
     for (const CylinderObstacle& c : w.cylinders)
         obstacles.push_back({{"type", "cylinder"}, {"center_m", {c.x, c.y}}, {"radius_m", c.radius}, {"z_min_m", c.zMin},
                              {"z_max_m", c.zMax}, {"label", c.label}});
+    // The digest makes the text (a cache key) follow the mesh's geometry, not only its file name.
+    for (const MeshObstacle& m : w.meshes)
+        obstacles.push_back({{"type", "mesh"}, {"file", m.file.string()}, {"scale", m.scale}, {"offset_m", xyz(m.offset)},
+                             {"label", m.label}, {"triangles", m.triangles.size()}, {"fingerprint", meshFingerprint(m)}});
     j["obstacles"] = obstacles;
     if (w.octomapFile) j["octomap"] = {{"file", w.octomapFile->string()}};
     return j.dump(1);
@@ -193,6 +207,8 @@ void writeWorkcellFile(const std::filesystem::path& path, const Workcell& w) {
     // Store the map path relative to the workcell file so scenarios can move together.
     if (copy.octomapFile && path.has_parent_path())
         copy.octomapFile = std::filesystem::proximate(*copy.octomapFile, std::filesystem::absolute(path).parent_path());
+    for (MeshObstacle& m : copy.meshes)
+        if (path.has_parent_path()) m.file = std::filesystem::proximate(m.file, std::filesystem::absolute(path).parent_path());
     writeFileAtomically(path, workcellToJsonText(copy) + "\n");
 }
 
@@ -260,8 +276,19 @@ Workcell workcellFromJson(const nlohmann::json& doc, const std::filesystem::path
                 if (c.size() != 2) c.fail("must be [x, y]");
                 w.cylinders.push_back({c.at(0).number(), c.at(1).number(), o.number("radius_m"), o.number("z_min_m"),
                                        o.number("z_max_m"), label});
+            } else if (type == "mesh") {
+                std::filesystem::path mesh = o.string("file");
+                if (mesh.is_relative()) mesh = std::filesystem::absolute(path).parent_path() / mesh;
+                const double scale = o.optionalNumber("scale").value_or(1.0);
+                if (!(scale > 0)) o.at("scale").fail("must be positive (file units to metres, e.g. 0.001 for millimetres)");
+                const Point3 offset = o.has("offset_m") ? readXyz(o.at("offset_m")) : Point3{};
+                try {
+                    w.meshes.push_back(readMeshObstacle(mesh.lexically_normal(), scale, offset, label));
+                } catch (const InputError& e) {
+                    o.at("file").fail(std::string("names a mesh that cannot be used: ") + e.what());
+                }
             } else {
-                o.at("type").fail("is '" + type + "', expected 'box' or 'cylinder'");
+                o.at("type").fail("is '" + type + "', expected 'box', 'cylinder' or 'mesh'");
             }
         }
     }

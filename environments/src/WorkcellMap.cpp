@@ -14,6 +14,7 @@
 
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "environments/TriangleMesh.h"
 
 namespace gantryplan {
 
@@ -51,6 +52,44 @@ bool clipToReach(const Reach& reach, Point3& lo, Point3& hi) {
     lo = {std::max(lo.x, reach.min.x), std::max(lo.y, reach.min.y), std::max(lo.z, reach.min.z)};
     hi = {std::min(hi.x, reach.max.x), std::min(hi.y, reach.max.y), std::min(hi.z, reach.max.z)};
     return lo.x < hi.x && lo.y < hi.y && lo.z < hi.z;
+}
+
+// Cells k with [k res, (k + 1) res] touching [lo, hi] (a flat triangle on a grid plane touches
+// the cells on both sides).
+std::pair<long, long> touchedCells(double lo, double hi, double res) {
+    return {static_cast<long>(std::floor(lo / res - 1e-9)), static_cast<long>(std::floor(hi / res + 1e-9))};
+}
+
+// A mesh's surface (every cell a triangle touches), and the inside of a closed one: between the
+// pairs of crossings of each column's vertical centre line.
+void voxeliseMesh(octomap::OcTree& tree, const Reach& reach, const MeshObstacle& m, double res) {
+    constexpr double hair = 1e-7;  // touching cells count: the conservative rule
+    std::map<std::pair<long, long>, std::vector<size_t>> columns;  // triangles over each column
+    for (size_t k = 0; k < m.triangles.size(); ++k) {
+        const Triangle& t = m.triangles[k];
+        Point3 lo{std::min({t.a.x, t.b.x, t.c.x}), std::min({t.a.y, t.b.y, t.c.y}), std::min({t.a.z, t.b.z, t.c.z})};
+        Point3 hi{std::max({t.a.x, t.b.x, t.c.x}), std::max({t.a.y, t.b.y, t.c.y}), std::max({t.a.z, t.b.z, t.c.z})};
+        const auto [i0, i1] = touchedCells(std::max(lo.x, reach.min.x), std::min(hi.x, reach.max.x), res);
+        const auto [j0, j1] = touchedCells(std::max(lo.y, reach.min.y), std::min(hi.y, reach.max.y), res);
+        const auto [k0, k1] = touchedCells(std::max(lo.z, reach.min.z), std::min(hi.z, reach.max.z), res);
+        for (long i = i0; i <= i1; ++i)
+            for (long j = j0; j <= j1; ++j) {
+                columns[{i, j}].push_back(k);
+                for (long z = k0; z <= k1; ++z)
+                    if (triangleMeetsBox(t, {i * res - hair, j * res - hair, z * res - hair},
+                                         {(i + 1) * res + hair, (j + 1) * res + hair, (z + 1) * res + hair}))
+                        markOccupied(tree, (i + 0.5) * res, (j + 0.5) * res, (z + 0.5) * res);
+            }
+    }
+    for (const auto& [column, triangles] : columns) {
+        MeshObstacle near;
+        for (size_t k : triangles) near.triangles.push_back(m.triangles[k]);
+        const double x = (column.first + 0.5) * res, y = (column.second + 0.5) * res;
+        const std::vector<double> z = verticalCrossings(near, x, y);
+        if (z.size() % 2 != 0) continue;  // an open surface has no inside
+        for (size_t k = 0; k + 1 < z.size(); k += 2)
+            for (double c : cellCentres(std::max(z[k], reach.min.z), std::min(z[k + 1], reach.max.z), res)) markOccupied(tree, x, y, c);
+    }
 }
 
 std::string formatCount(double count) {
@@ -163,6 +202,12 @@ void requireBoundedMap(const Workcell& w, double res) {
         if (clipToReach(reach, lo, hi))
             voxels += cellCount(lo.x, hi.x, res) * cellCount(lo.y, hi.y, res) * cellCount(lo.z, hi.z, res);
     }
+    for (const MeshObstacle& m : w.meshes) {  // at most its bounding box, filled
+        if (!voxelised) break;
+        Point3 lo = m.min, hi = m.max;
+        if (clipToReach(reach, lo, hi))
+            voxels += (cellCount(lo.x, hi.x, res) + 1) * (cellCount(lo.y, hi.y, res) + 1) * (cellCount(lo.z, hi.z, res) + 1);
+    }
     if (voxels > B::maxObstacleVoxels)
         throw InputError(w.describe() + ": the obstacles fill about " + formatCount(voxels) + " map voxels of " + formatCount(res) +
                          " m where the tool can reach, at most " + formatCount(B::maxObstacleVoxels) +
@@ -223,6 +268,7 @@ std::shared_ptr<octomap::OcTree> buildOccupancyMap(const Workcell& w) {
                 for (double z : cellCentres(lo.z, hi.z, res)) markOccupied(*tree, x, y, z);
             }
     }
+    for (const MeshObstacle& m : w.meshes) voxeliseMesh(*tree, reach, m, res);
     tree->updateInnerOccupancy();
     return tree;
 }

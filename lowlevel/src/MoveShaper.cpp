@@ -58,6 +58,13 @@ MoveShaper::MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, cons
     };
     for (const BoxObstacle& b : w.boxes) top(b.max.z);
     for (const CylinderObstacle& c : w.cylinders) top(c.zMax);
+    // A mesh's top varies (a sloped jig): its vertices' heights and a ladder at the map's
+    // resolution up to its top (at most 32 rungs), so that a move lifts only as high as it must.
+    for (const MeshObstacle& mesh : w.meshes) {
+        top(mesh.max.z);
+        const double rung = std::max(w.resolution, (mesh.max.z - mesh.min.z) / 32);
+        for (double z = mesh.min.z + rung; z < mesh.max.z; z += rung) top(z);
+    }
     double lowest = m.standoff.front().z;
     for (const Point3& s : m.standoff) lowest = std::min(lowest, s.z);
     std::sort(heights.begin(), heights.end());

@@ -1,10 +1,12 @@
 #include "lowlevel/ToolCollisionChecker.h"
 
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <stdexcept>
 #include <vector>
 #include "core/Error.h"
+#include "environments/TriangleMesh.h"
 #include "lowlevel/GrownFootprint.h"
 
 namespace gantryplan {
@@ -29,12 +32,84 @@ struct TravelPlane {
 };
 }  // namespace
 
+// A mesh obstacle as FCL checks it (geometry "exact"): its triangles' bounding-volume tree.
+struct MeshBody {
+    std::shared_ptr<fcl::CollisionObject<double>> object;
+    std::shared_ptr<const MeshObstacle> mesh;
+    Point3 min, max;
+};
+
+struct MeshSlab;
+
 // Geometry "exact": the primitives' footprints for point checks (tool grown by the margin) and
-// for continuous segment checks (grown by the exact margin), all of them and those that meet the
-// tool body at the travel plane.
+// for continuous segment checks (grown by the exact margin), and the meshes; all of them and
+// those that meet the tool body at the travel plane.
 struct Primitives {
     std::vector<GrownFootprint> point, segment;
+    std::vector<std::shared_ptr<const MeshBody>> meshes;
+    std::vector<std::shared_ptr<const MeshSlab>> slabs;  // at a travel plane: each mesh's part in the tool's band
 };
+
+// The plan-view parts of a mesh's triangles in one slab of heights, with their bounding boxes.
+struct MeshSlab {
+    std::vector<std::vector<std::array<double, 2>>> polygons;
+    std::vector<std::array<double, 4>> bounds;  // x0, y0, x1, y1
+    explicit MeshSlab(const MeshObstacle& m, double zLow, double zHigh) : polygons(slabPolygons(m, zLow, zHigh)) {
+        for (const auto& poly : polygons) {
+            std::array<double, 4> b{1e300, 1e300, -1e300, -1e300};
+            for (const auto& v : poly) b = {std::min(b[0], v[0]), std::min(b[1], v[1]), std::max(b[2], v[0]), std::max(b[3], v[1])};
+            bounds.push_back(b);
+        }
+    }
+    // Does the tool (footprint `tool`), moving level from a to b, meet a part? Exact.
+    bool meets(const ToolShape& tool, const Point3& a, const Point3& b) const {
+        const double x0 = std::min(a.x, b.x) - tool.halfExtentX(), x1 = std::max(a.x, b.x) + tool.halfExtentX();
+        const double y0 = std::min(a.y, b.y) - tool.halfExtentY(), y1 = std::max(a.y, b.y) + tool.halfExtentY();
+        for (size_t k = 0; k < polygons.size(); ++k) {
+            const auto& r = bounds[k];
+            if (r[0] >= x1 || r[2] <= x0 || r[1] >= y1 || r[3] <= y0) continue;
+            if (sweptToolMeetsPolygon(tool, a, b, polygons[k])) return true;
+        }
+        return false;
+    }
+};
+
+namespace {
+std::shared_ptr<const MeshBody> meshBody(const MeshObstacle& m) {
+    auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSS<double>>>();
+    std::vector<fcl::Vector3<double>> vertices;
+    std::vector<fcl::Triangle> triangles;
+    for (const Triangle& t : m.triangles) {
+        const size_t k = vertices.size();
+        for (const Point3& p : {t.a, t.b, t.c}) vertices.emplace_back(p.x, p.y, p.z);
+        triangles.emplace_back(k, k + 1, k + 2);
+    }
+    model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+    model->addSubModel(vertices, triangles);
+    model->endModel();
+    auto body = std::make_shared<MeshBody>();
+    body->object = std::make_shared<fcl::CollisionObject<double>>(model);
+    body->mesh = std::make_shared<const MeshObstacle>(m);
+    body->min = m.min;
+    body->max = m.max;
+    return body;
+}
+
+fcl::Transform3<double> toolPose(const Point3& tip, double height) {
+    fcl::Transform3<double> pose = fcl::Transform3<double>::Identity();
+    pose.translation() = fcl::Vector3<double>(tip.x, tip.y, tip.z + height / 2);
+    return pose;
+}
+
+// Distance between the tool's bounding box at `tip` (half extents rx, ry) and the mesh's: a
+// lower bound of the distance between the bodies.
+double boundingDistance(const MeshBody& m, const Point3& tip, double rx, double ry, double height) {
+    const double dx = std::max({m.min.x - (tip.x + rx), 0.0, (tip.x - rx) - m.max.x});
+    const double dy = std::max({m.min.y - (tip.y + ry), 0.0, (tip.y - ry) - m.max.y});
+    const double dz = std::max({m.min.z - (tip.z + height), 0.0, tip.z - m.max.z});
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+}  // namespace
 
 struct ToolCollisionChecker::Impl {
     std::shared_ptr<const TravelPlane> plane;
@@ -45,6 +120,8 @@ struct ToolCollisionChecker::Impl {
     std::shared_ptr<const octomap::OcTree> map;
     std::shared_ptr<fcl::OcTree<double>> tree;  // null when the map has no occupied voxel
     std::shared_ptr<fcl::CollisionGeometry<double>> tool;
+    std::shared_ptr<fcl::CollisionGeometry<double>> segmentTool;  // grown by the exact margin (meshes)
+    ToolShape pointShape, segmentShape;                            // the tool grown by each margin
     std::unique_ptr<fcl::CollisionObject<double>> treeObject;
     double toolHeight;
     double margin = 0;
@@ -52,6 +129,8 @@ struct ToolCollisionChecker::Impl {
     Workcell workcell;  // bounds and tool
     Point3 min, max;
     bool mapFree(const Point3& tip) const;
+    bool meshesFree(const Primitives& primitives, bool atPlane, const Point3& tip) const;
+    bool meshesClear(const Primitives& primitives, bool atPlane, const Point3& a, const Point3& b) const;
 };
 
 ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& w, double margin)
@@ -64,7 +143,10 @@ ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree
     impl_->margin = margin;
     impl_->exactMargin = exactMargin;
     impl_->exact = w.geometry == ObstacleGeometry::Exact;
-    if (impl_->exact) impl_->all = Primitives{grownFootprints(w, margin), grownFootprints(w, exactMargin)};
+    if (impl_->exact) {
+        impl_->all = Primitives{grownFootprints(w, margin), grownFootprints(w, exactMargin), {}};
+        for (const MeshObstacle& m : w.meshes) impl_->all.meshes.push_back(meshBody(m));
+    }
     impl_->reachX = w.tool.halfExtentX() + margin;
     impl_->reachY = w.tool.halfExtentY() + margin;
     impl_->workcell = w;
@@ -72,10 +154,20 @@ ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree
     impl_->min = w.workspaceMin;
     impl_->max = w.workspaceMax;
     impl_->toolHeight = w.tool.height;
-    if (w.tool.kind == ToolShape::Kind::Box)
-        impl_->tool = std::make_shared<fcl::Box<double>>(w.tool.sizeX + 2 * margin, w.tool.sizeY + 2 * margin, w.tool.height);
-    else
-        impl_->tool = std::make_shared<fcl::Cylinder<double>>(w.tool.radius + margin, w.tool.height);
+    auto toolGrownBy = [&](double m) -> std::shared_ptr<fcl::CollisionGeometry<double>> {
+        if (w.tool.kind == ToolShape::Kind::Box)
+            return std::make_shared<fcl::Box<double>>(w.tool.sizeX + 2 * m, w.tool.sizeY + 2 * m, w.tool.height);
+        return std::make_shared<fcl::Cylinder<double>>(w.tool.radius + m, w.tool.height);
+    };
+    impl_->tool = toolGrownBy(margin);
+    impl_->segmentTool = toolGrownBy(exactMargin);
+    auto shapeGrownBy = [&](double m) {
+        ToolShape t = w.tool;
+        t.sizeX += 2 * m, t.sizeY += 2 * m, t.radius += m;
+        return t;
+    };
+    impl_->pointShape = shapeGrownBy(margin);
+    impl_->segmentShape = shapeGrownBy(exactMargin);
     bool anyOccupied = false;
     for (auto it = impl_->map->begin_leafs(); it != impl_->map->end_leafs() && !anyOccupied; ++it)
         anyOccupied = impl_->map->isNodeOccupied(*it);
@@ -94,7 +186,12 @@ double ToolCollisionChecker::mapResolution() const { return impl_->map->getResol
 double ToolCollisionChecker::margin() const { return impl_->margin; }
 
 std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlane(double z) const {
-    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin, impl_->exactMargin);
+    // The meshes' trees are shared, not built again.
+    Workcell bare = impl_->workcell;
+    bare.meshes.clear();
+    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, bare, impl_->margin, impl_->exactMargin);
+    out->impl_->workcell = impl_->workcell;
+    out->impl_->all.meshes = impl_->all.meshes;
     if (impl_->exact) {
         auto atPlane = std::make_shared<Primitives>();
         const double zTop = z + impl_->toolHeight;
@@ -102,6 +199,12 @@ std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlan
             if (impl_->all.point[k].meetsToolBody(z, zTop)) {
                 atPlane->point.push_back(impl_->all.point[k]);
                 atPlane->segment.push_back(impl_->all.segment[k]);
+            }
+        for (const auto& m : impl_->all.meshes)
+            if (m->max.z > z && m->min.z < zTop) {
+                atPlane->meshes.push_back(m);
+                // Touching the band's ends is not meeting the body.
+                atPlane->slabs.push_back(std::make_shared<const MeshSlab>(*m->mesh, z + 1e-9, zTop - 1e-9));
             }
         out->impl_->atPlane = atPlane;
     }
@@ -182,6 +285,47 @@ std::vector<Point3> ToolCollisionChecker::travelPlaneCorners(double push) const 
                 const Point3 c{pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]), z};
                 if (isFree(c)) out.push_back(c);
             }
+    }
+    if (impl_->atPlane) {
+        // Each mesh's part in the tool's band: the corners of its plan-view hull grown by the tool
+        // (exact for a convex mesh and the box tool; a cylinder tool gets points round each corner).
+        const double z = impl_->plane->z, ex = impl_->reachX, ey = impl_->reachY;
+        const bool box = impl_->workcell.tool.kind == ToolShape::Kind::Box;
+        auto outwardNormal = [](const std::array<double, 2>& from, const std::array<double, 2>& to) {
+            const double dx = to[0] - from[0], dy = to[1] - from[1], len = std::hypot(dx, dy);
+            return std::array<double, 2>{dy / len, -dx / len};
+        };
+        for (const auto& m : impl_->atPlane->meshes) {
+            const std::vector<std::array<double, 2>> hull = planViewHull(*m->mesh, z, z + impl_->toolHeight);
+            std::vector<std::array<double, 2>> grown;
+            for (const auto& v : hull)
+                for (const int sx : {-1, 1})
+                    for (const int sy : {-1, 1}) grown.push_back({v[0] + sx * ex, v[1] + sy * ey});
+            // Box tool: the grown hull's corners, pushed out along both edge normals. Cylinder tool:
+            // the arc round each of the mesh hull's corners, every 11.25 degrees (as for discs).
+            const std::vector<std::array<double, 2>> corners = box ? convexHull(grown) : hull;
+            if (corners.size() < 3) continue;
+            for (size_t k = 0; k < corners.size(); ++k) {
+                const auto& v = corners[k];
+                const auto n1 = outwardNormal(corners[(k + corners.size() - 1) % corners.size()], v);
+                const auto n2 = outwardNormal(v, corners[(k + 1) % corners.size()]);
+                std::vector<Point3> candidates;
+                if (box) {
+                    // The offset polygon's vertex: push along both normals (capped at sharp corners).
+                    const double scale = 1.0 / std::max(0.25, 1 + n1[0] * n2[0] + n1[1] * n2[1]);
+                    candidates.push_back({v[0] + push * (n1[0] + n2[0]) * scale, v[1] + push * (n1[1] + n2[1]) * scale, z});
+                } else {
+                    const double from = std::atan2(n1[1], n1[0]);
+                    double sweep = std::atan2(n2[1], n2[0]) - from;
+                    while (sweep < 0) sweep += 2 * M_PI;
+                    const double step = M_PI / 16, reach = (ex + push) / std::cos(step / 2);
+                    for (double a = 0; a <= sweep + 1e-12; a += step)
+                        candidates.push_back({v[0] + reach * std::cos(from + a), v[1] + reach * std::sin(from + a), z});
+                }
+                for (const Point3& c : candidates)
+                    if (isFree(c)) out.push_back(c);
+            }
+        }
     }
     if (!impl_->tree) return out;
     const TravelPlane& p = *impl_->plane;
@@ -267,6 +411,71 @@ bool ToolCollisionChecker::Impl::mapFree(const Point3& tip) const {
 }
 
 
+// The tool body at `tip` against each mesh: exact (the parts of its triangles in the body's
+// height band against the footprint), and a body clear of the surface is wholly inside a closed
+// mesh or wholly outside: its tip says which.
+bool ToolCollisionChecker::Impl::meshesFree(const Primitives& p, bool atPlane, const Point3& tip) const {
+    for (size_t k = 0; k < p.meshes.size(); ++k) {
+        const MeshBody& m = *p.meshes[k];
+        if (boundingDistance(m, tip, reachX, reachY, toolHeight) > 0) continue;
+        const bool meets = atPlane ? p.slabs[k]->meets(pointShape, tip, tip)
+                                   : meshMeetsToolColumn(*m.mesh, pointShape, tip.x, tip.y, tip.z, tip.z + toolHeight);
+        if (meets || insideClosedMesh(*m.mesh, tip)) return false;
+    }
+    return true;
+}
+
+// Level and vertical moves are decided exactly (the swept footprint against the triangles' parts
+// in the band; the footprint's column). Slanted ones by conservative advancement: at each tip the
+// FCL distance d between the tool and the mesh is free room in every direction, so the tip moves
+// on by d; a distance below 1 um (or a move needing more than 100 000 steps) counts as a
+// collision. The bounding boxes' distance, a lower bound, is used where it is positive.
+bool ToolCollisionChecker::Impl::meshesClear(const Primitives& p, bool atPlane, const Point3& a, const Point3& b) const {
+    constexpr double contact = 1e-6;
+    constexpr int maxSteps = 100000;
+    const double rx = segmentShape.halfExtentX(), ry = segmentShape.halfExtentY();
+    const double length = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
+    const bool level = a.z == b.z, plumb = a.x == b.x && a.y == b.y;
+    for (size_t k = 0; k < p.meshes.size(); ++k) {
+        const MeshBody& m = *p.meshes[k];
+        // The whole move's bounding box first: most meshes are nowhere near it.
+        const Point3 lo{std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}, hi{std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
+        if (m.min.x >= hi.x + rx || m.max.x <= lo.x - rx || m.min.y >= hi.y + ry || m.max.y <= lo.y - ry ||
+            m.min.z >= hi.z + toolHeight || m.max.z <= lo.z)
+            continue;
+        // A move cannot leave or enter a closed mesh without meeting its surface: its start says where it is.
+        if (insideClosedMesh(*m.mesh, a)) return false;
+        if (level) {
+            const bool meets = atPlane ? p.slabs[k]->meets(segmentShape, a, b)
+                                       : MeshSlab(*m.mesh, a.z + 1e-9, a.z + toolHeight - 1e-9).meets(segmentShape, a, b);
+            if (meets) return false;
+            continue;
+        }
+        if (plumb) {
+            if (meshMeetsToolColumn(*m.mesh, segmentShape, a.x, a.y, lo.z, hi.z + toolHeight)) return false;
+            continue;
+        }
+        double s = 0;
+        for (int steps = 0;; ++steps) {
+            if (steps >= maxSteps) return false;
+            const double t = length > 0 ? s / length : 0;
+            const Point3 q{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)};
+            double d = boundingDistance(m, q, rx, ry, toolHeight);
+            if (d <= contact) {
+                fcl::CollisionObject<double> toolObject(segmentTool, toolPose(q, toolHeight));
+                fcl::DistanceRequest<double> request;
+                fcl::DistanceResult<double> result;
+                fcl::distance(&toolObject, m.object.get(), request, result);
+                d = result.min_distance;
+            }
+            if (!(d > contact)) return false;
+            if (s >= length) break;
+            s = std::min(length, s + d);
+        }
+    }
+    return true;
+}
+
 bool ToolCollisionChecker::decidesSegmentsExactly() const { return impl_->exact && !impl_->tree; }
 
 bool ToolCollisionChecker::isFree(const Point3& tip) const {
@@ -276,6 +485,7 @@ bool ToolCollisionChecker::isFree(const Point3& tip) const {
         const std::vector<GrownFootprint>& footprints = atPlane ? impl_->atPlane->point : impl_->all.point;
         for (const GrownFootprint& f : footprints)
             if ((atPlane || f.meetsToolBody(tip.z, tip.z + impl_->toolHeight)) && f.containsStrictly(tip.x, tip.y)) return false;
+        if (!impl_->meshesFree(atPlane ? *impl_->atPlane : impl_->all, atPlane, tip)) return false;
     }
     return impl_->mapFree(tip);
 }
@@ -289,6 +499,7 @@ bool ToolCollisionChecker::isSegmentFree(const Point3& a, const Point3& b, doubl
         if (!insideBox(a, impl_->min, impl_->max) || !insideBox(b, impl_->min, impl_->max)) return false;
         const bool atPlane = impl_->atPlane && std::abs(a.z - impl_->plane->z) < 1e-12 && a.z == b.z;
         if (!sweepClear(atPlane ? impl_->atPlane->segment : impl_->all.segment, a, b, impl_->toolHeight)) return false;
+        if (!impl_->meshesClear(atPlane ? *impl_->atPlane : impl_->all, atPlane, a, b)) return false;
         if (!impl_->tree) return true;
     }
     const int pieces = std::max(1, static_cast<int>(std::ceil(length / step)));

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "environments/TriangleMesh.h"
 #include "environments/Workcell.h"
 #include "environments/WorkcellMap.h"
 
@@ -109,6 +110,13 @@ std::string planSvg(const Workcell& w, const std::vector<PlanPanel>& panels, con
             s << "<circle cx=\"" << X(c.x) << "\" cy=\"" << Y(c.y) << "\" r=\"" << c.radius * kPixelsPerMetre << "\" fill=\""
               << shade(c.zMax, ceiling) << "\"" << (blocks ? " stroke=\"#333\"" : " stroke=\"#888\" stroke-dasharray=\"4 3\"")
               << "><title>" << escapeMarkup(c.label) << "</title></circle>\n";
+        }
+        for (const MeshObstacle& m : w.meshes) {  // its plan-view outline (convex hull)
+            const bool blocks = blocksTravel(w, m.min.z, m.max.z);
+            s << "<polygon points=\"";
+            for (const auto& v : planViewHull(m, m.min.z, m.max.z)) s << X(v[0]) << "," << Y(v[1]) << " ";
+            s << "\" fill=\"" << shade(m.max.z, ceiling) << "\"" << (blocks ? " stroke=\"#333\"" : " stroke=\"#888\" stroke-dasharray=\"4 3\"")
+              << "><title>" << escapeMarkup(m.label) << " (mesh, top " << m.max.z << " m)</title></polygon>\n";
         }
         if (progress) {  // what appeared since the continued plan was made: outlined in red
             s << "<g fill=\"none\" stroke=\"#d00000\" stroke-width=\"2.5\"><title>new obstacles</title>\n";

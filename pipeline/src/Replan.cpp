@@ -126,6 +126,7 @@ Workcell changedWorld(const Workcell& planned, const WorldChange& change) {
         require(u.resolution == planned.resolution, "resolution");
         w.boxes = u.boxes;
         w.cylinders = u.cylinders;
+        w.meshes = u.meshes;
         w.octomapFile = u.octomapFile;
     }
     if (change.map) w.octomapFile = std::filesystem::absolute(*change.map);

@@ -32,6 +32,23 @@ struct CylinderObstacle {  // vertical
     std::string label;
 };
 
+struct Triangle {
+    Point3 a, b, c;
+};
+
+// A triangle mesh from a CAD export (STL, OBJ, PLY, ... : what assimp reads), placed by a scale
+// (file units to metres) and an offset; environments/TriangleMesh.h reads and tests it. The mesh
+// is its surface: a closed one is filled when voxelised; in geometry "exact" the tool is checked
+// against its triangles (FCL), which a tool coming from outside cannot pass without touching.
+struct MeshObstacle {
+    std::filesystem::path file;  // absolute after loading
+    double scale = 1.0;
+    Point3 offset;
+    std::string label;
+    std::vector<Triangle> triangles;  // workcell frame, m
+    Point3 min, max;                  // bounding box of the triangles
+};
+
 // How the primitives (boxes, cylinders) are collision-checked. Voxels: voxelised into the OctoMap at
 // `resolution`, every touched voxel occupied (conservative: a gap between two boxes can close).
 // Exact: checked as the real boxes and cylinders (ToolCollisionChecker, the oracle); nothing of
@@ -51,7 +68,8 @@ struct WorkcellBounds {
     static constexpr double minResolutionMetres = 0.005;   // exclusive
     static constexpr double maxResolutionMetres = 1.0;
     static constexpr double maxToolMetres = 10.0;          // tool sizes, radius and height
-    static constexpr size_t maxObstacles = 10000;          // boxes and cylinders together
+    static constexpr size_t maxObstacles = 10000;          // boxes, cylinders and meshes together
+    static constexpr size_t maxMeshTriangles = 200000;     // all meshes together
     static constexpr double maxPlanViewCells = 5e7;        // map columns the travel plane covers
     static constexpr double maxObstacleVoxels = 2e7;       // voxels the primitives fill (inside the reach)
 };
@@ -67,6 +85,7 @@ struct Workcell {
     std::vector<WorkcellTask> tasks;
     std::vector<BoxObstacle> boxes;
     std::vector<CylinderObstacle> cylinders;
+    std::vector<MeshObstacle> meshes;
     double resolution = 0.05;          // OctoMap voxel size for the primitives (and the planners' check step)
     ObstacleGeometry geometry = ObstacleGeometry::Voxels;  // file field "geometry": "voxels" | "exact"
     std::optional<std::filesystem::path> octomapFile;  // real map (.bt/.ot), absolute after loading
