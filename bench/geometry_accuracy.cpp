@@ -2,7 +2,8 @@
 // (docs/benchmarks.md, "Exact geometry"). The reference is the exact oracle on the real geometry
 // (tangent graph; hand-checked in tests/test_exact_geometry.cpp). Check cells: boxes with gaps a
 // few millimetres to a few centimetres wider than the tool, and cylinders. Then the build time of
-// the shipped scenes' RRT* matrices in both modes.
+// the shipped scenes' RRT* matrices in both modes. Mode "meshes": the exact cell with every box
+// given as a triangle mesh instead (cylinders stay), against the same reference.
 //   geometry_accuracy [exact resolution_m (0.05)] [exact check step m (0: half the resolution)] [scenario files...]
 #include <algorithm>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "core/Stopwatch.h"
 #include "costmap/OracleCostBuilder.h"
 #include "costmap/RrtStarCostBuilder.h"
+#include "environments/TriangleMesh.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
 
@@ -91,7 +93,11 @@ int main(int argc, char** argv) {
         for (int i = 0; i < n; ++i)
             for (int j = i + 1; j < n; ++j)
                 if (!realTool.isPathFree(reference.path(i, j), 1e-3)) std::printf("  %s: reference path %d-%d is NOT free\n", w.name.c_str(), i, j);
-        for (const Workcell* cell : {&w, &exact}) {
+        Workcell meshes = exact;
+        meshes.boxes.clear();
+        for (const BoxObstacle& b : exact.boxes) meshes.meshes.push_back(meshOfBox(b));
+        for (const Workcell* cell : {&w, &exact, &meshes}) {
+            if (cell == &meshes && meshes.meshes.empty()) continue;
             Errors e;
             double seconds = 0;
             int blocked = 0;
@@ -99,7 +105,7 @@ int main(int argc, char** argv) {
                 CostMapOptions o;
                 o.seed = static_cast<std::uint64_t>(seed);
                 o.threads = 1;
-                if (cell == &exact) o.planner.checkStep = exactStep;
+                if (cell != &w) o.planner.checkStep = exactStep;
                 const PathCostMatrix m = RrtStarCostBuilder().build(*cell, o);
                 seconds += m.seconds;
                 blocked = 0;
@@ -116,7 +122,7 @@ int main(int argc, char** argv) {
                                         m.cost(i, j), reference.cost(i, j), m.path(i, j).size());
                     }
             }
-            std::printf("%-11s %-7s %7d  %6.3f  %6.3f  %10d  %6.2f\n", w.name.c_str(), cell == &w ? "voxels" : "exact", blocked,
+            std::printf("%-11s %-7s %7d  %6.3f  %6.3f  %10d  %6.2f\n", w.name.c_str(), cell == &w ? "voxels" : cell == &exact ? "exact" : "meshes", blocked,
                         100 * e.sum / std::max(1, e.count), 100 * e.max, e.over, seconds);
         }
     }

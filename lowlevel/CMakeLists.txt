@@ -9,6 +9,7 @@ add_library(gantryplan_lowlevel
   src/GrownFootprint.cpp
   src/TravelPlane.cpp
   src/TravelPlanner.cpp
+  src/CornerRoadmap.cpp
   src/NaiveTravelPlanner.cpp
   src/AxisLimits.cpp
   src/Trajectory.cpp

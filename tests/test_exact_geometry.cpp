@@ -252,3 +252,35 @@ TEST(ExactGeometry, RrtStarThreadsAGapThreeMillimetresWiderThanTheToolAtTheDefau
         EXPECT_TRUE(realTool(w).isPathFree(rrt.path(1, 2), 1e-3)) << "seed " << seed;
     }
 }
+
+TEST(ExactGeometry, RrtStarWithTheCornerRoadmapMatchesTheOracleOnEveryPair) {
+    // A wall with slots 5 mm, 1 cm and 3 cm wider than a cylinder tool, and two columns: the
+    // cases where RRT* alone took another side or missed a slot (docs/benchmarks.md).
+    Workcell w = exactCell();
+    w.tool.kind = ToolShape::Kind::Cylinder;
+    w.tool.radius = 0.06;
+    w.tasks.clear();
+    for (const double x : {0.6, 1.2, 2.8, 3.4})
+        for (const double y : {0.5, 1.5, 2.5}) w.tasks.push_back({{x, y, 0.2}, 5});
+    double y = 0.3;
+    const double centres[] = {0.9, 1.5, 2.1}, extras[] = {0.005, 0.01, 0.03};
+    for (int k = 0; k < 3; ++k) {
+        const double half = 0.5 * (0.12 + extras[k]);
+        w.boxes.push_back({{1.93, y, 0}, {2.07, centres[k] - half, 1.2}, "wall"});
+        y = centres[k] + half;
+    }
+    w.boxes.push_back({{1.93, y, 0}, {2.07, 2.7, 1.2}, "wall end"});
+    w.cylinders = {{1.0, 2.0, 0.2, 0, 1.5, "column"}, {3.0, 1.0, 0.15, 0, 1.5, "post"}};
+    const PathCostMatrix oracle = OracleCostBuilder().build(w, {});
+    const PathCostMatrix rrt = RrtStarCostBuilder().build(w, seeded(1));
+    const ToolCollisionChecker tool = realTool(w);
+    int detours = 0;
+    for (int i = 0; i < oracle.nodes(); ++i)
+        for (int j = i + 1; j < oracle.nodes(); ++j) {
+            detours += oracle.cost(i, j) > euclideanDistance(w.travelPoint(i), w.travelPoint(j)) + 1e-6;
+            EXPECT_GE(rrt.cost(i, j), oracle.cost(i, j) - 1e-6) << i << "-" << j << ": shorter than the geodesic";
+            EXPECT_LE(rrt.cost(i, j), oracle.cost(i, j) * 1.005) << i << "-" << j;
+            EXPECT_TRUE(tool.isPathFree(rrt.path(i, j), 1e-3)) << i << "-" << j;
+        }
+    EXPECT_GT(detours, 30);
+}

@@ -9,6 +9,7 @@
 
 #include "costmap/PrimitiveMargin.h"
 #include "environments/WorkcellMap.h"
+#include "lowlevel/CornerRoadmap.h"
 #include "lowlevel/NaiveTravelPlanner.h"
 #include "core/Stopwatch.h"
 #include <octomap/OcTree.h>
@@ -23,8 +24,9 @@ RrtStarCostBuilder RrtStarCostBuilder::naive(double secondsPerPair) {
 
 std::string RrtStarCostBuilder::settingsKey(const CostMapOptions& o) const {
     std::ostringstream os;
-    // v3: exact-geometry workcells plan with continuous tree edges and no margin.
-    os << "rrtstar-v3 margin=" << o.toolMargin << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
+    // v3: exact-geometry workcells plan with continuous tree edges and no margin. v4: the corner
+    // roadmap's moves where shorter.
+    os << "rrtstar-v4 margin=" << o.toolMargin << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
        << " attempts=" << o.planner.attempts << " bestof=" << o.planner.bestOf << " step=" << o.planner.checkStep << " bias=" << o.planner.goalBias
        << " range=" << o.planner.range << " naive=" << naiveSeconds_ << " extra=" << o.planner.extraIfDisagree << "@"
        << o.planner.disagreement << " corners=" << o.planner.cornerBias;
@@ -82,6 +84,22 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
     for (int t = 1; t < std::max(1, options.threads); ++t) threads.emplace_back(worker);
     worker();
     for (auto& t : threads) t.join();
+    // The corner roadmap's move where it is shorter than RRT*'s (another side of an obstacle, a
+    // slot RRT* did not enter), shortened like RRT*'s own.
+    if (naiveSeconds_ == 0 && options.planner.cornerBias > 0) {
+        std::vector<Point3> terminals;
+        for (int i = 0; i < n; ++i) terminals.push_back(w.travelPoint(i));
+        const double step = options.planner.resolvedStep(checker->mapResolution());
+        const CornerRoadmap roadmap(*checker, terminals, step, std::max(1, options.threads));
+        for (int i = 0; i < n && !roadmap.empty(); ++i) {
+            const std::vector<std::vector<Point3>> paths = roadmap.shortestPathsFrom(i);
+            for (int j = i + 1; j < n; ++j) {
+                if (paths[static_cast<size_t>(j)].size() < 2) continue;
+                std::vector<Point3> path = shortenPath(paths[static_cast<size_t>(j)], *checker, step);
+                if (pathLength(path) < m.cost(i, j) - 1e-9) m.setPath(i, j, std::move(path));
+            }
+        }
+    }
     m.finish(w);
     m.seconds = clock.seconds();
     return m;

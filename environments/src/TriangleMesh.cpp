@@ -65,6 +65,21 @@ MeshObstacle readMeshObstacle(const std::filesystem::path& file, double scale, c
     return mesh;
 }
 
+MeshObstacle meshOfBox(const BoxObstacle& box) {
+    const Point3& lo = box.min;
+    const Point3& hi = box.max;
+    const Point3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                         {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+    const int faces[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                              {2, 3, 7}, {2, 7, 6}, {1, 2, 6}, {1, 6, 5}, {3, 0, 4}, {3, 4, 7}};
+    MeshObstacle mesh;
+    mesh.label = box.label;
+    for (const auto& f : faces) mesh.triangles.push_back({c[f[0]], c[f[1]], c[f[2]]});
+    mesh.min = lo;
+    mesh.max = hi;
+    return mesh;
+}
+
 bool triangleMeetsBox(const Triangle& t, const Point3& lo, const Point3& hi) {
     constexpr double touch = 1e-9;
     const Point3 c{0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), 0.5 * (lo.z + hi.z)};

@@ -16,6 +16,10 @@ namespace gantryplan {
 // WorkcellBounds allows.
 MeshObstacle readMeshObstacle(const std::filesystem::path& file, double scale, const Point3& offset, std::string label);
 
+// The box as a closed mesh of 12 outward-facing triangles (checks of the mesh code against the
+// box code on the same solid).
+MeshObstacle meshOfBox(const BoxObstacle& box);
+
 // Does the triangle meet the axis-aligned box [lo, hi] in more than a touch? Separating axes
 // (the box's three, the triangle's normal, the nine edge cross products); the box is shrunk by
 // 1e-9 m so that touching is not meeting, as for the other obstacles. Pass a box grown by a hair
