@@ -172,3 +172,24 @@ TEST(PlanHtml, InlinesTheViewerAndThreeJsAroundTheSceneJson) {
     EXPECT_NE(html.find("The MIT License"), std::string::npos);
     EXPECT_NE(html.find("REVISION = '187'"), std::string::npos);
 }
+
+TEST(PlanViewScene, MeshesAreDrawnAsTheirTrianglesOrAsBoundingBoxesWhenLarge) {
+    const Plan p = test::planScenario("fixture-mesh.json", "rrtstar");
+    ASSERT_EQ(p.workcell.meshes.size(), 1u);
+    const MeshObstacle& m = p.workcell.meshes.front();
+    const nlohmann::json scene = planViewJson(sceneOf(p));
+    ASSERT_EQ(scene.at("meshes").size(), 1u);
+    const auto& coordinates = scene.at("meshes")[0].at("triangles");
+    ASSERT_EQ(coordinates.size(), 9 * m.triangles.size());
+    EXPECT_NEAR(coordinates[0].get<double>(), m.triangles[0].a.x, 1e-6);
+    EXPECT_NEAR(coordinates[8].get<double>(), m.triangles[0].c.z, 1e-6);
+    EXPECT_NEAR(scene.at("meshes")[0].at("top").get<double>(), 1.3, 1e-6);
+    EXPECT_TRUE(scene.at("boxes").empty());
+    PlanViewLimits few;
+    few.maxMeshTriangles = 11;
+    const PlanViewScene boxed = sceneOf(p, few);
+    EXPECT_TRUE(boxed.meshes.empty());
+    ASSERT_EQ(boxed.boxes.size(), 1u);
+    EXPECT_NEAR(boxed.boxes[0].max.z, m.max.z, 1e-12);
+    EXPECT_NE(boxed.boxes[0].label.find("bounding box"), std::string::npos);
+}

@@ -74,6 +74,16 @@ function addObstacles() {
     mesh.name = c.label;
     scene.add(mesh);
   }
+  for (const m of plan.meshes || []) {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(m.triangles, 3));
+    geometry.computeVertexNormals();
+    const material = obstacleMaterial(m.top);
+    material.side = THREE.DoubleSide;  // CAD exports do not always face outwards
+    const mesh = outlined(new THREE.Mesh(geometry, material), 0x333333);
+    mesh.name = m.label;
+    scene.add(mesh);
+  }
   if (plan.voxels.length) {
     // One instanced cube per occupied map cell: thousands of cells stay one draw call.
     const cells = new THREE.InstancedMesh(new THREE.BoxGeometry(1, 1, 1), new THREE.MeshLambertMaterial(), plan.voxels.length);
@@ -286,6 +296,6 @@ requestAnimationFrame(() => {
   root.dataset.tours = String(plan.tours.length);
   root.dataset.samples = String(samples.length);
   root.dataset.voxels = String(plan.voxels.length);
-  root.dataset.obstacles = String(plan.boxes.length + plan.cylinders.length);
+  root.dataset.obstacles = String(plan.boxes.length + plan.cylinders.length + (plan.meshes || []).length);
   root.dataset.viewerState = 'ready';
 });

@@ -119,6 +119,12 @@ PlanViewScene planViewScene(const Workcell& w, const octomap::OcTree& map, const
     scene.travelHeight = w.travelHeight;
     scene.boxes = w.boxes;
     scene.cylinders = w.cylinders;
+    size_t triangles = 0;
+    for (const MeshObstacle& m : w.meshes) triangles += m.triangles.size();
+    for (const MeshObstacle& m : w.meshes) {
+        if (triangles <= static_cast<size_t>(std::max(limits.maxMeshTriangles, 0))) scene.meshes.push_back(m);
+        else scene.boxes.push_back({m.min, m.max, m.label + " (mesh, bounding box)"});
+    }
     if (w.octomapFile) addMapVoxels(scene, w, map, limits.maxVoxels);
     scene.tool = w.tool;
     scene.storage = w.storage;
@@ -185,6 +191,15 @@ nlohmann::json planViewJson(const PlanViewScene& scene) {
                                   {"z", {rounded(c.zMin), rounded(c.zMax)}},
                                   {"label", c.label}});
         if (k < scene.addedCylinders.size() && scene.addedCylinders[k]) j["cylinders"].back()["added"] = true;
+    }
+    // A mesh as a flat list of vertex coordinates, three vertices a triangle.
+    j["meshes"] = nlohmann::json::array();
+    for (const MeshObstacle& m : scene.meshes) {
+        nlohmann::json coordinates = nlohmann::json::array();
+        for (const Triangle& t : m.triangles)
+            for (const Point3& p : {t.a, t.b, t.c})
+                for (const auto& c : pointJson(p)) coordinates.push_back(c);
+        j["meshes"].push_back({{"label", m.label}, {"top", rounded(m.max.z)}, {"triangles", std::move(coordinates)}});
     }
     j["voxels"] = nlohmann::json::array();
     for (const PlanViewVoxel& v : scene.voxels) {

@@ -53,6 +53,7 @@ struct PlanViewScene {
     double travelHeight = 0;
     std::vector<BoxObstacle> boxes;
     std::vector<CylinderObstacle> cylinders;
+    std::vector<MeshObstacle> meshes;  // drawn as their triangles (up to PlanViewLimits::maxMeshTriangles in all)
     std::vector<bool> addedBoxes, addedCylinders;  // a continued plan: the obstacles that appeared
     std::optional<Point3> toolStart;                // a continued plan: where the tool was
     std::vector<PlanViewVoxel> voxels;  // a real map's occupied cells in the workspace, primitives' cells left out
@@ -68,6 +69,7 @@ struct PlanViewScene {
 struct PlanViewLimits {
     double sampleSeconds = 0.1;  // trajectory sample interval, widened when...
     int maxSamples = 6000;       // ...a long plan would need more (the page stays small)
+    int maxMeshTriangles = 50000;  // more than this in all: meshes are drawn as their bounding boxes
     int maxVoxels = 20000;       // map cells beyond this: those nearest the travel band are kept
 };
 
