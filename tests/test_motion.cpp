@@ -342,3 +342,33 @@ TEST(MotionPlans, AMotionPlanReadsBackForItsStateButIsNotContinued) {
     EXPECT_THROW(replanFromState(back, mid, WorldChange{}), InputError);
     std::filesystem::remove_all(folder);
 }
+
+TEST(MoveTable, DetoursAtALowerHeightPassWhatTheTravelHeightPathWouldLead) {
+    // A tall post between task 2 (2.0, 1.2) and task 5 (2.0, 2.8), and a low crate right where the
+    // travel-height path round the post passes (it is passed over up there): following that path
+    // at the standoff height meets the crate, the roadmap at the standoff height goes round both.
+    Workcell w = twoRows(BoxObstacle{{1.9, 1.9, 0.0}, {2.1, 2.1, 1.6}, "post"});
+    MotionSettings settings;
+    settings.threeD = true, settings.objective = Objective::Distance;
+    const Table plain = tableFor(w, settings);
+    const std::vector<Point3>& high = plain.matrix.path(2, 5);
+    ASSERT_GT(high.size(), 2u);
+    const Point3 corner = high[1];
+    w.boxes.push_back({{corner.x - 0.05, corner.y - 0.05, 0.0}, {corner.x + 0.05, corner.y + 0.05, 0.45}, "crate"});
+    w.validate();
+    const Table t = tableFor(w, settings);
+    ASSERT_EQ(t.matrix.path(2, 5).size(), high.size());  // the crate is below the travel band
+    const auto candidates = t.shaper->candidates(2, 5, t.matrix.path(2, 5), true);
+    double around = 0, lowest = 1e300;
+    const ShapedMove* low = nullptr;
+    for (const ShapedMove& c : candidates) {
+        if (c.shape == MoveShape::Around) around = pathLength(c.waypoints);
+        if (c.shape != MoveShape::Skirt) continue;
+        for (const Point3& p : c.waypoints) EXPECT_LT(p.z, w.travelHeight);
+        EXPECT_TRUE(t.shaper->checker().isPathFree(c.waypoints, 0.005));
+        if (pathLength(c.waypoints) < lowest) lowest = pathLength(c.waypoints), low = &c;
+    }
+    ASSERT_NE(low, nullptr) << "no detour below the travel height";
+    EXPECT_LT(lowest, around - 0.5);  // no climb of 2 x 0.3 m
+    EXPECT_NEAR(t.table->cost(2, 5), lowest, 1e-9);
+}

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/Error.h"
+#include "lowlevel/CornerRoadmap.h"
 
 namespace gantryplan {
 
@@ -26,6 +27,13 @@ struct MoveShaper::Impl {
     std::vector<Point3> standoff;       // by node
     std::vector<std::vector<char>> riseFree;  // [node][h]: the vertical from the standoff up to hopHeights[h]
     double step = 0, travelHeight = 0;
+    // Below the travel height, where fewer obstacles are passed over: each layer's height and the
+    // corner roadmap's shortest paths there between the nodes' points ([from][to], empty: none).
+    struct Layer {
+        double z = 0;
+        std::vector<std::vector<std::vector<Point3>>> paths;
+    };
+    std::vector<Layer> layers;
 
     const ToolCollisionChecker& at(double z) const {
         const auto it = planes.find(z);
@@ -76,6 +84,29 @@ MoveShaper::MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, cons
     for (const Point3& s : m.standoff) gridHeights.push_back(s.z);
     for (double z : gridHeights)
         if (!m.planes.count(z)) m.planes[z] = m.checker->withTravelPlane(z);
+    // Detour layers: the standoff heights and the hop heights below the travel height (at most 8,
+    // spread over them), each with the corner roadmap of its plan-view grid.
+    std::vector<double> layerHeights;
+    for (double z : gridHeights)
+        if (z < w.travelHeight - 1e-9) layerHeights.push_back(z);
+    std::sort(layerHeights.begin(), layerHeights.end());
+    layerHeights.erase(std::unique(layerHeights.begin(), layerHeights.end(), [](double x, double y) { return y - x < 1e-6; }),
+                       layerHeights.end());
+    constexpr size_t kMaxLayers = 8;
+    if (layerHeights.size() > kMaxLayers) {
+        std::vector<double> spread;
+        for (size_t k = 0; k < kMaxLayers; ++k) spread.push_back(layerHeights[k * (layerHeights.size() - 1) / (kMaxLayers - 1)]);
+        layerHeights = spread;
+    }
+    for (double z : layerHeights) {
+        std::vector<Point3> terminals;
+        for (const Point3& s : m.standoff) terminals.push_back(Point3{s.x, s.y, z});
+        const CornerRoadmap roadmap(m.at(z), terminals, step, 1);
+        if (roadmap.empty()) continue;
+        Impl::Layer layer{z, {}};
+        for (int node = 0; node < nodes; ++node) layer.paths.push_back(roadmap.shortestPathsFrom(node));
+        m.layers.push_back(std::move(layer));
+    }
     for (int node = 0; node < nodes; ++node) {
         m.riseFree.emplace_back(m.hopHeights.size(), 0);
         const Point3& s = m.standoff[static_cast<size_t>(node)];
@@ -123,6 +154,23 @@ std::vector<ShapedMove> MoveShaper::candidates(int from, int to, const std::vect
         bool free = true;
         for (size_t k = 1; k < skirt.waypoints.size() && free; ++k) free = m.segmentFree(skirt.waypoints[k - 1], skirt.waypoints[k]);
         if (free) out.push_back(std::move(skirt));
+    }
+    // The shortest detour at a lower height (rising to it, round what blocks there, down again):
+    // round a column without climbing to the travel height, past low fixtures the travel-height
+    // path would not see.
+    for (const Impl::Layer& layer : m.layers) {
+        if (layer.z < std::max(a.z, b.z)) continue;
+        const std::vector<Point3>& path = layer.paths[static_cast<size_t>(from)][static_cast<size_t>(to)];
+        if (path.size() < 2) continue;
+        const Point3 up{a.x, a.y, layer.z}, down{b.x, b.y, layer.z};
+        if ((layer.z > a.z && !m.segmentFree(a, up)) || (layer.z > b.z && !m.segmentFree(down, b))) continue;
+        ShapedMove skirt{MoveShape::Skirt, {a}};
+        auto add = [&](const Point3& p) {
+            if (euclideanDistance(p, skirt.waypoints.back()) > 1e-9) skirt.waypoints.push_back(p);
+        };
+        for (const Point3& p : path) add(p);
+        add(b);
+        out.push_back(std::move(skirt));
     }
     for (size_t h = 0; h < m.hopHeights.size(); ++h) {
         const double z = m.hopHeights[h];

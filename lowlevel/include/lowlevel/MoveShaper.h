@@ -7,7 +7,10 @@
 //             free, across, and down: a low hop over the free table, or a lift over an obstacle
 //             lower than the gantry's reach (heights: the tops of the obstacles, the travel
 //             height, the top of the workspace);
-//   skirt   - the cost matrix's path at the standoff height, when it is free there too;
+//   skirt   - a detour below the travel height: the cost matrix's path followed at the standoff
+//             height where it is free there too, or the shortest path at a lower height (the
+//             standoff heights and obstacle tops below the travel height, at most 8; corner
+//             roadmap, lowlevel/CornerRoadmap.h), reached by vertical moves;
 //   around  - up to the travel height, the cost matrix's collision-free path there, and down.
 // Which one a plan takes is the objective's choice (costmap/MoveTable.h). The gantry's Z range is
 // the workspace box's.
