@@ -122,6 +122,17 @@ each(W, "/obstacles/3/radius_m", ["0", "-1"], "clamp 1")
 each(W, "/obstacles/3/radius_m", NOT_NUMBERS, "obstacles[3].radius_m")
 each(W, "/obstacles/3/center_m", ["[1]", "[1, 2, 3]", "5"], "obstacles[3].center_m")
 each(W, "/obstacles/3/z_max_m", ["-5"], "clamp 1")
+# Mesh obstacles: the file, its scale and offset (a missing or unreadable file names the field too).
+each(W, "/obstacles/0", ['{"type": "mesh", "file": "no-such.stl"}', '{"type": "mesh", "file": "."}',
+                         '{"type": "mesh", "file": ""}', '{"type": "mesh", "file": "/dev/null"}'], "obstacles[0].file", "mesh")
+each(W, "/obstacles/0", ['{"type": "mesh"}', '{"type": "mesh", "file": 5}', '{"type": "mesh", "file": null}'], "obstacles[0].file")
+each(W, "/obstacles/0", ['{"type": "mesh", "file": "a.stl", "scale": 0}', '{"type": "mesh", "file": "a.stl", "scale": -0.001}'],
+     "obstacles[0].scale", "positive")
+for bad in NOT_NUMBERS:  # null is an absent optional field (scale 1), as everywhere
+    if bad != "null":
+        row(W, "/obstacles/0", '{"type": "mesh", "file": "a.stl", "scale": %s}' % bad, "obstacles[0].scale")
+each(W, "/obstacles/0", ['{"type": "mesh", "file": "a.stl", "offset_m": [1, 2]}', '{"type": "mesh", "file": "a.stl", "offset_m": 3}',
+                         '{"type": "mesh", "file": "a.stl", "offset_m": [1, 2, "x"]}'], "obstacles[0].offset_m")
 each(W, "/obstacles/3/center_m/0", ["1e5"], "clamp 1")
 each(W, "/obstacles", ["{}", "5"], "obstacles")
 each(W, "/octomap", ['{"file": 5}', '{"file": null}', '{}', "5"], "octomap")
