@@ -13,11 +13,14 @@
 #include <vector>
 
 #include "core/Stopwatch.h"
+#include "costmap/LayeredMoveOracle.h"
+#include "costmap/MoveTable.h"
 #include "costmap/OracleCostBuilder.h"
 #include "costmap/RrtStarCostBuilder.h"
 #include "environments/TriangleMesh.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
+#include "lowlevel/TrajectoryStitcher.h"
 
 using namespace gantryplan;
 
@@ -69,6 +72,16 @@ std::vector<Workcell> checkCells() {
     mixed.cylinders = {{2.0, 2.0, 0.3, 0, 1.2, "column"}, {2.0 + 0.3 + 0.12 + 0.015 + 0.15, 2.1, 0.15, 0, 1.2, "post"}};
     cells.push_back(mixed);
     return cells;
+}
+
+// Obstacles of several heights for 3D moves: a low rail across the table (passed over at the
+// travel height, lifted over low), a tall post, low crates.
+Workcell heightsCell() {
+    Workcell w = baseCell("heights");
+    w.boxes = {{{1.93, 0.3, 0}, {2.07, 2.7, 0.4}, "low rail"}, {{0.85, 0.95, 0}, {0.95, 1.05, 1.5}, "post"},
+               {{2.95, 1.9, 0}, {3.25, 2.1, 0.3}, "crate"}, {{3.05, 0.9, 0}, {3.25, 1.1, 0.8}, "stack"}};
+    w.cylinders = {{1.5, 2.0, 0.15, 0, 1.5, "column"}};
+    return w;
 }
 
 struct Errors {
@@ -125,6 +138,46 @@ int main(int argc, char** argv) {
             std::printf("%-11s %-7s %7d  %6.3f  %6.3f  %10d  %6.2f\n", w.name.c_str(), cell == &w ? "voxels" : cell == &exact ? "exact" : "meshes", blocked,
                         100 * e.sum / std::max(1, e.count), 100 * e.max, e.over, seconds);
         }
+    }
+    // 3D moves (distance objective, no blending) on exact geometry: the move table's entries
+    // against the layered oracle, both closed under chains through other nodes.
+    std::printf("\n3D moves    pairs  mean %%   max %%   pairs>0.5%%  (move table vs layered oracle, distance, exact geometry)\n");
+    std::vector<Workcell> cells3d = checkCells();
+    cells3d.push_back(heightsCell());
+    for (Workcell w : cells3d) {
+        w.geometry = ObstacleGeometry::Exact;
+        w.resolution = exactResolution;
+        CostMapOptions o;
+        o.seed = 1;
+        o.threads = 1;
+        const PathCostMatrix matrix = RrtStarCostBuilder().build(w, o);
+        const auto map = buildOccupancyMap(w);
+        const StitchSettings stitch;
+        auto checker = std::make_shared<const ToolCollisionChecker>(map, w, o.margin(w.resolution), 0.0);
+        // As pipeline::buildMoveTable makes it.
+        const auto detours = std::make_shared<const ToolCollisionChecker>(map, w, 0.0, 0.0);
+        const MoveShaper shaper(checker, w, stitch.approachStandoff, o.planner.resolvedStep(w.resolution), detours);
+        MotionSettings motion;
+        motion.threeD = true;
+        const MoveTable table(w, matrix, shaper, motion, stitch.limits, 1);
+        const int n = table.nodes();
+        std::vector<Point3> standoff;
+        for (int i = 0; i < n; ++i) standoff.push_back(shaper.standoffPoint(i));
+        LayeredMoves oracle = layeredMoveOracle(w, standoff);
+        for (int k = 0; k < n; ++k)
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) oracle.length[i][j] = std::min(oracle.length[i][j], oracle.length[i][k] + oracle.length[k][j]);
+        Errors e;
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j) {
+                const double rel = (table.cost(i, j) - oracle.length[i][j]) / oracle.length[i][j];
+                e.sum += rel, e.max = std::max(e.max, std::fabs(rel)), ++e.count, e.over += std::fabs(rel) > 0.005;
+                if (std::getenv("GEOMETRY_ACCURACY_VERBOSE") && std::fabs(rel) > 0.005)
+                    std::printf("  %s pair %d-%d: %s %.4f vs layered %.4f (layer %.3f m)\n", w.name.c_str(), i, j,
+                                toString(table.move(i, j).shape).c_str(), table.cost(i, j), oracle.length[i][j], oracle.height[i][j]);
+            }
+        std::printf("%-11s %5d  %6.3f  %6.3f  %10d   %s\n", w.name.c_str(), e.count, 100 * e.sum / std::max(1, e.count), 100 * e.max,
+                    e.over, table.shapeSummary().c_str());
     }
     for (int k = 3; k < argc; ++k) {
         Workcell w = readWorkcellFile(argv[k]);

@@ -6,6 +6,7 @@ add_library(gantryplan_costmap
   src/IncrementalCosts.cpp
   src/MoveTable.cpp
   src/OracleCostBuilder.cpp
+  src/LayeredMoveOracle.cpp
   src/TangentGraph.cpp
   src/PathCostMatrix.cpp
   src/RandomTasks.cpp

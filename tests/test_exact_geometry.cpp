@@ -14,10 +14,13 @@
 
 #include "core/Error.h"
 #include "core/Random.h"
+#include "costmap/LayeredMoveOracle.h"
+#include "costmap/MoveTable.h"
 #include "costmap/OracleCostBuilder.h"
 #include "costmap/RrtStarCostBuilder.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
+#include "lowlevel/TrajectoryStitcher.h"
 
 using namespace gantryplan;
 
@@ -283,4 +286,39 @@ TEST(ExactGeometry, RrtStarWithTheCornerRoadmapMatchesTheOracleOnEveryPair) {
             EXPECT_TRUE(tool.isPathFree(rrt.path(i, j), 1e-3)) << i << "-" << j;
         }
     EXPECT_GT(detours, 30);
+}
+
+TEST(ExactGeometry, LayeredOracleLiftsOverALowRailByHandAndTheMoveTableMatchesIt) {
+    // Tasks 1 (1, 1.5) and 2 (3, 1.5) either side of a rail 0.4 m high across the whole table:
+    // over it, the shortest layered move is 2 x (0.4 - standoff height) + 2 m.
+    Workcell w = exactCell();
+    w.boxes.push_back({{1.95, 0.0, 0.0}, {2.05, 3.0, 0.4}, "rail"});
+    w.cylinders.push_back({3.0, 0.6, 0.2, 0.0, 1.5, "column"});
+    const StitchSettings stitch;
+    const CostMapOptions o = seeded(1);
+    const PathCostMatrix matrix = RrtStarCostBuilder().build(w, o);
+    auto checker = std::make_shared<const ToolCollisionChecker>(buildOccupancyMap(w), w, o.margin(w.resolution), 0.0);
+    auto detours = std::make_shared<const ToolCollisionChecker>(buildOccupancyMap(w), w, 0.0, 0.0);
+    const MoveShaper shaper(checker, w, stitch.approachStandoff, o.planner.resolvedStep(w.resolution), detours);
+    std::vector<Point3> standoff;
+    for (int i = 0; i < 3; ++i) standoff.push_back(shaper.standoffPoint(i));
+    const LayeredMoves oracle = layeredMoveOracle(w, standoff);
+    const double s = standoff[1].z;
+    EXPECT_NEAR(oracle.length[1][2], 2 * (0.4 - s) + 2.0, 1e-9);
+    EXPECT_NEAR(oracle.height[1][2], 0.4, 1e-12);
+    // The storage (0.2, 0.2) to task 1, on the same side: straight at the standoff height.
+    EXPECT_NEAR(oracle.height[0][1], s, 1e-12);
+    EXPECT_NEAR(oracle.length[0][1], euclideanDistance(standoff[0], standoff[1]), 1e-9);
+    MotionSettings motion;
+    motion.threeD = true;
+    const MoveTable table(w, matrix, shaper, motion, stitch.limits, 1);
+    for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j) {
+            EXPECT_GE(table.cost(i, j), oracle.length[i][j] - 1e-6) << i << "-" << j;
+            EXPECT_LE(table.cost(i, j), oracle.length[i][j] * 1.005) << i << "-" << j;
+        }
+    EXPECT_EQ(table.move(1, 2).shape, MoveShape::Hop);
+    Workcell voxels = w;
+    voxels.geometry = ObstacleGeometry::Voxels;
+    EXPECT_THROW(layeredMoveOracle(voxels, standoff), InputError);
 }

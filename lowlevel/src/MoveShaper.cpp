@@ -45,7 +45,8 @@ struct MoveShaper::Impl {
     }
 };
 
-MoveShaper::MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& w, double standoff, double step)
+MoveShaper::MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& w, double standoff, double step,
+                       std::shared_ptr<const ToolCollisionChecker> detourChecker)
     : impl_(std::make_unique<Impl>()) {
     if (!(standoff >= 0) || !(step > 0)) throw InputError("move shaping needs a standoff >= 0 and a positive check step");
     Impl& m = *impl_;
@@ -101,7 +102,7 @@ MoveShaper::MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, cons
     for (double z : layerHeights) {
         std::vector<Point3> terminals;
         for (const Point3& s : m.standoff) terminals.push_back(Point3{s.x, s.y, z});
-        const CornerRoadmap roadmap(m.at(z), terminals, step, 1);
+        const CornerRoadmap roadmap(detourChecker ? *detourChecker->withTravelPlane(z) : m.at(z), terminals, step, 1);
         if (roadmap.empty()) continue;
         Impl::Layer layer{z, {}};
         for (int node = 0; node < nodes; ++node) layer.paths.push_back(roadmap.shortestPathsFrom(node));
@@ -161,7 +162,7 @@ std::vector<ShapedMove> MoveShaper::candidates(int from, int to, const std::vect
     for (const Impl::Layer& layer : m.layers) {
         if (layer.z < std::max(a.z, b.z)) continue;
         const std::vector<Point3>& path = layer.paths[static_cast<size_t>(from)][static_cast<size_t>(to)];
-        if (path.size() < 2) continue;
+        if (path.size() <= 2) continue;  // straight there: the direct move or a hop, tried below
         const Point3 up{a.x, a.y, layer.z}, down{b.x, b.y, layer.z};
         if ((layer.z > a.z && !m.segmentFree(a, up)) || (layer.z > b.z && !m.segmentFree(down, b))) continue;
         ShapedMove skirt{MoveShape::Skirt, {a}};

@@ -151,7 +151,9 @@ std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& w, const std::sh
                                                 const StitchSettings& stitch, const CostMapOptions& costOptions) {
     const double resolution = map->getResolution();
     auto checker = std::make_shared<const ToolCollisionChecker>(map, w, costOptions.margin(resolution), exactPrimitiveMargin(costOptions));
-    const MoveShaper shaper(checker, w, stitch.approachStandoff, costOptions.planner.resolvedStep(resolution));
+    const auto detours =
+        std::make_shared<const ToolCollisionChecker>(map, w, plannerPointMargin(w, costOptions, resolution), exactPrimitiveMargin(costOptions));
+    const MoveShaper shaper(checker, w, stitch.approachStandoff, costOptions.planner.resolvedStep(resolution), detours);
     return std::make_shared<const MoveTable>(w, matrix, shaper, motion, stitch.limits, costOptions.threads);
 }
 

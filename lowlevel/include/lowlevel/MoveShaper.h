@@ -48,7 +48,11 @@ class MoveShaper {
 public:
     // `checker` is the planning checker (the tool grown by its margin), `step` its check spacing;
     // `standoff` metres above every work point (at most up to the travel height).
-    MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& workcell, double standoff, double step);
+    // `detourChecker`, when given, plans the detours below the travel height instead (the
+    // planner's checker: for geometry "exact" without a map, no point margin, so the detours hug
+    // the obstacles as the travel-height paths do; `checker` keeps its margin for sampled checks).
+    MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& workcell, double standoff, double step,
+               std::shared_ptr<const ToolCollisionChecker> detourChecker = nullptr);
     ~MoveShaper();
 
     // 0 = storage, i = task i.
