@@ -11,6 +11,7 @@
 #include <set>
 #include <tuple>
 
+#include "ExactCells.h"
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
@@ -25,18 +26,14 @@ using namespace gantryplan;
 namespace fs = std::filesystem;
 
 namespace {
-// The 12 triangles of the box [lo, hi], outward-facing, as ASCII STL text scaled by 1 / unit.
+// The box [lo, hi] (meshOfBox's 12 outward-facing triangles) as ASCII STL text scaled by 1 / unit.
 std::string boxStl(const Point3& lo, const Point3& hi, double unit = 1.0) {
-    const Point3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
-                         {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
-    const int faces[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-                              {2, 3, 7}, {2, 7, 6}, {1, 2, 6}, {1, 6, 5}, {3, 0, 4}, {3, 4, 7}};
     std::ostringstream s;
     s.precision(17);
     s << "solid box\n";
-    for (const auto& f : faces) {
+    for (const Triangle& t : meshOfBox({lo, hi, "box"}).triangles) {
         s << " facet normal 0 0 0\n  outer loop\n";
-        for (int k : f) s << "   vertex " << c[k].x / unit << " " << c[k].y / unit << " " << c[k].z / unit << "\n";
+        for (const Point3& p : {t.a, t.b, t.c}) s << "   vertex " << p.x / unit << " " << p.y / unit << " " << p.z / unit << "\n";
         s << "  endloop\n endfacet\n";
     }
     s << "endsolid box\n";
@@ -48,20 +45,12 @@ fs::path writeText(const fs::path& path, const std::string& text) {
     return path;
 }
 
-// 4 m x 3 m workspace, box tool 0.1 x 0.1 x 0.4 m, travel height 0.5 m, tasks either side of x = 2.
+// The exact cell (tests/ExactCells.h) with a third task, in either geometry.
 Workcell cell(ObstacleGeometry geometry) {
-    Workcell w;
+    Workcell w = test::exactCell();
     w.name = "mesh";
-    w.workspaceMin = {0, 0, 0};
-    w.workspaceMax = {4, 3, 2};
-    w.storage = {0.2, 0.2, 0.2};
-    w.travelHeight = 0.5;
-    w.tool.kind = ToolShape::Kind::Box;
-    w.tool.sizeX = w.tool.sizeY = 0.1;
-    w.tool.height = 0.4;
-    w.resolution = 0.05;
     w.geometry = geometry;
-    w.tasks = {{{1.0, 1.5, 0.2}, 5}, {{3.0, 1.5, 0.2}, 5}, {{2.0, 0.3, 0.2}, 3}};
+    w.tasks.push_back({{2.0, 0.3, 0.2}, 3});
     return w;
 }
 
