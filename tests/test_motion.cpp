@@ -12,6 +12,7 @@
 #include "lowlevel/ToolCollisionChecker.h"
 #include "lowlevel/TrajectoryStitcher.h"
 #include "lowlevel/TrajectoryValidator.h"
+#include "TestHelpers.h"
 #include "TourHelpers.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/Plan.h"
@@ -321,7 +322,7 @@ TEST(MotionPlans, EveryShippedScenarioRevalidatesWithTheRealGeometry) {
     EXPECT_GE(scenarios, 12);
 }
 
-TEST(MotionPlans, AMotionPlanReadsBackForItsStateButIsNotContinued) {
+TEST(MotionPlans, AMotionPlanReadsBackAndIsContinuedMidMove) {
     const Workcell w = twoRows(BoxObstacle{{0.3, 1.9, 0.0}, {3.7, 2.1, 0.8}, "rail"});
     PlanSettings settings = test::oraclePlanSettings("ls");
     settings.timeLimitSeconds = 0.5;
@@ -329,18 +330,42 @@ TEST(MotionPlans, AMotionPlanReadsBackForItsStateButIsNotContinued) {
     const Plan plan = planWorkcell(w, settings);
     ASSERT_TRUE(plan.moves);
     EXPECT_GT(plan.moves->count(MoveShape::Lift), 0);
-    const auto folder = std::filesystem::temp_directory_path() / ("gantryplan-motion-" + std::to_string(::getpid()));
-    writePlanFiles(plan, folder, {});
-    const Plan back = readPlanFile(folder / "plan.json");
+    const auto folder = test::freshTempDir("motion-replan");
+    writePlanFiles(plan, folder / "plan", {});
+    const Plan back = readPlanFile(folder / "plan" / "plan.json");
     EXPECT_EQ(back.id, plan.id);
     ASSERT_TRUE(back.moves);
     EXPECT_NEAR(back.trajectory.duration(), plan.trajectory.duration(), 1e-9);
     EXPECT_EQ(back.trajectory.segments().size(), plan.trajectory.segments().size());
-    // The state in the middle of a blended move: the tool between the polyline's ends, moving.
-    const ExecutionState mid = executionStateAt(back, 0.5 * back.trajectory.duration());
-    EXPECT_EQ(mid.tasks.size(), w.tasks.size());
-    EXPECT_THROW(replanFromState(back, mid, WorldChange{}), InputError);
-    std::filesystem::remove_all(folder);
+    // States in the middle of moves (blend pieces among them): the tool moving between waypoints.
+    int blendPieces = 0;
+    for (const double share : {0.21, 0.47, 0.73}) {
+        const double t = share * plan.trajectory.duration();
+        const TrajectorySegment* at = nullptr;
+        for (const TrajectorySegment& seg : plan.trajectory.segments())
+            if (seg.startTime <= t) at = &seg;
+        blendPieces += at && at->profile == SegmentProfile::ConstantAcceleration;
+        const ExecutionState state = executionStateAt(back, t);
+        WorldChange change;
+        if (share > 0.5) change.addBoxes.push_back({{0.4, 2.4, 0.0}, {0.6, 2.6, 1.5}, "new post"});
+        const Plan next = replanFromState(back, state, change);
+        ASSERT_TRUE(next.moves) << share;
+        EXPECT_TRUE(next.check.valid) << share << ": " << next.check.problem;
+        EXPECT_EQ(next.settings.motion.objective, Objective::Time);
+        EXPECT_LT(euclideanDistance(next.trajectory.stateAt(0).position, state.tool.position), 1e-9) << share;
+        int owed = 0, shots = 0;
+        for (const TaskProgress& task : state.tasks) owed += task.owedNails;
+        for (const TrajectorySegment& seg : next.trajectory.segments()) shots += seg.kind == SegmentKind::Nail;
+        EXPECT_EQ(shots, owed) << share;
+        EXPECT_NEAR(next.trajectory.secondsOf(SegmentKind::Travel), next.result.cost, 1e-6 * next.result.cost) << share;
+        // The continuation reads back as itself (its start moves made again from the file).
+        const auto out = folder / ("next-" + std::to_string(static_cast<int>(100 * share)));
+        writePlanFiles(next, out, {});
+        const Plan again = readPlanFile(out / "plan.json");
+        EXPECT_EQ(again.id, next.id) << share;
+        EXPECT_NEAR(again.trajectory.duration(), next.trajectory.duration(), 1e-9) << share;
+    }
+    EXPECT_GT(blendPieces, 0);
 }
 
 TEST(MoveTable, DetoursAtALowerHeightPassWhatTheTravelHeightPathWouldLead) {

@@ -97,8 +97,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             if (plan.moves)
                 std::cout << "moves (" << plan.settings.motion.describe() << "): " << plan.moves->shapeSummary() << "; "
                           << plan.moves->stoppedCorners << " corners stop to stay clear\n";
-            std::cout << (plan.moves && plan.settings.motion.objective == Objective::Time ? "moves " : "travel ") << plan.result.cost
-                      << (plan.moves && plan.settings.motion.objective == Objective::Time ? " s" : " m") << " in "
+            std::cout << costWording(plan).noun << " " << plan.result.cost << " " << costWording(plan).unit << " in "
                       << plan.result.solution.tours.size() << " tours; execution " << plan.trajectory.duration() << " s ("
                       << plan.trajectory.segments().size() << " segments)\n";
             std::cout << "execution by segment:";

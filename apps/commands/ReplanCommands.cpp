@@ -117,8 +117,9 @@ void addReplanCommand(CLI::App& app, int& exitCode) {
                 for (Visit& v : tour.visits) v.task = next.origin.taskIds.at(static_cast<size_t>(v.task));
             std::cout << "sequence (" << next.solverLabel << ", " << toString(next.result.stats.status) << "; the job's task ids):\n"
                       << formatSolution(byJobId, true);
-            if (r.restOfPlanCost) std::cout << "the rest of the plan would travel " << *r.restOfPlanCost << " m\n";
-            std::cout << "travel " << next.result.cost << " m in " << next.result.solution.tours.size() << " tours; execution "
+            const CostWording cost = costWording(next);
+            if (r.restOfPlanCost) std::cout << "the rest of the plan: " << cost.noun << " " << *r.restOfPlanCost << " " << cost.unit << "\n";
+            std::cout << cost.noun << " " << next.result.cost << " " << cost.unit << " in " << next.result.solution.tours.size() << " tours; execution "
                       << next.trajectory.duration() << " s (" << next.trajectory.segments().size() << " segments), re-validated: "
                       << next.check.poses << " tool poses collision-free\n";
             std::cout << std::setprecision(3) << "stages: read " << readSeconds << " s, path costs " << r.seconds.paths << " s, solve "

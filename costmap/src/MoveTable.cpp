@@ -1,6 +1,7 @@
 #include "costmap/MoveTable.h"
 
 #include <algorithm>
+#include <limits>
 #include <atomic>
 #include <cmath>
 #include <sstream>
@@ -97,7 +98,7 @@ NodeMove reversed(const NodeMove& m) {
 }  // namespace
 
 MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const MoveShaper& shaper, const MotionSettings& settings,
-                     const AxisLimits& limits, int threads)
+                     const AxisLimits& limits, int threads, const std::optional<Point3>& rest)
     : settings_(settings) {
     settings.validate();
     limits.validate();
@@ -167,12 +168,47 @@ MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const Move
             if (m.via >= 0 || settings.blendTolerance <= 0) continue;
             for (double t : m.cornerTolerance) (t > 0 ? blendedCorners : stoppedCorners) += 1;
         }
+    if (rest && matrix.hasStart()) {
+        const Point3 above{rest->x, rest->y, w.travelHeight};
+        for (int j = 0; j < n; ++j) {
+            const Point3& to = shaper.standoffPoint(j);
+            if (euclideanDistance(*rest, to) < 1e-9) {
+                startMoves_.push_back(NodeMove{MoveShape::Direct, {to}, {}, 0.0, 0.0, -1});
+                continue;
+            }
+            std::vector<ShapedMove> candidates;
+            if (settings.threeD && shaper.isSegmentFree(*rest, to)) candidates.push_back(ShapedMove{MoveShape::Direct, {*rest, to}});
+            ShapedMove around{MoveShape::Around, {*rest}};
+            auto add = [&](const Point3& p) {
+                if (euclideanDistance(p, around.waypoints.back()) > 1e-9) around.waypoints.push_back(p);
+            };
+            add(above);
+            for (const Point3& p : matrix.startPaths()[static_cast<size_t>(j)]) add(p);
+            add(to);
+            if (matrix.startPaths()[static_cast<size_t>(j)].size() >= 2) candidates.push_back(std::move(around));
+            NodeMove best;
+            bool any = false;
+            for (ShapedMove& c : candidates) {
+                NodeMove m = timed(std::move(c), shaper, settings.blendTolerance, limits);
+                const double cost = settings.objective == Objective::Time ? m.seconds : m.length;
+                if (!any || cost < (settings.objective == Objective::Time ? best.seconds : best.length) - 1e-12) best = std::move(m), any = true;
+            }
+            if (!any) best.length = best.seconds = std::numeric_limits<double>::infinity();
+            startMoves_.push_back(std::move(best));
+        }
+    }
     seconds = clock.seconds();
 }
 
 double MoveTable::cost(int from, int to) const {
     const NodeMove& m = move(from, to);
     return settings_.objective == Objective::Time ? m.seconds : m.length;
+}
+
+std::vector<double> MoveTable::startCosts() const {
+    std::vector<double> out;
+    for (const NodeMove& m : startMoves_) out.push_back(settings_.objective == Objective::Time ? m.seconds : m.length);
+    return out;
 }
 
 Instance MoveTable::instance(const Workcell& w) const {

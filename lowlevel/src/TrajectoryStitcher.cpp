@@ -92,15 +92,26 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
 }
 
 Trajectory stitchMoves(const Workcell& w, const std::vector<std::vector<StitchStop>>& tours,
-                       const std::vector<std::vector<NodeMove>>& moves, const StitchSettings& settings, double blendTolerance) {
+                       const std::vector<std::vector<NodeMove>>& moves, const StitchSettings& settings, double blendTolerance,
+                       const StitchOrigin* origin) {
     settings.validate();
     const int nodes = static_cast<int>(w.tasks.size()) + 1;
     if (static_cast<int>(moves.size()) != nodes) throw InputError("move table does not match the workcell's tasks");
     auto workPoint = [&](int node) { return node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position; };
     auto standoff = [&](int node) { return moves[static_cast<size_t>(node)].at(static_cast<size_t>(node)).waypoints.at(0); };
     const AxisLimits& limits = settings.limits;
-    Trajectory trajectory(w.storage);
+    if (origin && static_cast<int>(origin->movesFromStart.size()) != nodes) throw InputError("the start's moves do not match the workcell's tasks");
+    Trajectory trajectory = origin ? origin->leadIn : Trajectory(w.storage);
+    // from -1: the continued plan's first move, from where the lead-in rests.
     auto move = [&](int from, int to, int tour) {
+        if (from < 0) {
+            const NodeMove& m = origin->movesFromStart[static_cast<size_t>(to)];
+            if (m.waypoints.empty() || !near(m.waypoints.front(), trajectory.endPosition()) || !near(m.waypoints.back(), standoff(to)))
+                throw InputError("no move from the start to node " + std::to_string(to));
+            if (m.waypoints.size() >= 2)
+                trajectory.appendBlendedMove(SegmentKind::Travel, to, tour, blendPolyline(m.waypoints, m.cornerTolerance, limits), blendTolerance);
+            return;
+        }
         if (from == to) return;
         const NodeMove& m = moves[static_cast<size_t>(from)].at(static_cast<size_t>(to));
         if (m.waypoints.size() < 2 || !near(m.waypoints.front(), standoff(from)) || !near(m.waypoints.back(), standoff(to)))
@@ -110,9 +121,12 @@ Trajectory stitchMoves(const Workcell& w, const std::vector<std::vector<StitchSt
     for (size_t t = 0; t < tours.size(); ++t) {
         const int tour = static_cast<int>(t);
         trajectory.serveStop(-1);
-        if (t > 0) trajectory.appendDwell(SegmentKind::Refill, 0, tour, settings.refillSeconds);
-        trajectory.appendMove(SegmentKind::Retract, 0, tour, standoff(0), limits, 0);
-        int at = 0;
+        const bool continued = origin && t == 0;  // no refill: the magazine holds what the state says
+        if (!continued) {
+            if (t > 0) trajectory.appendDwell(SegmentKind::Refill, 0, tour, settings.refillSeconds);
+            trajectory.appendMove(SegmentKind::Retract, 0, tour, standoff(0), limits, 0);
+        }
+        int at = continued ? -1 : 0;
         for (const StitchStop& stop : tours[t]) {
             trajectory.serveStop(static_cast<int>(&stop - tours[t].data()));
             if (stop.node < 1 || stop.node >= nodes) throw InputError("stop at unknown task " + std::to_string(stop.node));

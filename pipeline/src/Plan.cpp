@@ -119,12 +119,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     TrajectoryCheck check = validateTrajectory(trajectory, realTool, settings.stitch.limits, used.validationStep);
     seconds.validate = stage.seconds();
     if (!check.valid) throw InternalError(w.describe() + ": the stitched trajectory failed re-validation: " + check.problem);
-    // The trajectory must execute what the sequencer priced: its moves' length (blends only
-    // shorten it) or their time.
-    const double priced = moves && settings.motion.objective == Objective::Time ? trajectory.secondsOf(SegmentKind::Travel) : trajectory.travelLength();
-    const bool shortenedByBlends = moves && settings.motion.objective == Objective::Distance && settings.motion.blendTolerance > 0;
-    if (shortenedByBlends ? priced > result.cost + 1e-6 * std::max(1.0, result.cost)
-                          : std::abs(priced - result.cost) > 1e-6 * std::max(1.0, result.cost))
+    if (!executesItsCost(trajectory, settings.motion, moves != nullptr, result.cost))
         throw InternalError(w.describe() + ": the stitched moves differ from the sequence's cost");
     seconds.total = total.seconds();
     Plan plan{w,
@@ -146,15 +141,29 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     return plan;
 }
 
+CostWording costWording(const Plan& plan) {
+    const bool seconds = plan.moves && plan.settings.motion.objective == Objective::Time;
+    return seconds ? CostWording{"moves", "s"} : CostWording{"travel", "m"};
+}
+
+bool executesItsCost(const Trajectory& trajectory, const MotionSettings& motion, bool onMoveTable, double cost) {
+    // Its moves' length (blends only shorten it) or their time.
+    const double priced = onMoveTable && motion.objective == Objective::Time ? trajectory.secondsOf(SegmentKind::Travel) : trajectory.travelLength();
+    const double slack = 1e-6 * std::max(1.0, cost);
+    const bool shortenedByBlends = onMoveTable && motion.objective == Objective::Distance && motion.blendTolerance > 0;
+    return shortenedByBlends ? priced <= cost + slack : std::abs(priced - cost) <= slack;
+}
+
 std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& w, const std::shared_ptr<const octomap::OcTree>& map,
                                                 const PathCostMatrix& matrix, const MotionSettings& motion,
-                                                const StitchSettings& stitch, const CostMapOptions& costOptions) {
+                                                const StitchSettings& stitch, const CostMapOptions& costOptions,
+                                                const std::optional<Point3>& rest) {
     const double resolution = map->getResolution();
     auto checker = std::make_shared<const ToolCollisionChecker>(map, w, costOptions.margin(resolution), exactPrimitiveMargin(costOptions));
     const auto detours =
         std::make_shared<const ToolCollisionChecker>(map, w, plannerPointMargin(w, costOptions, resolution), exactPrimitiveMargin(costOptions));
     const MoveShaper shaper(checker, w, stitch.approachStandoff, costOptions.planner.resolvedStep(resolution), detours);
-    return std::make_shared<const MoveTable>(w, matrix, shaper, motion, stitch.limits, costOptions.threads);
+    return std::make_shared<const MoveTable>(w, matrix, shaper, motion, stitch.limits, costOptions.threads, rest);
 }
 
 PlanOrigin firstPlanOrigin(const Workcell& w) {

@@ -176,8 +176,8 @@ std::vector<NamedFile> renderPlanFiles(const Plan& plan, const PlanFileOptions& 
                          std::to_string(static_cast<long long>(kMaxSamples)) + " trajectory samples");
     const Workcell& w = plan.workcell;
     std::ostringstream distance, time;
-    const bool seconds = plan.moves && plan.settings.motion.objective == Objective::Time;
-    distance << std::fixed << std::setprecision(2) << (seconds ? "moves " : "travel ") << plan.result.cost << (seconds ? " s" : " m");
+    const CostWording cost = costWording(plan);
+    distance << std::fixed << std::setprecision(2) << cost.noun << " " << plan.result.cost << " " << cost.unit;
     time << std::fixed << std::setprecision(1) << "execution " << plan.trajectory.duration() << " s";
     std::vector<std::string> legend{distance.str(), time.str()};
     std::optional<PlanProgressView> progress;
@@ -296,27 +296,6 @@ Plan readPlanFile(const std::filesystem::path& file) {
     } catch (const Error& e) {
         paths.fail(std::string("do not make a path-cost matrix: ") + e.what());
     }
-    // A plan that moved in 3D or by time sequenced on the move table its settings make of the
-    // matrix (deterministic: made again here).
-    const auto map = buildOccupancyMap(workcell);
-    std::shared_ptr<const MoveTable> moves;
-    if (settings.motion.usesMoveTable()) {
-        try {
-            settings.motion.validate();
-            moves = buildMoveTable(workcell, map, matrix, settings.motion, settings.stitch, CostMapOptions{});
-        } catch (const InputError& e) {
-            set.fail(e.what());
-        }
-    }
-    for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b) {
-            const double priced = moves ? (a == b ? 0.0 : moves->cost(std::min(a, b), std::max(a, b))) : matrix.cost(a, b);
-            if (std::abs(priced - instance.cost(a, b)) > 1e-6 * (1 + instance.cost(a, b)))
-                paths.fail(std::string(moves ? "and the plan's moves" : "") + " do not price the plan's instance (" + std::to_string(a) +
-                           " -> " + std::to_string(b) + ")");
-        }
-    if (instance.hasStart() != matrix.hasStart()) cm.fail("and the instance disagree on the plan's start");
-
     const JsonView origin = root.at("origin");
     PlanOrigin planOrigin;
     planOrigin.state = executionStateFromJson(origin.at("state").raw(), name + " (origin.state)");
@@ -359,12 +338,34 @@ Plan readPlanFile(const std::filesystem::path& file) {
         }
         stitchOrigin = StitchOrigin{leadIn, matrix.startPaths()};
     }
+    // A plan that moved in 3D or by time sequenced on the move table its settings make of the
+    // matrix (deterministic: made again here; a continued plan's with its start moves).
+    const auto map = buildOccupancyMap(workcell);
+    std::shared_ptr<const MoveTable> moves;
+    if (settings.motion.usesMoveTable()) {
+        try {
+            settings.motion.validate();
+            const std::optional<Point3> rest = stitchOrigin ? std::optional<Point3>(stitchOrigin->leadIn.endPosition()) : std::nullopt;
+            moves = buildMoveTable(workcell, map, matrix, settings.motion, settings.stitch, CostMapOptions{}, rest);
+        } catch (const InputError& e) {
+            set.fail(e.what());
+        }
+    }
+    for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+            const double priced = moves ? (a == b ? 0.0 : moves->cost(std::min(a, b), std::max(a, b))) : matrix.cost(a, b);
+            if (std::abs(priced - instance.cost(a, b)) > 1e-6 * (1 + instance.cost(a, b)))
+                paths.fail(std::string(moves ? "and the plan's moves" : "") + " do not price the plan's instance (" + std::to_string(a) +
+                           " -> " + std::to_string(b) + ")");
+        }
+    if (instance.hasStart() != matrix.hasStart()) cm.fail("and the instance disagree on the plan's start");
+
     if (replan.has_value() != instance.hasStart()) root.fail("has a start state exactly when it continues a plan ('replan')");
-    if (moves && stitchOrigin) root.fail("continues a plan with " + settings.motion.describe() + ", which replanning does not make");
+    if (moves && stitchOrigin) stitchOrigin->movesFromStart = moves->startMoves();
+    const StitchOrigin* from = stitchOrigin ? &*stitchOrigin : nullptr;
     Trajectory trajectory = moves ? stitchMoves(workcell, stitchStops(result.solution), moves->moves(), settings.stitch,
-                                                settings.motion.blendTolerance)
-                                  : stitchTrajectory(workcell, stitchStops(result.solution), matrix.paths(), settings.stitch,
-                                                     stitchOrigin ? &*stitchOrigin : nullptr);
+                                                settings.motion.blendTolerance, from)
+                                  : stitchTrajectory(workcell, stitchStops(result.solution), matrix.paths(), settings.stitch, from);
     const JsonView t = root.at("trajectory");
     auto same = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); };
     if (!same(trajectory.duration(), t.number("duration_s")) || !same(trajectory.travelLength(), t.number("travel_m")) ||

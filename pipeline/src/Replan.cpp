@@ -172,7 +172,8 @@ Halt haltTool(const Plan& plan, const ExecutionState& state, const ToolCollision
     if (speed > 1e-9) {
         const Point3 u{v.x / speed, v.y / speed, v.z / speed};
         double a = 0;
-        if (seg && !seg->isDwell() && seg->length() > 0) {
+        // A straight piece under way is finished; a blend piece (curved) brakes along its tangent.
+        if (seg && !seg->isDwell() && seg->length() > 0 && seg->profile != SegmentProfile::ConstantAcceleration) {
             a = seg->acceleration;
             // The rest of the move was checked when planned; it still has to be free now.
             if (realTool.isSegmentFree(p, seg->to, step) && euclideanDistance(p, seg->to) > 1e-12) {
@@ -336,12 +337,6 @@ Replanner::Replanner(ReplanSettings settings) : settings_(std::move(settings)) {
 Replanner::~Replanner() = default;
 
 Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, const WorldChange& change, const PlanCallbacks& callbacks) const {
-    // Its continuation would have to bring a blended or 3D move to rest and carry on in 3D:
-    // not made yet (docs/replanning.md). `state` reads such plans.
-    if (plan.moves)
-        throw InputError("plan " + plan.id + " was made with " + plan.settings.motion.describe() +
-                         ": continuing it is not supported yet (plan with --moves plane --objective distance "
-                         "--blend-tolerance 0 to replan during execution)");
     Stopwatch total;
     const ExecutionState state = fitState(plan, given);
     ReplanRecord record;
@@ -447,11 +442,15 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
     seconds.costMatrix = stage.seconds();
     record.seconds.paths = seconds.costMatrix;
 
+    // A plan that moved in 3D or by time continues on the move table of the updated world, its
+    // first moves from where the tool rests (priced under the plan's objective).
+    std::shared_ptr<const MoveTable> moves;
+    if (plan.moves) moves = buildMoveTable(live, map, matrix, settings.motion, settings.stitch, costOptions, halt.rest);
     StartState startState;
     startState.magazineNails = state.magazineNails;
-    startState.costToNodeMetres = matrix.startCosts();
+    startState.costToNodeMetres = moves ? moves->startCosts() : matrix.startCosts();
     startState.position = halt.rest;
-    const Instance instance = matrix.instance(live).withStart(startState);
+    const Instance instance = (moves ? moves->instance(live) : matrix.instance(live)).withStart(startState);
 
     // The sequence from the state: the solver's, unless the rest of the plan is as cheap.
     stage = Stopwatch();
@@ -484,8 +483,10 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
     record.seconds.solve = seconds.solve;
 
     stage = Stopwatch();
-    const StitchOrigin origin{halt.leadIn, matrix.startPaths()};
-    Trajectory trajectory = stitchTrajectory(live, stitchStops(result.solution), matrix.paths(), settings.stitch, &origin);
+    const StitchOrigin origin{halt.leadIn, matrix.startPaths(), moves ? moves->startMoves() : std::vector<NodeMove>{}};
+    Trajectory trajectory = moves ? stitchMoves(live, stitchStops(result.solution), moves->moves(), settings.stitch,
+                                                settings.motion.blendTolerance, &origin)
+                                  : stitchTrajectory(live, stitchStops(result.solution), matrix.paths(), settings.stitch, &origin);
     seconds.stitch = stage.seconds();
     record.seconds.stitch = seconds.stitch;
 
@@ -494,8 +495,8 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
     seconds.validate = stage.seconds();
     record.seconds.validate = seconds.validate;
     if (!check.valid) throw InternalError(live.name + ": the continuation failed re-validation: " + check.problem);
-    if (std::abs(trajectory.travelLength() - result.cost) > 1e-6 * std::max(1.0, result.cost))
-        throw InternalError(live.name + ": the continuation's travel length differs from its sequence's cost");
+    if (!executesItsCost(trajectory, settings.motion, moves != nullptr, result.cost))
+        throw InternalError(live.name + ": the continuation's moves differ from its sequence's cost");
     seconds.total = total.seconds();
     record.seconds.total = seconds.total;
 
@@ -513,7 +514,7 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
              PlanOrigin{state, std::move(taskIds)},
              std::move(record),
              "",
-             nullptr};
+             std::move(moves)};
     out.id = planFingerprint(out);
     return out;
 }

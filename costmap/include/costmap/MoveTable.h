@@ -5,6 +5,7 @@
 // (else stopping at that corner), and its cost under the objective: metres along the move, or
 // seconds from rest to rest under the per-axis limits. Closed under shortest paths like every
 // matrix (a cheaper chain through a third node replaces a move, stopping above that node).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,12 +37,20 @@ struct MotionSettings {
 class MoveTable {
 public:
     // The planning checker inside `shaper` decides what is free; `threads` shape pairs at once.
+    // With `rest` (a continued plan, docs/replanning.md: where the tool comes to rest) and the
+    // matrix's start paths, also the moves from there to every node's standoff point.
     MoveTable(const Workcell& workcell, const PathCostMatrix& matrix, const MoveShaper& shaper, const MotionSettings& settings,
-              const AxisLimits& limits, int threads);
+              const AxisLimits& limits, int threads, const std::optional<Point3>& rest = std::nullopt);
 
     int nodes() const { return static_cast<int>(moves_.size()); }
     const NodeMove& move(int from, int to) const { return moves_.at(static_cast<size_t>(from)).at(static_cast<size_t>(to)); }
     const std::vector<std::vector<NodeMove>>& moves() const { return moves_; }
+    // A continued plan's first moves, from where the tool rests (empty without a rest point): the
+    // straight move to the standoff point when it is free, else up to the travel height, the
+    // matrix's start path, and down; blended like the others. A single waypoint where the tool
+    // already rests there.
+    const std::vector<NodeMove>& startMoves() const { return startMoves_; }
+    std::vector<double> startCosts() const;  // under the objective, by node
     double cost(int from, int to) const;  // under the objective
     const MotionSettings& settings() const { return settings_; }
     // The workcell's SDVRP instance on these costs (metres or seconds).
@@ -56,6 +65,7 @@ private:
     MotionSettings settings_;
     std::string source_;
     std::vector<std::vector<NodeMove>> moves_;
+    std::vector<NodeMove> startMoves_;
 };
 
 }  // namespace gantryplan

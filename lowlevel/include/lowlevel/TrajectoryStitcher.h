@@ -30,9 +30,12 @@ struct StitchSettings {
 // above where it rests to every node (PathCostMatrix::startPaths). The first tour then rises to
 // travel height (unless its first stop is right below: it goes straight down to it), follows the
 // start's path and carries on like any tour; it has no refill.
+// With moves (stitchMoves): `movesFromStart[j]` runs from where the lead-in rests to node j's
+// standoff point (MoveTable::startMoves) and replaces the first tour's retract and first move.
 struct StitchOrigin {
     Trajectory leadIn;
     std::vector<std::vector<Point3>> pathsFromStart;
+    std::vector<NodeMove> movesFromStart;
 };
 
 // `paths[i][j]` is the travel-height polyline from workcell.travelPoint(i) to travelPoint(j)
@@ -47,6 +50,7 @@ Trajectory stitchTrajectory(const Workcell& workcell, const std::vector<std::vec
 // makes the moves. `moves[i][j]` runs from node i's standoff point to node j's. Every move, retract
 // and feed runs from rest to rest; `blendTolerance` is what programs state for the blends.
 Trajectory stitchMoves(const Workcell& workcell, const std::vector<std::vector<StitchStop>>& tours,
-                       const std::vector<std::vector<NodeMove>>& moves, const StitchSettings& settings, double blendTolerance);
+                       const std::vector<std::vector<NodeMove>>& moves, const StitchSettings& settings, double blendTolerance,
+                       const StitchOrigin* origin = nullptr);
 
 }  // namespace gantryplan
