@@ -92,6 +92,24 @@ TEST(BlendedMove, AStraightMoveIsTheRestToRestTrapezoid) {
     }
 }
 
+TEST(BlendedMove, ACornerThatDoesNotTurnIsNoCorner) {
+    // Points on one line (a roadmap or chain can leave such): the move is the straight one, within
+    // the limits; before, the blend of such a corner was a piece of no length whose acceleration
+    // was rounding (125 % of a limit, found by `simulate --moves 3d`).
+    const AxisLimits limits;
+    const Point3 a{3.6970, 2.4330, 0.25}, c{2.4081, 0.7183, 0.25};
+    const Point3 onLine{a.x + 0.4 * (c.x - a.x), a.y + 0.4 * (c.y - a.y), 0.25};
+    const BlendedMove straight = blendPolyline({a, c}, {}, limits);
+    const BlendedMove through = blendPolyline({a, onLine, c}, {0.01}, limits);
+    EXPECT_NEAR(through.duration, straight.duration, 1e-9);
+    Trajectory t(a);
+    t.appendBlendedMove(SegmentKind::Travel, 1, 0, through, 0.01);
+    for (const TrajectorySegment& s : t.segments()) {
+        EXPECT_LE(std::abs(s.constantAcceleration.x), limits.maxAcceleration.x * (1 + 1e-9));
+        EXPECT_LE(std::abs(s.constantAcceleration.y), limits.maxAcceleration.y * (1 + 1e-9));
+    }
+}
+
 TEST(BlendedMove, ARightAngleIsRoundedWithinItsToleranceAndTheLimits) {
     const AxisLimits limits;
     const std::vector<Point3> line{{0, 0, 0.5}, {1, 0, 0.5}, {1, 1, 0.5}};

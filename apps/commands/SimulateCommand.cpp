@@ -16,6 +16,7 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
         SimulationSettings settings;
         std::vector<std::string> scenarios;
         std::string cache = ".gantryplan-cache";
+        std::string objective = "distance", moves = "plane";
         bool verbose = false;
     };
     auto a = std::make_shared<Args>();
@@ -34,6 +35,7 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--iterations", s.replan.iterations, "continuations' iteration budget")->capture_default_str()->check(integerIn(-1, 1000000000));
     cmd->add_option("--time-limit", s.replan.timeLimitSeconds, "continuations' time limit, s (< 0: none, deterministic)")->capture_default_str()->check(numberIn(-1, 1e6));
     cmd->add_option("--threads", s.replan.threads, "path-planning threads")->capture_default_str()->check(threadCount());
+    addMotionOptions(*cmd, a->objective, a->moves, s.motion.blendTolerance);
     cmd->add_flag("--verbose", a->verbose, "one line per disruption");
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
@@ -41,6 +43,7 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
             SimulationSettings settings = a->settings;
             for (const std::string& f : a->scenarios) settings.scenarios.push_back(f);
             settings.cache = a->cache;
+            settings.motion = MotionSettings::fromNames(a->objective, a->moves, settings.motion.blendTolerance);
             int seen = 0;
             const SimulationReport r = simulate(settings, [&](const SimulationEvent& e) {
                 ++seen;

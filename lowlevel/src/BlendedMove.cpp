@@ -131,6 +131,26 @@ BlendedMove blendPolyline(const std::vector<Point3>& waypoints, const std::vecto
     }
     if (points.size() < 2) return out;
     tolerance.front() = tolerance.back() = 0.0;
+    // A corner that does not turn (collinear to 1e-9 rad) is no corner: its blend would be a piece
+    // of no length whose acceleration is rounding (seen at 125 % of a limit). The path is the same
+    // without it.
+    {
+        std::vector<Point3> straight{points.front()};
+        std::vector<double> straightTolerance{0.0};
+        for (size_t k = 1; k + 1 < points.size(); ++k) {
+            const Point3 u = minus(points[k], straight.back()), v = minus(points[k + 1], points[k]);
+            const double uv = norm(u) * norm(v);
+            const Point3 c{u.y * v.z - u.z * v.y, u.z * v.x - u.x * v.z, u.x * v.y - u.y * v.x};
+            const bool onward = u.x * v.x + u.y * v.y + u.z * v.z > 0;
+            if (onward && norm(c) <= 1e-9 * uv && tolerance[k] > 0) continue;
+            straight.push_back(points[k]);
+            straightTolerance.push_back(tolerance[k]);
+        }
+        straight.push_back(points.back());
+        straightTolerance.push_back(0.0);
+        points = std::move(straight);
+        tolerance = std::move(straightTolerance);
+    }
     // Runs end at every stop.
     std::vector<Point3> run{points.front()};
     std::vector<double> runTolerance;

@@ -227,7 +227,11 @@ std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlan
     for (auto it = impl_->map->begin_leafs(), end = impl_->map->end_leafs(); it != end; ++it) {
         if (!impl_->map->isNodeOccupied(*it)) continue;
         const double half = 0.5 * it.getSize();
-        if (it.getZ() + half <= z || it.getZ() - half >= zTop) continue;
+        // A voxel whose face lies on the body's end (a grid height: standoffs, travel heights) counts
+        // as meeting it: OctoMap's float centres put that face a few 1e-9 m either side, and FCL,
+        // which the independent re-validation uses, then sees an overlap.
+        constexpr double face = 1e-6;
+        if (it.getZ() + half <= z - face || it.getZ() - half >= zTop + face) continue;
         // A pruned leaf covers several voxel columns.
         const long ia = std::lround((it.getX() - half) / res), ib = std::lround((it.getX() + half) / res);
         const long ja = std::lround((it.getY() - half) / res), jb = std::lround((it.getY() + half) / res);

@@ -44,6 +44,12 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
     const double vmax[3] = {limits.maxVelocity.x, limits.maxVelocity.y, limits.maxVelocity.z};
     const double amax[3] = {limits.maxAcceleration.x, limits.maxAcceleration.y, limits.maxAcceleration.z};
     auto axis = [](const Point3& p, int i) { return i == 0 ? p.x : i == 1 ? p.y : p.z; };
+    // Where a limit is first exceeded, for the message.
+    std::string overVelocity, overAcceleration;
+    auto note = [&](std::string& where, double ratio, const std::string& name, double start) {
+        if (ratio > 1 + 1e-9 && where.empty())
+            where = " (first in " + name + " at " + std::to_string(start) + " s: " + std::to_string(100 * ratio) + " % of it)";
+    };
     for (size_t k = 0; k < segments.size(); ++k) {
         const TrajectorySegment& s = segments[k];
         const std::string name = "segment " + std::to_string(k) + " (" + toString(s.kind) + ")";
@@ -67,6 +73,8 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
             for (int i = 0; i < 3; ++i) {
                 check.maxVelocityRatio = std::max({check.maxVelocityRatio, std::abs(axis(v0, i)) / vmax[i], std::abs(axis(v1, i)) / vmax[i]});
                 check.maxAccelerationRatio = std::max(check.maxAccelerationRatio, std::abs(axis(a, i)) / amax[i]);
+                note(overVelocity, check.maxVelocityRatio, name, s.startTime);
+                note(overAcceleration, check.maxAccelerationRatio, name, s.startTime);
             }
             velocity = v1;
             // Poses no further apart along the curve than `step`.
@@ -92,6 +100,8 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
             for (int i = 0; i < 3; ++i) {
                 check.maxVelocityRatio = std::max(check.maxVelocityRatio, s.peakSpeed * u[i] / vmax[i]);
                 check.maxAccelerationRatio = std::max(check.maxAccelerationRatio, s.acceleration * u[i] / amax[i]);
+                note(overVelocity, check.maxVelocityRatio, name, s.startTime);
+                note(overAcceleration, check.maxAccelerationRatio, name, s.startTime);
             }
             // The profile (entry speed up to the peak, cruise, brake to rest) must cover the segment
             // in its duration.
@@ -113,8 +123,8 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
     }
     if (std::abs(velocity.x) > 1e-6 || std::abs(velocity.y) > 1e-6 || std::abs(velocity.z) > 1e-6)
         fail("the trajectory ends with the tool still moving");
-    if (check.maxVelocityRatio > 1 + 1e-9) fail("an axis exceeds its velocity limit");
-    if (check.maxAccelerationRatio > 1 + 1e-9) fail("an axis exceeds its acceleration limit");
+    if (check.maxVelocityRatio > 1 + 1e-9) fail("an axis exceeds its velocity limit" + overVelocity);
+    if (check.maxAccelerationRatio > 1 + 1e-9) fail("an axis exceeds its acceleration limit" + overAcceleration);
     return check;
 }
 

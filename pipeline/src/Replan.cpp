@@ -175,8 +175,10 @@ Halt haltTool(const Plan& plan, const ExecutionState& state, const ToolCollision
         // A straight piece under way is finished; a blend piece (curved) brakes along its tangent.
         if (seg && !seg->isDwell() && seg->length() > 0 && seg->profile != SegmentProfile::ConstantAcceleration) {
             a = seg->acceleration;
-            // The rest of the move was checked when planned; it still has to be free now.
-            if (realTool.isSegmentFree(p, seg->to, step) && euclideanDistance(p, seg->to) > 1e-12) {
+            // The rest of the move was checked when planned; it still has to be free now, and long
+            // enough to stop in (a piece of a blended move ends at a corner's speed, not at rest).
+            const double left = euclideanDistance(p, seg->to);
+            if (realTool.isSegmentFree(p, seg->to, step) && left > 1e-12 && speed * speed / (2 * a) <= left + 1e-12) {
                 h.leadIn.appendHalt(node, 0, seg->to, speed, seg->peakSpeed, a);
                 h.description = "finishes the move under way";
             }

@@ -360,6 +360,7 @@ SimulationReport simulate(const SimulationSettings& settings, const std::functio
         ps.seed = settings.seed + static_cast<std::uint64_t>(job);
         ps.threads = settings.replan.threads;
         ps.model = settings.replan.model;
+        ps.motion = settings.motion;
         Plan plan = planWorkcell(w, ps);
         const int disruptions = settings.disruptions / settings.jobs + (job < settings.disruptions % settings.jobs ? 1 : 0);
         JobSimulation(settings, job, report, replanner, onEvent).run(std::move(plan), disruptions);

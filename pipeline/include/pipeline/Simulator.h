@@ -26,6 +26,7 @@ struct SimulationSettings {
     std::string costs = "rrtstar";   // the first plans' path costs (continuations update them)
     std::filesystem::path cache = ".gantryplan-cache";
     std::string planSolver = "policy-greedy8";  // deterministic
+    MotionSettings motion;                      // how the plans (and so their continuations) move
     // Continuations: the local search on an iteration budget (deterministic; no time limit).
     ReplanSettings replan = [] {
         ReplanSettings r;
