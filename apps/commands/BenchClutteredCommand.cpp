@@ -6,7 +6,9 @@
 #include <memory>
 #include <sstream>
 
+#include "environments/WorkcellMap.h"
 #include "pipeline/BenchBatch.h"
+#include "pipeline/Plan.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/Solvers.h"
 #include "CliSupport.h"
@@ -24,6 +26,8 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
         std::string families = "columns,stacks,clamps,mixed,beams", solvers = "exact,ls,policy,policy-sample",
                     models, out = "bench-out";
         double timeLimit = 120.0;
+        std::string objective = "distance", moves = "plane";
+        double blendTolerance = 0;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = bench.add_subcommand("cluttered", "solvers and policies on oracle path costs of cluttered workcells vs the proven optimum");
@@ -34,6 +38,7 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
     cmd->add_option("--models", a->models, "comma-separated policy files (default: models/paper-q100.pt and models/path-aware.pt)");
     cmd->add_option("--time-limit", a->timeLimit, "seconds per instance and solver")->capture_default_str()->check(secondsLimit());
     cmd->add_option("--out", a->out, "folder for cluttered.md and cluttered.csv")->capture_default_str();
+    addMotionOptions(*cmd, a->objective, a->moves, a->blendTolerance);
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
             if (a->count <= 0) throw InputError("--count must be positive");
@@ -63,17 +68,23 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
             WorkcellRules rules;
             rules.frame = a->generator.rules();
             const WorkcellGenerator generator(rules);
+            const MotionSettings motion = MotionSettings::fromNames(a->objective, a->moves, a->blendTolerance);
             std::vector<Instance> batch;
             for (int i = 0; i < a->count; ++i) {
                 const Workcell w = generator.generate(families[static_cast<size_t>(i) % families.size()], a->generator.seed, i);
-                batch.push_back(OracleCostBuilder().build(w, {}).instance(w));
+                const PathCostMatrix matrix = OracleCostBuilder().build(w, {});
+                // With motion options: the move table's costs (metres or seconds), as `plan` sequences on.
+                batch.push_back(motion.usesMoveTable()
+                                    ? buildMoveTable(w, buildOccupancyMap(w), matrix, motion, StitchSettings{}, CostMapOptions{})->instance(w)
+                                    : matrix.instance(w));
             }
             const auto summary = runBatch(batch, entries, a->timeLimit, progressPrinter("cluttered"));
-            const SummaryTables tables = summaryTables(entries, summary, false);
+            const SummaryTables tables = summaryTables(entries, summary, false, motion.objective == Objective::Time);
             std::ostringstream md;
             md << tables.markdown;
             md << "\n" << a->count << " workcells (" << a->families << " in turn), seed " << a->generator.seed
-               << ", exact oracle path costs.\n";
+               << ", exact oracle path costs" << (motion.usesMoveTable() ? ", sequenced on the move table (" + motion.describe() + ")" : std::string())
+               << ".\n";
             const std::filesystem::path out(a->out);
             writeFileAtomically(out / "cluttered.md", md.str());
             writeFileAtomically(out / "cluttered.csv", tables.csv);

@@ -16,11 +16,11 @@ std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names, cons
 }
 
 SummaryTables summaryTables(const std::vector<BenchEntry>& entries, const std::map<std::string, SolverSummary>& summary,
-                            bool withMaxTime) {
+                            bool withMaxTime, bool seconds) {
     std::ostringstream md, csv;
-    md << "| solver | distance (m) | gap to optimum | equal to optimum | proven optimal | mean time (s) |"
+    md << "| solver | " << (seconds ? "moves (s)" : "distance (m)") << " | gap to optimum | equal to optimum | proven optimal | mean time (s) |"
        << (withMaxTime ? " max time (s) |" : "") << "\n| --- | --- | --- | --- | --- | --- |" << (withMaxTime ? " --- |" : "") << "\n";
-    csv << "solver,mean_distance_m,mean_gap,equal_to_optimum,proven_optimal,mean_time_s," << (withMaxTime ? "max_time_s," : "")
+    csv << "solver," << (seconds ? "mean_moves_s" : "mean_distance_m") << ",mean_gap,equal_to_optimum,proven_optimal,mean_time_s," << (withMaxTime ? "max_time_s," : "")
         << "instances\n";
     for (const BenchEntry& e : entries) {
         const SolverSummary& s = summary.at(e.label);

@@ -32,8 +32,9 @@ std::vector<BenchEntry> benchEntries(const std::vector<std::string>& names, cons
 struct SummaryTables {
     std::string markdown, csv;
 };
+// `seconds`: the instances' costs are move times (the time objective), not metres.
 SummaryTables summaryTables(const std::vector<BenchEntry>& entries, const std::map<std::string, SolverSummary>& summary,
-                            bool withMaxTime);
+                            bool withMaxTime, bool seconds = false);
 
 // Every entry on every instance (seed 1, `timeLimit` seconds each), validated; gaps against the
 // entry labelled "exact" when there is one.
