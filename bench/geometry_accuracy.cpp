@@ -20,7 +20,6 @@
 #include "environments/TriangleMesh.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
-#include "lowlevel/TrajectoryStitcher.h"
 
 using namespace gantryplan;
 
@@ -151,18 +150,12 @@ int main(int argc, char** argv) {
         o.seed = 1;
         o.threads = 1;
         const PathCostMatrix matrix = RrtStarCostBuilder().build(w, o);
-        const auto map = buildOccupancyMap(w);
-        const StitchSettings stitch;
-        auto checker = std::make_shared<const ToolCollisionChecker>(map, w, o.margin(w.resolution), 0.0);
-        // As pipeline::buildMoveTable makes it.
-        const auto detours = std::make_shared<const ToolCollisionChecker>(map, w, 0.0, 0.0);
-        const MoveShaper shaper(checker, w, stitch.approachStandoff, o.planner.resolvedStep(w.resolution), detours);
         MotionSettings motion;
         motion.threeD = true;
-        const MoveTable table(w, matrix, shaper, motion, stitch.limits, 1);
-        const int n = table.nodes();
-        std::vector<Point3> standoff;
-        for (int i = 0; i < n; ++i) standoff.push_back(shaper.standoffPoint(i));
+        const auto table = buildMoveTable(w, buildOccupancyMap(w), matrix, motion, StitchSettings{}, o);
+        const int n = table->nodes();
+        std::vector<Point3> standoff;  // a node's move to itself is its standoff point
+        for (int i = 0; i < n; ++i) standoff.push_back(table->move(i, i).waypoints.front());
         LayeredMoves oracle = layeredMoveOracle(w, standoff);
         for (int k = 0; k < n; ++k)
             for (int i = 0; i < n; ++i)
@@ -170,14 +163,14 @@ int main(int argc, char** argv) {
         Errors e;
         for (int i = 0; i < n; ++i)
             for (int j = i + 1; j < n; ++j) {
-                const double rel = (table.cost(i, j) - oracle.length[i][j]) / oracle.length[i][j];
+                const double rel = (table->cost(i, j) - oracle.length[i][j]) / oracle.length[i][j];
                 e.sum += rel, e.max = std::max(e.max, std::fabs(rel)), ++e.count, e.over += std::fabs(rel) > 0.005;
                 if (std::getenv("GEOMETRY_ACCURACY_VERBOSE") && std::fabs(rel) > 0.005)
                     std::printf("  %s pair %d-%d: %s %.4f vs layered %.4f (layer %.3f m)\n", w.name.c_str(), i, j,
-                                toString(table.move(i, j).shape).c_str(), table.cost(i, j), oracle.length[i][j], oracle.height[i][j]);
+                                toString(table->move(i, j).shape).c_str(), table->cost(i, j), oracle.length[i][j], oracle.height[i][j]);
             }
         std::printf("%-11s %5d  %6.3f  %6.3f  %10d   %s\n", w.name.c_str(), e.count, 100 * e.sum / std::max(1, e.count), 100 * e.max,
-                    e.over, table.shapeSummary().c_str());
+                    e.over, table->shapeSummary().c_str());
     }
     for (int k = 3; k < argc; ++k) {
         Workcell w = readWorkcellFile(argv[k]);

@@ -20,7 +20,6 @@
 #include "costmap/RrtStarCostBuilder.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
-#include "lowlevel/TrajectoryStitcher.h"
 #include "ExactCells.h"
 
 using namespace gantryplan;
@@ -278,14 +277,14 @@ TEST(ExactGeometry, LayeredOracleLiftsOverALowRailByHandAndTheMoveTableMatchesIt
     Workcell w = exactCell();
     w.boxes.push_back({{1.95, 0.0, 0.0}, {2.05, 3.0, 0.4}, "rail"});
     w.cylinders.push_back({3.0, 0.6, 0.2, 0.0, 1.5, "column"});
-    const StitchSettings stitch;
     const CostMapOptions o = seeded(1);
     const PathCostMatrix matrix = RrtStarCostBuilder().build(w, o);
-    auto checker = std::make_shared<const ToolCollisionChecker>(buildOccupancyMap(w), w, o.margin(w.resolution), 0.0);
-    auto detours = std::make_shared<const ToolCollisionChecker>(buildOccupancyMap(w), w, 0.0, 0.0);
-    const MoveShaper shaper(checker, w, stitch.approachStandoff, o.planner.resolvedStep(w.resolution), detours);
-    std::vector<Point3> standoff;
-    for (int i = 0; i < 3; ++i) standoff.push_back(shaper.standoffPoint(i));
+    MotionSettings motion;
+    motion.threeD = true;
+    const auto moves = buildMoveTable(w, buildOccupancyMap(w), matrix, motion, StitchSettings{}, o);
+    const MoveTable& table = *moves;
+    std::vector<Point3> standoff;  // a node's move to itself is its standoff point
+    for (int i = 0; i < 3; ++i) standoff.push_back(table.move(i, i).waypoints.front());
     const LayeredMoves oracle = layeredMoveOracle(w, standoff);
     const double s = standoff[1].z;
     EXPECT_NEAR(oracle.length[1][2], 2 * (0.4 - s) + 2.0, 1e-9);
@@ -293,9 +292,6 @@ TEST(ExactGeometry, LayeredOracleLiftsOverALowRailByHandAndTheMoveTableMatchesIt
     // The storage (0.2, 0.2) to task 1, on the same side: straight at the standoff height.
     EXPECT_NEAR(oracle.height[0][1], s, 1e-12);
     EXPECT_NEAR(oracle.length[0][1], euclideanDistance(standoff[0], standoff[1]), 1e-9);
-    MotionSettings motion;
-    motion.threeD = true;
-    const MoveTable table(w, matrix, shaper, motion, stitch.limits, 1);
     for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j) {
             EXPECT_GE(table.cost(i, j), oracle.length[i][j] - 1e-6) << i << "-" << j;

@@ -7,6 +7,8 @@
 #include "TangentGraph.h"
 #include "core/Error.h"
 #include "lowlevel/GrownFootprint.h"
+#include "lowlevel/MoveShaper.h"
+#include "lowlevel/TravelPlanner.h"
 
 namespace gantryplan {
 
@@ -52,14 +54,11 @@ LayeredMoves layeredMoveOracle(const Workcell& w, const std::vector<Point3>& sta
         for (size_t i = 0; i < n; ++i)
             for (size_t j = i + 1; j < n; ++j) {
                 if (!reaches[i] || !reaches[j] || paths[i][j].empty()) continue;
-                double plan = 0;
-                for (size_t k = 1; k < paths[i][j].size(); ++k) plan += euclideanDistance(paths[i][j][k - 1], paths[i][j][k]);
-                const double length = (z - standoff[i].z) + plan + (z - standoff[j].z);
+                const double length = (z - standoff[i].z) + pathLength(paths[i][j]) + (z - standoff[j].z);
                 if (length >= out.length[i][j] - 1e-12) continue;
                 std::vector<Point3> path{standoff[i]};
-                for (const Point3& p : paths[i][j])
-                    if (euclideanDistance(p, path.back()) > 1e-12) path.push_back(p);
-                if (euclideanDistance(standoff[j], path.back()) > 1e-12) path.push_back(standoff[j]);
+                for (const Point3& p : paths[i][j]) appendDistinct(path, p);
+                appendDistinct(path, standoff[j]);
                 out.length[i][j] = out.length[j][i] = length;
                 out.height[i][j] = out.height[j][i] = z;
                 out.paths[j][i].assign(path.rbegin(), path.rend());

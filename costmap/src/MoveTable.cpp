@@ -1,11 +1,15 @@
 #include "costmap/MoveTable.h"
 
+#include <octomap/OcTree.h>
+
 #include <algorithm>
-#include <limits>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <thread>
+
+#include "costmap/PrimitiveMargin.h"
 
 #include "core/Error.h"
 #include "core/Stopwatch.h"
@@ -89,6 +93,20 @@ NodeMove timed(ShapedMove shaped, const MoveShaper& shaper, double tolerance, co
     return m;
 }
 
+double costOf(const NodeMove& m, Objective objective) { return objective == Objective::Time ? m.seconds : m.length; }
+
+// The cheapest of the candidates under the objective, timed; infinite cost when there is none.
+NodeMove cheapest(std::vector<ShapedMove> candidates, const MoveShaper& shaper, const MotionSettings& settings, const AxisLimits& limits) {
+    NodeMove best;
+    bool any = false;
+    for (ShapedMove& c : candidates) {
+        NodeMove m = timed(std::move(c), shaper, settings.blendTolerance, limits);
+        if (!any || costOf(m, settings.objective) < costOf(best, settings.objective) - 1e-12) best = std::move(m), any = true;
+    }
+    if (!any) best.length = best.seconds = std::numeric_limits<double>::infinity();
+    return best;
+}
+
 NodeMove reversed(const NodeMove& m) {
     NodeMove r = m;
     std::reverse(r.waypoints.begin(), r.waypoints.end());
@@ -117,14 +135,7 @@ MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const Move
         try {
             for (size_t k; (k = next++) < pairs.size();) {
                 const auto [i, j] = pairs[k];
-                NodeMove best;
-                bool any = false;
-                for (ShapedMove& c : shaper.candidates(i, j, matrix.path(i, j), settings.threeD)) {
-                    NodeMove m = timed(std::move(c), shaper, settings.blendTolerance, limits);
-                    const double cost = settings.objective == Objective::Time ? m.seconds : m.length;
-                    const double bestCost = settings.objective == Objective::Time ? best.seconds : best.length;
-                    if (!any || cost < bestCost - 1e-12) best = std::move(m), any = true;
-                }
+                NodeMove best = cheapest(shaper.candidates(i, j, matrix.path(i, j), settings.threeD), shaper, settings, limits);
                 moves_[static_cast<size_t>(j)][static_cast<size_t>(i)] = reversed(best);
                 moves_[static_cast<size_t>(i)][static_cast<size_t>(j)] = std::move(best);
             }
@@ -179,35 +190,23 @@ MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const Move
             std::vector<ShapedMove> candidates;
             if (settings.threeD && shaper.isSegmentFree(*rest, to)) candidates.push_back(ShapedMove{MoveShape::Direct, {*rest, to}});
             ShapedMove around{MoveShape::Around, {*rest}};
-            auto add = [&](const Point3& p) {
-                if (euclideanDistance(p, around.waypoints.back()) > 1e-9) around.waypoints.push_back(p);
-            };
-            add(above);
-            for (const Point3& p : matrix.startPaths()[static_cast<size_t>(j)]) add(p);
-            add(to);
+            appendDistinct(around.waypoints, above);
+            for (const Point3& p : matrix.startPaths()[static_cast<size_t>(j)]) appendDistinct(around.waypoints, p);
+            appendDistinct(around.waypoints, to);
             if (matrix.startPaths()[static_cast<size_t>(j)].size() >= 2) candidates.push_back(std::move(around));
-            NodeMove best;
-            bool any = false;
-            for (ShapedMove& c : candidates) {
-                NodeMove m = timed(std::move(c), shaper, settings.blendTolerance, limits);
-                const double cost = settings.objective == Objective::Time ? m.seconds : m.length;
-                if (!any || cost < (settings.objective == Objective::Time ? best.seconds : best.length) - 1e-12) best = std::move(m), any = true;
-            }
-            if (!any) best.length = best.seconds = std::numeric_limits<double>::infinity();
-            startMoves_.push_back(std::move(best));
+            startMoves_.push_back(cheapest(std::move(candidates), shaper, settings, limits));
         }
     }
     seconds = clock.seconds();
 }
 
 double MoveTable::cost(int from, int to) const {
-    const NodeMove& m = move(from, to);
-    return settings_.objective == Objective::Time ? m.seconds : m.length;
+    return costOf(move(from, to), settings_.objective);
 }
 
 std::vector<double> MoveTable::startCosts() const {
     std::vector<double> out;
-    for (const NodeMove& m : startMoves_) out.push_back(settings_.objective == Objective::Time ? m.seconds : m.length);
+    for (const NodeMove& m : startMoves_) out.push_back(costOf(m, settings_.objective));
     return out;
 }
 
@@ -238,6 +237,22 @@ int MoveTable::chained() const {
     for (int i = 0; i < nodes(); ++i)
         for (int j = i + 1; j < nodes(); ++j) c += move(i, j).via >= 0;
     return c;
+}
+
+std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& w, const std::shared_ptr<const octomap::OcTree>& map,
+                                                const PathCostMatrix& matrix, const MotionSettings& motion,
+                                                const StitchSettings& stitch, const CostMapOptions& costOptions,
+                                                const std::optional<Point3>& rest) {
+    const double resolution = map->getResolution();
+    const double margin = costOptions.margin(resolution), plannerMargin = plannerPointMargin(w, costOptions, resolution);
+    auto checker = std::make_shared<const ToolCollisionChecker>(map, w, margin, exactPrimitiveMargin(costOptions));
+    // The planner's checker only where it differs (exact geometry drops the point margin): else
+    // the shaper's own plan-view grids serve the detours.
+    const auto detours = plannerMargin == margin
+                             ? nullptr
+                             : std::make_shared<const ToolCollisionChecker>(map, w, plannerMargin, exactPrimitiveMargin(costOptions));
+    const MoveShaper shaper(checker, w, stitch.approachStandoff, costOptions.planner.resolvedStep(resolution), detours);
+    return std::make_shared<const MoveTable>(w, matrix, shaper, motion, stitch.limits, costOptions.threads, rest);
 }
 
 }  // namespace gantryplan

@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <cstring>
 #include <iomanip>
-#include <limits>
 #include <sstream>
 
 #include "core/Error.h"
@@ -153,44 +152,7 @@ std::vector<Point3> clipToSlab(const Triangle& t, double zLow, double zHigh) {
     }
     return poly;
 }
-
-// Distance from (x, y) to the plan-view segment p-q.
-double distanceToSegment(double x, double y, const Point3& p, const Point3& q) {
-    const double dx = q.x - p.x, dy = q.y - p.y, len2 = dx * dx + dy * dy;
-    const double s = len2 > 0 ? std::clamp(((x - p.x) * dx + (y - p.y) * dy) / len2, 0.0, 1.0) : 0.0;
-    return std::hypot(x - p.x - s * dx, y - p.y - s * dy);
-}
-
-// Does the disc of `radius` at (x, y) meet the plan view of the convex polygon more than a touch?
-bool discMeetsConvexPolygon(double x, double y, double radius, const std::vector<Point3>& poly) {
-    double nearest = std::numeric_limits<double>::infinity();
-    int positive = 0, negative = 0;
-    for (size_t k = 0; k < poly.size(); ++k) {
-        const Point3& p = poly[k];
-        const Point3& q = poly[(k + 1) % poly.size()];
-        nearest = std::min(nearest, distanceToSegment(x, y, p, q));
-        const double side = (q.x - p.x) * (y - p.y) - (q.y - p.y) * (x - p.x);
-        positive += side > 0, negative += side < 0;
-    }
-    const bool inside = poly.size() >= 3 && (positive == 0 || negative == 0) && positive + negative > 0;
-    return inside || nearest < radius - 1e-9;
-}
 }  // namespace
-
-bool meshMeetsToolColumn(const MeshObstacle& mesh, const ToolShape& tool, double x, double y, double zLow, double zHigh) {
-    if (mesh.max.z <= zLow || mesh.min.z >= zHigh) return false;
-    const double hx = tool.halfExtentX(), hy = tool.halfExtentY();
-    if (mesh.max.x <= x - hx || mesh.min.x >= x + hx || mesh.max.y <= y - hy || mesh.min.y >= y + hy) return false;
-    for (const Triangle& t : mesh.triangles) {
-        if (tool.kind == ToolShape::Kind::Box) {
-            if (triangleMeetsBox(t, {x - hx, y - hy, zLow}, {x + hx, y + hy, zHigh})) return true;
-            continue;
-        }
-        const std::vector<Point3> part = clipToSlab(t, zLow + 1e-9, zHigh - 1e-9);
-        if (!part.empty() && discMeetsConvexPolygon(x, y, tool.radius, part)) return true;
-    }
-    return false;
-}
 
 std::vector<std::vector<std::array<double, 2>>> slabPolygons(const MeshObstacle& mesh, double zLow, double zHigh) {
     std::vector<std::vector<std::array<double, 2>>> out;
@@ -261,6 +223,17 @@ bool sweptToolMeetsPolygon(const ToolShape& tool, const Point3& a, const Point3&
     double nearest = 1e300;
     for (size_t k = 0; k < hull.size(); ++k) nearest = std::min(nearest, segmentDistance(pa, pb, hull[k], hull[(k + 1) % hull.size()]));
     return nearest < tool.radius - 1e-9;
+}
+
+bool meshMeetsToolColumn(const MeshObstacle& mesh, const ToolShape& tool, double x, double y, double zLow, double zHigh) {
+    const double hx = tool.halfExtentX(), hy = tool.halfExtentY();
+    if (mesh.max.x <= x - hx || mesh.min.x >= x + hx || mesh.max.y <= y - hy || mesh.min.y >= y + hy) return false;
+    // The column is a vertical prism: it meets a triangle exactly where its footprint meets the
+    // triangle's part within its heights (touching its ends is not meeting it).
+    const Point3 at{x, y, zLow};
+    for (const auto& part : slabPolygons(mesh, zLow + 1e-9, zHigh - 1e-9))
+        if (sweptToolMeetsPolygon(tool, at, at, part)) return true;
+    return false;
 }
 
 std::vector<std::array<double, 2>> convexHull(std::vector<std::array<double, 2>> points) {

@@ -9,6 +9,10 @@
 
 namespace gantryplan {
 
+void appendDistinct(std::vector<Point3>& polyline, const Point3& p) {
+    if (polyline.empty() || euclideanDistance(p, polyline.back()) > 1e-9) polyline.push_back(p);
+}
+
 std::string toString(MoveShape shape) {
     switch (shape) {
         case MoveShape::Direct: return "direct";
@@ -166,11 +170,8 @@ std::vector<ShapedMove> MoveShaper::candidates(int from, int to, const std::vect
         const Point3 up{a.x, a.y, layer.z}, down{b.x, b.y, layer.z};
         if ((layer.z > a.z && !m.segmentFree(a, up)) || (layer.z > b.z && !m.segmentFree(down, b))) continue;
         ShapedMove skirt{MoveShape::Skirt, {a}};
-        auto add = [&](const Point3& p) {
-            if (euclideanDistance(p, skirt.waypoints.back()) > 1e-9) skirt.waypoints.push_back(p);
-        };
-        for (const Point3& p : path) add(p);
-        add(b);
+        for (const Point3& p : path) appendDistinct(skirt.waypoints, p);
+        appendDistinct(skirt.waypoints, b);
         out.push_back(std::move(skirt));
     }
     for (size_t h = 0; h < m.hopHeights.size(); ++h) {

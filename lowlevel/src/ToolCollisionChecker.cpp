@@ -126,7 +126,7 @@ struct ToolCollisionChecker::Impl {
     double toolHeight;
     double margin = 0;
     double reachX = 0, reachY = 0;  // tool half extents plus the margin, the plane tests' reach
-    Workcell workcell;  // bounds and tool
+    Workcell workcell;  // bounds and tool (its meshes live in `all`)
     Point3 min, max;
     bool mapFree(const Point3& tip) const;
     bool meshesFree(const Primitives& primitives, bool atPlane, const Point3& tip) const;
@@ -150,24 +150,24 @@ ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree
     impl_->reachX = w.tool.halfExtentX() + margin;
     impl_->reachY = w.tool.halfExtentY() + margin;
     impl_->workcell = w;
+    impl_->workcell.meshes.clear();
     impl_->map = std::move(map);
     impl_->min = w.workspaceMin;
     impl_->max = w.workspaceMax;
     impl_->toolHeight = w.tool.height;
-    auto toolGrownBy = [&](double m) -> std::shared_ptr<fcl::CollisionGeometry<double>> {
-        if (w.tool.kind == ToolShape::Kind::Box)
-            return std::make_shared<fcl::Box<double>>(w.tool.sizeX + 2 * m, w.tool.sizeY + 2 * m, w.tool.height);
-        return std::make_shared<fcl::Cylinder<double>>(w.tool.radius + m, w.tool.height);
-    };
-    impl_->tool = toolGrownBy(margin);
-    impl_->segmentTool = toolGrownBy(exactMargin);
-    auto shapeGrownBy = [&](double m) {
+    auto grownBy = [&](double m) {
         ToolShape t = w.tool;
         t.sizeX += 2 * m, t.sizeY += 2 * m, t.radius += m;
         return t;
     };
-    impl_->pointShape = shapeGrownBy(margin);
-    impl_->segmentShape = shapeGrownBy(exactMargin);
+    auto fclShape = [](const ToolShape& t) -> std::shared_ptr<fcl::CollisionGeometry<double>> {
+        if (t.kind == ToolShape::Kind::Box) return std::make_shared<fcl::Box<double>>(t.sizeX, t.sizeY, t.height);
+        return std::make_shared<fcl::Cylinder<double>>(t.radius, t.height);
+    };
+    impl_->pointShape = grownBy(margin);
+    impl_->segmentShape = grownBy(exactMargin);
+    impl_->tool = fclShape(impl_->pointShape);
+    impl_->segmentTool = fclShape(impl_->segmentShape);
     bool anyOccupied = false;
     for (auto it = impl_->map->begin_leafs(); it != impl_->map->end_leafs() && !anyOccupied; ++it)
         anyOccupied = impl_->map->isNodeOccupied(*it);
@@ -186,12 +186,8 @@ double ToolCollisionChecker::mapResolution() const { return impl_->map->getResol
 double ToolCollisionChecker::margin() const { return impl_->margin; }
 
 std::shared_ptr<const ToolCollisionChecker> ToolCollisionChecker::withTravelPlane(double z) const {
-    // The meshes' trees are shared, not built again.
-    Workcell bare = impl_->workcell;
-    bare.meshes.clear();
-    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, bare, impl_->margin, impl_->exactMargin);
-    out->impl_->workcell = impl_->workcell;
-    out->impl_->all.meshes = impl_->all.meshes;
+    auto out = std::make_shared<ToolCollisionChecker>(impl_->map, impl_->workcell, impl_->margin, impl_->exactMargin);
+    out->impl_->all.meshes = impl_->all.meshes;  // the meshes' trees are shared, not built again
     if (impl_->exact) {
         auto atPlane = std::make_shared<Primitives>();
         const double zTop = z + impl_->toolHeight;

@@ -1,7 +1,5 @@
 #include "pipeline/Plan.h"
 
-#include <octomap/OcTree.h>
-
 #include <cmath>
 #include <sstream>
 
@@ -11,7 +9,6 @@
 #include "highlevel/InstanceJson.h"
 #include "core/Stopwatch.h"
 #include "costmap/CostMatrixCache.h"
-#include "costmap/PrimitiveMargin.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
 #include "pipeline/DataPaths.h"
@@ -152,18 +149,6 @@ bool executesItsCost(const Trajectory& trajectory, const MotionSettings& motion,
     const double slack = 1e-6 * std::max(1.0, cost);
     const bool shortenedByBlends = onMoveTable && motion.objective == Objective::Distance && motion.blendTolerance > 0;
     return shortenedByBlends ? priced <= cost + slack : std::abs(priced - cost) <= slack;
-}
-
-std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& w, const std::shared_ptr<const octomap::OcTree>& map,
-                                                const PathCostMatrix& matrix, const MotionSettings& motion,
-                                                const StitchSettings& stitch, const CostMapOptions& costOptions,
-                                                const std::optional<Point3>& rest) {
-    const double resolution = map->getResolution();
-    auto checker = std::make_shared<const ToolCollisionChecker>(map, w, costOptions.margin(resolution), exactPrimitiveMargin(costOptions));
-    const auto detours =
-        std::make_shared<const ToolCollisionChecker>(map, w, plannerPointMargin(w, costOptions, resolution), exactPrimitiveMargin(costOptions));
-    const MoveShaper shaper(checker, w, stitch.approachStandoff, costOptions.planner.resolvedStep(resolution), detours);
-    return std::make_shared<const MoveTable>(w, matrix, shaper, motion, stitch.limits, costOptions.threads, rest);
 }
 
 PlanOrigin firstPlanOrigin(const Workcell& w) {

@@ -5,6 +5,7 @@
 // (else stopping at that corner), and its cost under the objective: metres along the move, or
 // seconds from rest to rest under the per-axis limits. Closed under shortest paths like every
 // matrix (a cheaper chain through a third node replaces a move, stopping above that node).
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,11 @@
 #include "costmap/PathCostMatrix.h"
 #include "lowlevel/AxisLimits.h"
 #include "lowlevel/MoveShaper.h"
+#include "lowlevel/TrajectoryStitcher.h"
+
+namespace octomap {
+class OcTree;
+}
 
 namespace gantryplan {
 
@@ -67,5 +73,14 @@ private:
     std::vector<std::vector<NodeMove>> moves_;
     std::vector<NodeMove> startMoves_;
 };
+
+// The move table a plan with `motion` sequences on: the moves are checked like the cost matrix's
+// paths (the tool grown as `costOptions` grows it, at its check step; the detours below the travel
+// height with the planner's own checker, costmap/PrimitiveMargin.h). `rest`: a continued plan's
+// rest point (the table's start moves, from the matrix's start paths).
+std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& workcell, const std::shared_ptr<const octomap::OcTree>& map,
+                                                const PathCostMatrix& matrix, const MotionSettings& motion,
+                                                const StitchSettings& stitch, const CostMapOptions& costOptions,
+                                                const std::optional<Point3>& rest = std::nullopt);
 
 }  // namespace gantryplan

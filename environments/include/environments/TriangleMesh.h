@@ -27,8 +27,8 @@ MeshObstacle meshOfBox(const BoxObstacle& box);
 bool triangleMeetsBox(const Triangle& t, const Point3& lo, const Point3& hi);
 
 // Does the tool's body, its tip at (x, y) anywhere from zLow up to zHigh minus its height (the
-// column [zLow, zHigh] of its footprint), meet a triangle more than a touch? Exact for the box
-// tool (triangleMeetsBox) and the cylinder tool (the disc against each triangle's part in the slab).
+// column [zLow, zHigh] of its footprint), meet a triangle more than a touch? Exact for both tool
+// shapes: the footprint against each triangle's part within the column (sweptToolMeetsPolygon).
 bool meshMeetsToolColumn(const MeshObstacle& mesh, const ToolShape& tool, double x, double y, double zLow, double zHigh);
 
 // Heights where the vertical line through (x, y) crosses the mesh's triangles, sorted; an even

@@ -28,6 +28,9 @@ namespace gantryplan {
 enum class MoveShape { Direct, Hop, Lift, Around, Skirt };
 std::string toString(MoveShape shape);
 
+// Appends `p` unless the polyline already ends there (within 1e-9 m).
+void appendDistinct(std::vector<Point3>& polyline, const Point3& p);
+
 struct ShapedMove {
     MoveShape shape = MoveShape::Around;
     std::vector<Point3> waypoints;  // standoff point .. standoff point

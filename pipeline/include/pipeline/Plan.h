@@ -118,14 +118,6 @@ CostWording costWording(const Plan& plan);
 // shorten it).
 bool executesItsCost(const Trajectory& trajectory, const MotionSettings& motion, bool onMoveTable, double cost);
 
-// The move table a plan with `motion` sequences on (costmap/MoveTable.h): the moves are checked
-// like the cost matrix's paths (the tool grown as `costOptions` grows it, at its check step).
-// `rest`: a continued plan's rest point (the table's start moves, from the matrix's start paths).
-std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& workcell, const std::shared_ptr<const octomap::OcTree>& map,
-                                                const PathCostMatrix& matrix, const MotionSettings& motion,
-                                                const StitchSettings& stitch, const CostMapOptions& costOptions,
-                                                const std::optional<Point3>& rest = std::nullopt);
-
 // The tours as the stitcher takes them.
 std::vector<std::vector<StitchStop>> stitchStops(const Solution& solution);
 
