@@ -198,6 +198,18 @@ void addMotionOptions(CLI::App& command, std::string& objective, std::string& mo
         ->check(numberIn(0, 1));
 }
 
+void addGeometryOption(CLI::App& command, std::string& geometry) {
+    command.add_option("--geometry", geometry, "obstacles checked as their real shapes (exact) or as map voxels (voxels)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"exact", "voxels"}));
+}
+
+ObstacleGeometry geometryOption(const std::string& geometry) {
+    const std::optional<ObstacleGeometry> named = obstacleGeometryNamed(geometry);
+    if (!named) throw InputError("--geometry is '" + geometry + "', expected 'exact' or 'voxels'");
+    return *named;
+}
+
 void printProgress(const std::string& what, int done, int total) {
     const int width = 30, filled = total ? done * width / total : width;
     std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"

@@ -12,6 +12,7 @@
 #include "costmap/MoveTable.h"
 #include "environments/FloorFrameGenerator.h"
 #include "environments/TaskCountTarget.h"
+#include "environments/Workcell.h"
 #include "highlevel/SolverRegistry.h"
 
 namespace gantryplan::cli {
@@ -78,6 +79,9 @@ CLI::Validator threadCount();    // 1 .. 256
 // --objective distance|time, --moves plane|3d, --blend-tolerance M (costmap/MoveTable.h;
 // MotionSettings::fromNames makes the settings).
 void addMotionOptions(CLI::App& command, std::string& objective, std::string& moves, double& blendTolerance);
+// --geometry exact|voxels for commands that generate workcells (the file field "geometry").
+void addGeometryOption(CLI::App& command, std::string& geometry);
+ObstacleGeometry geometryOption(const std::string& geometry);
 
 // One progress line on stderr, rewritten in place: "what [#####.....] done/total".
 void printProgress(const std::string& what, int done, int total);

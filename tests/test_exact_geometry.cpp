@@ -18,6 +18,7 @@
 #include "costmap/MoveTable.h"
 #include "costmap/OracleCostBuilder.h"
 #include "costmap/RrtStarCostBuilder.h"
+#include "environments/WorkcellGenerator.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/ToolCollisionChecker.h"
 #include "ExactCells.h"
@@ -194,18 +195,24 @@ TEST(ExactGeometry, ContinuousSegmentsAreNeverFreerThanDenseSamples) {
     EXPECT_GT(blocked, 50);
 }
 
-TEST(ExactGeometry, PrimitivesAreNotVoxelisedAndTheFieldIsWrittenOnlyWhenExact) {
+TEST(ExactGeometry, PrimitivesAreNotVoxelisedUnlessAskedAndTheFieldIsWrittenOnlyForVoxels) {
     Workcell w = wallsWithGap(0.11);
-    const auto map = buildOccupancyMap(w);
-    int occupied = 0;
-    for (auto it = map->begin_leafs(); it != map->end_leafs(); ++it) occupied += map->isNodeOccupied(*it);
-    EXPECT_EQ(occupied, 0);
+    EXPECT_EQ(Workcell{}.geometry, ObstacleGeometry::Exact);
+    EXPECT_EQ(WorkcellGenerator().generate(WorkcellFamily::Mixed, 123, 0).geometry, ObstacleGeometry::Exact);
+    auto occupiedVoxels = [](const Workcell& cell) {
+        const auto map = buildOccupancyMap(cell);
+        int occupied = 0;
+        for (auto it = map->begin_leafs(); it != map->end_leafs(); ++it) occupied += map->isNodeOccupied(*it);
+        return occupied;
+    };
+    EXPECT_EQ(occupiedVoxels(w), 0);
     const std::string exactText = workcellToJsonText(w);
-    EXPECT_NE(exactText.find("\"geometry\": \"exact\""), std::string::npos);
+    EXPECT_EQ(exactText.find("geometry"), std::string::npos);
     EXPECT_EQ(workcellFromJson(nlohmann::json::parse(exactText), "cell.json").geometry, ObstacleGeometry::Exact);
     w.geometry = ObstacleGeometry::Voxels;
+    EXPECT_GT(occupiedVoxels(w), 0);
     const std::string voxelText = workcellToJsonText(w);
-    EXPECT_EQ(voxelText.find("geometry"), std::string::npos);
+    EXPECT_NE(voxelText.find("\"geometry\": \"voxels\""), std::string::npos);
     EXPECT_EQ(workcellFromJson(nlohmann::json::parse(voxelText), "cell.json").geometry, ObstacleGeometry::Voxels);
 }
 

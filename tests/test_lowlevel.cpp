@@ -232,6 +232,7 @@ TEST(WorkcellGenerator, NarrowGapsNearTheStorageAreRedrawn) {
 
 TEST(WorkcellMap, TravelBlockingFootprintHoldsTallObstaclesOnly) {
     Workcell w = emptyCell();
+    w.geometry = ObstacleGeometry::Voxels;  // the footprint of the voxels
     w.boxes.push_back({{2.0, 1.0, 0.0}, {2.1, 2.0, 1.5}, "wall"});
     w.boxes.push_back({{0.5, 0.5, 0.0}, {1.0, 1.0, 0.3}, "low stack"});  // under the travel height
     const auto cells = travelBlockingFootprint(*buildOccupancyMap(w), w);
@@ -246,6 +247,7 @@ TEST(WorkcellMap, TravelBlockingFootprintHoldsTallObstaclesOnly) {
 
 TEST(ToolCollision, TravelPlaneCornersOfOneWallByHand) {
     Workcell w = emptyCell();
+    w.geometry = ObstacleGeometry::Voxels;  // the corners of the wall's voxels
     w.boxes.push_back({{2.0, 1.0, 0.0}, {2.1, 2.0, 1.5}, "wall"});  // voxels x in [2.0, 2.1], y in [1.0, 2.0]
     const auto map = buildOccupancyMap(w);
     EXPECT_TRUE(ToolCollisionChecker(map, w).travelPlaneCorners(1e-3).empty());  // no travel plane

@@ -172,7 +172,7 @@ TEST(BlendedMove, AStopAtACornerCostsTheTwoTrapezoidsAndTheReverseTakesTheSameTi
 }
 
 TEST(BlendedMove, TheValidatorChecksBlendPiecesForLimitsAndCollisions) {
-    Workcell w = twoRows(BoxObstacle{{1.9, 1.9, 0.0}, {2.1, 2.1, 1.6}, "post"});
+    Workcell w = twoRows(BoxObstacle{{1.95, 1.95, 0.0}, {2.15, 2.15, 1.6}, "post"});
     const auto map = buildOccupancyMap(w);
     const ToolCollisionChecker realTool(map, w, 0.0);
     const AxisLimits limits;

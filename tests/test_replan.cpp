@@ -11,6 +11,7 @@
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "costmap/IncrementalCosts.h"
+#include "costmap/PrimitiveMargin.h"
 #include "costmap/OracleCostBuilder.h"
 #include "environments/WorkcellMap.h"
 #include "highlevel/CostEvaluator.h"
@@ -139,7 +140,8 @@ TEST(IncrementalCosts, AnObstacleOnACachedPathForcesExactlyTheAffectedPairs) {
     // The affected pairs, found independently: the cached paths the new world blocks.
     CostMapOptions options;
     const auto map = buildOccupancyMap(after);
-    const auto checker = ToolCollisionChecker(map, after, options.margin(map->getResolution())).withTravelPlane(after.travelHeight);
+    const auto checker = ToolCollisionChecker(map, after, plannerPointMargin(after, options, map->getResolution()), exactPrimitiveMargin(options))
+                             .withTravelPlane(after.travelHeight);
     const double step = options.planner.resolvedStep(map->getResolution());
     std::set<std::pair<int, int>> blocked;
     for (int i = 0; i < old.nodes(); ++i)

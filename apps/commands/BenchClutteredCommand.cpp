@@ -26,7 +26,7 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
         std::string families = "columns,stacks,clamps,mixed,beams", solvers = "exact,ls,policy,policy-sample",
                     models, out = "bench-out";
         double timeLimit = 120.0;
-        std::string objective = "distance", moves = "plane";
+        std::string objective = "distance", moves = "plane", geometry = "exact";
         double blendTolerance = 0;
     };
     auto a = std::make_shared<Args>();
@@ -39,6 +39,7 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
     cmd->add_option("--time-limit", a->timeLimit, "seconds per instance and solver")->capture_default_str()->check(secondsLimit());
     cmd->add_option("--out", a->out, "folder for cluttered.md and cluttered.csv")->capture_default_str();
     addMotionOptions(*cmd, a->objective, a->moves, a->blendTolerance);
+    addGeometryOption(*cmd, a->geometry);
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
             if (a->count <= 0) throw InputError("--count must be positive");
@@ -67,6 +68,7 @@ void addBenchClutteredCommand(CLI::App& bench, int& exitCode) {
             if (families.empty()) throw InputError("--families names no family");
             WorkcellRules rules;
             rules.frame = a->generator.rules();
+            rules.geometry = geometryOption(a->geometry);
             const WorkcellGenerator generator(rules);
             const MotionSettings motion = MotionSettings::fromNames(a->objective, a->moves, a->blendTolerance);
             std::vector<Instance> batch;

@@ -19,7 +19,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
                     cache = ".gantryplan-cache", model;
         std::vector<std::string> scenarios;
         int count = 20;
-        std::string objective = "distance", moves = "plane";
+        std::string objective = "distance", moves = "plane", geometry = "exact";
         double blendTolerance = 0;
         StitchSettings stitch;
     };
@@ -37,6 +37,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--cache", a->cache, "cost-matrix cache folder ('' = none)")->capture_default_str();
     cmd->add_option("--out", a->out, "folder for compare.md, compare.csv and compare.svg")->capture_default_str();
     addMotionOptions(*cmd, a->objective, a->moves, a->blendTolerance);
+    addGeometryOption(*cmd, a->geometry);
     cmd->footer("--objective time adds Euclidean, distance-optimal and time-optimal sequences, each priced in metres and in\n"
                 "seconds of execution with --moves / --blend-tolerance (compare.md, compare-objectives.csv).");
     cmd->callback([a, &exitCode] {
@@ -53,6 +54,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
             } else {
                 WorkcellRules rules;
                 rules.frame = a->frame.rules(a->generator).rules;
+                rules.geometry = geometryOption(a->geometry);
                 const WorkcellGenerator generator(rules);
                 const WorkcellFamily family = parseWorkcellFamily(a->suite);
                 for (int i = 0; i < a->count; ++i) cells.push_back(generator.generate(family, a->generator.seed, i));

@@ -20,7 +20,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
     struct GenArgs {
         GeneratorOptions generator;
         FrameOptions frame;
-        std::string family = "mixed", out, map;
+        std::string family = "mixed", out, map, geometry = "exact";
         std::vector<double> window;
         int count = 10;
     };
@@ -31,6 +31,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
     gen->add_option("--family", g->family, workcellFamilyNames(" | "))->capture_default_str();
     gen->add_option("--count", g->count, "number of workcells")->capture_default_str()->check(integerIn(1, 100000));
     gen->add_option("--out", g->out, "output folder")->required();
+    addGeometryOption(*gen, g->geometry);
     gen->add_option("--map", g->map, "place the frames in the free space of this OctoMap (.bt/.ot) instead of adding primitives");
     gen->add_option("--map-window", g->window, "x0 y0 x1 y1: the workspace inside the map, m")
         ->expected(4)
@@ -40,6 +41,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
             if (g->count <= 0) throw InputError("--count must be positive");
             WorkcellRules rules;
             rules.frame = g->frame.rules(g->generator).rules;
+            rules.geometry = geometryOption(g->geometry);
             const WorkcellGenerator generator(rules);
             if (!g->map.empty()) {
                 if (g->window.size() != 4) throw InputError("--map needs --map-window x0 y0 x1 y1");

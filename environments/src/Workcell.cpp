@@ -36,6 +36,14 @@ Instance Workcell::euclideanInstance() const {
     return Instance::fromCoordinates(name, nodes, demands, capacityNails, 2).withMetadata({{"workcell", name}, {"family", family}});
 }
 
+std::optional<ObstacleGeometry> obstacleGeometryNamed(const std::string& name) {
+    if (name == "exact") return ObstacleGeometry::Exact;
+    if (name == "voxels") return ObstacleGeometry::Voxels;
+    return std::nullopt;
+}
+
+std::string toString(ObstacleGeometry geometry) { return geometry == ObstacleGeometry::Exact ? "exact" : "voxels"; }
+
 std::string Workcell::describe() const { return file.empty() ? "workcell '" + name + "'" : file.string(); }
 
 namespace {
@@ -182,8 +190,8 @@ std::string workcellToJsonText(const Workcell& w) {
         j["tool"] = {{"shape", "cylinder"}, {"radius_m", w.tool.radius}, {"height_m", w.tool.height}};
     j["capacity_nails"] = w.capacityNails;
     j["resolution_m"] = w.resolution;
-    // Only when not the default: files and cache keys of voxel workcells stay as they were.
-    if (w.geometry == ObstacleGeometry::Exact) j["geometry"] = "exact";
+    // Only when not the default (voxels are asked for, docs/formats.md).
+    if (w.geometry == ObstacleGeometry::Voxels) j["geometry"] = toString(w.geometry);
     nlohmann::json tasks = nlohmann::json::array();
     for (const WorkcellTask& t : w.tasks) tasks.push_back({{"position_m", xyz(t.position)}, {"demand_nails", t.demandNails}});
     j["tasks"] = tasks;
@@ -249,8 +257,9 @@ Workcell workcellFromJson(const nlohmann::json& doc, const std::filesystem::path
     w.resolution = root.has("resolution_m") ? root.number("resolution_m") : 0.05;
     if (root.has("geometry")) {
         const std::string geometry = root.string("geometry");
-        if (geometry == "exact") w.geometry = ObstacleGeometry::Exact;
-        else if (geometry != "voxels") root.at("geometry").fail("is '" + geometry + "', expected 'voxels' or 'exact'");
+        const std::optional<ObstacleGeometry> named = obstacleGeometryNamed(geometry);
+        if (!named) root.at("geometry").fail("is '" + geometry + "', expected 'exact' or 'voxels'");
+        w.geometry = *named;
     }
     const JsonView tasks = root.at("tasks");
     if (tasks.size() > static_cast<size_t>(InstanceBounds::maxTasks))

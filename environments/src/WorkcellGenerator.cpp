@@ -163,6 +163,7 @@ Workcell WorkcellGenerator::generate(WorkcellFamily family, std::uint64_t seed, 
     w.tool = rules_.tool;
     w.capacityNails = frame.capacityNails;
     w.resolution = rules_.resolution;
+    w.geometry = rules_.geometry;
     for (const FrameConnection& t : frame.tasks)
         w.tasks.push_back({Point3{t.position.x, t.position.y, rules_.connectionHeight}, t.demandNails});
     if (family == WorkcellFamily::Open) return w;

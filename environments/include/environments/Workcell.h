@@ -49,11 +49,14 @@ struct MeshObstacle {
     Point3 min, max;                  // bounding box of the triangles
 };
 
-// How the primitives (boxes, cylinders) are collision-checked. Voxels: voxelised into the OctoMap at
+// How the primitives (boxes, cylinders, meshes) are collision-checked; exact unless asked. Voxels: voxelised into the OctoMap at
 // `resolution`, every touched voxel occupied (conservative: a gap between two boxes can close).
 // Exact: checked as the real boxes and cylinders (ToolCollisionChecker, the oracle); nothing of
 // them is voxelised. A real map (octomapFile) is checked as voxels in both modes.
 enum class ObstacleGeometry { Voxels, Exact };
+// "exact" | "voxels" (the file field "geometry", the CLI's --geometry), or nothing for another name.
+std::optional<ObstacleGeometry> obstacleGeometryNamed(const std::string& name);
+std::string toString(ObstacleGeometry geometry);
 
 struct WorkcellTask {
     Point3 position;  // the nailing point on the connection plane
@@ -87,7 +90,8 @@ struct Workcell {
     std::vector<CylinderObstacle> cylinders;
     std::vector<MeshObstacle> meshes;
     double resolution = 0.05;          // OctoMap voxel size for the primitives (and the planners' check step)
-    ObstacleGeometry geometry = ObstacleGeometry::Voxels;  // file field "geometry": "voxels" | "exact"
+    // File field "geometry": the real shapes unless a file asks for "voxels".
+    ObstacleGeometry geometry = ObstacleGeometry::Exact;
     std::optional<std::filesystem::path> octomapFile;  // real map (.bt/.ot), absolute after loading
     std::string family;                // generator family, or "" for hand-written files
 

@@ -32,6 +32,7 @@ struct WorkcellRules {
     double ceiling = 2.0;           // m, top of the workspace
     ToolShape tool;                 // default box 0.12 x 0.12 x 0.5 m
     double resolution = 0.05;       // m
+    ObstacleGeometry geometry = ObstacleGeometry::Exact;  // how the obstacles are checked
     double clearance = 0.05;        // m, free margin around the tool at every task and the storage
 };
 
