@@ -193,6 +193,30 @@ TEST(BlendedMove, TheValidatorChecksBlendPiecesForLimitsAndCollisions) {
     EXPECT_GT(fast.maxAccelerationRatio, 1.0);
 }
 
+TEST(MoveTable, DetoursUnderExactGeometryRoundTheirCornersInsteadOfStopping) {
+    // Regression: under exact geometry the detours below the travel height hugged the post (no
+    // margin), so no corner of theirs could be rounded without cutting into it: every one stopped.
+    const Workcell w = twoRows(BoxObstacle{{1.8, 1.8, 0.0}, {2.2, 2.2, 1.6}, "post"});
+    ASSERT_EQ(w.geometry, ObstacleGeometry::Exact);
+    const PathCostMatrix matrix = OracleCostBuilder().build(w, {});
+    const auto map = buildOccupancyMap(w);
+    MotionSettings settings;
+    settings.threeD = true, settings.objective = Objective::Time, settings.blendTolerance = 0.01;
+    const auto blended = buildMoveTable(w, map, matrix, settings, StitchSettings{}, CostMapOptions{});
+    settings.blendTolerance = 0;
+    const auto stopped = buildMoveTable(w, map, matrix, settings, StitchSettings{}, CostMapOptions{});
+    ASSERT_GT(blended->count(MoveShape::Skirt), 0);
+    EXPECT_GT(blended->blendedCorners, 0);
+    EXPECT_EQ(blended->stoppedCorners, 0);
+    double blendedSeconds = 0, stoppedSeconds = 0;
+    for (int i = 0; i < blended->nodes(); ++i)
+        for (int j = i + 1; j < blended->nodes(); ++j) {
+            EXPECT_LE(blended->cost(i, j), stopped->cost(i, j) + 1e-9) << i << "-" << j;
+            blendedSeconds += blended->cost(i, j), stoppedSeconds += stopped->cost(i, j);
+        }
+    EXPECT_LT(blendedSeconds, stoppedSeconds - 0.5);  // the skirts' corners no longer stop
+}
+
 TEST(MoveTable, LiftsOverALowRailWhereThatBeatsGoingAround) {
     const Workcell w = twoRows(BoxObstacle{{0.3, 1.9, 0.0}, {3.7, 2.1, 0.8}, "rail"});
     for (const Objective objective : {Objective::Distance, Objective::Time}) {

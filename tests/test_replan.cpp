@@ -120,6 +120,27 @@ TEST(Halt, BrakingStopsWithinTheLimitsAndTheValidatorChecksTheEntryVelocity) {
     EXPECT_THROW(Trajectory(from).appendHalt(0, 0, Point3{from.x + 0.01, from.y, 0.6}, 1.0, 1.0, a), InternalError);  // too short to stop
 }
 
+TEST(Halt, ABrakeOfAFractionOfAMicrometreAtTheLimitsIsValidAndTwiceTheLimitsIsNot) {
+    // Regression (`simulate --family all --jobs 2 --moves 3d --objective time --blend-tolerance 0.01
+    // --seed 10`): a jam while the tool was almost stopped; braking at the limits over 87 nm, whose
+    // direction rounding put 3e-9 over them, failed re-validation.
+    const Workcell w = beams();
+    const ToolCollisionChecker tool(buildOccupancyMap(w), w, 0.0);
+    const AxisLimits limits;
+    const Point3 from{2.8511881857303427, 2.5413340898443391, 0.6};
+    const Point3 u{0.66661508254825774, 0.74540212752525714, 0};
+    const double speed = 0.00068439885408628424;
+    for (const double overLimits : {1.0, 2.0}) {
+        const double a = overLimits * std::min(limits.maxAcceleration.x / u.x, limits.maxAcceleration.y / u.y);
+        const double braking = speed * speed / (2 * a);
+        Trajectory halt(from);
+        halt.appendHalt(0, 0, Point3{from.x + u.x * braking, from.y + u.y * braking, from.z}, speed, speed, a);
+        const TrajectoryCheck check = validateTrajectory(halt, tool, limits, 0.01, Point3{speed * u.x, speed * u.y, 0});
+        EXPECT_EQ(check.valid, overLimits == 1.0) << check.problem;
+        EXPECT_NEAR(check.maxAccelerationRatio, overLimits, 1e-6);
+    }
+}
+
 TEST(IncrementalCosts, AnObstacleOnACachedPathForcesExactlyTheAffectedPairs) {
     const Workcell before = beams();
     const PathCostMatrix old = OracleCostBuilder().build(before, {});

@@ -246,11 +246,17 @@ std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& w, const std::sh
     const double resolution = map->getResolution();
     const double margin = costOptions.margin(resolution), plannerMargin = plannerPointMargin(w, costOptions, resolution);
     auto checker = std::make_shared<const ToolCollisionChecker>(map, w, margin, exactPrimitiveMargin(costOptions));
-    // The planner's checker only where it differs (exact geometry drops the point margin): else
-    // the shaper's own plan-view grids serve the detours.
-    const auto detours = plannerMargin == margin
-                             ? nullptr
-                             : std::make_shared<const ToolCollisionChecker>(map, w, plannerMargin, exactPrimitiveMargin(costOptions));
+    // Detours below the travel height: the tightest ones on the planner's checker (the shaper's own
+    // grids when its margin is the same; exact geometry drops the point margin), and with blending
+    // also ones that keep the blend tolerance clear beyond the margin, so that their corners can be
+    // rounded where a tight detour's corners, touching the grown obstacle, must stop. The cheapest
+    // under the objective wins (MoveTable).
+    std::vector<std::shared_ptr<const ToolCollisionChecker>> detours;
+    detours.push_back(plannerMargin == margin ? nullptr
+                                              : std::make_shared<const ToolCollisionChecker>(map, w, plannerMargin, exactPrimitiveMargin(costOptions)));
+    if (motion.threeD && motion.blendTolerance > 0)
+        detours.push_back(std::make_shared<const ToolCollisionChecker>(map, w, margin + motion.blendTolerance,
+                                                                       exactPrimitiveMargin(costOptions) + margin + motion.blendTolerance));
     const MoveShaper shaper(checker, w, stitch.approachStandoff, costOptions.planner.resolvedStep(resolution), detours);
     return std::make_shared<const MoveTable>(w, matrix, shaper, motion, stitch.limits, costOptions.threads, rest);
 }

@@ -50,7 +50,7 @@ struct MoveShaper::Impl {
 };
 
 MoveShaper::MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& w, double standoff, double step,
-                       std::shared_ptr<const ToolCollisionChecker> detourChecker)
+                       const std::vector<std::shared_ptr<const ToolCollisionChecker>>& detourCheckers)
     : impl_(std::make_unique<Impl>()) {
     if (!(standoff >= 0) || !(step > 0)) throw InputError("move shaping needs a standoff >= 0 and a positive check step");
     Impl& m = *impl_;
@@ -103,15 +103,18 @@ MoveShaper::MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, cons
         for (size_t k = 0; k < kMaxLayers; ++k) spread.push_back(layerHeights[k * (layerHeights.size() - 1) / (kMaxLayers - 1)]);
         layerHeights = spread;
     }
-    for (double z : layerHeights) {
-        std::vector<Point3> terminals;
-        for (const Point3& s : m.standoff) terminals.push_back(Point3{s.x, s.y, z});
-        const CornerRoadmap roadmap(detourChecker ? *detourChecker->withTravelPlane(z) : m.at(z), terminals, step, 1);
-        if (roadmap.empty()) continue;
-        Impl::Layer layer{z, {}};
-        for (int node = 0; node < nodes; ++node) layer.paths.push_back(roadmap.shortestPathsFrom(node));
-        m.layers.push_back(std::move(layer));
-    }
+    std::vector<std::shared_ptr<const ToolCollisionChecker>> layerCheckers = detourCheckers;
+    if (layerCheckers.empty()) layerCheckers.push_back(nullptr);  // the shaper's own grids
+    for (const auto& detourChecker : layerCheckers)
+        for (double z : layerHeights) {
+            std::vector<Point3> terminals;
+            for (const Point3& s : m.standoff) terminals.push_back(Point3{s.x, s.y, z});
+            const CornerRoadmap roadmap(detourChecker ? *detourChecker->withTravelPlane(z) : m.at(z), terminals, step, 1);
+            if (roadmap.empty()) continue;
+            Impl::Layer layer{z, {}};
+            for (int node = 0; node < nodes; ++node) layer.paths.push_back(roadmap.shortestPathsFrom(node));
+            m.layers.push_back(std::move(layer));
+        }
     for (int node = 0; node < nodes; ++node) {
         m.riseFree.emplace_back(m.hopHeights.size(), 0);
         const Point3& s = m.standoff[static_cast<size_t>(node)];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include "core/Error.h"
 
@@ -97,9 +98,15 @@ TrajectoryCheck validateTrajectory(const Trajectory& trajectory, const ToolColli
         if (length > 0) {
             const double u[3] = {std::abs(s.to.x - s.from.x) / length, std::abs(s.to.y - s.from.y) / length,
                                  std::abs(s.to.z - s.from.z) / length};
+            // A segment's direction is only known to the rounding of its end points: a halt braking
+            // over 0.1 um at 3 m from the origin points within ~1e-8 of the way it was made. Ratios
+            // are judged up to that (the bound of the subtraction), not up to 1e-9 alone.
+            const double reach = std::max({std::abs(s.from.x), std::abs(s.from.y), std::abs(s.from.z), std::abs(s.to.x),
+                                           std::abs(s.to.y), std::abs(s.to.z), 1.0});
+            const double resolvable = 1 + 8 * std::numeric_limits<double>::epsilon() * reach / length;
             for (int i = 0; i < 3; ++i) {
-                check.maxVelocityRatio = std::max(check.maxVelocityRatio, s.peakSpeed * u[i] / vmax[i]);
-                check.maxAccelerationRatio = std::max(check.maxAccelerationRatio, s.acceleration * u[i] / amax[i]);
+                check.maxVelocityRatio = std::max(check.maxVelocityRatio, s.peakSpeed * u[i] / vmax[i] / resolvable);
+                check.maxAccelerationRatio = std::max(check.maxAccelerationRatio, s.acceleration * u[i] / amax[i] / resolvable);
                 note(overVelocity, check.maxVelocityRatio, name, s.startTime);
                 note(overAcceleration, check.maxAccelerationRatio, name, s.startTime);
             }

@@ -76,7 +76,8 @@ private:
 
 // The move table a plan with `motion` sequences on: the moves are checked like the cost matrix's
 // paths (the tool grown as `costOptions` grows it, at its check step; the detours below the travel
-// height with the planner's own checker, costmap/PrimitiveMargin.h). `rest`: a continued plan's
+// height with the planner's own checker, costmap/PrimitiveMargin.h, and with blending also clear of
+// the grown obstacles by the tolerance, so that their corners can be rounded). `rest`: a continued plan's
 // rest point (the table's start moves, from the matrix's start paths).
 std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& workcell, const std::shared_ptr<const octomap::OcTree>& map,
                                                 const PathCostMatrix& matrix, const MotionSettings& motion,

@@ -51,11 +51,14 @@ class MoveShaper {
 public:
     // `checker` is the planning checker (the tool grown by its margin), `step` its check spacing;
     // `standoff` metres above every work point (at most up to the travel height).
-    // `detourChecker`, when given, plans the detours below the travel height instead (the
-    // planner's checker: for geometry "exact" without a map, no point margin, so the detours hug
-    // the obstacles as the travel-height paths do; `checker` keeps its margin for sampled checks).
+    // `detourCheckers`, when given, plan the detours below the travel height instead, each its own
+    // set of layers (e.g. the planner's checker: for geometry "exact" without a map, no point
+    // margin, so the detours hug the obstacles as the travel-height paths do; and one grown by a
+    // blend tolerance, whose corners leave room to be rounded); a null one stands for the shaper's
+    // own plan-view grids, and none given for one such set. `checker` keeps its margin for sampled
+    // checks.
     MoveShaper(std::shared_ptr<const ToolCollisionChecker> checker, const Workcell& workcell, double standoff, double step,
-               std::shared_ptr<const ToolCollisionChecker> detourChecker = nullptr);
+               const std::vector<std::shared_ptr<const ToolCollisionChecker>>& detourCheckers = {});
     ~MoveShaper();
 
     // 0 = storage, i = task i.
