@@ -273,6 +273,10 @@ for opt, vals in [("--objective", ["fastest", "''"]), ("--moves", ["teleport", "
         cli("costs --workcell {workcell} " + opt + " " + v, opt)
         cli("compare --count 1 " + opt + " " + v, opt)
         cli("bench cluttered --count 1 --out {out} " + opt + " " + v, opt)
+for v in ["exakt", "''", "voxel"]:
+    cli("workcells --out {out} --geometry " + v, "--geometry")
+    cli("compare --count 1 --geometry " + v, "--geometry")
+    cli("bench cluttered --count 1 --out {out} --geometry " + v, "--geometry")
 for opt, vals in [("--count", ["0", "-1", "100001", "abc", "1.5"]), ("--capacity", ["0", "-1", "1000000001", "1e400", "4294967396"]),
                   ("--seed", ["-1", "abc"]), ("--demand-min", ["-1", "1000001"]), ("--joists", ["1", "41", "nan"]),
                   ("--tasks", ["-1", "1001", "abc"]), ("--openings", ["-1", "13"]), ("--door-share", ["-0.1", "1.5", "nan"]),
