@@ -410,6 +410,45 @@ TEST(MotionPlans, AMotionPlanReadsBackAndIsContinuedMidMove) {
     EXPECT_GT(blendPieces, 0);
 }
 
+TEST(MotionPlans, AToolStoppedOverTheRailItLiftsOverContinuesAlongTheLiftAndAgainFromThatContinuation) {
+    // Regression (`simulate --family all --jobs 20 --disruptions 600 --moves 3d --objective time
+    // --blend-tolerance 0.01 --seed 22`): a count while the tool lifted over a hold-down arm was
+    // refused, because the continuation started at the travel height below the tool, in the arm.
+    const Workcell w = twoRows(BoxObstacle{{0.15, 1.9, 0.0}, {3.85, 2.1, 0.8}, "rail"});  // round its ends is a long way
+    PlanSettings settings = test::oraclePlanSettings("ls");
+    settings.timeLimitSeconds = 0.5;
+    settings.motion.threeD = true, settings.motion.objective = Objective::Distance, settings.motion.blendTolerance = 0.01;
+    const Plan plan = planWorkcell(w, settings);
+    const ToolCollisionChecker realTool(buildOccupancyMap(w), w, 0.0);
+    // Moments the tool is over the rail, where going straight down to the travel height meets it.
+    std::vector<double> overTheRail;
+    for (double t = 0; t < plan.trajectory.duration() && overTheRail.size() < 3; t += 0.05) {
+        const Point3 p = plan.trajectory.stateAt(t).position;
+        if (p.z > 0.8 && std::abs(p.y - 2.0) < 0.1 && !realTool.isSegmentFree(p, {p.x, p.y, w.travelHeight}, 0.005)) {
+            overTheRail.push_back(t);
+            t += 5;  // another lift
+        }
+    }
+    ASSERT_FALSE(overTheRail.empty()) << plan.moves->shapeSummary();
+    const auto folder = test::freshTempDir("motion-over-rail");
+    for (const double t : overTheRail) {
+        ExecutionState state = executionStateAt(plan, t);
+        state.magazineNails = std::max(0, state.magazineNails - 1);  // a count: one nail fewer than planned
+        const Plan next = replanFromState(plan, state, {});
+        EXPECT_TRUE(next.check.valid) << t << ": " << next.check.problem;
+        EXPECT_LT(euclideanDistance(next.trajectory.stateAt(0).position, state.tool.position), 1e-9) << t;
+        // Continued again from inside its halt and from its first move, after reading it back.
+        writePlanFiles(next, folder / "next", {});
+        const Plan back = readPlanFile(folder / "next" / "plan.json");
+        EXPECT_EQ(back.id, next.id) << t;
+        for (const double share : {0.3, 0.9}) {
+            const double tau = share * next.trajectory.segments().front().duration;
+            const Plan again = replanFromState(back, executionStateAt(back, tau), {});
+            EXPECT_TRUE(again.check.valid) << t << " " << tau << ": " << again.check.problem;
+        }
+    }
+}
+
 TEST(MoveTable, DetoursAtALowerHeightPassWhatTheTravelHeightPathWouldLead) {
     // A tall post between task 2 (2.0, 1.2) and task 5 (2.0, 2.8), and a low crate right where the
     // travel-height path round the post passes (it is passed over up there): following that path

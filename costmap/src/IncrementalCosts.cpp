@@ -14,6 +14,7 @@
 #include "core/Stopwatch.h"
 #include "costmap/PrimitiveMargin.h"
 #include "environments/WorkcellMap.h"
+#include "lowlevel/MoveShaper.h"
 
 namespace gantryplan {
 
@@ -262,6 +263,18 @@ PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w
             for (size_t k = 0; k < std::min<size_t>(order.size(), 4); ++k) {
                 const PlannedPath planned = planner.plan(s, w.travelPoint(order[k]), options.seed * 7919ULL + static_cast<std::uint64_t>(order[k]));
                 if (planned.found) m.setStartPath(order[k], planned.waypoints), ++report.startPaths;
+            }
+        }
+        if (start->exit.size() >= 2) {
+            if (!samePoint(start->exit.back(), s)) throw InternalError("a start's exit must end at its travel point");
+            const std::vector<std::vector<Point3>> fromTravelPoint = m.startPaths();
+            m.setStart(start->exit.front());
+            for (int j = 0; j < n; ++j) {
+                const std::vector<Point3>& tail = fromTravelPoint[static_cast<size_t>(j)];
+                if (tail.empty()) continue;
+                std::vector<Point3> path(start->exit.begin(), start->exit.end() - 1);
+                for (const Point3& p : tail) appendDistinct(path, p);
+                m.setStartPath(j, std::move(path));
             }
         }
     }

@@ -180,7 +180,6 @@ MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const Move
             for (double t : m.cornerTolerance) (t > 0 ? blendedCorners : stoppedCorners) += 1;
         }
     if (rest && matrix.hasStart()) {
-        const Point3 above{rest->x, rest->y, w.travelHeight};
         for (int j = 0; j < n; ++j) {
             const Point3& to = shaper.standoffPoint(j);
             if (euclideanDistance(*rest, to) < 1e-9) {
@@ -189,8 +188,9 @@ MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const Move
             }
             std::vector<ShapedMove> candidates;
             if (settings.threeD && shaper.isSegmentFree(*rest, to)) candidates.push_back(ShapedMove{MoveShape::Direct, {*rest, to}});
+            // The start paths run from the point above the rest point, or from the rest point itself
+            // where it cannot rise or descend to the travel height (IncrementalCosts.h, MatrixStart::exit).
             ShapedMove around{MoveShape::Around, {*rest}};
-            appendDistinct(around.waypoints, above);
             for (const Point3& p : matrix.startPaths()[static_cast<size_t>(j)]) appendDistinct(around.waypoints, p);
             appendDistinct(around.waypoints, to);
             if (matrix.startPaths()[static_cast<size_t>(j)].size() >= 2) candidates.push_back(std::move(around));

@@ -10,6 +10,7 @@
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/DeliveryFlow.h"
 #include "highlevel/Validator.h"
+#include "lowlevel/MoveShaper.h"
 #include "lowlevel/ToolCollisionChecker.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/Solvers.h"
@@ -152,9 +153,16 @@ struct Halt {
     int aheadNode = -1, behindNode = -1;
 };
 
-int planNodeAt(const Plan& plan, const Point3& travelPoint) {
-    for (int node = 0; node <= static_cast<int>(plan.workcell.tasks.size()); ++node)
-        if (samePoint(plan.workcell.travelPoint(node), travelPoint, 1e-7)) return node;
+// The node whose column (from its work point up to the travel height) holds `point`: where a
+// travel leg ends, at the travel point in the plane model, at the standoff point in 3D.
+int planNodeAt(const Plan& plan, const Point3& point) {
+    const Workcell& w = plan.workcell;
+    for (int node = 0; node <= static_cast<int>(w.tasks.size()); ++node) {
+        const Point3 work = node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position;
+        if (std::abs(work.x - point.x) <= 1e-7 && std::abs(work.y - point.y) <= 1e-7 && point.z >= work.z - 1e-7 &&
+            point.z <= w.travelHeight + 1e-7)
+            return node;
+    }
     return -1;
 }
 
@@ -202,23 +210,29 @@ Halt haltTool(const Plan& plan, const ExecutionState& state, const ToolCollision
         }
         h.rest = h.leadIn.endPosition();
     }
-    // The travel leg the tool is on (consecutive travel segments serving one stop).
-    if (seg && seg->kind == SegmentKind::Travel) {
-        const auto& segments = plan.trajectory.segments();
-        const size_t at = static_cast<size_t>(seg - segments.data());
+    // The travel leg the tool is on (consecutive travel segments serving one stop). A continued
+    // plan's halt under way leads into its first move: that move is the leg ahead.
+    const auto& segments = plan.trajectory.segments();
+    const size_t at = seg ? static_cast<size_t>(seg - segments.data()) : 0;
+    const bool haltIntoMove = seg && seg->kind == SegmentKind::Halt && at + 1 < segments.size() &&
+                              segments[at + 1].kind == SegmentKind::Travel;
+    if (seg && (seg->kind == SegmentKind::Travel || haltIntoMove)) {
+        const TrajectorySegment& leg = haltIntoMove ? segments[at + 1] : *seg;
         auto sameLeg = [&](size_t k) {
-            return segments[k].kind == SegmentKind::Travel && segments[k].tour == seg->tour && segments[k].stop == seg->stop;
+            return segments[k].kind == SegmentKind::Travel && segments[k].tour == leg.tour && segments[k].stop == leg.stop;
         };
-        size_t first = at, last = at;
+        size_t first = haltIntoMove ? at + 1 : at, last = first;
         while (first > 0 && sameLeg(first - 1)) --first;
         while (last + 1 < segments.size() && sameLeg(last + 1)) ++last;
         h.ahead.push_back(h.rest);
         if (!samePoint(h.rest, segments[at].to)) h.ahead.push_back(segments[at].to);
         for (size_t k = at + 1; k <= last; ++k) h.ahead.push_back(segments[k].to);
-        h.behind.push_back(h.rest);
-        for (size_t k = at + 1; k-- > first;) h.behind.push_back(segments[k].from);
         h.aheadNode = planNodeAt(plan, segments[last].to);
-        h.behindNode = planNodeAt(plan, segments[first].from);
+        if (!haltIntoMove) {  // behind a halt is the plan before the one continued: not this plan's
+            h.behind.push_back(h.rest);
+            for (size_t k = at + 1; k-- > first;) h.behind.push_back(segments[k].from);
+            h.behindNode = planNodeAt(plan, segments[first].from);
+        }
         // The braked tool lies between the points; a finished move rests on the next one.
         if (h.behind.size() >= 2 && samePoint(h.behind[0], h.behind[1])) h.behind.erase(h.behind.begin() + 1);
     }
@@ -394,8 +408,32 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
     const Halt halt = haltTool(plan, state, realTool, step, settings.stitch.limits, liveNodeOfPlanNode);
     record.halt = halt.description;
     const Point3 above{halt.rest.x, halt.rest.y, live.travelHeight};
-    if (halt.rest.z < live.travelHeight && !realTool.isSegmentFree(halt.rest, above, step))
-        throw InfeasibleError("the tool at rest at " + describe(halt.rest) + " cannot rise to travel height: something is above it");
+    // The continuation's node of a plan node (-1: none, e.g. a cancelled task's).
+    auto liveNodeOfPlan = [&](int planNode) {
+        if (planNode < 0) return -1;
+        const int job = plan.origin.taskIds.at(static_cast<size_t>(planNode));
+        return job == 0 && planNode == 0 ? 0 : job > 0 ? liveNodeOf.at(static_cast<size_t>(job)) : -1;
+    };
+    // How the tool reaches the travel height: straight up (or down) where that is free; a plan
+    // moving in 3D may have stopped under an arm or above one it was lifting over, and then follows
+    // the move it was on to its end, or back to its start, and up or down there.
+    std::vector<Point3> exit;
+    if (!samePoint(halt.rest, above, 1e-9) && !realTool.isSegmentFree(halt.rest, above, step)) {
+        const std::pair<const std::vector<Point3>*, int> legs[2] = {{&halt.ahead, halt.aheadNode}, {&halt.behind, halt.behindNode}};
+        for (const auto& [leg, planNode] : legs) {
+            const int node = liveNodeOfPlan(planNode);
+            if (!plan.moves || leg->size() < 2 || node < 0) continue;
+            std::vector<Point3> way = *leg;
+            appendDistinct(way, live.travelPoint(node));
+            if (realTool.isPathFree(way, step)) {
+                exit = std::move(way);
+                break;
+            }
+        }
+        if (exit.empty())
+            throw InfeasibleError("the tool at rest at " + describe(halt.rest) + " cannot reach the travel height: something is " +
+                                  (halt.rest.z < live.travelHeight ? "above" : "below") + " it, and the move it was on is blocked");
+    }
     for (int node = 0; node <= static_cast<int>(live.tasks.size()); ++node) {
         const Point3 work = node == 0 ? live.storage : live.tasks[static_cast<size_t>(node - 1)].position;
         if (node > 0 && live.tasks[static_cast<size_t>(node - 1)].demandNails == 0) continue;
@@ -414,12 +452,10 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
         if (k == 0 || plan.origin.taskIds[k] > 0) planNodeOfJobTask.at(static_cast<size_t>(plan.origin.taskIds[k])) = static_cast<int>(k);
     for (size_t k = 0; k < taskIds.size(); ++k)
         if (k == 0 || taskIds[k] > 0) previousNode[k] = planNodeOfJobTask.at(static_cast<size_t>(taskIds[k]));
-    MatrixStart start{above, {}};
+    MatrixStart start{exit.empty() ? above : exit.back(), {}, exit};
     auto candidate = [&](const std::vector<Point3>& path, int planNode) {
-        if (planNode < 0 || path.size() < 2) return;
-        const int job = plan.origin.taskIds.at(static_cast<size_t>(planNode));
-        const int node = job == 0 && planNode == 0 ? 0 : job > 0 ? liveNodeOf.at(static_cast<size_t>(job)) : -1;
-        if (node >= 0) start.candidates.push_back({node, path});
+        const int node = liveNodeOfPlan(planNode);
+        if (node >= 0 && path.size() >= 2) start.candidates.push_back({node, path});
     };
     if (samePoint(halt.rest, above, 1e-9)) {
         candidate(halt.ahead, halt.aheadNode);

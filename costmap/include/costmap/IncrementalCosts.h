@@ -30,7 +30,7 @@ struct PreviousMatrix {
 };
 
 struct MatrixStart {
-    Point3 travelPoint;  // the point above where the tool came to rest
+    Point3 travelPoint;  // the point above where the tool came to rest (or the end of `exit`)
     // Paths from travelPoint worth keeping, e.g. the rest of the move under way and its way back:
     // each ends at the travel point of node `node`; used when still free.
     struct Candidate {
@@ -38,6 +38,10 @@ struct MatrixStart {
         std::vector<Point3> path;
     };
     std::vector<Candidate> candidates;
+    // Where the tool cannot reach travelPoint vertically (at rest over or under an obstacle in a
+    // move in 3D): the checked way from the rest point to travelPoint, its last point. The start
+    // row then runs from the rest point, every path beginning with this way.
+    std::vector<Point3> exit;
 };
 
 struct IncrementalCostReport {
