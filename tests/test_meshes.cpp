@@ -172,7 +172,9 @@ TEST(Meshes, ExactCheckerGivesTheBoxsAnswersOnRandomTipsAndMoves) {
             EXPECT_FALSE(meshFree && !boxFree) << "a move through the mesh passed";
             blockedMoves += !boxFree;
             // The box's slanted-move test is conservative; level moves must agree exactly.
-            if (k % 2 == 0) EXPECT_EQ(boxFree, meshFree);
+            if (k % 2 == 0) {
+                EXPECT_EQ(boxFree, meshFree);
+            }
             differentMoves += boxFree != meshFree;
         }
         EXPECT_GT(blockedTips, 300);

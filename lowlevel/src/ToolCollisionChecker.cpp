@@ -144,7 +144,7 @@ ToolCollisionChecker::ToolCollisionChecker(std::shared_ptr<const octomap::OcTree
     impl_->exactMargin = exactMargin;
     impl_->exact = w.geometry == ObstacleGeometry::Exact;
     if (impl_->exact) {
-        impl_->all = Primitives{grownFootprints(w, margin), grownFootprints(w, exactMargin), {}};
+        impl_->all = Primitives{grownFootprints(w, margin), grownFootprints(w, exactMargin), {}, {}};
         for (const MeshObstacle& m : w.meshes) impl_->all.meshes.push_back(meshBody(m));
     }
     impl_->reachX = w.tool.halfExtentX() + margin;

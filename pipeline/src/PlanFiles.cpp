@@ -336,7 +336,7 @@ Plan readPlanFile(const std::filesystem::path& file) {
                 h.fail(e.what());
             }
         }
-        stitchOrigin = StitchOrigin{leadIn, matrix.startPaths()};
+        stitchOrigin = StitchOrigin{leadIn, matrix.startPaths(), {}};
     }
     // A plan that moved in 3D or by time sequenced on the move table its settings make of the
     // matrix (deterministic: made again here; a continued plan's with its start moves).
