@@ -194,7 +194,7 @@ TEST(IncrementalCosts, TheStartRowRunsFromTheToolAndReachesTheStorage) {
     IncrementalCostReport report;
     const std::vector<Point3>& path = old.path(0, 5);
     const Point3 s{0.5 * (path[0].x + path[1].x), 0.5 * (path[0].y + path[1].y), w.travelHeight};
-    MatrixStart start{s, {{5, std::vector<Point3>{s, path[1]}}}};
+    MatrixStart start{s, {{5, std::vector<Point3>{s, path[1]}}}, {}};
     if (path.size() > 2) start.candidates.clear();  // the candidate must end at the node's point
     const PathCostMatrix m = updatePathCosts(PreviousMatrix{old, w, nullptr, identity}, w, {}, start, report);
     ASSERT_TRUE(m.hasStart());

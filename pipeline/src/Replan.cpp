@@ -419,10 +419,13 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
     // the move it was on to its end, or back to its start, and up or down there.
     std::vector<Point3> exit;
     if (!samePoint(halt.rest, above, 1e-9) && !realTool.isSegmentFree(halt.rest, above, step)) {
+        const std::string blocked = "the tool at rest at " + describe(halt.rest) + " cannot reach the travel height: something is " +
+                                    (halt.rest.z < live.travelHeight ? "above" : "below") + " it";
+        if (!plan.moves) throw InfeasibleError(blocked);  // plane moves rise and descend in free columns only
         const std::pair<const std::vector<Point3>*, int> legs[2] = {{&halt.ahead, halt.aheadNode}, {&halt.behind, halt.behindNode}};
         for (const auto& [leg, planNode] : legs) {
             const int node = liveNodeOfPlan(planNode);
-            if (!plan.moves || leg->size() < 2 || node < 0) continue;
+            if (leg->size() < 2 || node < 0) continue;
             std::vector<Point3> way = *leg;
             appendDistinct(way, live.travelPoint(node));
             if (realTool.isPathFree(way, step)) {
@@ -430,9 +433,7 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
                 break;
             }
         }
-        if (exit.empty())
-            throw InfeasibleError("the tool at rest at " + describe(halt.rest) + " cannot reach the travel height: something is " +
-                                  (halt.rest.z < live.travelHeight ? "above" : "below") + " it, and the move it was on is blocked");
+        if (exit.empty()) throw InfeasibleError(blocked + ", and the move it was on is blocked");
     }
     for (int node = 0; node <= static_cast<int>(live.tasks.size()); ++node) {
         const Point3 work = node == 0 ? live.storage : live.tasks[static_cast<size_t>(node - 1)].position;

@@ -49,10 +49,11 @@ struct MeshObstacle {
     Point3 min, max;                  // bounding box of the triangles
 };
 
-// How the primitives (boxes, cylinders, meshes) are collision-checked; exact unless asked. Voxels: voxelised into the OctoMap at
-// `resolution`, every touched voxel occupied (conservative: a gap between two boxes can close).
-// Exact: checked as the real boxes and cylinders (ToolCollisionChecker, the oracle); nothing of
-// them is voxelised. A real map (octomapFile) is checked as voxels in both modes.
+// How the primitives (boxes, cylinders, meshes) are collision-checked; exact unless a workcell asks
+// for voxels. Voxels: voxelised into the OctoMap at `resolution`, every touched voxel occupied
+// (conservative: a gap between two boxes can close). Exact: checked as their real shapes
+// (ToolCollisionChecker, the oracle); nothing of them is voxelised. A real map (octomapFile) is
+// checked as voxels in both modes.
 enum class ObstacleGeometry { Voxels, Exact };
 // "exact" | "voxels" (the file field "geometry", the CLI's --geometry), or nothing for another name.
 std::optional<ObstacleGeometry> obstacleGeometryNamed(const std::string& name);
