@@ -1,6 +1,7 @@
 // build/bench/gantryplan_benchmarks [--benchmark_filter=...]
 // Per-instance solve time on frame-s123-000 (18 tasks, Q = 100), one thread; the policy on a
-// 100-task cassette (issue #11: greedy <= 20 ms) and a 200-task one; greedy throughput one at a time
+// 100-task cassette (issue #11: greedy <= 20 ms) and a 200-task one, whole and in regions, and the
+// region cut alone; greedy throughput one at a time
 // vs batched in the same run (issue #11: batched >= 1000 instances/s).
 #include <benchmark/benchmark.h>
 
@@ -9,6 +10,7 @@
 
 #include "environments/FloorFrameGenerator.h"
 #include "environments/FrameGenerator.h"
+#include "highlevel/Regions.h"
 #include "highlevel/policy/PolicySolver.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/Solvers.h"
@@ -32,12 +34,16 @@ void runSolver(benchmark::State& state, const std::string& name) {
     solver->solve(paperInstance(), options);  // warm-up (loads a model once)
     for (auto _ : state) benchmark::DoNotOptimize(solver->solve(paperInstance(), options).cost);
 }
-// Greedy on one floor cassette of 25 cross joists and `blockingRows` blocking rows, one thread.
-void policyGreedyCassette(benchmark::State& state, int blockingRows) {
+// One floor cassette of 25 cross joists and `blockingRows` blocking rows.
+Instance cassette(int blockingRows) {
     FrameRules rules;
     rules.floor.crossJoists = 25;
     rules.floor.blockingRows = blockingRows;
-    const Instance inst = FrameGenerator(rules).instance(123, 0);
+    return FrameGenerator(rules).instance(123, 0);
+}
+// Greedy on a cassette, the whole frame at once, one thread.
+void policyGreedyCassette(benchmark::State& state, int blockingRows) {
+    const Instance inst = cassette(blockingRows);
     const PolicySolver solver("policy", defaultPolicyFile(), DecodeOptions{});
     solver.solve(inst, {});
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
@@ -46,6 +52,20 @@ void policyGreedyCassette(benchmark::State& state, int blockingRows) {
 // One blocking row: 98 tasks (the issue's "100-task instance"); three: 194.
 void policyGreedy100(benchmark::State& state) { policyGreedyCassette(state, 1); }
 void policyGreedy200(benchmark::State& state) { policyGreedyCassette(state, 3); }
+// The shipped `policy`: the same cassettes cut into regions (Regions.h), each decoded by the
+// regions model; and the cut alone (the closed tour, its start and the regions).
+void policyGreedyRegions(benchmark::State& state) {
+    const Instance inst = cassette(static_cast<int>(state.range(0)));
+    const auto solver = shippedSolvers(defaultPolicyFile()).create("policy");
+    solver->solve(inst, {});
+    for (auto _ : state) benchmark::DoNotOptimize(solver->solve(inst, {}).cost);
+    state.counters["tasks"] = inst.numTasks();
+}
+void regionCut(benchmark::State& state) {
+    const Instance inst = cassette(static_cast<int>(state.range(0)));
+    for (auto _ : state) benchmark::DoNotOptimize(cutRegions(inst, regionCountFor(inst, kPolicyRegionTasks)).size());
+    state.counters["tasks"] = inst.numTasks();
+}
 
 // 256 paper instances greedy: one at a time (argument 0) or as one batch (argument 1);
 // items/s is instances per second.
@@ -66,6 +86,8 @@ void policyGreedyThroughput(benchmark::State& state) {
 
 BENCHMARK(policyGreedy100)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedy200)->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyRegions)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyThroughput)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, nn, std::string("nn"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ga, std::string("ga"))->Unit(benchmark::kMillisecond);

@@ -8,7 +8,8 @@ add_library(gantryplan_model
   src/Instance.cpp
   src/InstanceJson.cpp
   src/Solution.cpp
-  src/SweepRegions.cpp
+  src/GiantTour.cpp
+  src/Regions.cpp
   src/SolutionJson.cpp
   src/Solver.cpp
   src/Validator.cpp

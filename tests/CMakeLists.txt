@@ -25,7 +25,7 @@ add_executable(gantryplan_tests
   test_exact_solver.cpp
   test_local_search.cpp
   test_start_state.cpp
-  test_sweep_regions.cpp
+  test_regions.cpp
 )
 target_link_libraries(gantryplan_tests PRIVATE gantryplan_test_helpers gantryplan_highlevel gantryplan_environments GTest::gtest_main)
 gtest_discover_tests(gantryplan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)

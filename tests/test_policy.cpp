@@ -12,7 +12,7 @@
 #include "SdvrpState.h"
 #include "highlevel/CostEvaluator.h"
 #include "core/Error.h"
-#include "highlevel/SweepRegions.h"
+#include "highlevel/Regions.h"
 #include "highlevel/Validator.h"
 #include "highlevel/policy/PolicySolver.h"
 #include "highlevel/policy/Trainer.h"
@@ -343,8 +343,8 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     const ValidationReport report = validateSolution(big, r.solution);
     EXPECT_TRUE(report.valid()) << report.summary();
     EXPECT_NEAR(r.cost, solutionCost(big, r.solution), 1e-9);
-    // The tours are those of every region decoded as an instance of its own, in sweep order.
-    const auto cut = sweepRegions(big, regionCountFor(big, 30));
+    // The tours are those of every region decoded as an instance of its own, in region order.
+    const auto cut = cutRegions(big, regionCountFor(big, 30));
     ASSERT_EQ(cut.size(), 5u);
     EXPECT_EQ(r.stats.solver, "p (5 regions)");
     Solution expected;

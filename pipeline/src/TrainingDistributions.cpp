@@ -5,7 +5,7 @@
 #include "costmap/OracleCostBuilder.h"
 #include "environments/FrameGenerator.h"
 #include "environments/TaskCountTarget.h"
-#include "highlevel/SweepRegions.h"
+#include "highlevel/Regions.h"
 
 #include <map>
 #include <optional>
@@ -113,7 +113,7 @@ std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, con
 }
 // Slots first .. first + count - 1 of a regions batch: one frame kind, frame size and region size
 // per batch; each slot its own frame (withDrawnDemands, then Q) and a run of
-// that many consecutive tasks of its sweep order, at a random place, with their whole demands.
+// that many consecutive tasks of its region order, at a random place, with their whole demands.
 constexpr int kMinRegionTasks = 22, kMaxRegionTasks = 40;  // what round(n / 30) regions give for n >= 45
 std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, SizedRulesCache& sizes) {
     Rng rng(seed, 0x7E);
@@ -135,9 +135,9 @@ std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, con
             if (drawn.numTasks() >= regionTasks) frame = drawn.withCapacity(capacity);
         }
         if (!frame) throw InternalError("regions distribution: no frame of " + std::to_string(regionTasks) + " tasks or more in the draws");
-        const std::vector<int> order = sweepOrder(*frame);
+        const std::vector<int> order = regionOrder(*frame);
         const int from = own.uniformInt(0, static_cast<int>(order.size()) - regionTasks);
-        SweepRegion region;
+        Region region;
         region.tasks.assign(order.begin() + from, order.begin() + from + regionTasks);
         for (const int task : region.tasks) region.nails.push_back(frame->demand(task));
         out.push_back(regionInstance(*frame, region, 0));

@@ -16,7 +16,7 @@
 #include "Rollout.h"
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/SolverRegistry.h"
-#include "highlevel/SweepRegions.h"
+#include "highlevel/Regions.h"
 #include "core/Stopwatch.h"
 
 namespace gantryplan {
@@ -120,14 +120,14 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     if (decode_.regionTasks <= 0) return decodeWhole(instances, options, *model_);
     Stopwatch clock;
     // Every instance as its regions (or itself), all decoded in one call: regions of one size share batches.
-    std::vector<std::vector<SweepRegion>> regions(instances.size());
+    std::vector<std::vector<Region>> regions(instances.size());
     std::vector<Instance> parts;  // the regions, in `owner` order
     std::vector<const Instance*> whole;
     std::vector<std::pair<size_t, int>> owner;  // (instance, region or -1 for the whole instance)
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
         const int count = instance.hasStart() || !instance.hasCoordinates() ? 1 : regionCountFor(instance, decode_.regionTasks);
-        if (count > 1) regions[i] = sweepRegions(instance, count);
+        if (count > 1) regions[i] = cutRegions(instance, count);
         if (regions[i].size() <= 1) {
             regions[i].clear();
             whole.push_back(&instance);

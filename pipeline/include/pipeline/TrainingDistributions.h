@@ -34,7 +34,7 @@ struct GeneralDistribution {
 // "regions": what region decoding (docs/policy.md) hands the policy: per batch a frame kind (as
 // "general"), a frame of general.minTasks..maxTasks tasks (at least 40) and a region size of
 // 22..40 tasks; per instance its own frame (Q and floor demands as in "general") and that many
-// consecutive tasks of its sweep order (sweepOrder) from a random place, with their demands.
+// consecutive tasks of its region order (regionOrder) from a random place, with their demands.
 // Open frames only (general.clutteredShare is not used: a 200-task cell's path costs take seconds).
 // InputError for another name or an empty family list.
 InstanceStream trainingDistribution(const std::string& name, const FloorFrameRules& paper,

@@ -42,7 +42,7 @@ private:
 void setPolicyComputeThreads(int threads);
 
 // The region size of the shipped policy solvers (DecodeOptions::regionTasks): frames of 45 tasks
-// and more are decoded in sweep regions of about 30 tasks. Chosen on the validation seed
+// and more are decoded in regions of about 30 tasks. Chosen on the validation seed
 // (docs/benchmarks.md, "Region decoding").
 inline constexpr int kPolicyRegionTasks = 30;
 

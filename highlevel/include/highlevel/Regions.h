@@ -1,0 +1,40 @@
+#pragma once
+// Route first, cluster second, for frames far larger than a learned policy saw in training: the
+// tasks, in the order of one short closed tour through them all (GiantTour.h), are cut into
+// regions of whole magazines (a task on a cut is split between its two regions, as the SDVRP
+// allows), and each region is an instance of its own at about the size the policy knows. Tours
+// never cross regions: each leaves the storage full and returns to it, so the regions' tours
+// together serve every nail.
+#include <vector>
+
+#include "highlevel/Instance.h"
+#include "highlevel/Solution.h"
+
+namespace gantryplan {
+
+struct Region {
+    std::vector<int> tasks;  // the instance's task nodes, in region order
+    std::vector<int> nails;  // what this region delivers to each of them (> 0)
+};
+
+// The tasks along giantTour, started and directed where cutting it into full magazines from its
+// start (the classic route-first split) gives the shortest tours. Reads only the cost matrix.
+std::vector<int> regionOrder(const Instance& instance);
+
+// At most `count` regions: each carries m = ceil(minimumTours / count) full magazines, the last
+// one what is left (fewer regions when the tours do not divide), along regionOrder. Needs no
+// start state (a continued plan's first tour is the start's): InputError otherwise, or when
+// count < 1.
+std::vector<Region> cutRegions(const Instance& instance, int count);
+// The region count that gives regions of about `tasksPerRegion` tasks (at least 1).
+int regionCountFor(const Instance& instance, int tasksPerRegion);
+
+// Region r as an instance: the storage location and the region's tasks (node k = region.tasks[k-1])
+// with the region's nails, its rows and columns of the cost matrix, the coordinates (when the
+// instance has them), Q.
+Instance regionInstance(const Instance& instance, const Region& region, int index);
+
+// A solution of regionInstance in the instance's node numbers.
+Solution liftRegionSolution(const Region& region, const Solution& regionSolution);
+
+}  // namespace gantryplan

@@ -1,0 +1,157 @@
+// Regions (highlevel/Regions.h, GiantTour.h): how a large frame is cut for region-by-region decoding.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+#include "TestHelpers.h"
+#include "core/Error.h"
+#include "environments/TaskCountTarget.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/GiantTour.h"
+#include "highlevel/Regions.h"
+#include "highlevel/Validator.h"
+
+using namespace gantryplan;
+
+namespace {
+Instance frameOfAbout(FrameKind kind, int tasks, int index) {
+    FrameRules base;
+    base.kind = kind;
+    return FrameGenerator(sizeForTaskCount(base, tasks).rules).instance(123, index);
+}
+}  // namespace
+
+TEST(Regions, EveryNailFallsInExactlyOneRegionOfWholeMagazines) {
+    Rng rng(4);
+    std::vector<Instance> instances{frameOfAbout(FrameKind::Floor, 200, 0), frameOfAbout(FrameKind::Wall, 100, 1),
+                                    frameOfAbout(FrameKind::Multi, 150, 2), test::randomInstance(rng, 60, 7, 15)};
+    for (const Instance& instance : instances) {
+        for (const int count : {1, 2, 3, 7}) {
+            SCOPED_TRACE(instance.name() + ", " + std::to_string(count) + " regions");
+            const auto regions = cutRegions(instance, count);
+            ASSERT_FALSE(regions.empty());
+            EXPECT_LE(static_cast<int>(regions.size()), count);
+            const int magazines = (instance.minimumTours() + count - 1) / count;
+            std::map<int, int> served;
+            for (size_t r = 0; r < regions.size(); ++r) {
+                ASSERT_EQ(regions[r].tasks.size(), regions[r].nails.size());
+                int load = 0;
+                for (size_t k = 0; k < regions[r].tasks.size(); ++k) {
+                    EXPECT_GT(regions[r].nails[k], 0);
+                    served[regions[r].tasks[k]] += regions[r].nails[k];
+                    load += regions[r].nails[k];
+                }
+                // Whole magazines but for the last region, which carries what is left.
+                if (r + 1 < regions.size()) EXPECT_EQ(load, magazines * instance.capacity());
+                else EXPECT_LE(load, magazines * instance.capacity());
+            }
+            for (int task = 1; task <= instance.numTasks(); ++task) EXPECT_EQ(served[task], instance.demand(task)) << "task " << task;
+            EXPECT_EQ(cutRegions(instance, count).size(), regions.size());  // deterministic
+        }
+    }
+}
+
+TEST(GiantTour, IsEveryTaskOnceAndNoTwoOptOrSingleTaskMoveShortensIt) {
+    Rng rng(12);
+    for (const Instance& instance : {test::randomInstance(rng, 60, 7, 15), frameOfAbout(FrameKind::Wall, 100, 3)}) {
+        SCOPED_TRACE(instance.name());
+        std::vector<int> tour = giantTour(instance);
+        std::vector<int> sorted = tour;
+        std::sort(sorted.begin(), sorted.end());
+        std::vector<int> all(static_cast<size_t>(instance.numTasks()));
+        std::iota(all.begin(), all.end(), 1);
+        ASSERT_EQ(sorted, all);
+        EXPECT_EQ(giantTour(instance), tour);  // deterministic
+        tour.insert(tour.begin(), 0);
+        const double cost = giantTourCost(instance, {tour.begin() + 1, tour.end()});
+        const auto costOf = [&](const std::vector<int>& cycle) { return giantTourCost(instance, {cycle.begin() + 1, cycle.end()}); };
+        for (size_t i = 1; i < tour.size(); ++i)
+            for (size_t j = i + 1; j < tour.size(); ++j) {
+                std::vector<int> reversed = tour;
+                std::reverse(reversed.begin() + static_cast<std::ptrdiff_t>(i), reversed.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+                ASSERT_GE(costOf(reversed), cost - 1e-6) << "2-opt " << i << ".." << j;
+                std::vector<int> moved = tour;
+                const int task = moved[i];
+                moved.erase(moved.begin() + static_cast<std::ptrdiff_t>(i));
+                moved.insert(moved.begin() + static_cast<std::ptrdiff_t>(j), task);
+                ASSERT_GE(costOf(moved), cost - 1e-6) << "move " << i << " to " << j;
+            }
+    }
+}
+
+TEST(Regions, CutsWhereWholeMagazinesMakeTheShortestToursNotAcrossAGroupOfTasks) {
+    // Two groups of three tasks on either side of the storage, each group exactly one magazine:
+    // every start of the closed tour but one cuts a group in two, so each region is one group.
+    const Instance instance = Instance::fromCoordinates(
+        "groups", {{0, 0, 0}, {10, 0, 0}, {-10, 1, 0}, {10, 1, 0}, {-11, 0, 0}, {11, 0, 0}, {-10, 0, 0}}, {4, 4, 4, 4, 4, 4}, 12);
+    const auto regions = cutRegions(instance, 2);
+    ASSERT_EQ(regions.size(), 2u);
+    std::vector<std::vector<int>> groups;
+    for (const Region& region : regions) {
+        std::vector<int> tasks = region.tasks;
+        std::sort(tasks.begin(), tasks.end());
+        groups.push_back(tasks);
+        EXPECT_EQ(region.nails, (std::vector<int>{4, 4, 4}));
+    }
+    std::sort(groups.begin(), groups.end());
+    EXPECT_EQ(groups, (std::vector<std::vector<int>>{{1, 3, 5}, {2, 4, 6}}));
+    // With Q = 7 each region carries two magazines (14 nails): the cut falls inside a task, which is
+    // split between the two regions.
+    const auto split = cutRegions(instance.withCapacity(7), 2);
+    ASSERT_EQ(split.size(), 2u);
+    EXPECT_EQ(split[0].tasks.back(), split[1].tasks.front());
+    EXPECT_EQ(split[0].nails.back() + split[1].nails.front(), 4);
+}
+
+TEST(Regions, ARegionIsAnInstanceOfItsOwnWhoseToursLiftBackValid) {
+    const Instance instance = frameOfAbout(FrameKind::Floor, 100, 0);
+    const auto regions = cutRegions(instance, regionCountFor(instance, 30));
+    EXPECT_EQ(regionCountFor(instance, 30), 3);
+    ASSERT_GT(regions.size(), 1u);
+    Solution whole;
+    for (size_t r = 0; r < regions.size(); ++r) {
+        const Instance part = regionInstance(instance, regions[r], static_cast<int>(r));
+        ASSERT_EQ(part.numTasks(), static_cast<int>(regions[r].tasks.size()));
+        for (int a = 0; a < part.numNodes(); ++a)
+            for (int b = 0; b < part.numNodes(); ++b) {
+                const int pa = a == 0 ? 0 : regions[r].tasks[static_cast<size_t>(a) - 1];
+                const int pb = b == 0 ? 0 : regions[r].tasks[static_cast<size_t>(b) - 1];
+                ASSERT_EQ(part.cost(a, b), instance.cost(pa, pb));
+            }
+        EXPECT_EQ(part.coordinates()[1].x, instance.coordinates()[static_cast<size_t>(regions[r].tasks[0])].x);
+        // One task per tour, full loads where a task has them: a valid solution of the region.
+        Solution s;
+        for (int t = 1; t <= part.numTasks(); ++t)
+            for (int left = part.demand(t); left > 0; left -= std::min(left, part.capacity()))
+                s.tours.push_back(Tour{{Visit::delivery(t, std::min(left, part.capacity()))}});
+        ASSERT_TRUE(validateSolution(part, s).valid());
+        for (Tour& tour : liftRegionSolution(regions[r], s).tours) whole.tours.push_back(tour);
+    }
+    const ValidationReport report = validateSolution(instance, whole);
+    EXPECT_TRUE(report.valid()) << report.summary();
+}
+
+TEST(Regions, AnInstanceWithoutCoordinatesIsCutByItsMatrixAlone) {
+    Rng rng(9);
+    const Instance instance = test::randomInstance(rng, 40, 10, 5);
+    const Instance noCoordinates = Instance::fromMatrix("m", instance.matrixRows(), std::vector<int>(instance.demands().begin() + 1, instance.demands().end()),
+                                                        instance.capacity());
+    const auto regions = cutRegions(noCoordinates, 2);
+    ASSERT_EQ(regions.size(), 2u);
+    EXPECT_FALSE(regionInstance(noCoordinates, regions[0], 0).hasCoordinates());
+    EXPECT_EQ(regionOrder(noCoordinates), regionOrder(instance));  // the order reads the matrix only
+}
+
+TEST(Regions, RefusesWhatItCannotCut) {
+    Rng rng(9);
+    const Instance instance = test::randomInstance(rng, 20, 10, 5);
+    EXPECT_THROW(cutRegions(instance, 0), InputError);
+    EXPECT_THROW(regionCountFor(instance, 0), InputError);
+    StartState start;
+    start.position = instance.coordinates()[1];
+    start.magazineNails = 3;
+    start.costToNodeMetres = std::vector<double>(static_cast<size_t>(instance.numNodes()), 1.0);
+    EXPECT_THROW(cutRegions(instance.withStart(start), 2), InputError);
+}
