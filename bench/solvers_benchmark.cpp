@@ -63,7 +63,7 @@ void policyGreedyRegions(benchmark::State& state) {
 }
 void regionCut(benchmark::State& state) {
     const Instance inst = cassette(static_cast<int>(state.range(0)));
-    for (auto _ : state) benchmark::DoNotOptimize(cutRegions(inst, regionCountFor(inst, kPolicyRegionTasks)).size());
+    for (auto _ : state) benchmark::DoNotOptimize(cutRegions(inst, inst.minimumTours()).size());
     state.counters["tasks"] = inst.numTasks();
 }
 

@@ -261,7 +261,7 @@ TEST(Policy, BatchedDecodingGivesTheToursOfOneAtATime) {
         d.augmentations = 8;
         d.multiStart = variant == 1;
         d.samples = variant == 2 ? 6 : 0;
-        d.regionTasks = variant == 3 ? 4 : 0;  // 9-12 tasks: 2-3 regions each
+        d.regionsFromTasks = variant == 3 ? 4 : 0;  // 9-12 tasks: a region per magazine
         const PolicySolver solver("p", dir / "m.pt", d);
         SolveOptions o;
         o.seed = 3;
@@ -335,7 +335,7 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     const Instance big = test::randomInstance(rng, 150, 40, 15);
     DecodeOptions whole, regions;
     whole.augmentations = regions.augmentations = 2;
-    regions.regionTasks = 30;
+    regions.regionsFromTasks = 45;
     // Regions are decoded by the region model, whole frames by the other.
     const PolicySolver wholeSolver("p", dir / "m.pt", whole), regionSolver("p", dir / "m.pt", regions, dir / "r.pt"),
         regionModelSolver("p", dir / "r.pt", whole);
@@ -344,16 +344,23 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     EXPECT_TRUE(report.valid()) << report.summary();
     EXPECT_NEAR(r.cost, solutionCost(big, r.solution), 1e-9);
     // The tours are those of every region decoded as an instance of its own, in region order.
-    const auto cut = cutRegions(big, regionCountFor(big, 30));
-    ASSERT_EQ(cut.size(), 5u);
-    EXPECT_EQ(r.stats.solver, "p (5 regions)");
+    const auto cut = cutRegions(big, big.minimumTours());
+    ASSERT_EQ(static_cast<int>(cut.size()), big.minimumTours());  // one magazine each
+    ASSERT_GT(cut.size(), 2u);
+    EXPECT_EQ(r.stats.solver, "p (" + std::to_string(cut.size()) + " regions)");
     Solution expected;
     for (size_t k = 0; k < cut.size(); ++k)
         for (const Tour& t : liftRegionSolution(cut[k], regionModelSolver.solve(regionInstance(big, cut[k], static_cast<int>(k)), {}).solution).tours)
             expected.tours.push_back(t);
     EXPECT_EQ(r.solution, expected);
     EXPECT_FALSE(r.solution == PolicySolver("p", dir / "m.pt", regions).solve(big, {}).solution);  // the two models differ
-    // Under 1.5 x the region size, and from a start state, the frame is decoded whole.
+    // A large frame of one magazine is one region, still decoded by the region model.
+    const Instance oneMagazine = test::randomInstance(rng, 50, 1000, 15);
+    ASSERT_EQ(oneMagazine.minimumTours(), 1);
+    const SolveResult single = regionSolver.solve(oneMagazine, {});
+    EXPECT_EQ(single.stats.solver, "p (1 region)");
+    EXPECT_EQ(single.solution, regionModelSolver.solve(oneMagazine, {}).solution);
+    // Under 45 tasks, and from a start state, the frame is decoded whole.
     const Instance small = test::randomInstance(rng, 40, 40, 15);
     EXPECT_EQ(regionSolver.solve(small, {}).solution, wholeSolver.solve(small, {}).solution);
     StartState start;

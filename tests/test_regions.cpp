@@ -107,8 +107,8 @@ TEST(Regions, CutsWhereWholeMagazinesMakeTheShortestToursNotAcrossAGroupOfTasks)
 
 TEST(Regions, ARegionIsAnInstanceOfItsOwnWhoseToursLiftBackValid) {
     const Instance instance = frameOfAbout(FrameKind::Floor, 100, 0);
-    const auto regions = cutRegions(instance, regionCountFor(instance, 30));
-    EXPECT_EQ(regionCountFor(instance, 30), 3);
+    const auto regions = cutRegions(instance, instance.minimumTours());
+    ASSERT_EQ(static_cast<int>(regions.size()), instance.minimumTours());
     ASSERT_GT(regions.size(), 1u);
     Solution whole;
     for (size_t r = 0; r < regions.size(); ++r) {
@@ -148,7 +148,6 @@ TEST(Regions, RefusesWhatItCannotCut) {
     Rng rng(9);
     const Instance instance = test::randomInstance(rng, 20, 10, 5);
     EXPECT_THROW(cutRegions(instance, 0), InputError);
-    EXPECT_THROW(regionCountFor(instance, 0), InputError);
     StartState start;
     start.position = instance.coordinates()[1];
     start.magazineNails = 3;

@@ -17,7 +17,7 @@ void addBenchSizesCommand(CLI::App& bench, int& exitCode) {
         std::string sizes = "20,50,100,200", kinds = "floor,wall,multi", clutter = "open,cluttered",
                     solvers = "policy,policy-greedy8,auto@1,auto@5,ls@1,ls@5", families = "columns,stacks,clamps,mixed,beams",
                     model, out = "bench-out";
-        int count = 30, referenceRuns = 2, regionTasks = kPolicyRegionTasks;
+        int count = 30, referenceRuns = 2, regionsFromTasks = kPolicyRegionsFromTasks;
         double referenceSeconds = 30, exactSeconds = 60;
         std::uint64_t seed = 123;
     };
@@ -29,7 +29,7 @@ void addBenchSizesCommand(CLI::App& bench, int& exitCode) {
     cmd->add_option("--families", a->families, "workcell families of the cluttered cells")->capture_default_str();
     cmd->add_option("--solvers", a->solvers, "solvers, NAME@SECONDS for a time budget per instance")->capture_default_str();
     cmd->add_option("--model", a->model, "policy file for the policy solvers (default: the shipped default policy)");
-    cmd->add_option("--region-tasks", a->regionTasks, "the policy solvers decode frames in sweep regions of about this many tasks (0 = whole frame)")
+    cmd->add_option("--regions-from", a->regionsFromTasks, "the policy solvers decode frames of this many tasks and more one magazine per region (0 = whole frames)")
         ->capture_default_str()
         ->check(integerIn(0, InstanceBounds::maxTasks));
     cmd->add_option("--count", a->count, "instances per cell")->capture_default_str()->check(integerIn(1, 100000));
@@ -40,7 +40,7 @@ void addBenchSizesCommand(CLI::App& bench, int& exitCode) {
     cmd->add_option("--out", a->out, "folder for sizes.md and sizes.csv")->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
-            const SolverRegistry registry = shippedSolvers(a->model.empty() ? defaultPolicyFile() : std::filesystem::path(a->model), a->regionTasks);
+            const SolverRegistry registry = shippedSolvers(a->model.empty() ? defaultPolicyFile() : std::filesystem::path(a->model), a->regionsFromTasks);
             const auto solvers = budgetedSolvers(splitCommaList(a->solvers, "--solvers"), registry, 60.0);
             std::vector<WorkcellFamily> families;
             for (const auto& f : splitCommaList(a->families, "--families")) families.push_back(parseWorkcellFamily(f));

@@ -31,11 +31,6 @@ double wholeMagazineSplitCost(const Instance& instance, const std::vector<int>& 
 
 }  // namespace
 
-int regionCountFor(const Instance& instance, int tasksPerRegion) {
-    if (tasksPerRegion < 1) throw InputError("regions: tasks per region must be at least 1, got " + std::to_string(tasksPerRegion));
-    return std::max(1, static_cast<int>(std::lround(static_cast<double>(instance.numTasks()) / tasksPerRegion)));
-}
-
 std::vector<int> regionOrder(const Instance& instance) {
     const std::vector<int> tour = giantTour(instance);
     std::vector<int> best = tour;

@@ -24,7 +24,7 @@ AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings se
     // The shipped solvers' decoding: large frames in regions (the time estimates below are those of
     // the whole frame, an upper bound on the regions').
     DecodeOptions greedy;
-    greedy.regionTasks = kPolicyRegionTasks;
+    greedy.regionsFromTasks = kPolicyRegionsFromTasks;
     DecodeOptions symmetries = greedy;
     symmetries.augmentations = 8;
     greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModel);

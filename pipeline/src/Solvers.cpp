@@ -9,11 +9,11 @@
 
 namespace gantryplan {
 
-SolverRegistry shippedSolvers(const std::filesystem::path& policyModel, int policyRegionTasks) {
+SolverRegistry shippedSolvers(const std::filesystem::path& policyModel, int policyRegionsFromTasks) {
     SolverRegistry registry;
     registerBuiltinSolvers(registry);
     const std::filesystem::path regionModel = regionPolicyFileFor(policyModel);
-    registerPolicySolvers(registry, policyModel, policyRegionTasks, regionModel);
+    registerPolicySolvers(registry, policyModel, policyRegionsFromTasks, regionModel);
     SolverTraits traits;
     traits.provesOptimality = true;
     traits.readsPolicyModel = true;

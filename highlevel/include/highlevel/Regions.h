@@ -26,8 +26,6 @@ std::vector<int> regionOrder(const Instance& instance);
 // start state (a continued plan's first tour is the start's): InputError otherwise, or when
 // count < 1.
 std::vector<Region> cutRegions(const Instance& instance, int count);
-// The region count that gives regions of about `tasksPerRegion` tasks (at least 1).
-int regionCountFor(const Instance& instance, int tasksPerRegion);
 
 // Region r as an instance: the storage location and the region's tasks (node k = region.tasks[k-1])
 // with the region's nails, its rows and columns of the cost matrix, the coordinates (when the

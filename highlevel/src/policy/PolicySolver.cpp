@@ -117,7 +117,7 @@ void keepBest(const policy::Rollout& r, const policy::PolicyBatch& batch, const 
 }  // namespace
 
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
-    if (decode_.regionTasks <= 0) return decodeWhole(instances, options, *model_);
+    if (decode_.regionsFromTasks <= 0) return decodeWhole(instances, options, *model_);
     Stopwatch clock;
     // Every instance as its regions (or itself), all decoded in one call: regions of one size share batches.
     std::vector<std::vector<Region>> regions(instances.size());
@@ -126,10 +126,10 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     std::vector<std::pair<size_t, int>> owner;  // (instance, region or -1 for the whole instance)
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
-        const int count = instance.hasStart() || !instance.hasCoordinates() ? 1 : regionCountFor(instance, decode_.regionTasks);
-        if (count > 1) regions[i] = cutRegions(instance, count);
-        if (regions[i].size() <= 1) {
-            regions[i].clear();
+        // One magazine per region; a frame of one magazine is one region, still the region model's.
+        const bool cut = !instance.hasStart() && instance.hasCoordinates() && instance.numTasks() >= decode_.regionsFromTasks;
+        if (cut) regions[i] = cutRegions(instance, std::max(1, instance.minimumTours()));
+        if (regions[i].empty()) {
             whole.push_back(&instance);
             owner.emplace_back(i, -1);
             continue;
@@ -157,7 +157,8 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     const double seconds = clock.seconds() / std::max<size_t>(1, instances.size());
     for (size_t i = 0; i < instances.size(); ++i) {
         if (regions[i].empty()) continue;
-        results[i].stats.solver = name_ + " (" + std::to_string(regions[i].size()) + " regions)";
+        const size_t count = regions[i].size();
+        results[i].stats.solver = name_ + " (" + std::to_string(count) + (count == 1 ? " region)" : " regions)");
         results[i].stats.status = SolveStatus::Feasible;
         results[i].stats.seconds = seconds;
         results[i].cost = solutionCost(*instances[i], results[i].solution);
@@ -230,36 +231,36 @@ std::vector<SolveResult> PolicySolver::decodeWhole(const std::vector<const Insta
     return results;
 }
 
-void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile, int regionTasks,
+void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile, int regionsFromTasks,
                            const std::filesystem::path& regionModelFile) {
     SolverTraits traits;
     traits.readsPolicyModel = true;
     registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + ")", traits,
-                 [modelFile, regionTasks, regionModelFile] {
+                 [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
-                     d.regionTasks = regionTasks;
+                     d.regionsFromTasks = regionsFromTasks;
                      return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFile);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks x 8 symmetries", traits,
-                 [modelFile, regionTasks, regionModelFile] {
+                 [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
-                     d.regionTasks = regionTasks;
+                     d.regionsFromTasks = regionsFromTasks;
                      d.multiStart = true;
                      d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, regionModelFile);
                  });
     registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch)", traits,
-                 [modelFile, regionTasks, regionModelFile] {
+                 [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
-                     d.regionTasks = regionTasks;
+                     d.regionsFromTasks = regionsFromTasks;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFile);
                  });
     registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept", traits,
-                 [modelFile, regionTasks, regionModelFile] {
+                 [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
-                     d.regionTasks = regionTasks;
+                     d.regionsFromTasks = regionsFromTasks;
                      d.samples = 16;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-sample", modelFile, d, regionModelFile);

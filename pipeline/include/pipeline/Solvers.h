@@ -8,10 +8,10 @@
 
 namespace gantryplan {
 
-// The built-in solvers plus the policy solvers reading `policyModel`, decoding large frames in
-// regions of about `policyRegionTasks` tasks (0 = whole; registerPolicySolvers) by
-// regionPolicyFileFor(policyModel). `auto` always decodes with the shipped region size.
-SolverRegistry shippedSolvers(const std::filesystem::path& policyModel, int policyRegionTasks = kPolicyRegionTasks);
+// The built-in solvers plus the policy solvers reading `policyModel`, decoding frames of
+// `policyRegionsFromTasks` tasks and more one magazine per region (0 = whole; registerPolicySolvers)
+// by regionPolicyFileFor(policyModel). `auto` always decodes with the shipped rule.
+SolverRegistry shippedSolvers(const std::filesystem::path& policyModel, int policyRegionsFromTasks = kPolicyRegionsFromTasks);
 
 // Solves and validates; a solution the validator rejects is an InternalError (a solver bug)
 // naming the solver, the instance and what is wrong. NoSolution results are returned as they are.

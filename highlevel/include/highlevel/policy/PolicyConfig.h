@@ -42,9 +42,9 @@ struct DecodeOptions {
     int augmentations = 1;    // 1 or 8 symmetric transforms of the coordinates
     bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
     int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
-    // Frames of more than about 1.5 x this many tasks are decoded region by region (Regions.h),
-    // each region at about this size; 0 = always the whole frame at once. Not with a start state.
-    int regionTasks = 0;
+    // Frames of this many tasks or more (and more than one magazine) are decoded one magazine per
+    // region (Regions.h); 0 = always the whole frame at once. Not with a start state.
+    int regionsFromTasks = 0;
     std::uint64_t seed = 1;
 };
 

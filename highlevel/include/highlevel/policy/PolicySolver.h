@@ -41,17 +41,17 @@ private:
 // per instance, where one thread is fastest and deterministic.
 void setPolicyComputeThreads(int threads);
 
-// The region size of the shipped policy solvers (DecodeOptions::regionTasks): frames of 45 tasks
-// and more are decoded in regions of about 30 tasks. Chosen on the validation seed
-// (docs/benchmarks.md, "Region decoding").
-inline constexpr int kPolicyRegionTasks = 30;
+// Where the shipped policy solvers start decoding one magazine per region
+// (DecodeOptions::regionsFromTasks): frames of this many tasks and more. Chosen on the validation
+// seed (docs/benchmarks.md, "Regions along a closed tour").
+inline constexpr int kPolicyRegionsFromTasks = 30;
 
 class SolverRegistry;
 // "policy" (greedy), "policy-greedy8", "policy-multistart" (best greedy over up to 24 start tasks
 // and the 8 symmetries) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
-// kept), all reading `modelFile`, decoding large frames in regions of about `regionTasks` (0 = whole)
-// with `regionModelFile` (empty: `modelFile`).
+// kept), all reading `modelFile`, decoding frames of `regionsFromTasks` tasks and more one magazine
+// per region (0 = always whole) with `regionModelFile` (empty: `modelFile`).
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile,
-                           int regionTasks = kPolicyRegionTasks, const std::filesystem::path& regionModelFile = {});
+                           int regionsFromTasks = kPolicyRegionsFromTasks, const std::filesystem::path& regionModelFile = {});
 
 }  // namespace gantryplan
