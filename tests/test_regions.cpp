@@ -81,6 +81,18 @@ TEST(GiantTour, IsEveryTaskOnceAndNoTwoOptOrSingleTaskMoveShortensIt) {
     }
 }
 
+TEST(GiantTour, TinyInstancesAreEveryTaskOnce) {
+    Rng rng(13);
+    for (const int n : {1, 2, 3, 4, 5}) {
+        const Instance instance = test::randomInstance(rng, n, 10, 5);
+        std::vector<int> tour = giantTour(instance);
+        std::sort(tour.begin(), tour.end());
+        std::vector<int> all(static_cast<size_t>(n));
+        std::iota(all.begin(), all.end(), 1);
+        EXPECT_EQ(tour, all) << n << " tasks";
+    }
+}
+
 TEST(Regions, CutsWhereWholeMagazinesMakeTheShortestToursNotAcrossAGroupOfTasks) {
     // Two groups of three tasks on either side of the storage, each group exactly one magazine:
     // every start of the closed tour but one cuts a group in two, so each region is one group.
