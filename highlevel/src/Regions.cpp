@@ -1,7 +1,6 @@
 #include "highlevel/Regions.h"
 
 #include <algorithm>
-#include <cmath>
 #include <string>
 
 #include "core/Error.h"
@@ -10,8 +9,8 @@
 namespace gantryplan {
 namespace {
 
-// The tours of cutting `order` into full magazines from its start, as Beasley's split does with
-// the magazine's size as the only freedom taken away.
+// What the tours cost when `order` is cut into full magazines from its start: Beasley's split with
+// every cut forced to where a magazine runs out.
 double wholeMagazineSplitCost(const Instance& instance, const std::vector<int>& order) {
     const long long capacity = instance.capacity();
     double cost = 0;
