@@ -9,22 +9,34 @@
 namespace gantryplan {
 namespace {
 
-// What the tours cost when `order` is cut into full magazines from its start: Beasley's split with
-// every cut forced to where a magazine runs out.
-double wholeMagazineSplitCost(const Instance& instance, const std::vector<int>& order) {
-    const long long capacity = instance.capacity();
-    double cost = 0;
+// Hands `onPiece(task, nails, startsPiece)` the tasks of `order` with their demands cut into pieces
+// of `pieceNails` each (the last what is left): a task on a cut comes twice, the end of one piece
+// and the start of the next.
+template <typename OnPiece>
+void cutIntoPieces(const Instance& instance, const std::vector<int>& order, long long pieceNails, OnPiece onPiece) {
     long long load = 0;
-    int at = 0;
+    bool first = true;
     for (const int task : order) {
         long long owed = instance.demand(task);
         while (owed > 0) {
-            if (load == capacity) cost += instance.cost(at, 0), at = 0, load = 0;
-            cost += instance.cost(at, task), at = task;
-            const long long take = std::min(owed, capacity - load);
+            const bool starts = first || load == pieceNails;
+            if (starts) load = 0, first = false;
+            const long long take = std::min(owed, pieceNails - load);
+            onPiece(task, static_cast<int>(take), starts);
             load += take, owed -= take;
         }
     }
+}
+
+// What the tours cost when `order` is cut into full magazines from its start: Beasley's split with
+// every cut forced to where a magazine runs out.
+double wholeMagazineSplitCost(const Instance& instance, const std::vector<int>& order) {
+    double cost = 0;
+    int at = 0;
+    cutIntoPieces(instance, order, instance.capacity(), [&](int task, int, bool startsTour) {
+        if (startsTour && at != 0) cost += instance.cost(at, 0), at = 0;
+        cost += instance.cost(at, task), at = task;
+    });
     return cost + instance.cost(at, 0);
 }
 
@@ -52,22 +64,13 @@ std::vector<Region> cutRegions(const Instance& instance, int count) {
     if (instance.hasStart()) throw InputError("instance '" + instance.name() + "': regions do not continue a start state");
     const std::vector<int> order = regionOrder(instance);
     const long long magazines = std::max(1, (instance.minimumTours() + count - 1) / count);
-    const long long regionNails = magazines * instance.capacity();
 
-    std::vector<Region> regions(1);
-    long long load = 0;
-    for (const int task : order) {
-        long long owed = instance.demand(task);
-        while (owed > 0) {
-            if (load == regionNails) regions.emplace_back(), load = 0;
-            const long long take = std::min(owed, regionNails - load);
-            regions.back().tasks.push_back(task);
-            regions.back().nails.push_back(static_cast<int>(take));
-            load += take;
-            owed -= take;
-        }
-    }
-    if (regions.back().tasks.empty()) regions.pop_back();
+    std::vector<Region> regions;
+    cutIntoPieces(instance, order, magazines * instance.capacity(), [&](int task, int nails, bool startsRegion) {
+        if (startsRegion) regions.emplace_back();
+        regions.back().tasks.push_back(task);
+        regions.back().nails.push_back(nails);
+    });
     return regions;
 }
 

@@ -114,7 +114,7 @@ std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, con
 // Slots first .. first + count - 1 of a regions batch: one frame kind, frame size and region size
 // per batch; each slot its own frame (withDrawnDemands, then Q) and a run of
 // that many consecutive tasks of its region order, at a random place, with their whole demands.
-constexpr int kMinRegionTasks = 22, kMaxRegionTasks = 40;  // what round(n / 30) regions give for n >= 45
+constexpr int kMinRegionTasks = 22, kMaxRegionTasks = 40;  // regions of about 30 tasks, as first decoded; one magazine is 15-50
 std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, SizedRulesCache& sizes) {
     Rng rng(seed, 0x7E);
     const FrameKind kind = drawFrameKind(rng);

@@ -127,8 +127,8 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
         // One magazine per region; a frame of one magazine is one region, still the region model's.
-        const bool cut = !instance.hasStart() && instance.hasCoordinates() && instance.numTasks() >= decode_.regionsFromTasks;
-        if (cut) regions[i] = cutRegions(instance, std::max(1, instance.minimumTours()));
+        const bool inRegions = !instance.hasStart() && instance.hasCoordinates() && instance.numTasks() >= decode_.regionsFromTasks;
+        if (inRegions) regions[i] = cutRegions(instance, std::max(1, instance.minimumTours()));
         if (regions[i].empty()) {
             whole.push_back(&instance);
             owner.emplace_back(i, -1);

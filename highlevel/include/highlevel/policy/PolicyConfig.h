@@ -42,8 +42,8 @@ struct DecodeOptions {
     int augmentations = 1;    // 1 or 8 symmetric transforms of the coordinates
     bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
     int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
-    // Frames of this many tasks or more (and more than one magazine) are decoded one magazine per
-    // region (Regions.h); 0 = always the whole frame at once. Not with a start state.
+    // Frames of this many tasks or more are decoded one magazine per region (Regions.h; a frame of
+    // one magazine is one region); 0 = always the whole frame at once. Not with a start state.
     int regionsFromTasks = 0;
     std::uint64_t seed = 1;
 };
