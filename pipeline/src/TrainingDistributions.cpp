@@ -14,7 +14,7 @@
 
 namespace gantryplan {
 
-std::vector<std::string> trainingDistributionNames() { return {"paper", "broad", "cluttered", "general", "regions"}; }
+std::vector<std::string> trainingDistributionNames() { return {"paper", "broad", "cluttered", "general", "regions", "magazines"}; }
 
 void GeneralDistribution::validate() const {
     if (minTasks < 10 || maxTasks < minTasks || maxTasks > 300)
@@ -111,15 +111,27 @@ std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, con
         throw InternalError("general distribution: no frame of " + std::to_string(tasks) + " tasks in the draws");
     return out;
 }
+// How a batch of region runs is drawn: the run lengths, and whether a run is one magazine (its
+// end tasks split, Q its nails) or whole demands under the frame's Q.
+struct RunShape {
+    int minTasks, maxTasks;
+    bool oneMagazine;
+    std::uint64_t stream;
+};
+// "regions": runs of about 30 tasks, as region decoding first cut them.
+constexpr RunShape kSeveralMagazineRuns{22, 40, false, 0x7E};
+// "magazines": one magazine of a cut, as decoding hands it now: 15-50 tasks at Q 50..150.
+constexpr RunShape kOneMagazineRuns{15, 50, true, 0x7F};
+
 // Slots first .. first + count - 1 of a regions batch: one frame kind, frame size and region size
 // per batch; each slot its own frame (withDrawnDemands, then Q) and a run of
-// that many consecutive tasks of its region order, at a random place, with their whole demands.
-constexpr int kMinRegionTasks = 22, kMaxRegionTasks = 40;  // regions of about 30 tasks, as first decoded; one magazine is 15-50
-std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, SizedRulesCache& sizes) {
-    Rng rng(seed, 0x7E);
+// that many consecutive tasks of its region order, at a random place.
+std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, SizedRulesCache& sizes,
+                                   const RunShape& shape) {
+    Rng rng(seed, shape.stream);
     const FrameKind kind = drawFrameKind(rng);
-    const int tasks = rng.uniformInt(std::max(g.minTasks, kMaxRegionTasks), std::max(g.maxTasks, kMaxRegionTasks));
-    const int regionTasks = rng.uniformInt(kMinRegionTasks, kMaxRegionTasks);
+    const int tasks = rng.uniformInt(std::max(g.minTasks, shape.maxTasks), std::max(g.maxTasks, shape.maxTasks));
+    const int regionTasks = rng.uniformInt(shape.minTasks, shape.maxTasks);
     const FrameRules& rules = sizes.rules(kind, tasks);
     std::vector<Instance> out;
     for (int slot = first; slot < first + count; ++slot) {
@@ -140,7 +152,16 @@ std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, con
         Region region;
         region.tasks.assign(order.begin() + from, order.begin() + from + regionTasks);
         for (const int task : region.tasks) region.nails.push_back(frame->demand(task));
-        out.push_back(regionInstance(*frame, region, 0));
+        if (!shape.oneMagazine) {
+            out.push_back(regionInstance(*frame, region, 0));
+            continue;
+        }
+        // A magazine's cut falls inside a task at both ends: they keep part of their nails.
+        region.nails.front() = own.uniformInt(1, region.nails.front());
+        region.nails.back() = own.uniformInt(1, region.nails.back());
+        int magazine = 0;
+        for (const int nails : region.nails) magazine += nails;
+        out.push_back(regionInstance(*frame, region, 0).withCapacity(magazine));
     }
     return out;
 }
@@ -159,7 +180,16 @@ InstanceStream trainingDistribution(const std::string& name, const FloorFrameRul
     if (name == "regions") {
         general.validate();
         auto sizes = std::make_shared<SizedRulesCache>();
-        return [general, sizes](std::uint64_t seed, int first, int count) { return regionsBatch(seed, first, count, general, *sizes); };
+        return [general, sizes](std::uint64_t seed, int first, int count) {
+            return regionsBatch(seed, first, count, general, *sizes, kSeveralMagazineRuns);
+        };
+    }
+    if (name == "magazines") {
+        general.validate();
+        auto sizes = std::make_shared<SizedRulesCache>();
+        return [general, sizes](std::uint64_t seed, int first, int count) {
+            return regionsBatch(seed, first, count, general, *sizes, kOneMagazineRuns);
+        };
     }
     if (name == "paper") {
         return [paper](std::uint64_t seed, int first, int count) {

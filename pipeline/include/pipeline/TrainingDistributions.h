@@ -35,7 +35,10 @@ struct GeneralDistribution {
 // "general"), a frame of general.minTasks..maxTasks tasks (at least 40) and a region size of
 // 22..40 tasks; per instance its own frame (Q and floor demands as in "general") and that many
 // consecutive tasks of its region order (regionOrder) from a random place, with their demands.
-// Open frames only (general.clutteredShare is not used: a 200-task cell's path costs take seconds).
+// "magazines": as "regions" with runs of 15..50 tasks cut as one magazine of region decoding's cut
+// (a frame of 30+ tasks is cut into regions of one magazine each): the run's first and last tasks
+// keep 1..all of their nails at random, and Q is the run's nails, so the policy's one tour serves it.
+// Both: open frames only (general.clutteredShare is not used: a 200-task cell's path costs take seconds).
 // InputError for another name or an empty family list.
 InstanceStream trainingDistribution(const std::string& name, const FloorFrameRules& paper,
                                     const std::vector<WorkcellFamily>& families, const GeneralDistribution& general = {});
