@@ -67,3 +67,26 @@ TEST(LocalSearch, StrictModeNeverPassesThroughAndPricesTheMatrixAsItIs) {
     EXPECT_GT(s.cost, r.cost + 1.0);  // the hub cannot be crossed for free
     EXPECT_FALSE(validateSolution(inst, r.solution, /*allowPassThrough=*/false).valid());
 }
+
+// The hedge: chains that do not take the warm start run as `ls` alone would, and with every chain
+// on the warm start the solver is the default one.
+TEST(LocalSearch, WarmStartChainsSplitTheChainsBetweenTheWarmAndTheOwnStart) {
+    Rng rng(5);
+    const Instance inst = test::randomInstance(rng, 25, 15, 30);
+    SolveOptions options;
+    options.seed = 3;
+    options.iterationLimit = 4000;
+    SolveOptions quick = options;
+    quick.iterationLimit = 40;
+    SolveOptions warm = options;
+    warm.warmStart = LocalSearchSolver().solve(inst, quick).solution;
+    const SolveResult alone = LocalSearchSolver().solve(inst, options);
+    const SolveResult warmAll = LocalSearchSolver().solve(inst, warm);
+    EXPECT_EQ(LocalSearchSolver({0}).solve(inst, warm).solution, alone.solution);
+    EXPECT_EQ(LocalSearchSolver({LocalSearchSolver::kChains}).solve(inst, warm).solution, warmAll.solution);
+    // Half the chains on the warm start: not the run of `ls` alone.
+    const SolveResult half = LocalSearchSolver({2}).solve(inst, warm);
+    EXPECT_TRUE(validateSolution(inst, half.solution).valid());
+    EXPECT_FALSE(half.solution == alone.solution);
+    EXPECT_LE(half.cost, solutionCost(inst, *warm.warmStart) + 1e-9);
+}

@@ -19,6 +19,7 @@
 #include "pipeline/Solvers.h"
 #include "pipeline/TrainingDistributions.h"
 #include "environments/FrameGenerator.h"
+#include "environments/TaskCountTarget.h"
 
 #include <set>
 
@@ -237,6 +238,13 @@ TEST(AutoSolver, ProvesSmallInstancesAndIsNeverWorseThanTheLocalSearchAlone) {
         EXPECT_NE(a.stats.solver.find("-> ls"), std::string::npos) << a.stats.solver;
         EXPECT_LE(a.stats.seconds, 2.5);
     }
+    // 200 tasks in 1 s: decoded one magazine's region at a time, the decode fits a fifth of it.
+    const Instance large = FrameGenerator(sizeForTaskCount(FrameRules{}, 200).rules).instance(7, 0);
+    ASSERT_GE(large.numTasks(), 195);  // decoded whole, 5.4e-6 s x nodes^2 would not fit 0.2 s
+    SolveOptions second;
+    second.timeLimitSeconds = 1;
+    const SolveResult a = solveValidated(*solver, large, second);
+    EXPECT_EQ(a.stats.solver.rfind("auto: policy", 0), 0u) << a.stats.solver;
 }
 
 TEST(DataPaths, TheShippedModelsDecodeRegionsWithTheRegionsModelAndAUsersModelItsOwn) {
@@ -322,8 +330,39 @@ TEST(TrainingDistributions, RegionBatchesAreRunsOfOneSizeCutFromLargeOpenFrames)
     }
 }
 
+TEST(TrainingDistributions, MagazineBatchesAreOneFullMagazineOfConsecutiveTasks) {
+    GeneralDistribution g;
+    g.minTasks = 45;
+    g.maxTasks = 200;
+    const auto stream = trainingDistribution("magazines", FloorFrameRules{}, {WorkcellFamily::Columns}, g);
+    std::set<int> sizes;
+    int splitEnds = 0, total = 0;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+        const auto batch = stream(seed, 0, 4);
+        ASSERT_EQ(batch.size(), 4u);
+        for (const Instance& i : batch) {
+            EXPECT_EQ(i.numTasks(), batch.front().numTasks());
+            EXPECT_GE(i.numTasks(), 15);
+            EXPECT_LE(i.numTasks(), 50);
+            // One magazine: a single tour serves the run.
+            EXPECT_EQ(i.capacity(), i.totalDemand()) << i.name();
+            EXPECT_EQ(i.minimumTours(), 1);
+            for (int task = 1; task <= i.numTasks(); ++task) EXPECT_GT(i.demand(task), 0);
+            EXPECT_TRUE(i.hasCoordinates());
+            ++total;
+            // The end tasks keep part of their nails: most runs have an end below the inner tasks' least.
+            int inner = i.demand(2);
+            for (int task = 2; task < i.numTasks(); ++task) inner = std::min(inner, i.demand(task));
+            if (std::min(i.demand(1), i.demand(i.numTasks())) < inner) ++splitEnds;
+        }
+        sizes.insert(batch.front().numTasks());
+    }
+    EXPECT_GE(sizes.size(), 3u);
+    EXPECT_GT(splitEnds, total / 2);
+}
+
 TEST(TrainingDistributions, EverySliceIsTheSameInstancesAsTheWholeBatch) {
-    for (const std::string name : {"paper", "broad", "cluttered", "regions"}) {
+    for (const std::string name : {"paper", "broad", "cluttered", "regions", "magazines"}) {
         const auto stream = trainingDistribution(name, FloorFrameRules{}, {WorkcellFamily::Columns, WorkcellFamily::Mixed});
         const auto whole = stream(11, 0, 5);
         const auto tail = stream(11, 3, 2);

@@ -192,19 +192,24 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
     Rng rng(options.seed, 0x15);
     RuinRecreate rr(metric, rng);
 
-    Solution start = NearestNeighbourSolver().solve(metric, {}).solution;
-    if (options.warmStart && validateSolution(instance, *options.warmStart).valid() &&
-        solutionCost(metric, *options.warmStart) < solutionCost(metric, start))
-        start = *options.warmStart;
-    std::vector<Route> current;
-    for (size_t k = 0; k < start.tours.size(); ++k) {
-        Route r;
-        for (const Visit& v : start.tours[k].visits)
-            if (!v.passThrough) r.visits.push_back(v), r.load += v.nails;
-        if (!r.visits.empty() || rr.startsAtStart(k)) current.push_back(std::move(r));
-    }
-    for (size_t r = 0; r < current.size(); ++r) rr.twoOpt(current[r], r);
-    const std::vector<Route> initial = current;
+    // The routes of a start, without its pass-through visits, each 2-opted.
+    auto routesOf = [&](const Solution& start) {
+        std::vector<Route> routes;
+        for (size_t k = 0; k < start.tours.size(); ++k) {
+            Route r;
+            for (const Visit& v : start.tours[k].visits)
+                if (!v.passThrough) r.visits.push_back(v), r.load += v.nails;
+            if (!r.visits.empty() || rr.startsAtStart(k)) routes.push_back(std::move(r));
+        }
+        for (size_t r = 0; r < routes.size(); ++r) rr.twoOpt(routes[r], r);
+        return routes;
+    };
+    const Solution own = NearestNeighbourSolver().solve(metric, {}).solution;
+    const bool warm = options.warmStart && validateSolution(instance, *options.warmStart).valid() &&
+                      solutionCost(metric, *options.warmStart) < solutionCost(metric, own);
+    const std::vector<Route> ownStart = routesOf(own);
+    const std::vector<Route> warmStart = warm ? routesOf(*options.warmStart) : ownStart;
+    std::vector<Route> current = warmStart;
     double currentCost = rr.cost(current);
     std::vector<Route> best = current;
     double bestCost = currentCost;
@@ -212,7 +217,7 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
     // Independent annealing chains from the same start: restarts escape the structural traps
     // (e.g. row-wise vs block-wise tours) a single chain falls into on near-full magazines.
     const long long iterations = options.iterationLimit > 0 ? options.iterationLimit : 3000LL * std::max(1, instance.numTasks());
-    const int chains = 4;
+    const int chains = kChains;
     const long long perChain = std::max(1LL, iterations / chains);
     const double timeLimit = options.timeLimitSeconds > 0 ? options.timeLimitSeconds : 1e18;
     const double t0 = 0.01 * currentCost / std::max(1.0, std::sqrt(instance.numTasks())), tFinal = t0 / 100;
@@ -223,7 +228,7 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
     const bool timed = timeLimit < 1e17;
     long long it = 0;
     for (int chain = 0; chain < chains && rr.hasTasks(); ++chain) {
-        current = initial;
+        current = chain < settings_.warmStartChains ? warmStart : ownStart;
         currentCost = rr.cost(current);
         const double chainStart = clock.seconds();
         const double chainBudget = timed ? (timeLimit - searchStart) / chains : 0.0;

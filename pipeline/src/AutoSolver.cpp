@@ -20,7 +20,8 @@ int tasksWithDemand(const Instance& instance) {
 }  // namespace
 
 AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings, const std::filesystem::path& regionModel)
-    : settings_(settings), exact_(std::make_unique<ExactSolver>()), ls_(std::make_unique<LocalSearchSolver>()) {
+    : settings_(settings), exact_(std::make_unique<ExactSolver>()),
+      ls_(std::make_unique<LocalSearchSolver>(LocalSearchSolver::Settings{settings.warmStartChains})) {
     // The shipped solvers' decoding: large frames in regions (the time estimates below are those of
     // the whole frame, an upper bound on the regions').
     DecodeOptions greedy;
@@ -71,9 +72,18 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
         }
     }
     // Decoding time, measured on one core: ~2.7e-6 s x nodes^2 per greedy rollout in a batch of 8,
-    // ~5.4e-6 s x nodes^2 for a rollout alone.
-    const double nodes2 = static_cast<double>(instance.numNodes()) * instance.numNodes();
-    const double decodeBudget = settings_.policyShare * (limit - clock.seconds());
+    // ~5.4e-6 s x nodes^2 for a rollout alone; in regions, the nodes^2 of one magazine's region
+    // (its tasks and the storage, a split task at each end) per magazine, and the cut, ~3e-5 s a
+    // task (2.8 ms for 98 tasks, 4.6 ms for 194: docs/benchmarks.md).
+    double nodes2 = static_cast<double>(instance.numNodes()) * instance.numNodes();
+    double cutSeconds = 0.0;
+    if (decodesInRegions(instance, kPolicyRegionsFromTasks)) {
+        const double magazines = std::max(1, instance.minimumTours());
+        const double regionNodes = instance.numTasks() / magazines + 3;
+        nodes2 = magazines * regionNodes * regionNodes;
+        cutSeconds = 3e-5 * instance.numTasks();
+    }
+    const double decodeBudget = settings_.policyShare * (limit - clock.seconds()) - cutSeconds;
     const Solver* policy = tasks <= settings_.multistartMaxTasks ? multistart_.get()
                            : 8 * 2.7e-6 * nodes2 <= decodeBudget ? greedy8_.get()
                            : 5.4e-6 * nodes2 <= decodeBudget     ? greedy1_.get()

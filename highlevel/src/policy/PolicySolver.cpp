@@ -116,6 +116,10 @@ void keepBest(const policy::Rollout& r, const policy::PolicyBatch& batch, const 
 }
 }  // namespace
 
+bool decodesInRegions(const Instance& instance, int regionsFromTasks) {
+    return regionsFromTasks > 0 && !instance.hasStart() && instance.hasCoordinates() && instance.numTasks() >= regionsFromTasks;
+}
+
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     if (decode_.regionsFromTasks <= 0) return decodeWhole(instances, options, *model_);
     Stopwatch clock;
@@ -127,8 +131,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
         // One magazine per region; a frame of one magazine is one region, still the region model's.
-        const bool inRegions = !instance.hasStart() && instance.hasCoordinates() && instance.numTasks() >= decode_.regionsFromTasks;
-        if (inRegions) regions[i] = cutRegions(instance, std::max(1, instance.minimumTours()));
+        if (decodesInRegions(instance, decode_.regionsFromTasks)) regions[i] = cutRegions(instance, std::max(1, instance.minimumTours()));
         if (regions[i].empty()) {
             whole.push_back(&instance);
             owner.emplace_back(i, -1);

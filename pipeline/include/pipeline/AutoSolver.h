@@ -20,6 +20,10 @@ struct AutoSettings {
     // limit (decoding costs about size^2 x rollouts; see AutoSolver.cpp), or none.
     int multistartMaxTasks = 20;
     double policyShare = 0.2;
+    // Of the local search's annealing chains, those that start from the decoded sequence; the
+    // others start from the search's own start, as `ls` alone does, so a decode in a worse basin
+    // (walls: row-wise against block-wise tours) does not take every chain there.
+    int warmStartChains = 2;
 };
 
 class AutoSolver final : public Solver {

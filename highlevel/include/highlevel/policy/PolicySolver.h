@@ -46,6 +46,10 @@ void setPolicyComputeThreads(int threads);
 // seed (docs/benchmarks.md, "Regions along a closed tour").
 inline constexpr int kPolicyRegionsFromTasks = 30;
 
+// Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
+// (no start state, coordinates, that many tasks or more) rather than whole.
+bool decodesInRegions(const Instance& instance, int regionsFromTasks);
+
 class SolverRegistry;
 // "policy" (greedy), "policy-greedy8", "policy-multistart" (best greedy over up to 24 start tasks
 // and the 8 symmetries) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
