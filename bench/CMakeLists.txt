@@ -6,3 +6,7 @@ target_link_libraries(gantryplan_benchmarks PRIVATE gantryplan_pipeline benchmar
 # RRT* matrices against the true geodesic, voxel vs exact geometry (docs/benchmarks.md, "Exact geometry").
 add_executable(gantryplan_geometry_accuracy geometry_accuracy.cpp)
 target_link_libraries(gantryplan_geometry_accuracy PRIVATE gantryplan_costmap)
+
+# The floor under region decoding: each region of the cut solved by ls (docs/benchmarks.md, "What the cut allows").
+add_executable(gantryplan_region_cut_floor region_cut_floor.cpp)
+target_link_libraries(gantryplan_region_cut_floor PRIVATE gantryplan_pipeline)

@@ -1,0 +1,58 @@
+// What the cut of region decoding costs before any policy decides anything: the tours when every
+// region of the cut is solved well (ls), against ls on the whole frame (docs/benchmarks.md,
+// "What the cut allows"). A policy that decodes the regions cannot do better than this, so it is
+// the floor under the policy solvers' gaps on frames of 30 tasks and more.
+//   region_cut_floor [tasks (100)] [instances per kind (4)] [seed (7)] [whole-frame ls seconds (3)]
+// Open floor, wall and multi frames of the size sweep (SizeSweep.h). Columns: one magazine per
+// region (the shipped cut), two magazines per region; each region's ls gets 0.3 s a magazine.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+#include "highlevel/LocalSearchSolver.h"
+#include "highlevel/Regions.h"
+#include "pipeline/SizeSweep.h"
+
+using namespace gantryplan;
+
+namespace {
+// The tours of `instance` cut into `count` regions, each region solved by ls.
+double regionsSolvedByLs(const Instance& instance, int count) {
+    double cost = 0;
+    const std::vector<Region> regions = cutRegions(instance, count);
+    for (size_t r = 0; r < regions.size(); ++r) {
+        const Instance part = regionInstance(instance, regions[r], static_cast<int>(r));
+        SolveOptions o;
+        o.timeLimitSeconds = 0.3 * part.minimumTours();
+        o.iterationLimit = 1LL << 60;  // the time decides
+        cost += LocalSearchSolver().solve(part, o).cost;
+    }
+    return cost;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    const int tasks = argc > 1 ? std::atoi(argv[1]) : 100;
+    const int count = argc > 2 ? std::atoi(argv[2]) : 4;
+    const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 7;
+    const double wholeSeconds = argc > 4 ? std::atof(argv[4]) : 3.0;
+    std::printf("| cell | one magazine per region | two magazines per region |\n| --- | --- | --- |\n");
+    for (const FrameKind kind : {FrameKind::Floor, FrameKind::Wall, FrameKind::Multi}) {
+        SweepCell cell;
+        cell.tasks = tasks;
+        cell.kind = kind;
+        const std::vector<Instance> instances = sweepInstances(cell, seed, count, {});
+        double one = 0, two = 0;
+        for (const Instance& instance : instances) {
+            SolveOptions whole;
+            whole.timeLimitSeconds = wholeSeconds;
+            whole.iterationLimit = 1LL << 60;
+            const double reference = LocalSearchSolver().solve(instance, whole).cost;
+            const int magazines = std::max(1, instance.minimumTours());
+            one += regionsSolvedByLs(instance, magazines) / reference - 1;
+            two += regionsSolvedByLs(instance, (magazines + 1) / 2) / reference - 1;
+        }
+        std::printf("| %s | %.2f %% | %.2f %% |\n", cell.label().c_str(), 100 * one / count, 100 * two / count);
+        std::fflush(stdout);
+    }
+}
