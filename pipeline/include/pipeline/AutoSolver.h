@@ -1,7 +1,8 @@
 #pragma once
 // The default sequencer: the exact solver when it proves optimality within a small budget,
-// otherwise the policy's best decode as the warm start of the local search, restarted from the
-// best sequence while the time limit lasts. stats.solver names the path taken, e.g.
+// otherwise the policy's best decode as the warm start of half the local search's annealing
+// chains (the others from the search's own start), restarted from the best sequence while the
+// time limit lasts. stats.solver names the path taken, e.g.
 // "auto: exact (proven)" or "auto: policy-greedy8 -> ls x2".
 #include <filesystem>
 #include <memory>
