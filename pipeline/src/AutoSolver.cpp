@@ -22,8 +22,7 @@ int tasksWithDemand(const Instance& instance) {
 AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings, const std::filesystem::path& regionModel)
     : settings_(settings), exact_(std::make_unique<ExactSolver>()),
       ls_(std::make_unique<LocalSearchSolver>(LocalSearchSolver::Settings{settings.warmStartChains})) {
-    // The shipped solvers' decoding: large frames in regions (the time estimates below are those of
-    // the whole frame, an upper bound on the regions').
+    // The shipped solvers' decoding: large frames in regions (the time estimates below follow it).
     DecodeOptions greedy;
     greedy.regionsFromTasks = kPolicyRegionsFromTasks;
     DecodeOptions symmetries = greedy;
