@@ -361,6 +361,27 @@ TEST(TrainingDistributions, MagazineBatchesAreOneFullMagazineOfConsecutiveTasks)
     EXPECT_GT(splitEnds, total / 2);
 }
 
+TEST(TrainingDistributions, FrameWeightsChooseTheKindsOfTheBatches) {
+    GeneralDistribution g;
+    g.minTasks = 45;
+    g.maxTasks = 80;
+    auto kindsOf = [&](const std::string& name, std::vector<double> weights) {
+        g.frameWeights = std::move(weights);
+        const auto stream = trainingDistribution(name, FloorFrameRules{}, {WorkcellFamily::Columns}, g);
+        std::set<std::string> kinds;
+        for (std::uint64_t seed = 1; seed <= 6; ++seed)
+            for (const Instance& i : stream(seed, 0, 2)) kinds.insert(i.name().substr(0, i.name().find('-')));
+        return kinds;
+    };
+    EXPECT_EQ(kindsOf("magazines", {0, 1, 0}), std::set<std::string>{"wall"});
+    EXPECT_EQ(kindsOf("regions", {0, 0, 1}), std::set<std::string>{"multi"});
+    EXPECT_GE(kindsOf("magazines", {1, 1, 1}).size(), 2u);
+    for (const std::vector<double>& bad : std::vector<std::vector<double>>{{0, 0, 0}, {1, -1, 1}, {1, 1}}) {
+        g.frameWeights = bad;
+        EXPECT_THROW(trainingDistribution("magazines", FloorFrameRules{}, {WorkcellFamily::Columns}, g), InputError);
+    }
+}
+
 TEST(TrainingDistributions, EverySliceIsTheSameInstancesAsTheWholeBatch) {
     for (const std::string name : {"paper", "broad", "cluttered", "regions", "magazines"}) {
         const auto stream = trainingDistribution(name, FloorFrameRules{}, {WorkcellFamily::Columns, WorkcellFamily::Mixed});

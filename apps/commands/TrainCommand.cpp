@@ -129,6 +129,10 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
         ->capture_default_str();
     cmd->add_option("--min-tasks", a->general.minTasks, "general: fewest tasks per batch; regions, magazines: of the frames cut")->capture_default_str()->check(integerIn(10, 300));
     cmd->add_option("--max-tasks", a->general.maxTasks, "general: most tasks per batch; regions, magazines: of the frames cut")->capture_default_str()->check(integerIn(10, 300));
+    cmd->add_option("--frame-weights", a->general.frameWeights,
+                    "general, regions, magazines: how often a batch is of floor, wall and multi frames (three relative weights)")
+        ->expected(3)
+        ->capture_default_str();
     cmd->add_option("--cluttered-share", a->general.clutteredShare, "general: share of instances with obstacles (oracle path costs)")
         ->capture_default_str()
         ->check(numberIn(0, 1));

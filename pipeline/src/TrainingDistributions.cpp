@@ -7,6 +7,7 @@
 #include "environments/TaskCountTarget.h"
 #include "highlevel/Regions.h"
 
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <memory>
@@ -21,6 +22,9 @@ void GeneralDistribution::validate() const {
         throw InputError("general distribution: task counts must satisfy 10 <= min <= max <= 300");
     if (!(clutteredShare >= 0 && clutteredShare <= 1)) throw InputError("general distribution: cluttered share must be in 0..1");
     if (minCapacity < 1 || maxCapacity < minCapacity) throw InputError("general distribution: capacities must satisfy 1 <= min <= max");
+    const bool weightsValid = frameWeights.size() == 3 && std::all_of(frameWeights.begin(), frameWeights.end(), [](double w) { return w >= 0 && w <= 1e6; }) &&
+                              frameWeights[0] + frameWeights[1] + frameWeights[2] > 0;
+    if (!weightsValid) throw InputError("general distribution: frame weights must be three numbers (floor, wall, multi) in 0..1e6, not all 0");
 }
 
 namespace {
@@ -44,10 +48,10 @@ private:
     std::map<std::pair<int, int>, FrameRules> cache_;
 };
 
-// The frame kind of a general or regions batch: floor 1/2, wall 1/4, multi 1/4.
-FrameKind drawFrameKind(Rng& rng) {
-    const double draw = rng.uniform01();
-    return draw < 0.5 ? FrameKind::Floor : draw < 0.75 ? FrameKind::Wall : FrameKind::Multi;
+// The frame kind of a general or regions batch, by g.frameWeights (floor, wall, multi).
+FrameKind drawFrameKind(Rng& rng, const GeneralDistribution& g) {
+    const double draw = rng.uniform01() * (g.frameWeights[0] + g.frameWeights[1] + g.frameWeights[2]);
+    return draw < g.frameWeights[0] ? FrameKind::Floor : draw < g.frameWeights[0] + g.frameWeights[1] ? FrameKind::Wall : FrameKind::Multi;
 }
 
 // The demand draw of one instance of a general or regions batch, as "broad" (floors and the floors
@@ -99,7 +103,7 @@ std::optional<Instance> generalSlot(std::uint64_t seed, int slot, int size, cons
 std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g,
                                    const std::vector<WorkcellFamily>& families, SizedRulesCache& sizes) {
     Rng rng(seed, 0x6E);
-    const FrameKind kind = drawFrameKind(rng);
+    const FrameKind kind = drawFrameKind(rng, g);
     // Tables of several frames hold at least 2 x 10 tasks.
     const int tasks = rng.uniformInt(kind == FrameKind::Multi ? std::max(20, g.minTasks) : g.minTasks, std::max(g.maxTasks, 20));
     const FrameRules rules = sizes.rules(kind, tasks);
@@ -129,7 +133,7 @@ constexpr RunShape kOneMagazineRuns{15, 50, true, 0x7F};
 std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, SizedRulesCache& sizes,
                                    const RunShape& shape) {
     Rng rng(seed, shape.stream);
-    const FrameKind kind = drawFrameKind(rng);
+    const FrameKind kind = drawFrameKind(rng, g);
     const int tasks = rng.uniformInt(std::max(g.minTasks, shape.maxTasks), std::max(g.maxTasks, shape.maxTasks));
     const int regionTasks = rng.uniformInt(shape.minTasks, shape.maxTasks);
     const FrameRules& rules = sizes.rules(kind, tasks);

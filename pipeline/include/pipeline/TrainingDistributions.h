@@ -20,6 +20,9 @@ struct GeneralDistribution {
     int minTasks = 10, maxTasks = 100;  // task count per batch, uniform
     double clutteredShare = 0.3;        // share of instances with a workcell family's obstacles (oracle path costs)
     int minCapacity = 50, maxCapacity = 150;  // Q per instance, uniform, nails
+    // How often a batch is of floor, wall and multi frames (general, regions, magazines): relative
+    // weights, >= 0, not all 0. The default draws floor 1/2, wall 1/4, multi 1/4.
+    std::vector<double> frameWeights{2, 1, 1};
     void validate() const;              // InputError naming the knob
 };
 
@@ -31,6 +34,7 @@ struct GeneralDistribution {
 // one count per batch (the policy's batches need one size: walls and tables vary around the
 // target, so those with the first frame's count are kept), Q and, for floors, the demand draw as in
 // "broad", and `general.clutteredShare` of them cluttered by a family from `families`.
+// (The kinds' shares are general.frameWeights.)
 // "regions": what region decoding (docs/policy.md) hands the policy: per batch a frame kind (as
 // "general"), a frame of general.minTasks..maxTasks tasks (at least 40) and a region size of
 // 22..40 tasks; per instance its own frame (Q and floor demands as in "general") and that many
