@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 
 #include "AttentionModel.h"
 #include "ModelFile.h"
@@ -178,6 +180,47 @@ TEST(Policy, ShortTrainingRunClearlyLowersGreedyCost) {
     AttentionModel trained = loadModel(dir / "t.ckpt");
     const double after = greedyMean(trained);
     EXPECT_LT(after, 0.85 * before) << "before " << before << " after " << after;
+}
+
+TEST(Policy, AValidationSetOfSeveralBatchesIsTheirSlicesInOrderSharedByRanksAndEvaluatesAcrossSizes) {
+    // Batch k of seed s has 6 + s % 3 tasks: the three batches below are of three sizes.
+    auto generate = [](std::uint64_t seed, int first, int count) {
+        return test::randomBatchSlice(seed, first, count, 6 + static_cast<int>(seed % 3), 15, 6);
+    };
+    auto matrices = [](const std::vector<Instance>& set) {
+        std::vector<std::vector<double>> out;
+        for (const Instance& i : set) out.push_back(i.flatMatrix());
+        return out;
+    };
+    EXPECT_EQ(matrices(validationInstances(generate, 7, 10, 1, {0, 10})), matrices(generate(7, 0, 10)));
+    const std::vector<Instance> three = validationInstances(generate, 7, 10, 3, {0, 10});
+    std::vector<Instance> expected = generate(7, 0, 4);  // 10 = 4 + 3 + 3
+    for (const Instance& i : generate(7 + (1ULL << 40), 0, 3)) expected.push_back(i);
+    for (const Instance& i : generate(7 + (2ULL << 40), 0, 3)) expected.push_back(i);
+    EXPECT_EQ(matrices(three), matrices(expected));
+    std::set<int> sizes;
+    for (const Instance& i : three) sizes.insert(i.numTasks());
+    EXPECT_EQ(sizes.size(), 3u);
+    std::vector<Instance> shared = validationInstances(generate, 7, 10, 3, validationShare(10, 0, 2));
+    for (const Instance& i : validationInstances(generate, 7, 10, 3, validationShare(10, 1, 2))) shared.push_back(i);
+    EXPECT_EQ(matrices(shared), matrices(three));
+    EXPECT_THROW(validationInstances(generate, 7, 10, 0, {0, 10}), InputError);
+    EXPECT_THROW(validationInstances(generate, 7, 10, 11, {0, 10}), InputError);
+
+    // Training validates on a set of several sizes.
+    const auto dir = test::freshTempDir("train-mixed-validation");
+    TrainOptions o;
+    o.config = tinyConfig();
+    o.generate = generate;
+    o.validation = three;
+    o.batchSize = 8;
+    o.maxSteps = 2;
+    o.evalEvery = 1;
+    o.checkpoint = dir / "t.ckpt";
+    const TrainSummary s = trainPolicy(o);
+    EXPECT_EQ(s.steps, 2);
+    EXPECT_TRUE(std::isfinite(s.validationCost));
+    EXPECT_GT(s.validationCost, 0);
 }
 
 TEST(Policy, DetoursAreZeroOnEuclideanMatricesAndAPathDetourFlipsAGreedyChoice) {

@@ -1,4 +1,5 @@
 // `gantryplan train`: REINFORCE training of the attention policy on generated floor frames.
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -109,7 +110,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
         // Every family but open; the hold-down arms twice: theirs are the long detours that change the best order.
         std::string families = "columns,stacks,clamps,mixed,beams,beams";
         long long steps = 1000;
-        int batch = 64, validation = 200, evalEvery = 50, threads = 1;
+        int batch = 64, validation = 200, validationBatches = 0, evalEvery = 50, threads = 1;
         double lr = 1e-4, minutes = 1e9, checkpointMinutes = 5;
         std::uint64_t seed = 1;
         bool resume = false, exportOnly = false;
@@ -151,6 +152,11 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--batch", a->batch, "instances per step")->capture_default_str()->check(integerIn(1, 4096));
     cmd->add_option("--lr", a->lr, "Adam learning rate")->capture_default_str()->check(numberIn(1e-12, 1));
     cmd->add_option("--validation", a->validation, "validation instances (greedy cost logged)")->capture_default_str()->check(integerIn(0, 100000));
+    cmd->add_option("--validation-batches", a->validationBatches,
+                    "batches the validation set is drawn as (0: 10 for general, regions and magazines, whose batches are each of one "
+                    "frame kind and size; else 1)")
+        ->capture_default_str()
+        ->check(integerIn(0, 100000));
     cmd->add_option("--reference", a->reference, "solver giving validation reference costs for the gap column, or 'none'")
         ->capture_default_str();
     cmd->add_option("--eval-every", a->evalEvery, "steps between validation lines")->capture_default_str()->check(integerIn(1, 1000000000));
@@ -215,6 +221,9 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             std::vector<WorkcellFamily> families;
             for (const auto& f : splitCommaList(a->families, "--families")) families.push_back(parseWorkcellFamily(f));
             o.generate = trainingDistribution(a->distribution, a->generator.rules(), families, a->general);
+            const int validationBatches =
+                a->validationBatches > 0 ? a->validationBatches : std::min(defaultValidationBatches(a->distribution), std::max(1, a->validation));
+            if (validationBatches > std::max(1, a->validation)) throw InputError("--validation-batches must not exceed --validation");
             // Every setting is checked above; only now may files appear (the folder first: a
             // path that cannot be created fails before the validation set is drawn and solved).
             createFolders(std::filesystem::path(a->out).parent_path());
@@ -232,10 +241,10 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             o.seed = a->seed;
             o.threads = a->threads;
             o.log = [](const std::string& line) { std::cerr << line << std::endl; };
-            // Validation: a fixed batch from a seed no training step uses; each rank evaluates
+            // Validation: fixed batches from seeds no training step uses; each rank evaluates
             // (and solves the references of) its share.
             const IndexRange share = validationShare(a->validation, rank, ranks);
-            o.validation = o.generate(0xFFFFFFFFULL + a->seed, share.first, share.count);
+            o.validation = validationInstances(o.generate, 0xFFFFFFFFULL + a->seed, a->validation, validationBatches, share);
             if (a->reference != "none") {
                 const auto solver = solverRegistry().create(a->reference);
                 for (const Instance& inst : o.validation) o.validationReference.push_back(solver->solve(inst, {}).cost);

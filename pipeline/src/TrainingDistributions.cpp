@@ -17,6 +17,10 @@ namespace gantryplan {
 
 std::vector<std::string> trainingDistributionNames() { return {"paper", "broad", "cluttered", "general", "regions", "magazines"}; }
 
+int defaultValidationBatches(const std::string& name) {
+    return name == "general" || name == "regions" || name == "magazines" ? 10 : 1;
+}
+
 void GeneralDistribution::validate() const {
     if (minTasks < 10 || maxTasks < minTasks || maxTasks > 300)
         throw InputError("general distribution: task counts must satisfy 10 <= min <= max <= 300");

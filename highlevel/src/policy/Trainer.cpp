@@ -32,8 +32,10 @@ double greedyCost(AttentionModel& model, const std::vector<Instance>& instances,
     torch::NoGradGuard noGrad;
     model->eval();
     double sum = 0;
-    for (size_t from = 0; from < instances.size(); from += 256) {
-        const size_t to = std::min(instances.size(), from + 256);
+    // Chunks of at most 256 instances of one size (a validation set of several batches mixes sizes).
+    for (size_t from = 0, to = 0; from < instances.size(); from = to) {
+        to = from + 1;
+        while (to < instances.size() && to - from < 256 && policyNodes(instances[to]) == policyNodes(instances[from])) ++to;
         const PolicyBatch batch = makeBatch(pointers(instances, from, to));
         // Greedy without gradients: the solvers' decoder (the same tours and costs, bit for bit).
         const Rollout r = inferenceRollout(model, model->encode(batch), batch, {});
@@ -201,6 +203,24 @@ StepTotals averageOverRanks(RankGroup& group, const std::vector<torch::Tensor>& 
 IndexRange validationShare(int total, int rank, int worldSize) {
     const int base = total / worldSize, extra = total % worldSize;
     return IndexRange{rank * base + std::min(rank, extra), base + (rank < extra ? 1 : 0)};
+}
+
+std::vector<Instance> validationInstances(const std::function<std::vector<Instance>(std::uint64_t, int, int)>& generate,
+                                          std::uint64_t seed, int total, int batches, IndexRange share) {
+    if (batches < 1 || batches > std::max(1, total))
+        throw InputError("validation: the batch count must be in 1.." + std::to_string(std::max(1, total)) + ", got " + std::to_string(batches));
+    std::vector<Instance> out;
+    int batchFirst = 0;  // the set's index of batch k's first instance
+    for (int k = 0; k < batches; ++k) {
+        const IndexRange batch = validationShare(total, k, batches);
+        const int from = std::max(share.first, batchFirst), to = std::min(share.first + share.count, batchFirst + batch.count);
+        if (from < to) {
+            std::vector<Instance> part = generate(seed + (static_cast<std::uint64_t>(k) << 40), from - batchFirst, to - from);
+            for (Instance& instance : part) out.push_back(std::move(instance));
+        }
+        batchFirst += batch.count;
+    }
+    return out;
 }
 
 void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile) {

@@ -47,5 +47,8 @@ struct GeneralDistribution {
 InstanceStream trainingDistribution(const std::string& name, const FloorFrameRules& paper,
                                     const std::vector<WorkcellFamily>& families, const GeneralDistribution& general = {});
 std::vector<std::string> trainingDistributionNames();
+// How many batches a validation set of the distribution is drawn as by default (validationInstances,
+// Trainer.h): 10 where each batch is of one frame kind and size (general, regions, magazines), else 1.
+int defaultValidationBatches(const std::string& name);
 
 }  // namespace gantryplan

@@ -99,6 +99,13 @@ struct IndexRange {
 };
 IndexRange validationShare(int total, int rank, int worldSize);
 
+// The instances `share` of a validation set of `total` drawn as `batches` batches of `generate`
+// (as equal as the total allows, in batch order), batch k from seed `seed` + k * 2^40. Distributions
+// whose batches each hold one frame kind and size (general, regions, magazines) need several
+// batches for a set that spans them; one batch is the set of a single `generate(seed, ...)` call.
+std::vector<Instance> validationInstances(const std::function<std::vector<Instance>(std::uint64_t, int, int)>& generate,
+                                          std::uint64_t seed, int total, int batches, IndexRange share);
+
 // Exports the model inside a checkpoint as a plain policy file.
 void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile);
 
