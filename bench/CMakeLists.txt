@@ -10,3 +10,7 @@ target_link_libraries(gantryplan_geometry_accuracy PRIVATE gantryplan_costmap)
 # The floor under region decoding: each region of the cut solved by ls (docs/benchmarks.md, "What the cut allows").
 add_executable(gantryplan_region_cut_floor region_cut_floor.cpp)
 target_link_libraries(gantryplan_region_cut_floor PRIVATE gantryplan_pipeline)
+
+# Continued plans of large frames, the policy whole and in regions (docs/benchmarks.md, "Continued plans of large frames").
+add_executable(gantryplan_continued_regions continued_regions.cpp)
+target_link_libraries(gantryplan_continued_regions PRIVATE gantryplan_pipeline)

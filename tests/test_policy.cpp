@@ -368,7 +368,7 @@ TEST(Policy, LargeInstancesAndMagazinesSmallerThanOneTaskDecodeValidly) {
     }
 }
 
-TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeavesSmallFramesAndStartsWhole) {
+TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeavesSmallFramesWhole) {
     torch::manual_seed(12);
     const auto dir = test::freshTempDir("policyregions");
     AttentionModel model(tinyConfig()), regionModel(tinyConfig());
@@ -403,18 +403,30 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     const SolveResult single = regionSolver.solve(oneMagazine, {});
     EXPECT_EQ(single.stats.solver, "p (1 region)");
     EXPECT_EQ(single.solution, regionModelSolver.solve(oneMagazine, {}).solution);
-    // Under 45 tasks, and from a start state, the frame is decoded whole.
+    // Under 45 tasks the frame is decoded whole.
     const Instance small = test::randomInstance(rng, 40, 40, 15);
     EXPECT_EQ(regionSolver.solve(small, {}).solution, wholeSolver.solve(small, {}).solution);
-    StartState start;
-    start.position = big.coordinates()[3];
-    start.magazineNails = 7;
-    for (int j = 0; j < big.numNodes(); ++j) start.costToNodeMetres.push_back(euclideanDistance(*start.position, big.coordinates()[static_cast<size_t>(j)], 2));
-    const Instance continued = big.withStart(start);
-    const SolveResult fromStart = regionSolver.solve(continued, {});
-    EXPECT_EQ(fromStart.solution, wholeSolver.solve(continued, {}).solution);
-    EXPECT_EQ(fromStart.stats.solver, "p");
-    EXPECT_TRUE(validateSolution(continued, fromStart.solution).valid());
+    // A continued plan: its first region (the start's magazine) begins at the start; an empty
+    // magazine goes straight to the storage first.
+    for (const int magazine : {7, 0}) {
+        SCOPED_TRACE("magazine " + std::to_string(magazine));
+        StartState start;
+        start.position = big.coordinates()[3];
+        start.magazineNails = magazine;
+        for (int j = 0; j < big.numNodes(); ++j)
+            start.costToNodeMetres.push_back(euclideanDistance(*start.position, big.coordinates()[static_cast<size_t>(j)], 2));
+        const Instance continued = big.withStart(start);
+        const SolveResult fromStart = regionSolver.solve(continued, {});
+        const ValidationReport continuedReport = validateSolution(continued, fromStart.solution);
+        EXPECT_TRUE(continuedReport.valid()) << continuedReport.summary();
+        EXPECT_NEAR(fromStart.cost, solutionCost(continued, fromStart.solution), 1e-9);
+        const auto continuedCut = cutRegions(continued, continued.minimumTours());
+        EXPECT_EQ(fromStart.stats.solver, "p (" + std::to_string(continuedCut.size()) + " regions)");
+        const Solution first = regionModelSolver.solve(regionInstance(continued, continuedCut[0], 0), {}).solution;
+        ASSERT_FALSE(fromStart.solution.tours.empty());
+        if (magazine > 0) EXPECT_EQ(fromStart.solution.tours.front(), liftRegionSolution(continuedCut[0], first).tours.front());
+        else EXPECT_TRUE(fromStart.solution.tours.front().visits.empty());
+    }
 }
 
 TEST(SdvrpState, ARowFromAStartStateBeginsThereWithItsMagazine) {

@@ -160,9 +160,55 @@ TEST(Regions, RefusesWhatItCannotCut) {
     Rng rng(9);
     const Instance instance = test::randomInstance(rng, 20, 10, 5);
     EXPECT_THROW(cutRegions(instance, 0), InputError);
-    StartState start;
-    start.position = instance.coordinates()[1];
-    start.magazineNails = 3;
-    start.costToNodeMetres = std::vector<double>(static_cast<size_t>(instance.numNodes()), 1.0);
-    EXPECT_THROW(cutRegions(instance.withStart(start), 2), InputError);
+}
+
+TEST(Regions, AContinuedPlansFirstRegionIsTheStartsMagazineFromTheStart) {
+    const Instance frame = frameOfAbout(FrameKind::Floor, 100, 4);
+    // The tool stands over a task far along the frame with some nails left.
+    const int over = frame.numTasks() / 2;
+    for (const int magazine : {0, 7, frame.capacity()}) {
+        SCOPED_TRACE("magazine " + std::to_string(magazine));
+        StartState start;
+        start.position = frame.coordinates()[static_cast<size_t>(over)];
+        start.magazineNails = magazine;
+        for (int j = 0; j < frame.numNodes(); ++j)
+            start.costToNodeMetres.push_back(euclideanDistance(*start.position, frame.coordinates()[static_cast<size_t>(j)], 2));
+        const Instance continued = frame.withStart(start);
+        const std::vector<Region> regions = cutRegions(continued, frame.minimumTours());
+        ASSERT_FALSE(regions.empty());
+        std::map<int, int> served;
+        for (size_t r = 0; r < regions.size(); ++r) {
+            EXPECT_EQ(regions[r].continuesStart, magazine > 0 && r == 0);
+            int load = 0;
+            for (size_t k = 0; k < regions[r].tasks.size(); ++k) served[regions[r].tasks[k]] += regions[r].nails[k], load += regions[r].nails[k];
+            // The start's magazine first, then one full magazine each but the last.
+            if (regions[r].continuesStart) {
+                EXPECT_EQ(load, magazine);
+            } else if (r + 1 < regions.size()) {
+                EXPECT_EQ(load, frame.capacity());
+            }
+            const Instance part = regionInstance(continued, regions[r], static_cast<int>(r));
+            EXPECT_EQ(part.hasStart(), regions[r].continuesStart);
+            if (!part.hasStart()) continue;
+            EXPECT_EQ(part.firstTourCapacity(), magazine);
+            for (int k = 0; k < part.numNodes(); ++k)
+                EXPECT_EQ(part.startCost(k), continued.startCost(k == 0 ? 0 : regions[r].tasks[static_cast<size_t>(k) - 1]));
+        }
+        for (int task = 1; task <= frame.numTasks(); ++task) EXPECT_EQ(served[task], frame.demand(task)) << "task " << task;
+    }
+    // The order reads the start: from over the frame's farthest two tasks apart, the start's
+    // magazine serves different tasks.
+    auto firstRegionFrom = [&](int task) {
+        StartState start;
+        start.position = frame.coordinates()[static_cast<size_t>(task)];
+        start.magazineNails = 20;
+        for (int j = 0; j < frame.numNodes(); ++j)
+            start.costToNodeMetres.push_back(euclideanDistance(*start.position, frame.coordinates()[static_cast<size_t>(j)], 2));
+        return cutRegions(frame.withStart(start), frame.minimumTours()).front().tasks;
+    };
+    int a = 1, b = 1;
+    for (int i = 1; i <= frame.numTasks(); ++i)
+        for (int j = 1; j <= frame.numTasks(); ++j)
+            if (frame.cost(i, j) > frame.cost(a, b)) a = i, b = j;
+    EXPECT_NE(firstRegionFrom(a), firstRegionFrom(b));
 }

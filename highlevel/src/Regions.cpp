@@ -9,33 +9,42 @@
 namespace gantryplan {
 namespace {
 
-// Hands `onPiece(task, nails, startsPiece)` the tasks of `order` with their demands cut into pieces
-// of `pieceNails` each (the last what is left): a task on a cut comes twice, the end of one piece
-// and the start of the next.
+// Hands `onPiece(task, nails, startsPiece)` the tasks of `order` with their demands cut into pieces:
+// the first of `firstPieceNails` (when > 0), then pieces of `pieceNails` each (the last what is
+// left). A task on a cut comes twice, the end of one piece and the start of the next.
 template <typename OnPiece>
-void cutIntoPieces(const Instance& instance, const std::vector<int>& order, long long pieceNails, OnPiece onPiece) {
-    long long load = 0;
-    bool first = true;
+void cutIntoPieces(const Instance& instance, const std::vector<int>& order, long long firstPieceNails, long long pieceNails,
+                   OnPiece onPiece) {
+    long long room = 0;  // nails the current piece still takes
+    long long nextPiece = firstPieceNails > 0 ? firstPieceNails : pieceNails;
+    bool started = false;
     for (const int task : order) {
         long long owed = instance.demand(task);
         while (owed > 0) {
-            const bool starts = first || load == pieceNails;
-            if (starts) load = 0, first = false;
-            const long long take = std::min(owed, pieceNails - load);
+            const bool starts = !started || room == 0;
+            if (starts) room = nextPiece, nextPiece = pieceNails, started = true;
+            const long long take = std::min(owed, room);
             onPiece(task, static_cast<int>(take), starts);
-            load += take, owed -= take;
+            room -= take, owed -= take;
         }
     }
 }
 
+// The nails of the first piece: a continued plan's first tour carries the start's magazine.
+long long firstPieceNails(const Instance& instance) { return instance.hasStart() ? instance.firstTourCapacity() : 0; }
+
 // What the tours cost when `order` is cut into full magazines from its start: Beasley's split with
-// every cut forced to where a magazine runs out.
+// every cut forced to where a magazine runs out; from a start state the first magazine is the
+// start's and its tour begins there (a start with an empty magazine goes straight to the storage).
 double wholeMagazineSplitCost(const Instance& instance, const std::vector<int>& order) {
-    double cost = 0;
-    int at = 0;
-    cutIntoPieces(instance, order, instance.capacity(), [&](int task, int, bool startsTour) {
+    const bool fromStart = firstPieceNails(instance) > 0;
+    double cost = instance.hasStart() && !fromStart ? instance.startCost(0) : 0.0;
+    int at = 0, pieces = 0;
+    cutIntoPieces(instance, order, firstPieceNails(instance), instance.capacity(), [&](int task, int, bool startsTour) {
         if (startsTour && at != 0) cost += instance.cost(at, 0), at = 0;
-        cost += instance.cost(at, task), at = task;
+        if (startsTour && pieces++ == 0 && fromStart) cost += instance.startCost(task);
+        else cost += instance.cost(at, task);
+        at = task;
     });
     return cost + instance.cost(at, 0);
 }
@@ -61,16 +70,22 @@ std::vector<int> regionOrder(const Instance& instance) {
 
 std::vector<Region> cutRegions(const Instance& instance, int count) {
     if (count < 1) throw InputError("regions: the region count must be at least 1, got " + std::to_string(count));
-    if (instance.hasStart()) throw InputError("instance '" + instance.name() + "': regions do not continue a start state");
     const std::vector<int> order = regionOrder(instance);
-    const long long magazines = std::max(1, (instance.minimumTours() + count - 1) / count);
+    const long long startNails = firstPieceNails(instance);
+    long long owed = instance.totalDemand() - std::min<long long>(startNails, instance.totalDemand());
+    const long long tours = (owed + instance.capacity() - 1) / instance.capacity();
+    const long long magazines = std::max(1LL, (tours + count - 1) / count);
 
     std::vector<Region> regions;
-    cutIntoPieces(instance, order, magazines * instance.capacity(), [&](int task, int nails, bool startsRegion) {
-        if (startsRegion) regions.emplace_back();
-        regions.back().tasks.push_back(task);
-        regions.back().nails.push_back(nails);
-    });
+    cutIntoPieces(instance, order, startNails > 0 ? startNails : magazines * instance.capacity(), magazines * instance.capacity(),
+                  [&](int task, int nails, bool startsRegion) {
+                      if (startsRegion) {
+                          regions.emplace_back();
+                          regions.back().continuesStart = startNails > 0 && regions.size() == 1;
+                      }
+                      regions.back().tasks.push_back(task);
+                      regions.back().nails.push_back(nails);
+                  });
     return regions;
 }
 
@@ -83,8 +98,14 @@ Instance regionInstance(const Instance& instance, const Region& region, int inde
         for (size_t b = 0; b < nodes.size(); ++b) matrix[a][b] = instance.cost(nodes[a], nodes[b]);
         if (instance.hasCoordinates()) coordinates.push_back(instance.coordinates()[static_cast<size_t>(nodes[a])]);
     }
-    return Instance::fromMatrix(instance.name() + "/region-" + std::to_string(index + 1), std::move(matrix), region.nails,
-                                instance.capacity(), std::move(coordinates), instance.dimensions(), instance.costSource());
+    Instance part = Instance::fromMatrix(instance.name() + "/region-" + std::to_string(index + 1), std::move(matrix), region.nails,
+                                         instance.capacity(), std::move(coordinates), instance.dimensions(), instance.costSource());
+    if (!region.continuesStart) return part;
+    StartState start = instance.start();
+    std::vector<double> costs;
+    for (const int node : nodes) costs.push_back(instance.startCost(node));
+    start.costToNodeMetres = std::move(costs);
+    return part.withStart(std::move(start));
 }
 
 Solution liftRegionSolution(const Region& region, const Solution& regionSolution) {

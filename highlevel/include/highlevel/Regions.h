@@ -15,21 +15,24 @@ namespace gantryplan {
 struct Region {
     std::vector<int> tasks;  // the instance's task nodes, in region order
     std::vector<int> nails;  // what this region delivers to each of them (> 0)
+    bool continuesStart = false;  // the first region of a continued plan: its tour begins at the start
 };
 
 // The tasks along giantTour, started and directed where cutting it into full magazines from its
-// start (the classic route-first split) gives the shortest tours. Reads only the cost matrix.
+// start (the classic route-first split) gives the shortest tours; from a start state the first
+// magazine is the start's and its tour begins at the start. Reads only the costs.
 std::vector<int> regionOrder(const Instance& instance);
 
-// At most `count` regions: each carries m = ceil(minimumTours / count) full magazines, the last
-// one what is left (fewer regions when the tours do not divide), along regionOrder. Needs no
-// start state (a continued plan's first tour is the start's): InputError otherwise, or when
-// count < 1.
+// At most `count` regions: each carries m = ceil(tours / count) full magazines, the last one what
+// is left (fewer regions when the tours do not divide), along regionOrder. A continued plan whose
+// magazine holds nails has one region more, first: the nails of that magazine (continuesStart),
+// its tour from the start; `tours` counts the magazines after it. InputError when count < 1.
 std::vector<Region> cutRegions(const Instance& instance, int count);
 
 // Region r as an instance: the storage location and the region's tasks (node k = region.tasks[k-1])
 // with the region's nails, its rows and columns of the cost matrix, the coordinates (when the
-// instance has them), Q.
+// instance has them), Q; the first region of a continued plan also the start (its costs to the
+// region's nodes).
 Instance regionInstance(const Instance& instance, const Region& region, int index);
 
 // A solution of regionInstance in the instance's node numbers.

@@ -117,7 +117,7 @@ void keepBest(const policy::Rollout& r, const policy::PolicyBatch& batch, const 
 }  // namespace
 
 bool decodesInRegions(const Instance& instance, int regionsFromTasks) {
-    return regionsFromTasks > 0 && !instance.hasStart() && instance.hasCoordinates() && instance.numTasks() >= regionsFromTasks;
+    return regionsFromTasks > 0 && instance.hasCoordinates() && instance.numTasks() >= regionsFromTasks;
 }
 
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
@@ -154,6 +154,8 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
             results[i] = wholeResults[nextWhole++];
             continue;
         }
+        // A continued plan's first tour is the start's: empty when its magazine was (no region continues it).
+        if (r == 0 && instances[i]->hasStart() && !regions[i].front().continuesStart) results[i].solution.tours.emplace_back();
         for (Tour& tour : liftRegionSolution(regions[i][static_cast<size_t>(r)], regionResults[nextRegion++].solution).tours)
             results[i].solution.tours.push_back(std::move(tour));
     }

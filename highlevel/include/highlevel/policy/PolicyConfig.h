@@ -43,7 +43,8 @@ struct DecodeOptions {
     bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
     int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
     // Frames of this many tasks or more are decoded one magazine per region (Regions.h; a frame of
-    // one magazine is one region); 0 = always the whole frame at once. Not with a start state.
+    // one magazine is one region; a continued plan's first region is its start's magazine); 0 =
+    // always the whole frame at once.
     int regionsFromTasks = 0;
     std::uint64_t seed = 1;
 };

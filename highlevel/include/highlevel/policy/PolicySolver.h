@@ -47,7 +47,7 @@ void setPolicyComputeThreads(int threads);
 inline constexpr int kPolicyRegionsFromTasks = 30;
 
 // Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
-// (no start state, coordinates, that many tasks or more) rather than whole.
+// (coordinates, that many tasks or more) rather than whole.
 bool decodesInRegions(const Instance& instance, int regionsFromTasks);
 
 class SolverRegistry;
