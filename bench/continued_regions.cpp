@@ -4,7 +4,7 @@
 //   continued_regions [instances per cell (3)] [seed (7)] [ls seconds (2)]
 // Open floor, wall and multi frames of 50, 100 and 200 tasks (SizeSweep.h); instance k starts over
 // task 1 + (37 k + 11) mod n. Columns: the greedy `policy` (the default model) whole and in regions,
-// both solutions checked by the validator.
+// and `auto` with ls's budget; every solution checked by the validator.
 #include <cstdio>
 #include <cstdlib>
 
@@ -20,15 +20,16 @@ int main(int argc, char** argv) {
     const double lsSeconds = argc > 3 ? std::atof(argv[3]) : 2.0;
     const std::filesystem::path model = defaultPolicyFile();
     const SolverRegistry inRegions = shippedSolvers(model), whole = shippedSolvers(model, 0);
-    const auto regionPolicy = inRegions.create("policy"), wholePolicy = whole.create("policy"), ls = inRegions.create("ls");
-    std::printf("| cell | policy, whole | policy, regions |\n| --- | --- | --- |\n");
+    const auto regionPolicy = inRegions.create("policy"), wholePolicy = whole.create("policy"), ls = inRegions.create("ls"),
+               autoSolver = inRegions.create("auto");
+    std::printf("| cell | policy, whole | policy, regions | auto |\n| --- | --- | --- | --- |\n");
     for (const int tasks : {50, 100, 200}) {
         for (const FrameKind kind : {FrameKind::Floor, FrameKind::Wall, FrameKind::Multi}) {
             SweepCell cell;
             cell.tasks = tasks;
             cell.kind = kind;
             const std::vector<Instance> frames = sweepInstances(cell, seed, count, {});
-            double wholeGap = 0, regionsGap = 0;
+            double wholeGap = 0, regionsGap = 0, autoGap = 0;
             for (size_t k = 0; k < frames.size(); ++k) {
                 const Instance& frame = frames[k];
                 StartState start;
@@ -43,8 +44,10 @@ int main(int argc, char** argv) {
                 const double reference = solveValidated(*ls, continued, options).cost;
                 wholeGap += solveValidated(*wholePolicy, continued, options).cost / reference - 1;
                 regionsGap += solveValidated(*regionPolicy, continued, options).cost / reference - 1;
+                autoGap += solveValidated(*autoSolver, continued, options).cost / reference - 1;
             }
-            std::printf("| %s | %.2f %% | %.2f %% |\n", cell.label().c_str(), 100 * wholeGap / count, 100 * regionsGap / count);
+            std::printf("| %s | %.2f %% | %.2f %% | %.2f %% |\n", cell.label().c_str(), 100 * wholeGap / count, 100 * regionsGap / count,
+                        100 * autoGap / count);
             std::fflush(stdout);
         }
     }
