@@ -429,6 +429,40 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     }
 }
 
+TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {
+    torch::manual_seed(13);
+    const auto dir = test::freshTempDir("policyregionstarts");
+    AttentionModel model(tinyConfig());
+    saveModel(model, dir / "m.pt");
+    Rng rng(79);
+    const Instance big = test::randomInstance(rng, 150, 40, 15);
+    DecodeOptions inRegions, perRegion;
+    inRegions.multiStart = perRegion.multiStart = true;
+    inRegions.augmentations = perRegion.augmentations = 2;
+    inRegions.regionsFromTasks = 45;
+    inRegions.maxStarts = 24;
+    inRegions.regionMaxStarts = perRegion.maxStarts = 3;
+    const PolicySolver regionSolver("p", dir / "m.pt", inRegions), wholeSolver("p", dir / "m.pt", perRegion);
+    const auto cut = cutRegions(big, big.minimumTours());
+    ASSERT_GT(cut.size(), 2u);
+    Solution expected;
+    for (size_t k = 0; k < cut.size(); ++k)
+        for (const Tour& t : liftRegionSolution(cut[k], wholeSolver.solve(regionInstance(big, cut[k], static_cast<int>(k)), {}).solution).tours)
+            expected.tours.push_back(t);
+    EXPECT_EQ(regionSolver.solve(big, {}).solution, expected);
+    // Frames decoded whole, and a frame of one region, keep maxStarts.
+    DecodeOptions whole = inRegions;
+    whole.regionsFromTasks = 0;
+    const PolicySolver wholeFrames("p", dir / "m.pt", whole);
+    const Instance small = test::randomInstance(rng, 30, 40, 15);
+    EXPECT_EQ(regionSolver.solve(small, {}).solution, wholeFrames.solve(small, {}).solution);
+    const Instance oneMagazine = test::randomInstance(rng, 50, 1000, 15);
+    const auto single = cutRegions(oneMagazine, 1);
+    ASSERT_EQ(single.size(), 1u);
+    EXPECT_EQ(regionSolver.solve(oneMagazine, {}).solution,
+              liftRegionSolution(single[0], wholeFrames.solve(regionInstance(oneMagazine, single[0], 0), {}).solution));
+}
+
 TEST(SdvrpState, ARowFromAStartStateBeginsThereWithItsMagazine) {
     // Depot + 2 tasks (demands 4, 7, Q = 5) continued from a start with 2 nails left, batched with
     // a plain instance of as many nodes (3 tasks).

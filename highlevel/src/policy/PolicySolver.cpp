@@ -121,11 +121,12 @@ bool decodesInRegions(const Instance& instance, int regionsFromTasks) {
 }
 
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
-    if (decode_.regionsFromTasks <= 0) return decodeWhole(instances, options, *model_);
+    if (decode_.regionsFromTasks <= 0) return decodeWhole(instances, options, *model_, std::vector<int>(instances.size(), decode_.maxStarts));
     Stopwatch clock;
     // Every instance as its regions (or itself), all decoded in one call: regions of one size share batches.
     std::vector<std::vector<Region>> regions(instances.size());
     std::vector<Instance> parts;  // the regions, in `owner` order
+    std::vector<int> partStarts;  // their multistart bounds: regionMaxStarts where the frame has several
     std::vector<const Instance*> whole;
     std::vector<std::pair<size_t, int>> owner;  // (instance, region or -1 for the whole instance)
     for (size_t i = 0; i < instances.size(); ++i) {
@@ -139,14 +140,15 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
         }
         for (size_t r = 0; r < regions[i].size(); ++r) {
             parts.push_back(regionInstance(instance, regions[i][r], static_cast<int>(r)));
+            partStarts.push_back(regions[i].size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
             owner.emplace_back(i, static_cast<int>(r));
         }
     }
     // Whole frames by the model, regions by the region model (often the same one).
     std::vector<const Instance*> cut;
     for (const Instance& part : parts) cut.push_back(&part);
-    const std::vector<SolveResult> wholeResults = decodeWhole(whole, options, *model_);
-    const std::vector<SolveResult> regionResults = decodeWhole(cut, options, *regionModel_);
+    const std::vector<SolveResult> wholeResults = decodeWhole(whole, options, *model_, std::vector<int>(whole.size(), decode_.maxStarts));
+    const std::vector<SolveResult> regionResults = decodeWhole(cut, options, *regionModel_, partStarts);
     std::vector<SolveResult> results(instances.size());
     size_t nextWhole = 0, nextRegion = 0;
     for (const auto& [i, r] : owner) {
@@ -172,7 +174,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
 }
 
 std::vector<SolveResult> PolicySolver::decodeWhole(const std::vector<const Instance*>& instances, const SolveOptions& options,
-                                                   Model& model) const {
+                                                   Model& model, const std::vector<int>& maxStarts) const {
     Stopwatch clock;
     // Inference mode: no autograd bookkeeping (version counters, views) on any tensor of the decode.
     c10::InferenceMode inference;
@@ -181,7 +183,7 @@ std::vector<SolveResult> PolicySolver::decodeWhole(const std::vector<const Insta
     // Groups decode together when their rows line up: the same number of nodes and the same start tasks.
     std::map<std::pair<int, std::vector<int64_t>>, std::vector<size_t>> groups;
     for (size_t i = 0; i < instances.size(); ++i) {
-        std::vector<int64_t> starts = startTasks(*instances[i], decode_.maxStarts);
+        std::vector<int64_t> starts = startTasks(*instances[i], maxStarts[i]);
         if (starts.empty()) continue;  // nothing to deliver: no tours
         groups[{policy::policyNodes(*instances[i]), std::move(starts)}].push_back(i);
     }
@@ -246,12 +248,16 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      d.regionsFromTasks = regionsFromTasks;
                      return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFile);
                  });
-    registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks x 8 symmetries", traits,
+    registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
                  [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
                      d.regionsFromTasks = regionsFromTasks;
                      d.multiStart = true;
                      d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
+                     // Frames of several regions: half the time and the same gaps on the validation
+                     // seed; a frame of one region keeps 24 (docs/benchmarks.md, "Multistart from 12
+                     // starts a region").
+                     d.regionMaxStarts = 12;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, regionModelFile);
                  });

@@ -42,6 +42,7 @@ struct DecodeOptions {
     int augmentations = 1;    // 1 or 8 symmetric transforms of the coordinates
     bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
     int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
+    int regionMaxStarts = 0;  // ...and in each region of a frame of several regions from this many (0 = maxStarts)
     // Frames of this many tasks or more are decoded one magazine per region (Regions.h; a frame of
     // one magazine is one region; a continued plan's first region is its start's magazine); 0 =
     // always the whole frame at once.

@@ -28,9 +28,10 @@ public:
 
 private:
     struct Model;
-    // solveBatch on instances decoded whole by `model`.
-    std::vector<SolveResult> decodeWhole(const std::vector<const Instance*>& instances, const SolveOptions& options,
-                                         Model& model) const;
+    // solveBatch on instances decoded whole by `model`, instance i's multistart from up to
+    // maxStarts[i] tasks.
+    std::vector<SolveResult> decodeWhole(const std::vector<const Instance*>& instances, const SolveOptions& options, Model& model,
+                                         const std::vector<int>& maxStarts) const;
     std::string name_;
     std::shared_ptr<Model> model_, regionModel_;  // set once at construction; inference does not change them
     DecodeOptions decode_;
@@ -51,8 +52,8 @@ inline constexpr int kPolicyRegionsFromTasks = 30;
 bool decodesInRegions(const Instance& instance, int regionsFromTasks);
 
 class SolverRegistry;
-// "policy" (greedy), "policy-greedy8", "policy-multistart" (best greedy over up to 24 start tasks
-// and the 8 symmetries) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
+// "policy" (greedy), "policy-greedy8", "policy-multistart" (best greedy over up to 24 start tasks,
+// 12 in each region of a frame of several, and the 8 symmetries) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
 // kept), all reading `modelFile`, decoding frames of `regionsFromTasks` tasks and more one magazine
 // per region (0 = always whole) with `regionModelFile` (empty: `modelFile`).
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile,
