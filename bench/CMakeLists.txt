@@ -14,3 +14,7 @@ target_link_libraries(gantryplan_region_cut_floor PRIVATE gantryplan_pipeline)
 # Continued plans of large frames, the policy whole and in regions (docs/benchmarks.md, "Continued plans of large frames").
 add_executable(gantryplan_continued_regions continued_regions.cpp)
 target_link_libraries(gantryplan_continued_regions PRIVATE gantryplan_pipeline)
+
+# Two regions models on the same frames and references (docs/benchmarks.md, "A wall-heavy regions model").
+add_executable(gantryplan_region_models region_models.cpp)
+target_link_libraries(gantryplan_region_models PRIVATE gantryplan_pipeline)

@@ -1,0 +1,69 @@
+// Two regions models on the same frames and the same references (docs/benchmarks.md, "A
+// wall-heavy regions model"): how a candidate decodes the regions of region decoding against the
+// shipped one, without the noise of two processes' time-limited references.
+//   region_models A.pt B.pt [instances per cell (4)] [seed (7)] [ls seconds (2)]
+// Open floor, wall and multi frames of 30, 40, 50, 100 and 200 tasks (SizeSweep.h); every frame is
+// cut (30 tasks and more) and its regions decoded by A, then by B: greedy, greedy under the 8
+// symmetries, multistart (24 starts) under them. Gaps to one ls run per frame, mean per cell.
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "highlevel/LocalSearchSolver.h"
+#include "highlevel/policy/PolicySolver.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/SizeSweep.h"
+
+using namespace gantryplan;
+
+int main(int argc, char** argv) {
+    if (argc < 3) {
+        std::fprintf(stderr, "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds]\n", argv[0]);
+        return 2;
+    }
+    const int count = argc > 3 ? std::atoi(argv[3]) : 4;
+    const std::uint64_t seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 7;
+    const double lsSeconds = argc > 5 ? std::atof(argv[5]) : 2.0;
+    constexpr int kDecoders = 3;  // greedy, greedy8, multistart
+    std::unique_ptr<PolicySolver> solvers[2][kDecoders];
+    for (int m = 0; m < 2; ++m) {
+        for (int d = 0; d < kDecoders; ++d) {
+            DecodeOptions options;
+            options.regionsFromTasks = kPolicyRegionsFromTasks;
+            if (d >= 1) options.augmentations = 8;
+            if (d == 2) options.multiStart = true, options.maxStarts = 24;
+            solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, argv[1 + m]);
+        }
+    }
+    std::printf("| cell | greedy A | greedy B | greedy8 A | greedy8 B | multistart A | multistart B |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- | --- |\n");
+    double total[2][kDecoders] = {};
+    int cells = 0;
+    for (const int tasks : {30, 40, 50, 100, 200}) {
+        for (const FrameKind kind : {FrameKind::Floor, FrameKind::Wall, FrameKind::Multi}) {
+            SweepCell cell;
+            cell.tasks = tasks;
+            cell.kind = kind;
+            const std::vector<Instance> frames = sweepInstances(cell, seed, count, {});
+            double gap[2][kDecoders] = {};
+            for (const Instance& frame : frames) {
+                SolveOptions options;
+                options.timeLimitSeconds = lsSeconds;
+                options.iterationLimit = 1LL << 60;  // the time decides
+                const double reference = LocalSearchSolver().solve(frame, options).cost;
+                for (int m = 0; m < 2; ++m)
+                    for (int d = 0; d < kDecoders; ++d) gap[m][d] += (solvers[m][d]->solve(frame, options).cost / reference - 1) / count;
+            }
+            std::printf("| %s |", cell.label().c_str());
+            for (int d = 0; d < kDecoders; ++d)
+                for (int m = 0; m < 2; ++m) std::printf(" %.2f %% |", 100 * gap[m][d]), total[m][d] += gap[m][d];
+            std::printf("\n");
+            std::fflush(stdout);
+            ++cells;
+        }
+    }
+    std::printf("| mean |");
+    for (int d = 0; d < kDecoders; ++d)
+        for (int m = 0; m < 2; ++m) std::printf(" %.2f %% |", 100 * total[m][d] / cells);
+    std::printf("\n");
+}
