@@ -43,8 +43,12 @@ Instance randomInstance(Rng& rng, int n, int capacity, int maxDemand, double sca
 
 Instance withRandomStart(Rng& rng, const Instance& instance, double scale) {
     const Point3 at{rng.uniformReal(0, scale), rng.uniformReal(0, scale), 0};
+    return withStartAt(instance, at, rng.uniformInt(0, instance.capacity()));
+}
+
+Instance withStartAt(const Instance& instance, const Point3& at, int magazineNails) {
     StartState start;
-    start.magazineNails = rng.uniformInt(0, instance.capacity());
+    start.magazineNails = magazineNails;
     for (const Point3& p : instance.coordinates()) start.costToNodeMetres.push_back(euclideanDistance(at, p, 2));
     start.position = at;
     return instance.withStart(start);

@@ -22,5 +22,7 @@ Instance randomInstance(Rng& rng, int n, int capacity, int maxDemand, double sca
 // `instance` continued from a random start in the square [0, scale]^2 (Euclidean costs to every
 // node) with a random magazine 0..Q.
 Instance withRandomStart(Rng& rng, const Instance& instance, double scale = 10.0);
+// `instance` continued from `at` with `magazineNails`, straight-line costs (x, y) from there.
+Instance withStartAt(const Instance& instance, const Point3& at, int magazineNails);
 
 }  // namespace gantryplan::test

@@ -410,12 +410,7 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     // magazine goes straight to the storage first.
     for (const int magazine : {7, 0}) {
         SCOPED_TRACE("magazine " + std::to_string(magazine));
-        StartState start;
-        start.position = big.coordinates()[3];
-        start.magazineNails = magazine;
-        for (int j = 0; j < big.numNodes(); ++j)
-            start.costToNodeMetres.push_back(euclideanDistance(*start.position, big.coordinates()[static_cast<size_t>(j)], 2));
-        const Instance continued = big.withStart(start);
+        const Instance continued = test::withStartAt(big, big.coordinates()[3], magazine);
         const SolveResult fromStart = regionSolver.solve(continued, {});
         const ValidationReport continuedReport = validateSolution(continued, fromStart.solution);
         EXPECT_TRUE(continuedReport.valid()) << continuedReport.summary();

@@ -168,12 +168,7 @@ TEST(Regions, AContinuedPlansFirstRegionIsTheStartsMagazineFromTheStart) {
     const int over = frame.numTasks() / 2;
     for (const int magazine : {0, 7, frame.capacity()}) {
         SCOPED_TRACE("magazine " + std::to_string(magazine));
-        StartState start;
-        start.position = frame.coordinates()[static_cast<size_t>(over)];
-        start.magazineNails = magazine;
-        for (int j = 0; j < frame.numNodes(); ++j)
-            start.costToNodeMetres.push_back(euclideanDistance(*start.position, frame.coordinates()[static_cast<size_t>(j)], 2));
-        const Instance continued = frame.withStart(start);
+        const Instance continued = test::withStartAt(frame, frame.coordinates()[static_cast<size_t>(over)], magazine);
         const std::vector<Region> regions = cutRegions(continued, frame.minimumTours());
         ASSERT_FALSE(regions.empty());
         std::map<int, int> served;
@@ -199,12 +194,7 @@ TEST(Regions, AContinuedPlansFirstRegionIsTheStartsMagazineFromTheStart) {
     // The order reads the start: from over the frame's farthest two tasks apart, the start's
     // magazine serves different tasks.
     auto firstRegionFrom = [&](int task) {
-        StartState start;
-        start.position = frame.coordinates()[static_cast<size_t>(task)];
-        start.magazineNails = 20;
-        for (int j = 0; j < frame.numNodes(); ++j)
-            start.costToNodeMetres.push_back(euclideanDistance(*start.position, frame.coordinates()[static_cast<size_t>(j)], 2));
-        return cutRegions(frame.withStart(start), frame.minimumTours()).front().tasks;
+        return cutRegions(test::withStartAt(frame, frame.coordinates()[static_cast<size_t>(task)], 20), frame.minimumTours()).front().tasks;
     };
     int a = 1, b = 1;
     for (int i = 1; i <= frame.numTasks(); ++i)

@@ -37,10 +37,11 @@ long long firstPieceNails(const Instance& instance) { return instance.hasStart()
 // every cut forced to where a magazine runs out; from a start state the first magazine is the
 // start's and its tour begins there (a start with an empty magazine goes straight to the storage).
 double wholeMagazineSplitCost(const Instance& instance, const std::vector<int>& order) {
-    const bool fromStart = firstPieceNails(instance) > 0;
+    const long long startNails = firstPieceNails(instance);
+    const bool fromStart = startNails > 0;
     double cost = instance.hasStart() && !fromStart ? instance.startCost(0) : 0.0;
     int at = 0, pieces = 0;
-    cutIntoPieces(instance, order, firstPieceNails(instance), instance.capacity(), [&](int task, int, bool startsTour) {
+    cutIntoPieces(instance, order, startNails, instance.capacity(), [&](int task, int, bool startsTour) {
         if (startsTour && at != 0) cost += instance.cost(at, 0), at = 0;
         if (startsTour && pieces++ == 0 && fromStart) cost += instance.startCost(task);
         else cost += instance.cost(at, task);
@@ -72,12 +73,12 @@ std::vector<Region> cutRegions(const Instance& instance, int count) {
     if (count < 1) throw InputError("regions: the region count must be at least 1, got " + std::to_string(count));
     const std::vector<int> order = regionOrder(instance);
     const long long startNails = firstPieceNails(instance);
-    long long owed = instance.totalDemand() - std::min<long long>(startNails, instance.totalDemand());
+    const long long owed = std::max(0LL, instance.totalDemand() - startNails);  // after the start's magazine
     const long long tours = (owed + instance.capacity() - 1) / instance.capacity();
     const long long magazines = std::max(1LL, (tours + count - 1) / count);
 
     std::vector<Region> regions;
-    cutIntoPieces(instance, order, startNails > 0 ? startNails : magazines * instance.capacity(), magazines * instance.capacity(),
+    cutIntoPieces(instance, order, startNails, magazines * instance.capacity(),
                   [&](int task, int nails, bool startsRegion) {
                       if (startsRegion) {
                           regions.emplace_back();
