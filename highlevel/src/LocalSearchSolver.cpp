@@ -18,6 +18,9 @@ namespace {
 struct Route {
     std::vector<Visit> visits;
     int load = 0;
+    // Every route of an accepted solution is 2-opt optimal; only a route whose order a move changed
+    // needs 2-opt again (which is then the same as 2-opting them all, at a fraction of the work).
+    bool reordered = false;
 };
 
 // With a start state (StartState.h) route 0 is the first tour: it leaves from the start, carries at
@@ -35,6 +38,7 @@ public:
         }
         for (int i = 1; i <= n_; ++i)
             if (g_.demand(i) > 0) tasks_.push_back(i);
+        positionsToBlink_ = positionsBeforeBlink();
     }
 
     bool hasTasks() const { return !tasks_.empty(); }
@@ -81,6 +85,7 @@ public:
                     pending[vs[k].task] += vs[k].nails;
                     s[r].load -= vs[k].nails;
                 }
+                s[r].reordered = true;
                 vs.erase(vs.begin() + first, vs.begin() + first + length);
                 removed += length;
                 break;
@@ -123,13 +128,17 @@ public:
                         }
                         continue;
                     }
+                    // Scores compared as delta < bestScore x amount (amount is the route's).
+                    double limit = bestScore * amount;
                     int prev = 0;
                     for (size_t k = 0; k <= vs.size(); ++k) {
                         const int next = k < vs.size() ? vs[k].task : 0;
-                        if (rng_.uniform01() >= 0.01) {  // SISR "blinks" keep the insertion diverse
+                        if (!blinks()) {
                             const double delta = leg(r, k, prev, t) + g_.cost(t, next) - leg(r, k, prev, next);
-                            const double score = delta / amount;
-                            if (score < bestScore) bestScore = score, bestRoute = static_cast<int>(r), bestPos = static_cast<int>(k), merge = false;
+                            if (delta < limit) {
+                                limit = delta;
+                                bestScore = delta / amount, bestRoute = static_cast<int>(r), bestPos = static_cast<int>(k), merge = false;
+                            }
                         }
                         prev = next;
                     }
@@ -143,14 +152,25 @@ public:
                 Route& r = s[bestRoute];
                 const int amount = std::min(pending[t], capacity(static_cast<size_t>(bestRoute)) - r.load);
                 if (merge) r.visits[bestPos].nails += amount;
-                else r.visits.insert(r.visits.begin() + bestPos, Visit::delivery(t, amount));
+                else r.visits.insert(r.visits.begin() + bestPos, Visit::delivery(t, amount)), r.reordered = true;
                 r.load += amount;
                 pending[t] -= amount;
             }
         }
     }
 
+    // SISR "blinks": each insertion position is skipped with probability kBlinkRate, which keeps
+    // the insertion diverse. The gap to the next skipped position is drawn once (geometric), not a
+    // number per position: the draw per position was a sixth of the search's time.
+    bool blinks() {
+        if (positionsToBlink_-- > 0) return false;
+        positionsToBlink_ = positionsBeforeBlink();
+        return true;
+    }
+    long long positionsBeforeBlink() { return static_cast<long long>(std::log(1.0 - rng_.uniform01()) / std::log1p(-kBlinkRate)); }
+
     void twoOpt(Route& r, size_t index) const {
+        r.reordered = false;
         auto& v = r.visits;
         const int size = static_cast<int>(v.size());
         bool improved = true;
@@ -179,6 +199,8 @@ private:
     bool fromStart_;
     std::vector<std::vector<int>> neighbours_;
     std::vector<int> tasks_;
+    static constexpr double kBlinkRate = 0.01;
+    long long positionsToBlink_ = 0;
 };
 
 }  // namespace
@@ -246,7 +268,8 @@ SolveResult LocalSearchSolver::solve(const Instance& instance, const SolveOption
             std::vector<Route> candidate = current;
             std::vector<int> pending = rr.ruin(candidate, maxRemoved);
             rr.recreate(candidate, pending);
-            for (size_t r = 0; r < candidate.size(); ++r) rr.twoOpt(candidate[r], r);
+            for (size_t r = 0; r < candidate.size(); ++r)
+                if (candidate[r].reordered) rr.twoOpt(candidate[r], r);
             const double c = rr.cost(candidate);
             if (c < currentCost - temperature * std::log(rng.uniform01() + 1e-300)) {
                 current = std::move(candidate);
