@@ -12,10 +12,12 @@
 #include "costmap/OracleCostBuilder.h"
 #include "environments/FloorFrameGenerator.h"
 #include "highlevel/CostEvaluator.h"
+#include "highlevel/NearestNeighbourSolver.h"
 #include "highlevel/Validator.h"
 #include "pipeline/Compare.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/PlanFiles.h"
+#include "pipeline/SizeSweep.h"
 #include "pipeline/Solvers.h"
 #include "pipeline/TrainingDistributions.h"
 #include "environments/FrameGenerator.h"
@@ -380,6 +382,53 @@ TEST(TrainingDistributions, FrameWeightsChooseTheKindsOfTheBatches) {
         g.frameWeights = bad;
         EXPECT_THROW(trainingDistribution("magazines", FloorFrameRules{}, {WorkcellFamily::Columns}, g), InputError);
     }
+}
+
+TEST(TrainingDistributions, ValidationBatchesShareTheKindsOutByTheirWeights) {
+    GeneralDistribution g;
+    g.minTasks = 45;
+    g.maxTasks = 60;
+    auto kindsOf = [&](const std::string& name, std::vector<double> weights, int batches) {
+        g.frameWeights = std::move(weights);
+        std::vector<std::string> kinds;
+        for (const InstanceStream& stream : validationBatchStreams(name, FloorFrameRules{}, {WorkcellFamily::Columns}, g, batches)) {
+            const std::string instance = stream(5, 0, 1).at(0).name();
+            kinds.push_back(instance.substr(0, instance.find('-')));
+        }
+        return kinds;
+    };
+    using Kinds = std::vector<std::string>;
+    EXPECT_EQ(kindsOf("magazines", {1, 2, 1}, 4), (Kinds{"frame", "wall", "wall", "multi"}));
+    EXPECT_EQ(kindsOf("regions", {2, 1, 1}, 3), (Kinds{"frame", "wall", "multi"}));
+    EXPECT_EQ(kindsOf("regions", {1, 1, 0}, 3), (Kinds{"frame", "frame", "wall"}));  // the remainders' tie: the earlier kind
+    EXPECT_EQ(kindsOf("magazines", {0, 1, 3}, 5), (Kinds{"wall", "multi", "multi", "multi", "multi"}));
+    EXPECT_EQ(kindsOf("magazines", {0, 0, 1}, 2), (Kinds{"multi", "multi"}));
+    EXPECT_EQ(validationBatchStreams("paper", FloorFrameRules{}, {}, g, 3).size(), 3u);
+    EXPECT_THROW(validationBatchStreams("magazines", FloorFrameRules{}, {}, g, 0), InputError);
+    g.frameWeights = {0, 0, 0};
+    EXPECT_THROW(validationBatchStreams("magazines", FloorFrameRules{}, {}, g, 2), InputError);
+}
+
+TEST(SizeSweep, ACellKeepsEveryInstancesCostBesideTheMeanGap) {
+    SweepCell cell;
+    cell.tasks = 20;
+    cell.kind = FrameKind::Wall;
+    const std::vector<Instance> instances = sweepInstances(cell, 3, 3, {});
+    ASSERT_EQ(instances.size(), 3u);
+    const auto solvers = budgetedSolvers({"nn", "ls@0.05"}, shippedSolvers(defaultPolicyFile()), 60.0);
+    SweepReference reference;  // nn's own costs, scaled: nn's gap is known exactly
+    for (const Instance& instance : instances) reference.cost.push_back(0.8 * NearestNeighbourSolver().solve(instance, {}).cost);
+    const std::vector<SweepResult> results = runSweepCell(instances, reference, solvers);
+    ASSERT_EQ(results.size(), 2u);
+    for (const SweepResult& r : results) {
+        ASSERT_EQ(r.cost.size(), instances.size()) << r.solver;
+        ASSERT_EQ(r.seconds.size(), instances.size()) << r.solver;
+        double meanGap = 0;
+        for (size_t i = 0; i < instances.size(); ++i) meanGap += (r.cost[i] / reference.cost[i] - 1) / static_cast<double>(instances.size());
+        EXPECT_NEAR(r.meanGap, meanGap, 1e-12) << r.solver;
+    }
+    EXPECT_NEAR(results[0].meanGap, 0.25, 1e-9);  // nn against 0.8 x nn
+    for (size_t i = 0; i < instances.size(); ++i) EXPECT_LE(results[1].cost[i], results[0].cost[i] + 1e-9);  // ls starts from nn
 }
 
 TEST(TrainingDistributions, EverySliceIsTheSameInstancesAsTheWholeBatch) {

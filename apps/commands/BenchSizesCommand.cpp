@@ -37,7 +37,7 @@ void addBenchSizesCommand(CLI::App& bench, int& exitCode) {
     cmd->add_option("--reference-seconds", a->referenceSeconds, "seconds of each reference ls run")->capture_default_str()->check(secondsLimit());
     cmd->add_option("--reference-runs", a->referenceRuns, "reference ls runs (best kept)")->capture_default_str()->check(integerIn(1, 100));
     cmd->add_option("--exact-seconds", a->exactSeconds, "time the exact solver gets to prove a reference")->capture_default_str()->check(secondsLimit());
-    cmd->add_option("--out", a->out, "folder for sizes.md and sizes.csv")->capture_default_str();
+    cmd->add_option("--out", a->out, "folder for sizes.md, sizes.csv (per cell) and sizes-instances.csv (per instance)")->capture_default_str();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
             const SolverRegistry registry = shippedSolvers(a->model.empty() ? defaultPolicyFile() : std::filesystem::path(a->model), a->regionsFromTasks);
@@ -58,6 +58,10 @@ void addBenchSizesCommand(CLI::App& bench, int& exitCode) {
             for (size_t k = 0; k < solvers.size(); ++k) md << " --- | --- |";
             md << "\n";
             csv << "cell,kind,tasks_target,tasks_mean,cluttered,instances,proven,solver,budget_s,mean_gap,max_gap,mean_time_s\n";
+            // Per instance too: solvers compared instance by instance (paired) see through the
+            // instances' spread, which the cell means keep.
+            std::ostringstream perInstance;
+            perInstance << "cell,instance,tasks,reference,solver,budget_s,cost,gap,time_s\n";
             for (const SweepCell& cell : cells) {
                 const auto instances = sweepInstances(cell, a->seed, a->count, families);
                 double meanTasks = 0;
@@ -78,11 +82,17 @@ void addBenchSizesCommand(CLI::App& bench, int& exitCode) {
                     csv << cell.label() << "," << toString(cell.kind) << "," << cell.tasks << "," << meanTasks << "," << cell.cluttered << ","
                         << instances.size() << "," << ref.proven << "," << results[k].solver << "," << solvers[k].seconds << ","
                         << std::setprecision(6) << results[k].meanGap << "," << results[k].maxGap << "," << results[k].meanSeconds << "\n";
+                for (size_t k = 0; k < results.size(); ++k)
+                    for (size_t i = 0; i < instances.size(); ++i)
+                        perInstance << cell.label() << "," << instances[i].name() << "," << instances[i].numTasks() << "," << std::setprecision(6)
+                                    << ref.cost[i] << "," << results[k].solver << "," << solvers[k].seconds << "," << results[k].cost[i] << ","
+                                    << results[k].cost[i] / ref.cost[i] - 1 << "," << results[k].seconds[i] << "\n";
                 // Rewritten after every cell: a long sweep that is stopped keeps what it finished.
                 writeFileAtomically(std::filesystem::path(a->out) / "sizes.md", md.str());
                 writeFileAtomically(std::filesystem::path(a->out) / "sizes.csv", csv.str());
+                writeFileAtomically(std::filesystem::path(a->out) / "sizes-instances.csv", perInstance.str());
             }
-            std::cout << md.str() << "seed " << a->seed << ", " << a->count << " instances per cell; wrote " << a->out << "/sizes.{md,csv}\n";
+            std::cout << md.str() << "seed " << a->seed << ", " << a->count << " instances per cell; wrote " << a->out << "/sizes.{md,csv} and sizes-instances.csv\n";
             return 0;
         });
     });

@@ -244,7 +244,9 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             // Validation: fixed batches from seeds no training step uses; each rank evaluates
             // (and solves the references of) its share.
             const IndexRange share = validationShare(a->validation, rank, ranks);
-            o.validation = validationInstances(o.generate, 0xFFFFFFFFULL + a->seed, a->validation, validationBatches, share);
+            o.validation = validationInstances(
+                validationBatchStreams(a->distribution, a->generator.rules(), families, a->general, validationBatches), 0xFFFFFFFFULL + a->seed,
+                a->validation, share);
             if (a->reference != "none") {
                 const auto solver = solverRegistry().create(a->reference);
                 for (const Instance& inst : o.validation) o.validationReference.push_back(solver->solve(inst, {}).cost);

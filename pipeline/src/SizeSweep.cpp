@@ -124,6 +124,8 @@ std::vector<SweepResult> runSweepCell(const std::vector<Instance>& instances, co
             r.meanGap += gap;
             r.maxGap = std::max(r.maxGap, gap);
             r.meanSeconds += result.stats.seconds;
+            r.cost.push_back(result.cost);
+            r.seconds.push_back(result.stats.seconds);
             if (progress) progress(++done, total);
         }
         r.meanGap /= static_cast<double>(instances.size());

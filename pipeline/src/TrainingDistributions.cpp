@@ -8,6 +8,7 @@
 #include "highlevel/Regions.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <memory>
@@ -19,6 +20,40 @@ std::vector<std::string> trainingDistributionNames() { return {"paper", "broad",
 
 int defaultValidationBatches(const std::string& name) {
     return name == "general" || name == "regions" || name == "magazines" ? 10 : 1;
+}
+
+std::vector<InstanceStream> validationBatchStreams(const std::string& name, const FloorFrameRules& paper,
+                                                   const std::vector<WorkcellFamily>& families, const GeneralDistribution& general,
+                                                   int batches) {
+    if (batches < 1) throw InputError("validation: the batch count must be at least 1, got " + std::to_string(batches));
+    if (defaultValidationBatches(name) == 1)
+        return std::vector<InstanceStream>(static_cast<size_t>(batches), trainingDistribution(name, paper, families, general));
+    general.validate();
+    const std::vector<double>& w = general.frameWeights;
+    const double total = w[0] + w[1] + w[2];
+    std::vector<int> count(3);
+    std::vector<double> remainder(3);
+    int given = 0;
+    for (size_t kind = 0; kind < 3; ++kind) {
+        const double quota = w[kind] / total * batches;
+        count[kind] = static_cast<int>(std::floor(quota));
+        remainder[kind] = w[kind] > 0 ? quota - count[kind] : -1;  // a kind of weight 0 gets no batch
+        given += count[kind];
+    }
+    for (; given < batches; ++given) {
+        const size_t kind = static_cast<size_t>(std::max_element(remainder.begin(), remainder.end()) - remainder.begin());
+        ++count[kind];
+        remainder[kind] = -1;
+    }
+    std::vector<InstanceStream> streams;
+    for (size_t kind = 0; kind < 3; ++kind) {
+        if (count[kind] == 0) continue;
+        GeneralDistribution onlyKind = general;
+        onlyKind.frameWeights = {0, 0, 0};
+        onlyKind.frameWeights[kind] = 1;
+        streams.insert(streams.end(), static_cast<size_t>(count[kind]), trainingDistribution(name, paper, families, onlyKind));
+    }
+    return streams;
 }
 
 void GeneralDistribution::validate() const {

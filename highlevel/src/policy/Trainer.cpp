@@ -209,13 +209,22 @@ std::vector<Instance> validationInstances(const std::function<std::vector<Instan
                                           std::uint64_t seed, int total, int batches, IndexRange share) {
     if (batches < 1 || batches > std::max(1, total))
         throw InputError("validation: the batch count must be in 1.." + std::to_string(std::max(1, total)) + ", got " + std::to_string(batches));
+    return validationInstances(std::vector<std::function<std::vector<Instance>(std::uint64_t, int, int)>>(static_cast<size_t>(batches), generate),
+                               seed, total, share);
+}
+
+std::vector<Instance> validationInstances(const std::vector<std::function<std::vector<Instance>(std::uint64_t, int, int)>>& batchStreams,
+                                          std::uint64_t seed, int total, IndexRange share) {
+    const int batches = static_cast<int>(batchStreams.size());
+    if (batches < 1 || batches > std::max(1, total))
+        throw InputError("validation: the batch count must be in 1.." + std::to_string(std::max(1, total)) + ", got " + std::to_string(batches));
     std::vector<Instance> out;
     int batchFirst = 0;  // the set's index of batch k's first instance
     for (int k = 0; k < batches; ++k) {
         const IndexRange batch = validationShare(total, k, batches);
         const int from = std::max(share.first, batchFirst), to = std::min(share.first + share.count, batchFirst + batch.count);
         if (from < to) {
-            std::vector<Instance> part = generate(seed + (static_cast<std::uint64_t>(k) << 40), from - batchFirst, to - from);
+            std::vector<Instance> part = batchStreams[static_cast<size_t>(k)](seed + (static_cast<std::uint64_t>(k) << 40), from - batchFirst, to - from);
             for (Instance& instance : part) out.push_back(std::move(instance));
         }
         batchFirst += batch.count;

@@ -45,6 +45,7 @@ SweepReference sweepReference(const std::vector<Instance>& instances, double exa
 struct SweepResult {
     std::string solver;
     double meanGap = 0, maxGap = 0, meanSeconds = 0;  // gap to the reference, per instance
+    std::vector<double> cost, seconds;                  // per instance, in the instances' order
 };
 std::vector<SweepResult> runSweepCell(const std::vector<Instance>& instances, const SweepReference& reference,
                                       const std::vector<BudgetedSolver>& solvers, const std::function<void(int, int)>& progress = {});

@@ -50,5 +50,13 @@ std::vector<std::string> trainingDistributionNames();
 // How many batches a validation set of the distribution is drawn as by default (validationInstances,
 // Trainer.h): 10 where each batch is of one frame kind and size (general, regions, magazines), else 1.
 int defaultValidationBatches(const std::string& name);
+// The streams of a validation set's `batches` batches (validationInstances, Trainer.h). For general,
+// regions and magazines, whose batches are each of one frame kind, the kinds are shared out in
+// proportion to general.frameWeights (largest remainder; floor, then wall, then multi batches)
+// instead of drawn, so a set of a few batches holds every kind its weights ask for; the other
+// distributions' batches are all of the distribution. InputError for a bad name or batches < 1.
+std::vector<InstanceStream> validationBatchStreams(const std::string& name, const FloorFrameRules& paper,
+                                                   const std::vector<WorkcellFamily>& families, const GeneralDistribution& general,
+                                                   int batches);
 
 }  // namespace gantryplan

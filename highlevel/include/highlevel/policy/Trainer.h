@@ -105,6 +105,10 @@ IndexRange validationShare(int total, int rank, int worldSize);
 // batches for a set that spans them; one batch is the set of a single `generate(seed, ...)` call.
 std::vector<Instance> validationInstances(const std::function<std::vector<Instance>(std::uint64_t, int, int)>& generate,
                                           std::uint64_t seed, int total, int batches, IndexRange share);
+// The same with batch k drawn from batchStreams[k] (as many batches as streams): a set whose
+// batches are chosen, not drawn, e.g. one per frame kind.
+std::vector<Instance> validationInstances(const std::vector<std::function<std::vector<Instance>(std::uint64_t, int, int)>>& batchStreams,
+                                          std::uint64_t seed, int total, IndexRange share);
 
 // Exports the model inside a checkpoint as a plain policy file.
 void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile);
