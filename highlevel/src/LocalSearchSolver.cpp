@@ -161,7 +161,7 @@ public:
 
     // SISR "blinks": each insertion position is skipped with probability kBlinkRate, which keeps
     // the insertion diverse. The gap to the next skipped position is drawn once (geometric), not a
-    // number per position: the draw per position was a sixth of the search's time.
+    // number per position: those draws were about a tenth of the search's time (perf, a 100-task wall).
     bool blinks() {
         if (positionsToBlink_-- > 0) return false;
         positionsToBlink_ = positionsBeforeBlink();
