@@ -205,19 +205,21 @@ IndexRange validationShare(int total, int rank, int worldSize) {
     return IndexRange{rank * base + std::min(rank, extra), base + (rank < extra ? 1 : 0)};
 }
 
-std::vector<Instance> validationInstances(const std::function<std::vector<Instance>(std::uint64_t, int, int)>& generate,
-                                          std::uint64_t seed, int total, int batches, IndexRange share) {
+namespace {
+void requireValidationBatches(int batches, int total) {
     if (batches < 1 || batches > std::max(1, total))
         throw InputError("validation: the batch count must be in 1.." + std::to_string(std::max(1, total)) + ", got " + std::to_string(batches));
-    return validationInstances(std::vector<std::function<std::vector<Instance>(std::uint64_t, int, int)>>(static_cast<size_t>(batches), generate),
-                               seed, total, share);
+}
+}  // namespace
+
+std::vector<Instance> validationInstances(const InstanceGenerator& generate, std::uint64_t seed, int total, int batches, IndexRange share) {
+    requireValidationBatches(batches, total);
+    return validationInstances(std::vector<InstanceGenerator>(static_cast<size_t>(batches), generate), seed, total, share);
 }
 
-std::vector<Instance> validationInstances(const std::vector<std::function<std::vector<Instance>(std::uint64_t, int, int)>>& batchStreams,
-                                          std::uint64_t seed, int total, IndexRange share) {
+std::vector<Instance> validationInstances(const std::vector<InstanceGenerator>& batchStreams, std::uint64_t seed, int total, IndexRange share) {
     const int batches = static_cast<int>(batchStreams.size());
-    if (batches < 1 || batches > std::max(1, total))
-        throw InputError("validation: the batch count must be in 1.." + std::to_string(std::max(1, total)) + ", got " + std::to_string(batches));
+    requireValidationBatches(batches, total);
     std::vector<Instance> out;
     int batchFirst = 0;  // the set's index of batch k's first instance
     for (int k = 0; k < batches; ++k) {

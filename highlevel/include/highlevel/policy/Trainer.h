@@ -51,12 +51,15 @@ struct DistributedTrainingError : IoError {
     using IoError::IoError;
 };
 
+// (batch seed, first, count) -> instances first .. first + count - 1 of that batch.
+using InstanceGenerator = std::function<std::vector<Instance>(std::uint64_t seed, int first, int count)>;
+
 struct TrainOptions {
     PolicyConfig config;
     // Training distribution: instances first .. first + count - 1 of the stream of batch seed `seed`
     // (same number of tasks). A range is the same instances whatever else is asked for: a rank
     // draws its own slice of the global batch.
-    std::function<std::vector<Instance>(std::uint64_t seed, int first, int count)> generate;
+    InstanceGenerator generate;
     // Greedy cost logged every evalEvery steps. With worldSize > 1 each rank holds its share
     // (validationShare); the trainer gathers the costs, so the log and the rollout baseline's
     // test see the whole set.
@@ -103,12 +106,10 @@ IndexRange validationShare(int total, int rank, int worldSize);
 // (as equal as the total allows, in batch order), batch k from seed `seed` + k * 2^40. Distributions
 // whose batches each hold one frame kind and size (general, regions, magazines) need several
 // batches for a set that spans them; one batch is the set of a single `generate(seed, ...)` call.
-std::vector<Instance> validationInstances(const std::function<std::vector<Instance>(std::uint64_t, int, int)>& generate,
-                                          std::uint64_t seed, int total, int batches, IndexRange share);
+std::vector<Instance> validationInstances(const InstanceGenerator& generate, std::uint64_t seed, int total, int batches, IndexRange share);
 // The same with batch k drawn from batchStreams[k] (as many batches as streams): a set whose
 // batches are chosen, not drawn, e.g. one per frame kind.
-std::vector<Instance> validationInstances(const std::vector<std::function<std::vector<Instance>(std::uint64_t, int, int)>>& batchStreams,
-                                          std::uint64_t seed, int total, IndexRange share);
+std::vector<Instance> validationInstances(const std::vector<InstanceGenerator>& batchStreams, std::uint64_t seed, int total, IndexRange share);
 
 // Exports the model inside a checkpoint as a plain policy file.
 void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile);
