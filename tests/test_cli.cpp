@@ -245,6 +245,10 @@ TEST(Cli, BenchWritesTablesAndRejectsUnknownSolvers) {
     const CliRun bad = run("bench table2 --count 2 --solvers nope --out d", dir);
     EXPECT_EQ(bad.exitCode, 2);
     EXPECT_FALSE(fs::exists(dir / "d"));
+    const CliRun badRegions = run("bench table2 --count 2 --solvers nn --regions-from -1 --out e", dir);
+    EXPECT_EQ(badRegions.exitCode, 2);
+    EXPECT_NE(badRegions.err.find("--regions-from"), std::string::npos) << badRegions.err;
+    EXPECT_FALSE(fs::exists(dir / "e"));
     // bench files reads its reference table with the CSV reader: empty cells keep their column.
     ASSERT_EQ(run("generate --count 2 --out inst", dir).exitCode, 0);
     std::ofstream(dir / "ref.csv") << "instance,a,b,c\nframe-s123-000,,19.5,5\nframe-s123-001,1,20.5,5\n";

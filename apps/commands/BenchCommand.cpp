@@ -27,6 +27,7 @@ struct BenchArgs {
     std::string out = "bench-out";
     double timeLimit = 120.0;
     std::string capacities = "150,140,130,120,110,100,90,80,70,60,50";
+    int regionsFromTasks = kPolicyRegionsFromTasks;
 };
 
 void addCommonOptions(CLI::App& cmd, BenchArgs& a) {
@@ -49,11 +50,16 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     if (std::filesystem::exists(defaultPolicyFile())) t2->solvers += ",policy,policy-multistart,policy-sample";
     CLI::App* table2 = bench->add_subcommand("table2", "every solver on the seeded batch: mean distance, gap to the proven optimum, time");
     addCommonOptions(*table2, *t2);
+    table2->add_option("--regions-from", t2->regionsFromTasks,
+                       "the policy solvers decode frames of this many tasks and more one magazine per region (0 = whole frames)")
+        ->capture_default_str()
+        ->check(integerIn(0, InstanceBounds::maxTasks));
     table2->callback([t2, &exitCode] {
         exitCode = runGuarded([&] {
             if (t2->count <= 0) throw InputError("--count must be positive");
             const auto solvers = splitCommaList(t2->solvers, "--solvers");
-            const auto entries = benchEntries(solvers, solverRegistry());  // fails fast on a bad name
+            const SolverRegistry registry = shippedSolvers(defaultPolicyFile(), t2->regionsFromTasks);
+            const auto entries = benchEntries(solvers, registry);  // fails fast on a bad name
             const auto batch = FloorFrameGenerator(t2->generator.rules()).batch(t2->generator.seed, t2->count);
             const auto summary = runBatch(batch, entries, t2->timeLimit, progressPrinter("table2"));
             const SummaryTables tables = summaryTables(entries, summary, true);
