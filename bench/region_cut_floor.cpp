@@ -1,7 +1,7 @@
 // What the cut of region decoding costs before any policy decides anything: the tours when every
 // region of the cut is solved well (ls), against ls on the whole frame (docs/benchmarks.md,
 // "What the cut allows"). A policy that decodes the regions cannot do better than this, so it is
-// the floor under the policy solvers' gaps on frames of 30 tasks and more.
+// the floor under the policy solvers' gaps on the frames they decode in regions.
 //   region_cut_floor [tasks (100)] [instances per kind (4)] [seed (7)] [whole-frame ls seconds (3)]
 // Open floor, wall and multi frames of the size sweep (SizeSweep.h). Columns: one magazine per
 // region (the shipped cut), two magazines per region; each region's ls gets 0.3 s a magazine.

@@ -3,7 +3,7 @@
 // shipped one, without the noise of two processes' time-limited references.
 //   region_models A.pt B.pt [instances per cell (4)] [seed (7)] [ls seconds (2)]
 // Open floor, wall and multi frames of 30, 40, 50, 100 and 200 tasks (SizeSweep.h); every frame is
-// cut (30 tasks and more) and its regions decoded by A, then by B: greedy, greedy under the 8
+// cut (30 tasks and more, whatever the shipped rule) and its regions decoded by A, then by B: greedy, greedy under the 8
 // symmetries, multistart (24 starts) under them. Gaps to one ls run per frame, mean per cell.
 #include <cstdio>
 #include <cstdlib>
@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     for (int m = 0; m < 2; ++m) {
         for (int d = 0; d < kDecoders; ++d) {
             DecodeOptions options;
-            options.regionsFromTasks = kPolicyRegionsFromTasks;
+            options.regionsFromTasks = 30;  // every frame of the cells in regions only
             if (d >= 1) options.augmentations = 8;
             if (d == 2) options.multiStart = true, options.maxStarts = 24;
             solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, argv[1 + m]);

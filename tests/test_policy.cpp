@@ -368,7 +368,7 @@ TEST(Policy, LargeInstancesAndMagazinesSmallerThanOneTaskDecodeValidly) {
     }
 }
 
-TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeavesSmallFramesWhole) {
+TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeavesSmallFramesWholeOrTriesBoth) {
     torch::manual_seed(12);
     const auto dir = test::freshTempDir("policyregions");
     AttentionModel model(tinyConfig()), regionModel(tinyConfig());
@@ -406,6 +406,31 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     // Under 45 tasks the frame is decoded whole.
     const Instance small = test::randomInstance(rng, 40, 40, 15);
     EXPECT_EQ(regionSolver.solve(small, {}).solution, wholeSolver.solve(small, {}).solution);
+    // With regionsBelowToo a small frame is decoded both ways, the shorter plan kept; a large one
+    // still in regions only.
+    DecodeOptions bothWays = regions;
+    bothWays.regionsBelowToo = true;
+    const PolicySolver bothSolver("p", dir / "m.pt", bothWays, dir / "r.pt");
+    EXPECT_EQ(bothSolver.solve(big, {}).solution, expected);
+    int cutWon = 0;  // both branches are taken on these frames (seeded)
+    for (int k = 0; k < 6; ++k) {
+        const Instance frame = test::randomInstance(rng, 20 + 4 * k, 40, 15);
+        const SolveResult w = wholeSolver.solve(frame, {});
+        const auto smallCut = cutRegions(frame, frame.minimumTours());
+        Solution inRegions;
+        for (size_t j = 0; j < smallCut.size(); ++j)
+            for (const Tour& t : liftRegionSolution(smallCut[j], regionModelSolver.solve(regionInstance(frame, smallCut[j], static_cast<int>(j)), {}).solution).tours)
+                inRegions.tours.push_back(t);
+        const double cutCost = solutionCost(frame, inRegions);
+        const SolveResult b = bothSolver.solve(frame, {});
+        EXPECT_NEAR(b.cost, std::min(w.cost, cutCost), 1e-9);
+        const bool cutShorter = cutCost < w.cost - 1e-9;
+        EXPECT_EQ(b.solution, cutShorter ? inRegions : w.solution);
+        EXPECT_EQ(b.stats.solver.find("region") != std::string::npos, cutShorter) << b.stats.solver;
+        cutWon += cutShorter;
+    }
+    EXPECT_GT(cutWon, 0);
+    EXPECT_LT(cutWon, 6);
     // A continued plan: its first region (the start's magazine) begins at the start; an empty
     // magazine goes straight to the storage first.
     for (const int magazine : {7, 0}) {

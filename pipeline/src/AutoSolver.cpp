@@ -25,6 +25,7 @@ AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings se
     // The shipped solvers' decoding: large frames in regions (the time estimates below follow it).
     DecodeOptions greedy;
     greedy.regionsFromTasks = kPolicyRegionsFromTasks;
+    greedy.regionsBelowToo = true;
     DecodeOptions symmetries = greedy;
     symmetries.augmentations = 8;
     greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModel);
@@ -73,13 +74,14 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
     // Decoding time, measured on one core: ~2.7e-6 s x nodes^2 per greedy rollout in a batch of 8,
     // ~5.4e-6 s x nodes^2 for a rollout alone; in regions, the nodes^2 of one magazine's region
     // (its tasks and the storage, a split task at each end) per magazine, and the cut, ~3e-5 s a
-    // task (2.8 ms for 98 tasks, 4.6 ms for 194: docs/benchmarks.md).
-    double nodes2 = static_cast<double>(instance.numNodes()) * instance.numNodes();
+    // task (2.8 ms for 98 tasks, 4.6 ms for 194: docs/benchmarks.md); smaller frames both ways.
+    const bool cutOnly = decodesInRegions(instance, kPolicyRegionsFromTasks);
+    double nodes2 = cutOnly ? 0.0 : static_cast<double>(instance.numNodes()) * instance.numNodes();
     double cutSeconds = 0.0;
-    if (decodesInRegions(instance, kPolicyRegionsFromTasks)) {
+    if (instance.hasCoordinates()) {
         const double magazines = std::max(1, instance.minimumTours());
         const double regionNodes = instance.numTasks() / magazines + 3;
-        nodes2 = magazines * regionNodes * regionNodes;
+        nodes2 += magazines * regionNodes * regionNodes;
         cutSeconds = 3e-5 * instance.numTasks();
     }
     const double decodeBudget = settings_.policyShare * (limit - clock.seconds()) - cutSeconds;

@@ -123,20 +123,22 @@ bool decodesInRegions(const Instance& instance, int regionsFromTasks) {
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     if (decode_.regionsFromTasks <= 0) return decodeWhole(instances, options, *model_, std::vector<int>(instances.size(), decode_.maxStarts));
     Stopwatch clock;
-    // Every instance as its regions (or itself), all decoded in one call: regions of one size share batches.
+    // Every instance as its regions and/or itself, all decoded in one call: regions of one size share batches.
     std::vector<std::vector<Region>> regions(instances.size());
     std::vector<Instance> parts;  // the regions, in `owner` order
     std::vector<int> partStarts;  // their multistart bounds: regionMaxStarts where the frame has several
     std::vector<const Instance*> whole;
-    std::vector<std::pair<size_t, int>> owner;  // (instance, region or -1 for the whole instance)
+    std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
+    std::vector<std::pair<size_t, int>> owner;          // (instance, region) of each part
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
+        const bool cutOnly = decodesInRegions(instance, decode_.regionsFromTasks);
+        const bool both = !cutOnly && decode_.regionsBelowToo && instance.hasCoordinates();
         // One magazine per region; a frame of one magazine is one region, still the region model's.
-        if (decodesInRegions(instance, decode_.regionsFromTasks)) regions[i] = cutRegions(instance, std::max(1, instance.minimumTours()));
-        if (regions[i].empty()) {
+        if (cutOnly || both) regions[i] = cutRegions(instance, std::max(1, instance.minimumTours()));
+        if (regions[i].empty() || both) {
+            wholeIndex[i] = static_cast<int>(whole.size());
             whole.push_back(&instance);
-            owner.emplace_back(i, -1);
-            continue;
         }
         for (size_t r = 0; r < regions[i].size(); ++r) {
             parts.push_back(regionInstance(instance, regions[i][r], static_cast<int>(r)));
@@ -149,26 +151,29 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     for (const Instance& part : parts) cut.push_back(&part);
     const std::vector<SolveResult> wholeResults = decodeWhole(whole, options, *model_, std::vector<int>(whole.size(), decode_.maxStarts));
     const std::vector<SolveResult> regionResults = decodeWhole(cut, options, *regionModel_, partStarts);
-    std::vector<SolveResult> results(instances.size());
-    size_t nextWhole = 0, nextRegion = 0;
-    for (const auto& [i, r] : owner) {
-        if (r < 0) {
-            results[i] = wholeResults[nextWhole++];
-            continue;
-        }
+    std::vector<Solution> cutSolutions(instances.size());
+    for (size_t k = 0; k < owner.size(); ++k) {
+        const auto [i, r] = owner[k];
         // A continued plan's first tour is the start's: empty when its magazine was (no region continues it).
-        if (r == 0 && instances[i]->hasStart() && !regions[i].front().continuesStart) results[i].solution.tours.emplace_back();
-        for (Tour& tour : liftRegionSolution(regions[i][static_cast<size_t>(r)], regionResults[nextRegion++].solution).tours)
-            results[i].solution.tours.push_back(std::move(tour));
+        if (r == 0 && instances[i]->hasStart() && !regions[i].front().continuesStart) cutSolutions[i].tours.emplace_back();
+        for (Tour& tour : liftRegionSolution(regions[i][static_cast<size_t>(r)], regionResults[k].solution).tours)
+            cutSolutions[i].tours.push_back(std::move(tour));
     }
     const double seconds = clock.seconds() / std::max<size_t>(1, instances.size());
+    std::vector<SolveResult> results(instances.size());
     for (size_t i = 0; i < instances.size(); ++i) {
-        if (regions[i].empty()) continue;
-        const size_t count = regions[i].size();
-        results[i].stats.solver = name_ + " (" + std::to_string(count) + (count == 1 ? " region)" : " regions)");
-        results[i].stats.status = SolveStatus::Feasible;
+        if (wholeIndex[i] >= 0) results[i] = wholeResults[static_cast<size_t>(wholeIndex[i])];
+        if (!regions[i].empty()) {
+            const double cutCost = solutionCost(*instances[i], cutSolutions[i]);
+            if (wholeIndex[i] < 0 || cutCost < results[i].cost - 1e-9) {
+                const size_t count = regions[i].size();
+                results[i].solution = std::move(cutSolutions[i]);
+                results[i].cost = cutCost;
+                results[i].stats.solver = name_ + " (" + std::to_string(count) + (count == 1 ? " region)" : " regions)");
+                results[i].stats.status = SolveStatus::Feasible;
+            }
+        }
         results[i].stats.seconds = seconds;
-        results[i].cost = solutionCost(*instances[i], results[i].solution);
     }
     return results;
 }
@@ -246,12 +251,14 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                  [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
                      d.regionsFromTasks = regionsFromTasks;
+                     d.regionsBelowToo = true;
                      return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFile);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
                  [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
                      d.regionsFromTasks = regionsFromTasks;
+                     d.regionsBelowToo = true;
                      d.multiStart = true;
                      d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
                      // Frames of several regions: half the time and the same gaps on the validation
@@ -265,6 +272,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                  [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
                      d.regionsFromTasks = regionsFromTasks;
+                     d.regionsBelowToo = true;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFile);
                  });
@@ -272,6 +280,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                  [modelFile, regionsFromTasks, regionModelFile] {
                      DecodeOptions d;
                      d.regionsFromTasks = regionsFromTasks;
+                     d.regionsBelowToo = true;
                      d.samples = 16;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-sample", modelFile, d, regionModelFile);

@@ -47,6 +47,9 @@ struct DecodeOptions {
     // one magazine is one region; a continued plan's first region is its start's magazine); 0 =
     // always the whole frame at once.
     int regionsFromTasks = 0;
+    // With regionsFromTasks > 0: frames below it are decoded both whole (the model) and one
+    // magazine per region (the region model), the shorter plan kept.
+    bool regionsBelowToo = false;
     std::uint64_t seed = 1;
 };
 

@@ -43,9 +43,11 @@ private:
 void setPolicyComputeThreads(int threads);
 
 // Where the shipped policy solvers start decoding one magazine per region
-// (DecodeOptions::regionsFromTasks): frames of this many tasks and more. Chosen on the validation
-// seed (docs/benchmarks.md, "Regions along a closed tour").
-inline constexpr int kPolicyRegionsFromTasks = 30;
+// (DecodeOptions::regionsFromTasks): frames of this many tasks and more; smaller ones are decoded
+// both whole and in regions, the shorter kept (regionsBelowToo). Chosen on the validation seed
+// (docs/benchmarks.md, "Regions along a closed tour", "Small frames both ways"): whole decodes of
+// 50 tasks and more were never the shorter, below 50 floors often are.
+inline constexpr int kPolicyRegionsFromTasks = 50;
 
 // Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
 // (coordinates, that many tasks or more) rather than whole.
@@ -55,7 +57,8 @@ class SolverRegistry;
 // "policy" (greedy), "policy-greedy8", "policy-multistart" (best greedy over up to 24 start tasks,
 // 12 in each region of a frame of several, and the 8 symmetries) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
 // kept), all reading `modelFile`, decoding frames of `regionsFromTasks` tasks and more one magazine
-// per region (0 = always whole) with `regionModelFile` (empty: `modelFile`).
+// per region with `regionModelFile` (empty: `modelFile`) and smaller frames both whole and in
+// regions, the shorter kept (DecodeOptions::regionsBelowToo); 0 = always whole.
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile,
                            int regionsFromTasks = kPolicyRegionsFromTasks, const std::filesystem::path& regionModelFile = {});
 
