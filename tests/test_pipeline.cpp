@@ -236,8 +236,12 @@ TEST(AutoSolver, ProvesSmallInstancesAndIsNeverWorseThanTheLocalSearchAlone) {
         o.timeLimitSeconds = 2;
         const SolveResult a = solveValidated(*solver, inst, o);
         const SolveResult ls = solveValidated(*registry.create("ls"), inst, o);
-        EXPECT_LE(a.cost, ls.cost * 1.005) << inst.name();
-        EXPECT_NE(a.stats.solver.find("-> ls"), std::string::npos) << a.stats.solver;
+        // ls alone ends its iteration budget well inside 2 s here, so auto runs exactly it first
+        // and can only improve on it (a run cut by the clock, on a loaded machine, is not the same run).
+        if (!ls.stats.hitTimeLimit) EXPECT_LE(a.cost, ls.cost + 1e-9) << inst.name();
+        else EXPECT_LE(a.cost, ls.cost * 1.005) << inst.name();
+        const bool decodeThenLs = a.stats.solver.find("-> ls") != std::string::npos;
+        EXPECT_TRUE(decodeThenLs || a.stats.solver == "auto: ls alone") << a.stats.solver;
         EXPECT_LE(a.stats.seconds, 2.5);
     }
     // 200 tasks in 1 s: decoded one magazine's region at a time, the decode fits a fifth of it.

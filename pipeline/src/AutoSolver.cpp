@@ -94,6 +94,11 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
         log(policy->name() + " in " + std::to_string(decoded.stats.seconds) + " s");
         consider(std::move(decoded), policy->name());
     }
+    // When `ls` alone would end its iteration budget well within the time left, its very run
+    // (its seed, its own start, no warm start) comes first: `auto` is then never longer than `ls`
+    // with the same budget, and the decode seeds the runs after it. Otherwise the decode seeds the
+    // first run, whose time `ls` alone would spend on its own start.
+    const bool lsAloneFirst = settings_.lsSecondsPerTask2 * tasks * tasks <= settings_.lsAloneFirstShare * (limit - clock.seconds());
     // The local search from the best sequence so far, restarted (next seed, from the best) while
     // time is left: one run stops at its iteration budget, long limits buy further runs.
     const std::string decodedBy = path;
@@ -101,11 +106,12 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
         SolveOptions polish = options;
         polish.timeLimitSeconds = limit - clock.seconds();
         polish.seed = options.seed + static_cast<std::uint64_t>(run);
-        if (best.stats.status != SolveStatus::NoSolution) polish.warmStart = best.solution;
+        const bool alone = run == 0 && lsAloneFirst;
+        if (best.stats.status != SolveStatus::NoSolution && !alone) polish.warmStart = best.solution;
         SolveResult r = ls_->solve(instance, polish);
         const bool outOfTime = r.stats.hitTimeLimit;
         log("ls run " + std::to_string(run + 1) + " in " + std::to_string(r.stats.seconds) + " s: " + std::to_string(r.cost) + " m");
-        consider(std::move(r), (decodedBy.empty() ? "" : decodedBy + " -> ") + "ls x" + std::to_string(run + 1));
+        consider(std::move(r), alone ? "ls alone" : (decodedBy.empty() ? "" : decodedBy + " -> ") + "ls x" + std::to_string(run + 1));
         if (outOfTime) break;
     }
     if (best.stats.status != SolveStatus::NoSolution && best.stats.status != SolveStatus::Optimal) best.stats.status = SolveStatus::Feasible;

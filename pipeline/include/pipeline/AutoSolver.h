@@ -2,8 +2,9 @@
 // The default sequencer: the exact solver when it proves optimality within a small budget,
 // otherwise the policy's best decode as the warm start of half the local search's annealing
 // chains (the others from the search's own start), restarted from the best sequence while the
-// time limit lasts. stats.solver names the path taken, e.g.
-// "auto: exact (proven)" or "auto: policy-greedy8 -> ls x2".
+// time limit lasts; where `ls` alone fits the time well, its run comes first, the decode seeding
+// the runs after it. stats.solver names the path taken, e.g. "auto: exact (proven)",
+// "auto: policy-greedy8 -> ls x2" or "auto: ls alone".
 #include <filesystem>
 #include <memory>
 
@@ -25,6 +26,12 @@ struct AutoSettings {
     // others start from the search's own start, as `ls` alone does, so a decode in a worse basin
     // (walls: row-wise against block-wise tours) does not take every chain there.
     int warmStartChains = 2;
+    // `ls` alone's run first, without the decode, when its iteration budget (3000 x tasks) is
+    // expected to end within this share of the time left: an estimate of lsSecondsPerTask2 x
+    // tasks^2 seconds (measured on one core: 0.07 s at 20 tasks, 0.57-0.78 s at 50, about 2.5 s
+    // at 100; docs/benchmarks.md, "`auto` runs `ls` alone first").
+    double lsSecondsPerTask2 = 3e-4;
+    double lsAloneFirstShare = 0.8;
 };
 
 class AutoSolver final : public Solver {
