@@ -67,13 +67,18 @@ void regionCut(benchmark::State& state) {
     state.counters["tasks"] = inst.numTasks();
 }
 
-// 256 paper instances greedy: one at a time (argument 0) or as one batch (argument 1);
-// items/s is instances per second.
+// 256 paper instances greedy: one at a time (first argument 0) or as one batch (1); the model
+// decoding whole frames (second argument 0) or the shipped rule, these 18-task frames both whole
+// and in regions by the regions model, the shorter kept (1). items/s is instances per second.
 void policyGreedyThroughput(benchmark::State& state) {
     static const std::vector<Instance> batch = FloorFrameGenerator().batch(123, 256);
     std::vector<const Instance*> all;
     for (const Instance& i : batch) all.push_back(&i);
-    const PolicySolver solver("policy", defaultPolicyFile(), DecodeOptions{});
+    DecodeOptions shipped;
+    shipped.regionsFromTasks = kPolicyRegionsFromTasks;
+    shipped.regionsBelowToo = true;
+    const PolicySolver solver = state.range(1) == 0 ? PolicySolver("policy", defaultPolicyFile(), DecodeOptions{})
+                                                    : PolicySolver("policy", defaultPolicyFile(), shipped, regionPolicyFileFor(defaultPolicyFile()));
     for (auto _ : state) {
         if (state.range(0) == 0)
             for (const Instance* i : all) benchmark::DoNotOptimize(solver.solve(*i, {}).cost);
@@ -88,7 +93,7 @@ BENCHMARK(policyGreedy100)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedy200)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyRegions)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(policyGreedyThroughput)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyThroughput)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, nn, std::string("nn"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ga, std::string("ga"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ls, std::string("ls"))->Unit(benchmark::kMillisecond);
