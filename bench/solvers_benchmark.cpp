@@ -74,11 +74,9 @@ void policyGreedyThroughput(benchmark::State& state) {
     static const std::vector<Instance> batch = FloorFrameGenerator().batch(123, 256);
     std::vector<const Instance*> all;
     for (const Instance& i : batch) all.push_back(&i);
-    DecodeOptions shipped;
-    shipped.regionsFromTasks = kPolicyRegionsFromTasks;
-    shipped.regionsBelowToo = true;
-    const PolicySolver solver = state.range(1) == 0 ? PolicySolver("policy", defaultPolicyFile(), DecodeOptions{})
-                                                    : PolicySolver("policy", defaultPolicyFile(), shipped, regionPolicyFileFor(defaultPolicyFile()));
+    const PolicySolver solver = state.range(1) == 0
+                                    ? PolicySolver("policy", defaultPolicyFile(), DecodeOptions{})
+                                    : PolicySolver("policy", defaultPolicyFile(), shippedDecodeOptions(), regionPolicyFileFor(defaultPolicyFile()));
     for (auto _ : state) {
         if (state.range(0) == 0)
             for (const Instance* i : all) benchmark::DoNotOptimize(solver.solve(*i, {}).cost);

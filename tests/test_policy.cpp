@@ -368,6 +368,19 @@ TEST(Policy, LargeInstancesAndMagazinesSmallerThanOneTaskDecodeValidly) {
     }
 }
 
+namespace {
+// The tours of `frame` cut as region decoding cuts it (one magazine a region), each region
+// decoded by `solver` as an instance of its own, in region order: what region decoding must return.
+Solution regionByRegion(const Instance& frame, const PolicySolver& solver) {
+    Solution tours;
+    const auto cut = cutRegions(frame, frame.minimumTours());
+    for (size_t k = 0; k < cut.size(); ++k)
+        for (const Tour& t : liftRegionSolution(cut[k], solver.solve(regionInstance(frame, cut[k], static_cast<int>(k)), {}).solution).tours)
+            tours.tours.push_back(t);
+    return tours;
+}
+}  // namespace
+
 TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeavesSmallFramesWholeOrTriesBoth) {
     torch::manual_seed(12);
     const auto dir = test::freshTempDir("policyregions");
@@ -391,10 +404,7 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     ASSERT_EQ(static_cast<int>(cut.size()), big.minimumTours());  // one magazine each
     ASSERT_GT(cut.size(), 2u);
     EXPECT_EQ(r.stats.solver, "p (" + std::to_string(cut.size()) + " regions)");
-    Solution expected;
-    for (size_t k = 0; k < cut.size(); ++k)
-        for (const Tour& t : liftRegionSolution(cut[k], regionModelSolver.solve(regionInstance(big, cut[k], static_cast<int>(k)), {}).solution).tours)
-            expected.tours.push_back(t);
+    const Solution expected = regionByRegion(big, regionModelSolver);
     EXPECT_EQ(r.solution, expected);
     EXPECT_FALSE(r.solution == PolicySolver("p", dir / "m.pt", regions).solve(big, {}).solution);  // the two models differ
     // A large frame of one magazine is one region, still decoded by the region model.
@@ -416,11 +426,7 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     for (int k = 0; k < 6; ++k) {
         const Instance frame = test::randomInstance(rng, 20 + 4 * k, 40, 15);
         const SolveResult w = wholeSolver.solve(frame, {});
-        const auto smallCut = cutRegions(frame, frame.minimumTours());
-        Solution inRegions;
-        for (size_t j = 0; j < smallCut.size(); ++j)
-            for (const Tour& t : liftRegionSolution(smallCut[j], regionModelSolver.solve(regionInstance(frame, smallCut[j], static_cast<int>(j)), {}).solution).tours)
-                inRegions.tours.push_back(t);
+        const Solution inRegions = regionByRegion(frame, regionModelSolver);
         const double cutCost = solutionCost(frame, inRegions);
         const SolveResult b = bothSolver.solve(frame, {});
         EXPECT_NEAR(b.cost, std::min(w.cost, cutCost), 1e-9);
@@ -465,11 +471,7 @@ TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStarts
     const PolicySolver regionSolver("p", dir / "m.pt", inRegions), wholeSolver("p", dir / "m.pt", perRegion);
     const auto cut = cutRegions(big, big.minimumTours());
     ASSERT_GT(cut.size(), 2u);
-    Solution expected;
-    for (size_t k = 0; k < cut.size(); ++k)
-        for (const Tour& t : liftRegionSolution(cut[k], wholeSolver.solve(regionInstance(big, cut[k], static_cast<int>(k)), {}).solution).tours)
-            expected.tours.push_back(t);
-    EXPECT_EQ(regionSolver.solve(big, {}).solution, expected);
+    EXPECT_EQ(regionSolver.solve(big, {}).solution, regionByRegion(big, wholeSolver));
     // Frames decoded whole, and a frame of one region, keep maxStarts.
     DecodeOptions whole = inRegions;
     whole.regionsFromTasks = 0;

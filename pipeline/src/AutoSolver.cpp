@@ -23,9 +23,7 @@ AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings se
     : settings_(settings), exact_(std::make_unique<ExactSolver>()),
       ls_(std::make_unique<LocalSearchSolver>(LocalSearchSolver::Settings{settings.warmStartChains})) {
     // The shipped solvers' decoding: large frames in regions (the time estimates below follow it).
-    DecodeOptions greedy;
-    greedy.regionsFromTasks = kPolicyRegionsFromTasks;
-    greedy.regionsBelowToo = true;
+    const DecodeOptions greedy = shippedDecodeOptions();
     DecodeOptions symmetries = greedy;
     symmetries.augmentations = 8;
     greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModel);

@@ -243,22 +243,25 @@ std::vector<SolveResult> PolicySolver::decodeWhole(const std::vector<const Insta
     return results;
 }
 
+DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
+    DecodeOptions d;
+    d.regionsFromTasks = regionsFromTasks;
+    d.regionsBelowToo = true;
+    return d;
+}
+
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile, int regionsFromTasks,
                            const std::filesystem::path& regionModelFile) {
     SolverTraits traits;
     traits.readsPolicyModel = true;
     registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + ")", traits,
                  [modelFile, regionsFromTasks, regionModelFile] {
-                     DecodeOptions d;
-                     d.regionsFromTasks = regionsFromTasks;
-                     d.regionsBelowToo = true;
+                     DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFile);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
                  [modelFile, regionsFromTasks, regionModelFile] {
-                     DecodeOptions d;
-                     d.regionsFromTasks = regionsFromTasks;
-                     d.regionsBelowToo = true;
+                     DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.multiStart = true;
                      d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
                      // Frames of several regions: half the time and the same gaps on the validation
@@ -270,17 +273,13 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                  });
     registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch)", traits,
                  [modelFile, regionsFromTasks, regionModelFile] {
-                     DecodeOptions d;
-                     d.regionsFromTasks = regionsFromTasks;
-                     d.regionsBelowToo = true;
+                     DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFile);
                  });
     registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept", traits,
                  [modelFile, regionsFromTasks, regionModelFile] {
-                     DecodeOptions d;
-                     d.regionsFromTasks = regionsFromTasks;
-                     d.regionsBelowToo = true;
+                     DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.samples = 16;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-sample", modelFile, d, regionModelFile);

@@ -49,6 +49,10 @@ void setPolicyComputeThreads(int threads);
 // 50 tasks and more were never the shorter, below 50 floors often are.
 inline constexpr int kPolicyRegionsFromTasks = 50;
 
+// The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
+// and more one magazine per region, smaller ones both whole and in regions (0 = always whole).
+DecodeOptions shippedDecodeOptions(int regionsFromTasks = kPolicyRegionsFromTasks);
+
 // Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
 // (coordinates, that many tasks or more) rather than whole.
 bool decodesInRegions(const Instance& instance, int regionsFromTasks);
