@@ -22,7 +22,8 @@ struct Search {
     double evaluationsLeft = kBudget;
 
     double cost(int a, int b) const { return instance.cost(a, b); }
-    int at(int index) const { return tour[static_cast<size_t>(index) % tour.size()]; }
+    // Indices run over [0, 2 * size): one wrap, not a division, on the search's hottest path.
+    int at(int index) const { return tour[static_cast<size_t>(index < size() ? index : index - size())]; }
     int size() const { return static_cast<int>(tour.size()); }
     bool spend(double evaluations) { return (evaluationsLeft -= evaluations) >= 0; }
 
@@ -37,12 +38,13 @@ struct Search {
     }
     // Moves the run tour[i .. i+length-1] (never the storage) into the gap after position j.
     void orOptMove(int i, int length, int j, bool reversed) {
-        std::vector<int> run(tour.begin() + i, tour.begin() + i + length);
-        if (reversed) std::reverse(run.begin(), run.end());
-        tour.erase(tour.begin() + i, tour.begin() + i + length);
-        const int gap = (j < i ? j : j - length) + 1;
-        tour.insert(tour.begin() + gap, run.begin(), run.end());
-        reindex();
+        const auto first = tour.begin() + i, last = first + length;
+        if (reversed) std::reverse(first, last);
+        // The run and the tasks between it and the gap trade places; only they move.
+        int from = i, to = i + length;
+        if (j < i) std::rotate(tour.begin() + j + 1, first, last), from = j + 1;
+        else std::rotate(first, last, tour.begin() + j + 1), to = j + 1;
+        for (int k = from; k < to; ++k) position[static_cast<size_t>(tour[static_cast<size_t>(k)])] = k;
     }
     bool orOptGain(int i, int length, int j, bool& reversed) const {
         const int first = at(i), last = at(i + length - 1);
@@ -97,9 +99,13 @@ struct Search {
             }
         }
         for (int length = 1; length <= 3; ++length)
-            for (const int first : {i, i - length + 1}) {  // the runs that begin or end at a
+            // The runs that begin or end at a, and their two ends; a run of one task begins and
+            // ends at a, so its moves are tried once, not four times.
+            for (int begins = 0; begins < (length == 1 ? 1 : 2); ++begins) {
+                const int first = begins == 0 ? i : i - length + 1;
                 if (first < 1 || first + length > n) continue;
-                for (const int end : {at(first), at(first + length - 1)})
+                for (int side = 0; side < (length == 1 ? 1 : 2); ++side) {
+                    const int end = side == 0 ? at(first) : at(first + length - 1);
                     for (const int c : nearest[static_cast<size_t>(end)]) {
                         const int pc = position[static_cast<size_t>(c)];
                         for (const int j : {pc, (pc + n - 1) % n}) {  // the gaps after and before c
@@ -110,6 +116,7 @@ struct Search {
                             return true;
                         }
                     }
+                }
             }
         return false;
     }
