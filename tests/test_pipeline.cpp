@@ -367,6 +367,43 @@ TEST(TrainingDistributions, MagazineBatchesAreOneFullMagazineOfConsecutiveTasks)
     EXPECT_GT(splitEnds, total / 2);
 }
 
+TEST(TrainingDistributions, MagazineRunsOfClutteredFramesCarryTheirPathCosts) {
+    GeneralDistribution g;
+    g.minTasks = 45;
+    g.maxTasks = 80;
+    g.clutteredShare = 1.0;
+    const std::vector<WorkcellFamily> families{WorkcellFamily::Beams, WorkcellFamily::Mixed};
+    const auto stream = trainingDistribution("magazines", FloorFrameRules{}, families, g);
+    int longer = 0, pairs = 0;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const auto batch = stream(seed, 0, 3);
+        ASSERT_EQ(batch.size(), 3u);
+        for (const Instance& i : batch) {
+            EXPECT_EQ(i.numTasks(), batch.front().numTasks());
+            EXPECT_EQ(i.capacity(), i.totalDemand()) << i.name();
+            ASSERT_TRUE(i.hasCoordinates());
+            for (int a = 0; a < i.numNodes(); ++a)
+                for (int b = a + 1; b < i.numNodes(); ++b) {
+                    const double straight = euclideanDistance(i.coordinates()[a], i.coordinates()[b], 2);
+                    EXPECT_GE(i.cost(a, b), straight - 1e-9) << i.name();
+                    longer += i.cost(a, b) > straight + 1e-6;
+                    ++pairs;
+                }
+        }
+        // A slice is the same instances as the whole batch, obstacles and all.
+        const auto tail = stream(seed, 1, 2);
+        ASSERT_EQ(tail.size(), 2u);
+        EXPECT_EQ(tail[1].matrixRows(), batch[2].matrixRows());
+    }
+    EXPECT_GT(longer, 0) << "no detour in " << pairs << " pairs: the runs are not cluttered";
+    // Unset, the share of these distributions is 0: the open runs they were trained on.
+    g.clutteredShare.reset();
+    for (const Instance& i : trainingDistribution("magazines", FloorFrameRules{}, families, g)(1, 0, 3))
+        for (int b = 1; b < i.numNodes(); ++b) EXPECT_NEAR(i.cost(0, b), euclideanDistance(i.coordinates()[0], i.coordinates()[b], 2), 1e-9);
+    EXPECT_DOUBLE_EQ(g.clutteredShareFor("general"), 0.3);
+    EXPECT_DOUBLE_EQ(g.clutteredShareFor("regions"), 0.0);
+}
+
 TEST(TrainingDistributions, FrameWeightsChooseTheKindsOfTheBatches) {
     GeneralDistribution g;
     g.minTasks = 45;

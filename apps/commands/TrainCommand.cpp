@@ -111,7 +111,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
         std::string families = "columns,stacks,clamps,mixed,beams,beams";
         long long steps = 1000;
         int batch = 64, validation = 200, validationBatches = 0, evalEvery = 50, threads = 1;
-        double lr = 1e-4, minutes = 1e9, checkpointMinutes = 5;
+        double lr = 1e-4, minutes = 1e9, checkpointMinutes = 5, clutteredShare = 0;
         std::uint64_t seed = 1;
         bool resume = false, exportOnly = false;
         PolicyConfig config;
@@ -134,8 +134,9 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
                     "general, regions, magazines: how often a batch is of floor, wall and multi frames (three relative weights)")
         ->expected(3)
         ->capture_default_str();
-    cmd->add_option("--cluttered-share", a->general.clutteredShare, "general: share of instances with obstacles (oracle path costs)")
-        ->capture_default_str()
+    cmd->add_option("--cluttered-share", a->clutteredShare,
+                    "general, regions, magazines: share of instances with obstacles (oracle path costs; default general 0.3, "
+                    "regions and magazines 0)")
         ->check(numberIn(0, 1));
     cmd->add_option("--candidates", a->config.candidates, "decode among this many nearest tasks (0 = all); saved with the model")
         ->capture_default_str()
@@ -220,6 +221,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             o.config = a->config;
             std::vector<WorkcellFamily> families;
             for (const auto& f : splitCommaList(a->families, "--families")) families.push_back(parseWorkcellFamily(f));
+            if (cmd->count("--cluttered-share") > 0) a->general.clutteredShare = a->clutteredShare;
             o.generate = trainingDistribution(a->distribution, a->generator.rules(), families, a->general);
             const int validationBatches =
                 a->validationBatches > 0 ? a->validationBatches : std::min(defaultValidationBatches(a->distribution), std::max(1, a->validation));

@@ -59,7 +59,8 @@ std::vector<InstanceStream> validationBatchStreams(const std::string& name, cons
 void GeneralDistribution::validate() const {
     if (minTasks < 10 || maxTasks < minTasks || maxTasks > 300)
         throw InputError("general distribution: task counts must satisfy 10 <= min <= max <= 300");
-    if (!(clutteredShare >= 0 && clutteredShare <= 1)) throw InputError("general distribution: cluttered share must be in 0..1");
+    if (clutteredShare && !(*clutteredShare >= 0 && *clutteredShare <= 1))
+        throw InputError("general distribution: cluttered share must be in 0..1");
     if (minCapacity < 1 || maxCapacity < minCapacity) throw InputError("general distribution: capacities must satisfy 1 <= min <= max");
     const bool weightsValid = frameWeights.size() == 3 && std::all_of(frameWeights.begin(), frameWeights.end(), [](double w) { return w >= 0 && w <= 1e6; }) &&
                               frameWeights[0] + frameWeights[1] + frameWeights[2] > 0;
@@ -120,7 +121,7 @@ std::optional<Instance> generalSlot(std::uint64_t seed, int slot, int size, cons
         Rng own(seed, 0x10000ULL + static_cast<std::uint64_t>(i));
         const FrameRules r = withDrawnDemands(rules, kind, own);
         const int capacity = own.uniformInt(g.minCapacity, g.maxCapacity);
-        const bool cluttered = !families.empty() && own.uniform01() < g.clutteredShare;
+        const bool cluttered = !families.empty() && own.uniform01() < g.clutteredShareFor("general");
         const WorkcellFamily family = families[static_cast<size_t>(own.uniformInt(0, static_cast<int>(families.size()) - 1))];
         const Frame frame = FrameGenerator(r).frame(seed, i);
         if (size >= 0 && static_cast<int>(frame.tasks.size()) != size) continue;
@@ -169,8 +170,11 @@ constexpr RunShape kOneMagazineRuns{15, 50, true, 0x7F};
 // Slots first .. first + count - 1 of a regions batch: one frame kind, frame size and region size
 // per batch; each slot its own frame (withDrawnDemands, then Q) and a run of
 // that many consecutive tasks of its region order, at a random place.
-std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, SizedRulesCache& sizes,
-                                   const RunShape& shape) {
+std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, double clutteredShare,
+                                   const std::vector<WorkcellFamily>& families, SizedRulesCache& sizes, const RunShape& shape) {
+    const OracleCostBuilder oracle;
+    CostMapOptions costOptions;
+    costOptions.threads = 1;
     Rng rng(seed, shape.stream);
     const FrameKind kind = drawFrameKind(rng, g);
     const int tasks = rng.uniformInt(std::max(g.minTasks, shape.maxTasks), std::max(g.maxTasks, shape.maxTasks));
@@ -181,13 +185,31 @@ std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, con
         Rng own(seed, 0x20000ULL + static_cast<std::uint64_t>(slot));
         const FrameRules r = withDrawnDemands(rules, kind, own);
         const int capacity = own.uniformInt(g.minCapacity, g.maxCapacity);
+        // Drawn only where some frames are cluttered: open runs stay the draws they were.
+        const bool cluttered = clutteredShare > 0 && !families.empty() && own.uniform01() < clutteredShare;
+        const WorkcellFamily family =
+            cluttered ? families[static_cast<size_t>(own.uniformInt(0, static_cast<int>(families.size()) - 1))] : WorkcellFamily::Open;
         // Walls and tables vary around their target, some below the region size: the slot's next
-        // frame then (its own indices, so a slice is still made alone).
+        // frame then (its own indices, so a slice is still made alone); so is a workcell whose
+        // family cannot clutter the frame reachably.
         const FrameGenerator generator(r);
+        WorkcellRules workcellRules;
+        workcellRules.frame = r;
         std::optional<Instance> frame;
         for (int attempt = 0; attempt < kDrawsPerSlot && !frame; ++attempt) {
-            Instance drawn = generator.instance(seed, slot * kDrawsPerSlot + attempt);
-            if (drawn.numTasks() >= regionTasks) frame = drawn.withCapacity(capacity);
+            const int index = slot * kDrawsPerSlot + attempt;
+            if (!cluttered) {
+                Instance drawn = generator.instance(seed, index);
+                if (drawn.numTasks() >= regionTasks) frame = drawn.withCapacity(capacity);
+                continue;
+            }
+            if (static_cast<int>(generator.frame(seed, index).tasks.size()) < regionTasks) continue;
+            try {
+                const Workcell w = WorkcellGenerator(workcellRules).generate(family, seed, index);
+                Instance drawn = oracle.build(w, costOptions).instance(w);
+                if (drawn.numTasks() >= regionTasks) frame = drawn.withCapacity(capacity);
+            } catch (const Error&) {
+            }
         }
         if (!frame) throw InternalError("regions distribution: no frame of " + std::to_string(regionTasks) + " tasks or more in the draws");
         const std::vector<int> order = regionOrder(*frame);
@@ -223,15 +245,17 @@ InstanceStream trainingDistribution(const std::string& name, const FloorFrameRul
     if (name == "regions") {
         general.validate();
         auto sizes = std::make_shared<SizedRulesCache>();
-        return [general, sizes](std::uint64_t seed, int first, int count) {
-            return regionsBatch(seed, first, count, general, *sizes, kSeveralMagazineRuns);
+        const double share = general.clutteredShareFor(name);
+        return [general, share, families, sizes](std::uint64_t seed, int first, int count) {
+            return regionsBatch(seed, first, count, general, share, families, *sizes, kSeveralMagazineRuns);
         };
     }
     if (name == "magazines") {
         general.validate();
         auto sizes = std::make_shared<SizedRulesCache>();
-        return [general, sizes](std::uint64_t seed, int first, int count) {
-            return regionsBatch(seed, first, count, general, *sizes, kOneMagazineRuns);
+        const double share = general.clutteredShareFor(name);
+        return [general, share, families, sizes](std::uint64_t seed, int first, int count) {
+            return regionsBatch(seed, first, count, general, share, families, *sizes, kOneMagazineRuns);
         };
     }
     if (name == "paper") {

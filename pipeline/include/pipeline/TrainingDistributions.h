@@ -4,6 +4,7 @@
 // deterministic by seed and the same whatever range is asked for (a training rank draws its slice).
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,10 @@ using InstanceStream = std::function<std::vector<Instance>(std::uint64_t seed, i
 // The "general" distribution's knobs: frames of every kind and size, open and cluttered.
 struct GeneralDistribution {
     int minTasks = 10, maxTasks = 100;  // task count per batch, uniform
-    double clutteredShare = 0.3;        // share of instances with a workcell family's obstacles (oracle path costs)
+    // Share of instances with a workcell family's obstacles (oracle path costs), 0..1; unset: the
+    // distribution's own (general 0.3, regions and magazines 0, as they were trained before it applied).
+    std::optional<double> clutteredShare;
+    double clutteredShareFor(const std::string& distribution) const { return clutteredShare.value_or(distribution == "general" ? 0.3 : 0.0); }
     int minCapacity = 50, maxCapacity = 150;  // Q per instance, uniform, nails
     // How often a batch is of floor, wall and multi frames (general, regions, magazines): relative
     // weights, >= 0, not all 0. The default draws floor 1/2, wall 1/4, multi 1/4.
@@ -33,7 +37,7 @@ struct GeneralDistribution {
 // multi 1/4) and a target task count, instances of that kind sized for it (sizeForTaskCount) with
 // one count per batch (the policy's batches need one size: walls and tables vary around the
 // target, so those with the first frame's count are kept), Q and, for floors, the demand draw as in
-// "broad", and `general.clutteredShare` of them cluttered by a family from `families`.
+// "broad", and a share of them (clutteredShareFor) cluttered by a family from `families`.
 // (The kinds' shares are general.frameWeights.)
 // "regions": what region decoding (docs/policy.md) hands the policy: per batch a frame kind (as
 // "general"), a frame of general.minTasks..maxTasks tasks (at least 40) and a region size of
@@ -42,7 +46,9 @@ struct GeneralDistribution {
 // "magazines": as "regions" with runs of 15..50 tasks cut as one magazine of region decoding's cut
 // (a frame of 30+ tasks is cut into regions of one magazine each): the run's first and last tasks
 // keep 1..all of their nails at random, and Q is the run's nails, so the policy's one tour serves it.
-// Both: open frames only (general.clutteredShare is not used: a 200-task cell's path costs take seconds).
+// Both: a share of the frames (clutteredShareFor: none unless set) is a workcell of a family from
+// `families` around the frame, its costs the oracle's path costs (about 0.1 s at 200 tasks), and
+// its run is cut along those costs, as region decoding cuts a cluttered frame.
 // InputError for another name or an empty family list.
 InstanceStream trainingDistribution(const std::string& name, const FloorFrameRules& paper,
                                     const std::vector<WorkcellFamily>& families, const GeneralDistribution& general = {});
