@@ -1,13 +1,15 @@
 // Two regions models on the same frames and the same references (docs/benchmarks.md, "A
 // wall-heavy regions model"): how a candidate decodes the regions of region decoding against the
 // shipped one, without the noise of two processes' time-limited references.
-//   region_models A.pt B.pt [instances per cell (4)] [seed (7)] [ls seconds (2)]
-// Open floor, wall and multi frames of 30, 40, 50, 100 and 200 tasks (SizeSweep.h); every frame is
+//   region_models A.pt B.pt [instances per cell (4)] [seed (7)] [ls seconds (2)] [open|cluttered (open)]
+// Floor, wall and multi frames of 30, 40, 50, 100 and 200 tasks (SizeSweep.h), open or cluttered
+// (oracle path costs, the families of `bench sizes` in turn); every frame is
 // cut (30 tasks and more, whatever the shipped rule) and its regions decoded by A, then by B: greedy, greedy under the 8
 // symmetries, multistart (24 starts) under them. Gaps to one ls run per frame, mean per cell.
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
 
 #include "highlevel/LocalSearchSolver.h"
 #include "highlevel/policy/PolicySolver.h"
@@ -18,12 +20,19 @@ using namespace gantryplan;
 
 int main(int argc, char** argv) {
     if (argc < 3) {
-        std::fprintf(stderr, "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds] [open|cluttered]\n", argv[0]);
         return 2;
     }
     const int count = argc > 3 ? std::atoi(argv[3]) : 4;
     const std::uint64_t seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 7;
     const double lsSeconds = argc > 5 ? std::atof(argv[5]) : 2.0;
+    const std::string clutter = argc > 6 ? argv[6] : "open";
+    if (clutter != "open" && clutter != "cluttered") {
+        std::fprintf(stderr, "%s: the sixth argument must be open or cluttered, not '%s'\n", argv[0], clutter.c_str());
+        return 2;
+    }
+    const std::vector<WorkcellFamily> families{WorkcellFamily::Columns, WorkcellFamily::Stacks, WorkcellFamily::Clamps,
+                                               WorkcellFamily::Mixed, WorkcellFamily::Beams};
     constexpr int kDecoders = 3;  // greedy, greedy8, multistart
     std::unique_ptr<PolicySolver> solvers[2][kDecoders];
     for (int m = 0; m < 2; ++m) {
@@ -44,7 +53,8 @@ int main(int argc, char** argv) {
             SweepCell cell;
             cell.tasks = tasks;
             cell.kind = kind;
-            const std::vector<Instance> frames = sweepInstances(cell, seed, count, {});
+            cell.cluttered = clutter == "cluttered";
+            const std::vector<Instance> frames = sweepInstances(cell, seed, count, families);
             double gap[2][kDecoders] = {};
             for (const Instance& frame : frames) {
                 SolveOptions options;
