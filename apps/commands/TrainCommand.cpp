@@ -125,8 +125,8 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
                     "paper (the §4.1 rules, --capacity) | broad (Q 50..150, demands 2..20) | cluttered (oracle "
                     "path costs of random cluttered workcells) | general (floor, wall and multi frames of --min-tasks.."
                     "--max-tasks tasks, open and cluttered, Q 50..150) | regions (runs of 22..40 consecutive tasks of the closed tour "
-                    "of open frames of --min-tasks..--max-tasks tasks) | magazines (one magazine of 15..50 such tasks, "
-                    "as region decoding hands it the policy)")
+                    "of frames of --min-tasks..--max-tasks tasks, open unless --cluttered-share) | magazines (one magazine of "
+                    "15..50 such tasks, as region decoding hands it the policy)")
         ->capture_default_str();
     cmd->add_option("--min-tasks", a->general.minTasks, "general: fewest tasks per batch; regions, magazines: of the frames cut")->capture_default_str()->check(integerIn(10, 300));
     cmd->add_option("--max-tasks", a->general.maxTasks, "general: most tasks per batch; regions, magazines: of the frames cut")->capture_default_str()->check(integerIn(10, 300));
