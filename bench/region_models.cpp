@@ -31,8 +31,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s: the sixth argument must be open or cluttered, not '%s'\n", argv[0], clutter.c_str());
         return 2;
     }
-    const std::vector<WorkcellFamily> families{WorkcellFamily::Columns, WorkcellFamily::Stacks, WorkcellFamily::Clamps,
-                                               WorkcellFamily::Mixed, WorkcellFamily::Beams};
+    const std::vector<WorkcellFamily> families = clutteredSweepFamilies();
     constexpr int kDecoders = 3;  // greedy, greedy8, multistart
     std::unique_ptr<PolicySolver> solvers[2][kDecoders];
     for (int m = 0; m < 2; ++m) {

@@ -15,13 +15,14 @@ namespace gantryplan::cli {
 void addBenchSizesCommand(CLI::App& bench, int& exitCode) {
     struct Args {
         std::string sizes = "20,50,100,200", kinds = "floor,wall,multi", clutter = "open,cluttered",
-                    solvers = "policy,policy-greedy8,auto@1,auto@5,ls@1,ls@5", families = "columns,stacks,clamps,mixed,beams",
+                    solvers = "policy,policy-greedy8,auto@1,auto@5,ls@1,ls@5", families,
                     model, out = "bench-out";
         int count = 30, referenceRuns = 2, regionsFromTasks = kPolicyRegionsFromTasks;
         double referenceSeconds = 30, exactSeconds = 60;
         std::uint64_t seed = 123;
     };
     auto a = std::make_shared<Args>();
+    for (const WorkcellFamily f : clutteredSweepFamilies()) a->families += (a->families.empty() ? "" : ",") + toString(f);
     CLI::App* cmd = bench.add_subcommand("sizes", "the size sweep: frames of every kind and size, open and cluttered, every solver vs a reference");
     cmd->add_option("--sizes", a->sizes, "task counts (comma-separated)")->capture_default_str();
     cmd->add_option("--kinds", a->kinds, "frame kinds: floor, wall, multi")->capture_default_str();

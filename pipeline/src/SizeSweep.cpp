@@ -19,6 +19,12 @@ std::string SweepCell::label() const {
     return toString(kind) + "-" + std::to_string(tasks) + "-" + (cluttered ? "cluttered" : "open");
 }
 
+std::vector<WorkcellFamily> clutteredSweepFamilies() {
+    std::vector<WorkcellFamily> families = allWorkcellFamilies();
+    families.erase(std::remove(families.begin(), families.end(), WorkcellFamily::Open), families.end());
+    return families;
+}
+
 std::vector<Instance> sweepInstances(const SweepCell& cell, std::uint64_t seed, int count, const std::vector<WorkcellFamily>& families) {
     FrameRules base;
     base.kind = cell.kind;

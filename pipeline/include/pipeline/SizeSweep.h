@@ -20,6 +20,10 @@ struct SweepCell {
     std::string label() const;  // e.g. "floor-100-cluttered"
 };
 
+// The workcell families of the sweep's cluttered cells by default (`bench sizes --families`), in
+// turn: every family but open.
+std::vector<WorkcellFamily> clutteredSweepFamilies();
+
 // `count` instances of the cell, deterministic by seed.
 std::vector<Instance> sweepInstances(const SweepCell& cell, std::uint64_t seed, int count, const std::vector<WorkcellFamily>& families);
 
