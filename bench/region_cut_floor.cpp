@@ -2,12 +2,14 @@
 // region of the cut is solved well (ls), against ls on the whole frame (docs/benchmarks.md,
 // "What the cut allows"). A policy that decodes the regions cannot do better than this, so it is
 // the floor under the policy solvers' gaps on the frames they decode in regions.
-//   region_cut_floor [tasks (100)] [instances per kind (4)] [seed (7)] [whole-frame ls seconds (3)]
-// Open floor, wall and multi frames of the size sweep (SizeSweep.h). Columns: one magazine per
+//   region_cut_floor [tasks (100)] [instances per kind (4)] [seed (7)] [whole-frame ls seconds (3)] [open|cluttered (open)]
+// Floor, wall and multi frames of the size sweep (SizeSweep.h), open or cluttered (oracle path
+// costs, the sweep's families in turn). Columns: one magazine per
 // region (the shipped cut), two magazines per region; each region's ls gets 0.3 s a magazine.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "highlevel/LocalSearchSolver.h"
 #include "highlevel/Regions.h"
@@ -36,12 +38,18 @@ int main(int argc, char** argv) {
     const int count = argc > 2 ? std::atoi(argv[2]) : 4;
     const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 7;
     const double wholeSeconds = argc > 4 ? std::atof(argv[4]) : 3.0;
+    const std::string clutter = argc > 5 ? argv[5] : "open";
+    if (clutter != "open" && clutter != "cluttered") {
+        std::fprintf(stderr, "%s: the fifth argument must be open or cluttered, not '%s'\n", argv[0], clutter.c_str());
+        return 2;
+    }
     std::printf("| cell | one magazine per region | two magazines per region |\n| --- | --- | --- |\n");
     for (const FrameKind kind : {FrameKind::Floor, FrameKind::Wall, FrameKind::Multi}) {
         SweepCell cell;
         cell.tasks = tasks;
         cell.kind = kind;
-        const std::vector<Instance> instances = sweepInstances(cell, seed, count, {});
+        cell.cluttered = clutter == "cluttered";
+        const std::vector<Instance> instances = sweepInstances(cell, seed, count, clutteredSweepFamilies());
         double one = 0, two = 0;
         for (const Instance& instance : instances) {
             SolveOptions whole;
