@@ -259,6 +259,11 @@ TEST(DataPaths, TheShippedModelsDecodeRegionsWithTheRegionsModelAndAUsersModelIt
     EXPECT_EQ(regionPolicyFileFor(shippedModel("path-aware.pt")), shippedModel("regions.pt"));
     EXPECT_EQ(regionPolicyFileFor(shippedModel("general.pt")), shippedModel("regions.pt"));
     EXPECT_EQ(regionPolicyFileFor("elsewhere/mine.pt"), std::filesystem::path("elsewhere/mine.pt"));
+    // A shipped model named by another path to the same file (a relative one, as `--model` takes).
+    const std::filesystem::path otherSpelling =
+        std::filesystem::relative(shippedModel("general.pt")).parent_path() / "." / "general.pt";
+    ASSERT_NE(otherSpelling, shippedModel("general.pt"));
+    EXPECT_EQ(regionPolicyFileFor(otherSpelling), shippedModel("regions.pt"));
     ::setenv("GANTRYPLAN_POLICY", shippedModel("paper-q100.pt").c_str(), 1);
     EXPECT_EQ(regionPolicyFileFor(shippedModel("paper-q100.pt")), shippedModel("paper-q100.pt"));
     ::unsetenv("GANTRYPLAN_POLICY");

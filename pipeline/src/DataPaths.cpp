@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <system_error>
 
 namespace gantryplan {
 
@@ -44,8 +45,13 @@ std::filesystem::path regionPolicyFileFor(const std::filesystem::path& model) {
     const auto regions = shippedModel("regions.pt");
     // Every shipped model: none of the others was trained on regions (the general model's greedy
     // decode of them was 124-680 % long at 100-200 tasks: docs/benchmarks.md, "Region decoding").
+    // The same file however it is spelled (`--model models/general.pt` in a checkout names the
+    // shipped file through a relative path and the build's link to the source's models).
     bool shipped = false;
-    for (const char* name : {"paper-q100.pt", "path-aware.pt", "broad.pt", "general.pt"}) shipped = shipped || model == shippedModel(name);
+    for (const char* name : {"paper-q100.pt", "path-aware.pt", "broad.pt", "general.pt"}) {
+        std::error_code missing;
+        shipped = shipped || model == shippedModel(name) || std::filesystem::equivalent(model, shippedModel(name), missing);
+    }
     return shipped && std::filesystem::exists(regions) ? regions : model;
 }
 
