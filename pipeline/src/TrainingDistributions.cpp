@@ -106,41 +106,47 @@ FrameRules withDrawnDemands(FrameRules rules, FrameKind kind, Rng& own) {
     return rules;
 }
 
+// Frame `index` of `rules` inside a workcell of `family`, priced by the oracle's path costs, or
+// nothing where the family cannot clutter that frame reachably (or voxels close a gap): the
+// caller's next draw then, deterministically.
+std::optional<Instance> clutteredFrame(const FrameRules& rules, WorkcellFamily family, std::uint64_t seed, int index) {
+    WorkcellRules workcellRules;
+    workcellRules.frame = rules;
+    CostMapOptions options;
+    options.threads = 1;
+    try {
+        const Workcell w = WorkcellGenerator(workcellRules).generate(family, seed, index);
+        return OracleCostBuilder().build(w, options).instance(w);
+    } catch (const Error&) {
+        return std::nullopt;
+    }
+}
+
 // Slot `slot` of a general batch: the first of its own draws whose frame has the batch's size
 // (floors hit even counts only, walls and tables vary around the target), or nothing when a
 // rarely hit size is not met within the bounded draws. Every slot draws from streams of its own,
 // so any slice of a batch is made without the slots before it.
 constexpr int kDrawsPerSlot = 400;
 std::optional<Instance> generalSlot(std::uint64_t seed, int slot, int size, const FrameRules& rules, FrameKind kind,
-                                    const GeneralDistribution& g, const std::vector<WorkcellFamily>& families) {
-    const OracleCostBuilder oracle;
-    CostMapOptions options;
-    options.threads = 1;
+                                    const GeneralDistribution& g, double clutteredShare, const std::vector<WorkcellFamily>& families) {
     for (int attempt = 0; attempt < kDrawsPerSlot; ++attempt) {
         const int i = slot * kDrawsPerSlot + attempt;
         Rng own(seed, 0x10000ULL + static_cast<std::uint64_t>(i));
         const FrameRules r = withDrawnDemands(rules, kind, own);
         const int capacity = own.uniformInt(g.minCapacity, g.maxCapacity);
-        const bool cluttered = !families.empty() && own.uniform01() < g.clutteredShareFor("general");
+        const bool cluttered = !families.empty() && own.uniform01() < clutteredShare;
         const WorkcellFamily family = families[static_cast<size_t>(own.uniformInt(0, static_cast<int>(families.size()) - 1))];
         const Frame frame = FrameGenerator(r).frame(seed, i);
         if (size >= 0 && static_cast<int>(frame.tasks.size()) != size) continue;
         if (!cluttered) return FrameGenerator(r).instance(seed, i).withCapacity(capacity);
-        WorkcellRules wr;
-        wr.frame = r;
-        try {
-            const Workcell w = WorkcellGenerator(wr).generate(family, seed, i);
-            return oracle.build(w, options).instance(w).withCapacity(capacity);
-        } catch (const Error&) {
-            // A frame this family cannot clutter reachably (or voxel-closed gaps): the next draw, deterministically.
-        }
+        if (std::optional<Instance> instance = clutteredFrame(r, family, seed, i)) return instance->withCapacity(capacity);
     }
     return std::nullopt;
 }
 
 // Slots first .. first + count - 1 of the batch of `seed`: one frame kind and size for the whole
 // batch (the size of slot 0's first frame).
-std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g,
+std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, double clutteredShare,
                                    const std::vector<WorkcellFamily>& families, SizedRulesCache& sizes) {
     Rng rng(seed, 0x6E);
     const FrameKind kind = drawFrameKind(rng, g);
@@ -150,7 +156,7 @@ std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, con
     const int size = static_cast<int>(FrameGenerator(rules).frame(seed, 0).tasks.size());
     std::vector<Instance> out;
     for (int slot = first; slot < first + count; ++slot)
-        if (std::optional<Instance> instance = generalSlot(seed, slot, size, rules, kind, g, families)) out.push_back(std::move(*instance));
+        if (std::optional<Instance> instance = generalSlot(seed, slot, size, rules, kind, g, clutteredShare, families)) out.push_back(std::move(*instance));
     if (out.empty() && count > 0 && first == 0)
         throw InternalError("general distribution: no frame of " + std::to_string(tasks) + " tasks in the draws");
     return out;
@@ -172,9 +178,6 @@ constexpr RunShape kOneMagazineRuns{15, 50, true, 0x7F};
 // that many consecutive tasks of its region order, at a random place.
 std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, const GeneralDistribution& g, double clutteredShare,
                                    const std::vector<WorkcellFamily>& families, SizedRulesCache& sizes, const RunShape& shape) {
-    const OracleCostBuilder oracle;
-    CostMapOptions costOptions;
-    costOptions.threads = 1;
     Rng rng(seed, shape.stream);
     const FrameKind kind = drawFrameKind(rng, g);
     const int tasks = rng.uniformInt(std::max(g.minTasks, shape.maxTasks), std::max(g.maxTasks, shape.maxTasks));
@@ -193,8 +196,6 @@ std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, con
         // frame then (its own indices, so a slice is still made alone); so is a workcell whose
         // family cannot clutter the frame reachably.
         const FrameGenerator generator(r);
-        WorkcellRules workcellRules;
-        workcellRules.frame = r;
         std::optional<Instance> frame;
         for (int attempt = 0; attempt < kDrawsPerSlot && !frame; ++attempt) {
             const int index = slot * kDrawsPerSlot + attempt;
@@ -204,12 +205,8 @@ std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, con
                 continue;
             }
             if (static_cast<int>(generator.frame(seed, index).tasks.size()) < regionTasks) continue;
-            try {
-                const Workcell w = WorkcellGenerator(workcellRules).generate(family, seed, index);
-                Instance drawn = oracle.build(w, costOptions).instance(w);
-                if (drawn.numTasks() >= regionTasks) frame = drawn.withCapacity(capacity);
-            } catch (const Error&) {
-            }
+            std::optional<Instance> drawn = clutteredFrame(r, family, seed, index);
+            if (drawn && drawn->numTasks() >= regionTasks) frame = drawn->withCapacity(capacity);
         }
         if (!frame) throw InternalError("regions distribution: no frame of " + std::to_string(regionTasks) + " tasks or more in the draws");
         const std::vector<int> order = regionOrder(*frame);
@@ -238,8 +235,9 @@ InstanceStream trainingDistribution(const std::string& name, const FloorFrameRul
         general.validate();
         auto sizes = std::make_shared<SizedRulesCache>();
         // Every slot draws on its own: a rank makes its slice alone.
-        return [general, families, sizes](std::uint64_t seed, int first, int count) {
-            return generalBatch(seed, first, count, general, families, *sizes);
+        const double share = general.clutteredShareFor(name);
+        return [general, share, families, sizes](std::uint64_t seed, int first, int count) {
+            return generalBatch(seed, first, count, general, share, families, *sizes);
         };
     }
     if (name == "regions") {
