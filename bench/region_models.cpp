@@ -6,10 +6,14 @@
 // (oracle path costs, the families of `bench sizes` in turn); every frame is
 // cut (30 tasks and more, whatever the shipped rule) and its regions decoded by A, then by B: greedy, greedy under the 8
 // symmetries, multistart (24 starts) under them. Gaps to one ls run per frame, mean per cell.
+// A or B may name several models joined by '+' (X.pt+Y.pt): each region keeps the shortest of
+// their decodes, as the shipped solvers do with the shipped regions models.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "highlevel/LocalSearchSolver.h"
 #include "highlevel/policy/PolicySolver.h"
@@ -35,12 +39,19 @@ int main(int argc, char** argv) {
     constexpr int kDecoders = 3;  // greedy, greedy8, multistart
     std::unique_ptr<PolicySolver> solvers[2][kDecoders];
     for (int m = 0; m < 2; ++m) {
+        std::vector<std::filesystem::path> files;
+        for (std::string rest = argv[1 + m];;) {
+            const size_t plus = rest.find('+');
+            files.emplace_back(rest.substr(0, plus));
+            if (plus == std::string::npos) break;
+            rest = rest.substr(plus + 1);
+        }
         for (int d = 0; d < kDecoders; ++d) {
             DecodeOptions options;
             options.regionsFromTasks = 30;  // every frame of the cells in regions only
             if (d >= 1) options.augmentations = 8;
             if (d == 2) options.multiStart = true, options.maxStarts = 24;
-            solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, argv[1 + m]);
+            solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, files);
         }
     }
     std::printf("| cell | greedy A | greedy B | greedy8 A | greedy8 B | multistart A | multistart B |\n");

@@ -76,7 +76,7 @@ void policyGreedyThroughput(benchmark::State& state) {
     for (const Instance& i : batch) all.push_back(&i);
     const PolicySolver solver = state.range(1) == 0
                                     ? PolicySolver("policy", defaultPolicyFile(), DecodeOptions{})
-                                    : PolicySolver("policy", defaultPolicyFile(), shippedDecodeOptions(), regionPolicyFileFor(defaultPolicyFile()));
+                                    : PolicySolver("policy", defaultPolicyFile(), shippedDecodeOptions(), regionPolicyFilesFor(defaultPolicyFile()));
     for (auto _ : state) {
         if (state.range(0) == 0)
             for (const Instance* i : all) benchmark::DoNotOptimize(solver.solve(*i, {}).cost);

@@ -253,19 +253,21 @@ TEST(AutoSolver, ProvesSmallInstancesAndIsNeverWorseThanTheLocalSearchAlone) {
     EXPECT_EQ(a.stats.solver.rfind("auto: policy", 0), 0u) << a.stats.solver;
 }
 
-TEST(DataPaths, TheShippedModelsDecodeRegionsWithTheRegionsModelAndAUsersModelItsOwn) {
+TEST(DataPaths, TheShippedModelsDecodeRegionsWithTheRegionsModelsAndAUsersModelItsOwn) {
     ASSERT_TRUE(std::filesystem::exists(shippedModel("regions.pt")));
-    EXPECT_EQ(regionPolicyFileFor(shippedModel("paper-q100.pt")), shippedModel("regions.pt"));
-    EXPECT_EQ(regionPolicyFileFor(shippedModel("path-aware.pt")), shippedModel("regions.pt"));
-    EXPECT_EQ(regionPolicyFileFor(shippedModel("general.pt")), shippedModel("regions.pt"));
-    EXPECT_EQ(regionPolicyFileFor("elsewhere/mine.pt"), std::filesystem::path("elsewhere/mine.pt"));
+    ASSERT_TRUE(std::filesystem::exists(shippedModel("regions-cluttered.pt")));
+    const std::vector<std::filesystem::path> shipped = {shippedModel("regions.pt"), shippedModel("regions-cluttered.pt")};
+    EXPECT_EQ(regionPolicyFilesFor(shippedModel("paper-q100.pt")), shipped);
+    EXPECT_EQ(regionPolicyFilesFor(shippedModel("path-aware.pt")), shipped);
+    EXPECT_EQ(regionPolicyFilesFor(shippedModel("general.pt")), shipped);
+    EXPECT_EQ(regionPolicyFilesFor("elsewhere/mine.pt"), std::vector<std::filesystem::path>{"elsewhere/mine.pt"});
     // A shipped model named by another path to the same file (a relative one, as `--model` takes).
     const std::filesystem::path otherSpelling =
         std::filesystem::relative(shippedModel("general.pt")).parent_path() / "." / "general.pt";
     ASSERT_NE(otherSpelling, shippedModel("general.pt"));
-    EXPECT_EQ(regionPolicyFileFor(otherSpelling), shippedModel("regions.pt"));
+    EXPECT_EQ(regionPolicyFilesFor(otherSpelling), shipped);
     ::setenv("GANTRYPLAN_POLICY", shippedModel("paper-q100.pt").c_str(), 1);
-    EXPECT_EQ(regionPolicyFileFor(shippedModel("paper-q100.pt")), shippedModel("paper-q100.pt"));
+    EXPECT_EQ(regionPolicyFilesFor(shippedModel("paper-q100.pt")), std::vector<std::filesystem::path>{shippedModel("paper-q100.pt")});
     ::unsetenv("GANTRYPLAN_POLICY");
 }
 

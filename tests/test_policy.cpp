@@ -393,7 +393,7 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     whole.augmentations = regions.augmentations = 2;
     regions.regionsFromTasks = 45;
     // Regions are decoded by the region model, whole frames by the other.
-    const PolicySolver wholeSolver("p", dir / "m.pt", whole), regionSolver("p", dir / "m.pt", regions, dir / "r.pt"),
+    const PolicySolver wholeSolver("p", dir / "m.pt", whole), regionSolver("p", dir / "m.pt", regions, {dir / "r.pt"}),
         regionModelSolver("p", dir / "r.pt", whole);
     const SolveResult r = regionSolver.solve(big, {});
     const ValidationReport report = validateSolution(big, r.solution);
@@ -420,7 +420,7 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
     // still in regions only.
     DecodeOptions bothWays = regions;
     bothWays.regionsBelowToo = true;
-    const PolicySolver bothSolver("p", dir / "m.pt", bothWays, dir / "r.pt");
+    const PolicySolver bothSolver("p", dir / "m.pt", bothWays, {dir / "r.pt"});
     EXPECT_EQ(bothSolver.solve(big, {}).solution, expected);
     int cutWon = 0;  // both branches are taken on these frames (seeded)
     for (int k = 0; k < 6; ++k) {
@@ -453,6 +453,59 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
         if (magazine > 0) EXPECT_EQ(fromStart.solution.tours.front(), liftRegionSolution(continuedCut[0], first).tours.front());
         else EXPECT_TRUE(fromStart.solution.tours.front().visits.empty());
     }
+}
+
+TEST(PolicySolver, WithTwoRegionModelsEachRegionKeepsTheShorterOfTheirTours) {
+    torch::manual_seed(14);
+    const auto dir = test::freshTempDir("policytworegionmodels");
+    AttentionModel model(tinyConfig()), first(tinyConfig()), second(tinyConfig());
+    saveModel(model, dir / "m.pt");
+    saveModel(first, dir / "a.pt");
+    saveModel(second, dir / "b.pt");
+    Rng rng(80);
+    DecodeOptions regions, whole;
+    regions.regionsFromTasks = 45;
+    const PolicySolver both("p", dir / "m.pt", regions, {dir / "a.pt", dir / "b.pt"});
+    const PolicySolver firstAlone("p", dir / "a.pt", whole), secondAlone("p", dir / "b.pt", whole);
+    int secondWon = 0, firstWon = 0;
+    for (int k = 0; k < 3; ++k) {
+        const Instance frame = test::randomInstance(rng, 120 + 20 * k, 40, 15);
+        const SolveResult r = both.solve(frame, {});
+        const ValidationReport report = validateSolution(frame, r.solution);
+        EXPECT_TRUE(report.valid()) << report.summary();
+        // Region by region: the tours of the model whose decode of that region is shorter (the first on a tie).
+        Solution expected;
+        const auto cut = cutRegions(frame, frame.minimumTours());
+        for (size_t j = 0; j < cut.size(); ++j) {
+            const Instance region = regionInstance(frame, cut[j], static_cast<int>(j));
+            const SolveResult a = firstAlone.solve(region, {}), b = secondAlone.solve(region, {});
+            const bool secondShorter = b.cost < a.cost - 1e-9;
+            secondWon += secondShorter;
+            firstWon += a.cost < b.cost - 1e-9;
+            for (const Tour& t : liftRegionSolution(cut[j], secondShorter ? b.solution : a.solution).tours) expected.tours.push_back(t);
+        }
+        EXPECT_EQ(r.solution, expected);
+        EXPECT_NEAR(r.cost, solutionCost(frame, expected), 1e-9);
+        EXPECT_LE(r.cost, solutionCost(frame, regionByRegion(frame, firstAlone)) + 1e-9);
+        EXPECT_LE(r.cost, solutionCost(frame, regionByRegion(frame, secondAlone)) + 1e-9);
+    }
+    // Both models win some regions (seeded), so the choice is exercised both ways.
+    EXPECT_GT(secondWon, 0);
+    EXPECT_GT(firstWon, 0);
+    // A frame decoded both whole and in regions: its regions too keep the shorter of the two.
+    DecodeOptions bothWays = regions;
+    bothWays.regionsBelowToo = true;
+    const PolicySolver bothWaysTwo("p", dir / "m.pt", bothWays, {dir / "a.pt", dir / "b.pt"}),
+        bothWaysFirst("p", dir / "m.pt", bothWays, {dir / "a.pt"}), bothWaysSecond("p", dir / "m.pt", bothWays, {dir / "b.pt"});
+    int shorterThanEither = 0;
+    for (int k = 0; k < 6; ++k) {
+        const Instance small = test::randomInstance(rng, 24 + 4 * k, 30, 15);
+        const double two = bothWaysTwo.solve(small, {}).cost, first = bothWaysFirst.solve(small, {}).cost,
+                     second = bothWaysSecond.solve(small, {}).cost;
+        EXPECT_LE(two, std::min(first, second) + 1e-9);
+        shorterThanEither += two < std::min(first, second) - 1e-9;
+    }
+    EXPECT_GT(shorterThanEither, 0);  // regions of one frame won by different models
 }
 
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {

@@ -19,18 +19,20 @@ int tasksWithDemand(const Instance& instance) {
 }
 }  // namespace
 
-AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings, const std::filesystem::path& regionModel)
+AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings, const std::vector<std::filesystem::path>& regionModels)
     : settings_(settings), exact_(std::make_unique<ExactSolver>()),
       ls_(std::make_unique<LocalSearchSolver>(LocalSearchSolver::Settings{settings.warmStartChains})) {
     // The shipped solvers' decoding: large frames in regions (the time estimates below follow it).
     const DecodeOptions greedy = shippedDecodeOptions();
     DecodeOptions symmetries = greedy;
     symmetries.augmentations = 8;
-    greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModel);
-    greedy1_ = std::make_unique<PolicySolver>("policy", policyModel, greedy, regionModel);
+    // As the shipped solvers: greedy and greedy8 with every regions model, multistart with the first.
+    greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModels);
+    greedy1_ = std::make_unique<PolicySolver>("policy", policyModel, greedy, regionModels);
     DecodeOptions multistart = symmetries;
     multistart.multiStart = true;
-    multistart_ = std::make_unique<PolicySolver>("policy-multistart", policyModel, multistart, regionModel);
+    multistart_ = std::make_unique<PolicySolver>("policy-multistart", policyModel, multistart, firstRegionModel(regionModels));
+    greedyRegionDecodes_ = static_cast<double>(std::max<size_t>(1, regionModels.size()));
 }
 
 AutoSolver::~AutoSolver() = default;
@@ -71,22 +73,23 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
     }
     // Decoding time, measured on one core: ~2.7e-6 s x nodes^2 per greedy rollout in a batch of 8,
     // ~5.4e-6 s x nodes^2 for a rollout alone; in regions, the nodes^2 of one magazine's region
-    // (its tasks and the storage, a split task at each end) per magazine, and the cut, ~3e-5 s a
-    // task (2.8 ms for 98 tasks, 4.6 ms for 194: docs/benchmarks.md); smaller frames both ways.
+    // (its tasks and the storage, a split task at each end) per magazine, once per regions model
+    // for the greedy decodes, and the cut, ~3e-5 s a task
+    // (2.8 ms for 98 tasks, 4.6 ms for 194: docs/benchmarks.md); smaller frames both ways.
     const bool cutOnly = decodesInRegions(instance, kPolicyRegionsFromTasks);
-    double nodes2 = cutOnly ? 0.0 : static_cast<double>(instance.numNodes()) * instance.numNodes();
-    double cutSeconds = 0.0;
+    const double wholeNodes2 = cutOnly ? 0.0 : static_cast<double>(instance.numNodes()) * instance.numNodes();
+    double greedyRegionNodes2 = 0.0, cutSeconds = 0.0;
     if (instance.hasCoordinates()) {
         const double magazines = std::max(1, instance.minimumTours());
         const double regionNodes = instance.numTasks() / magazines + 3;
-        nodes2 += magazines * regionNodes * regionNodes;
+        greedyRegionNodes2 = greedyRegionDecodes_ * magazines * regionNodes * regionNodes;
         cutSeconds = 3e-5 * instance.numTasks();
     }
     const double decodeBudget = settings_.policyShare * (limit - clock.seconds()) - cutSeconds;
-    const Solver* policy = tasks <= settings_.multistartMaxTasks ? multistart_.get()
-                           : 8 * 2.7e-6 * nodes2 <= decodeBudget ? greedy8_.get()
-                           : 5.4e-6 * nodes2 <= decodeBudget     ? greedy1_.get()
-                                                                 : nullptr;
+    const Solver* policy = tasks <= settings_.multistartMaxTasks                             ? multistart_.get()
+                           : 8 * 2.7e-6 * (wholeNodes2 + greedyRegionNodes2) <= decodeBudget ? greedy8_.get()
+                           : 5.4e-6 * (wholeNodes2 + greedyRegionNodes2) <= decodeBudget     ? greedy1_.get()
+                                                                                             : nullptr;
     if (policy) {
         SolveResult decoded = policy->solve(instance, options);
         log(policy->name() + " in " + std::to_string(decoded.stats.seconds) + " s");

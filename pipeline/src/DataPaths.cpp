@@ -40,8 +40,8 @@ std::filesystem::path defaultPathAwarePolicyFile() {
     return std::filesystem::exists(pathAware) ? pathAware : defaultPolicyFile();
 }
 
-std::filesystem::path regionPolicyFileFor(const std::filesystem::path& model) {
-    if (const char* env = std::getenv("GANTRYPLAN_POLICY"); env && *env) return model;
+std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::path& model) {
+    if (const char* env = std::getenv("GANTRYPLAN_POLICY"); env && *env) return {model};
     const auto regions = shippedModel("regions.pt");
     // Every shipped model: none of the others was trained on regions (the general model's greedy
     // decode of them was 124-680 % long at 100-200 tasks: docs/benchmarks.md, "Region decoding").
@@ -52,7 +52,12 @@ std::filesystem::path regionPolicyFileFor(const std::filesystem::path& model) {
         std::error_code missing;
         shipped = shipped || model == shippedModel(name) || std::filesystem::equivalent(model, shippedModel(name), missing);
     }
-    return shipped && std::filesystem::exists(regions) ? regions : model;
+    if (!shipped || !std::filesystem::exists(regions)) return {model};
+    // The second regions model, where it is installed: each region keeps the shorter of the two
+    // models' tours (docs/benchmarks.md, "Two regions models").
+    const auto cluttered = shippedModel("regions-cluttered.pt");
+    if (std::filesystem::exists(cluttered)) return {regions, cluttered};
+    return {regions};
 }
 
 std::filesystem::path defaultScenarioFile() { return shippedScenario("beams-s123-000.json"); }

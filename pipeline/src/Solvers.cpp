@@ -12,13 +12,13 @@ namespace gantryplan {
 SolverRegistry shippedSolvers(const std::filesystem::path& policyModel, int policyRegionsFromTasks) {
     SolverRegistry registry;
     registerBuiltinSolvers(registry);
-    const std::filesystem::path regionModel = regionPolicyFileFor(policyModel);
-    registerPolicySolvers(registry, policyModel, policyRegionsFromTasks, regionModel);
+    const std::vector<std::filesystem::path> regionModels = regionPolicyFilesFor(policyModel);
+    registerPolicySolvers(registry, policyModel, policyRegionsFromTasks, regionModels);
     SolverTraits traits;
     traits.provesOptimality = true;
     traits.readsPolicyModel = true;
     registry.add("auto", "exact when it proves the optimum quickly, else the policy's best decode polished by ls for the rest of the time limit",
-                 traits, [policyModel, regionModel] { return std::make_unique<AutoSolver>(policyModel, AutoSettings{}, regionModel); });
+                 traits, [policyModel, regionModels] { return std::make_unique<AutoSolver>(policyModel, AutoSettings{}, regionModels); });
     return registry;
 }
 

@@ -53,7 +53,7 @@ struct PolicySolver::Model {
 };
 
 PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
-                           const std::filesystem::path& regionModelFile)
+                           const std::vector<std::filesystem::path>& regionModelFiles)
     : name_(std::move(name)), decode_(decode) {
     std::call_once(defaultThreads, [] { policy::setComputeThreads(1); });
     std::call_once(allocatorSettings, keepFreedMemoryForTheNextBatch);
@@ -64,7 +64,8 @@ PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelF
         return m;
     };
     model_ = load(modelFile);
-    regionModel_ = regionModelFile.empty() || regionModelFile == modelFile ? model_ : load(regionModelFile);
+    for (const std::filesystem::path& file : regionModelFiles) regionModels_.push_back(file == modelFile ? model_ : load(file));
+    if (regionModels_.empty()) regionModels_.push_back(model_);
 }
 
 PolicySolver::~PolicySolver() = default;
@@ -146,11 +147,18 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
             owner.emplace_back(i, static_cast<int>(r));
         }
     }
-    // Whole frames by the model, regions by the region model (often the same one).
+    // Whole frames by the model, regions by every region model (the first is often the model
+    // itself), each region's shortest tours kept: a region's tours serve its nails alone, so the
+    // shortest per region is the shortest combination.
     std::vector<const Instance*> cut;
     for (const Instance& part : parts) cut.push_back(&part);
     const std::vector<SolveResult> wholeResults = decodeWhole(whole, options, *model_, std::vector<int>(whole.size(), decode_.maxStarts));
-    const std::vector<SolveResult> regionResults = decodeWhole(cut, options, *regionModel_, partStarts);
+    std::vector<SolveResult> regionResults = decodeWhole(cut, options, *regionModels_.front(), partStarts);
+    for (size_t m = 1; m < regionModels_.size() && !cut.empty(); ++m) {
+        std::vector<SolveResult> other = decodeWhole(cut, options, *regionModels_[m], partStarts);
+        for (size_t k = 0; k < cut.size(); ++k)
+            if (other[k].cost < regionResults[k].cost - 1e-9) regionResults[k] = std::move(other[k]);
+    }
     std::vector<Solution> cutSolutions(instances.size());
     for (size_t k = 0; k < owner.size(); ++k) {
         const auto [i, r] = owner[k];
@@ -243,6 +251,11 @@ std::vector<SolveResult> PolicySolver::decodeWhole(const std::vector<const Insta
     return results;
 }
 
+std::vector<std::filesystem::path> firstRegionModel(const std::vector<std::filesystem::path>& regionModelFiles) {
+    if (regionModelFiles.empty()) return {};
+    return {regionModelFiles.front()};
+}
+
 DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
     DecodeOptions d;
     d.regionsFromTasks = regionsFromTasks;
@@ -251,16 +264,22 @@ DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
 }
 
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile, int regionsFromTasks,
-                           const std::filesystem::path& regionModelFile) {
+                           const std::vector<std::filesystem::path>& regionModelFiles) {
     SolverTraits traits;
     traits.readsPolicyModel = true;
+    // Greedy and greedy8 decode every region with each regions model, the shorter kept: on the
+    // validation seed 0.9 and 0.3 points shorter at 30-200 tasks (walls of 20-40 tasks 2-5 points)
+    // for a second region decode. Multistart and sampling keep the first: the second would double
+    // the time multistart spends within the issue's 0.3 s at 100 tasks (docs/benchmarks.md, "Two
+    // regions models").
+    const std::vector<std::filesystem::path> singleRegionModel = firstRegionModel(regionModelFiles);
     registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + ")", traits,
-                 [modelFile, regionsFromTasks, regionModelFile] {
+                 [modelFile, regionsFromTasks, regionModelFiles] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
-                     return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFile);
+                     return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFiles);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
-                 [modelFile, regionsFromTasks, regionModelFile] {
+                 [modelFile, regionsFromTasks, singleRegionModel] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.multiStart = true;
                      d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
@@ -269,20 +288,20 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      // starts a region").
                      d.regionMaxStarts = 12;
                      d.augmentations = 8;
-                     return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, regionModelFile);
+                     return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, singleRegionModel);
                  });
     registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch)", traits,
-                 [modelFile, regionsFromTasks, regionModelFile] {
+                 [modelFile, regionsFromTasks, regionModelFiles] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.augmentations = 8;
-                     return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFile);
+                     return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFiles);
                  });
     registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept", traits,
-                 [modelFile, regionsFromTasks, regionModelFile] {
+                 [modelFile, regionsFromTasks, singleRegionModel] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.samples = 16;
                      d.augmentations = 8;
-                     return std::make_unique<PolicySolver>("policy-sample", modelFile, d, regionModelFile);
+                     return std::make_unique<PolicySolver>("policy-sample", modelFile, d, singleRegionModel);
                  });
 }
 

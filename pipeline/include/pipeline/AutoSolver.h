@@ -7,6 +7,7 @@
 // "auto: policy-greedy8 -> ls x2" or "auto: ls alone".
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "highlevel/Solver.h"
 
@@ -36,8 +37,8 @@ struct AutoSettings {
 
 class AutoSolver final : public Solver {
 public:
-    // `regionModel` decodes the regions of large frames (empty: `policyModel`; PolicySolver).
-    AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings = {}, const std::filesystem::path& regionModel = {});
+    // `regionModels` decode the regions of large frames (empty: `policyModel`; PolicySolver).
+    AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings = {}, const std::vector<std::filesystem::path>& regionModels = {});
     ~AutoSolver() override;
     std::string name() const override { return "auto"; }
     SolveResult solve(const Instance& instance, const SolveOptions& options) const override;
@@ -45,6 +46,7 @@ public:
 private:
     AutoSettings settings_;
     std::unique_ptr<const Solver> exact_, ls_, greedy1_, greedy8_, multistart_;
+    double greedyRegionDecodes_ = 1;  // greedy and greedy8 decode the regions once per regions model
 };
 
 }  // namespace gantryplan

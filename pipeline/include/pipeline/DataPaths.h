@@ -3,6 +3,7 @@
 // when set, else the data folder installed beside this library (PREFIX/share/gantryplan for a
 // library in PREFIX/lib; the build tree mirrors that layout). Never a source path baked in.
 #include <filesystem>
+#include <vector>
 #include <string>
 
 namespace gantryplan {
@@ -17,10 +18,11 @@ std::filesystem::path defaultPolicyFile();
 // The policy for path-cost matrices: $GANTRYPLAN_POLICY, else the path-aware model when
 // shipped, else the paper model.
 std::filesystem::path defaultPathAwarePolicyFile();
-// The policy that decodes the regions of large frames (region decoding, docs/policy.md) for the
-// policy `model`: the shipped regions model when `model` is a shipped model (models/*.pt; and
-// neither $GANTRYPLAN_POLICY is set nor the regions model missing), else `model` itself.
-std::filesystem::path regionPolicyFileFor(const std::filesystem::path& model);
+// The policies that decode the regions of large frames (region decoding, docs/policy.md) for the
+// policy `model`, each region keeping the shorter tours: the shipped regions models
+// (regions.pt, and regions-cluttered.pt where installed) when `model` is a shipped model
+// (models/*.pt; and neither $GANTRYPLAN_POLICY is set nor regions.pt missing), else `model` itself.
+std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::path& model);
 // The main job's default workcell (a shipped cluttered scenario).
 std::filesystem::path defaultScenarioFile();
 

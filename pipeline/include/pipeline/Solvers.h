@@ -10,7 +10,7 @@ namespace gantryplan {
 
 // The built-in solvers plus the policy solvers reading `policyModel`, decoding frames of
 // `policyRegionsFromTasks` tasks and more one magazine per region (0 = whole; registerPolicySolvers)
-// by regionPolicyFileFor(policyModel). `auto` always decodes with the shipped rule.
+// by regionPolicyFilesFor(policyModel). `auto` always decodes with the shipped rule.
 SolverRegistry shippedSolvers(const std::filesystem::path& policyModel, int policyRegionsFromTasks = kPolicyRegionsFromTasks);
 
 // Solves and validates; a solution the validator rejects is an InternalError (a solver bug)

@@ -13,9 +13,10 @@ namespace gantryplan {
 class PolicySolver final : public Solver {
 public:
     // Loads `modelFile` (InputError naming the file when it is missing or not a policy file), and
-    // `regionModelFile` for the regions of region decoding (empty: `modelFile` decodes them too).
+    // `regionModelFiles` for the regions of region decoding (empty: `modelFile` decodes them):
+    // every region is decoded by each of them and keeps the shortest tours.
     PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
-                 const std::filesystem::path& regionModelFile = {});
+                 const std::vector<std::filesystem::path>& regionModelFiles = {});
     ~PolicySolver() override;
 
     std::string name() const override { return name_; }
@@ -33,7 +34,9 @@ private:
     std::vector<SolveResult> decodeWhole(const std::vector<const Instance*>& instances, const SolveOptions& options, Model& model,
                                          const std::vector<int>& maxStarts) const;
     std::string name_;
-    std::shared_ptr<Model> model_, regionModel_;  // set once at construction; inference does not change them
+    // Set once at construction; inference does not change them.
+    std::shared_ptr<Model> model_;
+    std::vector<std::shared_ptr<Model>> regionModels_;  // at least one
     DecodeOptions decode_;
 };
 
@@ -57,13 +60,19 @@ DecodeOptions shippedDecodeOptions(int regionsFromTasks = kPolicyRegionsFromTask
 // (coordinates, that many tasks or more) rather than whole.
 bool decodesInRegions(const Instance& instance, int regionsFromTasks);
 
+// The regions models of the decoders that keep one (the shipped multistart and sampling): the
+// first of `regionModelFiles` (none if it is empty).
+std::vector<std::filesystem::path> firstRegionModel(const std::vector<std::filesystem::path>& regionModelFiles);
+
 class SolverRegistry;
 // "policy" (greedy), "policy-greedy8", "policy-multistart" (best greedy over up to 24 start tasks,
 // 12 in each region of a frame of several, and the 8 symmetries) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
 // kept), all reading `modelFile`, decoding frames of `regionsFromTasks` tasks and more one magazine
-// per region with `regionModelFile` (empty: `modelFile`) and smaller frames both whole and in
-// regions, the shorter kept (DecodeOptions::regionsBelowToo); 0 = always whole.
+// per region with `regionModelFiles` (empty: `modelFile`; "policy" with each of them, the shortest
+// kept per region, the others with the first), and smaller frames both whole and in regions, the
+// shorter kept (DecodeOptions::regionsBelowToo); 0 = always whole.
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile,
-                           int regionsFromTasks = kPolicyRegionsFromTasks, const std::filesystem::path& regionModelFile = {});
+                           int regionsFromTasks = kPolicyRegionsFromTasks,
+                           const std::vector<std::filesystem::path>& regionModelFiles = {});
 
 }  // namespace gantryplan
