@@ -139,6 +139,10 @@ TEST(Cli, GenerateIsDeterministicAndSolveWritesSolutions) {
     EXPECT_EQ(all.exitCode, 0) << all.err;
     EXPECT_NE(all.out.find("mean over 3 instances"), std::string::npos) << all.out;
     EXPECT_TRUE(fs::exists(dir / "sols" / "frame-s123-002.solution.json"));
+    const CliRun policy = run("solve --solver policy --instance a --out psols --quiet", dir);
+    EXPECT_EQ(policy.exitCode, 0) << policy.err;
+    EXPECT_NE(policy.out.find("decoded as one batch"), std::string::npos) << policy.out;
+    EXPECT_TRUE(fs::exists(dir / "psols" / "frame-s123-002.solution.json"));
 }
 
 TEST(Cli, BadInputGivesOneLineErrorNonZeroExitAndNoOutputFile) {

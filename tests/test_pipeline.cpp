@@ -177,6 +177,34 @@ TEST(BenchBatch, GapsAreMeasuredAgainstTheProvenOptimum) {
     EXPECT_THROW(benchEntries({"nope"}, registry), InputError);
 }
 
+TEST(BenchBatch, BatchedPolicySolversGiveTheSamePlansAsOneAtATime) {
+    // Paper frames (decoded whole and in regions) and cassettes of 50 tasks (in regions only): one
+    // batch of several sizes.
+    std::vector<Instance> batch = FloorFrameGenerator().batch(123, 3);
+    FrameRules rules;
+    rules.floor.crossJoists = 25;
+    for (const Instance& inst : FrameGenerator(rules).batch(7, 2)) batch.push_back(inst);
+    const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
+    const auto entries = benchEntries({"policy", "policy-greedy8", "nn"}, registry);
+    ASSERT_TRUE(entries[0].solver->solvesInBatches());
+    ASSERT_FALSE(entries[2].solver->solvesInBatches());
+    int calls = 0;
+    const auto alone = runBatch(batch, entries, 60);
+    const auto batched = runBatch(batch, entries, 60, [&](int, int) { ++calls; }, true);
+    EXPECT_EQ(calls, 15);
+    for (const BenchEntry& e : entries) {
+        ASSERT_EQ(batched.at(e.label).costs.size(), batch.size());
+        for (size_t i = 0; i < batch.size(); ++i)
+            EXPECT_DOUBLE_EQ(batched.at(e.label).costs[i], alone.at(e.label).costs[i]) << e.label << " " << batch[i].name();
+    }
+    // The default solveBatch is one solve per instance.
+    std::vector<const Instance*> all;
+    for (const Instance& inst : batch) all.push_back(&inst);
+    const auto nn = solveValidatedBatch(*entries[2].solver, all, {});
+    ASSERT_EQ(nn.size(), batch.size());
+    for (size_t i = 0; i < batch.size(); ++i) EXPECT_DOUBLE_EQ(nn[i].cost, alone.at("nn").costs[i]);
+}
+
 TEST(CostCache, DamagedEntriesAreReportedByFileAndRebuilt) {
     const Workcell w = shipped("mixed");
     const OracleCostBuilder oracle;

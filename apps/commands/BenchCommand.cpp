@@ -28,6 +28,7 @@ struct BenchArgs {
     double timeLimit = 120.0;
     std::string capacities = "150,140,130,120,110,100,90,80,70,60,50";
     int regionsFromTasks = kPolicyRegionsFromTasks;
+    bool batch = false;
 };
 
 void addCommonOptions(CLI::App& cmd, BenchArgs& a) {
@@ -36,6 +37,8 @@ void addCommonOptions(CLI::App& cmd, BenchArgs& a) {
     cmd.add_option("--solvers", a.solvers, "comma-separated solver names; 'exact' gives the gap reference")->capture_default_str();
     cmd.add_option("--out", a.out, "folder for the Markdown and CSV tables")->capture_default_str();
     cmd.add_option("--time-limit", a.timeLimit, "seconds per instance and solver")->capture_default_str()->check(secondsLimit());
+    cmd.add_flag("--batch", a.batch,
+                 "the policy solvers decode the whole batch in one call (the same plans; their time column is then each instance's share)");
 }
 }  // namespace
 
@@ -61,7 +64,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
             const SolverRegistry registry = shippedSolvers(defaultPolicyFile(), t2->regionsFromTasks);
             const auto entries = benchEntries(solvers, registry);  // fails fast on a bad name
             const auto batch = FloorFrameGenerator(t2->generator.rules()).batch(t2->generator.seed, t2->count);
-            const auto summary = runBatch(batch, entries, t2->timeLimit, progressPrinter("table2"));
+            const auto summary = runBatch(batch, entries, t2->timeLimit, progressPrinter("table2"), t2->batch);
             const SummaryTables tables = summaryTables(entries, summary, true);
             std::ostringstream md;
             md << tables.markdown << "\n" << paper::table2Summary() << "\n";
@@ -96,7 +99,7 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
                 GeneratorOptions g = cap->generator;
                 g.capacity = q;
                 const auto batch = FloorFrameGenerator(g.rules()).batch(g.seed, cap->count);
-                const auto summary = runBatch(batch, entries, cap->timeLimit, progressPrinter("Q=" + std::to_string(q)));
+                const auto summary = runBatch(batch, entries, cap->timeLimit, progressPrinter("Q=" + std::to_string(q)), cap->batch);
                 const double ref = gurobi.count(q) ? gurobi.at(q) : 0.0;
                 md << std::fixed << "| " << q << " | " << (ref > 0 ? std::to_string(ref).substr(0, 7) : "-") << " |";
                 for (const auto& s : solvers) {

@@ -56,9 +56,18 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
             options.passThrough = !args->strict;
             if (args->verbose) options.log = [](const std::string& line) { std::cerr << line << std::endl; };
             if (!args->warmStart.empty()) options.warmStart = readWarmStartFile(args->warmStart, instances.front());
+            // A batching solver (the policy's) decodes a folder as one batch, the same tours as one
+            // at a time; the others solve one at a time, each printed as it is done.
+            std::vector<SolveResult> batched;
+            if (solver->solvesInBatches()) {
+                std::vector<const Instance*> all;
+                for (const Instance& inst : instances) all.push_back(&inst);
+                batched = solveValidatedBatch(*solver, all, options);
+            }
             double sumCost = 0, sumTime = 0;
-            for (const Instance& inst : instances) {
-                const SolveResult result = solveValidated(*solver, inst, options);
+            for (size_t i = 0; i < instances.size(); ++i) {
+                const Instance& inst = instances[i];
+                const SolveResult result = batched.empty() ? solveValidated(*solver, inst, options) : std::move(batched[i]);
                 if (result.stats.status == SolveStatus::NoSolution)
                     throw InfeasibleError(inst.name() + ": solver '" + args->solver + "' found no solution within the limits");
                 sumCost += result.cost;
@@ -81,7 +90,8 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
             if (many)
                 std::cout << std::fixed << std::setprecision(4) << "mean over " << instances.size()
                           << " instances: distance " << sumCost / instances.size() << " m, time "
-                          << std::setprecision(5) << sumTime / instances.size() << " s\n";
+                          << std::setprecision(5) << sumTime / instances.size() << " s"
+                          << (batched.empty() ? "" : " (decoded as one batch: each instance's time is its share)") << "\n";
             return 0;
         });
     });

@@ -19,4 +19,11 @@ std::optional<double> SolveResult::gap() const {
     return std::max(0.0, (cost - *stats.lowerBound) / cost);
 }
 
+std::vector<SolveResult> Solver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
+    std::vector<SolveResult> results;
+    results.reserve(instances.size());
+    for (const Instance* instance : instances) results.push_back(solve(*instance, options));
+    return results;
+}
+
 }  // namespace gantryplan

@@ -38,17 +38,22 @@ SummaryTables summaryTables(const std::vector<BenchEntry>& entries, const std::m
 }
 
 std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<BenchEntry>& entries,
-                                              double timeLimit, const std::function<void(int, int)>& progress) {
+                                              double timeLimit, const std::function<void(int, int)>& progress, bool batched) {
     std::map<std::string, SolverSummary> summary;
     const int total = static_cast<int>(batch.size() * entries.size());
     int done = 0;
+    SolveOptions options;
+    options.timeLimitSeconds = timeLimit;
+    options.seed = 1;
+    std::vector<const Instance*> all;
+    for (const Instance& inst : batch) all.push_back(&inst);
     for (const BenchEntry& e : entries) {
         SolverSummary& s = summary[e.label];
-        for (const Instance& inst : batch) {
-            SolveOptions options;
-            options.timeLimitSeconds = timeLimit;
-            options.seed = 1;
-            const SolveResult r = solveValidated(*e.solver, inst, options);
+        std::vector<SolveResult> results;
+        if (batched && e.solver->solvesInBatches()) results = solveValidatedBatch(*e.solver, all, options);
+        for (size_t i = 0; i < batch.size(); ++i) {
+            const Instance& inst = batch[i];
+            const SolveResult r = results.empty() ? solveValidated(*e.solver, inst, options) : std::move(results[i]);
             if (r.stats.status == SolveStatus::NoSolution) throw InfeasibleError(e.label + " found no solution for " + inst.name());
             s.costs.push_back(r.cost);
             s.distance += r.cost;

@@ -22,15 +22,31 @@ SolverRegistry shippedSolvers(const std::filesystem::path& policyModel, int poli
     return registry;
 }
 
-SolveResult solveValidated(const Solver& solver, const Instance& instance, const SolveOptions& options) {
-    SolveResult result = solver.solve(instance, options);
-    if (result.stats.status == SolveStatus::NoSolution) return result;
+namespace {
+void validate(const Solver& solver, const Instance& instance, const SolveOptions& options, SolveResult& result) {
+    if (result.stats.status == SolveStatus::NoSolution) return;
     const ValidationReport report = validateSolution(instance, result.solution, options.passThrough);
     if (!report.valid())
         throw InternalError("solver '" + solver.name() + "' returned an invalid solution for '" + instance.name() +
                             "': " + report.summary());
     result.cost = solutionCost(instance, result.solution);
+}
+}  // namespace
+
+SolveResult solveValidated(const Solver& solver, const Instance& instance, const SolveOptions& options) {
+    SolveResult result = solver.solve(instance, options);
+    validate(solver, instance, options, result);
     return result;
+}
+
+std::vector<SolveResult> solveValidatedBatch(const Solver& solver, const std::vector<const Instance*>& instances,
+                                             const SolveOptions& options) {
+    std::vector<SolveResult> results = solver.solveBatch(instances, options);
+    if (results.size() != instances.size())
+        throw InternalError("solver '" + solver.name() + "' returned " + std::to_string(results.size()) + " results for " +
+                            std::to_string(instances.size()) + " instances");
+    for (size_t i = 0; i < instances.size(); ++i) validate(solver, *instances[i], options, results[i]);
+    return results;
 }
 
 }  // namespace gantryplan

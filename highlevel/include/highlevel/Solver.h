@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "highlevel/Instance.h"
 #include "highlevel/Solution.h"
@@ -54,6 +55,11 @@ public:
     virtual ~Solver() = default;
     virtual std::string name() const = 0;
     virtual SolveResult solve(const Instance& instance, const SolveOptions& options) const = 0;
+    // Many instances with the same options, results in their order, each as solve() gives it.
+    // This default solves them one at a time; a solver that batches (solvesInBatches) shares the
+    // work, and stats.seconds is then the batch's wall time per instance.
+    virtual std::vector<SolveResult> solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const;
+    virtual bool solvesInBatches() const { return false; }
 };
 
 }  // namespace gantryplan

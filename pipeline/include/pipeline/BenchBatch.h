@@ -37,8 +37,11 @@ SummaryTables summaryTables(const std::vector<BenchEntry>& entries, const std::m
                             bool withMaxTime, bool seconds = false);
 
 // Every entry on every instance (seed 1, `timeLimit` seconds each), validated; gaps against the
-// entry labelled "exact" when there is one.
+// entry labelled "exact" when there is one. `batched`: an entry whose solver batches
+// (Solver::solvesInBatches) solves the whole batch in one call, the same plans, its time then each
+// instance's share of the batch's.
 std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch, const std::vector<BenchEntry>& entries,
-                                              double timeLimit, const std::function<void(int done, int total)>& progress = {});
+                                              double timeLimit, const std::function<void(int done, int total)>& progress = {},
+                                              bool batched = false);
 
 }  // namespace gantryplan

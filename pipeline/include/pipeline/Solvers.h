@@ -16,5 +16,8 @@ SolverRegistry shippedSolvers(const std::filesystem::path& policyModel, int poli
 // Solves and validates; a solution the validator rejects is an InternalError (a solver bug)
 // naming the solver, the instance and what is wrong. NoSolution results are returned as they are.
 SolveResult solveValidated(const Solver& solver, const Instance& instance, const SolveOptions& options);
+// The same for many instances through Solver::solveBatch (one batch where the solver batches).
+std::vector<SolveResult> solveValidatedBatch(const Solver& solver, const std::vector<const Instance*>& instances,
+                                             const SolveOptions& options);
 
 }  // namespace gantryplan

@@ -25,7 +25,8 @@ public:
     SolveResult solve(const Instance& instance, const SolveOptions& options) const override;
     // Many instances at once: those of one size decode as one batch (one encoder pass for all their
     // symmetries), with the same tours as one at a time. stats.seconds is the batch's time per instance.
-    std::vector<SolveResult> solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const;
+    std::vector<SolveResult> solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const override;
+    bool solvesInBatches() const override { return true; }
 
 private:
     struct Model;
