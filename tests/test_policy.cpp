@@ -299,21 +299,38 @@ TEST(Policy, BatchedDecodingGivesTheToursOfOneAtATime) {
     demands.erase(demands.begin());
     demands[3] = 0;
     instances[2] = Instance::fromMatrix("zero", instances[2].matrixRows(), demands, instances[2].capacity(), instances[2].coordinates());
-    for (int variant = 0; variant < 4; ++variant) {
+    torch::manual_seed(6);
+    AttentionModel other(tinyConfig());
+    saveModel(other, dir / "other.pt");
+    for (int variant = 0; variant < 5; ++variant) {
         DecodeOptions d;
         d.augmentations = 8;
         d.multiStart = variant == 1;
         d.samples = variant == 2 ? 6 : 0;
         d.regionsFromTasks = variant == 3 ? 4 : 0;  // 9-12 tasks: a region per magazine
-        const PolicySolver solver("p", dir / "m.pt", d);
+        std::vector<std::filesystem::path> regionModels;
+        if (variant == 4) {
+            // Frames below 11 tasks both ways, the others in regions only; two regions models.
+            d.regionsFromTasks = 11;
+            d.regionsBelowToo = true;
+            regionModels = {dir / "m.pt", dir / "other.pt"};
+        }
+        const PolicySolver solver("p", dir / "m.pt", d, regionModels);
+        // The decode's jobs shared out over threads (and large ones split): the same tours.
+        d.threads = 3;
+        const PolicySolver threaded("p", dir / "m.pt", d, regionModels);
         SolveOptions o;
         o.seed = 3;
         const auto batched = solver.solveBatch(ptrs(instances), o);
+        const auto onThreads = threaded.solveBatch(ptrs(instances), o);
         ASSERT_EQ(batched.size(), instances.size());
+        ASSERT_EQ(onThreads.size(), instances.size());
         for (size_t i = 0; i < instances.size(); ++i) {
             const SolveResult alone = solver.solve(instances[i], o);
             EXPECT_EQ(batched[i].solution, alone.solution) << "variant " << variant << " instance " << i;
             EXPECT_DOUBLE_EQ(batched[i].cost, alone.cost);
+            EXPECT_EQ(onThreads[i].solution, alone.solution) << "variant " << variant << " instance " << i << " on threads";
+            EXPECT_EQ(threaded.solve(instances[i], o).solution, alone.solution) << "variant " << variant << " instance " << i;
             EXPECT_TRUE(validateSolution(instances[i], batched[i].solution).valid());
         }
     }

@@ -8,9 +8,10 @@
 #include <limits>
 #include <mutex>
 #include <queue>
-#include <thread>
 #include <unordered_map>
+#include <memory>
 
+#include "core/ParallelFor.h"
 #include "core/Stopwatch.h"
 #include "costmap/PrimitiveMargin.h"
 #include "environments/WorkcellMap.h"
@@ -113,18 +114,6 @@ private:
     double window_;
 };
 
-// Runs `work(k)` for k in [0, count) on `threads` threads.
-template <typename Work>
-void parallelFor(size_t count, int threads, const Work& work) {
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-        for (size_t k = next++; k < count; k = next++) work(k);
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<int>(threads, static_cast<int>(count)); ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-}
 }  // namespace
 
 PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w, const CostMapOptions& options,
@@ -160,7 +149,7 @@ PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w
             }
             pairs.push_back(std::move(p));
         }
-    parallelFor(pairs.size(), options.threads, [&](size_t k) {
+    parallelFor(pairs.size(), options.threads, [&](size_t k, int) {
         Pair& p = pairs[k];
         if (p.fate == Pair::Fate::Replan && (straightOnly || checker->isPathFree(p.path, step))) p.fate = Pair::Fate::Kept;
     });
@@ -182,40 +171,34 @@ PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w
     std::vector<size_t> toPlan;
     for (size_t k = 0; k < pairs.size(); ++k)
         if (pairs[k].fate != Pair::Fate::Kept) toPlan.push_back(k);
-    std::atomic<size_t> next{0};
     std::atomic<int> done{0};
-    auto worker = [&] {
-        TravelPlanner planner(checker, w, options.planner);
-        for (size_t q = next++; q < toPlan.size(); q = next++) {
-            Pair& p = pairs[toPlan[q]];
-            const Point3 from = w.travelPoint(p.i), to = w.travelPoint(p.j);
-            std::vector<Point3> path;
-            bool around = false;
-            if (straightOnly) {
-                path = {from, to};
-            } else {
-                if (p.fate == Pair::Fate::Replan) {
-                    path = detours.around(p.path);
-                    around = !path.empty();
-                }
-                if (path.empty()) {
-                    const PlannedPath planned = planner.plan(from, to, options.seed * 1000003ULL + static_cast<std::uint64_t>(p.i) * 1009 + p.j);
-                    if (planned.found) path = planned.waypoints;
-                }
+    // One planner per thread (each pair's plan is seeded by the pair, so any thread plans it alike).
+    std::vector<std::unique_ptr<TravelPlanner>> planners(static_cast<size_t>(std::max(1, options.threads)));
+    parallelFor(toPlan.size(), options.threads, [&](size_t q, int worker) {
+        Pair& p = pairs[toPlan[q]];
+        const Point3 from = w.travelPoint(p.i), to = w.travelPoint(p.j);
+        std::vector<Point3> path;
+        bool around = false;
+        if (straightOnly) {
+            path = {from, to};
+        } else {
+            if (p.fate == Pair::Fate::Replan) {
+                path = detours.around(p.path);
+                around = !path.empty();
             }
-            std::lock_guard<std::mutex> lock(reportMutex);
-            if (around) ++report.repairedAround;
-            p.path = std::move(path);
-            const int d = ++done;
-            if (options.progress && (d % 16 == 0 || d == static_cast<int>(toPlan.size()))) options.progress(d, static_cast<int>(toPlan.size()));
+            if (path.empty()) {
+                std::unique_ptr<TravelPlanner>& planner = planners[static_cast<size_t>(worker)];
+                if (!planner) planner = std::make_unique<TravelPlanner>(checker, w, options.planner);
+                const PlannedPath planned = planner->plan(from, to, options.seed * 1000003ULL + static_cast<std::uint64_t>(p.i) * 1009 + p.j);
+                if (planned.found) path = planned.waypoints;
+            }
         }
-    };
-    if (!toPlan.empty()) {
-        std::vector<std::thread> pool;
-        for (int t = 1; t < std::min<int>(std::max(1, options.threads), static_cast<int>(toPlan.size())); ++t) pool.emplace_back(worker);
-        worker();
-        for (auto& t : pool) t.join();
-    }
+        std::lock_guard<std::mutex> lock(reportMutex);
+        if (around) ++report.repairedAround;
+        p.path = std::move(path);
+        const int d = ++done;
+        if (options.progress && (d % 16 == 0 || d == static_cast<int>(toPlan.size()))) options.progress(d, static_cast<int>(toPlan.size()));
+    });
 
     PathCostMatrix m(previous.matrix.builder(), w);
     for (const Pair& p : pairs) {

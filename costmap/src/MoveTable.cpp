@@ -3,12 +3,11 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <thread>
 
+#include "core/ParallelFor.h"
 #include "costmap/PrimitiveMargin.h"
 
 #include "core/Error.h"
@@ -129,25 +128,12 @@ MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const Move
     std::vector<std::pair<int, int>> pairs;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
-    std::atomic<size_t> next{0};
-    std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
-    auto worker = [&](int id) {
-        try {
-            for (size_t k; (k = next++) < pairs.size();) {
-                const auto [i, j] = pairs[k];
-                NodeMove best = cheapest(shaper.candidates(i, j, matrix.path(i, j), settings.threeD), shaper, settings, limits);
-                moves_[static_cast<size_t>(j)][static_cast<size_t>(i)] = reversed(best);
-                moves_[static_cast<size_t>(i)][static_cast<size_t>(j)] = std::move(best);
-            }
-        } catch (...) {
-            errors[static_cast<size_t>(id)] = std::current_exception();
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker, t);
-    for (std::thread& t : pool) t.join();
-    for (const auto& e : errors)
-        if (e) std::rethrow_exception(e);
+    parallelFor(pairs.size(), threads, [&](size_t k, int) {
+        const auto [i, j] = pairs[k];
+        NodeMove best = cheapest(shaper.candidates(i, j, matrix.path(i, j), settings.threeD), shaper, settings, limits);
+        moves_[static_cast<size_t>(j)][static_cast<size_t>(i)] = reversed(best);
+        moves_[static_cast<size_t>(i)][static_cast<size_t>(j)] = std::move(best);
+    });
     for (int i = 0; i < n; ++i) {
         NodeMove& self = moves_[static_cast<size_t>(i)][static_cast<size_t>(i)];
         self.waypoints = {shaper.standoffPoint(i)};

@@ -5,8 +5,8 @@
 #include <limits>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
+#include "core/ParallelFor.h"
 #include "costmap/PrimitiveMargin.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/CornerRoadmap.h"
@@ -58,32 +58,27 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
     std::vector<std::pair<int, int>> pairs;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
-    std::atomic<size_t> next{0};
     std::atomic<int> done{0};
     std::mutex progressMutex, resultMutex;
-    auto worker = [&] {
-        std::unique_ptr<PairPlanner> planner;
-        if (naiveSeconds_ > 0) planner = std::make_unique<NaiveTravelPlanner>(checker, w, options.planner, naiveSeconds_);
-        else planner = std::make_unique<TravelPlanner>(checker, w, options.planner);
-        for (size_t k = next++; k < pairs.size(); k = next++) {
-            const auto [i, j] = pairs[k];
-            const PlannedPath p = planner->plan(w.travelPoint(i), w.travelPoint(j),
-                                               options.seed * 1000003ULL + static_cast<std::uint64_t>(i) * 1009 + j);
-            if (p.found) {
-                std::lock_guard<std::mutex> lock(resultMutex);
-                m.setPath(i, j, p.waypoints);
-            }
-            const int d = ++done;
-            if (options.progress && (d % 16 == 0 || d == static_cast<int>(pairs.size()))) {
-                std::lock_guard<std::mutex> lock(progressMutex);
-                options.progress(d, static_cast<int>(pairs.size()));
-            }
+    // One planner per thread (each pair's plan is seeded by the pair, so any thread plans it alike).
+    std::vector<std::unique_ptr<PairPlanner>> planners(static_cast<size_t>(std::max(1, options.threads)));
+    parallelFor(pairs.size(), options.threads, [&](size_t k, int worker) {
+        std::unique_ptr<PairPlanner>& planner = planners[static_cast<size_t>(worker)];
+        if (!planner && naiveSeconds_ > 0) planner = std::make_unique<NaiveTravelPlanner>(checker, w, options.planner, naiveSeconds_);
+        else if (!planner) planner = std::make_unique<TravelPlanner>(checker, w, options.planner);
+        const auto [i, j] = pairs[k];
+        const PlannedPath p =
+            planner->plan(w.travelPoint(i), w.travelPoint(j), options.seed * 1000003ULL + static_cast<std::uint64_t>(i) * 1009 + j);
+        if (p.found) {
+            std::lock_guard<std::mutex> lock(resultMutex);
+            m.setPath(i, j, p.waypoints);
         }
-    };
-    std::vector<std::thread> threads;
-    for (int t = 1; t < std::max(1, options.threads); ++t) threads.emplace_back(worker);
-    worker();
-    for (auto& t : threads) t.join();
+        const int d = ++done;
+        if (options.progress && (d % 16 == 0 || d == static_cast<int>(pairs.size()))) {
+            std::lock_guard<std::mutex> lock(progressMutex);
+            options.progress(d, static_cast<int>(pairs.size()));
+        }
+    });
     // The corner roadmap's move where it is shorter than RRT*'s (another side of an obstacle, a
     // slot RRT* did not enter), shortened like RRT*'s own.
     if (naiveSeconds_ == 0 && options.planner.cornerBias > 0) {

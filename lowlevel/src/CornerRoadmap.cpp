@@ -1,10 +1,10 @@
 #include "lowlevel/CornerRoadmap.h"
 
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <queue>
-#include <thread>
+
+#include "core/ParallelFor.h"
 
 namespace gantryplan {
 
@@ -19,17 +19,11 @@ CornerRoadmap::CornerRoadmap(const ToolCollisionChecker& checker, const std::vec
     const size_t n = vertices_.size();
     // Row a holds the free edges a-b for b > a; rows are taken by the threads in turn.
     std::vector<std::vector<std::pair<int, double>>> rows(n);
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-        for (size_t a = next++; a < n; a = next++)
-            for (size_t b = a + 1; b < n; ++b)
-                if (checker.isSegmentFree(vertices_[a], vertices_[b], step))
-                    rows[a].push_back({static_cast<int>(b), euclideanDistance(vertices_[a], vertices_[b])});
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    parallelFor(n, threads, [&](size_t a, int) {
+        for (size_t b = a + 1; b < n; ++b)
+            if (checker.isSegmentFree(vertices_[a], vertices_[b], step))
+                rows[a].push_back({static_cast<int>(b), euclideanDistance(vertices_[a], vertices_[b])});
+    });
     edges_.assign(n, {});
     for (size_t a = 0; a < n; ++a)
         for (const auto& [b, length] : rows[a]) {

@@ -17,6 +17,7 @@
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/SolverRegistry.h"
 #include "highlevel/Regions.h"
+#include "core/ParallelFor.h"
 #include "core/Stopwatch.h"
 
 namespace gantryplan {
@@ -122,7 +123,8 @@ bool decodesInRegions(const Instance& instance, int regionsFromTasks) {
 }
 
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
-    if (decode_.regionsFromTasks <= 0) return decodeWhole(instances, options, *model_, std::vector<int>(instances.size(), decode_.maxStarts));
+    if (decode_.regionsFromTasks <= 0)
+        return decodeWhole({{model_.get(), instances, std::vector<int>(instances.size(), decode_.maxStarts)}}, options).front();
     Stopwatch clock;
     // Every instance as its regions and/or itself, all decoded in one call: regions of one size share batches.
     std::vector<std::vector<Region>> regions(instances.size());
@@ -131,12 +133,16 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     std::vector<const Instance*> whole;
     std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
     std::vector<std::pair<size_t, int>> owner;          // (instance, region) of each part
+    auto cut = [&](const Instance& instance) {
+        return decodesInRegions(instance, decode_.regionsFromTasks) || (decode_.regionsBelowToo && instance.hasCoordinates());
+    };
+    // One magazine per region; a frame of one magazine is one region, still the region model's.
+    parallelFor(instances.size(), decode_.threads, [&](size_t i, int) {
+        if (cut(*instances[i])) regions[i] = cutRegions(*instances[i], std::max(1, instances[i]->minimumTours()));
+    });
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
-        const bool cutOnly = decodesInRegions(instance, decode_.regionsFromTasks);
-        const bool both = !cutOnly && decode_.regionsBelowToo && instance.hasCoordinates();
-        // One magazine per region; a frame of one magazine is one region, still the region model's.
-        if (cutOnly || both) regions[i] = cutRegions(instance, std::max(1, instance.minimumTours()));
+        const bool both = cut(instance) && !decodesInRegions(instance, decode_.regionsFromTasks);
         if (regions[i].empty() || both) {
             wholeIndex[i] = static_cast<int>(whole.size());
             whole.push_back(&instance);
@@ -150,15 +156,17 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     // Whole frames by the model, regions by every region model (the first is often the model
     // itself), each region's shortest tours kept: a region's tours serve its nails alone, so the
     // shortest per region is the shortest combination.
-    std::vector<const Instance*> cut;
-    for (const Instance& part : parts) cut.push_back(&part);
-    const std::vector<SolveResult> wholeResults = decodeWhole(whole, options, *model_, std::vector<int>(whole.size(), decode_.maxStarts));
-    std::vector<SolveResult> regionResults = decodeWhole(cut, options, *regionModels_.front(), partStarts);
-    for (size_t m = 1; m < regionModels_.size() && !cut.empty(); ++m) {
-        std::vector<SolveResult> other = decodeWhole(cut, options, *regionModels_[m], partStarts);
-        for (size_t k = 0; k < cut.size(); ++k)
-            if (other[k].cost < regionResults[k].cost - 1e-9) regionResults[k] = std::move(other[k]);
-    }
+    std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts)}};
+    std::vector<const Instance*> partPointers;
+    for (const Instance& part : parts) partPointers.push_back(&part);
+    if (!parts.empty())
+        for (const std::shared_ptr<Model>& m : regionModels_) requests.push_back({m.get(), partPointers, partStarts});
+    std::vector<std::vector<SolveResult>> decoded = decodeWhole(requests, options);
+    const std::vector<SolveResult>& wholeResults = decoded.front();
+    std::vector<SolveResult> regionResults = parts.empty() ? std::vector<SolveResult>{} : std::move(decoded[1]);
+    for (size_t m = 2; m < decoded.size(); ++m)
+        for (size_t k = 0; k < parts.size(); ++k)
+            if (decoded[m][k].cost < regionResults[k].cost - 1e-9) regionResults[k] = std::move(decoded[m][k]);
     std::vector<Solution> cutSolutions(instances.size());
     for (size_t k = 0; k < owner.size(); ++k) {
         const auto [i, r] = owner[k];
@@ -186,67 +194,115 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     return results;
 }
 
-std::vector<SolveResult> PolicySolver::decodeWhole(const std::vector<const Instance*>& instances, const SolveOptions& options,
-                                                   Model& model, const std::vector<int>& maxStarts) const {
+std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vector<DecodeRequest>& requests, const SolveOptions& options) const {
     Stopwatch clock;
-    // Inference mode: no autograd bookkeeping (version counters, views) on any tensor of the decode.
-    c10::InferenceMode inference;
-    std::vector<SolveResult> results(instances.size());
-    std::vector<Best> best(instances.size());
-    // Groups decode together when their rows line up: the same number of nodes and the same start tasks.
-    std::map<std::pair<int, std::vector<int64_t>>, std::vector<size_t>> groups;
-    for (size_t i = 0; i < instances.size(); ++i) {
-        std::vector<int64_t> starts = startTasks(*instances[i], maxStarts[i]);
-        if (starts.empty()) continue;  // nothing to deliver: no tours
-        groups[{policy::policyNodes(*instances[i]), std::move(starts)}].push_back(i);
-    }
     const int A = std::max(1, decode_.augmentations);
-    for (const auto& [key, members] : groups) {
-        const std::vector<int64_t>& starts = key.second;
-        // Rollout rows per instance bound a chunk (memory): greedy A, multistart A x starts, sampling A x samples.
-        const int rowsPerInstance = A * std::max({1, decode_.multiStart ? static_cast<int>(starts.size()) : 1, decode_.samples});
-        const size_t chunk = std::max<size_t>(1, 4096 / static_cast<size_t>(rowsPerInstance));
-        for (size_t from = 0; from < members.size(); from += chunk) {
-            std::vector<const Instance*> part;
-            std::vector<size_t> index;
-            for (size_t k = from; k < std::min(members.size(), from + chunk); ++k)
-                part.push_back(instances[members[k]]), index.push_back(members[k]);
-            std::vector<Best> partBest(part.size());
-            const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A);  // row i * A + a
-            const policy::EncodedBatch encoded = model.net->encode(batch);       // one encoder pass
-            policy::RolloutOptions greedy;
-            greedy.candidates = decode_.candidates;
-            keepBest(policy::inferenceRollout(model.net, encoded, batch, greedy), batch, part, A, partBest);
-            if (decode_.multiStart) {
-                const int R = static_cast<int>(starts.size());
-                policy::RolloutOptions o = greedy;
-                o.forcedFirst = torch::tensor(starts, torch::kLong).repeat({static_cast<int64_t>(part.size()) * A});
-                keepBest(policy::inferenceRollout(model.net, policy::repeatEach(encoded, R), batch.repeatEach(R), o), batch.repeatEach(R),
-                         part, A * R, partBest);
+    // A job: instances of one request that decode together because their rows line up (the same
+    // number of nodes and the same start tasks), at most a chunk of rollout rows (memory).
+    struct Job {
+        size_t request;
+        std::vector<size_t> members;
+        std::vector<int64_t> starts;
+        double work;  // rows x nodes^2, to start the largest first
+    };
+    std::vector<Job> jobs;
+    double totalWork = 0;
+    for (size_t q = 0; q < requests.size(); ++q) {
+        const DecodeRequest& request = requests[q];
+        std::map<std::pair<int, std::vector<int64_t>>, std::vector<size_t>> groups;
+        for (size_t i = 0; i < request.instances.size(); ++i) {
+            std::vector<int64_t> starts = startTasks(*request.instances[i], request.maxStarts[i]);
+            if (starts.empty()) continue;  // nothing to deliver: no tours
+            groups[{policy::policyNodes(*request.instances[i]), std::move(starts)}].push_back(i);
+        }
+        for (auto& [key, members] : groups) {
+            // Rollout rows per instance: greedy A, multistart A x starts, sampling A x samples.
+            const int rowsPerInstance = A * std::max({1, decode_.multiStart ? static_cast<int>(key.second.size()) : 1, decode_.samples});
+            const size_t chunk = std::max<size_t>(1, 4096 / static_cast<size_t>(rowsPerInstance));
+            for (size_t from = 0; from < members.size(); from += chunk) {
+                Job job{q, std::vector<size_t>(members.begin() + static_cast<std::ptrdiff_t>(from),
+                                               members.begin() + static_cast<std::ptrdiff_t>(std::min(members.size(), from + chunk))),
+                        key.second, 0.0};
+                job.work = static_cast<double>(job.members.size()) * rowsPerInstance * key.first * key.first;
+                totalWork += job.work;
+                jobs.push_back(std::move(job));
             }
-            if (decode_.samples > 0) {
-                // One random stream per rollout of an instance (seeded by the options and the decode
-                // seed), so an instance samples the same tours alone or in any batch.
-                const int S = decode_.samples;
-                policy::RolloutRandomStreams streams =
-                    policy::RolloutRandomStreams::perBlock(options.seed ^ decode_.seed, static_cast<int64_t>(part.size()), int64_t{A} * S);
-                policy::RolloutOptions o = greedy;
-                o.choice = policy::Choice::Sample;
-                o.topP = decode_.topP;
-                o.streams = &streams;
-                keepBest(policy::inferenceRollout(model.net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part,
-                         A * S, partBest);
-            }
-            for (size_t i = 0; i < part.size(); ++i) best[index[i]] = std::move(partBest[i]);
         }
     }
-    const double seconds = clock.seconds() / std::max<size_t>(1, instances.size());
-    for (size_t i = 0; i < instances.size(); ++i) {
-        results[i].stats.solver = name_;
-        results[i].stats.status = SolveStatus::Feasible;
-        results[i].stats.seconds = seconds;
-        results[i].solution = std::move(best[i].solution);
-        results[i].cost = std::isfinite(best[i].cost) ? best[i].cost : 0.0;
+    // With several threads, a job of more than a thread's share of the work is split so that no one
+    // job holds the others up (an instance's tours do not depend on the batch it decodes in).
+    if (decode_.threads > 1) {
+        std::vector<Job> split;
+        for (Job& job : jobs) {
+            const size_t pieces = std::min<size_t>(
+                job.members.size(), static_cast<size_t>(std::ceil(job.work * decode_.threads / std::max(totalWork, 1e-9) - 1e-9)));
+            if (pieces <= 1) {
+                split.push_back(std::move(job));
+                continue;
+            }
+            for (size_t p = 0; p < pieces; ++p) {
+                const size_t from = job.members.size() * p / pieces, to = job.members.size() * (p + 1) / pieces;
+                Job piece{job.request, std::vector<size_t>(job.members.begin() + static_cast<std::ptrdiff_t>(from),
+                                                           job.members.begin() + static_cast<std::ptrdiff_t>(to)),
+                          job.starts, job.work * static_cast<double>(to - from) / static_cast<double>(job.members.size())};
+                split.push_back(std::move(piece));
+            }
+        }
+        jobs = std::move(split);
+        std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.work > b.work; });
+    }
+    std::vector<std::vector<Best>> best(requests.size());
+    for (size_t q = 0; q < requests.size(); ++q) best[q].resize(requests[q].instances.size());
+    parallelFor(jobs.size(), decode_.threads, [&](size_t j, int) {
+        // Inference mode (thread-local): no autograd bookkeeping (version counters, views) on any tensor of the decode.
+        c10::InferenceMode inference;
+        const Job& job = jobs[j];
+        const DecodeRequest& request = requests[job.request];
+        policy::AttentionModel net = request.model->net;  // a shared handle
+        std::vector<const Instance*> part;
+        for (size_t i : job.members) part.push_back(request.instances[i]);
+        std::vector<Best> partBest(part.size());
+        const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A);  // row i * A + a
+        const policy::EncodedBatch encoded = net->encode(batch);              // one encoder pass
+        policy::RolloutOptions greedy;
+        greedy.candidates = decode_.candidates;
+        keepBest(policy::inferenceRollout(net, encoded, batch, greedy), batch, part, A, partBest);
+        if (decode_.multiStart) {
+            const int R = static_cast<int>(job.starts.size());
+            policy::RolloutOptions o = greedy;
+            o.forcedFirst = torch::tensor(job.starts, torch::kLong).repeat({static_cast<int64_t>(part.size()) * A});
+            keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded, R), batch.repeatEach(R), o), batch.repeatEach(R), part,
+                     A * R, partBest);
+        }
+        if (decode_.samples > 0) {
+            // One random stream per rollout of an instance (seeded by the options and the decode
+            // seed), so an instance samples the same tours alone or in any batch.
+            const int S = decode_.samples;
+            policy::RolloutRandomStreams streams =
+                policy::RolloutRandomStreams::perBlock(options.seed ^ decode_.seed, static_cast<int64_t>(part.size()), int64_t{A} * S);
+            policy::RolloutOptions o = greedy;
+            o.choice = policy::Choice::Sample;
+            o.topP = decode_.topP;
+            o.streams = &streams;
+            keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part, A * S,
+                     partBest);
+        }
+        for (size_t i = 0; i < part.size(); ++i) best[job.request][job.members[i]] = std::move(partBest[i]);
+    });
+    size_t count = 0;
+    for (const DecodeRequest& request : requests) count += request.instances.size();
+    const double seconds = clock.seconds() / std::max<size_t>(1, count);
+    std::vector<std::vector<SolveResult>> results(requests.size());
+    for (size_t q = 0; q < requests.size(); ++q) {
+        results[q].resize(requests[q].instances.size());
+        for (size_t i = 0; i < results[q].size(); ++i) {
+            SolveResult& r = results[q][i];
+            r.stats.solver = name_;
+            r.stats.status = SolveStatus::Feasible;
+            r.stats.seconds = seconds;
+            r.solution = std::move(best[q][i].solution);
+            r.cost = std::isfinite(best[q][i].cost) ? best[q][i].cost : 0.0;
+        }
     }
     return results;
 }

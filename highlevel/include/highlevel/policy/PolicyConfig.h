@@ -51,6 +51,9 @@ struct DecodeOptions {
     // magazine per region (the region model), the shorter plan kept.
     bool regionsBelowToo = false;
     std::uint64_t seed = 1;
+    // Threads the decode's independent parts share (the cut of each frame; each model's batch of
+    // instances of one size), one BLAS thread each: the tours are the same for any count.
+    int threads = 1;
 };
 
 }  // namespace gantryplan

@@ -30,10 +30,15 @@ public:
 
 private:
     struct Model;
-    // solveBatch on instances decoded whole by `model`, instance i's multistart from up to
-    // maxStarts[i] tasks.
-    std::vector<SolveResult> decodeWhole(const std::vector<const Instance*>& instances, const SolveOptions& options, Model& model,
-                                         const std::vector<int>& maxStarts) const;
+    // Instances decoded whole by one model, instance i's multistart from up to maxStarts[i] tasks.
+    struct DecodeRequest {
+        const Model* model = nullptr;
+        std::vector<const Instance*> instances;
+        std::vector<int> maxStarts;
+    };
+    // Each request's results, in request order. The decode jobs of all requests (a model's
+    // instances of one size and start set, as one batch) run on up to decode_.threads threads.
+    std::vector<std::vector<SolveResult>> decodeWhole(const std::vector<DecodeRequest>& requests, const SolveOptions& options) const;
     std::string name_;
     // Set once at construction; inference does not change them.
     std::shared_ptr<Model> model_;
