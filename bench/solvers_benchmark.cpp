@@ -1,5 +1,6 @@
 // build/bench/gantryplan_benchmarks [--benchmark_filter=...]
-// Per-instance solve time on frame-s123-000 (18 tasks, Q = 100), one thread; the policy on a
+// Per-instance solve time on frame-s123-000 (18 tasks, Q = 100), the shipped solvers (the policy's
+// decode on 2 threads, the others on one); the policy on a
 // 100-task cassette (issue #11: greedy <= 20 ms) and a 200-task one, whole and in regions, and the
 // region cut alone; greedy throughput one at a time
 // vs batched in the same run (issue #11: batched >= 1000 instances/s).
@@ -7,6 +8,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 
 #include "environments/FloorFrameGenerator.h"
 #include "environments/FrameGenerator.h"
@@ -53,10 +55,17 @@ void policyGreedyCassette(benchmark::State& state, int blockingRows) {
 void policyGreedy100(benchmark::State& state) { policyGreedyCassette(state, 1); }
 void policyGreedy200(benchmark::State& state) { policyGreedyCassette(state, 3); }
 // The shipped `policy`: the same cassettes cut into regions (Regions.h), each decoded by the
-// regions model; and the cut alone (the closed tour, its start and the regions).
+// regions models, on the second argument's threads (the shipped default: 2); and the cut alone
+// (the closed tour, its start and the regions).
+DecodeOptions shippedOn(int threads) {
+    DecodeOptions d = shippedDecodeOptions();
+    d.threads = threads;
+    return d;
+}
 void policyGreedyRegions(benchmark::State& state) {
     const Instance inst = cassette(static_cast<int>(state.range(0)));
-    const auto solver = shippedSolvers(defaultPolicyFile()).create("policy");
+    const auto solver = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), shippedOn(static_cast<int>(state.range(1))),
+                                                       regionPolicyFilesFor(defaultPolicyFile()));
     solver->solve(inst, {});
     for (auto _ : state) benchmark::DoNotOptimize(solver->solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
@@ -69,14 +78,17 @@ void regionCut(benchmark::State& state) {
 
 // 256 paper instances greedy: one at a time (first argument 0) or as one batch (1); the model
 // decoding whole frames (second argument 0) or the shipped rule, these 18-task frames both whole
-// and in regions by the regions model, the shorter kept (1). items/s is instances per second.
+// and in regions by the regions models, the shorter kept (1); on the third argument's threads.
+// items/s is instances per second.
 void policyGreedyThroughput(benchmark::State& state) {
     static const std::vector<Instance> batch = FloorFrameGenerator().batch(123, 256);
     std::vector<const Instance*> all;
     for (const Instance& i : batch) all.push_back(&i);
-    const PolicySolver solver = state.range(1) == 0
-                                    ? PolicySolver("policy", defaultPolicyFile(), DecodeOptions{})
-                                    : PolicySolver("policy", defaultPolicyFile(), shippedDecodeOptions(), regionPolicyFilesFor(defaultPolicyFile()));
+    DecodeOptions whole;
+    whole.threads = static_cast<int>(state.range(2));
+    const PolicySolver solver = state.range(1) == 0 ? PolicySolver("policy", defaultPolicyFile(), whole)
+                                                    : PolicySolver("policy", defaultPolicyFile(), shippedOn(whole.threads),
+                                                                   regionPolicyFilesFor(defaultPolicyFile()));
     for (auto _ : state) {
         if (state.range(0) == 0)
             for (const Instance* i : all) benchmark::DoNotOptimize(solver.solve(*i, {}).cost);
@@ -89,16 +101,26 @@ void policyGreedyThroughput(benchmark::State& state) {
 
 BENCHMARK(policyGreedy100)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedy200)->Unit(benchmark::kMillisecond);
-BENCHMARK(policyGreedyRegions)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+// Wall time (UseRealTime): on two threads the calling thread's CPU time is not the decode's.
+BENCHMARK(policyGreedyRegions)->Args({1, 1})->Args({1, 2})->Args({3, 1})->Args({3, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(policyGreedyThroughput)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyThroughput)
+    ->Args({0, 0, 1})
+    ->Args({1, 0, 1})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
+    ->Args({1, 0, 2})
+    ->Args({0, 1, 2})
+    ->Args({1, 1, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, nn, std::string("nn"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ga, std::string("ga"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ls, std::string("ls"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, exact, std::string("exact"))->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(runSolver, policy_greedy, std::string("policy"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(runSolver, policy_multistart, std::string("policy-multistart"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(runSolver, policy_sample, std::string("policy-sample"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(runSolver, policy_greedy8, std::string("policy-greedy8"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, policy_greedy, std::string("policy"))->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, policy_multistart, std::string("policy-multistart"))->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, policy_sample, std::string("policy-sample"))->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(runSolver, policy_greedy8, std::string("policy-greedy8"))->UseRealTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -75,7 +75,8 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
     // ~5.4e-6 s x nodes^2 for a rollout alone; in regions, the nodes^2 of one magazine's region
     // (its tasks and the storage, a split task at each end) per magazine, once per regions model
     // for the greedy decodes, and the cut, ~3e-5 s a task
-    // (2.8 ms for 98 tasks, 4.6 ms for 194: docs/benchmarks.md); smaller frames both ways.
+    // (2.8 ms for 98 tasks, 4.6 ms for 194: docs/benchmarks.md); smaller frames both ways. On the
+    // shipped decode's two threads the decode takes less: these stay upper bounds.
     const bool cutOnly = decodesInRegions(instance, kPolicyRegionsFromTasks);
     const double wholeNodes2 = cutOnly ? 0.0 : static_cast<double>(instance.numNodes()) * instance.numNodes();
     double greedyRegionNodes2 = 0.0, cutSeconds = 0.0;

@@ -2,11 +2,13 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <thread>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -316,6 +318,7 @@ DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
     DecodeOptions d;
     d.regionsFromTasks = regionsFromTasks;
     d.regionsBelowToo = true;
+    d.threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kPolicyDecodeThreads);
     return d;
 }
 

@@ -58,8 +58,14 @@ void setPolicyComputeThreads(int threads);
 // 50 tasks and more were never the shorter, below 50 floors often are.
 inline constexpr int kPolicyRegionsFromTasks = 50;
 
+// The threads the shipped policy solvers decode on (DecodeOptions::threads), fewer on a machine
+// of fewer cores: on this project's 2-core machines 2 threads decode a batch of 256 paper frames
+// 1.85x as fast as one and one frame 1.5x (docs/benchmarks.md, "Decoding on two threads").
+inline constexpr int kPolicyDecodeThreads = 2;
+
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
-// and more one magazine per region, smaller ones both whole and in regions (0 = always whole).
+// and more one magazine per region, smaller ones both whole and in regions (0 = always whole), on
+// up to kPolicyDecodeThreads threads.
 DecodeOptions shippedDecodeOptions(int regionsFromTasks = kPolicyRegionsFromTasks);
 
 // Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
