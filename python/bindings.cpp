@@ -208,6 +208,23 @@ PYBIND11_MODULE(_gantryplan, m) {
         },
         py::arg("instance"), py::arg("solver") = "ls", py::arg("time_limit") = 60.0, py::arg("seed") = 1, py::arg("model") = "",
         py::arg("warm_start") = py::none(), "solve and validate; model: policy file for the policy solvers");
+    m.def(
+        "solve_batch",
+        [](const std::vector<Instance>& instances, const std::string& solver, double timeLimit, std::uint64_t seed,
+           const std::string& model) {
+            const SolverRegistry registry = registryFor(model);
+            const auto s = registry.create(solver);
+            SolveOptions options;
+            options.timeLimitSeconds = timeLimit;
+            options.seed = seed;
+            std::vector<const Instance*> all;
+            for (const Instance& instance : instances) all.push_back(&instance);
+            py::gil_scoped_release release;
+            return solveValidatedBatch(*s, all, options);
+        },
+        py::arg("instances"), py::arg("solver") = "policy", py::arg("time_limit") = 60.0, py::arg("seed") = 1, py::arg("model") = "",
+        "solve and validate many instances: the policy solvers decode them as one batch (the same plans as one at a time; "
+        "seconds is each instance's share), the others one at a time");
     m.def("set_policy_threads", &setPolicyComputeThreads, py::arg("threads"));
 
     py::class_<Workcell>(m, "Workcell")

@@ -32,6 +32,7 @@ from ._gantryplan import (  # noqa: F401
     set_policy_threads,
     shipped_scenario,
     solve,
+    solve_batch,
     solvers,
     write_instance,
 )

@@ -21,6 +21,16 @@ def test_solvers_on_paper_instances_are_valid_and_exact_is_best():
             assert r.cost >= exact.cost - 1e-9
 
 
+def test_solve_batch_gives_the_plans_of_one_at_a_time():
+    instances = gp.paper_instances(seed=123, count=4)
+    for name in ("policy", "nn"):
+        batch = gp.solve_batch(instances, name)
+        assert len(batch) == len(instances)
+        for inst, r in zip(instances, batch):
+            assert inst.validate(r.solution) == []
+            assert r.cost == pytest.approx(gp.solve(inst, name).cost, abs=1e-12)
+
+
 def test_instances_from_numpy_round_trip_and_bad_input_raises_input_error(tmp_path):
     nodes = np.array([[0, 0], [3, 0], [3, 4], [0, 4]], dtype=float)
     inst = gp.Instance.from_coordinates("square", nodes, [5, 6, 7], 10)
