@@ -200,7 +200,11 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
     Stopwatch clock;
     const int A = std::max(1, decode_.augmentations);
     // A job: instances of one request that decode together because their rows line up (the same
-    // number of nodes and the same start tasks), at most a chunk of rollout rows (memory).
+    // number of nodes and the same start tasks), at most a chunk of rollout rows. Small chunks keep
+    // a decoding step's tensors in cache: on 1024 paper frames (one thread) greedy decoded 1233 /s
+    // in chunks of 4096 rows, 1973 /s in chunks of 256 (128: the same), greedy8 51 -> 246 /s; the
+    // tours do not depend on it (docs/benchmarks.md, "Decoding on two threads").
+    constexpr size_t kChunkRows = 256;
     struct Job {
         size_t request;
         std::vector<size_t> members;
@@ -220,7 +224,7 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
         for (auto& [key, members] : groups) {
             // Rollout rows per instance: greedy A, multistart A x starts, sampling A x samples.
             const int rowsPerInstance = A * std::max({1, decode_.multiStart ? static_cast<int>(key.second.size()) : 1, decode_.samples});
-            const size_t chunk = std::max<size_t>(1, 4096 / static_cast<size_t>(rowsPerInstance));
+            const size_t chunk = std::max<size_t>(1, kChunkRows / static_cast<size_t>(rowsPerInstance));
             for (size_t from = 0; from < members.size(); from += chunk) {
                 Job job{q, std::vector<size_t>(members.begin() + static_cast<std::ptrdiff_t>(from),
                                                members.begin() + static_cast<std::ptrdiff_t>(std::min(members.size(), from + chunk))),
