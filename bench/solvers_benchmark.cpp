@@ -97,6 +97,19 @@ void policyGreedyThroughput(benchmark::State& state) {
     }
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(all.size()));
 }
+// The same 256 frames as one batch under the 8 symmetries (2048 rollout rows, whole frames, the
+// paper model), on the argument's threads: how the decode's chunks of rows behave in a large batch.
+void policyGreedy8Throughput(benchmark::State& state) {
+    static const std::vector<Instance> batch = FloorFrameGenerator().batch(123, 256);
+    std::vector<const Instance*> all;
+    for (const Instance& i : batch) all.push_back(&i);
+    DecodeOptions d;
+    d.augmentations = 8;
+    d.threads = static_cast<int>(state.range(0));
+    const PolicySolver solver("policy-greedy8", defaultPolicyFile(), d);
+    for (auto _ : state) benchmark::DoNotOptimize(solver.solveBatch(all, {}).size());
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(all.size()));
+}
 }  // namespace
 
 BENCHMARK(policyGreedy100)->Unit(benchmark::kMillisecond);
@@ -114,6 +127,7 @@ BENCHMARK(policyGreedyThroughput)
     ->Args({1, 1, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedy8Throughput)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, nn, std::string("nn"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ga, std::string("ga"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(runSolver, ls, std::string("ls"))->Unit(benchmark::kMillisecond);
