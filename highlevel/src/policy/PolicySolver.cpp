@@ -209,54 +209,46 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
         size_t request;
         std::vector<size_t> members;
         std::vector<int64_t> starts;
+        size_t rowsPerInstance;
         double work;  // rows x nodes^2, to start the largest first
     };
-    std::vector<Job> jobs;
+    std::vector<Job> groups;  // each request's instances of one size and start set
     double totalWork = 0;
     for (size_t q = 0; q < requests.size(); ++q) {
         const DecodeRequest& request = requests[q];
-        std::map<std::pair<int, std::vector<int64_t>>, std::vector<size_t>> groups;
+        std::map<std::pair<int, std::vector<int64_t>>, std::vector<size_t>> byKey;
         for (size_t i = 0; i < request.instances.size(); ++i) {
             std::vector<int64_t> starts = startTasks(*request.instances[i], request.maxStarts[i]);
             if (starts.empty()) continue;  // nothing to deliver: no tours
-            groups[{policy::policyNodes(*request.instances[i]), std::move(starts)}].push_back(i);
+            byKey[{policy::policyNodes(*request.instances[i]), std::move(starts)}].push_back(i);
         }
-        for (auto& [key, members] : groups) {
+        for (auto& [key, members] : byKey) {
             // Rollout rows per instance: greedy A, multistart A x starts, sampling A x samples.
-            const int rowsPerInstance = A * std::max({1, decode_.multiStart ? static_cast<int>(key.second.size()) : 1, decode_.samples});
-            const size_t chunk = std::max<size_t>(1, kChunkRows / static_cast<size_t>(rowsPerInstance));
-            for (size_t from = 0; from < members.size(); from += chunk) {
-                Job job{q, std::vector<size_t>(members.begin() + static_cast<std::ptrdiff_t>(from),
-                                               members.begin() + static_cast<std::ptrdiff_t>(std::min(members.size(), from + chunk))),
-                        key.second, 0.0};
-                job.work = static_cast<double>(job.members.size()) * rowsPerInstance * key.first * key.first;
-                totalWork += job.work;
-                jobs.push_back(std::move(job));
-            }
+            const int rows = A * std::max({1, decode_.multiStart ? static_cast<int>(key.second.size()) : 1, decode_.samples});
+            const double work = static_cast<double>(members.size()) * rows * key.first * key.first;
+            totalWork += work;
+            groups.push_back({q, std::move(members), key.second, static_cast<size_t>(rows), work});
         }
     }
-    // With several threads, a job of more than a thread's share of the work is split so that no one
-    // job holds the others up (an instance's tours do not depend on the batch it decodes in).
-    if (decode_.threads > 1) {
-        std::vector<Job> split;
-        for (Job& job : jobs) {
-            const size_t pieces = std::min<size_t>(
-                job.members.size(), static_cast<size_t>(std::ceil(job.work * decode_.threads / std::max(totalWork, 1e-9) - 1e-9)));
-            if (pieces <= 1) {
-                split.push_back(std::move(job));
-                continue;
-            }
-            for (size_t p = 0; p < pieces; ++p) {
-                const size_t from = job.members.size() * p / pieces, to = job.members.size() * (p + 1) / pieces;
-                Job piece{job.request, std::vector<size_t>(job.members.begin() + static_cast<std::ptrdiff_t>(from),
-                                                           job.members.begin() + static_cast<std::ptrdiff_t>(to)),
-                          job.starts, job.work * static_cast<double>(to - from) / static_cast<double>(job.members.size())};
-                split.push_back(std::move(piece));
-            }
+    // A group decodes in even pieces of at most a chunk of rows each and, with several threads, of
+    // at most a thread's share of all the work, so that no one job holds the others up (an
+    // instance's tours do not depend on the batch it decodes in).
+    std::vector<Job> jobs;
+    for (const Job& group : groups) {
+        const size_t n = group.members.size();
+        const size_t perChunk = std::max<size_t>(1, kChunkRows / group.rowsPerInstance);
+        const size_t forThreads =
+            decode_.threads > 1 ? static_cast<size_t>(std::ceil(group.work * decode_.threads / std::max(totalWork, 1e-9) - 1e-9)) : 1;
+        const size_t pieces = std::max((n + perChunk - 1) / perChunk, std::min(n, forThreads));
+        for (size_t p = 0; p < pieces; ++p) {
+            const size_t from = n * p / pieces, to = n * (p + 1) / pieces;
+            jobs.push_back({group.request,
+                            std::vector<size_t>(group.members.begin() + static_cast<std::ptrdiff_t>(from),
+                                                group.members.begin() + static_cast<std::ptrdiff_t>(to)),
+                            group.starts, group.rowsPerInstance, group.work * static_cast<double>(to - from) / static_cast<double>(n)});
         }
-        jobs = std::move(split);
-        std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.work > b.work; });
     }
+    if (decode_.threads > 1) std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.work > b.work; });
     std::vector<std::vector<Best>> best(requests.size());
     for (size_t q = 0; q < requests.size(); ++q) best[q].resize(requests[q].instances.size());
     parallelFor(jobs.size(), decode_.threads, [&](size_t j, int) {
