@@ -8,7 +8,6 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <memory>
 
 #include "environments/FloorFrameGenerator.h"
 #include "environments/FrameGenerator.h"
@@ -64,10 +63,10 @@ DecodeOptions shippedOn(int threads) {
 }
 void policyGreedyRegions(benchmark::State& state) {
     const Instance inst = cassette(static_cast<int>(state.range(0)));
-    const auto solver = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), shippedOn(static_cast<int>(state.range(1))),
-                                                       regionPolicyFilesFor(defaultPolicyFile()));
-    solver->solve(inst, {});
-    for (auto _ : state) benchmark::DoNotOptimize(solver->solve(inst, {}).cost);
+    const PolicySolver solver("policy", defaultPolicyFile(), shippedOn(static_cast<int>(state.range(1))),
+                              regionPolicyFilesFor(defaultPolicyFile()));
+    solver.solve(inst, {});
+    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
 }
 void regionCut(benchmark::State& state) {
@@ -76,14 +75,22 @@ void regionCut(benchmark::State& state) {
     state.counters["tasks"] = inst.numTasks();
 }
 
+// The 256 paper instances the throughput benchmarks decode.
+const std::vector<const Instance*>& paperBatch() {
+    static const std::vector<Instance> batch = FloorFrameGenerator().batch(123, 256);
+    static const std::vector<const Instance*> all = [] {
+        std::vector<const Instance*> p;
+        for (const Instance& i : batch) p.push_back(&i);
+        return p;
+    }();
+    return all;
+}
 // 256 paper instances greedy: one at a time (first argument 0) or as one batch (1); the model
 // decoding whole frames (second argument 0) or the shipped rule, these 18-task frames both whole
 // and in regions by the regions models, the shorter kept (1); on the third argument's threads.
 // items/s is instances per second.
 void policyGreedyThroughput(benchmark::State& state) {
-    static const std::vector<Instance> batch = FloorFrameGenerator().batch(123, 256);
-    std::vector<const Instance*> all;
-    for (const Instance& i : batch) all.push_back(&i);
+    const std::vector<const Instance*>& all = paperBatch();
     DecodeOptions whole;
     whole.threads = static_cast<int>(state.range(2));
     const PolicySolver solver = state.range(1) == 0 ? PolicySolver("policy", defaultPolicyFile(), whole)
@@ -100,9 +107,7 @@ void policyGreedyThroughput(benchmark::State& state) {
 // The same 256 frames as one batch under the 8 symmetries (2048 rollout rows, whole frames, the
 // paper model), on the argument's threads: how the decode's chunks of rows behave in a large batch.
 void policyGreedy8Throughput(benchmark::State& state) {
-    static const std::vector<Instance> batch = FloorFrameGenerator().batch(123, 256);
-    std::vector<const Instance*> all;
-    for (const Instance& i : batch) all.push_back(&i);
+    const std::vector<const Instance*>& all = paperBatch();
     DecodeOptions d;
     d.augmentations = 8;
     d.threads = static_cast<int>(state.range(0));

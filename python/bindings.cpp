@@ -217,10 +217,8 @@ PYBIND11_MODULE(_gantryplan, m) {
             SolveOptions options;
             options.timeLimitSeconds = timeLimit;
             options.seed = seed;
-            std::vector<const Instance*> all;
-            for (const Instance& instance : instances) all.push_back(&instance);
             py::gil_scoped_release release;
-            return solveValidatedBatch(*s, all, options);
+            return solveValidatedBatch(*s, instances, options);
         },
         py::arg("instances"), py::arg("solver") = "policy", py::arg("time_limit") = 60.0, py::arg("seed") = 1, py::arg("model") = "",
         "solve and validate many instances: the policy solvers decode them as one batch (the same plans as one at a time; "

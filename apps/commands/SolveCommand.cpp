@@ -59,11 +59,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
             // A batching solver (the policy's) decodes a folder as one batch, the same tours as one
             // at a time; the others solve one at a time, each printed as it is done.
             std::vector<SolveResult> batched;
-            if (solver->solvesInBatches()) {
-                std::vector<const Instance*> all;
-                for (const Instance& inst : instances) all.push_back(&inst);
-                batched = solveValidatedBatch(*solver, all, options);
-            }
+            if (solver->solvesInBatches()) batched = solveValidatedBatch(*solver, instances, options);
             double sumCost = 0, sumTime = 0;
             for (size_t i = 0; i < instances.size(); ++i) {
                 const Instance& inst = instances[i];

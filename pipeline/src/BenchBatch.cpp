@@ -45,12 +45,10 @@ std::map<std::string, SolverSummary> runBatch(const std::vector<Instance>& batch
     SolveOptions options;
     options.timeLimitSeconds = timeLimit;
     options.seed = 1;
-    std::vector<const Instance*> all;
-    for (const Instance& inst : batch) all.push_back(&inst);
     for (const BenchEntry& e : entries) {
         SolverSummary& s = summary[e.label];
         std::vector<SolveResult> results;
-        if (batched && e.solver->solvesInBatches()) results = solveValidatedBatch(*e.solver, all, options);
+        if (batched && e.solver->solvesInBatches()) results = solveValidatedBatch(*e.solver, batch, options);
         for (size_t i = 0; i < batch.size(); ++i) {
             const Instance& inst = batch[i];
             const SolveResult r = results.empty() ? solveValidated(*e.solver, inst, options) : std::move(results[i]);

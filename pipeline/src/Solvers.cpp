@@ -49,4 +49,10 @@ std::vector<SolveResult> solveValidatedBatch(const Solver& solver, const std::ve
     return results;
 }
 
+std::vector<SolveResult> solveValidatedBatch(const Solver& solver, const std::vector<Instance>& instances, const SolveOptions& options) {
+    std::vector<const Instance*> all;
+    for (const Instance& instance : instances) all.push_back(&instance);
+    return solveValidatedBatch(solver, all, options);
+}
+
 }  // namespace gantryplan

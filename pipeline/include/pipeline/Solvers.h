@@ -19,5 +19,6 @@ SolveResult solveValidated(const Solver& solver, const Instance& instance, const
 // The same for many instances through Solver::solveBatch (one batch where the solver batches).
 std::vector<SolveResult> solveValidatedBatch(const Solver& solver, const std::vector<const Instance*>& instances,
                                              const SolveOptions& options);
+std::vector<SolveResult> solveValidatedBatch(const Solver& solver, const std::vector<Instance>& instances, const SolveOptions& options);
 
 }  // namespace gantryplan
