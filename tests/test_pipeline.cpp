@@ -149,15 +149,23 @@ TEST(Compare, EuclideanSequencingLosesOnTheBeamsCellAndNothingOnTheOpenOne) {
     std::vector<PathCostMatrix> matrices;
     for (const Workcell& w : cells) matrices.push_back(OracleCostBuilder().build(w, {}));
     const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
-    const Comparison c = compareSequencing(cells, matrices, benchEntries({"exact"}, registry));
-    ASSERT_EQ(c.rows.size(), 2u);
+    const Comparison c = compareSequencing(cells, matrices, benchEntries({"exact", "nn"}, registry));
+    ASSERT_EQ(c.rows.size(), 4u);
     EXPECT_GT(c.rows[0].extra, 0.05);
     EXPECT_TRUE(c.rows[0].orderDiffers);
     EXPECT_NEAR(c.rows[1].extra, 0.0, 1e-9);
     EXPECT_FALSE(c.rows[1].orderDiffers);
     EXPECT_EQ(c.worst, 0);
+    // Every path sequence is also priced against exact's Euclidean one: exact's own saving is its
+    // extra, and nn's path sequence (rows 2 and 3), never shorter than the optimum, saves less.
+    EXPECT_DOUBLE_EQ(c.rows[0].savingOverReference, c.rows[0].extra);
+    EXPECT_DOUBLE_EQ(c.rows[2].savingOverReference, c.rows[0].euclideanSequenceOnPathCosts / c.rows[2].pathSequence - 1.0);
+    EXPECT_LT(c.rows[2].savingOverReference, c.rows[0].savingOverReference);
+    EXPECT_NE(c.rows[2].savingOverReference, c.rows[2].extra);
+    EXPECT_NEAR(c.summaries[1].meanSavingOverReference, (c.rows[2].savingOverReference + c.rows[3].savingOverReference) / 2, 1e-12);
     const auto files = renderComparisonFiles(c, cells, matrices, "test");
     ASSERT_EQ(files.size(), 3u);
+    EXPECT_NE(files[0].second.find("saving over exact's Euclidean sequence"), std::string::npos);
     EXPECT_NE(files[2].second.find("on path costs"), std::string::npos);
 }
 

@@ -30,7 +30,11 @@ Comparison compareSequencing(const std::vector<Workcell>& cells, const std::vect
             CompareRow row{cells[static_cast<size_t>(i)].name, summary.solver, solutionCost(pathInstance, byEuclid.solution),
                            byPath.cost, 0, !(byEuclid.solution == byPath.solution)};
             row.extra = row.euclideanSequenceOnPathCosts / row.pathSequence - 1.0;
+            // The rows are solver-major: the first solver's row of workcell i is rows[i].
+            const double reference = s == 0 ? row.euclideanSequenceOnPathCosts : c.rows[static_cast<size_t>(i)].euclideanSequenceOnPathCosts;
+            row.savingOverReference = reference / row.pathSequence - 1.0;
             summary.meanExtra += row.extra;
+            summary.meanSavingOverReference += row.savingOverReference;
             summary.maxExtra = std::max(summary.maxExtra, row.extra);
             summary.orderDiffers += row.orderDiffers;
             ++summary.workcells;
@@ -39,7 +43,7 @@ Comparison compareSequencing(const std::vector<Workcell>& cells, const std::vect
             c.rows.push_back(row);
             if (progress) progress(++done, n * static_cast<int>(solvers.size()));
         }
-        if (summary.workcells) summary.meanExtra /= summary.workcells;
+        if (summary.workcells) summary.meanExtra /= summary.workcells, summary.meanSavingOverReference /= summary.workcells;
         c.summaries.push_back(summary);
     }
     return c;
@@ -48,16 +52,21 @@ Comparison compareSequencing(const std::vector<Workcell>& cells, const std::vect
 std::vector<NamedFile> renderComparisonFiles(const Comparison& c, const std::vector<Workcell>& cells,
                                              const std::vector<PathCostMatrix>& matrices, const std::string& description) {
     std::ostringstream md, csv;
-    csv << "workcell,solver,euclidean_sequence_on_path_costs_m,path_sequence_m,extra,order_differs\n";
+    csv << "workcell,solver,euclidean_sequence_on_path_costs_m,path_sequence_m,extra,order_differs,saving_over_reference\n";
     for (const CompareRow& r : c.rows)
         csv << r.workcell << "," << r.solver << "," << std::setprecision(8) << r.euclideanSequenceOnPathCosts << ","
-            << r.pathSequence << "," << r.extra << "," << r.orderDiffers << "\n";
-    md << "| solver | workcells | mean extra travel of Euclidean sequencing | max extra | order differs |\n"
-       << "| --- | --- | --- | --- | --- |\n";
+            << r.pathSequence << "," << r.extra << "," << r.orderDiffers << "," << r.savingOverReference << "\n";
+    const std::string first = c.summaries.empty() ? std::string() : c.summaries.front().solver;
+    md << "| solver | workcells | mean extra travel of Euclidean sequencing | max extra | order differs | path sequence's saving over "
+       << first << "'s Euclidean sequence |\n"
+       << "| --- | --- | --- | --- | --- | --- |\n";
     for (const CompareSummary& s : c.summaries)
         md << std::fixed << std::setprecision(2) << "| " << s.solver << " | " << s.workcells << " | " << 100 * s.meanExtra
-           << " % | " << 100 * s.maxExtra << " % | " << s.orderDiffers << "/" << s.workcells << " |\n";
-    md << "\n" << description << "; negative extra means the heuristic happened to do better on the Euclidean matrix.\n";
+           << " % | " << 100 * s.maxExtra << " % | " << s.orderDiffers << "/" << s.workcells << " | " << 100 * s.meanSavingOverReference
+           << " % |\n";
+    md << "\n" << description << "; negative extra means the heuristic happened to do better on the Euclidean matrix. The last column"
+       << " prices every solver's path sequence against one sequence, " << first << "'s Euclidean one (the first solver's own"
+       << " extra).\n";
     const Workcell& cell = cells[static_cast<size_t>(c.worst)];
     const PathCostMatrix& matrix = matrices[static_cast<size_t>(c.worst)];
     const Instance worstInstance = matrix.instance(cell);
@@ -66,7 +75,6 @@ std::vector<NamedFile> renderComparisonFiles(const Comparison& c, const std::vec
         l << std::fixed << std::setprecision(2) << "travel " << solutionCost(worstInstance, s) << " m (path costs)";
         return std::vector<std::string>{l.str()};
     };
-    const std::string first = c.summaries.empty() ? std::string() : c.summaries.front().solver;
     const std::string svg =
         planSvg(cell, {PlanPanel{cell.name + ": " + first + " on Euclidean costs", tourPaths(matrix, c.worstEuclidean), legend(c.worstEuclidean)},
                        PlanPanel{cell.name + ": " + first + " on path costs", tourPaths(matrix, c.worstPath), legend(c.worstPath)}});

@@ -1,7 +1,11 @@
 #pragma once
 // What Euclidean sequencing costs in cluttered workcells: each workcell is sequenced by the same
 // solver on its Euclidean matrix and on its path-cost matrix, and both sequences are priced on
-// the path costs (what the robot really travels).
+// the path costs (what the robot really travels). A solver's own two sequences say how much that
+// solver gains from path costs; a weak Euclidean decode then shows as a large gain. So every path
+// sequence is also priced against one common sequence, the first solver's Euclidean one (with
+// `exact` first, the Euclidean optimum): what planning on path costs with this solver saves over
+// the best Euclidean plan.
 #include <functional>
 #include <string>
 #include <vector>
@@ -19,17 +23,19 @@ struct CompareRow {
     double euclideanSequenceOnPathCosts = 0, pathSequence = 0;  // metres, both on the path costs
     double extra = 0;                                            // euclidean / path - 1
     bool orderDiffers = false;
+    double savingOverReference = 0;  // (the first solver's Euclidean sequence on the path costs) / path - 1
 };
 
 struct CompareSummary {
     std::string solver;
     int workcells = 0, orderDiffers = 0;
     double meanExtra = 0, maxExtra = 0;
+    double meanSavingOverReference = 0;
 };
 
 struct Comparison {
     std::vector<CompareRow> rows;
-    std::vector<CompareSummary> summaries;  // one per solver, in order
+    std::vector<CompareSummary> summaries;  // one per solver, in order; the first is the reference
     // The workcell where the first solver's Euclidean sequence loses most, with both sequences.
     int worst = 0;
     Solution worstEuclidean, worstPath;
