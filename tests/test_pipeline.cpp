@@ -292,7 +292,9 @@ TEST(AutoSolver, ProvesSmallInstancesAndIsNeverWorseThanTheLocalSearchAlone) {
 TEST(DataPaths, TheShippedModelsDecodeRegionsWithTheRegionsModelsAndAUsersModelItsOwn) {
     ASSERT_TRUE(std::filesystem::exists(shippedModel("regions.pt")));
     ASSERT_TRUE(std::filesystem::exists(shippedModel("regions-cluttered.pt")));
-    const std::vector<std::filesystem::path> shipped = {shippedModel("regions.pt"), shippedModel("regions-cluttered.pt")};
+    ASSERT_TRUE(std::filesystem::exists(shippedModel("regions-walls.pt")));
+    const std::vector<std::filesystem::path> shipped = {shippedModel("regions.pt"), shippedModel("regions-cluttered.pt"),
+                                                        shippedModel("regions-walls.pt")};
     EXPECT_EQ(regionPolicyFilesFor(shippedModel("paper-q100.pt")), shipped);
     EXPECT_EQ(regionPolicyFilesFor(shippedModel("path-aware.pt")), shipped);
     EXPECT_EQ(regionPolicyFilesFor(shippedModel("general.pt")), shipped);

@@ -523,6 +523,28 @@ TEST(PolicySolver, WithTwoRegionModelsEachRegionKeepsTheShorterOfTheirTours) {
         shorterThanEither += two < std::min(first, second) - 1e-9;
     }
     EXPECT_GT(shorterThanEither, 0);  // regions of one frame won by different models
+    // regionModelsBelow = 1: the regions of frames below regionsFromTasks by the first model alone,
+    // those of larger frames by both; in one batch as one at a time.
+    DecodeOptions firstBelow = bothWays;
+    firstBelow.regionModelsBelow = 1;
+    const PolicySolver limited("p", dir / "m.pt", firstBelow, {dir / "a.pt", dir / "b.pt"});
+    Rng again(81);
+    std::vector<Instance> mixed;
+    for (int k = 0; k < 6; ++k) mixed.push_back(test::randomInstance(again, 24 + 4 * k, 30, 15));
+    mixed.push_back(test::randomInstance(again, 120, 40, 15));
+    std::vector<const Instance*> pointers;
+    for (const Instance& i : mixed) pointers.push_back(&i);
+    const std::vector<SolveResult> batch = limited.solveBatch(pointers, {});
+    int differFromTwo = 0;
+    for (size_t k = 0; k < mixed.size(); ++k) {
+        const bool small = k + 1 < mixed.size();
+        const SolveResult alone = limited.solve(mixed[k], {});
+        EXPECT_EQ(batch[k].solution, alone.solution) << k;
+        const SolveResult reference = (small ? bothWaysFirst : bothWaysTwo).solve(mixed[k], {});
+        EXPECT_EQ(alone.solution, reference.solution) << k;
+        differFromTwo += small && !(alone.solution == bothWaysTwo.solve(mixed[k], {}).solution);
+    }
+    EXPECT_GT(differFromTwo, 0);  // the limit changed some small frame's plan
 }
 
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {

@@ -53,11 +53,12 @@ std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::p
         shipped = shipped || model == shippedModel(name) || std::filesystem::equivalent(model, shippedModel(name), missing);
     }
     if (!shipped || !std::filesystem::exists(regions)) return {model};
-    // The second regions model, where it is installed: each region keeps the shorter of the two
-    // models' tours (docs/benchmarks.md, "Two regions models").
-    const auto cluttered = shippedModel("regions-cluttered.pt");
-    if (std::filesystem::exists(cluttered)) return {regions, cluttered};
-    return {regions};
+    // The further regions models, where installed: each region keeps the shortest of the models'
+    // tours (docs/benchmarks.md, "Two regions models", "A third regions model").
+    std::vector<std::filesystem::path> files{regions};
+    for (const char* name : {"regions-cluttered.pt", "regions-walls.pt"})
+        if (std::filesystem::exists(shippedModel(name))) files.push_back(shippedModel(name));
+    return files;
 }
 
 std::filesystem::path defaultScenarioFile() { return shippedScenario("beams-s123-000.json"); }

@@ -135,6 +135,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     std::vector<const Instance*> whole;
     std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
     std::vector<std::pair<size_t, int>> owner;          // (instance, region) of each part
+    std::vector<bool> ofSmallFrame;                     // whether each part's frame is below regionsFromTasks
     auto cut = [&](const Instance& instance) {
         return decodesInRegions(instance, decode_.regionsFromTasks) || (decode_.regionsBelowToo && instance.hasCoordinates());
     };
@@ -153,22 +154,34 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
             parts.push_back(regionInstance(instance, regions[i][r], static_cast<int>(r)));
             partStarts.push_back(regions[i].size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
             owner.emplace_back(i, static_cast<int>(r));
+            ofSmallFrame.push_back(both);
         }
     }
     // Whole frames by the model, regions by every region model (the first is often the model
     // itself), each region's shortest tours kept: a region's tours serve its nails alone, so the
     // shortest per region is the shortest combination.
+    // The regions of small frames (decoded both ways) only by the first regionModelsBelow models.
     std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts)}};
-    std::vector<const Instance*> partPointers;
-    for (const Instance& part : parts) partPointers.push_back(&part);
-    if (!parts.empty())
-        for (const std::shared_ptr<Model>& m : regionModels_) requests.push_back({m.get(), partPointers, partStarts});
+    std::vector<std::vector<size_t>> partsOfModel;  // per region model, its parts (indices into parts)
+    for (size_t m = 0; m < regionModels_.size() && !parts.empty(); ++m) {
+        const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
+        DecodeRequest request{regionModels_[m].get(), {}, {}};
+        std::vector<size_t> indices;
+        for (size_t k = 0; k < parts.size(); ++k)
+            if (takesSmall || !ofSmallFrame[k]) indices.push_back(k), request.instances.push_back(&parts[k]), request.maxStarts.push_back(partStarts[k]);
+        if (indices.empty()) continue;
+        partsOfModel.push_back(std::move(indices));
+        requests.push_back(std::move(request));
+    }
     std::vector<std::vector<SolveResult>> decoded = decodeWhole(requests, options);
     const std::vector<SolveResult>& wholeResults = decoded.front();
+    // The first region model decodes every part (regionModelsBelow 0 or at least 1).
     std::vector<SolveResult> regionResults = parts.empty() ? std::vector<SolveResult>{} : std::move(decoded[1]);
-    for (size_t m = 2; m < decoded.size(); ++m)
-        for (size_t k = 0; k < parts.size(); ++k)
-            if (decoded[m][k].cost < regionResults[k].cost - 1e-9) regionResults[k] = std::move(decoded[m][k]);
+    for (size_t m = 1; m < partsOfModel.size(); ++m)
+        for (size_t j = 0; j < partsOfModel[m].size(); ++j) {
+            const size_t k = partsOfModel[m][j];
+            if (decoded[m + 1][j].cost < regionResults[k].cost - 1e-9) regionResults[k] = std::move(decoded[m + 1][j]);
+        }
     std::vector<Solution> cutSolutions(instances.size());
     for (size_t k = 0; k < owner.size(); ++k) {
         const auto [i, r] = owner[k];
@@ -314,6 +327,7 @@ DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
     DecodeOptions d;
     d.regionsFromTasks = regionsFromTasks;
     d.regionsBelowToo = true;
+    d.regionModelsBelow = kPolicyRegionModelsBelow;
     d.threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kPolicyDecodeThreads);
     return d;
 }

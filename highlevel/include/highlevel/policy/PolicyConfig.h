@@ -50,6 +50,9 @@ struct DecodeOptions {
     // With regionsFromTasks > 0: frames below it are decoded both whole (the model) and one
     // magazine per region (the region model), the shorter plan kept.
     bool regionsBelowToo = false;
+    // With regionsBelowToo: how many of the region models (the first ones) decode the regions of
+    // those smaller frames; 0 = all. Frames of regionsFromTasks and more always take every one.
+    int regionModelsBelow = 0;
     std::uint64_t seed = 1;
     // Threads the decode's independent parts share (the cut of each frame; each model's batch of
     // instances of one size), one BLAS thread each: the tours are the same for any count.

@@ -63,9 +63,15 @@ inline constexpr int kPolicyRegionsFromTasks = 50;
 // 1.85x as fast as one and one frame 1.5x (docs/benchmarks.md, "Decoding on two threads").
 inline constexpr int kPolicyDecodeThreads = 2;
 
+// How many region models decode the regions of the shipped solvers' frames below
+// kPolicyRegionsFromTasks (DecodeOptions::regionModelsBelow): the first two. A third region decode
+// of the paper's 18-task frames cost the batched greedy 1091 -> 848 frames/s on two threads
+// (docs/benchmarks.md, "A third regions model"), and their plans stay those of Table 2.
+inline constexpr int kPolicyRegionModelsBelow = 2;
+
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
-// and more one magazine per region, smaller ones both whole and in regions (0 = always whole), on
-// up to kPolicyDecodeThreads threads.
+// and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
+// those by the first kPolicyRegionModelsBelow region models; on up to kPolicyDecodeThreads threads.
 DecodeOptions shippedDecodeOptions(int regionsFromTasks = kPolicyRegionsFromTasks);
 
 // Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
