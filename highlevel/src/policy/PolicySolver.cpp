@@ -135,7 +135,6 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     std::vector<const Instance*> whole;
     std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
     std::vector<std::pair<size_t, int>> owner;          // (instance, region) of each part
-    std::vector<bool> ofSmallFrame;                     // whether each part's frame is below regionsFromTasks
     auto cut = [&](const Instance& instance) {
         return decodesInRegions(instance, decode_.regionsFromTasks) || (decode_.regionsBelowToo && instance.hasCoordinates());
     };
@@ -154,13 +153,13 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
             parts.push_back(regionInstance(instance, regions[i][r], static_cast<int>(r)));
             partStarts.push_back(regions[i].size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
             owner.emplace_back(i, static_cast<int>(r));
-            ofSmallFrame.push_back(both);
         }
     }
     // Whole frames by the model, regions by every region model (the first is often the model
     // itself), each region's shortest tours kept: a region's tours serve its nails alone, so the
     // shortest per region is the shortest combination.
-    // The regions of small frames (decoded both ways) only by the first regionModelsBelow models.
+    // The regions of small frames (decoded both ways, so also whole: wholeIndex set) only by the
+    // first regionModelsBelow models.
     std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts)}};
     std::vector<std::vector<size_t>> partsOfModel;  // per region model, its parts (indices into parts)
     for (size_t m = 0; m < regionModels_.size() && !parts.empty(); ++m) {
@@ -168,7 +167,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
         DecodeRequest request{regionModels_[m].get(), {}, {}};
         std::vector<size_t> indices;
         for (size_t k = 0; k < parts.size(); ++k)
-            if (takesSmall || !ofSmallFrame[k]) indices.push_back(k), request.instances.push_back(&parts[k]), request.maxStarts.push_back(partStarts[k]);
+            if (takesSmall || wholeIndex[owner[k].first] < 0) indices.push_back(k), request.instances.push_back(&parts[k]), request.maxStarts.push_back(partStarts[k]);
         if (indices.empty()) continue;
         partsOfModel.push_back(std::move(indices));
         requests.push_back(std::move(request));
