@@ -770,3 +770,103 @@ TEST(Policy, EncoderWithoutGradientsGivesTheEmbeddingsOfTheTrainingPath) {
         }
     }
 }
+
+TEST(Policy, APaddedBatchOfMixedSizesEncodesAndDecodesEachInstanceAsAlone) {
+    // Padding is masked out of the encoder's attention and graph mean: a real node's embedding is
+    // the unpadded one up to summation order, and the decoder never chooses a padding node.
+    torch::manual_seed(24);
+    std::vector<std::pair<std::string, AttentionModel>> models;
+    models.emplace_back("tiny", AttentionModel(tinyConfig()));
+    if (auto paper = shippedPaperModel()) models.emplace_back("paper-q100", *paper);
+    Rng rng(31);
+    std::vector<Instance> mixed;
+    for (const int tasks : {9, 14, 22, 30}) mixed.push_back(test::randomInstance(rng, tasks, 40, 15));
+    mixed.push_back(test::randomInstance(rng, 17, 4, 11));                                  // forced splits
+    mixed.push_back(test::withRandomStart(rng, test::randomInstance(rng, 12, 12, 9)));     // a start node
+    const int padded = 40;
+    for (auto& [name, model] : models) {
+        SCOPED_TRACE(name);
+        model->eval();
+        torch::NoGradGuard noGrad;
+        for (const int augmentations : {1, 8}) {
+            const PolicyBatch batch = makeAugmentedBatch(ptrs(mixed), augmentations, padded);
+            ASSERT_EQ(batch.nodes(), padded);
+            ASSERT_TRUE(batch.ownNode.defined());
+            const EncodedBatch encoded = model->encode(batch);
+            Rollout together;
+            {
+                c10::InferenceMode inference;
+                together = inferenceRollout(model, encoded, batch, {});
+            }
+            for (size_t i = 0; i < mixed.size(); ++i) {
+                const PolicyBatch aloneBatch = makeAugmentedBatch({&mixed[i]}, augmentations);
+                const int64_t n = aloneBatch.nodes();
+                EXPECT_EQ(batch.ownNode[static_cast<int64_t>(i * augmentations)].sum().item<int64_t>(), n);
+                const EncodedBatch alone = model->encode(aloneBatch);
+                const auto rows = torch::indexing::Slice(static_cast<int64_t>(i) * augmentations,
+                                                         static_cast<int64_t>(i + 1) * augmentations);
+                const auto own = torch::indexing::Slice(0, n);
+                // Within float rounding of the tensor's scale: sums over a padded row are summed in
+                // another order (the forced-split instance's embeddings reach 40, its rounding 6e-5).
+                auto expectSameUpToRounding = [&](const torch::Tensor& a, const torch::Tensor& b, const char* what) {
+                    const double difference = (a - b).abs().max().item<double>(), scale = b.abs().max().item<double>();
+                    EXPECT_LE(difference, 1e-5 * std::max(1.0, scale)) << what << " of instance " << i << " (scale " << scale << ")";
+                };
+                expectSameUpToRounding(encoded.nodes.index({rows, own}), alone.nodes, "node embeddings");
+                expectSameUpToRounding(encoded.fixedContext.index({rows}), alone.fixedContext, "graph context");
+                expectSameUpToRounding(encoded.logitKey.index({rows, own}), alone.logitKey, "logit keys");
+                Rollout single;
+                {
+                    c10::InferenceMode inference;
+                    single = inferenceRollout(model, alone, aloneBatch, {});
+                }
+                for (int a = 0; a < augmentations; ++a) {
+                    const int row = static_cast<int>(i) * augmentations + a;
+                    EXPECT_EQ(decodeSolution(together, row), decodeSolution(single, a)) << i << " symmetry " << a;
+                    EXPECT_NEAR(together.cost[row].item<double>(), single.cost[a].item<double>(), 1e-4) << i;
+                }
+            }
+            // The training path's rollout reads the padded batch as the fast decoder does.
+            expectSameRollout(model, batch, {}, name + " padded x" + std::to_string(augmentations));
+        }
+    }
+}
+
+TEST(PolicySolver, PaddedRegionsGiveTheToursOfEachRegionDecodedAloneInAnyBatch) {
+    torch::manual_seed(15);
+    const auto dir = test::freshTempDir("policypaddedregions");
+    AttentionModel model(tinyConfig()), regionModel(tinyConfig());
+    saveModel(model, dir / "m.pt");
+    saveModel(regionModel, dir / "r.pt");
+    DecodeOptions regions, whole;
+    regions.regionsFromTasks = 45;
+    regions.regionsBelowToo = true;
+    DecodeOptions padded = regions;
+    padded.padRegions = true;
+    const PolicySolver unpaddedSolver("p", dir / "m.pt", regions, {dir / "r.pt"}), paddedSolver("p", dir / "m.pt", padded, {dir / "r.pt"}),
+        regionModelSolver("p", dir / "r.pt", whole);
+    Rng rng(82);
+    std::vector<Instance> frames;
+    for (int k = 0; k < 3; ++k) frames.push_back(test::randomInstance(rng, 90 + 30 * k, 40, 15));
+    frames.push_back(test::withStartAt(frames[0], frames[0].coordinates()[5], 9));
+    for (int k = 0; k < 3; ++k) frames.push_back(test::randomInstance(rng, 24 + 6 * k, 30, 15));  // small: decoded both ways
+    std::vector<const Instance*> pointers;
+    for (const Instance& f : frames) pointers.push_back(&f);
+    const std::vector<SolveResult> batch = paddedSolver.solveBatch(pointers, {});
+    for (size_t k = 0; k < frames.size(); ++k) {
+        SCOPED_TRACE(k);
+        const SolveResult alone = paddedSolver.solve(frames[k], {});
+        const ValidationReport report = validateSolution(frames[k], alone.solution);
+        EXPECT_TRUE(report.valid()) << report.summary();
+        EXPECT_EQ(batch[k].solution, alone.solution);
+        // The same tours as without padding (the regions of a large frame have several sizes).
+        EXPECT_EQ(alone.solution, unpaddedSolver.solve(frames[k], {}).solution);
+        if (k < 3) {
+            const auto cut = cutRegions(frames[k], frames[k].minimumTours());
+            std::set<int> sizes;
+            for (size_t r = 0; r < cut.size(); ++r) sizes.insert(regionInstance(frames[k], cut[r], static_cast<int>(r)).numTasks());
+            EXPECT_GT(sizes.size(), 1u);
+            EXPECT_EQ(alone.solution, regionByRegion(frames[k], regionModelSolver));
+        }
+    }
+}

@@ -49,7 +49,8 @@ AttentionModelImpl::AttentionModelImpl(const PolicyConfig& config) : config_(con
     }
 }
 
-torch::Tensor AttentionModelImpl::multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer) {
+torch::Tensor AttentionModelImpl::multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer,
+                                                     const torch::Tensor& padding) {
     const int64_t R = h.size(0), N = h.size(1), H = config_.heads, dk = config_.embeddingDim / H;
     auto parts = qkv_[layer]->forward(h).chunk(3, -1);
     auto heads = [&](const torch::Tensor& t) { return t.view({R, N, H, dk}).permute({0, 2, 1, 3}); };
@@ -62,6 +63,10 @@ torch::Tensor AttentionModelImpl::multiHeadAttention(const torch::Tensor& h, con
     if (config_.matrixBias) subtract(encoderDistanceScale_[layer].view({1, H, 1, 1}) * batch.dist.unsqueeze(1));
     if (config_.detourBias)
         subtract(kEncoderDetourGain * encoderDetourScale_[layer].view({1, H, 1, 1}) * batch.detour.unsqueeze(1));
+    // No node attends to padding: its weight is exactly 0, so a real node's attention is its own instance's.
+    if (padding.defined())
+        scores = inPlace ? scores.masked_fill_(padding, -std::numeric_limits<float>::infinity())
+                         : scores.masked_fill(padding, -std::numeric_limits<float>::infinity());
     const torch::Tensor out = torch::matmul(torch::softmax(scores, -1), v).permute({0, 2, 1, 3}).reshape({R, N, H * dk});
     return attnOut_[layer]->forward(out);
 }
@@ -79,8 +84,9 @@ EncodedBatch AttentionModelImpl::encode(const PolicyBatch& batch) {
                     (batch.demand.index({Slice(), Slice(1)}) / batch.capacity.unsqueeze(1)).unsqueeze(2)},
                    2);
     torch::Tensor h = torch::cat({depot, initTask->forward(taskFeatures)}, 1);
+    const torch::Tensor padding = batch.ownNode.defined() ? (~batch.ownNode).view({R, 1, 1, N}) : torch::Tensor();
     for (int l = 0; l < config_.encoderLayers; ++l) {
-        h = normalize(norm1_[l], (h + multiHeadAttention(h, batch, l)).view({R * N, D})).view({R, N, D});
+        h = normalize(norm1_[l], (h + multiHeadAttention(h, batch, l, padding)).view({R * N, D})).view({R, N, D});
         // In place without gradients: the widest temporary (R * N x 512, 10 MB at batch 256).
         torch::Tensor hidden = ff1_[l]->forward(h);
         hidden = torch::GradMode::is_enabled() ? torch::relu(hidden) : hidden.relu_();
@@ -88,7 +94,13 @@ EncodedBatch AttentionModelImpl::encode(const PolicyBatch& batch) {
     }
     EncodedBatch e;
     e.nodes = h;
-    e.fixedContext = projectFixedContext->forward(h.mean(1));
+    // The graph embedding is the mean of the instance's own nodes (padding's embeddings are
+    // defined, they attend to real nodes, but count for nothing).
+    const torch::Tensor graph =
+        batch.ownNode.defined()
+            ? (h * batch.ownNode.unsqueeze(2)).sum(1) / batch.ownNode.sum(1, /*keepdim=*/true).to(h.scalar_type())
+            : h.mean(1);
+    e.fixedContext = projectFixedContext->forward(graph);
     auto kv = projectNodeEmbeddings->forward(h).chunk(3, -1);
     e.glimpseKey = kv[0];
     e.glimpseValue = kv[1];

@@ -62,7 +62,8 @@ public:
     void synchronizeBatchStatistics(c10::intrusive_ptr<RankGroup> group) { batchStatisticsGroup_ = std::move(group); }
 
 private:
-    torch::Tensor multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer);
+    // padding: (R, 1, 1, N) bool, true at padding nodes (PolicyBatch::ownNode), or undefined.
+    torch::Tensor multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer, const torch::Tensor& padding);
     torch::Tensor normalize(torch::nn::BatchNorm1d& norm, const torch::Tensor& rows);
 
     PolicyConfig config_;

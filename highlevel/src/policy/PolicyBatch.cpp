@@ -8,18 +8,18 @@ namespace gantryplan::policy {
 
 PolicyBatch PolicyBatch::repeatEach(int times) const {
     if (times == 1) return *this;
-    return PolicyBatch{coords.repeat_interleave(times, 0), demand.repeat_interleave(times, 0),
-                       capacity.repeat_interleave(times, 0), dist.repeat_interleave(times, 0),
-                       detour.repeat_interleave(times, 0), scale.repeat_interleave(times, 0),
-                       startNode.repeat_interleave(times, 0), startMagazine.repeat_interleave(times, 0)};
+    auto repeat = [times](const torch::Tensor& t) { return t.defined() ? t.repeat_interleave(times, 0) : t; };
+    return PolicyBatch{repeat(coords),    repeat(demand),    repeat(capacity),      repeat(dist),   repeat(detour),
+                       repeat(scale),     repeat(startNode), repeat(startMagazine), repeat(ownNode)};
 }
 
-PolicyBatch makeAugmentedBatch(const std::vector<const Instance*>& instances, int augmentations) {
-    if (augmentations == 1) return makeBatch(instances, 0);
+PolicyBatch makeAugmentedBatch(const std::vector<const Instance*>& instances, int augmentations, int paddedNodes) {
+    if (augmentations == 1) return makeBatch(instances, 0, paddedNodes);
     std::vector<PolicyBatch> parts;
-    for (int a = 0; a < augmentations; ++a) parts.push_back(makeBatch(instances, a));
+    for (int a = 0; a < augmentations; ++a) parts.push_back(makeBatch(instances, a, paddedNodes));
     // Interleave: instance-major, then symmetry.
     auto interleave = [&](auto field) {
+        if (!field(parts.front()).defined()) return torch::Tensor();
         std::vector<torch::Tensor> t;
         for (const PolicyBatch& p : parts) t.push_back(field(p).unsqueeze(1));
         torch::Tensor stacked = torch::cat(t, 1);  // (B, A, ...)
@@ -34,22 +34,27 @@ PolicyBatch makeAugmentedBatch(const std::vector<const Instance*>& instances, in
                        interleave([](const PolicyBatch& p) { return p.detour; }),
                        interleave([](const PolicyBatch& p) { return p.scale; }),
                        interleave([](const PolicyBatch& p) { return p.startNode; }),
-                       interleave([](const PolicyBatch& p) { return p.startMagazine; })};
+                       interleave([](const PolicyBatch& p) { return p.startMagazine; }),
+                       interleave([](const PolicyBatch& p) { return p.ownNode; })};
 }
 
 int policyNodes(const Instance& instance) { return instance.numNodes() + (instance.hasStart() ? 1 : 0); }
 
-PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation) {
+PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation, int paddedNodes) {
     if (instances.empty()) throw InternalError("policy: empty batch");
-    const int B = static_cast<int>(instances.size()), N = policyNodes(*instances[0]);
+    const bool padded = paddedNodes > 0;
+    const int B = static_cast<int>(instances.size()), N = padded ? paddedNodes : policyNodes(*instances[0]);
+    // Padding stays zero: no coordinates, demand, cost or detour.
     std::vector<float> coords(static_cast<size_t>(B) * N * 2), demand(static_cast<size_t>(B) * N), capacity(B),
         dist(static_cast<size_t>(B) * N * N), detour(dist.size()), scale(B), startMagazine(B);
     std::vector<int64_t> startNode(B, 0);
+    std::vector<uint8_t> own(padded ? demand.size() : 0, 0);
     for (int b = 0; b < B; ++b) {
         const Instance& inst = *instances[b];
         if (!inst.hasCoordinates())
             throw InputError("policy: instance '" + inst.name() + "' has no coordinates");
-        if (policyNodes(inst) != N) throw InternalError("policy: a batch needs instances of one size");
+        const int n = policyNodes(inst);
+        if (padded ? n > N : n != N) throw InternalError("policy: a batch needs instances of one size, or padding to the largest");
         // The start, when there is one, is the last node: owed nothing, left once, never entered.
         std::vector<Point3> points = inst.coordinates();
         auto cost = [&](int i, int j) {
@@ -71,7 +76,8 @@ PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augment
         const double s = std::max({maxX - minX, maxY - minY, 1e-9});
         scale[b] = static_cast<float>(s);
         capacity[b] = static_cast<float>(inst.capacity());
-        for (int i = 0; i < N; ++i) {
+        for (int i = 0; i < n; ++i) {
+            if (padded) own[static_cast<size_t>(b) * N + i] = 1;
             double x = (points[i].x - minX) / s, y = (points[i].y - minY) / s;
             if (augmentation & 1) x = 1.0 - x;
             if (augmentation & 2) y = 1.0 - y;
@@ -79,7 +85,7 @@ PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augment
             coords[(static_cast<size_t>(b) * N + i) * 2] = static_cast<float>(x);
             coords[(static_cast<size_t>(b) * N + i) * 2 + 1] = static_cast<float>(y);
             demand[static_cast<size_t>(b) * N + i] = i < inst.numNodes() ? static_cast<float>(inst.demand(i)) : 0.0f;
-            for (int j = 0; j < N; ++j) {
+            for (int j = 0; j < n; ++j) {
                 const size_t at = (static_cast<size_t>(b) * N + i) * N + j;
                 const Point3& p = points[i];
                 const Point3& q = points[j];
@@ -93,7 +99,8 @@ PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augment
     };
     return PolicyBatch{make(coords, {B, N, 2}),    make(demand, {B, N}),   make(capacity, {B}),
                        make(dist, {B, N, N}),      make(detour, {B, N, N}), make(scale, {B}),
-                       torch::tensor(startNode, torch::kLong), make(startMagazine, {B})};
+                       torch::tensor(startNode, torch::kLong), make(startMagazine, {B}),
+                       padded ? torch::from_blob(own.data(), {B, N}, torch::kUInt8).to(torch::kBool) : torch::Tensor()};
 }
 
 }  // namespace gantryplan::policy

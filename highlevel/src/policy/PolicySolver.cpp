@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <thread>
+#include <tuple>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -132,6 +133,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     std::vector<std::vector<Region>> regions(instances.size());
     std::vector<Instance> parts;  // the regions, in `owner` order
     std::vector<int> partStarts;  // their multistart bounds: regionMaxStarts where the frame has several
+    std::vector<int> partPadding;  // their padded node counts (0 = unpadded)
     std::vector<const Instance*> whole;
     std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
     std::vector<std::pair<size_t, int>> owner;          // (instance, region) of each part
@@ -149,11 +151,18 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
             wholeIndex[i] = static_cast<int>(whole.size());
             whole.push_back(&instance);
         }
+        const size_t firstPart = parts.size();
         for (size_t r = 0; r < regions[i].size(); ++r) {
             parts.push_back(regionInstance(instance, regions[i][r], static_cast<int>(r)));
             partStarts.push_back(regions[i].size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
             owner.emplace_back(i, static_cast<int>(r));
         }
+        // A frame decoded in regions alone: its regions padded to the largest, one batch per model.
+        // Not in multistart, whose regions' start sets differ anyway (each would be padded alone).
+        int largest = 0;
+        if (decode_.padRegions && !decode_.multiStart && wholeIndex[i] < 0 && regions[i].size() > 1)
+            for (size_t k = firstPart; k < parts.size(); ++k) largest = std::max(largest, policy::policyNodes(parts[k]));
+        partPadding.resize(parts.size(), largest);
     }
     // Whole frames by the model, regions by every region model (the first is often the model
     // itself), each region's shortest tours kept: a region's tours serve its nails alone, so the
@@ -164,10 +173,15 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     std::vector<std::vector<size_t>> partsOfModel;  // per region model, its parts (indices into parts)
     for (size_t m = 0; m < regionModels_.size() && !parts.empty(); ++m) {
         const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
-        DecodeRequest request{regionModels_[m].get(), {}, {}};
+        DecodeRequest request{regionModels_[m].get(), {}, {}, {}};
         std::vector<size_t> indices;
         for (size_t k = 0; k < parts.size(); ++k)
-            if (takesSmall || wholeIndex[owner[k].first] < 0) indices.push_back(k), request.instances.push_back(&parts[k]), request.maxStarts.push_back(partStarts[k]);
+            if (takesSmall || wholeIndex[owner[k].first] < 0) {
+                indices.push_back(k);
+                request.instances.push_back(&parts[k]);
+                request.maxStarts.push_back(partStarts[k]);
+                request.paddedNodes.push_back(partPadding[k]);
+            }
         if (indices.empty()) continue;
         partsOfModel.push_back(std::move(indices));
         requests.push_back(std::move(request));
@@ -220,26 +234,33 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
     struct Job {
         size_t request;
         std::vector<size_t> members;
-        std::vector<int64_t> starts;
+        std::vector<int64_t> starts;  // multistart's; empty otherwise
         size_t rowsPerInstance;
         double work;  // rows x nodes^2, to start the largest first
+        int paddedNodes;  // 0: the members' own size
     };
     std::vector<Job> groups;  // each request's instances of one size and start set
     double totalWork = 0;
     for (size_t q = 0; q < requests.size(); ++q) {
         const DecodeRequest& request = requests[q];
-        std::map<std::pair<int, std::vector<int64_t>>, std::vector<size_t>> byKey;
+        // Instances decode together with the same node count, padded or not, and in multistart the
+        // same start set. Key: (nodes, padded, starts).
+        std::map<std::tuple<int, bool, std::vector<int64_t>>, std::vector<size_t>> byKey;
         for (size_t i = 0; i < request.instances.size(); ++i) {
             std::vector<int64_t> starts = startTasks(*request.instances[i], request.maxStarts[i]);
             if (starts.empty()) continue;  // nothing to deliver: no tours
-            byKey[{policy::policyNodes(*request.instances[i]), std::move(starts)}].push_back(i);
+            const int padded = request.paddedNodes.empty() ? 0 : request.paddedNodes[i];
+            byKey[{padded > 0 ? padded : policy::policyNodes(*request.instances[i]), padded > 0,
+                   decode_.multiStart ? std::move(starts) : std::vector<int64_t>{}}]
+                .push_back(i);
         }
         for (auto& [key, members] : byKey) {
+            const auto& [nodes, padded, starts] = key;
             // Rollout rows per instance: greedy A, multistart A x starts, sampling A x samples.
-            const int rows = A * std::max({1, decode_.multiStart ? static_cast<int>(key.second.size()) : 1, decode_.samples});
-            const double work = static_cast<double>(members.size()) * rows * key.first * key.first;
+            const int rows = A * std::max({1, decode_.multiStart ? static_cast<int>(starts.size()) : 1, decode_.samples});
+            const double work = static_cast<double>(members.size()) * rows * nodes * nodes;
             totalWork += work;
-            groups.push_back({q, std::move(members), key.second, static_cast<size_t>(rows), work});
+            groups.push_back({q, std::move(members), starts, static_cast<size_t>(rows), work, padded ? nodes : 0});
         }
     }
     // A group decodes in even pieces of at most a chunk of rows each and, with several threads, of
@@ -257,7 +278,8 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
             jobs.push_back({group.request,
                             std::vector<size_t>(group.members.begin() + static_cast<std::ptrdiff_t>(from),
                                                 group.members.begin() + static_cast<std::ptrdiff_t>(to)),
-                            group.starts, group.rowsPerInstance, group.work * static_cast<double>(to - from) / static_cast<double>(n)});
+                            group.starts, group.rowsPerInstance, group.work * static_cast<double>(to - from) / static_cast<double>(n),
+                            group.paddedNodes});
         }
     }
     if (decode_.threads > 1) std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.work > b.work; });
@@ -272,7 +294,7 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
         std::vector<const Instance*> part;
         for (size_t i : job.members) part.push_back(request.instances[i]);
         std::vector<Best> partBest(part.size());
-        const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A);  // row i * A + a
+        const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A, job.paddedNodes);  // row i * A + a
         const policy::EncodedBatch encoded = net->encode(batch);              // one encoder pass
         policy::RolloutOptions greedy;
         greedy.candidates = decode_.candidates;
@@ -327,6 +349,7 @@ DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
     d.regionsFromTasks = regionsFromTasks;
     d.regionsBelowToo = true;
     d.regionModelsBelow = kPolicyRegionModelsBelow;
+    d.padRegions = true;
     d.threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kPolicyDecodeThreads);
     return d;
 }

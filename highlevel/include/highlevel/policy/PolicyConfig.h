@@ -53,6 +53,12 @@ struct DecodeOptions {
     // With regionsBelowToo: how many of the region models (the first ones) decode the regions of
     // those smaller frames; 0 = all. Frames of regionsFromTasks and more always take every one.
     int regionModelsBelow = 0;
+    // With regionsFromTasks > 0: the regions of a frame of regionsFromTasks tasks or more decode
+    // padded to the frame's largest region (PolicyBatch.h), so that they share one batch per model
+    // instead of one per region size. A region's padding depends on its own frame alone, so its
+    // tours do not depend on the batch; false = a batch per size. Greedy and sampling only:
+    // multistart batches regions by their start sets, which differ with their sizes.
+    bool padRegions = false;
     std::uint64_t seed = 1;
     // Threads the decode's independent parts share (the cut of each frame; each model's batch of
     // instances of one size), one BLAS thread each: the tours are the same for any count.

@@ -35,6 +35,7 @@ private:
         const Model* model = nullptr;
         std::vector<const Instance*> instances;
         std::vector<int> maxStarts;
+        std::vector<int> paddedNodes;  // per instance: decoded padded to this many nodes, 0 = unpadded; empty: none
     };
     // Each request's results, in request order. The decode jobs of all requests (a model's
     // instances of one size and start set, as one batch) run on up to decode_.threads threads.
