@@ -386,6 +386,17 @@ TEST(Policy, LargeInstancesAndMagazinesSmallerThanOneTaskDecodeValidly) {
 }
 
 namespace {
+// Fresh tiny models drawn after torch::manual_seed(seed), saved in a fresh folder as `files`.
+std::filesystem::path savedTinyModels(std::uint64_t seed, const std::string& folder, const std::vector<std::string>& files) {
+    torch::manual_seed(seed);
+    const auto dir = test::freshTempDir(folder);
+    for (const std::string& file : files) {
+        AttentionModel model(tinyConfig());
+        saveModel(model, dir / file);
+    }
+    return dir;
+}
+
 // The tours of `frame` cut as region decoding cuts it (one magazine a region), each region
 // decoded by `solver` as an instance of its own, in region order: what region decoding must return.
 Solution regionByRegion(const Instance& frame, const PolicySolver& solver) {
@@ -399,11 +410,7 @@ Solution regionByRegion(const Instance& frame, const PolicySolver& solver) {
 }  // namespace
 
 TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeavesSmallFramesWholeOrTriesBoth) {
-    torch::manual_seed(12);
-    const auto dir = test::freshTempDir("policyregions");
-    AttentionModel model(tinyConfig()), regionModel(tinyConfig());
-    saveModel(model, dir / "m.pt");
-    saveModel(regionModel, dir / "r.pt");
+    const auto dir = savedTinyModels(12, "policyregions", {"m.pt", "r.pt"});
     Rng rng(78);
     const Instance big = test::randomInstance(rng, 150, 40, 15);
     DecodeOptions whole, regions;
@@ -473,12 +480,7 @@ TEST(PolicySolver, RegionDecodingIsEachRegionDecodedAloneByTheRegionModelAndLeav
 }
 
 TEST(PolicySolver, WithTwoRegionModelsEachRegionKeepsTheShorterOfTheirTours) {
-    torch::manual_seed(14);
-    const auto dir = test::freshTempDir("policytworegionmodels");
-    AttentionModel model(tinyConfig()), first(tinyConfig()), second(tinyConfig());
-    saveModel(model, dir / "m.pt");
-    saveModel(first, dir / "a.pt");
-    saveModel(second, dir / "b.pt");
+    const auto dir = savedTinyModels(14, "policytworegionmodels", {"m.pt", "a.pt", "b.pt"});
     Rng rng(80);
     DecodeOptions regions, whole;
     regions.regionsFromTasks = 45;
@@ -833,11 +835,7 @@ TEST(Policy, APaddedBatchOfMixedSizesEncodesAndDecodesEachInstanceAsAlone) {
 }
 
 TEST(PolicySolver, PaddedRegionsGiveTheToursOfEachRegionDecodedAloneInAnyBatch) {
-    torch::manual_seed(15);
-    const auto dir = test::freshTempDir("policypaddedregions");
-    AttentionModel model(tinyConfig()), regionModel(tinyConfig());
-    saveModel(model, dir / "m.pt");
-    saveModel(regionModel, dir / "r.pt");
+    const auto dir = savedTinyModels(15, "policypaddedregions", {"m.pt", "r.pt"});
     DecodeOptions regions, whole;
     regions.regionsFromTasks = 45;
     regions.regionsBelowToo = true;
