@@ -18,3 +18,7 @@ target_link_libraries(gantryplan_continued_regions PRIVATE gantryplan_pipeline)
 # Two regions models on the same frames and references (docs/benchmarks.md, "A wall-heavy regions model").
 add_executable(gantryplan_region_models region_models.cpp)
 target_link_libraries(gantryplan_region_models PRIVATE gantryplan_pipeline)
+
+# Regions decoded under each of the 8 symmetries (docs/benchmarks.md, "Orientation").
+add_executable(gantryplan_orientation orientation.cpp)
+target_link_libraries(gantryplan_orientation PRIVATE gantryplan_pipeline)

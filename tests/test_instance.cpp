@@ -70,3 +70,28 @@ TEST(Instance, RejectsBadData) {
     expectRejected([&] { Instance::fromMatrix("nanm", {{0, nan}, {1, 0}}, {1}, 10); }, "cost(0,1) is nan, must be finite");
     expectRejected([] { Instance::fromMatrix("empty", {{0}}, {}, 10); }, "at least one task");
 }
+
+TEST(Instance, WithAxesSwappedSwapsEveryCoordinateAndTheStartsPositionAndKeepsTheMatrix) {
+    const Instance inst = Instance::fromCoordinates("sq", {{0, 0, 0}, {3, 1, 2}, {3, 4, 0}, {-1, 4, 0}}, {1, 2, 3}, 10);
+    StartState start;
+    start.magazineNails = 4;
+    start.costToNodeMetres = {1, 2, 3, 4};
+    start.position = Point3{5, 6, 7};
+    const Instance started = inst.withStart(start);
+    const Instance swapped = started.withAxesSwapped();
+    ASSERT_EQ(swapped.numNodes(), inst.numNodes());
+    for (int i = 0; i < inst.numNodes(); ++i) {
+        EXPECT_EQ(swapped.coordinates()[i].x, inst.coordinates()[i].y);
+        EXPECT_EQ(swapped.coordinates()[i].y, inst.coordinates()[i].x);
+        EXPECT_EQ(swapped.coordinates()[i].z, inst.coordinates()[i].z);
+        EXPECT_EQ(swapped.demand(i), inst.demand(i));
+        for (int j = 0; j < inst.numNodes(); ++j) EXPECT_EQ(swapped.cost(i, j), inst.cost(i, j));
+    }
+    ASSERT_TRUE(swapped.hasStart() && swapped.start().position);
+    EXPECT_EQ(swapped.start().position->x, 6);
+    EXPECT_EQ(swapped.start().position->y, 5);
+    EXPECT_EQ(swapped.start().costToNodeMetres, start.costToNodeMetres);
+    EXPECT_EQ(swapped.firstTourCapacity(), 4);
+    // Swapped twice: the instance again.
+    EXPECT_EQ(swapped.withAxesSwapped().coordinates()[1].x, 3);
+}

@@ -531,3 +531,41 @@ TEST(TrainingDistributions, EverySliceIsTheSameInstancesAsTheWholeBatch) {
         }
     }
 }
+
+TEST(PolicyOrientation, GeneratedFramesAreReadAsGivenAndTheSameFramesLaidAlongYGetTheirPlans) {
+    // Every frame kind and size the models were trained on has its rows of connections along x;
+    // turned a quarter on the table, the policy reads it turned back and returns the same plan.
+    const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
+    std::vector<Instance> frames = FloorFrameGenerator().batch(123, 2);  // the paper's
+    for (const FrameKind kind : {FrameKind::Floor, FrameKind::Wall, FrameKind::Multi})
+        for (const int tasks : {20, 60}) {
+            SweepCell cell;
+            cell.tasks = tasks;
+            cell.kind = kind;
+            for (Instance& frame : sweepInstances(cell, 5, 2, {})) frames.push_back(std::move(frame));
+        }
+    const auto policy = registry.create("policy"), greedy8 = registry.create("policy-greedy8");
+    int longerAlongY = 0;
+    for (const Instance& frame : frames) {
+        SCOPED_TRACE(frame.name() + " (" + std::to_string(frame.numTasks()) + " tasks)");
+        EXPECT_FALSE(policyReadsTurned(frame));
+        const Instance turned = frame.withAxesSwapped();
+        EXPECT_TRUE(policyReadsTurned(turned));
+        for (const Solver* solver : {policy.get(), greedy8.get()}) {
+            const SolveResult asGiven = solveValidated(*solver, frame, {});
+            const SolveResult laidAlongY = solveValidated(*solver, turned, {});
+            EXPECT_EQ(laidAlongY.solution, asGiven.solution) << solver->name();
+        }
+        // The rule is not the longer side: short walls are taller than they are long.
+        double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
+        for (int i = 1; i <= frame.numTasks(); ++i) {
+            const Point3& p = frame.coordinates()[static_cast<size_t>(i)];
+            minX = std::min(minX, p.x), maxX = std::max(maxX, p.x), minY = std::min(minY, p.y), maxY = std::max(maxY, p.y);
+        }
+        longerAlongY += maxY - minY > maxX - minX;
+    }
+    EXPECT_GT(longerAlongY, 0);
+    // A matrix-only or scattered instance is read as given (no rows either way).
+    Rng rng(3);
+    EXPECT_FALSE(policyReadsTurned(test::randomInstance(rng, 30, 40, 9)));
+}

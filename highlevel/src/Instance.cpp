@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include "core/Error.h"
 
 namespace gantryplan {
@@ -190,6 +191,13 @@ const StartState& Instance::start() const {
 Instance Instance::withMetadata(std::map<std::string, std::string> metadata) const {
     Instance inst = *this;
     inst.metadata_ = std::move(metadata);
+    return inst;
+}
+
+Instance Instance::withAxesSwapped() const {
+    Instance inst = *this;
+    for (Point3& p : inst.nodes_) std::swap(p.x, p.y);
+    if (inst.start_ && inst.start_->position) std::swap(inst.start_->position->x, inst.start_->position->y);
     return inst;
 }
 

@@ -46,6 +46,9 @@ public:
                             std::string costSource) const;
     Instance withCapacity(int capacityNails) const;
     Instance withMetadata(std::map<std::string, std::string> metadata) const;
+    // The same instance with x and y swapped in every coordinate and the start's position: a
+    // reflection, so the matrix, the Euclidean distances and every solution stay valid.
+    Instance withAxesSwapped() const;
     // The same instance continued from `start` (StartState.h): its first tour begins there with
     // start.magazineNails (0..Q). InputError when the start does not fit the instance.
     Instance withStart(StartState start) const;

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 #include <tuple>
 #if defined(__GLIBC__)
@@ -125,7 +126,32 @@ bool decodesInRegions(const Instance& instance, int regionsFromTasks) {
     return regionsFromTasks > 0 && instance.hasCoordinates() && instance.numTasks() >= regionsFromTasks;
 }
 
+bool policyReadsTurned(const Instance& instance) {
+    if (!instance.hasCoordinates()) return false;
+    std::set<long long> xs, ys;
+    for (int i = 1; i <= instance.numTasks(); ++i) {
+        xs.insert(std::llround(instance.coordinates()[static_cast<size_t>(i)].x * 1000.0));
+        ys.insert(std::llround(instance.coordinates()[static_cast<size_t>(i)].y * 1000.0));
+    }
+    // Clearly fewer: a quarter more distinct y than x and at least two, so that scattered points
+    // whose millimetres happen to coincide once are read as given.
+    return ys.size() >= xs.size() + std::max<size_t>(2, (xs.size() + 3) / 4);
+}
+
 std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
+    // Turned copies where the models read an instance turned; the plans are the same node sequences.
+    std::vector<Instance> turned;
+    turned.reserve(instances.size());
+    std::vector<const Instance*> oriented = instances;
+    for (const Instance*& instance : oriented)
+        if (decode_.turnRowsAlongX && policyReadsTurned(*instance)) {
+            turned.push_back(instance->withAxesSwapped());
+            instance = &turned.back();
+        }
+    return solveOriented(oriented, options);
+}
+
+std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     if (decode_.regionsFromTasks <= 0)
         return decodeWhole({{model_.get(), instances, std::vector<int>(instances.size(), decode_.maxStarts)}}, options).front();
     Stopwatch clock;

@@ -59,6 +59,9 @@ struct DecodeOptions {
     // tours do not depend on the batch; false = a batch per size. Greedy and sampling only:
     // multistart batches regions by their start sets, which differ with their sizes.
     bool padRegions = false;
+    // Read an instance whose tasks' rows run along y turned a quarter (policyReadsTurned); false:
+    // every instance as given (bench/orientation.cpp measures what that costs).
+    bool turnRowsAlongX = true;
     std::uint64_t seed = 1;
     // Threads the decode's independent parts share (the cut of each frame; each model's batch of
     // instances of one size), one BLAS thread each: the tours are the same for any count.

@@ -30,6 +30,8 @@ public:
 
 private:
     struct Model;
+    // solveBatch on instances in the models' orientation (policyReadsTurned already applied).
+    std::vector<SolveResult> solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const;
     // Instances decoded whole by one model, instance i's multistart from up to maxStarts[i] tasks.
     struct DecodeRequest {
         const Model* model = nullptr;
@@ -74,6 +76,14 @@ inline constexpr int kPolicyRegionModelsBelow = 2;
 // and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
 // those by the first kPolicyRegionModelsBelow region models; on up to kPolicyDecodeThreads threads.
 DecodeOptions shippedDecodeOptions(int regionsFromTasks = kPolicyRegionsFromTasks);
+
+// Whether the policy solvers read `instance` turned a quarter (x and y swapped, a reflection that
+// keeps the matrix and every plan): when its tasks line up along y rather than x, i.e. they take
+// clearly fewer distinct x than y coordinates (to the millimetre; a quarter fewer and at least two).
+// A region is read as its frame is. Framing connections lie in rows along
+// plates and headers, and every frame the shipped models were trained on has its rows along x:
+// read as given, the same frames laid along y got plans 8-43 % longer (docs/policy.md, "Orientation").
+bool policyReadsTurned(const Instance& instance);
 
 // Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
 // (coordinates, that many tasks or more) rather than whole.
