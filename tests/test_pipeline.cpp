@@ -293,8 +293,9 @@ TEST(DataPaths, TheShippedModelsDecodeRegionsWithTheRegionsModelsAndAUsersModelI
     ASSERT_TRUE(std::filesystem::exists(shippedModel("regions.pt")));
     ASSERT_TRUE(std::filesystem::exists(shippedModel("regions-cluttered.pt")));
     ASSERT_TRUE(std::filesystem::exists(shippedModel("regions-walls.pt")));
+    ASSERT_TRUE(std::filesystem::exists(shippedModel("regions-floors.pt")));
     const std::vector<std::filesystem::path> shipped = {shippedModel("regions.pt"), shippedModel("regions-cluttered.pt"),
-                                                        shippedModel("regions-walls.pt")};
+                                                        shippedModel("regions-walls.pt"), shippedModel("regions-floors.pt")};
     EXPECT_EQ(regionPolicyFilesFor(shippedModel("paper-q100.pt")), shipped);
     EXPECT_EQ(regionPolicyFilesFor(shippedModel("path-aware.pt")), shipped);
     EXPECT_EQ(regionPolicyFilesFor(shippedModel("general.pt")), shipped);
@@ -537,12 +538,16 @@ TEST(PolicyOrientation, GeneratedFramesAreReadAsGivenAndTheSameFramesLaidAlongYG
     // turned a quarter on the table, the policy reads it turned back and returns the same plan.
     const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
     std::vector<Instance> frames = FloorFrameGenerator().batch(123, 2);  // the paper's
+    std::vector<Instance> walls;
     for (const FrameKind kind : {FrameKind::Floor, FrameKind::Wall, FrameKind::Multi})
         for (const int tasks : {20, 60}) {
             SweepCell cell;
             cell.tasks = tasks;
             cell.kind = kind;
-            for (Instance& frame : sweepInstances(cell, 5, 2, {})) frames.push_back(std::move(frame));
+            for (Instance& frame : sweepInstances(cell, 5, 2, {})) {
+                if (kind == FrameKind::Wall) walls.push_back(frame);
+                frames.push_back(std::move(frame));
+            }
         }
     const auto policy = registry.create("policy"), greedy8 = registry.create("policy-greedy8");
     int longerAlongY = 0;
@@ -565,6 +570,14 @@ TEST(PolicyOrientation, GeneratedFramesAreReadAsGivenAndTheSameFramesLaidAlongYG
         longerAlongY += maxY - minY > maxX - minX;
     }
     EXPECT_GT(longerAlongY, 0);
+    // What it is for: read as given, walls laid along y get longer plans.
+    DecodeOptions asGiven = shippedDecodeOptions();
+    asGiven.turnRowsAlongX = false;
+    const PolicySolver literal("policy", defaultPolicyFile(), asGiven, regionPolicyFilesFor(defaultPolicyFile()));
+    double along = 0, across = 0;
+    for (const Instance& wall : walls)
+        along += solveValidated(*policy, wall, {}).cost, across += solveValidated(literal, wall.withAxesSwapped(), {}).cost;
+    EXPECT_GT(across, 1.05 * along);
     // A matrix-only or scattered instance is read as given (no rows either way).
     Rng rng(3);
     EXPECT_FALSE(policyReadsTurned(test::randomInstance(rng, 30, 40, 9)));

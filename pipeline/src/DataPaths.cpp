@@ -54,9 +54,9 @@ std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::p
     }
     if (!shipped || !std::filesystem::exists(regions)) return {model};
     // The further regions models, where installed: each region keeps the shortest of the models'
-    // tours (docs/benchmarks.md, "Two regions models", "A third regions model").
+    // tours (docs/benchmarks.md, "Two regions models", "A third regions model", "A fourth regions model").
     std::vector<std::filesystem::path> files{regions};
-    for (const char* name : {"regions-cluttered.pt", "regions-walls.pt"})
+    for (const char* name : {"regions-cluttered.pt", "regions-walls.pt", "regions-floors.pt"})
         if (std::filesystem::exists(shippedModel(name))) files.push_back(shippedModel(name));
     return files;
 }

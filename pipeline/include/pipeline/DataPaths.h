@@ -20,7 +20,7 @@ std::filesystem::path defaultPolicyFile();
 std::filesystem::path defaultPathAwarePolicyFile();
 // The policies that decode the regions of large frames (region decoding, docs/policy.md) for the
 // policy `model`, each region keeping the shortest tours: the shipped regions models
-// (regions.pt, then regions-cluttered.pt and regions-walls.pt where installed) when `model` is a shipped model
+// (regions.pt, then regions-cluttered.pt, regions-walls.pt and regions-floors.pt where installed) when `model` is a shipped model
 // (models/*.pt; and neither $GANTRYPLAN_POLICY is set nor regions.pt missing), else `model` itself.
 std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::path& model);
 // The main job's default workcell (a shipped cluttered scenario).
