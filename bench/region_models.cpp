@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
         for (int d = 0; d < kDecoders; ++d) {
             DecodeOptions options;
             options.regionsFromTasks = 30;  // every frame of the cells in regions only
-            options.padRegions = true;  // greedy and greedy8: the same tours, faster (docs/policy.md)
+            options.padRegions = true;  // the same tours, faster; greedy and greedy8 only (multistart ignores it)
             if (d >= 1) options.augmentations = 8;
             if (d == 2) options.multiStart = true, options.maxStarts = 24;
             solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, files);

@@ -82,7 +82,7 @@ DecodeOptions shippedDecodeOptions(int regionsFromTasks = kPolicyRegionsFromTask
 // clearly fewer distinct x than y coordinates (to the millimetre; a quarter fewer and at least two).
 // A region is read as its frame is. Framing connections lie in rows along
 // plates and headers, and every frame the shipped models were trained on has its rows along x:
-// read as given, the same frames laid along y got plans 8-43 % longer (docs/policy.md, "Orientation").
+// read as given, the same frames laid along y got plans 6-43 % longer (docs/policy.md, "Orientation").
 bool policyReadsTurned(const Instance& instance);
 
 // Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
