@@ -2,12 +2,15 @@
 // wall-heavy regions model"): how a candidate decodes the regions of region decoding against the
 // shipped one, without the noise of two processes' time-limited references.
 //   region_models A.pt B.pt [instances per cell (4)] [seed (7)] [ls seconds (2)] [open|cluttered (open)]
+//                 [B's cuts (1)] [decoders (3)]
 // Floor, wall and multi frames of 30, 40, 50, 100 and 200 tasks (SizeSweep.h), open or cluttered
 // (oracle path costs, the families of `bench sizes` in turn); every frame is
 // cut (30 tasks and more, whatever the shipped rule) and its regions decoded by A, then by B: greedy, greedy under the 8
 // symmetries, multistart (24 starts) under them. Gaps to one ls run per frame, mean per cell.
 // A or B may name several models joined by '+' (X.pt+Y.pt): each region keeps the shortest of
-// their decodes, as the shipped solvers do with the shipped regions models.
+// their decodes, as the shipped solvers do with the shipped regions models. B's cuts: B cuts every
+// frame that many ways (DecodeOptions::cuts; A one); decoders: 1 greedy only, 2 also greedy8, 3
+// also multistart.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -24,7 +27,7 @@ using namespace gantryplan;
 
 int main(int argc, char** argv) {
     if (argc < 3) {
-        std::fprintf(stderr, "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds] [open|cluttered]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds] [open|cluttered] [B's cuts] [decoders]\n", argv[0]);
         return 2;
     }
     const int count = argc > 3 ? std::atoi(argv[3]) : 4;
@@ -35,9 +38,14 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s: the sixth argument must be open or cluttered, not '%s'\n", argv[0], clutter.c_str());
         return 2;
     }
+    const int cutsOfB = argc > 7 ? std::atoi(argv[7]) : 1;
+    const int kDecoders = argc > 8 ? std::atoi(argv[8]) : 3;  // greedy, greedy8, multistart
+    if (cutsOfB < 1 || kDecoders < 1 || kDecoders > 3) {
+        std::fprintf(stderr, "%s: B's cuts must be at least 1 and the decoders 1, 2 or 3\n", argv[0]);
+        return 2;
+    }
     const std::vector<WorkcellFamily> families = clutteredSweepFamilies();
-    constexpr int kDecoders = 3;  // greedy, greedy8, multistart
-    std::unique_ptr<PolicySolver> solvers[2][kDecoders];
+    std::unique_ptr<PolicySolver> solvers[2][3];
     for (int m = 0; m < 2; ++m) {
         std::vector<std::filesystem::path> files;
         for (std::string rest = argv[1 + m];;) {
@@ -52,12 +60,17 @@ int main(int argc, char** argv) {
             options.padRegions = true;  // the same tours, faster; greedy and greedy8 only (multistart ignores it)
             if (d >= 1) options.augmentations = 8;
             if (d == 2) options.multiStart = true, options.maxStarts = 24;
+            if (m == 1) options.cuts = cutsOfB;
             solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, files);
         }
     }
-    std::printf("| cell | greedy A | greedy B | greedy8 A | greedy8 B | multistart A | multistart B |\n");
-    std::printf("| --- | --- | --- | --- | --- | --- | --- |\n");
-    double total[2][kDecoders] = {};
+    const char* decoderNames[3] = {"greedy", "greedy8", "multistart"};
+    std::printf("| cell |");
+    for (int d = 0; d < kDecoders; ++d) std::printf(" %s A | %s B |", decoderNames[d], decoderNames[d]);
+    std::printf("\n| --- |");
+    for (int d = 0; d < kDecoders; ++d) std::printf(" --- | --- |");
+    std::printf("\n");
+    double total[2][3] = {};
     int cells = 0;
     for (const int tasks : {30, 40, 50, 100, 200}) {
         for (const FrameKind kind : {FrameKind::Floor, FrameKind::Wall, FrameKind::Multi}) {
@@ -66,7 +79,7 @@ int main(int argc, char** argv) {
             cell.kind = kind;
             cell.cluttered = clutter == "cluttered";
             const std::vector<Instance> frames = sweepInstances(cell, seed, count, families);
-            double gap[2][kDecoders] = {};
+            double gap[2][3] = {};
             for (const Instance& frame : frames) {
                 SolveOptions options;
                 options.timeLimitSeconds = lsSeconds;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <set>
 
@@ -397,11 +398,12 @@ std::filesystem::path savedTinyModels(std::uint64_t seed, const std::string& fol
     return dir;
 }
 
-// The tours of `frame` cut as region decoding cuts it (one magazine a region), each region
-// decoded by `solver` as an instance of its own, in region order: what region decoding must return.
-Solution regionByRegion(const Instance& frame, const PolicySolver& solver) {
+// The tours of `frame` cut as region decoding cuts it (one magazine a region; along `order`, by
+// default regionOrder's), each region decoded by `solver` as an instance of its own, in region
+// order: what region decoding must return.
+Solution regionByRegion(const Instance& frame, const PolicySolver& solver, const std::vector<int>& order = {}) {
     Solution tours;
-    const auto cut = cutRegions(frame, frame.minimumTours());
+    const auto cut = order.empty() ? cutRegions(frame, frame.minimumTours()) : cutRegions(frame, frame.minimumTours(), order);
     for (size_t k = 0; k < cut.size(); ++k)
         for (const Tour& t : liftRegionSolution(cut[k], solver.solve(regionInstance(frame, cut[k], static_cast<int>(k)), {}).solution).tours)
             tours.tours.push_back(t);
@@ -547,6 +549,59 @@ TEST(PolicySolver, WithTwoRegionModelsEachRegionKeepsTheShorterOfTheirTours) {
         differFromTwo += small && !(alone.solution == bothWaysTwo.solve(mixed[k], {}).solution);
     }
     EXPECT_GT(differFromTwo, 0);  // the limit changed some small frame's plan
+}
+
+TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
+    const auto dir = savedTinyModels(16, "policycuts", {"m.pt", "r.pt"});
+    DecodeOptions oneCut;
+    oneCut.regionsFromTasks = 45;
+    oneCut.padRegions = true;
+    DecodeOptions threeCuts = oneCut;
+    threeCuts.cuts = 3;
+    const PolicySolver single("p", dir / "m.pt", oneCut, {dir / "r.pt"}), several("p", dir / "m.pt", threeCuts, {dir / "r.pt"}),
+        regionAlone("p", dir / "r.pt", DecodeOptions{});
+    Rng rng(83);
+    std::vector<Instance> frames;
+    for (int k = 0; k < 4; ++k) frames.push_back(test::randomInstance(rng, 100 + 10 * k, 40, 15));
+    std::vector<const Instance*> pointers;
+    for (const Instance& frame : frames) pointers.push_back(&frame);
+    const std::vector<SolveResult> batch = several.solveBatch(pointers, {});
+    int shorter = 0;
+    for (size_t k = 0; k < frames.size(); ++k) {
+        SCOPED_TRACE(k);
+        const std::vector<std::vector<int>> orders = regionOrders(frames[k], 3);
+        ASSERT_GE(orders.size(), 2u);
+        double best = std::numeric_limits<double>::infinity();
+        Solution expected;
+        for (const std::vector<int>& order : orders) {
+            Solution tours = regionByRegion(frames[k], regionAlone, order);
+            const double cost = solutionCost(frames[k], tours);
+            if (cost < best - 1e-9) best = cost, expected = std::move(tours);
+        }
+        const SolveResult alone = several.solve(frames[k], {});
+        EXPECT_EQ(alone.solution, expected);
+        EXPECT_EQ(batch[k].solution, alone.solution);
+        EXPECT_TRUE(validateSolution(frames[k], alone.solution).valid());
+        // The first cut is the one cut of a single-cut decode, so more cuts are never longer.
+        const double oneCutCost = single.solve(frames[k], {}).cost;
+        EXPECT_LE(alone.cost, oneCutCost + 1e-9);
+        shorter += alone.cost < oneCutCost - 1e-9;
+    }
+    EXPECT_GT(shorter, 0);  // some frame's shortest plan came from a further cut
+    // A continued plan is cut every way from its start: valid, never longer than one cut.
+    const Instance continued = test::withStartAt(frames[0], frames[0].coordinates()[5], 7);
+    const SolveResult fromStart = several.solve(continued, {});
+    EXPECT_TRUE(validateSolution(continued, fromStart.solution).valid());
+    EXPECT_LE(fromStart.cost, single.solve(continued, {}).cost + 1e-9);
+    // Frames below regionsFromTasks, decoded both ways, keep one cut.
+    DecodeOptions bothWays = oneCut, bothWaysCuts = threeCuts;
+    bothWays.regionsBelowToo = bothWaysCuts.regionsBelowToo = true;
+    const PolicySolver smallOneCut("p", dir / "m.pt", bothWays, {dir / "r.pt"}), smallCuts("p", dir / "m.pt", bothWaysCuts, {dir / "r.pt"});
+    for (int k = 0; k < 3; ++k) {
+        const Instance small = test::randomInstance(rng, 30 + 4 * k, 30, 15);
+        ASSERT_GE(regionOrders(small, 3).size(), 2u);
+        EXPECT_EQ(smallCuts.solve(small, {}).solution, smallOneCut.solve(small, {}).solution) << k;
+    }
 }
 
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <set>
 
 #include "TestHelpers.h"
 #include "core/Error.h"
@@ -143,6 +144,51 @@ TEST(Regions, ARegionIsAnInstanceOfItsOwnWhoseToursLiftBackValid) {
     }
     const ValidationReport report = validateSolution(instance, whole);
     EXPECT_TRUE(report.valid()) << report.summary();
+}
+
+TEST(Regions, FurtherOrdersCutTheSameClosedTourIntoOtherRegions) {
+    Rng rng(5);
+    std::vector<Instance> instances{frameOfAbout(FrameKind::Floor, 100, 0), frameOfAbout(FrameKind::Wall, 100, 1),
+                                    frameOfAbout(FrameKind::Multi, 150, 2), test::randomInstance(rng, 60, 7, 15)};
+    for (const Instance& instance : instances) {
+        SCOPED_TRACE(instance.name());
+        const auto orders = regionOrders(instance, 3);
+        ASSERT_GE(orders.size(), 2u);
+        ASSERT_LE(orders.size(), 3u);
+        EXPECT_EQ(orders.front(), regionOrder(instance));
+        EXPECT_EQ(regionOrders(instance, 3), orders);  // deterministic
+        // Each order is the first one's closed tour, rotated and perhaps reversed.
+        const std::vector<int>& first = orders.front();
+        std::vector<std::set<std::set<std::pair<int, int>>>> regionsOf;  // each order's regions as sets of (task, nails)
+        for (const std::vector<int>& order : orders) {
+            ASSERT_EQ(order.size(), first.size());
+            const size_t at = static_cast<size_t>(std::find(first.begin(), first.end(), order.front()) - first.begin());
+            ASSERT_LT(at, first.size());
+            const bool forward = order.size() < 2 || order[1] == first[(at + 1) % first.size()];
+            for (size_t k = 0; k < order.size(); ++k)
+                EXPECT_EQ(order[k], first[forward ? (at + k) % first.size() : (at + first.size() - k) % first.size()]) << k;
+            // Cut along it, every nail is served once; the regions (task, nails) differ between orders.
+            const auto regions = cutRegions(instance, instance.minimumTours(), order);
+            std::map<int, int> served;
+            std::set<std::set<std::pair<int, int>>> partition;
+            for (const Region& region : regions) {
+                std::set<std::pair<int, int>> pieces;
+                for (size_t k = 0; k < region.tasks.size(); ++k) {
+                    served[region.tasks[k]] += region.nails[k];
+                    pieces.insert({region.tasks[k], region.nails[k]});
+                }
+                partition.insert(pieces);
+            }
+            for (int task = 1; task <= instance.numTasks(); ++task) EXPECT_EQ(served[task], instance.demand(task)) << task;
+            regionsOf.push_back(partition);
+        }
+        for (size_t a = 0; a < regionsOf.size(); ++a)
+            for (size_t b = a + 1; b < regionsOf.size(); ++b) EXPECT_NE(regionsOf[a], regionsOf[b]) << a << " " << b;
+    }
+    // A frame of one magazine is one region however it is cut: one order.
+    const Instance oneMagazine = test::randomInstance(rng, 30, 1000, 15);
+    EXPECT_EQ(regionOrders(oneMagazine, 3).size(), 1u);
+    EXPECT_THROW(regionOrders(oneMagazine, 0), InputError);
 }
 
 TEST(Regions, AnInstanceWithoutCoordinatesIsCutByItsMatrixAlone) {

@@ -1,6 +1,7 @@
 #include "highlevel/Regions.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 
 #include "core/Error.h"
@@ -52,26 +53,89 @@ double wholeMagazineSplitCost(const Instance& instance, const std::vector<int>& 
 
 }  // namespace
 
-std::vector<int> regionOrder(const Instance& instance) {
+std::vector<std::vector<int>> regionOrders(const Instance& instance, int count) {
+    if (count < 1) throw InputError("regions: the cut count must be at least 1, got " + std::to_string(count));
     const std::vector<int> tour = giantTour(instance);
-    std::vector<int> best = tour;
-    double bestCost = wholeMagazineSplitCost(instance, tour);
-    std::vector<int> candidate(tour.size());
-    for (const bool reversed : {false, true}) {
+    const size_t n = tour.size();
+    // Every rotation of the closed tour in both directions, in the order regionOrder has always
+    // tried them (forward from the first task, then reversed), with its split's cost.
+    struct Candidate {
+        bool reversed;
+        size_t start;
+        double cost;
+    };
+    std::vector<Candidate> candidates;
+    std::vector<int> order(n);
+    auto orderOf = [&](const Candidate& c) {
         std::vector<int> cycle = tour;
-        if (reversed) std::reverse(cycle.begin(), cycle.end());
-        for (size_t start = 0; start < cycle.size(); ++start) {
-            std::rotate_copy(cycle.begin(), cycle.begin() + static_cast<std::ptrdiff_t>(start), cycle.end(), candidate.begin());
-            const double cost = wholeMagazineSplitCost(instance, candidate);
-            if (cost < bestCost - 1e-9) bestCost = cost, best = candidate;
+        if (c.reversed) std::reverse(cycle.begin(), cycle.end());
+        std::rotate_copy(cycle.begin(), cycle.begin() + static_cast<std::ptrdiff_t>(c.start), cycle.end(), order.begin());
+        return order;
+    };
+    candidates.push_back({false, 0, wholeMagazineSplitCost(instance, tour)});
+    for (const bool reversed : {false, true})
+        for (size_t start = 0; start < n; ++start)
+            if (reversed || start > 0) {
+                Candidate c{reversed, start, 0.0};
+                c.cost = wholeMagazineSplitCost(instance, orderOf(c));
+                candidates.push_back(c);
+            }
+    // Where each candidate's regions begin, in nails along the forward tour (mod its total): two
+    // orders whose cuts lie close together cut the frame into nearly the same regions.
+    std::vector<long long> before(n + 1, 0);
+    for (size_t p = 0; p < n; ++p) before[p + 1] = before[p] + instance.demand(tour[p]);
+    const long long total = std::max(1LL, before[n]);
+    auto cutsOf = [&](const Candidate& c) {
+        std::vector<long long> cuts;
+        const long long origin = c.reversed ? before[n - c.start] : before[c.start];
+        for (long long along = 0; along < total;) {
+            cuts.push_back(((c.reversed ? origin - along : origin + along) % total + total) % total);
+            along += cuts.size() == 1 && firstPieceNails(instance) > 0 ? firstPieceNails(instance) : instance.capacity();
         }
+        return cuts;
+    };
+    auto meanDistance = [&](const std::vector<long long>& from, const std::vector<long long>& to) {
+        double sum = 0.0;
+        for (const long long a : from) {
+            long long nearest = total;
+            for (const long long b : to) {
+                const long long d = std::llabs(a - b) % total;
+                nearest = std::min(nearest, std::min(d, total - d));
+            }
+            sum += static_cast<double>(nearest);
+        }
+        return sum / static_cast<double>(std::max<size_t>(1, from.size()));
+    };
+    std::vector<std::vector<int>> orders;
+    std::vector<std::vector<long long>> chosenCuts;
+    const double apart = 0.25 * static_cast<double>(instance.capacity());
+    while (static_cast<int>(orders.size()) < count) {
+        const Candidate* best = nullptr;
+        std::vector<long long> bestCuts;
+        for (const Candidate& c : candidates) {
+            if (best && !(c.cost < best->cost - 1e-9)) continue;
+            std::vector<long long> cuts = cutsOf(c);
+            bool distinct = true;
+            for (const auto& chosen : chosenCuts) distinct = distinct && meanDistance(cuts, chosen) >= apart;
+            if (distinct) best = &c, bestCuts = std::move(cuts);
+        }
+        if (!best) break;  // every further cut lies close to one already taken
+        orders.push_back(orderOf(*best));
+        if (bestCuts.size() == 1) break;  // one region: every order cuts the same
+        chosenCuts.push_back(std::move(bestCuts));
     }
-    return best;
+    return orders;
 }
+
+std::vector<int> regionOrder(const Instance& instance) { return regionOrders(instance, 1).front(); }
 
 std::vector<Region> cutRegions(const Instance& instance, int count) {
     if (count < 1) throw InputError("regions: the region count must be at least 1, got " + std::to_string(count));
-    const std::vector<int> order = regionOrder(instance);
+    return cutRegions(instance, count, regionOrder(instance));
+}
+
+std::vector<Region> cutRegions(const Instance& instance, int count, const std::vector<int>& order) {
+    if (count < 1) throw InputError("regions: the region count must be at least 1, got " + std::to_string(count));
     const long long startNails = firstPieceNails(instance);
     const long long owed = std::max(0LL, instance.totalDemand() - startNails);  // after the start's magazine
     const long long tours = (owed + instance.capacity() - 1) / instance.capacity();

@@ -26,6 +26,7 @@ AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings se
     const DecodeOptions greedy = shippedDecodeOptions();
     DecodeOptions symmetries = greedy;
     symmetries.augmentations = 8;
+    symmetries.cuts = kPolicyGreedy8Cuts;
     // As the shipped solvers: greedy and greedy8 with every regions model, multistart with the first.
     greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModels);
     greedy1_ = std::make_unique<PolicySolver>("policy", policyModel, greedy, regionModels);
@@ -79,6 +80,7 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
     // shipped decode's two threads the decode takes less: these stay upper bounds.
     const bool cutOnly = decodesInRegions(instance, kPolicyRegionsFromTasks);
     const double wholeNodes2 = cutOnly ? 0.0 : static_cast<double>(instance.numNodes()) * instance.numNodes();
+    // greedy8 decodes the regions of each of its cuts (kPolicyGreedy8Cuts where the frame is cut only).
     double greedyRegionNodes2 = 0.0, cutSeconds = 0.0;
     if (instance.hasCoordinates()) {
         const double magazines = std::max(1, instance.minimumTours());
@@ -86,11 +88,12 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
         greedyRegionNodes2 = greedyRegionDecodes_ * magazines * regionNodes * regionNodes;
         cutSeconds = 3e-5 * instance.numTasks();
     }
+    const double greedy8Cuts = cutOnly ? kPolicyGreedy8Cuts : 1;
     const double decodeBudget = settings_.policyShare * (limit - clock.seconds()) - cutSeconds;
-    const Solver* policy = tasks <= settings_.multistartMaxTasks                             ? multistart_.get()
-                           : 8 * 2.7e-6 * (wholeNodes2 + greedyRegionNodes2) <= decodeBudget ? greedy8_.get()
-                           : 5.4e-6 * (wholeNodes2 + greedyRegionNodes2) <= decodeBudget     ? greedy1_.get()
-                                                                                             : nullptr;
+    const Solver* policy = tasks <= settings_.multistartMaxTasks                                           ? multistart_.get()
+                           : 8 * 2.7e-6 * (wholeNodes2 + greedy8Cuts * greedyRegionNodes2) <= decodeBudget ? greedy8_.get()
+                           : 5.4e-6 * (wholeNodes2 + greedyRegionNodes2) <= decodeBudget                   ? greedy1_.get()
+                                                                                                           : nullptr;
     if (policy) {
         SolveResult decoded = policy->solve(instance, options);
         log(policy->name() + " in " + std::to_string(decoded.stats.seconds) + " s");

@@ -23,11 +23,20 @@ struct Region {
 // magazine is the start's and its tour begins at the start. Reads only the costs.
 std::vector<int> regionOrder(const Instance& instance);
 
+// Up to `count` orders to cut along, regionOrder's first: each next one the rotation or direction
+// of the same closed tour whose full-magazine split is the shortest among those whose magazine
+// cuts lie on average at least a quarter magazine (in nails along the tour) from those of every
+// order before it, so that each cuts the frame into other regions. Fewer when no further order
+// is that far from all before it. InputError when count < 1.
+std::vector<std::vector<int>> regionOrders(const Instance& instance, int count);
+
 // At most `count` regions: each carries m = ceil(tours / count) full magazines, the last one what
 // is left (fewer regions when the tours do not divide), along regionOrder. A continued plan whose
 // magazine holds nails has one region more, first: the nails of that magazine (continuesStart),
 // its tour from the start; `tours` counts the magazines after it. InputError when count < 1.
 std::vector<Region> cutRegions(const Instance& instance, int count);
+// The same along `order` (one of regionOrders).
+std::vector<Region> cutRegions(const Instance& instance, int count, const std::vector<int>& order);
 
 // Region r as an instance: the storage location and the region's tasks (node k = region.tasks[k-1])
 // with the region's nails, its rows and columns of the cost matrix, the coordinates (when the

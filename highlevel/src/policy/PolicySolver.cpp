@@ -155,38 +155,52 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     if (decode_.regionsFromTasks <= 0)
         return decodeWhole({{model_.get(), instances, std::vector<int>(instances.size(), decode_.maxStarts)}}, options).front();
     Stopwatch clock;
-    // Every instance as its regions and/or itself, all decoded in one call: regions of one size share batches.
-    std::vector<std::vector<Region>> regions(instances.size());
+    // Every instance as its regions (of each of its cuts) and/or itself, all decoded in one call:
+    // regions of one size share batches.
+    struct Cut {
+        size_t instance;
+        std::vector<Region> regions;
+    };
+    std::vector<std::vector<Cut>> cutsOf(instances.size());
     std::vector<Instance> parts;  // the regions, in `owner` order
     std::vector<int> partStarts;  // their multistart bounds: regionMaxStarts where the frame has several
     std::vector<int> partPadding;  // their padded node counts (0 = unpadded)
     std::vector<const Instance*> whole;
     std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
-    std::vector<std::pair<size_t, int>> owner;          // (instance, region) of each part
+    std::vector<const Cut*> cuts;                       // every instance's cuts, instance by instance
+    std::vector<std::pair<size_t, int>> owner;          // (cut, region) of each part
     auto cut = [&](const Instance& instance) {
         return decodesInRegions(instance, decode_.regionsFromTasks) || (decode_.regionsBelowToo && instance.hasCoordinates());
     };
     // One magazine per region; a frame of one magazine is one region, still the region model's.
     parallelFor(instances.size(), decode_.threads, [&](size_t i, int) {
-        if (cut(*instances[i])) regions[i] = cutRegions(*instances[i], std::max(1, instances[i]->minimumTours()));
+        if (!cut(*instances[i])) return;
+        const int count = std::max(1, instances[i]->minimumTours());
+        // Further cuts only for frames decoded in regions alone (smaller ones are also decoded whole).
+        const int cutCount = decodesInRegions(*instances[i], decode_.regionsFromTasks) ? std::max(1, decode_.cuts) : 1;
+        for (const std::vector<int>& order : regionOrders(*instances[i], cutCount))
+            cutsOf[i].push_back({i, cutRegions(*instances[i], count, order)});
     });
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
         const bool both = cut(instance) && !decodesInRegions(instance, decode_.regionsFromTasks);
-        if (regions[i].empty() || both) {
+        if (cutsOf[i].empty() || both) {
             wholeIndex[i] = static_cast<int>(whole.size());
             whole.push_back(&instance);
         }
         const size_t firstPart = parts.size();
-        for (size_t r = 0; r < regions[i].size(); ++r) {
-            parts.push_back(regionInstance(instance, regions[i][r], static_cast<int>(r)));
-            partStarts.push_back(regions[i].size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
-            owner.emplace_back(i, static_cast<int>(r));
+        for (const Cut& c : cutsOf[i]) {
+            for (size_t r = 0; r < c.regions.size(); ++r) {
+                parts.push_back(regionInstance(instance, c.regions[r], static_cast<int>(r)));
+                partStarts.push_back(c.regions.size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
+                owner.emplace_back(cuts.size(), static_cast<int>(r));
+            }
+            cuts.push_back(&c);
         }
         // A frame decoded in regions alone: its regions padded to the largest, one batch per model.
         // Not in multistart, whose regions' start sets differ anyway (each would be padded alone).
         int largest = 0;
-        if (decode_.padRegions && !decode_.multiStart && wholeIndex[i] < 0 && regions[i].size() > 1)
+        if (decode_.padRegions && !decode_.multiStart && wholeIndex[i] < 0 && parts.size() - firstPart > 1)
             for (size_t k = firstPart; k < parts.size(); ++k) largest = std::max(largest, policy::policyNodes(parts[k]));
         partPadding.resize(parts.size(), largest);
     }
@@ -221,30 +235,34 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
             const size_t k = partsOfModel[m][j];
             if (decoded[m + 1][j].cost < regionResults[k].cost - 1e-9) regionResults[k] = std::move(decoded[m + 1][j]);
         }
-    std::vector<Solution> cutSolutions(instances.size());
+    std::vector<Solution> cutSolutions(cuts.size());
     for (size_t k = 0; k < owner.size(); ++k) {
-        const auto [i, r] = owner[k];
+        const auto [c, r] = owner[k];
+        const Cut& frameCut = *cuts[c];
         // A continued plan's first tour is the start's: empty when its magazine was (no region continues it).
-        if (r == 0 && instances[i]->hasStart() && !regions[i].front().continuesStart) cutSolutions[i].tours.emplace_back();
-        for (Tour& tour : liftRegionSolution(regions[i][static_cast<size_t>(r)], regionResults[k].solution).tours)
-            cutSolutions[i].tours.push_back(std::move(tour));
+        if (r == 0 && instances[frameCut.instance]->hasStart() && !frameCut.regions.front().continuesStart)
+            cutSolutions[c].tours.emplace_back();
+        for (Tour& tour : liftRegionSolution(frameCut.regions[static_cast<size_t>(r)], regionResults[k].solution).tours)
+            cutSolutions[c].tours.push_back(std::move(tour));
     }
     const double seconds = clock.seconds() / std::max<size_t>(1, instances.size());
     std::vector<SolveResult> results(instances.size());
-    for (size_t i = 0; i < instances.size(); ++i) {
-        if (wholeIndex[i] >= 0) results[i] = wholeResults[static_cast<size_t>(wholeIndex[i])];
-        if (!regions[i].empty()) {
-            const double cutCost = solutionCost(*instances[i], cutSolutions[i]);
-            if (wholeIndex[i] < 0 || cutCost < results[i].cost - 1e-9) {
-                const size_t count = regions[i].size();
-                results[i].solution = std::move(cutSolutions[i]);
-                results[i].cost = cutCost;
-                results[i].stats.solver = name_ + " (" + std::to_string(count) + (count == 1 ? " region)" : " regions)");
-                results[i].stats.status = SolveStatus::Feasible;
-            }
-        }
-        results[i].stats.seconds = seconds;
+    std::vector<bool> planned(instances.size(), false);
+    for (size_t i = 0; i < instances.size(); ++i)
+        if (wholeIndex[i] >= 0) results[i] = wholeResults[static_cast<size_t>(wholeIndex[i])], planned[i] = true;
+    // Each frame's shortest plan: its whole decode or one of its cuts (the earlier one on a tie).
+    for (size_t c = 0; c < cuts.size(); ++c) {
+        const size_t i = cuts[c]->instance;
+        const double cutCost = solutionCost(*instances[i], cutSolutions[c]);
+        if (planned[i] && cutCost >= results[i].cost - 1e-9) continue;
+        const size_t count = cuts[c]->regions.size();
+        results[i].solution = std::move(cutSolutions[c]);
+        results[i].cost = cutCost;
+        results[i].stats.solver = name_ + " (" + std::to_string(count) + (count == 1 ? " region)" : " regions)");
+        results[i].stats.status = SolveStatus::Feasible;
+        planned[i] = true;
     }
+    for (SolveResult& result : results) result.stats.seconds = seconds;
     return results;
 }
 
@@ -407,10 +425,11 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, singleRegionModel);
                  });
-    registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch)", traits,
+    registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch), large frames cut two ways", traits,
                  [modelFile, regionsFromTasks, regionModelFiles] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.augmentations = 8;
+                     d.cuts = kPolicyGreedy8Cuts;
                      return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFiles);
                  });
     registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept", traits,

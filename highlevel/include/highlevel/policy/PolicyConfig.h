@@ -50,6 +50,11 @@ struct DecodeOptions {
     // With regionsFromTasks > 0: frames below it are decoded both whole (the model) and one
     // magazine per region (the region model), the shorter plan kept.
     bool regionsBelowToo = false;
+    // With regionsFromTasks > 0: each frame of regionsFromTasks tasks or more is cut this many
+    // ways (regionOrders: other rotations of the same closed tour, their cuts apart), the regions
+    // of every cut decoded and the shortest plan kept; fewer where the tour has no cut that far
+    // apart. Smaller frames (also decoded whole) keep one cut.
+    int cuts = 1;
     // With regionsBelowToo: how many of the region models (the first ones) decode the regions of
     // those smaller frames; 0 = all. Frames of regionsFromTasks and more always take every one.
     int regionModelsBelow = 0;
