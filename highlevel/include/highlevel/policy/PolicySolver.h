@@ -75,9 +75,9 @@ inline constexpr int kPolicyRegionModelsBelow = 2;
 // How many ways `policy-greedy8` (and `auto`'s greedy8 decode) cuts a frame of
 // kPolicyRegionsFromTasks tasks or more (DecodeOptions::cuts): two, the second along another
 // rotation of the same closed tour. On the validation seed the second cut took greedy8 at 100
-// tasks 0.2-0.8 points shorter (walls the most) for twice the decode (docs/benchmarks.md, "Two
-// cuts"). `policy` keeps one: two would double its 18.7 ms for a 98-task frame on one thread,
-// past the issue's 20 ms.
+// tasks 0.2-0.8 points shorter (walls the most) for twice the region decodes, 1.48x its time
+// (docs/benchmarks.md, "Two cuts"). `policy` keeps one: at that ratio its 18.4 ms for a 98-task
+// frame on one thread would be about 27 ms, past the issue's 20 ms.
 inline constexpr int kPolicyGreedy8Cuts = 2;
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
