@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     const int cutsOfB = argc > 7 ? std::atoi(argv[7]) : 1;
-    const int kDecoders = argc > 8 ? std::atoi(argv[8]) : 3;  // greedy, greedy8, multistart
-    if (cutsOfB < 1 || kDecoders < 1 || kDecoders > 3) {
+    const int decoders = argc > 8 ? std::atoi(argv[8]) : 3;  // greedy, greedy8, multistart
+    if (cutsOfB < 1 || decoders < 1 || decoders > 3) {
         std::fprintf(stderr, "%s: B's cuts must be at least 1 and the decoders 1, 2 or 3\n", argv[0]);
         return 2;
     }
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
             if (plus == std::string::npos) break;
             rest = rest.substr(plus + 1);
         }
-        for (int d = 0; d < kDecoders; ++d) {
+        for (int d = 0; d < decoders; ++d) {
             DecodeOptions options;
             options.regionsFromTasks = 30;  // every frame of the cells in regions only
             options.padRegions = true;  // the same tours, faster; greedy and greedy8 only (multistart ignores it)
@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
     }
     const char* decoderNames[3] = {"greedy", "greedy8", "multistart"};
     std::printf("| cell |");
-    for (int d = 0; d < kDecoders; ++d) std::printf(" %s A | %s B |", decoderNames[d], decoderNames[d]);
+    for (int d = 0; d < decoders; ++d) std::printf(" %s A | %s B |", decoderNames[d], decoderNames[d]);
     std::printf("\n| --- |");
-    for (int d = 0; d < kDecoders; ++d) std::printf(" --- | --- |");
+    for (int d = 0; d < decoders; ++d) std::printf(" --- | --- |");
     std::printf("\n");
     double total[2][3] = {};
     int cells = 0;
@@ -86,10 +86,10 @@ int main(int argc, char** argv) {
                 options.iterationLimit = 1LL << 60;  // the time decides
                 const double reference = LocalSearchSolver().solve(frame, options).cost;
                 for (int m = 0; m < 2; ++m)
-                    for (int d = 0; d < kDecoders; ++d) gap[m][d] += (solvers[m][d]->solve(frame, options).cost / reference - 1) / count;
+                    for (int d = 0; d < decoders; ++d) gap[m][d] += (solvers[m][d]->solve(frame, options).cost / reference - 1) / count;
             }
             std::printf("| %s |", cell.label().c_str());
-            for (int d = 0; d < kDecoders; ++d)
+            for (int d = 0; d < decoders; ++d)
                 for (int m = 0; m < 2; ++m) std::printf(" %.2f %% |", 100 * gap[m][d]), total[m][d] += gap[m][d];
             std::printf("\n");
             std::fflush(stdout);
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
         }
     }
     std::printf("| mean |");
-    for (int d = 0; d < kDecoders; ++d)
+    for (int d = 0; d < decoders; ++d)
         for (int m = 0; m < 2; ++m) std::printf(" %.2f %% |", 100 * total[m][d] / cells);
     std::printf("\n");
 }

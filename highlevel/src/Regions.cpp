@@ -57,6 +57,7 @@ std::vector<std::vector<int>> regionOrders(const Instance& instance, int count) 
     if (count < 1) throw InputError("regions: the cut count must be at least 1, got " + std::to_string(count));
     const std::vector<int> tour = giantTour(instance);
     const size_t n = tour.size();
+    const std::vector<int> cycles[2] = {tour, std::vector<int>(tour.rbegin(), tour.rend())};
     // Every rotation of the closed tour in both directions, in the order regionOrder has always
     // tried them (forward from the first task, then reversed), with its split's cost.
     struct Candidate {
@@ -64,34 +65,30 @@ std::vector<std::vector<int>> regionOrders(const Instance& instance, int count) 
         size_t start;
         double cost;
     };
-    std::vector<Candidate> candidates;
-    std::vector<int> order(n);
     auto orderOf = [&](const Candidate& c) {
-        std::vector<int> cycle = tour;
-        if (c.reversed) std::reverse(cycle.begin(), cycle.end());
+        const std::vector<int>& cycle = cycles[c.reversed];
+        std::vector<int> order(n);
         std::rotate_copy(cycle.begin(), cycle.begin() + static_cast<std::ptrdiff_t>(c.start), cycle.end(), order.begin());
         return order;
     };
-    candidates.push_back({false, 0, wholeMagazineSplitCost(instance, tour)});
+    std::vector<Candidate> candidates;
     for (const bool reversed : {false, true})
-        for (size_t start = 0; start < n; ++start)
-            if (reversed || start > 0) {
-                Candidate c{reversed, start, 0.0};
-                c.cost = wholeMagazineSplitCost(instance, orderOf(c));
-                candidates.push_back(c);
-            }
+        for (size_t start = 0; start < n; ++start) {
+            Candidate c{reversed, start, 0.0};
+            c.cost = wholeMagazineSplitCost(instance, orderOf(c));
+            candidates.push_back(c);
+        }
     // Where each candidate's regions begin, in nails along the forward tour (mod its total): two
     // orders whose cuts lie close together cut the frame into nearly the same regions.
     std::vector<long long> before(n + 1, 0);
     for (size_t p = 0; p < n; ++p) before[p + 1] = before[p] + instance.demand(tour[p]);
     const long long total = std::max(1LL, before[n]);
+    const long long startNails = firstPieceNails(instance);
     auto cutsOf = [&](const Candidate& c) {
         std::vector<long long> cuts;
         const long long origin = c.reversed ? before[n - c.start] : before[c.start];
-        for (long long along = 0; along < total;) {
+        for (long long along = 0; along < total; along += cuts.size() == 1 && startNails > 0 ? startNails : instance.capacity())
             cuts.push_back(((c.reversed ? origin - along : origin + along) % total + total) % total);
-            along += cuts.size() == 1 && firstPieceNails(instance) > 0 ? firstPieceNails(instance) : instance.capacity();
-        }
         return cuts;
     };
     auto meanDistance = [&](const std::vector<long long>& from, const std::vector<long long>& to) {
@@ -109,20 +106,22 @@ std::vector<std::vector<int>> regionOrders(const Instance& instance, int count) 
     std::vector<std::vector<int>> orders;
     std::vector<std::vector<long long>> chosenCuts;
     const double apart = 0.25 * static_cast<double>(instance.capacity());
+    auto farFromChosen = [&](const Candidate& c) {
+        if (chosenCuts.empty()) return true;
+        const std::vector<long long> cuts = cutsOf(c);
+        for (const auto& chosen : chosenCuts)
+            if (meanDistance(cuts, chosen) < apart) return false;
+        return true;
+    };
     while (static_cast<int>(orders.size()) < count) {
         const Candidate* best = nullptr;
-        std::vector<long long> bestCuts;
-        for (const Candidate& c : candidates) {
-            if (best && !(c.cost < best->cost - 1e-9)) continue;
-            std::vector<long long> cuts = cutsOf(c);
-            bool distinct = true;
-            for (const auto& chosen : chosenCuts) distinct = distinct && meanDistance(cuts, chosen) >= apart;
-            if (distinct) best = &c, bestCuts = std::move(cuts);
-        }
+        for (const Candidate& c : candidates)
+            if ((!best || c.cost < best->cost - 1e-9) && farFromChosen(c)) best = &c;
         if (!best) break;  // every further cut lies close to one already taken
         orders.push_back(orderOf(*best));
-        if (bestCuts.size() == 1) break;  // one region: every order cuts the same
-        chosenCuts.push_back(std::move(bestCuts));
+        std::vector<long long> cuts = cutsOf(*best);
+        if (cuts.size() == 1) break;  // one region: every order cuts the same
+        chosenCuts.push_back(std::move(cuts));
     }
     return orders;
 }
@@ -130,7 +129,7 @@ std::vector<std::vector<int>> regionOrders(const Instance& instance, int count) 
 std::vector<int> regionOrder(const Instance& instance) { return regionOrders(instance, 1).front(); }
 
 std::vector<Region> cutRegions(const Instance& instance, int count) {
-    if (count < 1) throw InputError("regions: the region count must be at least 1, got " + std::to_string(count));
+    if (count < 1) throw InputError("regions: the region count must be at least 1, got " + std::to_string(count));  // before the tour's work
     return cutRegions(instance, count, regionOrder(instance));
 }
 

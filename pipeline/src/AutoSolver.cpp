@@ -80,7 +80,6 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
     // shipped decode's two threads the decode takes less: these stay upper bounds.
     const bool cutOnly = decodesInRegions(instance, kPolicyRegionsFromTasks);
     const double wholeNodes2 = cutOnly ? 0.0 : static_cast<double>(instance.numNodes()) * instance.numNodes();
-    // greedy8 decodes the regions of each of its cuts (kPolicyGreedy8Cuts where the frame is cut only).
     double greedyRegionNodes2 = 0.0, cutSeconds = 0.0;
     if (instance.hasCoordinates()) {
         const double magazines = std::max(1, instance.minimumTours());
@@ -88,6 +87,7 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
         greedyRegionNodes2 = greedyRegionDecodes_ * magazines * regionNodes * regionNodes;
         cutSeconds = 3e-5 * instance.numTasks();
     }
+    // greedy8 decodes the regions of each of its cuts (kPolicyGreedy8Cuts where the frame is cut only).
     const double greedy8Cuts = cutOnly ? kPolicyGreedy8Cuts : 1;
     const double decodeBudget = settings_.policyShare * (limit - clock.seconds()) - cutSeconds;
     const Solver* policy = tasks <= settings_.multistartMaxTasks                                           ? multistart_.get()
