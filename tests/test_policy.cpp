@@ -850,6 +850,8 @@ TEST(Policy, APaddedBatchOfMixedSizesEncodesAndDecodesEachInstanceAsAlone) {
             ASSERT_EQ(batch.nodes(), padded);
             ASSERT_TRUE(batch.ownNode.defined());
             const EncodedBatch encoded = model->encode(batch);
+            // In inference the encoder packs the own nodes: the padding's embeddings are not computed.
+            EXPECT_EQ(encoded.nodes.masked_select(~batch.ownNode.unsqueeze(2)).abs().max().item<double>(), 0.0);
             Rollout together;
             {
                 c10::InferenceMode inference;

@@ -16,6 +16,10 @@ namespace {
 // and 10 give the same greedy gap (4.0 %), 30 and 100 make it worse (8.0 %, 9.6 %).
 constexpr double kEncoderDetourGain = 10.0;
 constexpr double kDecoderDetourGain = 10.0;
+// Packed rows (the nodes `own` names, in order) back in a layout of `rows` rows, the others zero.
+torch::Tensor unpack(const torch::Tensor& packed, const torch::Tensor& own, int64_t rows) {
+    return torch::zeros({rows, packed.size(1)}, packed.options()).index_copy_(0, own, packed);
+}
 }  // namespace
 
 AttentionModelImpl::AttentionModelImpl(const PolicyConfig& config) : config_(config) {
@@ -50,9 +54,11 @@ AttentionModelImpl::AttentionModelImpl(const PolicyConfig& config) : config_(con
 }
 
 torch::Tensor AttentionModelImpl::multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer,
-                                                     const torch::Tensor& padding) {
-    const int64_t R = h.size(0), N = h.size(1), H = config_.heads, dk = config_.embeddingDim / H;
-    auto parts = qkv_[layer]->forward(h).chunk(3, -1);
+                                                     const torch::Tensor& padding, const torch::Tensor& own) {
+    const int64_t R = batch.size(), N = batch.nodes(), H = config_.heads, dk = config_.embeddingDim / H;
+    torch::Tensor projected = qkv_[layer]->forward(h);
+    if (own.defined()) projected = unpack(projected, own, R * N).view({R, N, 3 * H * dk});
+    auto parts = projected.chunk(3, -1);
     auto heads = [&](const torch::Tensor& t) { return t.view({R, N, H, dk}).permute({0, 2, 1, 3}); };
     const torch::Tensor q = heads(parts[0]), k = heads(parts[1]), v = heads(parts[2]);
     torch::Tensor scores = torch::matmul(q, k.transpose(-1, -2)) / std::sqrt(static_cast<double>(dk));
@@ -67,7 +73,8 @@ torch::Tensor AttentionModelImpl::multiHeadAttention(const torch::Tensor& h, con
     if (padding.defined())
         scores = inPlace ? scores.masked_fill_(padding, -std::numeric_limits<float>::infinity())
                          : scores.masked_fill(padding, -std::numeric_limits<float>::infinity());
-    const torch::Tensor out = torch::matmul(torch::softmax(scores, -1), v).permute({0, 2, 1, 3}).reshape({R, N, H * dk});
+    torch::Tensor out = torch::matmul(torch::softmax(scores, -1), v).permute({0, 2, 1, 3}).reshape({R, N, H * dk});
+    if (own.defined()) out = out.view({R * N, H * dk}).index_select(0, own);
     return attnOut_[layer]->forward(out);
 }
 
@@ -85,23 +92,39 @@ EncodedBatch AttentionModelImpl::encode(const PolicyBatch& batch) {
                    2);
     torch::Tensor h = torch::cat({depot, initTask->forward(taskFeatures)}, 1);
     const torch::Tensor padding = batch.ownNode.defined() ? (~batch.ownNode).view({R, 1, 1, N}) : torch::Tensor();
+    // Inference on a padded batch: the linear layers and the norms (per-node affine maps in eval
+    // mode) see the instances' own nodes alone, packed, and only attention the padded layout. A
+    // padding node's embedding is read by nothing (masked out of attention, the graph mean and
+    // every decoder choice), so it is left zero instead of computed: a frame's regions padded to
+    // its largest carry about a quarter padding.
+    const torch::Tensor own = batch.ownNode.defined() && !is_training() && !torch::GradMode::is_enabled()
+                                  ? batch.ownNode.reshape({R * N}).nonzero().squeeze(1)
+                                  : torch::Tensor();
+    if (own.defined()) h = h.view({R * N, D}).index_select(0, own);
+    const int64_t rows = own.defined() ? own.size(0) : R * N;
+    auto inLayout = [&](const torch::Tensor& t) { return own.defined() ? t : t.view({R, N, D}); };
     for (int l = 0; l < config_.encoderLayers; ++l) {
-        h = normalize(norm1_[l], (h + multiHeadAttention(h, batch, l, padding)).view({R * N, D})).view({R, N, D});
+        h = inLayout(normalize(norm1_[l], (h + multiHeadAttention(h, batch, l, padding, own)).view({rows, D})));
         // In place without gradients: the widest temporary (R * N x 512, 10 MB at batch 256).
         torch::Tensor hidden = ff1_[l]->forward(h);
         hidden = torch::GradMode::is_enabled() ? torch::relu(hidden) : hidden.relu_();
-        h = normalize(norm2_[l], (h + ff2_[l]->forward(hidden)).view({R * N, D})).view({R, N, D});
+        h = inLayout(normalize(norm2_[l], (h + ff2_[l]->forward(hidden)).view({rows, D})));
     }
     EncodedBatch e;
+    torch::Tensor projections = projectNodeEmbeddings->forward(h);
+    if (own.defined()) {
+        h = unpack(h, own, R * N).view({R, N, D});
+        projections = unpack(projections, own, R * N).view({R, N, 3 * D});
+    }
     e.nodes = h;
     // The graph embedding is the mean of the instance's own nodes (padding's embeddings are
-    // defined, they attend to real nodes, but count for nothing).
+    // defined but count for nothing).
     const torch::Tensor graph =
         batch.ownNode.defined()
             ? (h * batch.ownNode.unsqueeze(2)).sum(1) / batch.ownNode.sum(1, /*keepdim=*/true).to(h.scalar_type())
             : h.mean(1);
     e.fixedContext = projectFixedContext->forward(graph);
-    auto kv = projectNodeEmbeddings->forward(h).chunk(3, -1);
+    auto kv = projections.chunk(3, -1);
     e.glimpseKey = kv[0];
     e.glimpseValue = kv[1];
     e.logitKey = kv[2];

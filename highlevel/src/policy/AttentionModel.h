@@ -63,7 +63,10 @@ public:
 
 private:
     // padding: (R, 1, 1, N) bool, true at padding nodes (PolicyBatch::ownNode), or undefined.
-    torch::Tensor multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer, const torch::Tensor& padding);
+    // h: (R, N, D); or, with `own` defined (the batch's own nodes, flat indices into R x N), those
+    // nodes' rows alone, packed, and so is the result.
+    torch::Tensor multiHeadAttention(const torch::Tensor& h, const PolicyBatch& batch, int layer, const torch::Tensor& padding,
+                                     const torch::Tensor& own);
     torch::Tensor normalize(torch::nn::BatchNorm1d& norm, const torch::Tensor& rows);
 
     PolicyConfig config_;
