@@ -891,6 +891,56 @@ TEST(Policy, APaddedBatchOfMixedSizesEncodesAndDecodesEachInstanceAsAlone) {
     }
 }
 
+TEST(Policy, StackedModelsDecodeTheToursOfEachModelAlone) {
+    // Several models of one architecture on one batch: their greedy steps run as one stack, rows
+    // m * R + r model m's row r, each model's tours its own (the stacked projections sum in
+    // another order, so costs agree to rounding).
+    torch::manual_seed(41);
+    std::vector<AttentionModel> models{AttentionModel(tinyConfig()), AttentionModel(tinyConfig()), AttentionModel(tinyConfig())};
+    Rng rng(43);
+    std::vector<Instance> mixed;
+    for (const int tasks : {9, 14, 22}) mixed.push_back(test::randomInstance(rng, tasks, 40, 15));
+    mixed.push_back(test::randomInstance(rng, 17, 4, 11));                               // forced splits
+    mixed.push_back(test::withRandomStart(rng, test::randomInstance(rng, 12, 12, 9)));  // a start node
+    std::vector<AttentionModelImpl*> nets;
+    for (AttentionModel& m : models) m->eval(), nets.push_back(m.get());
+    c10::InferenceMode inference;
+    for (const int augmentations : {1, 8}) {
+        const PolicyBatch batch = makeAugmentedBatch(ptrs(mixed), augmentations, 30);
+        std::vector<EncodedBatch> encoded;
+        for (AttentionModel& m : models) encoded.push_back(m->encode(batch));
+        const Rollout stacked = stackedInferenceRollout(nets, encoded, batch, {});
+        ASSERT_EQ(stacked.cost.size(0), 3 * batch.size());
+        bool modelsDiffer = false;
+        for (size_t m = 0; m < models.size(); ++m) {
+            const Rollout alone = inferenceRollout(models[m], encoded[m], batch, {});
+            for (int r = 0; r < batch.size(); ++r) {
+                const int row = static_cast<int>(m) * batch.size() + r;
+                EXPECT_EQ(decodeSolution(stacked, row), decodeSolution(alone, r)) << "model " << m << " row " << r;
+                EXPECT_NEAR(stacked.cost[row].item<double>(), alone.cost[r].item<double>(), 1e-4) << m << " " << r;
+                modelsDiffer = modelsDiffer || !(decodeSolution(stacked, row) == decodeSolution(stacked, r));
+            }
+        }
+        EXPECT_TRUE(modelsDiffer) << "three random models decoded every row alike: the test would not see rows mixed up";
+    }
+    // Forced first moves (multistart) repeat for every model; random streams are per row of one model.
+    const PolicyBatch one = makeBatch({&mixed[1]}).repeatEach(3);
+    RolloutOptions forced;
+    forced.forcedFirst = torch::tensor(std::vector<int64_t>{2, 5, 7}, torch::kLong);
+    std::vector<EncodedBatch> encoded;
+    for (AttentionModel& m : models) encoded.push_back(m->encode(one));
+    const Rollout stacked = stackedInferenceRollout(nets, encoded, one, forced);
+    for (size_t m = 0; m < models.size(); ++m) {
+        const Rollout alone = inferenceRollout(models[m], encoded[m], one, forced);
+        for (int r = 0; r < 3; ++r) EXPECT_EQ(decodeSolution(stacked, static_cast<int>(m) * 3 + r), decodeSolution(alone, r));
+    }
+    RolloutRandomStreams streams = RolloutRandomStreams::perBlock(1, 3, 1);
+    RolloutOptions sampling;
+    sampling.choice = Choice::Sample;
+    sampling.streams = &streams;
+    EXPECT_THROW(stackedInferenceRollout(nets, encoded, one, sampling), InternalError);
+}
+
 TEST(PolicySolver, PaddedRegionsGiveTheToursOfEachRegionDecodedAloneInAnyBatch) {
     const auto dir = savedTinyModels(15, "policypaddedregions", {"m.pt", "r.pt"});
     DecodeOptions regions, whole;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "SynchronizedBatchNorm.h"
+#include "core/Error.h"
 
 namespace gantryplan::policy {
 
@@ -154,13 +155,15 @@ torch::Tensor AttentionModelImpl::nextLogProbabilities(const EncodedBatch& e, co
         mask = mask | far;
     }
 
-    const torch::Tensor qh = query.view({R, H, 1, dk});
-    const torch::Tensor kh = gK.view({R, N, H, dk}).permute({0, 2, 1, 3});
-    const torch::Tensor vh = gV.view({R, N, H, dk}).permute({0, 2, 1, 3});
-    torch::Tensor compat = torch::matmul(qh, kh.transpose(-1, -2)) / std::sqrt(static_cast<double>(dk));  // (R,H,1,N)
+    // One query per row: the products are a broadcast multiply and a sum, not a batched matmul
+    // (one tiny GEMM per row and head, whose calls cost more than their arithmetic), on the
+    // layouts the decoding cache keeps, so that both decoders sum in the same order.
+    const torch::Tensor keysT = gK.view({R, N, H, dk}).permute({0, 2, 3, 1}).contiguous();  // (R, H, dk, N)
+    const torch::Tensor values = gV.view({R, N, H, dk}).permute({0, 2, 1, 3}).contiguous();  // (R, H, N, dk)
+    torch::Tensor compat = (query.view({R, H, dk, 1}) * keysT).sum(2).view({R, H, 1, N}) / std::sqrt(static_cast<double>(dk));
     compat = compat.masked_fill(mask.view({R, 1, 1, N}), -1e9);
-    const torch::Tensor glimpse = projectOut->forward(torch::matmul(torch::softmax(compat, -1), vh).view({R, D}));
-    torch::Tensor logits = torch::matmul(lK, glimpse.unsqueeze(2)).squeeze(2) / std::sqrt(static_cast<double>(D));
+    const torch::Tensor glimpse = projectOut->forward((torch::softmax(compat, -1).view({R, H, N, 1}) * values).sum(2).view({R, D}));
+    torch::Tensor logits = (lK.contiguous() * glimpse.view({R, 1, D})).sum(2) / std::sqrt(static_cast<double>(D));
     logits = config_.tanhClip * torch::tanh(logits);
     if (config_.matrixBias)
         logits = logits - decoderDistanceWeight_ * batch.dist.index({rows, state.current()});
@@ -178,8 +181,8 @@ DecodingCache AttentionModelImpl::startDecoding(const EncodedBatch& e, const Pol
     c.nodeEmbeddings = e.nodes.reshape({R * N, D}).contiguous();
     c.fixedContext = e.fixedContext;
     c.nodeProjections = torch::cat({e.glimpseKey, e.glimpseValue, e.logitKey}, 2).view({R * N, 3 * D});
-    // The node step of every node, as nextLogProbabilities computes it; then the layouts its
-    // matmuls would copy the keys (transposed) and values into.
+    // The node step of every node, as nextLogProbabilities computes it; then the layouts it
+    // copies the keys (transposed) and values into.
     auto dynamic = projectNodeStep->forward((remaining / batch.capacity.unsqueeze(1)).unsqueeze(2)).chunk(3, -1);
     c.glimpseKeysT = (e.glimpseKey + dynamic[0]).view({R, N, H, dk}).permute({0, 2, 3, 1}).contiguous();
     c.glimpseValues = (e.glimpseValue + dynamic[1]).view({R, N, H, dk}).permute({0, 2, 1, 3}).contiguous();
@@ -189,12 +192,52 @@ DecodingCache AttentionModelImpl::startDecoding(const EncodedBatch& e, const Pol
     return c;
 }
 
+DecodingCache AttentionModelImpl::startStackedDecoding(const std::vector<AttentionModelImpl*>& models,
+                                                       const std::vector<EncodedBatch>& encoded, const PolicyBatch& batch,
+                                                       const torch::Tensor& remaining) {
+    if (models.size() == 1) return models.front()->startDecoding(encoded.front(), batch, remaining);
+    const int64_t M = static_cast<int64_t>(models.size()), R = batch.size();
+    std::vector<DecodingCache> each;
+    for (size_t m = 0; m < models.size(); ++m) {
+        if (!models[m]->decodesAlike(*models.front())) throw InternalError("stacked decoding of models of different architectures");
+        each.push_back(models[m]->startDecoding(encoded[m], batch, remaining));
+    }
+    auto cat = [&](torch::Tensor DecodingCache::*field, bool perRow = false) {
+        std::vector<torch::Tensor> parts;
+        for (const DecodingCache& c : each) parts.push_back(perRow ? (c.*field).expand({R}).reshape({R, 1}) : c.*field);
+        return torch::cat(parts, 0).contiguous();
+    };
+    DecodingCache c;
+    c.rows = M * R;
+    c.nodes = batch.nodes();
+    c.models = M;
+    c.nodeEmbeddings = cat(&DecodingCache::nodeEmbeddings);
+    c.fixedContext = cat(&DecodingCache::fixedContext);
+    c.nodeProjections = cat(&DecodingCache::nodeProjections);
+    c.glimpseKeysT = cat(&DecodingCache::glimpseKeysT);
+    c.glimpseValues = cat(&DecodingCache::glimpseValues);
+    c.logitKeys = cat(&DecodingCache::logitKeys);
+    if (each.front().distanceWeight.defined()) c.distanceWeight = cat(&DecodingCache::distanceWeight, true);
+    if (each.front().detourWeight.defined()) c.detourWeight = cat(&DecodingCache::detourWeight, true);
+    std::vector<torch::Tensor> stepContext, out, nodeStep;
+    for (AttentionModelImpl* model : models) {
+        stepContext.push_back(model->projectStepContext->weight.detach().t());
+        out.push_back(model->projectOut->weight.detach().t());
+        nodeStep.push_back(model->projectNodeStep->weight.detach().view({1, -1}));
+    }
+    c.stepContextWeightsT = torch::stack(stepContext).contiguous();
+    c.outWeightsT = torch::stack(out).contiguous();
+    c.nodeStepWeights = torch::stack(nodeStep).contiguous();
+    return c;
+}
+
 void AttentionModelImpl::updateNodes(DecodingCache& c, const torch::Tensor& at, const torch::Tensor& remainingOverCapacity) {
     const int64_t R = c.rows, N = c.nodes, D = config_.embeddingDim, H = config_.heads, dk = D / H;
     // A linear layer of one input multiplies and sums nothing, so this row's node step is the
     // element of the full (R, N) one, and the sum with the projections is the same sum.
-    const torch::Tensor fresh =
-        (c.nodeProjections.index_select(0, at) + projectNodeStep->forward(remainingOverCapacity.view({R, 1}))).contiguous();
+    const torch::Tensor nodeStep = c.models == 1 ? projectNodeStep->forward(remainingOverCapacity.view({R, 1}))
+                                                 : (remainingOverCapacity.view({c.models, R / c.models, 1}) * c.nodeStepWeights).view({R, 3 * D});
+    const torch::Tensor fresh = (c.nodeProjections.index_select(0, at) + nodeStep).contiguous();
     const float* src = fresh.data_ptr<float>();
     const int64_t* flat = at.data_ptr<int64_t>();
     float* keysT = c.glimpseKeysT.data_ptr<float>();
@@ -213,13 +256,18 @@ void AttentionModelImpl::updateNodes(DecodingCache& c, const torch::Tensor& at, 
 }
 
 torch::Tensor AttentionModelImpl::nextLogProbabilities(const DecodingCache& c, const DecodingStep& step) {
-    // nextLogProbabilities above, operation for operation, on the cached operands.
+    // nextLogProbabilities above, operation for operation, on the cached operands (the same layouts).
     const int64_t R = c.rows, N = c.nodes, D = config_.embeddingDim, H = config_.heads, dk = D / H;
-    const torch::Tensor query = c.fixedContext + projectStepContext->forward(step.context);  // (R, D)
-    torch::Tensor compat = torch::matmul(query.view({R, H, 1, dk}), c.glimpseKeysT) / std::sqrt(static_cast<double>(dk));
+    // A stacked cache's rows take their own model's projections (one bmm over the models).
+    auto project = [&](torch::nn::Linear& own, const torch::Tensor& stackedT, const torch::Tensor& x) {
+        if (c.models == 1) return own->forward(x);
+        return torch::bmm(x.view({c.models, R / c.models, x.size(1)}), stackedT).view({R, stackedT.size(2)});
+    };
+    const torch::Tensor query = c.fixedContext + project(projectStepContext, c.stepContextWeightsT, step.context);  // (R, D)
+    torch::Tensor compat = (query.view({R, H, dk, 1}) * c.glimpseKeysT).sum(2).view({R, H, 1, N}) / std::sqrt(static_cast<double>(dk));
     compat.masked_fill_(step.mask.view({R, 1, 1, N}), -1e9);
-    const torch::Tensor glimpse = projectOut->forward(torch::matmul(torch::softmax(compat, -1), c.glimpseValues).view({R, D}));
-    torch::Tensor logits = torch::matmul(c.logitKeys, glimpse.unsqueeze(2)).squeeze(2) / std::sqrt(static_cast<double>(D));
+    const torch::Tensor glimpse = project(projectOut, c.outWeightsT, (torch::softmax(compat, -1).view({R, H, N, 1}) * c.glimpseValues).sum(2).view({R, D}));
+    torch::Tensor logits = (c.logitKeys * glimpse.view({R, 1, D})).sum(2) / std::sqrt(static_cast<double>(D));
     logits = config_.tanhClip * torch::tanh(logits);
     if (config_.matrixBias) logits = logits - c.distanceWeight * step.distRows;
     if (config_.detourBias) logits = logits - c.detourWeight * step.detourRows;

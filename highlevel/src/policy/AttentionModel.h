@@ -19,8 +19,8 @@ struct EncodedBatch {
 // Inference decoding (no autograd): what nextLogProbabilities recomputes at every step, kept
 // between steps. The node step (remaining demand) changes one node per row and step, so keys,
 // values and logit keys are updated at that node only, and they are stored in the layouts that
-// nextLogProbabilities' matmuls copy theirs into: the same BLAS calls on the same operands, so
-// the log-probabilities are bit for bit the same (tests/test_policy.cpp checks it step by step).
+// nextLogProbabilities copies theirs into: the same operations on the same operands, so the
+// log-probabilities are bit for bit the same (tests/test_policy.cpp checks it step by step).
 struct DecodingCache {
     int64_t rows = 0, nodes = 0;
     torch::Tensor nodeEmbeddings;    // (R * N, D)
@@ -29,7 +29,13 @@ struct DecodingCache {
     torch::Tensor glimpseKeysT;      // (R, H, dk, N) contiguous, with the node step
     torch::Tensor glimpseValues;     // (R, H, N, dk) contiguous, with the node step
     torch::Tensor logitKeys;         // (R, N, D) contiguous, with the node step
-    torch::Tensor distanceWeight, detourWeight;  // the decoder's bias weights, gains applied (1)
+    torch::Tensor distanceWeight, detourWeight;  // the decoder's bias weights, gains applied: (1), or (R, 1) stacked
+    // Several models' rows at once (AttentionModelImpl::startStackedDecoding): rows m * R / M + r
+    // are model m's, and the step's projections are theirs, stacked, transposed for bmm.
+    int64_t models = 1;
+    torch::Tensor stepContextWeightsT;  // (M, D + 1, D)
+    torch::Tensor outWeightsT;          // (M, D, D)
+    torch::Tensor nodeStepWeights;      // (M, 1, 3D)
 };
 
 // One decoding step's inputs, filled by the caller (Rollout.cpp) without torch ops.
@@ -54,6 +60,14 @@ public:
     // (R, N) to every node; updateNodes re-applies it at node at[r] - r * N of every row r, whose
     // remaining demand over Q is `remainingOverCapacity` (R).
     DecodingCache startDecoding(const EncodedBatch& encoded, const PolicyBatch& batch, const torch::Tensor& remaining);
+    // One cache for several models of one architecture (decodesAlike) on the same batch, each
+    // model's encoding of it: rows m * R + r are model m's row r. Their decoding steps then run as
+    // one (nextLogProbabilities and updateNodes of any of them, on this cache): the per-step
+    // operations, not their arithmetic, are what a small decode costs. Inference only.
+    static DecodingCache startStackedDecoding(const std::vector<AttentionModelImpl*>& models, const std::vector<EncodedBatch>& encoded,
+                                              const PolicyBatch& batch, const torch::Tensor& remaining);
+    // Whether two models' decoding steps can share a stacked cache: the same architecture.
+    bool decodesAlike(const AttentionModelImpl& other) const { return config_ == other.config_; }
     void updateNodes(DecodingCache& cache, const torch::Tensor& at, const torch::Tensor& remainingOverCapacity);
     torch::Tensor nextLogProbabilities(const DecodingCache& cache, const DecodingStep& step);
     const PolicyConfig& config() const { return config_; }

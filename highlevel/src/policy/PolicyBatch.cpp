@@ -6,11 +6,28 @@
 
 namespace gantryplan::policy {
 
+namespace {
+// `b` with `rows` applied to every tensor (undefined ones stay so).
+template <typename Rows>
+PolicyBatch mapRows(const PolicyBatch& b, Rows rows) {
+    auto f = [&](const torch::Tensor& t) { return t.defined() ? rows(t) : t; };
+    return PolicyBatch{f(b.coords), f(b.demand),    f(b.capacity),      f(b.dist),   f(b.detour),
+                       f(b.scale),  f(b.startNode), f(b.startMagazine), f(b.ownNode)};
+}
+}  // namespace
+
 PolicyBatch PolicyBatch::repeatEach(int times) const {
     if (times == 1) return *this;
-    auto repeat = [times](const torch::Tensor& t) { return t.defined() ? t.repeat_interleave(times, 0) : t; };
-    return PolicyBatch{repeat(coords),    repeat(demand),    repeat(capacity),      repeat(dist),   repeat(detour),
-                       repeat(scale),     repeat(startNode), repeat(startMagazine), repeat(ownNode)};
+    return mapRows(*this, [times](const torch::Tensor& t) { return t.repeat_interleave(times, 0); });
+}
+
+PolicyBatch PolicyBatch::tile(int times) const {
+    if (times == 1) return *this;
+    return mapRows(*this, [times](const torch::Tensor& t) {
+        std::vector<int64_t> repeats(static_cast<size_t>(t.dim()), 1);
+        repeats.front() = times;
+        return t.repeat(repeats);
+    });
 }
 
 PolicyBatch makeAugmentedBatch(const std::vector<const Instance*>& instances, int augmentations, int paddedNodes) {

@@ -31,6 +31,8 @@ struct PolicyBatch {
     int nodes() const { return static_cast<int>(coords.size(1)); }
     // Rows of the batch repeated `times` each (rollout r of instance b is row b * times + r).
     PolicyBatch repeatEach(int times) const;
+    // The whole batch `times` over (row k * size() + b is row b).
+    PolicyBatch tile(int times) const;
 };
 
 // Nodes of an instance in a batch: its own, and the start's when it has one.

@@ -109,12 +109,13 @@ struct Best {
     Solution solution;
 };
 
-void keepBest(const policy::Rollout& r, const policy::PolicyBatch& batch, const std::vector<const Instance*>& instances,
+// The rollout's rows from `offset` on are those of `batch` (a stacked rollout's model).
+void keepBest(const policy::Rollout& r, int64_t offset, const policy::PolicyBatch& batch, const std::vector<const Instance*>& instances,
               int perInstance, std::vector<Best>& best) {
-    const torch::Tensor metres = (r.cost * batch.scale).view({static_cast<int64_t>(instances.size()), perInstance});
+    const torch::Tensor metres = (r.cost.narrow(0, offset, batch.size()) * batch.scale).view({static_cast<int64_t>(instances.size()), perInstance});
     const torch::Tensor rows = metres.argmin(1);
     for (size_t i = 0; i < instances.size(); ++i) {
-        const int row = static_cast<int>(i) * perInstance + static_cast<int>(rows[static_cast<int64_t>(i)].item<int64_t>());
+        const int row = static_cast<int>(offset) + static_cast<int>(i) * perInstance + static_cast<int>(rows[static_cast<int64_t>(i)].item<int64_t>());
         Solution candidate = decodeFor(*instances[i], r, row);
         const double c = solutionCost(*instances[i], candidate);
         if (c < best[i].cost) best[i].cost = c, best[i].solution = std::move(candidate);
@@ -310,60 +311,110 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
     // A group decodes in even pieces of at most a chunk of rows each and, with several threads, of
     // at most a thread's share of all the work, so that no one job holds the others up (an
     // instance's tours do not depend on the batch it decodes in).
-    std::vector<Job> jobs;
+    std::vector<Job> pieces;
     for (const Job& group : groups) {
         const size_t n = group.members.size();
         const size_t perChunk = std::max<size_t>(1, kChunkRows / group.rowsPerInstance);
         const size_t forThreads =
             decode_.threads > 1 ? static_cast<size_t>(std::ceil(group.work * decode_.threads / std::max(totalWork, 1e-9) - 1e-9)) : 1;
-        const size_t pieces = std::max((n + perChunk - 1) / perChunk, std::min(n, forThreads));
-        for (size_t p = 0; p < pieces; ++p) {
-            const size_t from = n * p / pieces, to = n * (p + 1) / pieces;
-            jobs.push_back({group.request,
-                            std::vector<size_t>(group.members.begin() + static_cast<std::ptrdiff_t>(from),
-                                                group.members.begin() + static_cast<std::ptrdiff_t>(to)),
-                            group.starts, group.rowsPerInstance, group.work * static_cast<double>(to - from) / static_cast<double>(n),
-                            group.paddedNodes});
+        const size_t count = std::max((n + perChunk - 1) / perChunk, std::min(n, forThreads));
+        for (size_t p = 0; p < count; ++p) {
+            const size_t from = n * p / count, to = n * (p + 1) / count;
+            pieces.push_back({group.request,
+                              std::vector<size_t>(group.members.begin() + static_cast<std::ptrdiff_t>(from),
+                                                  group.members.begin() + static_cast<std::ptrdiff_t>(to)),
+                              group.starts, group.rowsPerInstance, group.work * static_cast<double>(to - from) / static_cast<double>(n),
+                              group.paddedNodes});
         }
     }
-    if (decode_.threads > 1) std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.work > b.work; });
+    // Pieces of different models on the same instances (the regions models on a frame's regions)
+    // decode as one stack: each model encodes the batch, and their greedy steps run as one
+    // (stackedInferenceRollout), up to a thread's share of the models in a stack. Multistart and
+    // sampling rollouts stay per model.
+    struct Stack {
+        std::vector<size_t> pieces;  // into `pieces`, one per model
+        double work = 0;
+    };
+    std::vector<Stack> stacks;
+    {
+        std::map<std::tuple<std::vector<const Instance*>, int, std::vector<int64_t>>, std::vector<size_t>> alike;
+        std::vector<std::vector<size_t>> order;  // first-seen order of the keys, for determinism
+        for (size_t j = 0; j < pieces.size(); ++j) {
+            std::vector<const Instance*> members;
+            for (size_t i : pieces[j].members) members.push_back(requests[pieces[j].request].instances[i]);
+            alike[{std::move(members), pieces[j].paddedNodes, pieces[j].starts}].push_back(j);
+        }
+        for (auto& [key, js] : alike) order.push_back(js);
+        std::sort(order.begin(), order.end());
+        for (const std::vector<size_t>& js : order) {
+            // Models of one architecture stack; others (a hand-made mix of files) decode alone.
+            std::vector<std::vector<size_t>> byArchitecture;
+            for (size_t j : js) {
+                const policy::AttentionModelImpl& net = *requests[pieces[j].request].model->net;
+                auto same = std::find_if(byArchitecture.begin(), byArchitecture.end(), [&](const std::vector<size_t>& a) {
+                    return requests[pieces[a.front()].request].model->net->decodesAlike(net);
+                });
+                if (same == byArchitecture.end()) byArchitecture.push_back({j});
+                else same->push_back(j);
+            }
+            for (const std::vector<size_t>& a : byArchitecture) {
+                const size_t perStack = (a.size() + static_cast<size_t>(std::max(1, decode_.threads)) - 1) / static_cast<size_t>(std::max(1, decode_.threads));
+                for (size_t from = 0; from < a.size(); from += perStack) {
+                    Stack stack;
+                    for (size_t k = from; k < std::min(a.size(), from + perStack); ++k) stack.pieces.push_back(a[k]), stack.work += pieces[a[k]].work;
+                    stacks.push_back(std::move(stack));
+                }
+            }
+        }
+    }
+    if (decode_.threads > 1) std::stable_sort(stacks.begin(), stacks.end(), [](const Stack& a, const Stack& b) { return a.work > b.work; });
     std::vector<std::vector<Best>> best(requests.size());
     for (size_t q = 0; q < requests.size(); ++q) best[q].resize(requests[q].instances.size());
-    parallelFor(jobs.size(), decode_.threads, [&](size_t j, int) {
+    parallelFor(stacks.size(), decode_.threads, [&](size_t s, int) {
         // Inference mode (thread-local): no autograd bookkeeping (version counters, views) on any tensor of the decode.
         c10::InferenceMode inference;
-        const Job& job = jobs[j];
-        const DecodeRequest& request = requests[job.request];
-        policy::AttentionModel net = request.model->net;  // a shared handle
-        std::vector<const Instance*> part;
-        for (size_t i : job.members) part.push_back(request.instances[i]);
-        std::vector<Best> partBest(part.size());
-        const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A, job.paddedNodes);  // row i * A + a
-        const policy::EncodedBatch encoded = net->encode(batch);              // one encoder pass
+        const Stack& stack = stacks[s];
+        const Job& first = pieces[stack.pieces.front()];
+        std::vector<const Instance*> part;  // the same instances for every piece of the stack
+        for (size_t i : first.members) part.push_back(requests[first.request].instances[i]);
+        const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A, first.paddedNodes);  // row i * A + a
+        std::vector<policy::AttentionModelImpl*> nets;
+        std::vector<policy::EncodedBatch> encoded;
+        std::vector<std::vector<Best>> partBest(stack.pieces.size(), std::vector<Best>(part.size()));
+        for (size_t j : stack.pieces) {
+            nets.push_back(policy::AttentionModel(requests[pieces[j].request].model->net).get());  // kept alive by the Model
+            encoded.push_back(nets.back()->encode(batch));                  // one encoder pass per model
+        }
         policy::RolloutOptions greedy;
         greedy.candidates = decode_.candidates;
-        keepBest(policy::inferenceRollout(net, encoded, batch, greedy), batch, part, A, partBest);
-        if (decode_.multiStart) {
-            const int R = static_cast<int>(job.starts.size());
-            policy::RolloutOptions o = greedy;
-            o.forcedFirst = torch::tensor(job.starts, torch::kLong).repeat({static_cast<int64_t>(part.size()) * A});
-            keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded, R), batch.repeatEach(R), o), batch.repeatEach(R), part,
-                     A * R, partBest);
+        const policy::Rollout greedyRollout = policy::stackedInferenceRollout(nets, encoded, batch, greedy);
+        const int64_t rows = batch.size();
+        for (size_t m = 0; m < nets.size(); ++m) {
+            policy::AttentionModel net(requests[pieces[stack.pieces[m]].request].model->net);
+            keepBest(greedyRollout, static_cast<int64_t>(m) * rows, batch, part, A, partBest[m]);
+            if (decode_.multiStart) {
+                const int R = static_cast<int>(first.starts.size());
+                policy::RolloutOptions o = greedy;
+                o.forcedFirst = torch::tensor(first.starts, torch::kLong).repeat({static_cast<int64_t>(part.size()) * A});
+                keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded[m], R), batch.repeatEach(R), o), 0, batch.repeatEach(R),
+                         part, A * R, partBest[m]);
+            }
+            if (decode_.samples > 0) {
+                // One random stream per rollout of an instance (seeded by the options and the decode
+                // seed), so an instance samples the same tours alone or in any batch.
+                const int S = decode_.samples;
+                policy::RolloutRandomStreams streams =
+                    policy::RolloutRandomStreams::perBlock(options.seed ^ decode_.seed, static_cast<int64_t>(part.size()), int64_t{A} * S);
+                policy::RolloutOptions o = greedy;
+                o.choice = policy::Choice::Sample;
+                o.topP = decode_.topP;
+                o.streams = &streams;
+                keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded[m], S), batch.repeatEach(S), o), 0, batch.repeatEach(S),
+                         part, A * S, partBest[m]);
+            }
+            const Job& piece = pieces[stack.pieces[m]];
+            for (size_t i = 0; i < part.size(); ++i) best[piece.request][piece.members[i]] = std::move(partBest[m][i]);
         }
-        if (decode_.samples > 0) {
-            // One random stream per rollout of an instance (seeded by the options and the decode
-            // seed), so an instance samples the same tours alone or in any batch.
-            const int S = decode_.samples;
-            policy::RolloutRandomStreams streams =
-                policy::RolloutRandomStreams::perBlock(options.seed ^ decode_.seed, static_cast<int64_t>(part.size()), int64_t{A} * S);
-            policy::RolloutOptions o = greedy;
-            o.choice = policy::Choice::Sample;
-            o.topP = decode_.topP;
-            o.streams = &streams;
-            keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded, S), batch.repeatEach(S), o), batch.repeatEach(S), part, A * S,
-                     partBest);
-        }
-        for (size_t i = 0; i < part.size(); ++i) best[job.request][job.members[i]] = std::move(partBest[i]);
     });
     size_t count = 0;
     for (const DecodeRequest& request : requests) count += request.instances.size();

@@ -77,11 +77,21 @@ Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const Policy
 
 Rollout inferenceRollout(AttentionModel& model, const EncodedBatch& encoded, const PolicyBatch& batch,
                          const RolloutOptions& options) {
+    return stackedInferenceRollout({model.get()}, {encoded}, batch, options);
+}
+
+Rollout stackedInferenceRollout(const std::vector<AttentionModelImpl*>& models, const std::vector<EncodedBatch>& encoded,
+                                const PolicyBatch& untiled, const RolloutOptions& options) {
     torch::NoGradGuard noGrad;
-    const int64_t R = batch.size(), N = batch.nodes(), D = model->config().embeddingDim;
+    const int M = static_cast<int>(models.size());
+    if (M < 1 || encoded.size() != models.size() || (M > 1 && options.streams))
+        throw InternalError("stacked rollout: one encoding per model, and no random streams for several models");
+    AttentionModelImpl& model = *models.front();  // any of them steps the stacked cache
+    const PolicyBatch batch = untiled.tile(M);
+    const int64_t R = batch.size(), N = batch.nodes(), D = model.config().embeddingDim;
     const int maxSteps = maxRolloutSteps(batch);
-    const int candidates = options.candidates >= 0 ? options.candidates : model->config().candidates;
-    const bool detour = model->config().detourBias;
+    const int candidates = options.candidates >= 0 ? options.candidates : model.config().candidates;
+    const bool detour = model.config().detourBias;
     // SdvrpState's tensors, read and written here element by element: its transition and mask are
     // exact (integer nail counts, one float sum per step for the cost), and a dozen tensor
     // operations per step on R rows cost more than the loops.
@@ -102,7 +112,7 @@ Rollout inferenceRollout(AttentionModel& model, const EncodedBatch& encoded, con
     for (int64_t r = 0; r < R; ++r)
         for (int64_t j = 0; j < N; ++j) owed[static_cast<size_t>(r)] += remaining[r * N + j] > 0;
 
-    DecodingCache cache = model->startDecoding(encoded, batch, remainingT);
+    DecodingCache cache = AttentionModelImpl::startStackedDecoding(models, encoded, untiled, untiled.demand);
     DecodingStep in;
     in.context = torch::empty({R, D + 1});
     in.mask = torch::empty({R, N}, torch::kBool);
@@ -120,7 +130,7 @@ Rollout inferenceRollout(AttentionModel& model, const EncodedBatch& encoded, con
         if (step > maxSteps) throw InternalError("policy rollout did not terminate");
         torch::Tensor action;
         if (step == 0 && options.forcedFirst.defined()) {
-            action = options.forcedFirst;
+            action = M == 1 ? options.forcedFirst : options.forcedFirst.repeat({M});
         } else {
             bool* mask = in.mask.data_ptr<bool>();
             float* context = in.context.data_ptr<float>();
@@ -151,7 +161,7 @@ Rollout inferenceRollout(AttentionModel& model, const EncodedBatch& encoded, con
                 std::memcpy(context + r * (D + 1), nodeEmbeddings + (r * N + here) * D, sizeof(float) * static_cast<size_t>(D));
                 context[r * (D + 1) + D] = magazine[r] / capacity[r];
             }
-            const torch::Tensor lp = model->nextLogProbabilities(cache, in);
+            const torch::Tensor lp = model.nextLogProbabilities(cache, in);
             action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp, options.topP, options.streams);
             action = action.contiguous();
             const float* chosenLp = lp.data_ptr<float>();
@@ -179,7 +189,7 @@ Rollout inferenceRollout(AttentionModel& model, const EncodedBatch& encoded, con
             ratio[r] = left / capacity[r];
         }
         // The visited node's remaining demand changed: its node step too.
-        model->updateNodes(cache, at, remainingOverCapacity);
+        model.updateNodes(cache, at, remainingOverCapacity);
         out.actions.push_back(action);
         out.delivered.push_back(deliveredT);
     }

@@ -35,6 +35,12 @@ Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const Policy
 // done once (DecodingCache). Call under torch::InferenceMode or NoGradGuard.
 Rollout inferenceRollout(AttentionModel& model, const EncodedBatch& encoded, const PolicyBatch& batch,
                          const RolloutOptions& options);
+// inferenceRollout of several models of one architecture (AttentionModelImpl::decodesAlike) on
+// one batch, each with its encoding of it, their steps run as one: rows m * R + r are model m's
+// rollout of row r, its tours those of inferenceRollout up to the summation order of the stacked
+// projections (bmm). No random streams (sampling's are per row of one model).
+Rollout stackedInferenceRollout(const std::vector<AttentionModelImpl*>& models, const std::vector<EncodedBatch>& encoded,
+                                const PolicyBatch& batch, const RolloutOptions& options);
 // Tours of rollout `row` as a Solution (depot visits close tours).
 Solution decodeSolution(const Rollout& r, int row);
 
