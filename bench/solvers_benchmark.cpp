@@ -70,7 +70,7 @@ void policyGreedyRegions(benchmark::State& state) {
     state.counters["tasks"] = inst.numTasks();
 }
 // `policy-greedy8` on the 98-task cassette, one thread: the shipped decode with the first
-// argument's cuts (DecodeOptions::cuts; shipped kPolicyGreedy8Cuts).
+// argument's cuts (DecodeOptions::cuts; shipped kPolicyGreedyCuts).
 void policyGreedy8Regions(benchmark::State& state) {
     const Instance inst = cassette(1);
     DecodeOptions d = shippedOn(1);
@@ -81,7 +81,8 @@ void policyGreedy8Regions(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
 }
-// `policy` (greedy) on the 98-task cassette, one thread, with the argument's cuts.
+// `policy` (greedy) on the 98-task cassette, one thread, with the argument's cuts (shipped
+// kPolicyGreedyCuts; issue #11: <= 20 ms).
 void policyGreedyCuts(benchmark::State& state) {
     const Instance inst = cassette(1);
     DecodeOptions d = shippedOn(1);

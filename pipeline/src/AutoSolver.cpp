@@ -23,10 +23,12 @@ AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings se
     : settings_(settings), exact_(std::make_unique<ExactSolver>()),
       ls_(std::make_unique<LocalSearchSolver>(LocalSearchSolver::Settings{settings.warmStartChains})) {
     // The shipped solvers' decoding: large frames in regions (the time estimates below follow it).
+    // greedy8 cuts large frames as `policy-greedy8` does; the one greedy rollout, the decode for
+    // budgets too tight for greedy8, keeps one cut (half its region decodes).
     const DecodeOptions greedy = shippedDecodeOptions();
     DecodeOptions symmetries = greedy;
     symmetries.augmentations = 8;
-    symmetries.cuts = kPolicyGreedy8Cuts;
+    symmetries.cuts = kPolicyGreedyCuts;
     // As the shipped solvers: greedy and greedy8 with every regions model, multistart with the first.
     greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModels);
     greedy1_ = std::make_unique<PolicySolver>("policy", policyModel, greedy, regionModels);
@@ -87,8 +89,8 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
         greedyRegionNodes2 = greedyRegionDecodes_ * magazines * regionNodes * regionNodes;
         cutSeconds = 3e-5 * instance.numTasks();
     }
-    // greedy8 decodes the regions of each of its cuts (kPolicyGreedy8Cuts where the frame is cut only).
-    const double greedy8Cuts = cutOnly ? kPolicyGreedy8Cuts : 1;
+    // greedy8 decodes the regions of each of its cuts (kPolicyGreedyCuts where the frame is cut only).
+    const double greedy8Cuts = cutOnly ? kPolicyGreedyCuts : 1;
     const double decodeBudget = settings_.policyShare * (limit - clock.seconds()) - cutSeconds;
     const Solver* policy = tasks <= settings_.multistartMaxTasks                                           ? multistart_.get()
                            : 8 * 2.7e-6 * (wholeNodes2 + greedy8Cuts * greedyRegionNodes2) <= decodeBudget ? greedy8_.get()

@@ -154,7 +154,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
 
 std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     if (decode_.regionsFromTasks <= 0)
-        return decodeWhole({{model_.get(), instances, std::vector<int>(instances.size(), decode_.maxStarts)}}, options).front();
+        return decodeWhole({{model_.get(), instances, std::vector<int>(instances.size(), decode_.maxStarts), {}}}, options).front();
     Stopwatch clock;
     // Every instance as its regions (of each of its cuts) and/or itself, all decoded in one call:
     // regions of one size share batches.
@@ -210,7 +210,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     // shortest per region is the shortest combination.
     // The regions of small frames (decoded both ways, so also whole: wholeIndex set) only by the
     // first regionModelsBelow models.
-    std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts)}};
+    std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts), {}}};
     std::vector<std::vector<size_t>> partsOfModel;  // per region model, its parts (indices into parts)
     for (size_t m = 0; m < regionModels_.size() && !parts.empty(); ++m) {
         const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
@@ -459,9 +459,10 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     // the time multistart spends within the issue's 0.3 s at 100 tasks (docs/benchmarks.md, "Two
     // regions models").
     const std::vector<std::filesystem::path> singleRegionModel = firstRegionModel(regionModelFiles);
-    registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + ")", traits,
+    registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + "), large frames cut two ways", traits,
                  [modelFile, regionsFromTasks, regionModelFiles] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
+                     d.cuts = kPolicyGreedyCuts;
                      return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFiles);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
@@ -480,7 +481,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                  [modelFile, regionsFromTasks, regionModelFiles] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.augmentations = 8;
-                     d.cuts = kPolicyGreedy8Cuts;
+                     d.cuts = kPolicyGreedyCuts;
                      return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFiles);
                  });
     registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept", traits,

@@ -72,13 +72,14 @@ inline constexpr int kPolicyDecodeThreads = 2;
 // (docs/benchmarks.md, "A third regions model"), and their plans stay those of Table 2.
 inline constexpr int kPolicyRegionModelsBelow = 2;
 
-// How many ways `policy-greedy8` (and `auto`'s greedy8 decode) cuts a frame of
+// How many ways `policy` and `policy-greedy8` (and `auto`'s greedy8 decode) cut a frame of
 // kPolicyRegionsFromTasks tasks or more (DecodeOptions::cuts): two, the second along another
-// rotation of the same closed tour. On the validation seed the second cut took greedy8 at 100
-// tasks 0.2-0.8 points shorter (walls the most) for twice the region decodes, 1.48x its time
-// (docs/benchmarks.md, "Two cuts"). `policy` keeps one: at that ratio its 18.4 ms for a 98-task
-// frame on one thread would be about 27 ms, past the issue's 20 ms.
-inline constexpr int kPolicyGreedy8Cuts = 2;
+// rotation of the same closed tour. On the validation seed the second cut took greedy at 100
+// tasks 0.1-0.8 points shorter and greedy8 0.2-0.8 (walls the most) for twice the region decodes
+// (docs/benchmarks.md, "Two cuts"). With stacked models `policy` decodes a 98-task frame cut
+// twice in 19.2-19.6 ms on one thread, inside the issue's 20 ms ("Stacked models and a step
+// without tiny GEMMs"). Multistart and sampling keep one cut.
+inline constexpr int kPolicyGreedyCuts = 2;
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
 // and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
