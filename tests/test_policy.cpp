@@ -552,7 +552,7 @@ TEST(PolicySolver, WithTwoRegionModelsEachRegionKeepsTheShorterOfTheirTours) {
 }
 
 TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
-    const auto dir = savedTinyModels(16, "policycuts", {"m.pt", "r.pt"});
+    const auto dir = savedTinyModels(16, "policycuts", {"m.pt", "r.pt", "r2.pt"});
     DecodeOptions oneCut;
     oneCut.regionsFromTasks = 45;
     oneCut.padRegions = true;
@@ -602,6 +602,20 @@ TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
         ASSERT_GE(regionOrders(small, 3).size(), 2u);
         EXPECT_EQ(smallCuts.solve(small, {}).solution, smallOneCut.solve(small, {}).solution) << k;
     }
+    // Fewer region models for small frames (regionModelsBelow) leave a large frame's every cut to
+    // all of them, whatever else is in the batch.
+    DecodeOptions fewerBelow = bothWaysCuts, allBelow = bothWaysCuts;
+    fewerBelow.regionModelsBelow = 1;
+    const PolicySolver fewer("p", dir / "m.pt", fewerBelow, {dir / "r.pt", dir / "r2.pt"}),
+        all("p", dir / "m.pt", allBelow, {dir / "r.pt", dir / "r2.pt"});
+    const Instance small = test::randomInstance(rng, 30, 30, 15);
+    const std::vector<SolveResult> mixed = fewer.solveBatch({&small, &frames[1], &small, &frames[2]}, {});
+    for (const size_t k : {size_t{1}, size_t{2}}) {
+        const SolveResult byAll = all.solve(frames[k], {});
+        EXPECT_EQ(fewer.solve(frames[k], {}).solution, byAll.solution) << k;
+        EXPECT_EQ(mixed[k == 1 ? 1 : 3].solution, byAll.solution) << k;
+    }
+    EXPECT_EQ(mixed[0].solution, fewer.solve(small, {}).solution);
 }
 
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {

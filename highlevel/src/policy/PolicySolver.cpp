@@ -217,7 +217,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         DecodeRequest request{regionModels_[m].get(), {}, {}, {}};
         std::vector<size_t> indices;
         for (size_t k = 0; k < parts.size(); ++k)
-            if (takesSmall || wholeIndex[owner[k].first] < 0) {
+            if (takesSmall || wholeIndex[cuts[owner[k].first]->instance] < 0) {
                 indices.push_back(k);
                 request.instances.push_back(&parts[k]);
                 request.maxStarts.push_back(partStarts[k]);
