@@ -2,7 +2,7 @@
 // wall-heavy regions model"): how a candidate decodes the regions of region decoding against the
 // shipped one, without the noise of two processes' time-limited references.
 //   region_models A.pt B.pt [instances per cell (4)] [seed (7)] [ls seconds (2)] [open|cluttered (open)]
-//                 [B's cuts (1)] [decoders (3)]
+//                 [B's cuts (1)] [decoders (3)] [B's models for further cuts (0 = all)]
 // Floor, wall and multi frames of 30, 40, 50, 100 and 200 tasks (SizeSweep.h), open or cluttered
 // (oracle path costs, the families of `bench sizes` in turn); every frame is
 // cut (30 tasks and more, whatever the shipped rule) and its regions decoded by A, then by B: greedy, greedy under the 8
@@ -10,7 +10,7 @@
 // A or B may name several models joined by '+' (X.pt+Y.pt): each region keeps the shortest of
 // their decodes, as the shipped solvers do with the shipped regions models. B's cuts: B cuts every
 // frame that many ways (DecodeOptions::cuts; A one); decoders: 1 greedy only, 2 also greedy8, 3
-// also multistart.
+// also multistart; B's models for further cuts: DecodeOptions::furtherCutModels of B.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -27,7 +27,7 @@ using namespace gantryplan;
 
 int main(int argc, char** argv) {
     if (argc < 3) {
-        std::fprintf(stderr, "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds] [open|cluttered] [B's cuts] [decoders]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds] [open|cluttered] [B's cuts] [decoders] [B's models for further cuts]\n", argv[0]);
         return 2;
     }
     const int count = argc > 3 ? std::atoi(argv[3]) : 4;
@@ -40,8 +40,9 @@ int main(int argc, char** argv) {
     }
     const int cutsOfB = argc > 7 ? std::atoi(argv[7]) : 1;
     const int decoders = argc > 8 ? std::atoi(argv[8]) : 3;  // greedy, greedy8, multistart
-    if (cutsOfB < 1 || decoders < 1 || decoders > 3) {
-        std::fprintf(stderr, "%s: B's cuts must be at least 1 and the decoders 1, 2 or 3\n", argv[0]);
+    const int furtherCutModelsOfB = argc > 9 ? std::atoi(argv[9]) : 0;
+    if (cutsOfB < 1 || decoders < 1 || decoders > 3 || furtherCutModelsOfB < 0) {
+        std::fprintf(stderr, "%s: B's cuts must be at least 1, the decoders 1, 2 or 3, B's models for further cuts at least 0\n", argv[0]);
         return 2;
     }
     const std::vector<WorkcellFamily> families = clutteredSweepFamilies();
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
             options.padRegions = true;  // the same tours, faster; greedy and greedy8 only (multistart ignores it)
             if (d >= 1) options.augmentations = 8;
             if (d == 2) options.multiStart = true, options.maxStarts = 24;
-            if (m == 1) options.cuts = cutsOfB;
+            if (m == 1) options.cuts = cutsOfB, options.furtherCutModels = furtherCutModelsOfB;
             solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, files);
         }
     }

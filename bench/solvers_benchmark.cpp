@@ -81,12 +81,13 @@ void policyGreedy8Regions(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
 }
-// `policy` (greedy) on the 98-task cassette, one thread, with the argument's cuts (shipped
-// kPolicyGreedyCuts; issue #11: <= 20 ms).
+// `policy` (greedy) on the 98-task cassette, one thread, with the first argument's cuts, the
+// further ones decoded by the second argument's region models (0 = all; issue #11: <= 20 ms).
 void policyGreedyCuts(benchmark::State& state) {
     const Instance inst = cassette(1);
     DecodeOptions d = shippedOn(1);
     d.cuts = static_cast<int>(state.range(0));
+    d.furtherCutModels = static_cast<int>(state.range(1));
     const PolicySolver solver("policy", defaultPolicyFile(), d, regionPolicyFilesFor(defaultPolicyFile()));
     solver.solve(inst, {});
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
@@ -145,7 +146,7 @@ BENCHMARK(policyGreedy200)->Unit(benchmark::kMillisecond);
 // Wall time (UseRealTime): on two threads the calling thread's CPU time is not the decode's.
 BENCHMARK(policyGreedyRegions)->Args({1, 1})->Args({1, 2})->Args({3, 1})->Args({3, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedy8Regions)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(policyGreedyCuts)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyCuts)->Args({1, 0})->Args({2, 0})->Args({2, 1})->Args({2, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyThroughput)
     ->Args({0, 0, 1})

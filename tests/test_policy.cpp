@@ -616,6 +616,34 @@ TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
         EXPECT_EQ(mixed[k == 1 ? 1 : 3].solution, byAll.solution) << k;
     }
     EXPECT_EQ(mixed[0].solution, fewer.solve(small, {}).solution);
+    // The second cut by the first model only (furtherCutModels): the shorter of the first cut by
+    // both models and the second by the first alone (the first on a tie).
+    DecodeOptions twoCuts = oneCut, twoCutsFewer = oneCut;
+    twoCuts.cuts = twoCutsFewer.cuts = 2;
+    twoCutsFewer.furtherCutModels = 1;
+    const PolicySolver firstCutByBoth("p", dir / "m.pt", oneCut, {dir / "r.pt", dir / "r2.pt"}),
+        secondByFirst("p", dir / "m.pt", twoCutsFewer, {dir / "r.pt", dir / "r2.pt"}),
+        secondByBoth("p", dir / "m.pt", twoCuts, {dir / "r.pt", dir / "r2.pt"});
+    const PolicySolver secondModelAlone("p", dir / "r2.pt", DecodeOptions{});
+    bool differs = false;
+    for (const Instance& frame : frames) {
+        const std::vector<std::vector<int>> orders = regionOrders(frame, 2);
+        const SolveResult first = firstCutByBoth.solve(frame, {});
+        // The second cut region by region by the first model, and by the shorter of the two.
+        const Solution byFirst = regionByRegion(frame, regionAlone, orders[1]);
+        Solution byBoth;
+        const auto cut = cutRegions(frame, frame.minimumTours(), orders[1]);
+        for (size_t k = 0; k < cut.size(); ++k) {
+            const Instance region = regionInstance(frame, cut[k], static_cast<int>(k));
+            const SolveResult a = regionAlone.solve(region, {}), b = secondModelAlone.solve(region, {});
+            for (const Tour& t : liftRegionSolution(cut[k], (b.cost < a.cost - 1e-9 ? b : a).solution).tours) byBoth.tours.push_back(t);
+        }
+        auto shorter = [&](const Solution& second) { return solutionCost(frame, second) < first.cost - 1e-9 ? second : first.solution; };
+        EXPECT_EQ(secondByFirst.solve(frame, {}).solution, shorter(byFirst));
+        EXPECT_EQ(secondByBoth.solve(frame, {}).solution, shorter(byBoth));
+        differs = differs || !(byFirst == byBoth);
+    }
+    EXPECT_TRUE(differs) << "the second model never shortened a second cut's region: the test would not see it skipped";
 }
 
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {

@@ -161,6 +161,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     struct Cut {
         size_t instance;
         std::vector<Region> regions;
+        bool further;  // not the frame's first cut
     };
     std::vector<std::vector<Cut>> cutsOf(instances.size());
     std::vector<Instance> parts;  // the regions, in `owner` order
@@ -180,7 +181,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         // Further cuts only for frames decoded in regions alone (smaller ones are also decoded whole).
         const int cutCount = decodesInRegions(*instances[i], decode_.regionsFromTasks) ? std::max(1, decode_.cuts) : 1;
         for (const std::vector<int>& order : regionOrders(*instances[i], cutCount))
-            cutsOf[i].push_back({i, cutRegions(*instances[i], count, order)});
+            cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty()});
     });
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
@@ -214,10 +215,11 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     std::vector<std::vector<size_t>> partsOfModel;  // per region model, its parts (indices into parts)
     for (size_t m = 0; m < regionModels_.size() && !parts.empty(); ++m) {
         const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
+        const bool takesFurther = decode_.furtherCutModels <= 0 || static_cast<int>(m) < decode_.furtherCutModels;
         DecodeRequest request{regionModels_[m].get(), {}, {}, {}};
         std::vector<size_t> indices;
         for (size_t k = 0; k < parts.size(); ++k)
-            if (takesSmall || wholeIndex[cuts[owner[k].first]->instance] < 0) {
+            if ((takesSmall || wholeIndex[cuts[owner[k].first]->instance] < 0) && (takesFurther || !cuts[owner[k].first]->further)) {
                 indices.push_back(k);
                 request.instances.push_back(&parts[k]);
                 request.maxStarts.push_back(partStarts[k]);
@@ -229,7 +231,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     }
     std::vector<std::vector<SolveResult>> decoded = decodeWhole(requests, options);
     const std::vector<SolveResult>& wholeResults = decoded.front();
-    // The first region model decodes every part (regionModelsBelow 0 or at least 1).
+    // The first region model decodes every part (regionModelsBelow and furtherCutModels 0 or at least 1).
     std::vector<SolveResult> regionResults = parts.empty() ? std::vector<SolveResult>{} : std::move(decoded[1]);
     for (size_t m = 1; m < partsOfModel.size(); ++m)
         for (size_t j = 0; j < partsOfModel[m].size(); ++j) {
@@ -463,6 +465,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                  [modelFile, regionsFromTasks, regionModelFiles] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.cuts = kPolicyGreedyCuts;
+                     d.furtherCutModels = kPolicyFurtherCutModels;
                      return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFiles);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,

@@ -55,6 +55,9 @@ struct DecodeOptions {
     // of every cut decoded and the shortest plan kept; fewer where the tour has no cut that far
     // apart. Smaller frames (also decoded whole) keep one cut.
     int cuts = 1;
+    // With cuts > 1: how many of the region models (the first ones) decode the regions of the
+    // further cuts; 0 = all. The first cut is always decoded by every one that takes the frame.
+    int furtherCutModels = 0;
     // With regionsBelowToo: how many of the region models (the first ones) decode the regions of
     // those smaller frames; 0 = all. Frames of regionsFromTasks and more always take every one.
     int regionModelsBelow = 0;

@@ -74,12 +74,17 @@ inline constexpr int kPolicyRegionModelsBelow = 2;
 
 // How many ways `policy` and `policy-greedy8` (and `auto`'s greedy8 decode) cut a frame of
 // kPolicyRegionsFromTasks tasks or more (DecodeOptions::cuts): two, the second along another
-// rotation of the same closed tour. On the validation seed the second cut took greedy at 100
-// tasks 0.1-0.8 points shorter and greedy8 0.2-0.8 (walls the most) for twice the region decodes
-// (docs/benchmarks.md, "Two cuts"). With stacked models `policy` decodes a 98-task frame cut
-// twice in 19.2-19.6 ms on one thread, inside the issue's 20 ms ("Stacked models and a step
-// without tiny GEMMs"). Multistart and sampling keep one cut.
+// rotation of the same closed tour. On the validation seed the second cut, decoded by every
+// regions model, took greedy8 0.2-0.8 points shorter at 100 tasks (walls the most) for twice the
+// region decodes (docs/benchmarks.md, "Two cuts"). Multistart and sampling keep one cut.
 inline constexpr int kPolicyGreedyCuts = 2;
+
+// How many regions models (the first) decode `policy`'s second cut (DecodeOptions::furtherCutModels):
+// two of the four. Every model on both cuts took a 98-task frame 13.8 -> 24.1 ms on one thread,
+// past the issue's 20 ms; two on the second, 19.5 ms, for about three quarters of the mean gain
+// on the validation seed (greedy 6.05 -> 5.88 % open, 7.23 -> 7.04 % cluttered over 15 cells;
+// every model: 5.83 / 7.00 %; docs/benchmarks.md, "Two cuts in `policy`").
+inline constexpr int kPolicyFurtherCutModels = 2;
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
 // and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
