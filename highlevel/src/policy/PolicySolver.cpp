@@ -340,7 +340,7 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
     std::vector<Stack> stacks;
     {
         std::map<std::tuple<std::vector<const Instance*>, int, std::vector<int64_t>>, std::vector<size_t>> alike;
-        std::vector<std::vector<size_t>> order;  // first-seen order of the keys, for determinism
+        std::vector<std::vector<size_t>> order;  // each key's pieces, by their first piece (the map orders by pointers)
         for (size_t j = 0; j < pieces.size(); ++j) {
             std::vector<const Instance*> members;
             for (size_t i : pieces[j].members) members.push_back(requests[pieces[j].request].instances[i]);
