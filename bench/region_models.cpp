@@ -6,7 +6,8 @@
 // Floor, wall and multi frames of 30, 40, 50, 100 and 200 tasks (SizeSweep.h), open or cluttered
 // (oracle path costs, the families of `bench sizes` in turn); every frame is
 // cut (30 tasks and more, whatever the shipped rule) and its regions decoded by A, then by B: greedy, greedy under the 8
-// symmetries, multistart (24 starts) under them. Gaps to one ls run per frame, mean per cell.
+// symmetries, multistart under them (24 starts, 12 a region where a frame has several, as
+// `policy-multistart`). Gaps to one ls run per frame, mean per cell.
 // A or B may name several models joined by '+' (X.pt+Y.pt): each region keeps the shortest of
 // their decodes, as the shipped solvers do with the shipped regions models. B's cuts: B cuts every
 // frame that many ways (DecodeOptions::cuts; A one); decoders: 1 greedy only, 2 also greedy8, 3
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
             options.regionsFromTasks = 30;  // every frame of the cells in regions only
             options.padRegions = true;  // the same tours, faster; greedy and greedy8 only (multistart ignores it)
             if (d >= 1) options.augmentations = 8;
-            if (d == 2) options.multiStart = true, options.maxStarts = 24;
+            if (d == 2) options.multiStart = true, options.maxStarts = 24, options.regionMaxStarts = 12;  // as policy-multistart
             if (m == 1) options.cuts = cutsOfB, options.furtherCutModels = furtherCutModelsOfB;
             solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, files);
         }
