@@ -29,12 +29,13 @@ AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings se
     DecodeOptions symmetries = greedy;
     symmetries.augmentations = 8;
     symmetries.cuts = kPolicyGreedyCuts;
-    // As the shipped solvers: greedy and greedy8 with every regions model, multistart with the first.
+    // As the shipped solvers: greedy and greedy8 with every regions model, multistart with the first two.
     greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModels);
     greedy1_ = std::make_unique<PolicySolver>("policy", policyModel, greedy, regionModels);
     DecodeOptions multistart = symmetries;
     multistart.multiStart = true;
-    multistart_ = std::make_unique<PolicySolver>("policy-multistart", policyModel, multistart, firstRegionModel(regionModels));
+    multistart_ = std::make_unique<PolicySolver>("policy-multistart", policyModel, multistart,
+                                               firstRegionModels(regionModels, kPolicyMultistartRegionModels));
     greedyRegionDecodes_ = static_cast<double>(std::max<size_t>(1, regionModels.size()));
 }
 

@@ -436,9 +436,9 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
     return results;
 }
 
-std::vector<std::filesystem::path> firstRegionModel(const std::vector<std::filesystem::path>& regionModelFiles) {
-    if (regionModelFiles.empty()) return {};
-    return {regionModelFiles.front()};
+std::vector<std::filesystem::path> firstRegionModels(const std::vector<std::filesystem::path>& regionModelFiles, int count) {
+    const size_t kept = std::min(regionModelFiles.size(), static_cast<size_t>(std::max(0, count)));
+    return {regionModelFiles.begin(), regionModelFiles.begin() + static_cast<std::ptrdiff_t>(kept)};
 }
 
 DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
@@ -457,10 +457,11 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     traits.readsPolicyModel = true;
     // Greedy and greedy8 decode every region with each regions model, the shorter kept: on the
     // validation seed 0.9 and 0.3 points shorter at 30-200 tasks (walls of 20-40 tasks 2-5 points)
-    // for a second region decode. Multistart and sampling keep the first: the second would double
-    // the time multistart spends within the issue's 0.3 s at 100 tasks (docs/benchmarks.md, "Two
-    // regions models").
-    const std::vector<std::filesystem::path> singleRegionModel = firstRegionModel(regionModelFiles);
+    // for a second region decode. Multistart takes the first two (kPolicyMultistartRegionModels),
+    // within the issue's 0.3 s at 100 tasks; sampling the first (docs/benchmarks.md, "Two regions
+    // models", "Multistart by two regions models").
+    const std::vector<std::filesystem::path> singleRegionModel = firstRegionModels(regionModelFiles, 1);
+    const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
     registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + "), large frames cut two ways", traits,
                  [modelFile, regionsFromTasks, regionModelFiles] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
@@ -469,7 +470,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFiles);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
-                 [modelFile, regionsFromTasks, singleRegionModel] {
+                 [modelFile, regionsFromTasks, multistartRegionModels] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.multiStart = true;
                      d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
@@ -478,7 +479,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      // starts a region").
                      d.regionMaxStarts = 12;
                      d.augmentations = 8;
-                     return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, singleRegionModel);
+                     return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, multistartRegionModels);
                  });
     registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch), large frames cut two ways", traits,
                  [modelFile, regionsFromTasks, regionModelFiles] {

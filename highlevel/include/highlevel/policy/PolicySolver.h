@@ -103,13 +103,20 @@ bool policyReadsTurned(const Instance& instance);
 // (coordinates, that many tasks or more) rather than whole.
 bool decodesInRegions(const Instance& instance, int regionsFromTasks);
 
-// The regions models of the decoders that keep one (the shipped multistart and sampling): the
-// first of `regionModelFiles` (none if it is empty).
-std::vector<std::filesystem::path> firstRegionModel(const std::vector<std::filesystem::path>& regionModelFiles);
+// How many regions models (the first) decode the regions of the shipped multistart, in `auto`
+// too: two. The second took multistart 0.18-0.20 points shorter on the mean of the 50-200-task
+// cells of the validation seed (walls of 30-50 tasks 0.5-0.9), as much as a second cut (0.18-0.22,
+// large frames only), for twice the rollouts (docs/benchmarks.md, "Multistart by two regions models").
+inline constexpr int kPolicyMultistartRegionModels = 2;
+
+// The first `count` of `regionModelFiles` (all of them if there are fewer), for the decoders
+// that take fewer regions models (the shipped multistart: kPolicyMultistartRegionModels;
+// sampling: one).
+std::vector<std::filesystem::path> firstRegionModels(const std::vector<std::filesystem::path>& regionModelFiles, int count);
 
 class SolverRegistry;
 // "policy" (greedy), "policy-greedy8", "policy-multistart" (best greedy over up to 24 start tasks,
-// 12 in each region of a frame of several, and the 8 symmetries) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
+// 12 in each region of a frame of several, and the 8 symmetries; regions by the first two regions models) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
 // kept), all reading `modelFile`, decoding frames of `regionsFromTasks` tasks and more one magazine
 // per region with `regionModelFiles` (empty: `modelFile`; "policy" with each of them, the shortest
 // kept per region, the others with the first), and smaller frames both whole and in regions, the
