@@ -61,37 +61,33 @@ DecodeOptions shippedOn(int threads) {
     d.threads = threads;
     return d;
 }
-void policyGreedyRegions(benchmark::State& state) {
-    const Instance inst = cassette(static_cast<int>(state.range(0)));
-    const PolicySolver solver("policy", defaultPolicyFile(), shippedOn(static_cast<int>(state.range(1))),
-                              regionPolicyFilesFor(defaultPolicyFile()));
+// One policy solver with decode `d` and the shipped regions models on the cassette of
+// `blockingRows`, solved once before timing.
+void decodeCassette(benchmark::State& state, int blockingRows, const char* name, const DecodeOptions& d) {
+    const Instance inst = cassette(blockingRows);
+    const PolicySolver solver(name, defaultPolicyFile(), d, regionPolicyFilesFor(defaultPolicyFile()));
     solver.solve(inst, {});
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
+}
+void policyGreedyRegions(benchmark::State& state) {
+    decodeCassette(state, static_cast<int>(state.range(0)), "policy", shippedOn(static_cast<int>(state.range(1))));
 }
 // `policy-greedy8` on the 98-task cassette, one thread: the shipped decode with the first
 // argument's cuts (DecodeOptions::cuts; shipped kPolicyGreedyCuts).
 void policyGreedy8Regions(benchmark::State& state) {
-    const Instance inst = cassette(1);
     DecodeOptions d = shippedOn(1);
     d.augmentations = 8;
     d.cuts = static_cast<int>(state.range(0));
-    const PolicySolver solver("policy-greedy8", defaultPolicyFile(), d, regionPolicyFilesFor(defaultPolicyFile()));
-    solver.solve(inst, {});
-    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
-    state.counters["tasks"] = inst.numTasks();
+    decodeCassette(state, 1, "policy-greedy8", d);
 }
 // `policy` (greedy) on the 98-task cassette, one thread, with the first argument's cuts, the
 // further ones decoded by the second argument's region models (0 = all; issue #11: <= 20 ms).
 void policyGreedyCuts(benchmark::State& state) {
-    const Instance inst = cassette(1);
     DecodeOptions d = shippedOn(1);
     d.cuts = static_cast<int>(state.range(0));
     d.furtherCutModels = static_cast<int>(state.range(1));
-    const PolicySolver solver("policy", defaultPolicyFile(), d, regionPolicyFilesFor(defaultPolicyFile()));
-    solver.solve(inst, {});
-    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
-    state.counters["tasks"] = inst.numTasks();
+    decodeCassette(state, 1, "policy", d);
 }
 void regionCut(benchmark::State& state) {
     const Instance inst = cassette(static_cast<int>(state.range(0)));

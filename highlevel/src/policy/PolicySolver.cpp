@@ -380,19 +380,21 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
         std::vector<const Instance*> part;  // the same instances for every piece of the stack
         for (size_t i : first.members) part.push_back(requests[first.request].instances[i]);
         const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A, first.paddedNodes);  // row i * A + a
+        std::vector<policy::AttentionModel> handles;  // shared handles of the stack's models
         std::vector<policy::AttentionModelImpl*> nets;
         std::vector<policy::EncodedBatch> encoded;
         std::vector<std::vector<Best>> partBest(stack.pieces.size(), std::vector<Best>(part.size()));
         for (size_t j : stack.pieces) {
-            nets.push_back(policy::AttentionModel(requests[pieces[j].request].model->net).get());  // kept alive by the Model
-            encoded.push_back(nets.back()->encode(batch));                  // one encoder pass per model
+            handles.push_back(requests[pieces[j].request].model->net);
+            nets.push_back(handles.back().get());
+            encoded.push_back(nets.back()->encode(batch));  // one encoder pass per model
         }
         policy::RolloutOptions greedy;
         greedy.candidates = decode_.candidates;
         const policy::Rollout greedyRollout = policy::stackedInferenceRollout(nets, encoded, batch, greedy);
         const int64_t rows = batch.size();
         for (size_t m = 0; m < nets.size(); ++m) {
-            policy::AttentionModel net(requests[pieces[stack.pieces[m]].request].model->net);
+            policy::AttentionModel& net = handles[m];
             keepBest(greedyRollout, static_cast<int64_t>(m) * rows, batch, part, A, partBest[m]);
             if (decode_.multiStart) {
                 const int R = static_cast<int>(first.starts.size());
