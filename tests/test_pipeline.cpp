@@ -413,6 +413,35 @@ TEST(TrainingDistributions, MagazineBatchesAreOneFullMagazineOfConsecutiveTasks)
     EXPECT_GT(splitEnds, total / 2);
 }
 
+TEST(TrainingDistributions, RunsOfSeveralMagazinesAreThatManyFullMagazines) {
+    GeneralDistribution g;
+    g.minTasks = 45;
+    g.maxTasks = 200;
+    g.runMagazines = 2;
+    const auto stream = trainingDistribution("magazines", FloorFrameRules{}, {WorkcellFamily::Columns}, g);
+    std::set<int> sizes;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+        const auto batch = stream(seed, 0, 3);
+        ASSERT_EQ(batch.size(), 3u);
+        for (const Instance& i : batch) {
+            EXPECT_EQ(i.numTasks(), batch.front().numTasks());
+            EXPECT_GE(i.numTasks(), 30);
+            EXPECT_LE(i.numTasks(), 100);
+            // Two magazines: Q is half the run's nails (rounded up), so two tours serve it.
+            EXPECT_EQ(i.capacity(), (i.totalDemand() + 1) / 2) << i.name();
+            EXPECT_EQ(i.minimumTours(), 2);
+        }
+        sizes.insert(batch.front().numTasks());
+        const Instance slice = stream(seed, 1, 2).front();  // a slice draws the same runs
+        EXPECT_EQ(slice.capacity(), batch[1].capacity());
+        EXPECT_EQ(slice.totalDemand(), batch[1].totalDemand());
+        EXPECT_EQ(slice.coordinates()[1].x, batch[1].coordinates()[1].x);
+    }
+    EXPECT_GE(sizes.size(), 3u);
+    g.runMagazines = 5;
+    EXPECT_THROW(trainingDistribution("magazines", FloorFrameRules{}, {WorkcellFamily::Columns}, g), InputError);
+}
+
 TEST(TrainingDistributions, MagazineRunsOfClutteredFramesCarryTheirPathCosts) {
     GeneralDistribution g;
     g.minTasks = 45;

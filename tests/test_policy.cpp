@@ -401,9 +401,10 @@ std::filesystem::path savedTinyModels(std::uint64_t seed, const std::string& fol
 // The tours of `frame` cut as region decoding cuts it (one magazine a region; along `order`, by
 // default regionOrder's), each region decoded by `solver` as an instance of its own, in region
 // order: what region decoding must return.
-Solution regionByRegion(const Instance& frame, const PolicySolver& solver, const std::vector<int>& order = {}) {
+Solution regionByRegion(const Instance& frame, const PolicySolver& solver, const std::vector<int>& order = {}, int regions = 0) {
     Solution tours;
-    const auto cut = order.empty() ? cutRegions(frame, frame.minimumTours()) : cutRegions(frame, frame.minimumTours(), order);
+    const int count = regions > 0 ? regions : frame.minimumTours();
+    const auto cut = order.empty() ? cutRegions(frame, count) : cutRegions(frame, count, order);
     for (size_t k = 0; k < cut.size(); ++k)
         for (const Tour& t : liftRegionSolution(cut[k], solver.solve(regionInstance(frame, cut[k], static_cast<int>(k)), {}).solution).tours)
             tours.tours.push_back(t);
@@ -644,6 +645,48 @@ TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
         differs = differs || !(byFirst == byBoth);
     }
     EXPECT_TRUE(differs) << "the second model never shortened a second cut's region: the test would not see it skipped";
+}
+
+TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {
+    const auto dir = savedTinyModels(17, "policywidecut", {"m.pt", "r.pt", "w.pt"});
+    DecodeOptions oneCut;
+    oneCut.regionsFromTasks = 45;
+    oneCut.padRegions = true;
+    DecodeOptions wide = oneCut;
+    wide.wideCutMagazines = 2;
+    const PolicySolver single("p", dir / "m.pt", oneCut, {dir / "r.pt"}), withWide("p", dir / "m.pt", wide, {dir / "r.pt"}, {dir / "w.pt"}),
+        wideAlone("p", dir / "w.pt", DecodeOptions{});
+    EXPECT_THROW(PolicySolver("p", dir / "m.pt", wide, {dir / "r.pt"}), InputError);  // the wide cut without its models
+    Rng rng(84);
+    std::vector<Instance> frames;
+    for (int k = 0; k < 6; ++k) frames.push_back(test::randomInstance(rng, 50 + 5 * k, 6 + k, 12));
+    std::vector<const Instance*> pointers;
+    for (const Instance& frame : frames) pointers.push_back(&frame);
+    const std::vector<SolveResult> batch = withWide.solveBatch(pointers, {});
+    int fromWide = 0;
+    for (size_t k = 0; k < frames.size(); ++k) {
+        SCOPED_TRACE(k);
+        const int magazines = frames[k].minimumTours();
+        ASSERT_GE(magazines, 3);  // several regions of two magazines
+        // Regions of two magazines along the first order's tour, each decoded alone by the wide model.
+        const std::vector<int> order = regionOrders(frames[k], 1).front();
+        const auto wideRegions = cutRegions(frames[k], (magazines + 1) / 2, order);
+        EXPECT_EQ(static_cast<int>(wideRegions.size()), (magazines + 1) / 2);
+        const Solution wideTours = regionByRegion(frames[k], wideAlone, order, (magazines + 1) / 2);
+        const SolveResult first = single.solve(frames[k], {});
+        const bool wideShorter = solutionCost(frames[k], wideTours) < first.cost - 1e-9;
+        const SolveResult alone = withWide.solve(frames[k], {});
+        EXPECT_EQ(alone.solution, wideShorter ? wideTours : first.solution);
+        EXPECT_EQ(batch[k].solution, alone.solution);
+        EXPECT_TRUE(validateSolution(frames[k], alone.solution).valid());
+        fromWide += wideShorter;
+    }
+    EXPECT_GT(fromWide, 0) << "no wide cut was the shorter: the test would not see it decoded";
+    // A continued plan: valid, never longer than the one cut.
+    const Instance continued = test::withStartAt(frames[0], frames[0].coordinates()[5], 4);
+    const SolveResult fromStart = withWide.solve(continued, {});
+    EXPECT_TRUE(validateSolution(continued, fromStart.solution).valid());
+    EXPECT_LE(fromStart.cost, single.solve(continued, {}).cost + 1e-9);
 }
 
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {

@@ -134,6 +134,11 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
                     "general, regions, magazines: how often a batch is of floor, wall and multi frames (three relative weights)")
         ->expected(3)
         ->capture_default_str();
+    cmd->add_option("--run-magazines", a->general.runMagazines,
+                    "magazines: full magazines per run (1 = one magazine of 15..50 tasks; m: 15m..50m tasks, Q their nails / m), "
+                    "for a cut of that many magazines per region")
+        ->capture_default_str()
+        ->check(integerIn(1, 4));
     cmd->add_option("--cluttered-share", a->clutteredShare,
                     "general, regions, magazines: share of instances with obstacles (oracle path costs; default general 0.3, "
                     "regions and magazines 0)")

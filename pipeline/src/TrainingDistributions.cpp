@@ -62,6 +62,7 @@ void GeneralDistribution::validate() const {
     if (clutteredShare && !(*clutteredShare >= 0 && *clutteredShare <= 1))
         throw InputError("general distribution: cluttered share must be in 0..1");
     if (minCapacity < 1 || maxCapacity < minCapacity) throw InputError("general distribution: capacities must satisfy 1 <= min <= max");
+    if (runMagazines < 1 || runMagazines > 4) throw InputError("general distribution: magazines per run must be in 1..4");
     const bool weightsValid = frameWeights.size() == 3 && std::all_of(frameWeights.begin(), frameWeights.end(), [](double w) { return w >= 0 && w <= 1e6; }) &&
                               frameWeights[0] + frameWeights[1] + frameWeights[2] > 0;
     if (!weightsValid) throw InputError("general distribution: frame weights must be three numbers (floor, wall, multi) in 0..1e6, not all 0");
@@ -165,13 +166,20 @@ std::vector<Instance> generalBatch(std::uint64_t seed, int first, int count, con
 // end tasks split, Q its nails) or whole demands under the frame's Q.
 struct RunShape {
     int minTasks, maxTasks;
-    bool oneMagazine;
+    bool oneMagazine;  // the run's nails fill `magazines` magazines exactly (its end tasks split)
     std::uint64_t stream;
+    int magazines = 1;
 };
 // "regions": runs of about 30 tasks, as region decoding first cut them.
 constexpr RunShape kSeveralMagazineRuns{22, 40, false, 0x7E};
 // "magazines": one magazine of a cut, as decoding hands it now: 15-50 tasks at Q 50..150.
 constexpr RunShape kOneMagazineRuns{15, 50, true, 0x7F};
+// A cut of m magazines per region: m times as many tasks, its own stream (one magazine's draws stay).
+RunShape magazineRuns(int magazines) {
+    if (magazines == 1) return kOneMagazineRuns;
+    return {kOneMagazineRuns.minTasks * magazines, kOneMagazineRuns.maxTasks * magazines, true,
+            0x80ULL + static_cast<std::uint64_t>(magazines), magazines};
+}
 
 // Slots first .. first + count - 1 of a regions batch: one frame kind, frame size and region size
 // per batch; each slot its own frame (withDrawnDemands, then Q) and a run of
@@ -221,9 +229,9 @@ std::vector<Instance> regionsBatch(std::uint64_t seed, int first, int count, con
         // A magazine's cut falls inside a task at both ends: they keep part of their nails.
         region.nails.front() = own.uniformInt(1, region.nails.front());
         region.nails.back() = own.uniformInt(1, region.nails.back());
-        int magazine = 0;
-        for (const int nails : region.nails) magazine += nails;
-        out.push_back(regionInstance(*frame, region, 0).withCapacity(magazine));
+        int nails = 0;
+        for (const int n : region.nails) nails += n;
+        out.push_back(regionInstance(*frame, region, 0).withCapacity((nails + shape.magazines - 1) / shape.magazines));
     }
     return out;
 }
@@ -252,8 +260,9 @@ InstanceStream trainingDistribution(const std::string& name, const FloorFrameRul
         general.validate();
         auto sizes = std::make_shared<SizedRulesCache>();
         const double share = general.clutteredShareFor(name);
-        return [general, share, families, sizes](std::uint64_t seed, int first, int count) {
-            return regionsBatch(seed, first, count, general, share, families, *sizes, kOneMagazineRuns);
+        const RunShape shape = magazineRuns(general.runMagazines);
+        return [general, share, families, sizes, shape](std::uint64_t seed, int first, int count) {
+            return regionsBatch(seed, first, count, general, share, families, *sizes, shape);
         };
     }
     if (name == "paper") {

@@ -21,6 +21,7 @@
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/SolverRegistry.h"
 #include "highlevel/Regions.h"
+#include "core/Error.h"
 #include "core/ParallelFor.h"
 #include "core/Stopwatch.h"
 
@@ -58,8 +59,12 @@ struct PolicySolver::Model {
 };
 
 PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
-                           const std::vector<std::filesystem::path>& regionModelFiles)
+                           const std::vector<std::filesystem::path>& regionModelFiles,
+                           const std::vector<std::filesystem::path>& wideRegionModelFiles)
     : name_(std::move(name)), decode_(decode) {
+    if (decode_.wideCutMagazines < 0 || (decode_.wideCutMagazines > 0 && wideRegionModelFiles.empty()))
+        throw InputError(name_ + ": a cut of " + std::to_string(decode_.wideCutMagazines) +
+                         " magazines per region needs its own region models (none given)");
     std::call_once(defaultThreads, [] { policy::setComputeThreads(1); });
     std::call_once(allocatorSettings, keepFreedMemoryForTheNextBatch);
     auto load = [](const std::filesystem::path& file) {
@@ -71,6 +76,8 @@ PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelF
     model_ = load(modelFile);
     for (const std::filesystem::path& file : regionModelFiles) regionModels_.push_back(file == modelFile ? model_ : load(file));
     if (regionModels_.empty()) regionModels_.push_back(model_);
+    if (decode_.wideCutMagazines > 0)
+        for (const std::filesystem::path& file : wideRegionModelFiles) wideRegionModels_.push_back(load(file));
 }
 
 PolicySolver::~PolicySolver() = default;
@@ -162,6 +169,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         size_t instance;
         std::vector<Region> regions;
         bool further;  // not the frame's first cut
+        bool wide;     // of wideCutMagazines magazines per region, for the wide region models alone
     };
     std::vector<std::vector<Cut>> cutsOf(instances.size());
     std::vector<Instance> parts;  // the regions, in `owner` order
@@ -180,8 +188,11 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         const int count = std::max(1, instances[i]->minimumTours());
         // Further cuts only for frames decoded in regions alone (smaller ones are also decoded whole).
         const int cutCount = decodesInRegions(*instances[i], decode_.regionsFromTasks) ? std::max(1, decode_.cuts) : 1;
-        for (const std::vector<int>& order : regionOrders(*instances[i], cutCount))
-            cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty()});
+        const std::vector<std::vector<int>> orders = regionOrders(*instances[i], cutCount);
+        for (const std::vector<int>& order : orders) cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false});
+        const int wide = decode_.wideCutMagazines;
+        if (wide > 1 && count > 1 && decodesInRegions(*instances[i], decode_.regionsFromTasks))
+            cutsOf[i].push_back({i, cutRegions(*instances[i], (count + wide - 1) / wide, orders.front()), true, true});
     });
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
@@ -190,21 +201,25 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
             wholeIndex[i] = static_cast<int>(whole.size());
             whole.push_back(&instance);
         }
-        const size_t firstPart = parts.size();
-        for (const Cut& c : cutsOf[i]) {
-            for (size_t r = 0; r < c.regions.size(); ++r) {
-                parts.push_back(regionInstance(instance, c.regions[r], static_cast<int>(r)));
-                partStarts.push_back(c.regions.size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
-                owner.emplace_back(cuts.size(), static_cast<int>(r));
+        // A frame decoded in regions alone: the regions of its one-magazine cuts padded to their
+        // largest, one batch per model, and those of its wide cut to theirs. Not in multistart,
+        // whose regions' start sets differ anyway (each would be padded alone).
+        for (const bool wide : {false, true}) {
+            const size_t firstPart = parts.size();
+            for (const Cut& c : cutsOf[i]) {
+                if (c.wide != wide) continue;
+                for (size_t r = 0; r < c.regions.size(); ++r) {
+                    parts.push_back(regionInstance(instance, c.regions[r], static_cast<int>(r)));
+                    partStarts.push_back(c.regions.size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
+                    owner.emplace_back(cuts.size(), static_cast<int>(r));
+                }
+                cuts.push_back(&c);
             }
-            cuts.push_back(&c);
+            int largest = 0;
+            if (decode_.padRegions && !decode_.multiStart && wholeIndex[i] < 0 && parts.size() - firstPart > 1)
+                for (size_t k = firstPart; k < parts.size(); ++k) largest = std::max(largest, policy::policyNodes(parts[k]));
+            partPadding.resize(parts.size(), largest);
         }
-        // A frame decoded in regions alone: its regions padded to the largest, one batch per model.
-        // Not in multistart, whose regions' start sets differ anyway (each would be padded alone).
-        int largest = 0;
-        if (decode_.padRegions && !decode_.multiStart && wholeIndex[i] < 0 && parts.size() - firstPart > 1)
-            for (size_t k = firstPart; k < parts.size(); ++k) largest = std::max(largest, policy::policyNodes(parts[k]));
-        partPadding.resize(parts.size(), largest);
     }
     // Whole frames by the model, regions by every region model (the first is often the model
     // itself), each region's shortest tours kept: a region's tours serve its nails alone, so the
@@ -212,31 +227,39 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     // The regions of small frames (decoded both ways, so also whole: wholeIndex set) only by the
     // first regionModelsBelow models.
     std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts), {}}};
-    std::vector<std::vector<size_t>> partsOfModel;  // per region model, its parts (indices into parts)
-    for (size_t m = 0; m < regionModels_.size() && !parts.empty(); ++m) {
+    // The wide cut's regions only by the wide region models.
+    std::vector<std::vector<size_t>> partsOfModel;  // per request after the first, its parts (indices into parts)
+    const size_t models = regionModels_.size() + wideRegionModels_.size();
+    for (size_t m = 0; m < models && !parts.empty(); ++m) {
+        const bool wideModel = m >= regionModels_.size();
         const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
         const bool takesFurther = decode_.furtherCutModels <= 0 || static_cast<int>(m) < decode_.furtherCutModels;
-        DecodeRequest request{regionModels_[m].get(), {}, {}, {}};
+        DecodeRequest request{(wideModel ? wideRegionModels_[m - regionModels_.size()] : regionModels_[m]).get(), {}, {}, {}};
         std::vector<size_t> indices;
-        for (size_t k = 0; k < parts.size(); ++k)
-            if ((takesSmall || wholeIndex[cuts[owner[k].first]->instance] < 0) && (takesFurther || !cuts[owner[k].first]->further)) {
-                indices.push_back(k);
-                request.instances.push_back(&parts[k]);
-                request.maxStarts.push_back(partStarts[k]);
-                request.paddedNodes.push_back(partPadding[k]);
-            }
+        for (size_t k = 0; k < parts.size(); ++k) {
+            const Cut& c = *cuts[owner[k].first];
+            const bool takes = wideModel ? c.wide : !c.wide && (takesSmall || wholeIndex[c.instance] < 0) && (takesFurther || !c.further);
+            if (!takes) continue;
+            indices.push_back(k);
+            request.instances.push_back(&parts[k]);
+            request.maxStarts.push_back(partStarts[k]);
+            request.paddedNodes.push_back(partPadding[k]);
+        }
         if (indices.empty()) continue;
         partsOfModel.push_back(std::move(indices));
         requests.push_back(std::move(request));
     }
     std::vector<std::vector<SolveResult>> decoded = decodeWhole(requests, options);
     const std::vector<SolveResult>& wholeResults = decoded.front();
-    // The first region model decodes every part (regionModelsBelow and furtherCutModels 0 or at least 1).
-    std::vector<SolveResult> regionResults = parts.empty() ? std::vector<SolveResult>{} : std::move(decoded[1]);
-    for (size_t m = 1; m < partsOfModel.size(); ++m)
+    // Every part is decoded by at least one model (the first region model takes every one-magazine
+    // part: regionModelsBelow and furtherCutModels 0 or at least 1; the first wide one every wide part).
+    std::vector<SolveResult> regionResults(parts.size());
+    std::vector<bool> decodedPart(parts.size(), false);
+    for (size_t m = 0; m < partsOfModel.size(); ++m)
         for (size_t j = 0; j < partsOfModel[m].size(); ++j) {
             const size_t k = partsOfModel[m][j];
-            if (decoded[m + 1][j].cost < regionResults[k].cost - 1e-9) regionResults[k] = std::move(decoded[m + 1][j]);
+            if (!decodedPart[k] || decoded[m + 1][j].cost < regionResults[k].cost - 1e-9)
+                regionResults[k] = std::move(decoded[m + 1][j]), decodedPart[k] = true;
         }
     std::vector<Solution> cutSolutions(cuts.size());
     for (size_t k = 0; k < owner.size(); ++k) {

@@ -27,6 +27,9 @@ struct GeneralDistribution {
     // How often a batch is of floor, wall and multi frames (general, regions, magazines): relative
     // weights, >= 0, not all 0. The default draws floor 1/2, wall 1/4, multi 1/4.
     std::vector<double> frameWeights{2, 1, 1};
+    // "magazines": how many full magazines a run carries (a region of a cut of that many magazines
+    // each), 1..4; its run lengths scale with it.
+    int runMagazines = 1;
     void validate() const;              // InputError naming the knob
 };
 
@@ -45,7 +48,9 @@ struct GeneralDistribution {
 // consecutive tasks of its region order (regionOrder) from a random place, with their demands.
 // "magazines": as "regions" with runs of 15..50 tasks cut as one magazine of region decoding's cut
 // (a frame of 30+ tasks is cut into regions of one magazine each): the run's first and last tasks
-// keep 1..all of their nails at random, and Q is the run's nails, so the policy's one tour serves it.
+// keep 1..all of their nails at random, and Q is the run's nails, so the policy's one tour serves it;
+// with general.runMagazines = m > 1 runs of 15m..50m tasks and Q the run's nails over m (rounded
+// up), as a cut of m magazines per region hands the policy its regions.
 // Both: a share of the frames (clutteredShareFor: none unless set) is a workcell of a family from
 // `families` around the frame, its costs the oracle's path costs (about 0.1 s at 200 tasks), and
 // its run is cut along those costs, as region decoding cuts a cluttered frame.

@@ -58,6 +58,11 @@ struct DecodeOptions {
     // With cuts > 1: how many of the region models (the first ones) decode the regions of the
     // further cuts; 0 = all. The first cut is always decoded by every one that takes the frame.
     int furtherCutModels = 0;
+    // With regionsFromTasks > 0 and wide region models (PolicySolver): each frame of
+    // regionsFromTasks tasks or more is also cut into regions of this many full magazines each
+    // (its first order's closed tour; a frame of fewer magazines is not), decoded by the wide
+    // region models alone, the shortest plan kept; 0 = no such cut.
+    int wideCutMagazines = 0;
     // With regionsBelowToo: how many of the region models (the first ones) decode the regions of
     // those smaller frames; 0 = all. Frames of regionsFromTasks and more always take every one.
     int regionModelsBelow = 0;

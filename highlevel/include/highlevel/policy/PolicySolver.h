@@ -15,8 +15,11 @@ public:
     // Loads `modelFile` (InputError naming the file when it is missing or not a policy file), and
     // `regionModelFiles` for the regions of region decoding (empty: `modelFile` decodes them):
     // every region is decoded by each of them and keeps the shortest tours.
+    // `wideRegionModelFiles` decode the regions of DecodeOptions::wideCutMagazines magazines (each
+    // region the shortest of them); InputError when that cut is asked for without them.
     PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
-                 const std::vector<std::filesystem::path>& regionModelFiles = {});
+                 const std::vector<std::filesystem::path>& regionModelFiles = {},
+                 const std::vector<std::filesystem::path>& wideRegionModelFiles = {});
     ~PolicySolver() override;
 
     std::string name() const override { return name_; }
@@ -46,6 +49,7 @@ private:
     // Set once at construction; inference does not change them.
     std::shared_ptr<Model> model_;
     std::vector<std::shared_ptr<Model>> regionModels_;  // at least one
+    std::vector<std::shared_ptr<Model>> wideRegionModels_;  // the wide cut's (DecodeOptions::wideCutMagazines)
     DecodeOptions decode_;
 };
 
