@@ -89,6 +89,22 @@ void policyGreedyCuts(benchmark::State& state) {
     d.furtherCutModels = static_cast<int>(state.range(1));
     decodeCassette(state, 1, "policy", d);
 }
+// `policy-multistart` on the 98-task cassette, on the shipped threads: its regions by the first
+// `models` (first argument) regions models, from the second argument's starts a region
+// (shipped: kPolicyMultistartRegionModels, 12; issue #11: <= 0.3 s at 100 tasks).
+void policyMultistartRegions(benchmark::State& state) {
+    DecodeOptions d = shippedDecodeOptions();
+    d.multiStart = true;
+    d.maxStarts = 24;
+    d.regionMaxStarts = static_cast<int>(state.range(1));
+    d.augmentations = 8;
+    const Instance inst = cassette(1);
+    const PolicySolver solver("policy-multistart", defaultPolicyFile(), d,
+                              firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), static_cast<int>(state.range(0))));
+    solver.solve(inst, {});
+    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
+    state.counters["tasks"] = inst.numTasks();
+}
 void regionCut(benchmark::State& state) {
     const Instance inst = cassette(static_cast<int>(state.range(0)));
     for (auto _ : state) benchmark::DoNotOptimize(cutRegions(inst, inst.minimumTours()).size());
@@ -143,6 +159,7 @@ BENCHMARK(policyGreedy200)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyRegions)->Args({1, 1})->Args({1, 2})->Args({3, 1})->Args({3, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedy8Regions)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyCuts)->Args({1, 0})->Args({2, 0})->Args({2, 1})->Args({2, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(policyMultistartRegions)->Args({2, 12})->Args({4, 6})->Args({4, 12})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyThroughput)
     ->Args({0, 0, 1})
