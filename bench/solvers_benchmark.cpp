@@ -82,12 +82,20 @@ void policyGreedy8Regions(benchmark::State& state) {
     decodeCassette(state, 1, "policy-greedy8", d);
 }
 // `policy` (greedy) on the 98-task cassette, one thread, with the first argument's cuts, the
-// further ones decoded by the second argument's region models (0 = all; issue #11: <= 20 ms).
+// further ones decoded by the second argument's region models (0 = all), its regions read under
+// the third argument's symmetries (DecodeOptions::regionsAloneAugmentations), by the first
+// fourth-argument regions models (0 = all four). Shipped: 2/1/2/2 (issue #11: <= 20 ms).
 void policyGreedyCuts(benchmark::State& state) {
     DecodeOptions d = shippedOn(1);
     d.cuts = static_cast<int>(state.range(0));
     d.furtherCutModels = static_cast<int>(state.range(1));
-    decodeCassette(state, 1, "policy", d);
+    d.regionsAloneAugmentations = static_cast<int>(state.range(2));
+    const Instance inst = cassette(1);
+    const PolicySolver solver("policy", defaultPolicyFile(), d,
+                              firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), state.range(3) > 0 ? static_cast<int>(state.range(3)) : 99));
+    solver.solve(inst, {});
+    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
+    state.counters["tasks"] = inst.numTasks();
 }
 // `policy-multistart` on the 98-task cassette, on the shipped threads: its regions by the first
 // `models` (first argument) regions models, from the second argument's starts a region
@@ -158,7 +166,16 @@ BENCHMARK(policyGreedy200)->Unit(benchmark::kMillisecond);
 // Wall time (UseRealTime): on two threads the calling thread's CPU time is not the decode's.
 BENCHMARK(policyGreedyRegions)->Args({1, 1})->Args({1, 2})->Args({3, 1})->Args({3, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedy8Regions)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(policyGreedyCuts)->Args({1, 0})->Args({2, 0})->Args({2, 1})->Args({2, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyCuts)
+    ->Args({1, 0, 1, 0})
+    ->Args({2, 0, 1, 0})
+    ->Args({2, 2, 1, 0})
+    ->Args({1, 0, 2, 0})
+    ->Args({2, 2, 2, 0})
+    ->Args({1, 0, 2, 2})
+    ->Args({1, 0, 2, 3})
+    ->Args({2, 1, 2, 2})
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(policyMultistartRegions)->Args({2, 12})->Args({4, 6})->Args({4, 12})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyThroughput)

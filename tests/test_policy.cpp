@@ -689,6 +689,39 @@ TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {
     EXPECT_LE(fromStart.cost, single.solve(continued, {}).cost + 1e-9);
 }
 
+TEST(PolicySolver, RegionsAloneAugmentationsReadTheRegionsOfLargeFramesAloneUnderThatManySymmetries) {
+    const auto dir = savedTinyModels(18, "policyregionsymmetries", {"m.pt", "r.pt"});
+    DecodeOptions plain;
+    plain.regionsFromTasks = 45;
+    plain.regionsBelowToo = true;
+    plain.padRegions = true;
+    DecodeOptions mirrored = plain;
+    mirrored.regionsAloneAugmentations = 2;
+    DecodeOptions twoReadings;
+    twoReadings.augmentations = 2;
+    const PolicySolver asGiven("p", dir / "m.pt", plain, {dir / "r.pt"}), both("p", dir / "m.pt", mirrored, {dir / "r.pt"}),
+        regionTwice("p", dir / "r.pt", twoReadings);
+    Rng rng(85);
+    const Instance small = test::randomInstance(rng, 30, 30, 15);
+    std::vector<Instance> frames;
+    for (int k = 0; k < 3; ++k) frames.push_back(test::randomInstance(rng, 90 + 10 * k, 40, 15));
+    int shorter = 0;
+    for (const Instance& frame : frames) {
+        // Each region decoded alone under both readings, the shorter kept: never longer than as given.
+        const SolveResult result = both.solve(frame, {});
+        EXPECT_EQ(result.solution, regionByRegion(frame, regionTwice));
+        EXPECT_TRUE(validateSolution(frame, result.solution).valid());
+        const double given = asGiven.solve(frame, {}).cost;
+        EXPECT_LE(result.cost, given + 1e-9);
+        shorter += result.cost < given - 1e-9;
+        // The same in a batch beside a small frame, which keeps its one reading.
+        const std::vector<SolveResult> batch = both.solveBatch({&small, &frame}, {});
+        EXPECT_EQ(batch[1].solution, result.solution);
+        EXPECT_EQ(batch[0].solution, asGiven.solve(small, {}).solution);
+    }
+    EXPECT_GT(shorter, 0) << "the mirrored reading never shortened a region: the test would not see it";
+}
+
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {
     torch::manual_seed(13);
     const auto dir = test::freshTempDir("policyregionstarts");

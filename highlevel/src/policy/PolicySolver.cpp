@@ -161,7 +161,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
 
 std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     if (decode_.regionsFromTasks <= 0)
-        return decodeWhole({{model_.get(), instances, std::vector<int>(instances.size(), decode_.maxStarts), {}}}, options).front();
+        return decodeWhole({{model_.get(), instances, std::vector<int>(instances.size(), decode_.maxStarts), {}, {}}}, options).front();
     Stopwatch clock;
     // Every instance as its regions (of each of its cuts) and/or itself, all decoded in one call:
     // regions of one size share batches.
@@ -226,7 +226,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     // shortest per region is the shortest combination.
     // The regions of small frames (decoded both ways, so also whole: wholeIndex set) only by the
     // first regionModelsBelow models.
-    std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts), {}}};
+    std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts), {}, {}}};
     // The wide cut's regions only by the wide region models.
     std::vector<std::vector<size_t>> partsOfModel;  // per request after the first, its parts (indices into parts)
     const size_t models = regionModels_.size() + wideRegionModels_.size();
@@ -234,7 +234,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         const bool wideModel = m >= regionModels_.size();
         const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
         const bool takesFurther = decode_.furtherCutModels <= 0 || static_cast<int>(m) < decode_.furtherCutModels;
-        DecodeRequest request{(wideModel ? wideRegionModels_[m - regionModels_.size()] : regionModels_[m]).get(), {}, {}, {}};
+        DecodeRequest request{(wideModel ? wideRegionModels_[m - regionModels_.size()] : regionModels_[m]).get(), {}, {}, {}, {}};
         std::vector<size_t> indices;
         for (size_t k = 0; k < parts.size(); ++k) {
             const Cut& c = *cuts[owner[k].first];
@@ -244,6 +244,8 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
             request.instances.push_back(&parts[k]);
             request.maxStarts.push_back(partStarts[k]);
             request.paddedNodes.push_back(partPadding[k]);
+            request.augmentations.push_back(wholeIndex[c.instance] < 0 && decode_.regionsAloneAugmentations > 0 ? decode_.regionsAloneAugmentations
+                                                                                                               : decode_.augmentations);
         }
         if (indices.empty()) continue;
         partsOfModel.push_back(std::move(indices));
@@ -294,9 +296,8 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
 
 std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vector<DecodeRequest>& requests, const SolveOptions& options) const {
     Stopwatch clock;
-    const int A = std::max(1, decode_.augmentations);
     // A job: instances of one request that decode together because their rows line up (the same
-    // number of nodes and the same start tasks), at most a chunk of rollout rows. Small chunks keep
+    // number of nodes, symmetries and start tasks), at most a chunk of rollout rows. Small chunks keep
     // a decoding step's tensors in cache: on 1024 paper frames (one thread) greedy decoded 1233 /s
     // in chunks of 4096 rows, 1973 /s in chunks of 256 (128: the same), greedy8 51 -> 246 /s; the
     // tours do not depend on it (docs/benchmarks.md, "Decoding on two threads").
@@ -308,29 +309,31 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
         size_t rowsPerInstance;
         double work;  // rows x nodes^2, to start the largest first
         int paddedNodes;  // 0: the members' own size
+        int augmentations;
     };
     std::vector<Job> groups;  // each request's instances of one size and start set
     double totalWork = 0;
     for (size_t q = 0; q < requests.size(); ++q) {
         const DecodeRequest& request = requests[q];
-        // Instances decode together with the same node count, padded or not, and in multistart the
-        // same start set. Key: (nodes, padded, starts).
-        std::map<std::tuple<int, bool, std::vector<int64_t>>, std::vector<size_t>> byKey;
+        // Instances decode together with the same node count, padded or not, the same symmetries,
+        // and in multistart the same start set. Key: (nodes, padded, symmetries, starts).
+        std::map<std::tuple<int, bool, int, std::vector<int64_t>>, std::vector<size_t>> byKey;
         for (size_t i = 0; i < request.instances.size(); ++i) {
             std::vector<int64_t> starts = startTasks(*request.instances[i], request.maxStarts[i]);
             if (starts.empty()) continue;  // nothing to deliver: no tours
             const int padded = request.paddedNodes.empty() ? 0 : request.paddedNodes[i];
-            byKey[{padded > 0 ? padded : policy::policyNodes(*request.instances[i]), padded > 0,
+            const int augmentations = std::max(1, request.augmentations.empty() ? decode_.augmentations : request.augmentations[i]);
+            byKey[{padded > 0 ? padded : policy::policyNodes(*request.instances[i]), padded > 0, augmentations,
                    decode_.multiStart ? std::move(starts) : std::vector<int64_t>{}}]
                 .push_back(i);
         }
         for (auto& [key, members] : byKey) {
-            const auto& [nodes, padded, starts] = key;
+            const auto& [nodes, padded, A, starts] = key;
             // Rollout rows per instance: greedy A, multistart A x starts, sampling A x samples.
             const int rows = A * std::max({1, decode_.multiStart ? static_cast<int>(starts.size()) : 1, decode_.samples});
             const double work = static_cast<double>(members.size()) * rows * nodes * nodes;
             totalWork += work;
-            groups.push_back({q, std::move(members), starts, static_cast<size_t>(rows), work, padded ? nodes : 0});
+            groups.push_back({q, std::move(members), starts, static_cast<size_t>(rows), work, padded ? nodes : 0, A});
         }
     }
     // A group decodes in even pieces of at most a chunk of rows each and, with several threads, of
@@ -349,7 +352,7 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
                               std::vector<size_t>(group.members.begin() + static_cast<std::ptrdiff_t>(from),
                                                   group.members.begin() + static_cast<std::ptrdiff_t>(to)),
                               group.starts, group.rowsPerInstance, group.work * static_cast<double>(to - from) / static_cast<double>(n),
-                              group.paddedNodes});
+                              group.paddedNodes, group.augmentations});
         }
     }
     // Pieces of different models on the same instances (the regions models on a frame's regions)
@@ -362,12 +365,12 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
     };
     std::vector<Stack> stacks;
     {
-        std::map<std::tuple<std::vector<const Instance*>, int, std::vector<int64_t>>, std::vector<size_t>> alike;
+        std::map<std::tuple<std::vector<const Instance*>, int, int, std::vector<int64_t>>, std::vector<size_t>> alike;
         std::vector<std::vector<size_t>> order;  // each key's pieces, by their first piece (the map orders by pointers)
         for (size_t j = 0; j < pieces.size(); ++j) {
             std::vector<const Instance*> members;
             for (size_t i : pieces[j].members) members.push_back(requests[pieces[j].request].instances[i]);
-            alike[{std::move(members), pieces[j].paddedNodes, pieces[j].starts}].push_back(j);
+            alike[{std::move(members), pieces[j].paddedNodes, pieces[j].augmentations, pieces[j].starts}].push_back(j);
         }
         for (auto& [key, js] : alike) order.push_back(js);
         std::sort(order.begin(), order.end());
@@ -400,6 +403,7 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
         c10::InferenceMode inference;
         const Stack& stack = stacks[s];
         const Job& first = pieces[stack.pieces.front()];
+        const int A = first.augmentations;
         std::vector<const Instance*> part;  // the same instances for every piece of the stack
         for (size_t i : first.members) part.push_back(requests[first.request].instances[i]);
         const policy::PolicyBatch batch = policy::makeAugmentedBatch(part, A, first.paddedNodes);  // row i * A + a
@@ -486,13 +490,17 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     // within the issue's 0.3 s at 100 tasks; sampling the first (docs/benchmarks.md, "Two regions
     // models", "Multistart by two regions models").
     const std::vector<std::filesystem::path> singleRegionModel = firstRegionModels(regionModelFiles, 1);
+    const std::vector<std::filesystem::path> greedyRegionModels = firstRegionModels(regionModelFiles, kPolicyGreedyRegionModels);
     const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
-    registry.add("policy", "attention policy, one greedy rollout (" + modelFile.filename().string() + "), large frames cut two ways", traits,
-                 [modelFile, regionsFromTasks, regionModelFiles] {
+    registry.add("policy",
+                 "attention policy, one greedy rollout (" + modelFile.filename().string() +
+                     "), large frames cut two ways and read as given and mirrored",
+                 traits, [modelFile, regionsFromTasks, greedyRegionModels] {
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.cuts = kPolicyGreedyCuts;
                      d.furtherCutModels = kPolicyFurtherCutModels;
-                     return std::make_unique<PolicySolver>("policy", modelFile, d, regionModelFiles);
+                     d.regionsAloneAugmentations = kPolicyGreedyRegionSymmetries;
+                     return std::make_unique<PolicySolver>("policy", modelFile, d, greedyRegionModels);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
                  [modelFile, regionsFromTasks, multistartRegionModels] {

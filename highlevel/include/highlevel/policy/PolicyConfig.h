@@ -39,7 +39,10 @@ struct DecodeOptions {
     int candidates = -1;      // -1: the model's PolicyConfig::candidates; otherwise this many (0 = all)
     int samples = 0;          // 0: greedy only; otherwise this many top-p samples per augmentation
     double topP = 0.95;       // nucleus mass kept when sampling
-    int augmentations = 1;    // 1 or 8 symmetric transforms of the coordinates
+    int augmentations = 1;    // 1..8 symmetric transforms of the coordinates (the first: as given, mirrored in x, ...)
+    // With regionsFromTasks > 0: the regions of frames decoded in regions alone read under this
+    // many symmetries instead (smaller frames, whole and in regions, keep `augmentations`); 0 = augmentations.
+    int regionsAloneAugmentations = 0;
     bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
     int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
     int regionMaxStarts = 0;  // ...and in each region of a frame of several regions from this many (0 = maxStarts)

@@ -41,6 +41,7 @@ private:
         std::vector<const Instance*> instances;
         std::vector<int> maxStarts;
         std::vector<int> paddedNodes;  // per instance: decoded padded to this many nodes, 0 = unpadded; empty: none
+        std::vector<int> augmentations;  // per instance: read under this many symmetries; empty: DecodeOptions::augmentations
     };
     // Each request's results, in request order. The decode jobs of all requests (a model's
     // instances of one size and start set, as one batch) run on up to decode_.threads threads.
@@ -83,12 +84,16 @@ inline constexpr int kPolicyRegionModelsBelow = 2;
 // region decodes (docs/benchmarks.md, "Two cuts"). Multistart and sampling keep one cut.
 inline constexpr int kPolicyGreedyCuts = 2;
 
-// How many regions models (the first) decode `policy`'s second cut (DecodeOptions::furtherCutModels):
-// two of the four. Every model on both cuts took a 98-task frame 13.8 -> 24.1 ms on one thread,
-// past the 20 ms; two on the second, 19.5 ms, for about three quarters of the mean gain
-// on the validation seed (greedy 6.05 -> 5.88 % open, 7.23 -> 7.04 % cluttered over 15 cells;
-// every model: 5.83 / 7.00 %; docs/benchmarks.md, "Two cuts in `policy`").
-inline constexpr int kPolicyFurtherCutModels = 2;
+// `policy` on frames decoded in regions alone (kPolicyRegionsFromTasks tasks and more): the first
+// kPolicyGreedyRegionModels regions models decode each region as given and mirrored in x
+// (DecodeOptions::regionsAloneAugmentations), the first cut by both, the second by the first
+// (DecodeOptions::furtherCutModels). A region read mirrored is often decoded shorter, walls the
+// most; against four models with the second cut by two and no mirror (19.9 ms for a 98-task frame
+// on one thread), 18.5 ms and on the validation seed 0.27 % shorter, walls 0.5-0.9 points
+// (docs/benchmarks.md, "Mirrored regions in `policy`"). Smaller frames keep one reading.
+inline constexpr int kPolicyGreedyRegionModels = 2;
+inline constexpr int kPolicyGreedyRegionSymmetries = 2;
+inline constexpr int kPolicyFurtherCutModels = 1;
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
 // and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
