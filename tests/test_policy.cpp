@@ -401,6 +401,13 @@ std::filesystem::path savedTinyModels(std::uint64_t seed, const std::string& fol
 // The tours of `frame` cut as region decoding cuts it (one magazine a region; along `order`, by
 // default regionOrder's), each region decoded by `solver` as an instance of its own, in region
 // order: what region decoding must return.
+// Frames of 45 tasks and more decoded in regions alone, padded (as the shipped decoders do).
+DecodeOptions paddedRegionsFrom45() {
+    DecodeOptions d;
+    d.regionsFromTasks = 45;
+    d.padRegions = true;
+    return d;
+}
 Solution regionByRegion(const Instance& frame, const PolicySolver& solver, const std::vector<int>& order = {}, int regions = 0) {
     Solution tours;
     const int count = regions > 0 ? regions : frame.minimumTours();
@@ -554,9 +561,7 @@ TEST(PolicySolver, WithTwoRegionModelsEachRegionKeepsTheShorterOfTheirTours) {
 
 TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
     const auto dir = savedTinyModels(16, "policycuts", {"m.pt", "r.pt", "r2.pt"});
-    DecodeOptions oneCut;
-    oneCut.regionsFromTasks = 45;
-    oneCut.padRegions = true;
+    const DecodeOptions oneCut = paddedRegionsFrom45();
     DecodeOptions threeCuts = oneCut;
     threeCuts.cuts = 3;
     const PolicySolver single("p", dir / "m.pt", oneCut, {dir / "r.pt"}), several("p", dir / "m.pt", threeCuts, {dir / "r.pt"}),
@@ -649,9 +654,7 @@ TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
 
 TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {
     const auto dir = savedTinyModels(17, "policywidecut", {"m.pt", "r.pt", "w.pt"});
-    DecodeOptions oneCut;
-    oneCut.regionsFromTasks = 45;
-    oneCut.padRegions = true;
+    const DecodeOptions oneCut = paddedRegionsFrom45();
     DecodeOptions wide = oneCut;
     wide.wideCutMagazines = 2;
     const PolicySolver single("p", dir / "m.pt", oneCut, {dir / "r.pt"}), withWide("p", dir / "m.pt", wide, {dir / "r.pt"}, {dir / "w.pt"}),
@@ -691,10 +694,8 @@ TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {
 
 TEST(PolicySolver, RegionsAloneAugmentationsReadTheRegionsOfLargeFramesAloneUnderThatManySymmetries) {
     const auto dir = savedTinyModels(18, "policyregionsymmetries", {"m.pt", "r.pt"});
-    DecodeOptions plain;
-    plain.regionsFromTasks = 45;
+    DecodeOptions plain = paddedRegionsFrom45();
     plain.regionsBelowToo = true;
-    plain.padRegions = true;
     DecodeOptions mirrored = plain;
     mirrored.regionsAloneAugmentations = 2;
     DecodeOptions twoReadings;
