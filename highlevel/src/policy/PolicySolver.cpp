@@ -484,11 +484,12 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                            const std::vector<std::filesystem::path>& regionModelFiles) {
     SolverTraits traits;
     traits.readsPolicyModel = true;
-    // Greedy and greedy8 decode every region with each regions model, the shorter kept: on the
-    // validation seed 0.9 and 0.3 points shorter at 30-200 tasks (walls of 20-40 tasks 2-5 points)
-    // for a second region decode. Multistart takes the first two (kPolicyMultistartRegionModels),
-    // within the issue's 0.3 s at 100 tasks; sampling the first (docs/benchmarks.md, "Two regions
-    // models", "Multistart by two regions models").
+    // Greedy8 decodes every region with each regions model, the shorter kept: on the validation
+    // seed 0.3 points shorter at 30-200 tasks for a second region decode. Greedy takes the first two
+    // and reads large frames' regions mirrored too (kPolicyGreedyRegionModels), multistart the first
+    // two (kPolicyMultistartRegionModels), within the issue's 20 ms and 0.3 s at 100 tasks; sampling
+    // the first (docs/benchmarks.md, "Two regions models", "Multistart by two regions models",
+    // "Mirrored regions in `policy`").
     const std::vector<std::filesystem::path> singleRegionModel = firstRegionModels(regionModelFiles, 1);
     const std::vector<std::filesystem::path> greedyRegionModels = firstRegionModels(regionModelFiles, kPolicyGreedyRegionModels);
     const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);

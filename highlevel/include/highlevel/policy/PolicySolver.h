@@ -127,9 +127,10 @@ class SolverRegistry;
 // "policy" (greedy), "policy-greedy8", "policy-multistart" (best greedy over up to 24 start tasks,
 // 12 in each region of a frame of several, and the 8 symmetries; regions by the first two regions models) and "policy-sample" (8 symmetries x 16 top-p samples + greedy, best
 // kept), all reading `modelFile`, decoding frames of `regionsFromTasks` tasks and more one magazine
-// per region with `regionModelFiles` (empty: `modelFile`; "policy" with each of them, the shortest
-// kept per region, the others with the first), and smaller frames both whole and in regions, the
-// shorter kept (DecodeOptions::regionsBelowToo); 0 = always whole.
+// per region with `regionModelFiles` (empty: `modelFile`; "policy-greedy8" with each of them, the
+// shortest kept per region, "policy" and "policy-multistart" with the first two, "policy-sample"
+// with the first), and smaller frames both whole and in regions, the shorter kept
+// (DecodeOptions::regionsBelowToo); 0 = always whole.
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile,
                            int regionsFromTasks = kPolicyRegionsFromTasks,
                            const std::vector<std::filesystem::path>& regionModelFiles = {});
