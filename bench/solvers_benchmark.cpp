@@ -83,13 +83,13 @@ void policyGreedy8Regions(benchmark::State& state) {
 }
 // `policy` (greedy) on the 98-task cassette, one thread, with the first argument's cuts, the
 // further ones decoded by the second argument's region models (0 = all), its regions read under
-// the third argument's symmetries (DecodeOptions::regionsAloneAugmentations), by the first
+// the third argument's symmetries (DecodeOptions::regionAugmentations), by the first
 // fourth-argument regions models (0 = all four). Shipped: 2/1/2/2 (issue #11: <= 20 ms).
 void policyGreedyCuts(benchmark::State& state) {
     DecodeOptions d = shippedOn(1);
     d.cuts = static_cast<int>(state.range(0));
     d.furtherCutModels = static_cast<int>(state.range(1));
-    d.regionsAloneAugmentations = static_cast<int>(state.range(2));
+    d.regionAugmentations = static_cast<int>(state.range(2));
     const Instance inst = cassette(1);
     const PolicySolver solver("policy", defaultPolicyFile(), d,
                               firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), state.range(3) > 0 ? static_cast<int>(state.range(3)) : 99));

@@ -692,12 +692,12 @@ TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {
     EXPECT_LE(fromStart.cost, single.solve(continued, {}).cost + 1e-9);
 }
 
-TEST(PolicySolver, RegionsAloneAugmentationsReadTheRegionsOfLargeFramesAloneUnderThatManySymmetries) {
+TEST(PolicySolver, RegionAugmentationsReadTheRegionsOfFramesFromTheirSizeOnUnderThatManySymmetries) {
     const auto dir = savedTinyModels(18, "policyregionsymmetries", {"m.pt", "r.pt"});
     DecodeOptions plain = paddedRegionsFrom45();
     plain.regionsBelowToo = true;
     DecodeOptions mirrored = plain;
-    mirrored.regionsAloneAugmentations = 2;
+    mirrored.regionAugmentations = 2;
     DecodeOptions twoReadings;
     twoReadings.augmentations = 2;
     const PolicySolver asGiven("p", dir / "m.pt", plain, {dir / "r.pt"}), both("p", dir / "m.pt", mirrored, {dir / "r.pt"}),
@@ -721,6 +721,23 @@ TEST(PolicySolver, RegionsAloneAugmentationsReadTheRegionsOfLargeFramesAloneUnde
         EXPECT_EQ(batch[0].solution, asGiven.solve(small, {}).solution);
     }
     EXPECT_GT(shorter, 0) << "the mirrored reading never shortened a region: the test would not see it";
+    // From 30 tasks (regionAugmentationsFromTasks) a frame decoded both ways has its regions read
+    // twice and its whole decode once: the shorter of the two plans.
+    DecodeOptions fromThirty = mirrored;
+    fromThirty.regionAugmentationsFromTasks = 30;
+    const PolicySolver smallToo("p", dir / "m.pt", fromThirty, {dir / "r.pt"}), wholeAlone("p", dir / "m.pt", DecodeOptions{});
+    const Instance smaller = test::randomInstance(rng, 29, 30, 15);
+    EXPECT_EQ(smallToo.solve(smaller, {}).solution, asGiven.solve(smaller, {}).solution);  // below 30: one reading
+    int regionsWon = 0;
+    for (int k = 0; k < 4; ++k) {
+        const Instance frame = test::randomInstance(rng, 30 + 4 * k, 30, 15);
+        const SolveResult whole = wholeAlone.solve(frame, {});
+        const Solution regions = regionByRegion(frame, regionTwice);
+        const bool regionsShorter = solutionCost(frame, regions) < whole.cost - 1e-9;
+        EXPECT_EQ(smallToo.solve(frame, {}).solution, regionsShorter ? regions : whole.solution) << k;
+        regionsWon += regionsShorter;
+    }
+    EXPECT_GT(regionsWon, 0) << "no small frame's regions won: the test would not see them read twice";
 }
 
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {

@@ -230,6 +230,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     // The wide cut's regions only by the wide region models.
     std::vector<std::vector<size_t>> partsOfModel;  // per request after the first, its parts (indices into parts)
     const size_t models = regionModels_.size() + wideRegionModels_.size();
+    const int regionAugmentationsFrom = decode_.regionAugmentationsFromTasks > 0 ? decode_.regionAugmentationsFromTasks : decode_.regionsFromTasks;
     for (size_t m = 0; m < models && !parts.empty(); ++m) {
         const bool wideModel = m >= regionModels_.size();
         const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
@@ -244,8 +245,9 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
             request.instances.push_back(&parts[k]);
             request.maxStarts.push_back(partStarts[k]);
             request.paddedNodes.push_back(partPadding[k]);
-            request.augmentations.push_back(wholeIndex[c.instance] < 0 && decode_.regionsAloneAugmentations > 0 ? decode_.regionsAloneAugmentations
-                                                                                                               : decode_.augmentations);
+            request.augmentations.push_back(decode_.regionAugmentations > 0 && instances[c.instance]->numTasks() >= regionAugmentationsFrom
+                                                ? decode_.regionAugmentations
+                                                : decode_.augmentations);
         }
         if (indices.empty()) continue;
         partsOfModel.push_back(std::move(indices));
@@ -500,7 +502,8 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
                      d.cuts = kPolicyGreedyCuts;
                      d.furtherCutModels = kPolicyFurtherCutModels;
-                     d.regionsAloneAugmentations = kPolicyGreedyRegionSymmetries;
+                     d.regionAugmentations = kPolicyGreedyRegionSymmetries;
+                     d.regionAugmentationsFromTasks = kPolicyMirroredRegionsFromTasks;
                      return std::make_unique<PolicySolver>("policy", modelFile, d, greedyRegionModels);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,

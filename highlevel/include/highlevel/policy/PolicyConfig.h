@@ -40,9 +40,11 @@ struct DecodeOptions {
     int samples = 0;          // 0: greedy only; otherwise this many top-p samples per augmentation
     double topP = 0.95;       // nucleus mass kept when sampling
     int augmentations = 1;    // 1..8 symmetric transforms of the coordinates (the first: as given, mirrored in x, ...)
-    // With regionsFromTasks > 0: the regions of frames decoded in regions alone read under this
-    // many symmetries instead (smaller frames, whole and in regions, keep `augmentations`); 0 = augmentations.
-    int regionsAloneAugmentations = 0;
+    // With regionsFromTasks > 0: the regions of frames of regionAugmentationsFromTasks tasks or
+    // more read under this many symmetries instead (their whole decodes, and smaller frames, keep
+    // `augmentations`); 0 = augmentations.
+    int regionAugmentations = 0;
+    int regionAugmentationsFromTasks = 0;  // 0: regionsFromTasks (the frames decoded in regions alone)
     bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
     int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
     int regionMaxStarts = 0;  // ...and in each region of a frame of several regions from this many (0 = maxStarts)

@@ -86,13 +86,17 @@ inline constexpr int kPolicyGreedyCuts = 2;
 
 // `policy` on frames decoded in regions alone (kPolicyRegionsFromTasks tasks and more): the first
 // kPolicyGreedyRegionModels regions models decode each region as given and mirrored in x
-// (DecodeOptions::regionsAloneAugmentations), the first cut by both, the second by the first
+// (DecodeOptions::regionAugmentations), the first cut by both, the second by the first
 // (DecodeOptions::furtherCutModels). A region read mirrored is often decoded shorter, walls the
-// most; against four models with the second cut by two and no mirror (19.9 ms for a 98-task frame
-// on one thread), 18.5 ms and on the validation seed 0.27 % shorter, walls 0.5-0.9 points
-// (docs/benchmarks.md, "Mirrored regions in `policy`"). Smaller frames keep one reading.
+// most; against four models with the second cut by two and no mirror, a 98-task frame on one
+// thread in 18.1 instead of 19.4 ms and on the validation seed 0.26 % shorter (open; walls of
+// 50-200 0.5-0.9 points). Frames of 30-49 tasks (decoded whole and in regions) have their regions
+// read mirrored too (kPolicyMirroredRegionsFromTasks): 0.58 % shorter there, walls of 30 2.4
+// points; the paper's 18-task frames keep one reading (Table 2 and their batched throughput as
+// they were; docs/benchmarks.md, "Mirrored regions in `policy`").
 inline constexpr int kPolicyGreedyRegionModels = 2;
 inline constexpr int kPolicyGreedyRegionSymmetries = 2;
+inline constexpr int kPolicyMirroredRegionsFromTasks = 30;
 inline constexpr int kPolicyFurtherCutModels = 1;
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
