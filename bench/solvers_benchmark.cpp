@@ -130,16 +130,18 @@ const std::vector<const Instance*>& paperBatch() {
     return all;
 }
 // 256 paper instances greedy: one at a time (first argument 0) or as one batch (1); the model
-// decoding whole frames (second argument 0) or the shipped rule, these 18-task frames both whole
-// and in regions by the regions models, the shorter kept (1); on the third argument's threads.
+// decoding whole frames (second argument 0) or as the shipped `policy` (1: these 18-task frames
+// both whole and in regions, the shorter kept); on the third argument's threads.
 // items/s is instances per second.
 void policyGreedyThroughput(benchmark::State& state) {
     const std::vector<const Instance*>& all = paperBatch();
     DecodeOptions whole;
     whole.threads = static_cast<int>(state.range(2));
+    DecodeOptions shipped = greedyPolicyDecodeOptions();
+    shipped.threads = whole.threads;
     const PolicySolver solver = state.range(1) == 0 ? PolicySolver("policy", defaultPolicyFile(), whole)
-                                                    : PolicySolver("policy", defaultPolicyFile(), shippedOn(whole.threads),
-                                                                   regionPolicyFilesFor(defaultPolicyFile()));
+                                                    : PolicySolver("policy", defaultPolicyFile(), shipped,
+                                                                   firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), kPolicyGreedyRegionModels));
     for (auto _ : state) {
         if (state.range(0) == 0)
             for (const Instance* i : all) benchmark::DoNotOptimize(solver.solve(*i, {}).cost);

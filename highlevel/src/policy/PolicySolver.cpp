@@ -482,6 +482,15 @@ DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
     return d;
 }
 
+DecodeOptions greedyPolicyDecodeOptions(int regionsFromTasks) {
+    DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
+    d.cuts = kPolicyGreedyCuts;
+    d.furtherCutModels = kPolicyFurtherCutModels;
+    d.regionAugmentations = kPolicyGreedyRegionSymmetries;
+    d.regionAugmentationsFromTasks = kPolicyMirroredRegionsFromTasks;
+    return d;
+}
+
 void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile, int regionsFromTasks,
                            const std::vector<std::filesystem::path>& regionModelFiles) {
     SolverTraits traits;
@@ -499,12 +508,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                  "attention policy, one greedy rollout (" + modelFile.filename().string() +
                      "), large frames cut two ways and read as given and mirrored",
                  traits, [modelFile, regionsFromTasks, greedyRegionModels] {
-                     DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
-                     d.cuts = kPolicyGreedyCuts;
-                     d.furtherCutModels = kPolicyFurtherCutModels;
-                     d.regionAugmentations = kPolicyGreedyRegionSymmetries;
-                     d.regionAugmentationsFromTasks = kPolicyMirroredRegionsFromTasks;
-                     return std::make_unique<PolicySolver>("policy", modelFile, d, greedyRegionModels);
+                     return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks), greedyRegionModels);
                  });
     registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
                  [modelFile, regionsFromTasks, multistartRegionModels] {

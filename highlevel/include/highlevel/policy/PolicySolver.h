@@ -90,19 +90,23 @@ inline constexpr int kPolicyGreedyCuts = 2;
 // (DecodeOptions::furtherCutModels). A region read mirrored is often decoded shorter, walls the
 // most; against four models with the second cut by two and no mirror, a 98-task frame on one
 // thread in 18.1 instead of 19.4 ms and on the validation seed 0.26 % shorter (open; walls of
-// 50-200 0.5-0.9 points). Frames of 30-49 tasks (decoded whole and in regions) have their regions
-// read mirrored too (kPolicyMirroredRegionsFromTasks): 0.58 % shorter there, walls of 30 2.4
-// points; the paper's 18-task frames keep one reading (Table 2 and their batched throughput as
-// they were; docs/benchmarks.md, "Mirrored regions in `policy`").
+// 50-200 0.5-0.9 points). Frames of 20-49 tasks (decoded whole and in regions) have their regions
+// read mirrored too (kPolicyMirroredRegionsFromTasks), never longer: on the test seed 0.35 % shorter
+// at 30-50 tasks, 0.45 % at 20-25 (walls of 20 and 40 1.7-1.9 points). The paper's 18-task frames
+// keep one reading: read twice, Table 2's greedy would be 20.3193 -> 20.2909 m but the batched
+// paper frames 1161 -> 750 /s, under the 1000 (docs/benchmarks.md, "Mirrored regions in `policy`").
 inline constexpr int kPolicyGreedyRegionModels = 2;
 inline constexpr int kPolicyGreedyRegionSymmetries = 2;
-inline constexpr int kPolicyMirroredRegionsFromTasks = 30;
+inline constexpr int kPolicyMirroredRegionsFromTasks = 20;
 inline constexpr int kPolicyFurtherCutModels = 1;
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
 // and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
 // those by the first kPolicyRegionModelsBelow region models; on up to kPolicyDecodeThreads threads.
 DecodeOptions shippedDecodeOptions(int regionsFromTasks = kPolicyRegionsFromTasks);
+// The shipped `policy`'s: shippedDecodeOptions with its cuts and mirrored regions (the constants
+// above); it decodes with the first kPolicyGreedyRegionModels regions models.
+DecodeOptions greedyPolicyDecodeOptions(int regionsFromTasks = kPolicyRegionsFromTasks);
 
 // Whether the policy solvers read `instance` turned a quarter (x and y swapped, a reflection that
 // keeps the matrix and every plan): when its tasks line up along y rather than x, i.e. they take
