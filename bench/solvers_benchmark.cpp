@@ -61,11 +61,12 @@ DecodeOptions shippedOn(int threads) {
     d.threads = threads;
     return d;
 }
-// One policy solver with decode `d` and the shipped regions models on the cassette of
-// `blockingRows`, solved once before timing.
-void decodeCassette(benchmark::State& state, int blockingRows, const char* name, const DecodeOptions& d) {
+// One policy solver with decode `d` and the first `regionModels` shipped regions models (0 = all)
+// on the cassette of `blockingRows`, solved once before timing.
+void decodeCassette(benchmark::State& state, int blockingRows, const char* name, const DecodeOptions& d, int regionModels = 0) {
     const Instance inst = cassette(blockingRows);
-    const PolicySolver solver(name, defaultPolicyFile(), d, regionPolicyFilesFor(defaultPolicyFile()));
+    const std::vector<std::filesystem::path> files = regionPolicyFilesFor(defaultPolicyFile());
+    const PolicySolver solver(name, defaultPolicyFile(), d, regionModels > 0 ? firstRegionModels(files, regionModels) : files);
     solver.solve(inst, {});
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
@@ -90,12 +91,7 @@ void policyGreedyCuts(benchmark::State& state) {
     d.cuts = static_cast<int>(state.range(0));
     d.furtherCutModels = static_cast<int>(state.range(1));
     d.regionAugmentations = static_cast<int>(state.range(2));
-    const Instance inst = cassette(1);
-    const PolicySolver solver("policy", defaultPolicyFile(), d,
-                              firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), state.range(3) > 0 ? static_cast<int>(state.range(3)) : 99));
-    solver.solve(inst, {});
-    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
-    state.counters["tasks"] = inst.numTasks();
+    decodeCassette(state, 1, "policy", d, static_cast<int>(state.range(3)));
 }
 // `policy-multistart` on the 98-task cassette, on the shipped threads: its regions by the first
 // `models` (first argument) regions models, from the second argument's starts a region
@@ -106,12 +102,7 @@ void policyMultistartRegions(benchmark::State& state) {
     d.maxStarts = 24;
     d.regionMaxStarts = static_cast<int>(state.range(1));
     d.augmentations = 8;
-    const Instance inst = cassette(1);
-    const PolicySolver solver("policy-multistart", defaultPolicyFile(), d,
-                              firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), static_cast<int>(state.range(0))));
-    solver.solve(inst, {});
-    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
-    state.counters["tasks"] = inst.numTasks();
+    decodeCassette(state, 1, "policy-multistart", d, static_cast<int>(state.range(0)));
 }
 void regionCut(benchmark::State& state) {
     const Instance inst = cassette(static_cast<int>(state.range(0)));

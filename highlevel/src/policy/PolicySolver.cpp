@@ -175,6 +175,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     std::vector<Instance> parts;  // the regions, in `owner` order
     std::vector<int> partStarts;  // their multistart bounds: regionMaxStarts where the frame has several
     std::vector<int> partPadding;  // their padded node counts (0 = unpadded)
+    std::vector<int> partAugmentations;  // the symmetries they are read under
     std::vector<const Instance*> whole;
     std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
     std::vector<const Cut*> cuts;                       // every instance's cuts, instance by instance
@@ -187,15 +188,19 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         if (!cut(*instances[i])) return;
         const int count = std::max(1, instances[i]->minimumTours());
         // Further cuts only for frames decoded in regions alone (smaller ones are also decoded whole).
-        const int cutCount = decodesInRegions(*instances[i], decode_.regionsFromTasks) ? std::max(1, decode_.cuts) : 1;
+        const bool alone = decodesInRegions(*instances[i], decode_.regionsFromTasks);
+        const int cutCount = alone ? std::max(1, decode_.cuts) : 1;
         const std::vector<std::vector<int>> orders = regionOrders(*instances[i], cutCount);
         for (const std::vector<int>& order : orders) cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false});
         const int wide = decode_.wideCutMagazines;
-        if (wide > 1 && count > 1 && decodesInRegions(*instances[i], decode_.regionsFromTasks))
+        if (wide > 1 && count > 1 && alone)
             cutsOf[i].push_back({i, cutRegions(*instances[i], (count + wide - 1) / wide, orders.front()), true, true});
     });
+    const int regionAugmentationsFrom = decode_.regionAugmentationsFromTasks > 0 ? decode_.regionAugmentationsFromTasks : decode_.regionsFromTasks;
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
+        const int augmentations =
+            decode_.regionAugmentations > 0 && instance.numTasks() >= regionAugmentationsFrom ? decode_.regionAugmentations : decode_.augmentations;
         const bool both = cut(instance) && !decodesInRegions(instance, decode_.regionsFromTasks);
         if (cutsOf[i].empty() || both) {
             wholeIndex[i] = static_cast<int>(whole.size());
@@ -220,6 +225,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
                 for (size_t k = firstPart; k < parts.size(); ++k) largest = std::max(largest, policy::policyNodes(parts[k]));
             partPadding.resize(parts.size(), largest);
         }
+        partAugmentations.resize(parts.size(), augmentations);
     }
     // Whole frames by the model, regions by every region model (the first is often the model
     // itself), each region's shortest tours kept: a region's tours serve its nails alone, so the
@@ -230,7 +236,6 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     // The wide cut's regions only by the wide region models.
     std::vector<std::vector<size_t>> partsOfModel;  // per request after the first, its parts (indices into parts)
     const size_t models = regionModels_.size() + wideRegionModels_.size();
-    const int regionAugmentationsFrom = decode_.regionAugmentationsFromTasks > 0 ? decode_.regionAugmentationsFromTasks : decode_.regionsFromTasks;
     for (size_t m = 0; m < models && !parts.empty(); ++m) {
         const bool wideModel = m >= regionModels_.size();
         const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
@@ -245,9 +250,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
             request.instances.push_back(&parts[k]);
             request.maxStarts.push_back(partStarts[k]);
             request.paddedNodes.push_back(partPadding[k]);
-            request.augmentations.push_back(decode_.regionAugmentations > 0 && instances[c.instance]->numTasks() >= regionAugmentationsFrom
-                                                ? decode_.regionAugmentations
-                                                : decode_.augmentations);
+            request.augmentations.push_back(partAugmentations[k]);
         }
         if (indices.empty()) continue;
         partsOfModel.push_back(std::move(indices));
