@@ -14,6 +14,7 @@
 #include "highlevel/Regions.h"
 #include "highlevel/policy/PolicySolver.h"
 #include "pipeline/DataPaths.h"
+#include "pipeline/SizeSweep.h"
 #include "pipeline/Solvers.h"
 
 using namespace gantryplan;
@@ -104,6 +105,25 @@ void policyMultistartRegions(benchmark::State& state) {
     d.augmentations = 8;
     decodeCassette(state, 1, "policy-multistart", d, static_cast<int>(state.range(0)));
 }
+// `policy` on a cluttered wall of the size sweep (first argument: its target task count; oracle
+// path costs, seed 123), one thread, its path-cost frames read under the second argument's
+// symmetries where decoded whole (DecodeOptions::pathCostAugmentations; shipped:
+// kPolicyPathCostSymmetries; 0 = one reading, as Euclidean frames).
+void policyGreedyPathCosts(benchmark::State& state) {
+    SweepCell cell;
+    cell.kind = FrameKind::Wall;
+    cell.tasks = static_cast<int>(state.range(0));
+    cell.cluttered = true;
+    const Instance inst = sweepInstances(cell, 123, 1, clutteredSweepFamilies()).front();
+    DecodeOptions d = greedyPolicyDecodeOptions();
+    d.threads = 1;
+    d.pathCostAugmentations = static_cast<int>(state.range(1));
+    const PolicySolver solver("policy", defaultPolicyFile(), d,
+                              firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), kPolicyGreedyRegionModels));
+    solver.solve(inst, {});
+    for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
+    state.counters["tasks"] = inst.numTasks();
+}
 void regionCut(benchmark::State& state) {
     const Instance inst = cassette(static_cast<int>(state.range(0)));
     for (auto _ : state) benchmark::DoNotOptimize(cutRegions(inst, inst.minimumTours()).size());
@@ -170,6 +190,7 @@ BENCHMARK(policyGreedyCuts)
     ->Args({2, 1, 2, 2})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(policyMultistartRegions)->Args({2, 12})->Args({4, 6})->Args({4, 12})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyPathCosts)->Args({18, 0})->Args({18, 4})->Args({18, 8})->Args({40, 0})->Args({40, 2})->Args({40, 4})->Args({40, 8})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyThroughput)
     ->Args({0, 0, 1})

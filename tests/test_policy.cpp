@@ -740,6 +740,51 @@ TEST(PolicySolver, RegionAugmentationsReadTheRegionsOfFramesFromTheirSizeOnUnder
     EXPECT_GT(regionsWon, 0) << "no small frame's regions won: the test would not see them read twice";
 }
 
+// The frame with costs that are not its coordinates' distances: 30 % longer between nodes of the
+// same residue mod 3 (a detour the coordinates do not show).
+Instance withDetours(const Instance& frame) {
+    std::vector<std::vector<double>> matrix(frame.numNodes(), std::vector<double>(frame.numNodes()));
+    for (int a = 0; a < frame.numNodes(); ++a)
+        for (int b = 0; b < frame.numNodes(); ++b) matrix[a][b] = frame.cost(a, b) * (a != b && a % 3 == b % 3 ? 1.3 : 1.0);
+    return frame.withCostMatrix(matrix, "test detours");
+}
+
+TEST(PolicySolver, PathCostFramesDecodedWholeAreReadUnderPathCostAugmentationsSymmetriesWholeAndInRegions) {
+    const auto dir = savedTinyModels(19, "policypathcostsymmetries", {"m.pt", "r.pt"});
+    DecodeOptions plain = paddedRegionsFrom45();
+    plain.regionsBelowToo = true;
+    DecodeOptions pathCosts = plain;
+    pathCosts.pathCostAugmentations = 8;
+    DecodeOptions everyWay = plain;
+    everyWay.augmentations = 8;
+    const PolicySolver given("p", dir / "m.pt", plain, {dir / "r.pt"}), read("p", dir / "m.pt", pathCosts, {dir / "r.pt"}),
+        all("p", dir / "m.pt", everyWay, {dir / "r.pt"});
+    Rng rng(86);
+    int shorter = 0;
+    for (int k = 0; k < 4; ++k) {
+        const Instance euclidean = test::randomInstance(rng, 14 + 6 * k, 30, 15);
+        const Instance detours = withDetours(euclidean);
+        ASSERT_TRUE(euclidean.isEuclideanFromCoordinates());
+        ASSERT_FALSE(detours.isEuclideanFromCoordinates());
+        // Path costs: whole and regions under all 8, as a decoder of 8 readings everywhere.
+        const SolveResult result = read.solve(detours, {});
+        EXPECT_EQ(result.solution, all.solve(detours, {}).solution) << k;
+        EXPECT_TRUE(validateSolution(detours, result.solution).valid());
+        const double once = given.solve(detours, {}).cost;
+        EXPECT_LE(result.cost, once + 1e-9);
+        shorter += result.cost < once - 1e-9;
+        // A Euclidean frame keeps its one reading, alone and beside a path-cost frame in a batch.
+        EXPECT_EQ(read.solve(euclidean, {}).solution, given.solve(euclidean, {}).solution) << k;
+        const std::vector<SolveResult> batch = read.solveBatch({&euclidean, &detours}, {});
+        EXPECT_EQ(batch[0].solution, given.solve(euclidean, {}).solution) << k;
+        EXPECT_EQ(batch[1].solution, result.solution) << k;
+    }
+    EXPECT_GT(shorter, 0) << "eight readings never shortened a path-cost frame: the test would not see them";
+    // A frame decoded in regions alone keeps its regions' reading.
+    const Instance large = withDetours(test::randomInstance(rng, 60, 40, 15));
+    EXPECT_EQ(read.solve(large, {}).solution, given.solve(large, {}).solution);
+}
+
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {
     torch::manual_seed(13);
     const auto dir = test::freshTempDir("policyregionstarts");

@@ -160,8 +160,18 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
 }
 
 std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
-    if (decode_.regionsFromTasks <= 0)
-        return decodeWhole({{model_.get(), instances, std::vector<int>(instances.size(), decode_.maxStarts), {}, {}}}, options).front();
+    // A frame of path costs is read under pathCostAugmentations symmetries where it is decoded whole
+    // (and so are the regions of a frame decoded both ways, below).
+    auto wholeRequest = [&](std::vector<const Instance*> frames) {
+        DecodeRequest request{model_.get(), std::move(frames), {}, {}, {}};
+        for (const Instance* frame : request.instances) {
+            request.maxStarts.push_back(decode_.maxStarts);
+            const bool pathCosts = decode_.pathCostAugmentations > 0 && !frame->isEuclideanFromCoordinates();
+            request.augmentations.push_back(pathCosts ? decode_.pathCostAugmentations : decode_.augmentations);
+        }
+        return request;
+    };
+    if (decode_.regionsFromTasks <= 0) return decodeWhole({wholeRequest(instances)}, options).front();
     Stopwatch clock;
     // Every instance as its regions (of each of its cuts) and/or itself, all decoded in one call:
     // regions of one size share batches.
@@ -199,9 +209,10 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     const int regionAugmentationsFrom = decode_.regionAugmentationsFromTasks > 0 ? decode_.regionAugmentationsFromTasks : decode_.regionsFromTasks;
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
-        const int augmentations =
-            decode_.regionAugmentations > 0 && instance.numTasks() >= regionAugmentationsFrom ? decode_.regionAugmentations : decode_.augmentations;
         const bool both = cut(instance) && !decodesInRegions(instance, decode_.regionsFromTasks);
+        int augmentations =
+            decode_.regionAugmentations > 0 && instance.numTasks() >= regionAugmentationsFrom ? decode_.regionAugmentations : decode_.augmentations;
+        if (both && decode_.pathCostAugmentations > 0 && !instance.isEuclideanFromCoordinates()) augmentations = decode_.pathCostAugmentations;
         if (cutsOf[i].empty() || both) {
             wholeIndex[i] = static_cast<int>(whole.size());
             whole.push_back(&instance);
@@ -232,7 +243,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     // shortest per region is the shortest combination.
     // The regions of small frames (decoded both ways, so also whole: wholeIndex set) only by the
     // first regionModelsBelow models.
-    std::vector<DecodeRequest> requests{{model_.get(), whole, std::vector<int>(whole.size(), decode_.maxStarts), {}, {}}};
+    std::vector<DecodeRequest> requests{wholeRequest(whole)};
     // The wide cut's regions only by the wide region models.
     std::vector<std::vector<size_t>> partsOfModel;  // per request after the first, its parts (indices into parts)
     const size_t models = regionModels_.size() + wideRegionModels_.size();
@@ -491,6 +502,7 @@ DecodeOptions greedyPolicyDecodeOptions(int regionsFromTasks) {
     d.furtherCutModels = kPolicyFurtherCutModels;
     d.regionAugmentations = kPolicyGreedyRegionSymmetries;
     d.regionAugmentationsFromTasks = kPolicyMirroredRegionsFromTasks;
+    d.pathCostAugmentations = kPolicyPathCostSymmetries;
     return d;
 }
 
@@ -509,7 +521,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
     registry.add("policy",
                  "attention policy, one greedy rollout (" + modelFile.filename().string() +
-                     "), large frames cut two ways and read as given and mirrored",
+                     "), large frames cut two ways and read as given and mirrored, small path-cost frames read four ways",
                  traits, [modelFile, regionsFromTasks, greedyRegionModels] {
                      return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks), greedyRegionModels);
                  });

@@ -99,6 +99,17 @@ inline constexpr int kPolicyGreedyRegionModels = 2;
 inline constexpr int kPolicyGreedyRegionSymmetries = 2;
 inline constexpr int kPolicyMirroredRegionsFromTasks = 20;
 inline constexpr int kPolicyFurtherCutModels = 1;
+// `policy` reads a frame of path costs (DecodeOptions::pathCostAugmentations) under the first four
+// symmetries where it decodes it whole (frames below kPolicyRegionsFromTasks, whole and in
+// regions): the matrix does not turn with the coordinates, and it is the frame the path costs were
+// built for (seconds; the decode is milliseconds). On the beams suite (30 cells of 18 tasks, the
+// validation seed) its path sequences then save 10.01 % over exact's Euclidean ones instead of
+// 9.70 % (exact 11.26 %; two readings 9.88 %, eight 10.01 %), and cluttered frames of 20-40 tasks
+// get 0.50 % shorter (walls 1-3 points; eight readings 0.72 %). Four, not eight: a 44-task
+// cluttered wall decodes in 17.9 ms on one thread (one reading 10.9 ms, eight 30.9 ms), within
+// the 100-task frame's 18 ms. Euclidean frames, the batched paper frames among them, keep theirs
+// (docs/benchmarks.md, "Path-cost frames read four ways").
+inline constexpr int kPolicyPathCostSymmetries = 4;
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
 // and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
