@@ -105,19 +105,19 @@ void policyMultistartRegions(benchmark::State& state) {
     d.augmentations = 8;
     decodeCassette(state, 1, "policy-multistart", d, static_cast<int>(state.range(0)));
 }
-// `policy` on a cluttered wall of the size sweep (first argument: its target task count; oracle
-// path costs, seed 123), one thread, its path-cost frames read under the second argument's
-// symmetries where decoded whole (DecodeOptions::pathCostAugmentations; shipped:
-// kPolicyPathCostSymmetries; 0 = one reading, as Euclidean frames).
-void policyGreedyPathCosts(benchmark::State& state) {
+// `policy` on a wall of the size sweep below 50 tasks (first argument: its target task count;
+// second: open 0 or cluttered 1, oracle path costs; seed 123), one thread, read under the third
+// argument's symmetries, whole and in regions (DecodeOptions::wholeFrameAugmentations from 20 tasks;
+// shipped: kPolicyWholeFrameSymmetries; 0 = once, as the paper's 18-task frames).
+void policyGreedyWholeFrames(benchmark::State& state) {
     SweepCell cell;
     cell.kind = FrameKind::Wall;
     cell.tasks = static_cast<int>(state.range(0));
-    cell.cluttered = true;
+    cell.cluttered = state.range(1) != 0;
     const Instance inst = sweepInstances(cell, 123, 1, clutteredSweepFamilies()).front();
     DecodeOptions d = greedyPolicyDecodeOptions();
     d.threads = 1;
-    d.pathCostAugmentations = static_cast<int>(state.range(1));
+    d.wholeFrameAugmentations = static_cast<int>(state.range(2));
     const PolicySolver solver("policy", defaultPolicyFile(), d,
                               firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), kPolicyGreedyRegionModels));
     solver.solve(inst, {});
@@ -190,7 +190,18 @@ BENCHMARK(policyGreedyCuts)
     ->Args({2, 1, 2, 2})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(policyMultistartRegions)->Args({2, 12})->Args({4, 6})->Args({4, 12})->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(policyGreedyPathCosts)->Args({18, 0})->Args({18, 4})->Args({18, 8})->Args({40, 0})->Args({40, 2})->Args({40, 4})->Args({40, 8})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyWholeFrames)
+    ->Args({18, 1, 0})
+    ->Args({18, 1, 4})
+    ->Args({18, 1, 8})
+    ->Args({40, 1, 0})
+    ->Args({40, 1, 2})
+    ->Args({40, 1, 4})
+    ->Args({40, 1, 8})
+    ->Args({48, 0, 0})
+    ->Args({48, 0, 4})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyThroughput)
     ->Args({0, 0, 1})

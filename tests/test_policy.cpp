@@ -749,34 +749,37 @@ Instance withDetours(const Instance& frame) {
     return frame.withCostMatrix(matrix, "test detours");
 }
 
-TEST(PolicySolver, PathCostFramesDecodedWholeAreReadUnderPathCostAugmentationsSymmetriesWholeAndInRegions) {
-    const auto dir = savedTinyModels(19, "policypathcostsymmetries", {"m.pt", "r.pt"});
+TEST(PolicySolver, FramesDecodedWholeAreReadUnderWholeFrameAugmentationsFromTheirSizeOrTheirPathCosts) {
+    const auto dir = savedTinyModels(19, "policywholeframesymmetries", {"m.pt", "r.pt"});
     DecodeOptions plain = paddedRegionsFrom45();
     plain.regionsBelowToo = true;
-    DecodeOptions pathCosts = plain;
-    pathCosts.pathCostAugmentations = 8;
+    DecodeOptions more = plain;
+    more.wholeFrameAugmentations = 8;
+    more.wholeFrameAugmentationsFromTasks = 25;
     DecodeOptions everyWay = plain;
     everyWay.augmentations = 8;
-    const PolicySolver given("p", dir / "m.pt", plain, {dir / "r.pt"}), read("p", dir / "m.pt", pathCosts, {dir / "r.pt"}),
+    const PolicySolver given("p", dir / "m.pt", plain, {dir / "r.pt"}), read("p", dir / "m.pt", more, {dir / "r.pt"}),
         all("p", dir / "m.pt", everyWay, {dir / "r.pt"});
     Rng rng(86);
     int shorter = 0;
     for (int k = 0; k < 4; ++k) {
-        const Instance euclidean = test::randomInstance(rng, 14 + 6 * k, 30, 15);
+        const Instance euclidean = test::randomInstance(rng, 14 + 6 * k, 30, 15);  // 14, 20 | 26, 32 tasks
         const Instance detours = withDetours(euclidean);
         ASSERT_TRUE(euclidean.isEuclideanFromCoordinates());
         ASSERT_FALSE(detours.isEuclideanFromCoordinates());
-        // Path costs: whole and regions under all 8, as a decoder of 8 readings everywhere.
+        // Path costs, at any size: whole and regions under all 8, as a decoder of 8 readings everywhere.
         const SolveResult result = read.solve(detours, {});
         EXPECT_EQ(result.solution, all.solve(detours, {}).solution) << k;
         EXPECT_TRUE(validateSolution(detours, result.solution).valid());
         const double once = given.solve(detours, {}).cost;
         EXPECT_LE(result.cost, once + 1e-9);
         shorter += result.cost < once - 1e-9;
-        // A Euclidean frame keeps its one reading, alone and beside a path-cost frame in a batch.
-        EXPECT_EQ(read.solve(euclidean, {}).solution, given.solve(euclidean, {}).solution) << k;
+        // A Euclidean frame from 25 tasks on too; below, its one reading, alone and beside a
+        // path-cost frame in a batch.
+        const Solution expected = (euclidean.numTasks() >= 25 ? all : given).solve(euclidean, {}).solution;
+        EXPECT_EQ(read.solve(euclidean, {}).solution, expected) << k;
         const std::vector<SolveResult> batch = read.solveBatch({&euclidean, &detours}, {});
-        EXPECT_EQ(batch[0].solution, given.solve(euclidean, {}).solution) << k;
+        EXPECT_EQ(batch[0].solution, expected) << k;
         EXPECT_EQ(batch[1].solution, result.solution) << k;
     }
     EXPECT_GT(shorter, 0) << "eight readings never shortened a path-cost frame: the test would not see them";

@@ -160,14 +160,17 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
 }
 
 std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
-    // A frame of path costs is read under pathCostAugmentations symmetries where it is decoded whole
-    // (and so are the regions of a frame decoded both ways, below).
+    // Frames decoded whole read under wholeFrameAugmentations symmetries from their size or their
+    // path costs on (and so are the regions of a frame decoded both ways, below).
+    auto readWholeMore = [&](const Instance& frame) {
+        return decode_.wholeFrameAugmentations > 0 &&
+               (frame.numTasks() >= decode_.wholeFrameAugmentationsFromTasks || !frame.isEuclideanFromCoordinates());
+    };
     auto wholeRequest = [&](std::vector<const Instance*> frames) {
         DecodeRequest request{model_.get(), std::move(frames), {}, {}, {}};
         for (const Instance* frame : request.instances) {
             request.maxStarts.push_back(decode_.maxStarts);
-            const bool pathCosts = decode_.pathCostAugmentations > 0 && !frame->isEuclideanFromCoordinates();
-            request.augmentations.push_back(pathCosts ? decode_.pathCostAugmentations : decode_.augmentations);
+            request.augmentations.push_back(readWholeMore(*frame) ? decode_.wholeFrameAugmentations : decode_.augmentations);
         }
         return request;
     };
@@ -212,7 +215,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         const bool both = cut(instance) && !decodesInRegions(instance, decode_.regionsFromTasks);
         int augmentations =
             decode_.regionAugmentations > 0 && instance.numTasks() >= regionAugmentationsFrom ? decode_.regionAugmentations : decode_.augmentations;
-        if (both && decode_.pathCostAugmentations > 0 && !instance.isEuclideanFromCoordinates()) augmentations = decode_.pathCostAugmentations;
+        if (both && readWholeMore(instance)) augmentations = decode_.wholeFrameAugmentations;
         if (cutsOf[i].empty() || both) {
             wholeIndex[i] = static_cast<int>(whole.size());
             whole.push_back(&instance);
@@ -501,8 +504,8 @@ DecodeOptions greedyPolicyDecodeOptions(int regionsFromTasks) {
     d.cuts = kPolicyGreedyCuts;
     d.furtherCutModels = kPolicyFurtherCutModels;
     d.regionAugmentations = kPolicyGreedyRegionSymmetries;
-    d.regionAugmentationsFromTasks = kPolicyMirroredRegionsFromTasks;
-    d.pathCostAugmentations = kPolicyPathCostSymmetries;
+    d.wholeFrameAugmentations = kPolicyWholeFrameSymmetries;
+    d.wholeFrameAugmentationsFromTasks = kPolicyWholeFrameSymmetriesFromTasks;
     return d;
 }
 
@@ -521,7 +524,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
     registry.add("policy",
                  "attention policy, one greedy rollout (" + modelFile.filename().string() +
-                     "), large frames cut two ways and read as given and mirrored, small path-cost frames read four ways",
+                     "), large frames cut two ways and read as given and mirrored, frames of 20-49 tasks and small path-cost frames read four ways",
                  traits, [modelFile, regionsFromTasks, greedyRegionModels] {
                      return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks), greedyRegionModels);
                  });

@@ -45,10 +45,12 @@ struct DecodeOptions {
     // `augmentations`); 0 = augmentations.
     int regionAugmentations = 0;
     int regionAugmentationsFromTasks = 0;  // 0: regionsFromTasks (the frames decoded in regions alone)
-    // Frames whose matrix is not the Euclidean distance of their coordinates (path costs, a matrix
-    // of the user's) and that are decoded whole: read under this many symmetries, whole and (frames
-    // decoded both ways) in regions; 0 = as other frames.
-    int pathCostAugmentations = 0;
+    // Frames decoded whole (below regionsFromTasks; every frame when it is 0) of
+    // wholeFrameAugmentationsFromTasks tasks or more, and at any size those whose matrix is not the
+    // Euclidean distance of their coordinates (path costs, a matrix of the user's): read under this
+    // many symmetries, whole and (frames decoded both ways) in regions; 0 = as other frames.
+    int wholeFrameAugmentations = 0;
+    int wholeFrameAugmentationsFromTasks = 0;
     bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
     int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
     int regionMaxStarts = 0;  // ...and in each region of a frame of several regions from this many (0 = maxStarts)

@@ -90,26 +90,25 @@ inline constexpr int kPolicyGreedyCuts = 2;
 // (DecodeOptions::furtherCutModels). A region read mirrored is often decoded shorter, walls the
 // most; against four models with the second cut by two and no mirror, a 98-task frame on one
 // thread in 18.1 instead of 19.4 ms and on the validation seed 0.26 % shorter (open; walls of
-// 50-200 0.5-0.9 points). Frames of 20-49 tasks (decoded whole and in regions) have their regions
-// read mirrored too (kPolicyMirroredRegionsFromTasks), never longer: on the test seed 0.35 % shorter
-// at 30-50 tasks, 0.45 % at 20-25 (walls of 20 and 40 1.7-1.9 points). The paper's 18-task frames
-// keep one reading: read twice, Table 2's greedy would be 20.3193 -> 20.2909 m but the batched
-// paper frames 1161 -> 750 /s, under the 1000 (docs/benchmarks.md, "Mirrored regions in `policy`").
+// 50-200 0.5-0.9 points) (docs/benchmarks.md, "Mirrored regions in `policy`").
 inline constexpr int kPolicyGreedyRegionModels = 2;
 inline constexpr int kPolicyGreedyRegionSymmetries = 2;
-inline constexpr int kPolicyMirroredRegionsFromTasks = 20;
 inline constexpr int kPolicyFurtherCutModels = 1;
-// `policy` reads a frame of path costs (DecodeOptions::pathCostAugmentations) under the first four
-// symmetries where it decodes it whole (frames below kPolicyRegionsFromTasks, whole and in
-// regions): the matrix does not turn with the coordinates, and it is the frame the path costs were
-// built for (seconds; the decode is milliseconds). On the beams suite (30 cells of 18 tasks, the
-// validation seed) its path sequences then save 10.01 % over exact's Euclidean ones instead of
-// 9.70 % (exact 11.26 %; two readings 9.88 %, eight 10.01 %), and cluttered frames of 20-40 tasks
-// get 0.50 % shorter (walls 1-3 points; eight readings 0.72 %). Four, not eight: a 44-task
-// cluttered wall decodes in 17.9 ms on one thread (one reading 10.9 ms, eight 30.9 ms), within
-// the 100-task frame's 18 ms. Euclidean frames, the batched paper frames among them, keep theirs
-// (docs/benchmarks.md, "Path-cost frames read four ways").
-inline constexpr int kPolicyPathCostSymmetries = 4;
+// `policy` on frames decoded both whole and in regions (below kPolicyRegionsFromTasks): those of
+// kPolicyWholeFrameSymmetriesFromTasks tasks and more, and path-cost frames of any size, are read
+// under the first kPolicyWholeFrameSymmetries symmetries, whole and in regions
+// (DecodeOptions::wholeFrameAugmentations). Never longer; a 44-task frame decodes in 17.9 ms on one
+// thread instead of 10.9 (eight readings 30.9 ms), within the 98-task frame's 18 ms. On the test
+// seed open frames of 20-45 tasks 0.53 % shorter (40 of 120 shorter, 0 longer; against the regions
+// read mirrored, the previous rule), cluttered ones of 20-40 0.75 % (35 / 0), and on beams (18
+// tasks, path costs) greedy's path sequences save 87 % of what exact's save over the Euclidean
+// optimum instead of 77 % (the validation seed: 89 %, two readings 88 %, eight as four). A
+// path-cost frame's matrix does not turn with the coordinates, so its readings disagree more, and
+// the matrix took seconds where the decode takes milliseconds; the paper's Euclidean 18-task frames
+// keep one reading (read twice, the batched paper frames 1161 -> 750 /s, under the 1000)
+// (docs/benchmarks.md, "Frames below 50 tasks read four ways").
+inline constexpr int kPolicyWholeFrameSymmetries = 4;
+inline constexpr int kPolicyWholeFrameSymmetriesFromTasks = 20;
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
 // and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
