@@ -408,6 +408,12 @@ DecodeOptions paddedRegionsFrom45() {
     d.padRegions = true;
     return d;
 }
+// The same, frames below 45 tasks decoded both whole and in regions.
+DecodeOptions bothWaysBelow45() {
+    DecodeOptions d = paddedRegionsFrom45();
+    d.regionsBelowToo = true;
+    return d;
+}
 Solution regionByRegion(const Instance& frame, const PolicySolver& solver, const std::vector<int>& order = {}, int regions = 0) {
     Solution tours;
     const int count = regions > 0 ? regions : frame.minimumTours();
@@ -694,8 +700,7 @@ TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {
 
 TEST(PolicySolver, RegionAugmentationsReadTheRegionsOfFramesFromTheirSizeOnUnderThatManySymmetries) {
     const auto dir = savedTinyModels(18, "policyregionsymmetries", {"m.pt", "r.pt"});
-    DecodeOptions plain = paddedRegionsFrom45();
-    plain.regionsBelowToo = true;
+    const DecodeOptions plain = bothWaysBelow45();
     DecodeOptions mirrored = plain;
     mirrored.regionAugmentations = 2;
     DecodeOptions twoReadings;
@@ -751,8 +756,7 @@ Instance withDetours(const Instance& frame) {
 
 TEST(PolicySolver, FramesDecodedWholeAreReadUnderWholeFrameAugmentationsFromTheirSizeOrTheirPathCosts) {
     const auto dir = savedTinyModels(19, "policywholeframesymmetries", {"m.pt", "r.pt"});
-    DecodeOptions plain = paddedRegionsFrom45();
-    plain.regionsBelowToo = true;
+    const DecodeOptions plain = bothWaysBelow45();
     DecodeOptions more = plain;
     more.wholeFrameAugmentations = 8;
     more.wholeFrameAugmentationsFromTasks = 25;
