@@ -97,12 +97,13 @@ inline constexpr int kPolicyFurtherCutModels = 1;
 // `policy` on frames decoded both whole and in regions (below kPolicyRegionsFromTasks): those of
 // kPolicyWholeFrameSymmetriesFromTasks tasks and more, and path-cost frames of any size, are read
 // under the first kPolicyWholeFrameSymmetries symmetries, whole and in regions
-// (DecodeOptions::wholeFrameAugmentations). Never longer; a 44-task frame decodes in 17.9 ms on one
-// thread instead of 10.9 (eight readings 30.9 ms), within the 98-task frame's 18 ms. On the test
-// seed open frames of 20-45 tasks 0.53 % shorter (40 of 120 shorter, 0 longer; against the regions
-// read mirrored, the previous rule), cluttered ones of 20-40 0.75 % (35 / 0), and on beams (18
-// tasks, path costs) greedy's path sequences save 87 % of what exact's save over the Euclidean
-// optimum instead of 77 % (the validation seed: 89 %, two readings 88 %, eight as four). A
+// (DecodeOptions::wholeFrameAugmentations). Never longer; a 48-task frame decodes in 20.0 ms on one
+// thread instead of 9.6 read once, about the 98-task frame's 17.9 ms (eight readings: 31 ms at 44
+// tasks). On the test seed open frames of 20-45 tasks 0.56 % shorter (51 of 150 shorter, 0 longer;
+// against the regions read mirrored, the previous rule), cluttered ones of 20-40 0.75 % (35 / 0),
+// and on beams (18 tasks, path costs) greedy's path sequences save 87 % of what exact's save over
+// the Euclidean optimum instead of 77 % (the validation seed: 89 %, two readings 88 %, eight as
+// four). A
 // path-cost frame's matrix does not turn with the coordinates, so its readings disagree more, and
 // the matrix took seconds where the decode takes milliseconds; the paper's Euclidean 18-task frames
 // keep one reading (read twice, the batched paper frames 1161 -> 750 /s, under the 1000)
