@@ -124,6 +124,15 @@ void policyGreedyWholeFrames(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
 }
+// `policy` on the cassettes of 98 (first argument 1) and 194 tasks (3), one thread, with the strip
+// cuts from the second argument's task count on (DecodeOptions::stripCutsFromTasks; 0 = none;
+// shipped: kPolicyStripCutsFromTasks).
+void policyGreedyStripCuts(benchmark::State& state) {
+    DecodeOptions d = greedyPolicyDecodeOptions();
+    d.threads = 1;
+    d.stripCutsFromTasks = static_cast<int>(state.range(1));
+    decodeCassette(state, static_cast<int>(state.range(0)), "policy", d, kPolicyGreedyRegionModels);
+}
 void regionCut(benchmark::State& state) {
     const Instance inst = cassette(static_cast<int>(state.range(0)));
     for (auto _ : state) benchmark::DoNotOptimize(cutRegions(inst, inst.minimumTours()).size());
@@ -202,6 +211,7 @@ BENCHMARK(policyGreedyWholeFrames)
     ->Args({48, 0, 4})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyStripCuts)->Args({1, 0})->Args({1, 50})->Args({3, 0})->Args({3, 150})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(regionCut)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyThroughput)
     ->Args({0, 0, 1})

@@ -658,6 +658,53 @@ TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
     EXPECT_TRUE(differs) << "the second model never shortened a second cut's region: the test would not see it skipped";
 }
 
+TEST(PolicySolver, StripCutsOfLargeFramesAreFurtherCutsTheShortestPlanKept) {
+    const auto dir = savedTinyModels(21, "policystripcuts", {"m.pt", "r.pt"});
+    const DecodeOptions oneCut = paddedRegionsFrom45();
+    DecodeOptions strips = oneCut;
+    strips.stripCutsFromTasks = 60;
+    const PolicySolver single("p", dir / "m.pt", oneCut, {dir / "r.pt"}), withStrips("p", dir / "m.pt", strips, {dir / "r.pt"}),
+        regionAlone("p", dir / "r.pt", DecodeOptions{});
+    // Long frames of four rows served from one end, where petals along the rows beat blocks.
+    Rng rng(87);
+    auto longFrame = [&](int tasks) {
+        std::vector<Point3> nodes{{0, 1, 0}};
+        std::vector<int> demands;
+        for (int k = 0; k < tasks; ++k) {
+            nodes.push_back({rng.uniformReal(1, 15), 0.7 * static_cast<double>(k % 4), 0});
+            demands.push_back(rng.uniformInt(2, 4));
+        }
+        return Instance::fromCoordinates("long-" + std::to_string(tasks), nodes, demands, 40);
+    };
+    std::vector<Instance> frames;
+    for (int k = 0; k < 4; ++k) frames.push_back(longFrame(60 + 10 * k));
+    const Instance smaller = longFrame(55);
+    std::vector<const Instance*> pointers{&smaller};
+    for (const Instance& frame : frames) pointers.push_back(&frame);
+    const std::vector<SolveResult> batch = withStrips.solveBatch(pointers, {});
+    EXPECT_EQ(batch[0].solution, single.solve(smaller, {}).solution);  // below 60 tasks: no strips
+    int fromStrips = 0;
+    for (size_t k = 0; k < frames.size(); ++k) {
+        SCOPED_TRACE(k);
+        // The shortest of the tour's cut and the four strip cuts, each region decoded alone.
+        const SolveResult first = single.solve(frames[k], {});
+        Solution best = first.solution;
+        double bestCost = first.cost;
+        for (const std::vector<int>& order : stripOrders(frames[k])) {
+            const Solution tours = regionByRegion(frames[k], regionAlone, order);
+            const double cost = solutionCost(frames[k], tours);
+            if (cost < bestCost - 1e-9) best = tours, bestCost = cost;
+        }
+        const SolveResult result = withStrips.solve(frames[k], {});
+        EXPECT_NEAR(result.cost, bestCost, 1e-9);
+        EXPECT_EQ(result.solution, best);
+        EXPECT_EQ(batch[k + 1].solution, result.solution);
+        EXPECT_TRUE(validateSolution(frames[k], result.solution).valid());
+        fromStrips += result.cost < first.cost - 1e-9;
+    }
+    EXPECT_GT(fromStrips, 0) << "no strip cut was the shorter: the test would not see them decoded";
+}
+
 TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {
     const auto dir = savedTinyModels(17, "policywidecut", {"m.pt", "r.pt", "w.pt"});
     const DecodeOptions oneCut = paddedRegionsFrom45();

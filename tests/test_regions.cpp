@@ -191,6 +191,54 @@ TEST(Regions, FurtherOrdersCutTheSameClosedTourIntoOtherRegions) {
     EXPECT_THROW(regionOrders(oneMagazine, 0), InputError);
 }
 
+TEST(Regions, StripOrdersRunAlongXInStripsOfYAndBackServingEveryOwedTaskOnce) {
+    for (const Instance& instance : {frameOfAbout(FrameKind::Floor, 200, 0), frameOfAbout(FrameKind::Wall, 200, 1)}) {
+        SCOPED_TRACE(instance.name());
+        const auto orders = stripOrders(instance);
+        ASSERT_EQ(orders.size(), 4u);  // two and three strips, each started both ways
+        EXPECT_EQ(stripOrders(instance), orders);
+        std::vector<int> owed;
+        for (int task = 1; task <= instance.numTasks(); ++task)
+            if (instance.demand(task) > 0) owed.push_back(task);
+        const auto& at = instance.coordinates();
+        for (size_t o = 0; o < orders.size(); ++o) {
+            std::vector<int> sorted = orders[o];
+            std::sort(sorted.begin(), sorted.end());
+            EXPECT_EQ(sorted, owed) << o;
+            // Along the order y never falls back a strip, and x runs one way within a strip and
+            // the other way in the next.
+            const int strips = o < 2 ? 2 : 3;
+            double low = 1e300, high = -1e300;
+            for (const int task : owed) low = std::min(low, at[task].y), high = std::max(high, at[task].y);
+            auto stripOf = [&](int task) { return std::min(strips - 1, static_cast<int>((at[task].y - low) / (high - low) * strips)); };
+            std::set<int> directions;
+            for (size_t k = 1; k < orders[o].size(); ++k) {
+                const int a = orders[o][k - 1], b = orders[o][k];
+                ASSERT_LE(stripOf(a), stripOf(b)) << k;
+                if (stripOf(a) != stripOf(b) || at[a].x == at[b].x) continue;
+                const bool ascending = at[b].x > at[a].x;
+                EXPECT_EQ(ascending, ((stripOf(a) % 2 == 0) == (o % 2 == 1))) << o << " " << k;
+                directions.insert(ascending);
+            }
+            EXPECT_EQ(directions.size(), 2u) << o;
+            // Cut along it, every nail is served once.
+            std::map<int, int> served;
+            for (const Region& region : cutRegions(instance, instance.minimumTours(), orders[o]))
+                for (size_t k = 0; k < region.tasks.size(); ++k) served[region.tasks[k]] += region.nails[k];
+            for (const int task : owed) EXPECT_EQ(served[task], instance.demand(task)) << task;
+        }
+    }
+    // Without coordinates, or with every task on one row, there are no strips.
+    Rng rng(9);
+    const Instance instance = test::randomInstance(rng, 40, 10, 5);
+    EXPECT_TRUE(stripOrders(Instance::fromMatrix("m", instance.matrixRows(),
+                                                 std::vector<int>(instance.demands().begin() + 1, instance.demands().end()), instance.capacity()))
+                    .empty());
+    std::vector<Point3> row{{0, 0, 0}};
+    for (int k = 1; k <= 6; ++k) row.push_back({static_cast<double>(k), 1, 0});
+    EXPECT_TRUE(stripOrders(Instance::fromCoordinates("row", row, std::vector<int>(6, 3), 10)).empty());
+}
+
 TEST(Regions, AnInstanceWithoutCoordinatesIsCutByItsMatrixAlone) {
     Rng rng(9);
     const Instance instance = test::randomInstance(rng, 40, 10, 5);

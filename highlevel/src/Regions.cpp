@@ -53,6 +53,35 @@ double wholeMagazineSplitCost(const Instance& instance, const std::vector<int>& 
 
 }  // namespace
 
+std::vector<std::vector<int>> stripOrders(const Instance& instance) {
+    if (!instance.hasCoordinates()) return {};
+    const std::vector<Point3>& at = instance.coordinates();
+    std::vector<int> owed;
+    for (int task = 1; task <= instance.numTasks(); ++task)
+        if (instance.demand(task) > 0) owed.push_back(task);
+    if (owed.empty()) return {};
+    const auto [low, high] = std::minmax_element(owed.begin(), owed.end(), [&](int a, int b) { return at[a].y < at[b].y; });
+    const double bottom = at[*low].y, height = at[*high].y - bottom;
+    if (!(height > 0)) return {};
+    std::vector<std::vector<int>> orders;
+    for (const int strips : {2, 3})
+        for (const bool outwardsFirst : {false, true}) {
+            std::vector<std::vector<int>> strip(strips);
+            for (const int task : owed)
+                strip[std::min(strips - 1, static_cast<int>((at[task].y - bottom) / height * strips))].push_back(task);
+            std::vector<int> order;
+            bool ascending = outwardsFirst;
+            for (std::vector<int>& tasks : strip) {
+                std::stable_sort(tasks.begin(), tasks.end(),
+                                 [&](int a, int b) { return ascending ? at[a].x < at[b].x : at[a].x > at[b].x; });
+                order.insert(order.end(), tasks.begin(), tasks.end());
+                ascending = !ascending;
+            }
+            orders.push_back(std::move(order));
+        }
+    return orders;
+}
+
 std::vector<std::vector<int>> regionOrders(const Instance& instance, int count) {
     if (count < 1) throw InputError("regions: the cut count must be at least 1, got " + std::to_string(count));
     const std::vector<int> tour = giantTour(instance);

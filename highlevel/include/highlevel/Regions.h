@@ -30,6 +30,13 @@ std::vector<int> regionOrder(const Instance& instance);
 // is that far from all before it. InputError when count < 1.
 std::vector<std::vector<int>> regionOrders(const Instance& instance, int count);
 
+// Orders to cut along for frames laid with their rows along x: the tasks in strips of equal height
+// across y (two, then three), along x in one strip and back in the next, each started both ways
+// (four orders). Runs of full magazines along them are petals — out along one strip, back along
+// the next — where runs of the closed tour are blocks, and long frames served from one end want
+// petals. Reads the coordinates; none (no coordinates, fewer than two rows of y) when it cannot.
+std::vector<std::vector<int>> stripOrders(const Instance& instance);
+
 // At most `count` regions: each carries m = ceil(tours / count) full magazines, the last one what
 // is left (fewer regions when the tours do not divide), along regionOrder. A continued plan whose
 // magazine holds nails has one region more, first: the nails of that magazine (continuesStart),

@@ -203,7 +203,9 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         // Further cuts only for frames decoded in regions alone (smaller ones are also decoded whole).
         const bool alone = decodesInRegions(*instances[i], decode_.regionsFromTasks);
         const int cutCount = alone ? std::max(1, decode_.cuts) : 1;
-        const std::vector<std::vector<int>> orders = regionOrders(*instances[i], cutCount);
+        std::vector<std::vector<int>> orders = regionOrders(*instances[i], cutCount);
+        if (alone && count > 1 && decode_.stripCutsFromTasks > 0 && instances[i]->numTasks() >= decode_.stripCutsFromTasks)
+            for (std::vector<int>& order : stripOrders(*instances[i])) orders.push_back(std::move(order));
         for (const std::vector<int>& order : orders) cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false});
         const int wide = decode_.wideCutMagazines;
         if (wide > 1 && count > 1 && alone)
@@ -506,6 +508,7 @@ DecodeOptions greedyPolicyDecodeOptions(int regionsFromTasks) {
     d.regionAugmentations = kPolicyGreedyRegionSymmetries;
     d.wholeFrameAugmentations = kPolicyWholeFrameSymmetries;
     d.wholeFrameAugmentationsFromTasks = kPolicyWholeFrameSymmetriesFromTasks;
+    d.stripCutsFromTasks = kPolicyStripCutsFromTasks;
     return d;
 }
 
@@ -524,7 +527,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
     registry.add("policy",
                  "attention policy, one greedy rollout (" + modelFile.filename().string() +
-                     "), large frames cut two ways and read as given and mirrored, frames of 20-49 tasks and small path-cost frames read four ways",
+                     "), large frames cut two ways (150+ tasks also along strips) and read as given and mirrored, frames of 20-49 tasks and small path-cost frames read four ways",
                  traits, [modelFile, regionsFromTasks, greedyRegionModels] {
                      return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks), greedyRegionModels);
                  });

@@ -69,6 +69,9 @@ struct DecodeOptions {
     // With cuts > 1: how many of the region models (the first ones) decode the regions of the
     // further cuts; 0 = all. The first cut is always decoded by every one that takes the frame.
     int furtherCutModels = 0;
+    // Frames decoded in regions alone with this many tasks or more are also cut along each of
+    // stripOrders (Regions.h), each such cut decoded as a further cut; 0 = never.
+    int stripCutsFromTasks = 0;
     // With regionsFromTasks > 0 and wide region models (PolicySolver): each frame of
     // regionsFromTasks tasks or more is also cut into regions of this many full magazines each
     // (its first order's closed tour; a frame of fewer magazines is not), decoded by the wide

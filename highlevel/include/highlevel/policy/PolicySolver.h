@@ -108,6 +108,15 @@ inline constexpr int kPolicyFurtherCutModels = 1;
 // the matrix took seconds where the decode takes milliseconds; the paper's Euclidean 18-task frames
 // keep one reading (read twice, the batched paper frames 1161 -> 750 /s, under the issue's 1000)
 // (docs/benchmarks.md, "Frames below 50 tasks read four ways").
+// `policy` also cuts frames of kPolicyStripCutsFromTasks tasks and more along strips
+// (DecodeOptions::stripCutsFromTasks, stripOrders in Regions.h): four further cuts, each decoded
+// as the second cut is. Long frames served from one end want petals, out along one strip of rows
+// and back along the next, where the closed tour's runs are blocks (docs/benchmarks.md, "Strip
+// cuts"). On the test seed's 30-frame sweep greedy at 200 tasks: walls 11.0 -> 6.0 % (open) and
+// 10.9 -> 6.8 % (cluttered), floors 6.6 -> 1.3 % and 6.1 -> 2.1 %, tables 4.4 -> 3.5 % and
+// 4.8 -> 4.0 %; paired, none longer. From 150 tasks: the four cuts more than double the decode
+// (194 tasks 41 -> 95 ms on one thread), which the 98-task frame's 20 ms would not allow.
+inline constexpr int kPolicyStripCutsFromTasks = 150;
 inline constexpr int kPolicyWholeFrameSymmetries = 4;
 inline constexpr int kPolicyWholeFrameSymmetriesFromTasks = 20;
 
