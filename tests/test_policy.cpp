@@ -398,9 +398,6 @@ std::filesystem::path savedTinyModels(std::uint64_t seed, const std::string& fol
     return dir;
 }
 
-// The tours of `frame` cut as region decoding cuts it (one magazine a region; along `order`, by
-// default regionOrder's), each region decoded by `solver` as an instance of its own, in region
-// order: what region decoding must return.
 // Frames of 45 tasks and more decoded in regions alone, padded (as the shipped decoders do).
 DecodeOptions paddedRegionsFrom45() {
     DecodeOptions d;
@@ -414,6 +411,9 @@ DecodeOptions bothWaysBelow45() {
     d.regionsBelowToo = true;
     return d;
 }
+// The tours of `frame` cut as region decoding cuts it (one magazine a region; along `order`, by
+// default regionOrder's), each region decoded by `solver` as an instance of its own, in region
+// order: what region decoding must return.
 Solution regionByRegion(const Instance& frame, const PolicySolver& solver, const std::vector<int>& order = {}, int regions = 0) {
     Solution tours;
     const int count = regions > 0 ? regions : frame.minimumTours();
@@ -792,6 +792,7 @@ TEST(PolicySolver, RegionAugmentationsReadTheRegionsOfFramesFromTheirSizeOnUnder
     EXPECT_GT(regionsWon, 0) << "no small frame's regions won: the test would not see them read twice";
 }
 
+namespace {
 // The frame with costs that are not its coordinates' distances: 30 % longer between nodes of the
 // same residue mod 3 (a detour the coordinates do not show).
 Instance withDetours(const Instance& frame) {
@@ -800,6 +801,7 @@ Instance withDetours(const Instance& frame) {
         for (int b = 0; b < frame.numNodes(); ++b) matrix[a][b] = frame.cost(a, b) * (a != b && a % 3 == b % 3 ? 1.3 : 1.0);
     return frame.withCostMatrix(matrix, "test detours");
 }
+}  // namespace
 
 TEST(PolicySolver, FramesDecodedWholeAreReadUnderWholeFrameAugmentationsFromTheirSizeOrTheirPathCosts) {
     const auto dir = savedTinyModels(19, "policywholeframesymmetries", {"m.pt", "r.pt"});

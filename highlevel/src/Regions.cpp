@@ -64,14 +64,14 @@ std::vector<std::vector<int>> stripOrders(const Instance& instance) {
     const double bottom = at[*low].y, height = at[*high].y - bottom;
     if (!(height > 0)) return {};
     std::vector<std::vector<int>> orders;
-    for (const int strips : {2, 3})
-        for (const bool outwardsFirst : {false, true}) {
-            std::vector<std::vector<int>> strip(strips);
-            for (const int task : owed)
-                strip[std::min(strips - 1, static_cast<int>((at[task].y - bottom) / height * strips))].push_back(task);
+    for (const int strips : {2, 3}) {
+        std::vector<std::vector<int>> strip(static_cast<size_t>(strips));
+        for (const int task : owed)
+            strip[static_cast<size_t>(std::min(strips - 1, static_cast<int>((at[task].y - bottom) / height * strips)))].push_back(task);
+        for (const bool ascendingFirst : {false, true}) {
             std::vector<int> order;
-            bool ascending = outwardsFirst;
-            for (std::vector<int>& tasks : strip) {
+            bool ascending = ascendingFirst;
+            for (std::vector<int> tasks : strip) {
                 std::stable_sort(tasks.begin(), tasks.end(),
                                  [&](int a, int b) { return ascending ? at[a].x < at[b].x : at[a].x > at[b].x; });
                 order.insert(order.end(), tasks.begin(), tasks.end());
@@ -79,6 +79,7 @@ std::vector<std::vector<int>> stripOrders(const Instance& instance) {
             }
             orders.push_back(std::move(order));
         }
+    }
     return orders;
 }
 
