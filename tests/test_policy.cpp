@@ -658,6 +658,19 @@ TEST(PolicySolver, SeveralCutsGiveTheShortestOfEachCutDecodedRegionByRegion) {
     EXPECT_TRUE(differs) << "the second model never shortened a second cut's region: the test would not see it skipped";
 }
 
+namespace {
+// A long frame of four rows served from one end, where petals along the rows beat blocks.
+Instance longRowFrame(Rng& rng, int tasks) {
+    std::vector<Point3> nodes{{0, 1, 0}};
+    std::vector<int> demands;
+    for (int k = 0; k < tasks; ++k) {
+        nodes.push_back({rng.uniformReal(1, 15), 0.7 * static_cast<double>(k % 4), 0});
+        demands.push_back(rng.uniformInt(2, 4));
+    }
+    return Instance::fromCoordinates("long-" + std::to_string(tasks), nodes, demands, 40);
+}
+}  // namespace
+
 TEST(PolicySolver, StripCutsOfLargeFramesAreFurtherCutsTheShortestPlanKept) {
     const auto dir = savedTinyModels(21, "policystripcuts", {"m.pt", "r.pt"});
     const DecodeOptions oneCut = paddedRegionsFrom45();
@@ -665,17 +678,8 @@ TEST(PolicySolver, StripCutsOfLargeFramesAreFurtherCutsTheShortestPlanKept) {
     strips.stripCutsFromTasks = 60;
     const PolicySolver single("p", dir / "m.pt", oneCut, {dir / "r.pt"}), withStrips("p", dir / "m.pt", strips, {dir / "r.pt"}),
         regionAlone("p", dir / "r.pt", DecodeOptions{});
-    // Long frames of four rows served from one end, where petals along the rows beat blocks.
     Rng rng(87);
-    auto longFrame = [&](int tasks) {
-        std::vector<Point3> nodes{{0, 1, 0}};
-        std::vector<int> demands;
-        for (int k = 0; k < tasks; ++k) {
-            nodes.push_back({rng.uniformReal(1, 15), 0.7 * static_cast<double>(k % 4), 0});
-            demands.push_back(rng.uniformInt(2, 4));
-        }
-        return Instance::fromCoordinates("long-" + std::to_string(tasks), nodes, demands, 40);
-    };
+    auto longFrame = [&](int tasks) { return longRowFrame(rng, tasks); };
     std::vector<Instance> frames;
     for (int k = 0; k < 4; ++k) frames.push_back(longFrame(60 + 10 * k));
     const Instance smaller = longFrame(55);
@@ -703,6 +707,50 @@ TEST(PolicySolver, StripCutsOfLargeFramesAreFurtherCutsTheShortestPlanKept) {
         fromStrips += result.cost < first.cost - 1e-9;
     }
     EXPECT_GT(fromStrips, 0) << "no strip cut was the shorter: the test would not see them decoded";
+}
+
+TEST(PolicySolver, StripCutsAreDecodedByTheFirstStripCutModelsAlone) {
+    const auto dir = savedTinyModels(22, "policystripmodels", {"m.pt", "a.pt", "b.pt"});
+    const DecodeOptions oneCut = paddedRegionsFrom45();
+    DecodeOptions firstModel = oneCut;
+    firstModel.stripCutsFromTasks = 60;
+    firstModel.stripCutModels = 1;
+    DecodeOptions everyModel = firstModel;
+    everyModel.stripCutModels = 0;
+    const std::vector<std::filesystem::path> regionModels{dir / "a.pt", dir / "b.pt"};
+    const PolicySolver noStrips("p", dir / "m.pt", oneCut, regionModels), byFirst("p", dir / "m.pt", firstModel, regionModels),
+        byEvery("p", dir / "m.pt", everyModel, regionModels), aAlone("p", dir / "a.pt", DecodeOptions{}),
+        bAlone("p", dir / "b.pt", DecodeOptions{});
+    // The tours of a strip cut's regions, each the shorter of the models' decodes (the first on a tie).
+    auto shorterOfBoth = [&](const Instance& frame, const std::vector<int>& order) {
+        Solution tours;
+        const auto cut = cutRegions(frame, frame.minimumTours(), order);
+        for (size_t k = 0; k < cut.size(); ++k) {
+            const Instance region = regionInstance(frame, cut[k], static_cast<int>(k));
+            const SolveResult a = aAlone.solve(region, {}), b = bAlone.solve(region, {});
+            for (const Tour& t : liftRegionSolution(cut[k], b.cost < a.cost - 1e-9 ? b.solution : a.solution).tours) tours.tours.push_back(t);
+        }
+        return tours;
+    };
+    Rng rng(88);
+    int modelsDiffer = 0;
+    for (int tasks : {60, 75, 90}) {
+        SCOPED_TRACE(tasks);
+        const Instance frame = longRowFrame(rng, tasks);
+        // The tour's cut by both models, then each strip cut, the earlier plan kept on a tie.
+        const SolveResult first = noStrips.solve(frame, {});
+        Solution expectFirst = first.solution, expectEvery = first.solution;
+        double costFirst = first.cost, costEvery = first.cost;
+        for (const std::vector<int>& order : stripOrders(frame)) {
+            const Solution a = regionByRegion(frame, aAlone, order), both = shorterOfBoth(frame, order);
+            if (const double c = solutionCost(frame, a); c < costFirst - 1e-9) expectFirst = a, costFirst = c;
+            if (const double c = solutionCost(frame, both); c < costEvery - 1e-9) expectEvery = both, costEvery = c;
+        }
+        EXPECT_EQ(byFirst.solve(frame, {}).solution, expectFirst);
+        EXPECT_EQ(byEvery.solve(frame, {}).solution, expectEvery);
+        modelsDiffer += !(expectFirst == expectEvery);
+    }
+    EXPECT_GT(modelsDiffer, 0) << "the second model never changed a plan: the test would not see stripCutModels";
 }
 
 TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {

@@ -183,6 +183,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         std::vector<Region> regions;
         bool further;  // not the frame's first cut
         bool wide;     // of wideCutMagazines magazines per region, for the wide region models alone
+        bool strip;    // along one of stripOrders
     };
     std::vector<std::vector<Cut>> cutsOf(instances.size());
     std::vector<Instance> parts;  // the regions, in `owner` order
@@ -204,12 +205,14 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         const bool alone = decodesInRegions(*instances[i], decode_.regionsFromTasks);
         const int cutCount = alone ? std::max(1, decode_.cuts) : 1;
         std::vector<std::vector<int>> orders = regionOrders(*instances[i], cutCount);
+        const size_t tourOrders = orders.size();
         if (alone && count > 1 && decode_.stripCutsFromTasks > 0 && instances[i]->numTasks() >= decode_.stripCutsFromTasks)
             for (std::vector<int>& order : stripOrders(*instances[i])) orders.push_back(std::move(order));
-        for (const std::vector<int>& order : orders) cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false});
+        for (const std::vector<int>& order : orders)
+            cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false, cutsOf[i].size() >= tourOrders});
         const int wide = decode_.wideCutMagazines;
         if (wide > 1 && count > 1 && alone)
-            cutsOf[i].push_back({i, cutRegions(*instances[i], (count + wide - 1) / wide, orders.front()), true, true});
+            cutsOf[i].push_back({i, cutRegions(*instances[i], (count + wide - 1) / wide, orders.front()), true, true, false});
     });
     const int regionAugmentationsFrom = decode_.regionAugmentationsFromTasks > 0 ? decode_.regionAugmentationsFromTasks : decode_.regionsFromTasks;
     for (size_t i = 0; i < instances.size(); ++i) {
@@ -256,11 +259,12 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         const bool wideModel = m >= regionModels_.size();
         const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
         const bool takesFurther = decode_.furtherCutModels <= 0 || static_cast<int>(m) < decode_.furtherCutModels;
+        const bool takesStrips = takesFurther && (decode_.stripCutModels <= 0 || static_cast<int>(m) < decode_.stripCutModels);
         DecodeRequest request{(wideModel ? wideRegionModels_[m - regionModels_.size()] : regionModels_[m]).get(), {}, {}, {}, {}};
         std::vector<size_t> indices;
         for (size_t k = 0; k < parts.size(); ++k) {
             const Cut& c = *cuts[owner[k].first];
-            const bool takes = wideModel ? c.wide : !c.wide && (takesSmall || wholeIndex[c.instance] < 0) && (takesFurther || !c.further);
+            const bool takes = wideModel ? c.wide : !c.wide && (takesSmall || wholeIndex[c.instance] < 0) && (takesFurther || !c.further) && (takesStrips || !c.strip);
             if (!takes) continue;
             indices.push_back(k);
             request.instances.push_back(&parts[k]);
@@ -501,14 +505,23 @@ DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
     return d;
 }
 
+namespace {
+// Every shipped solver cuts frames of kPolicyStripCutsFromTasks tasks and more along strips too,
+// decoded by the first kPolicyStripCutModels regions models.
+DecodeOptions withStripCuts(DecodeOptions d) {
+    d.stripCutsFromTasks = kPolicyStripCutsFromTasks;
+    d.stripCutModels = kPolicyStripCutModels;
+    return d;
+}
+}  // namespace
+
 DecodeOptions greedyPolicyDecodeOptions(int regionsFromTasks) {
-    DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
+    DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
     d.cuts = kPolicyGreedyCuts;
     d.furtherCutModels = kPolicyFurtherCutModels;
     d.regionAugmentations = kPolicyGreedyRegionSymmetries;
     d.wholeFrameAugmentations = kPolicyWholeFrameSymmetries;
     d.wholeFrameAugmentationsFromTasks = kPolicyWholeFrameSymmetriesFromTasks;
-    d.stripCutsFromTasks = kPolicyStripCutsFromTasks;
     return d;
 }
 
@@ -531,9 +544,9 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                  traits, [modelFile, regionsFromTasks, greedyRegionModels] {
                      return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks), greedyRegionModels);
                  });
-    registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries", traits,
+    registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries, 150+ tasks also cut along strips", traits,
                  [modelFile, regionsFromTasks, multistartRegionModels] {
-                     DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
+                     DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
                      d.multiStart = true;
                      d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
                      // Frames of several regions: half the time and the same gaps on the validation
@@ -543,16 +556,16 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, multistartRegionModels);
                  });
-    registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch), large frames cut two ways", traits,
+    registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch), large frames cut two ways (150+ tasks also along strips)", traits,
                  [modelFile, regionsFromTasks, regionModelFiles] {
-                     DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
+                     DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
                      d.augmentations = 8;
                      d.cuts = kPolicyGreedyCuts;
                      return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFiles);
                  });
-    registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept", traits,
+    registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept, 150+ tasks also cut along strips", traits,
                  [modelFile, regionsFromTasks, singleRegionModel] {
-                     DecodeOptions d = shippedDecodeOptions(regionsFromTasks);
+                     DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
                      d.samples = 16;
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-sample", modelFile, d, singleRegionModel);

@@ -72,6 +72,9 @@ struct DecodeOptions {
     // Frames decoded in regions alone with this many tasks or more are also cut along each of
     // stripOrders (Regions.h), each such cut decoded as a further cut; 0 = never.
     int stripCutsFromTasks = 0;
+    // With stripCutsFromTasks > 0: how many of the region models (the first ones, among those that
+    // decode further cuts) decode the strip cuts' regions; 0 = every one that decodes further cuts.
+    int stripCutModels = 0;
     // With regionsFromTasks > 0 and wide region models (PolicySolver): each frame of
     // regionsFromTasks tasks or more is also cut into regions of this many full magazines each
     // (its first order's closed tour; a frame of fewer magazines is not), decoded by the wide

@@ -115,8 +115,19 @@ inline constexpr int kPolicyFurtherCutModels = 1;
 // cuts"). On the test seed's 30-frame sweep greedy at 200 tasks: walls 11.0 -> 6.0 % (open) and
 // 10.9 -> 6.8 % (cluttered), floors 6.6 -> 1.3 % and 6.1 -> 2.1 %, tables 4.4 -> 3.5 % and
 // 4.8 -> 4.0 %; paired, none longer. From 150 tasks: the four cuts more than double the decode
-// (194 tasks 41 -> 95 ms on one thread), which the 98-task frame's 20 ms would not allow.
+// (194 tasks 41 -> 95 ms on one thread), which the 98-task frame's 20 ms would not allow; on the
+// validation seed strips from 50 tasks took the 100-task cells only 0-0.5 % shorter (walls the most).
 inline constexpr int kPolicyStripCutsFromTasks = 150;
+// policy-greedy8, policy-multistart and policy-sample cut those frames along strips too, and every
+// shipped solver decodes the strip cuts by its first regions model alone
+// (DecodeOptions::stripCutModels): without them `policy` planned 200-task floors 5 % shorter than
+// its slower decoders did. On the test seed, paired (10 frames a cell): greedy8, multistart and
+// sampling 5.2-5.7 % shorter on floors of 200 tasks, 3.1-4.1 % on walls, 0.7-0.9 % on tables, none
+// longer; a 200-task frame on two threads: multistart 0.18-0.24 -> 0.50-0.63 s, greedy8
+// 0.36-0.48 -> 0.50-0.65 s, sampling 0.19-0.25 -> 0.90-1.31 s. Every model on the strip cuts:
+// 0.05-0.2 points more for greedy8 and multistart on the validation seed, for twice (multistart)
+// to four times (greedy8) the strip decodes (docs/benchmarks.md, "Strip cuts in every decoder").
+inline constexpr int kPolicyStripCutModels = 1;
 inline constexpr int kPolicyWholeFrameSymmetries = 4;
 inline constexpr int kPolicyWholeFrameSymmetriesFromTasks = 20;
 
