@@ -105,24 +105,39 @@ void policyMultistartRegions(benchmark::State& state) {
     d.augmentations = 8;
     decodeCassette(state, 1, "policy-multistart", d, static_cast<int>(state.range(0)));
 }
-// `policy` on a wall of the size sweep below 50 tasks (first argument: its target task count;
-// second: open 0 or cluttered 1, oracle path costs; seed 123), one thread, read under the third
-// argument's symmetries, whole and in regions (DecodeOptions::wholeFrameAugmentations from 20 tasks;
-// shipped: kPolicyWholeFrameSymmetries; 0 = once, as the paper's 18-task frames).
-void policyGreedyWholeFrames(benchmark::State& state) {
+// `policy` decoding with `d` the first wall of the size sweep's cell of the state's first argument's
+// target task count, open (second argument 0) or cluttered (1, oracle path costs), seed 123.
+void decodeSweepWall(benchmark::State& state, const DecodeOptions& d) {
     SweepCell cell;
     cell.kind = FrameKind::Wall;
     cell.tasks = static_cast<int>(state.range(0));
     cell.cluttered = state.range(1) != 0;
     const Instance inst = sweepInstances(cell, 123, 1, clutteredSweepFamilies()).front();
-    DecodeOptions d = greedyPolicyDecodeOptions();
-    d.threads = 1;
-    d.wholeFrameAugmentations = static_cast<int>(state.range(2));
     const PolicySolver solver("policy", defaultPolicyFile(), d,
                               firstRegionModels(regionPolicyFilesFor(defaultPolicyFile()), kPolicyGreedyRegionModels));
     solver.solve(inst, {});
     for (auto _ : state) benchmark::DoNotOptimize(solver.solve(inst, {}).cost);
     state.counters["tasks"] = inst.numTasks();
+}
+// `policy` on a wall of the size sweep below 50 tasks (first argument: its target task count;
+// second: open 0 or cluttered 1, oracle path costs; seed 123), one thread, read under the third
+// argument's symmetries, whole and in regions (DecodeOptions::wholeFrameAugmentations from 20 tasks;
+// shipped: kPolicyWholeFrameSymmetries; 0 = once, as the paper's 18-task frames).
+void policyGreedyWholeFrames(benchmark::State& state) {
+    DecodeOptions d = greedyPolicyDecodeOptions();
+    d.threads = 1;
+    d.wholeFrameAugmentations = static_cast<int>(state.range(2));
+    decodeSweepWall(state, d);
+}
+// `policy` on a wall of the size sweep decoded in regions alone (first argument: its target task
+// count, 100 or 200; second: open 0 or cluttered 1, oracle path costs; seed 123), one thread, with
+// path-cost frames read fully (third argument 1, shipped) or as Euclidean ones (0)
+// (DecodeOptions::pathCostFramesReadFully).
+void policyGreedyPathCostFrames(benchmark::State& state) {
+    DecodeOptions d = greedyPolicyDecodeOptions();
+    d.threads = 1;
+    d.pathCostFramesReadFully = state.range(2) != 0;
+    decodeSweepWall(state, d);
 }
 // `policy` on the cassettes of 98 (first argument 1) and 194 tasks (3), one thread, with the strip
 // cuts from the second argument's task count on (DecodeOptions::stripCutsFromTasks; 0 = none;
@@ -209,6 +224,14 @@ BENCHMARK(policyGreedyWholeFrames)
     ->Args({40, 1, 8})
     ->Args({48, 0, 0})
     ->Args({48, 0, 4})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(policyGreedyPathCostFrames)
+    ->Args({100, 0, 1})
+    ->Args({100, 1, 0})
+    ->Args({100, 1, 1})
+    ->Args({200, 1, 0})
+    ->Args({200, 1, 1})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(policyGreedyStripCuts)->Args({1, 0})->Args({1, 50})->Args({3, 0})->Args({3, 150})->UseRealTime()->Unit(benchmark::kMillisecond);

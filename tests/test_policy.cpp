@@ -889,6 +889,49 @@ TEST(PolicySolver, FramesDecodedWholeAreReadUnderWholeFrameAugmentationsFromThei
     EXPECT_EQ(read.solve(large, {}).solution, given.solve(large, {}).solution);
 }
 
+TEST(PolicySolver, PathCostFramesDecodedInRegionsAloneAreReadFully) {
+    const auto dir = savedTinyModels(23, "policypathcostfully", {"m.pt", "a.pt", "b.pt"});
+    // policy's shape: two cuts, the second by the first model, regions read twice, no strip cuts.
+    DecodeOptions plain = paddedRegionsFrom45();
+    plain.cuts = 2;
+    plain.furtherCutModels = 1;
+    plain.regionAugmentations = 2;
+    plain.wholeFrameAugmentations = 4;
+    DecodeOptions fully = plain;
+    fully.pathCostFramesReadFully = true;
+    // What reading fully means, spelled out: four readings, strip cuts, every model on every cut.
+    DecodeOptions spelledOut = plain;
+    spelledOut.regionAugmentations = 4;
+    spelledOut.stripCutsFromTasks = 45;
+    spelledOut.furtherCutModels = 0;
+    const std::vector<std::filesystem::path> regionModels{dir / "a.pt", dir / "b.pt"};
+    const PolicySolver given("p", dir / "m.pt", plain, regionModels), read("p", dir / "m.pt", fully, regionModels),
+        every("p", dir / "m.pt", spelledOut, regionModels);
+    Rng rng(89);
+    int shorter = 0;
+    for (int k = 0; k < 3; ++k) {
+        SCOPED_TRACE(k);
+        const Instance euclidean = test::randomInstance(rng, 50 + 8 * k, 40, 15);
+        const Instance detours = withDetours(euclidean);
+        const SolveResult result = read.solve(detours, {});
+        EXPECT_EQ(result.solution, every.solve(detours, {}).solution);
+        EXPECT_TRUE(validateSolution(detours, result.solution).valid());
+        const double once = given.solve(detours, {}).cost;
+        EXPECT_LE(result.cost, once + 1e-9);
+        shorter += result.cost < once - 1e-9;
+        // A Euclidean frame keeps its reading, alone and beside a path-cost frame in a batch.
+        const Solution expected = given.solve(euclidean, {}).solution;
+        EXPECT_EQ(read.solve(euclidean, {}).solution, expected);
+        const std::vector<SolveResult> batch = read.solveBatch({&euclidean, &detours}, {});
+        EXPECT_EQ(batch[0].solution, expected);
+        EXPECT_EQ(batch[1].solution, result.solution);
+    }
+    EXPECT_GT(shorter, 0) << "reading fully never shortened a path-cost frame: the test would not see it";
+    // Frames below regionsFromTasks (decoded both ways) keep theirs.
+    const Instance small = withDetours(test::randomInstance(rng, 30, 40, 15));
+    EXPECT_EQ(read.solve(small, {}).solution, given.solve(small, {}).solution);
+}
+
 TEST(PolicySolver, MultistartInRegionsOfAFrameOfSeveralStartsFromRegionMaxStartsTasksOfEach) {
     torch::manual_seed(13);
     const auto dir = test::freshTempDir("policyregionstarts");

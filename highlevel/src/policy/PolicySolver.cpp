@@ -194,6 +194,11 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
     std::vector<const Cut*> cuts;                       // every instance's cuts, instance by instance
     std::vector<std::pair<size_t, int>> owner;          // (cut, region) of each part
+    // Path-cost frames decoded in regions alone, read fully (DecodeOptions::pathCostFramesReadFully).
+    auto readFully = [&](const Instance& frame) {
+        return decode_.pathCostFramesReadFully && !frame.isEuclideanFromCoordinates() &&
+               decodesInRegions(frame, decode_.regionsFromTasks);
+    };
     auto cut = [&](const Instance& instance) {
         return decodesInRegions(instance, decode_.regionsFromTasks) || (decode_.regionsBelowToo && instance.hasCoordinates());
     };
@@ -206,7 +211,8 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         const int cutCount = alone ? std::max(1, decode_.cuts) : 1;
         std::vector<std::vector<int>> orders = regionOrders(*instances[i], cutCount);
         const size_t tourOrders = orders.size();
-        if (alone && count > 1 && decode_.stripCutsFromTasks > 0 && instances[i]->numTasks() >= decode_.stripCutsFromTasks)
+        const int stripsFrom = readFully(*instances[i]) ? decode_.regionsFromTasks : decode_.stripCutsFromTasks;
+        if (alone && count > 1 && stripsFrom > 0 && instances[i]->numTasks() >= stripsFrom)
             for (std::vector<int>& order : stripOrders(*instances[i])) orders.push_back(std::move(order));
         for (const std::vector<int>& order : orders)
             cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false, cutsOf[i].size() >= tourOrders});
@@ -220,7 +226,8 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         const bool both = cut(instance) && !decodesInRegions(instance, decode_.regionsFromTasks);
         int augmentations =
             decode_.regionAugmentations > 0 && instance.numTasks() >= regionAugmentationsFrom ? decode_.regionAugmentations : decode_.augmentations;
-        if (both && readWholeMore(instance)) augmentations = decode_.wholeFrameAugmentations;
+        if ((both && readWholeMore(instance)) || (readFully(instance) && decode_.wholeFrameAugmentations > 0))
+            augmentations = decode_.wholeFrameAugmentations;
         if (cutsOf[i].empty() || both) {
             wholeIndex[i] = static_cast<int>(whole.size());
             whole.push_back(&instance);
@@ -264,7 +271,9 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
         std::vector<size_t> indices;
         for (size_t k = 0; k < parts.size(); ++k) {
             const Cut& c = *cuts[owner[k].first];
-            const bool takes = wideModel ? c.wide : !c.wide && (takesSmall || wholeIndex[c.instance] < 0) && (takesFurther || !c.further) && (takesStrips || !c.strip);
+            const bool bounded = (takesFurther || !c.further) && (takesStrips || !c.strip);
+            const bool takes =
+                wideModel ? c.wide : !c.wide && (takesSmall || wholeIndex[c.instance] < 0) && (bounded || readFully(*instances[c.instance]));
             if (!takes) continue;
             indices.push_back(k);
             request.instances.push_back(&parts[k]);
@@ -522,6 +531,7 @@ DecodeOptions greedyPolicyDecodeOptions(int regionsFromTasks) {
     d.regionAugmentations = kPolicyGreedyRegionSymmetries;
     d.wholeFrameAugmentations = kPolicyWholeFrameSymmetries;
     d.wholeFrameAugmentationsFromTasks = kPolicyWholeFrameSymmetriesFromTasks;
+    d.pathCostFramesReadFully = true;
     return d;
 }
 
@@ -540,7 +550,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
     registry.add("policy",
                  "attention policy, one greedy rollout (" + modelFile.filename().string() +
-                     "), large frames cut two ways (150+ tasks also along strips) and read as given and mirrored, frames of 20-49 tasks and small path-cost frames read four ways",
+                     "), large frames cut two ways (150+ tasks also along strips) and read as given and mirrored, frames of 20-49 tasks and path-cost frames read four ways (path-cost frames of 50+ tasks also cut along strips, every cut by both regions models)",
                  traits, [modelFile, regionsFromTasks, greedyRegionModels] {
                      return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks), greedyRegionModels);
                  });

@@ -51,6 +51,11 @@ struct DecodeOptions {
     // many symmetries, whole and (frames decoded both ways) in regions; 0 = as other frames.
     int wholeFrameAugmentations = 0;
     int wholeFrameAugmentationsFromTasks = 0;
+    // With regionsFromTasks > 0: frames with path costs (as above) decoded in regions alone are read
+    // as fully too: their regions under wholeFrameAugmentations symmetries, cut along strips
+    // (stripOrders) from regionsFromTasks tasks on, every cut decoded by every regions model
+    // (furtherCutModels and stripCutModels do not bound them).
+    bool pathCostFramesReadFully = false;
     bool multiStart = false;  // also one greedy rollout starting from every task (POMO)...
     int maxStarts = 0;        // ...or from this many, evenly spread over the task order (0 = all)
     int regionMaxStarts = 0;  // ...and in each region of a frame of several regions from this many (0 = maxStarts)

@@ -130,6 +130,13 @@ inline constexpr int kPolicyStripCutsFromTasks = 150;
 inline constexpr int kPolicyStripCutModels = 1;
 inline constexpr int kPolicyWholeFrameSymmetries = 4;
 inline constexpr int kPolicyWholeFrameSymmetriesFromTasks = 20;
+// `policy` reads path-cost frames of kPolicyRegionsFromTasks tasks and more as fully
+// (DecodeOptions::pathCostFramesReadFully): their regions under the kPolicyWholeFrameSymmetries,
+// strip cuts from kPolicyRegionsFromTasks, every cut by both regions models. On the test seed's
+// cluttered sweep frames (30 a cell, paired) 0.05-1.36 % shorter per cell, walls of 100 tasks the
+// most, none longer; 23 -> 152 ms on one thread for a 106-task wall, 94 -> 328 ms for a 204-task
+// one, where its matrix took seconds (docs/benchmarks.md, "Path-cost frames of 50 tasks and more
+// read fully").
 
 // The decoding of every shipped policy solver and of `auto`: frames of `regionsFromTasks` tasks
 // and more one magazine per region, smaller ones both whole and in regions (0 = always whole),
