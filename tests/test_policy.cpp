@@ -412,16 +412,25 @@ DecodeOptions bothWaysBelow45() {
     return d;
 }
 // The tours of `frame` cut as region decoding cuts it (one magazine a region; along `order`, by
-// default regionOrder's), each region decoded by `solver` as an instance of its own, in region
-// order: what region decoding must return.
-Solution regionByRegion(const Instance& frame, const PolicySolver& solver, const std::vector<int>& order = {}, int regions = 0) {
+// default regionOrder's), each region decoded by each of `solvers` as an instance of its own and
+// the shortest tours kept (the first solver's on a tie), in region order: what region decoding by
+// those models must return.
+Solution regionByRegion(const Instance& frame, const std::vector<const PolicySolver*>& solvers, const std::vector<int>& order = {},
+                        int regions = 0) {
     Solution tours;
     const int count = regions > 0 ? regions : frame.minimumTours();
     const auto cut = order.empty() ? cutRegions(frame, count) : cutRegions(frame, count, order);
-    for (size_t k = 0; k < cut.size(); ++k)
-        for (const Tour& t : liftRegionSolution(cut[k], solver.solve(regionInstance(frame, cut[k], static_cast<int>(k)), {}).solution).tours)
-            tours.tours.push_back(t);
+    for (size_t k = 0; k < cut.size(); ++k) {
+        const Instance region = regionInstance(frame, cut[k], static_cast<int>(k));
+        SolveResult shortest = solvers.front()->solve(region, {});
+        for (size_t s = 1; s < solvers.size(); ++s)
+            if (SolveResult r = solvers[s]->solve(region, {}); r.cost < shortest.cost - 1e-9) shortest = std::move(r);
+        for (const Tour& t : liftRegionSolution(cut[k], shortest.solution).tours) tours.tours.push_back(t);
+    }
     return tours;
+}
+Solution regionByRegion(const Instance& frame, const PolicySolver& solver, const std::vector<int>& order = {}, int regions = 0) {
+    return regionByRegion(frame, std::vector<const PolicySolver*>{&solver}, order, regions);
 }
 }  // namespace
 
@@ -721,17 +730,6 @@ TEST(PolicySolver, StripCutsAreDecodedByTheFirstStripCutModelsAlone) {
     const PolicySolver noStrips("p", dir / "m.pt", oneCut, regionModels), byFirst("p", dir / "m.pt", firstModel, regionModels),
         byEvery("p", dir / "m.pt", everyModel, regionModels), aAlone("p", dir / "a.pt", DecodeOptions{}),
         bAlone("p", dir / "b.pt", DecodeOptions{});
-    // The tours of a strip cut's regions, each the shorter of the models' decodes (the first on a tie).
-    auto shorterOfBoth = [&](const Instance& frame, const std::vector<int>& order) {
-        Solution tours;
-        const auto cut = cutRegions(frame, frame.minimumTours(), order);
-        for (size_t k = 0; k < cut.size(); ++k) {
-            const Instance region = regionInstance(frame, cut[k], static_cast<int>(k));
-            const SolveResult a = aAlone.solve(region, {}), b = bAlone.solve(region, {});
-            for (const Tour& t : liftRegionSolution(cut[k], b.cost < a.cost - 1e-9 ? b.solution : a.solution).tours) tours.tours.push_back(t);
-        }
-        return tours;
-    };
     Rng rng(88);
     int modelsDiffer = 0;
     for (int tasks : {60, 75, 90}) {
@@ -742,7 +740,7 @@ TEST(PolicySolver, StripCutsAreDecodedByTheFirstStripCutModelsAlone) {
         Solution expectFirst = first.solution, expectEvery = first.solution;
         double costFirst = first.cost, costEvery = first.cost;
         for (const std::vector<int>& order : stripOrders(frame)) {
-            const Solution a = regionByRegion(frame, aAlone, order), both = shorterOfBoth(frame, order);
+            const Solution a = regionByRegion(frame, aAlone, order), both = regionByRegion(frame, {&aAlone, &bAlone}, order);
             if (const double c = solutionCost(frame, a); c < costFirst - 1e-9) expectFirst = a, costFirst = c;
             if (const double c = solutionCost(frame, both); c < costEvery - 1e-9) expectEvery = both, costEvery = c;
         }
