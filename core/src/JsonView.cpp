@@ -182,4 +182,9 @@ nlohmann::json parseJsonText(const std::string& text, const std::string& file) {
     return document;
 }
 
+Point3 JsonView::point3() const {
+    if (size() != 3) fail("must be [x, y, z]");
+    return Point3{at(0).number(), at(1).number(), at(2).number()};
+}
+
 }  // namespace gantryplan

@@ -63,8 +63,7 @@ PathCostMatrix readCostMatrixCacheEntry(const std::filesystem::path& file, const
         std::vector<Point3> path;
         for (size_t p = 0; p < points.size(); ++p) {
             const JsonView xyz = points.at(p);
-            if (xyz.size() != 3) xyz.fail("must be [x, y, z]");
-            const Point3 q{xyz.at(0).number(), xyz.at(1).number(), xyz.at(2).number()};
+            const Point3 q = xyz.point3();
             if (!insideWorkspace(w, q)) xyz.fail("is outside the workspace");
             path.push_back(q);
         }

@@ -18,11 +18,32 @@ namespace {
 constexpr const char* kWorkcellSchema = "gantryplan.workcell";
 
 nlohmann::json xyz(const Point3& p) { return nlohmann::json::array({p.x, p.y, p.z}); }
-Point3 readXyz(const JsonView& v) {
-    if (v.size() != 3) v.fail("must be [x, y, z]");
-    return Point3{v.at(0).number(), v.at(1).number(), v.at(2).number()};
-}
 }  // namespace
+
+ToolShape toolShapeFromJson(const JsonView& tool) {
+    ToolShape t;
+    const std::string shape = tool.string("shape");
+    if (shape == "box") {
+        const JsonView s = tool.at("size_m");
+        if (s.size() != 3) s.fail("must be [x, y, height]");
+        t.kind = ToolShape::Kind::Box;
+        t.sizeX = s.at(0).number();
+        t.sizeY = s.at(1).number();
+        t.height = s.at(2).number();
+    } else if (shape == "cylinder") {
+        t.kind = ToolShape::Kind::Cylinder;
+        t.radius = tool.number("radius_m");
+        t.height = tool.number("height_m");
+    } else {
+        tool.at("shape").fail("is '" + shape + "', expected 'box' or 'cylinder'");
+    }
+    return t;
+}
+
+nlohmann::json toolShapeToJson(const ToolShape& tool) {
+    if (tool.kind == ToolShape::Kind::Box) return {{"shape", "box"}, {"size_m", {tool.sizeX, tool.sizeY, tool.height}}};
+    return {{"shape", "cylinder"}, {"radius_m", tool.radius}, {"height_m", tool.height}};
+}
 
 Point3 Workcell::travelPoint(int node) const {
     const Point3& p = node == 0 ? storage : tasks.at(node - 1).position;
@@ -184,10 +205,7 @@ std::string workcellToJsonText(const Workcell& w) {
     j["workspace_m"] = {{"min", xyz(w.workspaceMin)}, {"max", xyz(w.workspaceMax)}};
     j["storage_m"] = xyz(w.storage);
     j["travel_height_m"] = w.travelHeight;
-    if (w.tool.kind == ToolShape::Kind::Box)
-        j["tool"] = {{"shape", "box"}, {"size_m", {w.tool.sizeX, w.tool.sizeY, w.tool.height}}};
-    else
-        j["tool"] = {{"shape", "cylinder"}, {"radius_m", w.tool.radius}, {"height_m", w.tool.height}};
+    j["tool"] = toolShapeToJson(w.tool);
     j["capacity_nails"] = w.capacityNails;
     j["resolution_m"] = w.resolution;
     // Only when not the default (voxels are asked for, docs/formats.md).
@@ -231,26 +249,11 @@ Workcell workcellFromJson(const nlohmann::json& doc, const std::filesystem::path
     Workcell w;
     w.name = root.has("name") ? root.string("name") : path.stem().string();
     w.family = root.optionalString("family").value_or("");
-    w.workspaceMin = readXyz(root.at("workspace_m").at("min"));
-    w.workspaceMax = readXyz(root.at("workspace_m").at("max"));
-    w.storage = readXyz(root.at("storage_m"));
+    w.workspaceMin = root.at("workspace_m").at("min").point3();
+    w.workspaceMax = root.at("workspace_m").at("max").point3();
+    w.storage = root.at("storage_m").point3();
     w.travelHeight = root.number("travel_height_m");
-    const JsonView tool = root.at("tool");
-    const std::string shape = tool.string("shape");
-    if (shape == "box") {
-        const JsonView s = tool.at("size_m");
-        if (s.size() != 3) s.fail("must be [x, y, height]");
-        w.tool.kind = ToolShape::Kind::Box;
-        w.tool.sizeX = s.at(0).number();
-        w.tool.sizeY = s.at(1).number();
-        w.tool.height = s.at(2).number();
-    } else if (shape == "cylinder") {
-        w.tool.kind = ToolShape::Kind::Cylinder;
-        w.tool.radius = tool.number("radius_m");
-        w.tool.height = tool.number("height_m");
-    } else {
-        tool.at("shape").fail("is '" + shape + "', expected 'box' or 'cylinder'");
-    }
+    w.tool = toolShapeFromJson(root.at("tool"));
     const long long capacity = root.integer("capacity_nails");
     if (capacity <= 0 || capacity > InstanceBounds::maxCapacityNails) root.at("capacity_nails").fail("must be 1..1000000000 nails");
     w.capacityNails = static_cast<int>(capacity);
@@ -267,7 +270,7 @@ Workcell workcellFromJson(const nlohmann::json& doc, const std::filesystem::path
     for (size_t i = 0; i < tasks.size(); ++i) {
         const long long d = tasks.at(i).integer("demand_nails");
         if (d < 0 || d > InstanceBounds::maxDemandNails) tasks.at(i).at("demand_nails").fail("must be 0..1000000000 nails");
-        w.tasks.push_back({readXyz(tasks.at(i).at("position_m")), static_cast<int>(d)});
+        w.tasks.push_back({tasks.at(i).at("position_m").point3(), static_cast<int>(d)});
     }
     if (root.has("obstacles")) {
         const JsonView obstacles = root.at("obstacles");
@@ -279,7 +282,7 @@ Workcell workcellFromJson(const nlohmann::json& doc, const std::filesystem::path
             const std::string type = o.string("type");
             const std::string label = o.optionalString("label").value_or(type + " " + std::to_string(i + 1));
             if (type == "box") {
-                w.boxes.push_back({readXyz(o.at("min_m")), readXyz(o.at("max_m")), label});
+                w.boxes.push_back({o.at("min_m").point3(), o.at("max_m").point3(), label});
             } else if (type == "cylinder") {
                 const JsonView c = o.at("center_m");
                 if (c.size() != 2) c.fail("must be [x, y]");
@@ -290,7 +293,7 @@ Workcell workcellFromJson(const nlohmann::json& doc, const std::filesystem::path
                 if (mesh.is_relative()) mesh = std::filesystem::absolute(path).parent_path() / mesh;
                 const double scale = o.optionalNumber("scale").value_or(1.0);
                 if (!(scale > 0)) o.at("scale").fail("must be positive (file units to metres, e.g. 0.001 for millimetres)");
-                const Point3 offset = o.has("offset_m") ? readXyz(o.at("offset_m")) : Point3{};
+                const Point3 offset = o.has("offset_m") ? o.at("offset_m").point3() : Point3{};
                 try {
                     w.meshes.push_back(readMeshObstacle(mesh.lexically_normal(), scale, offset, label));
                 } catch (const InputError& e) {

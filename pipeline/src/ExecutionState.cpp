@@ -12,10 +12,6 @@ namespace gantryplan {
 
 namespace {
 nlohmann::json xyz(const Point3& p) { return nlohmann::json::array({p.x, p.y, p.z}); }
-Point3 readXyz(const JsonView& v) {
-    if (v.size() != 3) v.fail("must be [x, y, z]");
-    return Point3{v.at(0).number(), v.at(1).number(), v.at(2).number()};
-}
 
 const std::pair<TaskStatus, const char*> kStatusNames[] = {
     {TaskStatus::Pending, "pending"}, {TaskStatus::Partial, "partial"},     {TaskStatus::Done, "done"},
@@ -95,9 +91,9 @@ ExecutionState executionStateFromJson(const nlohmann::json& document, const std:
         if (e < 0 || e > 100000000) tool.at("event").fail("must be an event index, 0 or more");
         s.tool.planEvent = static_cast<int>(e);
     }
-    if (tool.has("position_m")) s.tool.position = readXyz(tool.at("position_m"));
+    if (tool.has("position_m")) s.tool.position = tool.at("position_m").point3();
     else if (!s.tool.planTime && !s.tool.planEvent) tool.fail("needs position_m, time_s or event (where the tool is)");
-    if (tool.has("velocity_m_s")) s.tool.velocity = readXyz(tool.at("velocity_m_s"));
+    if (tool.has("velocity_m_s")) s.tool.velocity = tool.at("velocity_m_s").point3();
     const long long magazine = root.integer("magazine_nails");
     if (magazine < 0 || magazine > 1000000000) root.at("magazine_nails").fail("must be a number of nails, 0 or more");
     s.magazineNails = static_cast<int>(magazine);
@@ -129,7 +125,7 @@ ExecutionState executionStateFromJson(const nlohmann::json& document, const std:
             t.at("owed_nails").fail("is " + std::to_string(p.owedNails) + ", more than the " + std::to_string(p.demandNails) +
                                     " nails task " + std::to_string(p.task) + " needs");
         if (const std::string why = statusMismatch(p); !why.empty()) t.at("status").fail("is '" + status + "': " + why);
-        if (t.has("position_m")) p.position = readXyz(t.at("position_m"));
+        if (t.has("position_m")) p.position = t.at("position_m").point3();
         else if (p.status == TaskStatus::Added) t.fail("needs position_m: an added task's nailing point");
         else p.position = Point3{std::nan(""), std::nan(""), std::nan("")};  // the plan's own
         s.tasks.push_back(p);

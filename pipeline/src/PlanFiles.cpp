@@ -23,13 +23,9 @@ nlohmann::json pathJson(const std::vector<Point3>& path) {
     for (const Point3& p : path) out.push_back(pointJson(p));
     return out;
 }
-Point3 readPoint(const JsonView& v) {
-    if (v.size() != 3) v.fail("must be [x, y, z]");
-    return Point3{v.at(0).number(), v.at(1).number(), v.at(2).number()};
-}
 std::vector<Point3> readPath(const JsonView& v) {
     std::vector<Point3> path;
-    for (size_t k = 0; k < v.size(); ++k) path.push_back(readPoint(v.at(k)));
+    for (size_t k = 0; k < v.size(); ++k) path.push_back(v.at(k).point3());
     return path;
 }
 
@@ -229,8 +225,8 @@ Plan readPlanFile(const std::filesystem::path& file) {
     const std::filesystem::path model = set.string("model");
     settings.polishSeconds = set.number("polish_s");
     settings.seed = static_cast<std::uint64_t>(set.integer("seed"));
-    settings.stitch.limits.maxVelocity = readPoint(set.at("max_velocity_m_s"));
-    settings.stitch.limits.maxAcceleration = readPoint(set.at("max_acceleration_m_s2"));
+    settings.stitch.limits.maxVelocity = set.at("max_velocity_m_s").point3();
+    settings.stitch.limits.maxAcceleration = set.at("max_acceleration_m_s2").point3();
     settings.stitch.approachSpeed = set.number("approach_speed_m_s");
     settings.stitch.approachStandoff = set.number("approach_standoff_m");
     settings.stitch.nailSeconds = set.number("nail_s");
@@ -286,7 +282,7 @@ Plan readPlanFile(const std::filesystem::path& file) {
     }
     if (cm.has("start")) {
         const JsonView start = cm.at("start");
-        matrix.setStart(readPoint(start.at("point_m")));
+        matrix.setStart(start.at("point_m").point3());
         const JsonView row = start.at("paths");
         if (static_cast<long long>(row.size()) != n) row.fail("must hold one path to every node");
         for (size_t k = 0; k < row.size(); ++k) matrix.setStartPath(static_cast<int>(k), readPath(row.at(k)));
@@ -326,11 +322,11 @@ Plan readPlanFile(const std::filesystem::path& file) {
         replan->restOfPlanCost = r.optionalNumber("rest_of_plan_m");
         replan->restOfPlanKept = r.at("rest_of_plan_kept").boolean();
         const JsonView lead = r.at("lead_in");
-        Trajectory leadIn(readPoint(lead.at("tool_m")));
+        Trajectory leadIn(lead.at("tool_m").point3());
         if (lead.has("halt")) {
             const JsonView h = lead.at("halt");
             try {
-                leadIn.appendHalt(static_cast<int>(h.integer("node")), 0, readPoint(h.at("to_m")), h.number("entry_speed_m_s"),
+                leadIn.appendHalt(static_cast<int>(h.integer("node")), 0, h.at("to_m").point3(), h.number("entry_speed_m_s"),
                                   h.number("peak_speed_m_s"), h.number("acceleration_m_s2"));
             } catch (const Error& e) {
                 h.fail(e.what());

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/Point3.h"
+
 namespace gantryplan {
 
 class JsonView {
@@ -22,6 +24,7 @@ public:
     double number() const;                         // finite
     std::string string() const;
     bool boolean() const;
+    Point3 point3() const;                         // [x, y, z]
 
     long long integer(const std::string& key) const { return at(key).integer(); }
     double number(const std::string& key) const { return at(key).number(); }

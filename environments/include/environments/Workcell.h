@@ -22,6 +22,12 @@ struct ToolShape {
     double halfExtentY() const { return kind == Kind::Box ? sizeY / 2 : radius; }
 };
 
+class JsonView;
+// The "tool" object of workcell and machine files: {"shape": "box", "size_m": [x, y, height]} or
+// {"shape": "cylinder", "radius_m": r, "height_m": h}; InputError naming the field.
+ToolShape toolShapeFromJson(const JsonView& tool);
+nlohmann::json toolShapeToJson(const ToolShape& tool);
+
 struct BoxObstacle {
     Point3 min, max;
     std::string label;
