@@ -2,6 +2,7 @@
 add_library(gantryplan_cli STATIC
   CliSupport.cpp
   commands/GenerateCommand.cpp
+  commands/InspectCommand.cpp
   commands/SolveCommand.cpp
   commands/PlanCommand.cpp
   commands/BenchCommand.cpp

@@ -210,6 +210,14 @@ ObstacleGeometry geometryOption(const std::string& geometry) {
     return *named;
 }
 
+void addMachineOption(CLI::App& command, std::string& machine) {
+    command.add_option("--machine", machine, "machine file: table, axes, refill station, nailing units (default: the shipped default.json)");
+}
+
+Machine machineOption(const std::string& machine) {
+    return readMachineFile(machine.empty() ? defaultMachineFile() : std::filesystem::path(machine));
+}
+
 void printProgress(const std::string& what, int done, int total) {
     const int width = 30, filled = total ? done * width / total : width;
     std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"

@@ -14,6 +14,7 @@
 #include "environments/TaskCountTarget.h"
 #include "environments/Workcell.h"
 #include "highlevel/SolverRegistry.h"
+#include "pipeline/Machine.h"
 
 namespace gantryplan::cli {
 
@@ -83,6 +84,11 @@ void addMotionOptions(CLI::App& command, std::string& objective, std::string& mo
 void addGeometryOption(CLI::App& command, std::string& geometry);
 ObstacleGeometry geometryOption(const std::string& geometry);
 
+// --machine FILE for commands that plan or read elements (pipeline/Machine.h); `machineOption`
+// reads the file named, or the shipped default machine when none is.
+void addMachineOption(CLI::App& command, std::string& machine);
+Machine machineOption(const std::string& machine);
+
 // One progress line on stderr, rewritten in place: "what [#####.....] done/total".
 void printProgress(const std::string& what, int done, int total);
 std::function<void(int, int)> progressPrinter(const std::string& what);
@@ -120,5 +126,6 @@ void addReportCommand(CLI::App& app, int& exitCode);
 void addStateCommand(CLI::App& app, int& exitCode);
 void addReplanCommand(CLI::App& app, int& exitCode);
 void addSimulateCommand(CLI::App& app, int& exitCode);
+void addInspectCommand(CLI::App& app, int& exitCode);
 
 }  // namespace gantryplan::cli

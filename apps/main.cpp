@@ -19,5 +19,6 @@ int main(int argc, char** argv) {
     gantryplan::cli::addStateCommand(app, exitCode);
     gantryplan::cli::addReplanCommand(app, exitCode);
     gantryplan::cli::addSimulateCommand(app, exitCode);
+    gantryplan::cli::addInspectCommand(app, exitCode);
     return gantryplan::cli::runCommandLine(app, argc, argv, exitCode);
 }

@@ -4,7 +4,7 @@
 include(CMakePackageConfigHelpers)
 
 set(GANTRYPLAN_LIBRARIES gantryplan_core gantryplan_model gantryplan_highlevel gantryplan_policy
-    gantryplan_environments gantryplan_lowlevel gantryplan_costmap gantryplan_pipeline)
+    gantryplan_environments gantryplan_formats gantryplan_lowlevel gantryplan_costmap gantryplan_pipeline)
 foreach(target ${GANTRYPLAN_LIBRARIES})
   string(REPLACE "gantryplan_" "" short ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${short})
@@ -15,12 +15,13 @@ install(TARGETS ${GANTRYPLAN_LIBRARIES} EXPORT gantryplanTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gantryplan)
 install(TARGETS gantryplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(part core highlevel lowlevel costmap environments pipeline)
+foreach(part core highlevel lowlevel costmap environments formats pipeline)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${part}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gantryplan)
 endforeach()
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/models/ DESTINATION ${GANTRYPLAN_DATA_INSTALL_DIR}/models
         FILES_MATCHING PATTERN "*.pt" PATTERN "*.log.csv" PATTERN "README.md")
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/environments/scenarios/ DESTINATION ${GANTRYPLAN_DATA_INSTALL_DIR}/scenarios)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/environments/machines/ DESTINATION ${GANTRYPLAN_DATA_INSTALL_DIR}/machines)
 
 set(GANTRYPLAN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/gantryplan)
 install(EXPORT gantryplanTargets NAMESPACE gantryplan:: DESTINATION ${GANTRYPLAN_CMAKE_DIR})

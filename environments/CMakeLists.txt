@@ -3,8 +3,11 @@
 find_package(octomap REQUIRED)
 find_package(assimp REQUIRED)  # mesh obstacles (STL, OBJ, ...)
 add_library(gantryplan_environments
+  src/Element.cpp
+  src/ElementWork.cpp
   src/Frame.cpp
   src/FloorFrameGenerator.cpp
+  src/FrameElement.cpp
   src/FrameGenerator.cpp
   src/MultiFrameLayout.cpp
   src/TaskCountTarget.cpp

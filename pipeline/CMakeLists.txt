@@ -21,7 +21,9 @@ add_library(gantryplan_pipeline
   src/BenchBatch.cpp
   src/Compare.cpp
   src/DataPaths.cpp
+  src/ElementInspection.cpp
   src/ExecutionState.cpp
+  src/Machine.cpp
   src/MapPlacement.cpp
   src/PaperReference.cpp
   src/Plan.cpp
@@ -38,7 +40,7 @@ add_library(gantryplan_pipeline
 )
 target_include_directories(gantryplan_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
-target_link_libraries(gantryplan_pipeline PUBLIC gantryplan_highlevel gantryplan_policy gantryplan_environments
+target_link_libraries(gantryplan_pipeline PUBLIC gantryplan_highlevel gantryplan_policy gantryplan_environments gantryplan_formats
                       gantryplan_costmap gantryplan_lowlevel PRIVATE ${CMAKE_DL_LIBS} ${OCTOMAP_LIBRARIES})
 find_package(octomap REQUIRED)
 target_include_directories(gantryplan_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -111,7 +111,7 @@ std::string fingerprint(const std::string& out) {
 TEST(Cli, HelpEverywhere) {
     const fs::path dir = tempDir("help");
     for (const std::string sub : {"", "generate ", "solve ", "plan ", "bench ", "bench table2 ", "bench capacity ", "compare ",
-                                  "train ", "workcells ", "costs ", "report "}) {
+                                  "train ", "workcells ", "costs ", "report ", "inspect "}) {
         const CliRun r = run(sub + "--help", dir);
         EXPECT_EQ(r.exitCode, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -199,6 +199,35 @@ TEST(Cli, BadInputGivesOneLineErrorNonZeroExitAndNoOutputFile) {
     EXPECT_FALSE(fs::exists(dir / "t.log.csv"));
     for (const auto& e : fs::directory_iterator(dir))
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left a temp file: " << e.path();
+}
+
+TEST(Cli, InspectShowsAnElementAndRefusesABadOneWritingNothing) {
+    const fs::path dir = tempDir("inspect");
+    const std::string wall = std::string(GANTRYPLAN_SOURCE_DIR) + "/tests/data/wup/wall-latin1-crlf.wup";
+    const CliRun ok = run("inspect '" + wall + "' --out seen", dir);
+    EXPECT_EQ(ok.exitCode, 0) << ok.err;
+    EXPECT_NE(ok.out.find("total: 7 nail lines, 86 nails in lines"), std::string::npos) << ok.out;
+    EXPECT_TRUE(fs::exists(dir / "seen" / "element.svg"));
+    EXPECT_TRUE(fs::exists(dir / "seen" / "element.json"));
+    std::ofstream(dir / "cut.wup") << "VERSION 3.4;\nELM 1000,1000,100;\nPLI1 1000,1000,10,0,0,40,b,90;\nNR 10,10,10,900,-5,10;\n";
+    for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
+             {"inspect cut.wup --out bad", "cut.wup:4: NR: parameter 5 (a, spacing): must not be negative"},
+             {"inspect nowhere.wup --out bad", "nowhere.wup"},
+             {"inspect '" + wall + "' --machine nowhere.json --out bad", "nowhere.json"},
+             {"plan --machine nowhere.json --out bad", "nowhere.json"}}) {
+        const CliRun r = run(args, dir);
+        EXPECT_EQ(r.exitCode, 2) << args;
+        EXPECT_EQ(lineCount(r.err), 1) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
+        EXPECT_FALSE(fs::exists(dir / "bad")) << args;
+    }
+    // plan --machine: the machine's magazine replaces the workcell's.
+    std::string machine = slurp(std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/machines/default.json");
+    machine.replace(machine.find("\"magazine_nails\": 100"), 21, "\"magazine_nails\": 37");
+    std::ofstream(dir / "m.json") << machine;
+    const CliRun plan = run("plan --machine m.json --costs oracle --solver nn --cache '' --out p", dir);
+    EXPECT_EQ(plan.exitCode, 0) << plan.err;
+    EXPECT_NE(plan.out.find("magazine 37 nails"), std::string::npos) << plan.out;
 }
 
 TEST(Cli, PlanDefaultRunsTheShippedScenarioEndToEnd) {

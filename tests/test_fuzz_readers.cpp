@@ -14,6 +14,7 @@
 // one slower than GANTRYPLAN_FUZZ_SLOW_SECONDS (default 5) fails as a hang.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -29,7 +30,12 @@
 #include "core/Error.h"
 #include "core/JsonView.h"
 #include "costmap/CostMatrixCache.h"
+#include "environments/ElementWork.h"
 #include "environments/Workcell.h"
+#include "formats/WupReader.h"
+#include "formats/WupWriter.h"
+#include "pipeline/DataPaths.h"
+#include "pipeline/Machine.h"
 #include "highlevel/BenchmarkReaders.h"
 #include "highlevel/InstanceJson.h"
 #include "highlevel/NearestNeighbourSolver.h"
@@ -359,6 +365,33 @@ TEST(FuzzReaders, TsplibVrp) {
                             mutantsPerSeed(), [](const std::string& text, const std::filesystem::path& file) {
                                 writeText(file, text);
                                 solveAndValidate(readInstanceFile(file));
+                            });
+    expectNoFailures(stats);
+}
+
+TEST(FuzzReaders, WupElement) {
+    // The project's cadwork-style wall (tests/data/wup/): a read element is worked into phases and
+    // written back, and its text reads again.
+    const auto stats = fuzz("wup", readTextFile(test::testDataDir() / "wup" / "wall-latin1-crlf.wup"), ".wup", mutantsPerSeed(),
+                            [](const std::string& text, const std::filesystem::path& file) {
+                                const Element e = parseWup(text, file.string());
+                                const ElementWork work = elementWork(e);
+                                if (work.nails() + work.nailsBlocked() < 0) throw InternalError("negative nail count");
+                                bool boardless = false;  // the writer needs a board to open a layer (a file's layers have one)
+                                for (const LayerId& id : e.layers())
+                                    boardless |= !(id == LayerId{ElementSide::Inside, 0}) &&
+                                                 std::none_of(e.boards.begin(), e.boards.end(), [&](const ElementBoard& b) { return b.layer == id; });
+                                if (!boardless && parseWup(writeWupText(e), "written").nailCount() != e.nailCount())
+                                    throw InternalError("the written element has other nails");
+                            });
+    expectNoFailures(stats);
+}
+
+TEST(FuzzReaders, MachineJson) {
+    const auto stats = fuzz("machine", readTextFile(defaultMachineFile()), ".json", mutantsPerSeed(),
+                            [](const std::string& text, const std::filesystem::path& file) {
+                                writeText(file, text);
+                                readMachineFile(file).validate();
                             });
     expectNoFailures(stats);
 }

@@ -7,6 +7,7 @@
 #include "environments/WorkcellGenerator.h"
 #include "pipeline/Compare.h"
 #include "pipeline/DataPaths.h"
+#include "pipeline/Plan.h"
 #include "pipeline/Solvers.h"
 
 namespace gantryplan::cli {
@@ -16,7 +17,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
         GeneratorOptions generator;
         FrameOptions frame;
         std::string suite = "beams", costs = "oracle", solvers = "exact,ls,policy", out = "compare-out",
-                    cache = ".gantryplan-cache", model;
+                    cache = ".gantryplan-cache", model, machine;
         std::vector<std::string> scenarios;
         int count = 20;
         std::string objective = "distance", moves = "plane", geometry = "exact";
@@ -35,6 +36,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--solvers", a->solvers, "comma-separated solvers")->capture_default_str();
     cmd->add_option("--model", a->model, "policy file for the policy solvers (default: the shipped path-aware.pt)");
     cmd->add_option("--cache", a->cache, "cost-matrix cache folder ('' = none)")->capture_default_str();
+    cmd->add_option("--machine", a->machine, "machine file: its tool, magazine, travel height, axes and times replace each workcell's");
     cmd->add_option("--out", a->out, "folder for compare.md, compare.csv and compare.svg")->capture_default_str();
     addMotionOptions(*cmd, a->objective, a->moves, a->blendTolerance);
     addGeometryOption(*cmd, a->geometry);
@@ -59,6 +61,15 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
                 const WorkcellFamily family = parseWorkcellFamily(a->suite);
                 for (int i = 0; i < a->count; ++i) cells.push_back(generator.generate(family, a->generator.seed, i));
             }
+            StitchSettings stitch = a->stitch;
+            if (!a->machine.empty()) {
+                const Machine machine = readMachineFile(a->machine);
+                for (Workcell& cell : cells) {
+                    PlanSettings settings;
+                    applyMachine(machine, cell, settings);
+                    stitch = settings.stitch;
+                }
+            }
             std::vector<PathCostMatrix> matrices;
             CostMapOptions options;
             options.warn = printWarning;
@@ -73,7 +84,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
             auto files = renderComparisonFiles(comparison, cells, matrices, description);
             const MotionSettings motion = MotionSettings::fromNames(a->objective, a->moves, a->blendTolerance);
             if (motion.objective == Objective::Time) {
-                const ObjectiveComparison objectives = compareObjectives(cells, matrices, entries, motion, a->stitch, progressPrinter("cycle times"));
+                const ObjectiveComparison objectives = compareObjectives(cells, matrices, entries, motion, stitch, progressPrinter("cycle times"));
                 files.front().second += "\n## Distance vs cycle time\n\n" + objectiveComparisonMarkdown(objectives);
                 files.push_back({"compare-objectives.csv", objectiveComparisonCsv(objectives)});
             }

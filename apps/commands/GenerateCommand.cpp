@@ -3,7 +3,9 @@
 
 #include "CliSupport.h"
 #include "core/Error.h"
+#include "environments/FrameElement.h"
 #include "environments/FrameGenerator.h"
+#include "formats/WupWriter.h"
 #include "highlevel/InstanceJson.h"
 
 namespace gantryplan::cli {
@@ -14,6 +16,7 @@ void addGenerateCommand(CLI::App& app, int& exitCode) {
         FrameOptions frame;
         int count = 100;
         std::string out;
+        bool wup = false;
     };
     auto args = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand(
@@ -22,6 +25,7 @@ void addGenerateCommand(CLI::App& app, int& exitCode) {
     args->frame.addTo(*cmd);
     cmd->add_option("--count", args->count, "number of instances")->capture_default_str()->check(integerIn(1, 100000));
     cmd->add_option("--out", args->out, "output folder (created if missing)")->required();
+    cmd->add_flag("--wup", args->wup, "also write each frame as a CAD element, NAME.wup: members, a sheathing layer, nail lines");
     cmd->callback([args, &exitCode] {
         exitCode = runGuarded([&] {
             if (args->count <= 0) throw InputError("--count must be positive");
@@ -32,11 +36,13 @@ void addGenerateCommand(CLI::App& app, int& exitCode) {
             for (int i = 0; i < args->count; ++i) {
                 const Instance inst = generator.instance(args->generator.seed, i);
                 writeInstanceFile(out / (inst.name() + ".json"), inst);
+                if (args->wup) writeWupFile(out / (inst.name() + ".wup"), elementFromFrame(generator.frame(args->generator.seed, i), inst.name()));
                 tasksMin = std::min(tasksMin, inst.numTasks()), tasksMax = std::max(tasksMax, inst.numTasks());
             }
             std::cout << "wrote " << args->count << " " << toString(sized.rules.kind) << " instances (seed "
                       << args->generator.seed << ", Q " << args->generator.capacity << ", " << tasksMin
-                      << (tasksMin == tasksMax ? "" : ".." + std::to_string(tasksMax)) << " tasks) to " << out.string() << "\n";
+                      << (tasksMin == tasksMax ? "" : ".." + std::to_string(tasksMax)) << " tasks" << (args->wup ? ", with .wup elements" : "")
+                      << ") to " << out.string() << "\n";
             if (args->frame.tasks)
                 std::cout << "--tasks " << args->frame.tasks << ": " << sized.description << " (mean " << sized.meanTasks
                           << " tasks over the calibration draws)\n";

@@ -7,6 +7,7 @@
 #include "core/Stopwatch.h"
 #include "environments/Workcell.h"
 #include "pipeline/DataPaths.h"
+#include "pipeline/Machine.h"
 #include "pipeline/PlanFiles.h"
 
 namespace gantryplan::cli {
@@ -20,7 +21,7 @@ Point3 vectorOption(const std::vector<double>& v, const char* name) {
 
 void addPlanCommand(CLI::App& app, int& exitCode) {
     struct Args {
-        std::string scenario, cache = ".gantryplan-cache", model, out = "plan-out";
+        std::string scenario, cache = ".gantryplan-cache", model, out = "plan-out", machine;
         PlanSettings settings;
         PlanFileOptions files;
         std::vector<double> maxVelocity{1.0, 1.0, 0.5}, maxAcceleration{2.0, 2.0, 1.0};
@@ -64,8 +65,11 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--validation-step", s.validationStep, "re-validation spacing, m (default: a quarter voxel)")
         ->check(numberIn(PlanSettings::kMinValidationStep, 1.0));
     addMotionOptions(*cmd, a->objective, a->moves, s.motion.blendTolerance);
+    cmd->add_option("--machine", a->machine,
+                    "machine file: its first unit's tool and magazine, travel height, axes, approach, shot and refill times "
+                    "replace the workcell's and the defaults (options given here still win)");
     cmd->add_option("--out", a->out, "output folder")->capture_default_str();
-    cmd->callback([a, &exitCode] {
+    cmd->callback([a, cmd, &exitCode] {
         exitCode = runGuarded([&] {
             Stopwatch clock;
             PlanSettings settings = a->settings;
@@ -76,7 +80,20 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             settings.motion = MotionSettings::fromNames(a->objective, a->moves, settings.motion.blendTolerance);
             a->files.validate();
             a->files.scenarioFile = a->scenario.empty() ? defaultScenarioFile() : std::filesystem::path(a->scenario);
-            const Workcell w = readWorkcellFile(a->files.scenarioFile);
+            Workcell w = readWorkcellFile(a->files.scenarioFile);
+            if (!a->machine.empty()) {
+                // The machine replaces the defaults; an option given on the command line still wins.
+                PlanSettings fromMachine = settings;
+                applyMachine(readMachineFile(a->machine), w, fromMachine);
+                StitchSettings& st = settings.stitch;
+                const StitchSettings& m = fromMachine.stitch;
+                if (!cmd->count("--max-velocity")) st.limits.maxVelocity = m.limits.maxVelocity;
+                if (!cmd->count("--max-acceleration")) st.limits.maxAcceleration = m.limits.maxAcceleration;
+                if (!cmd->count("--approach-speed")) st.approachSpeed = m.approachSpeed;
+                if (!cmd->count("--approach-standoff")) st.approachStandoff = m.approachStandoff;
+                if (!cmd->count("--nail-seconds")) st.nailSeconds = m.nailSeconds;
+                if (!cmd->count("--refill-seconds")) st.refillSeconds = m.refillSeconds;
+            }
             PlanCallbacks callbacks;
             callbacks.pathPairs = progressPrinter("path-cost pairs");
             callbacks.warn = printWarning;

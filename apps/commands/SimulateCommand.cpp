@@ -15,7 +15,7 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
     struct Args {
         SimulationSettings settings;
         std::vector<std::string> scenarios;
-        std::string cache = ".gantryplan-cache";
+        std::string cache = ".gantryplan-cache", machine;
         std::string objective = "distance", moves = "plane";
         bool verbose = false;
     };
@@ -31,6 +31,7 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--tasks", s.tasks, "generated workcells: frames of about this many tasks")->capture_default_str()->check(integerIn(0, 1000));
     cmd->add_option("--costs", s.costs, "the first plans' path costs: rrtstar | oracle | euclidean")->capture_default_str();
     cmd->add_option("--cache", a->cache, "cost-matrix cache folder ('' = none)")->capture_default_str();
+    cmd->add_option("--machine", a->machine, "machine file: its tool, magazine, travel height, axes and times replace each workcell's");
     cmd->add_option("--solver", s.replan.solver, "continuations' solver")->capture_default_str();
     cmd->add_option("--iterations", s.replan.iterations, "continuations' iteration budget")->capture_default_str()->check(integerIn(-1, 1000000000));
     cmd->add_option("--time-limit", s.replan.timeLimitSeconds, "continuations' time limit, s (< 0: none, deterministic)")->capture_default_str()->check(numberIn(-1, 1e6));
@@ -43,6 +44,7 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
             SimulationSettings settings = a->settings;
             for (const std::string& f : a->scenarios) settings.scenarios.push_back(f);
             settings.cache = a->cache;
+            if (!a->machine.empty()) settings.machine = readMachineFile(a->machine);
             settings.motion = MotionSettings::fromNames(a->objective, a->moves, settings.motion.blendTolerance);
             int seen = 0;
             const SimulationReport r = simulate(settings, [&](const SimulationEvent& e) {

@@ -28,6 +28,7 @@ std::filesystem::path dataDirectory() {
 std::filesystem::path shippedModel(const std::string& fileName) { return dataDirectory() / "models" / fileName; }
 
 std::filesystem::path shippedScenario(const std::string& fileName) { return dataDirectory() / "scenarios" / fileName; }
+std::filesystem::path shippedMachine(const std::string& fileName) { return dataDirectory() / "machines" / fileName; }
 
 std::filesystem::path defaultPolicyFile() {
     if (const char* env = std::getenv("GANTRYPLAN_POLICY"); env && *env) return env;
@@ -62,5 +63,6 @@ std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::p
 }
 
 std::filesystem::path defaultScenarioFile() { return shippedScenario("beams-s123-000.json"); }
+std::filesystem::path defaultMachineFile() { return shippedMachine("default.json"); }
 
 }  // namespace gantryplan

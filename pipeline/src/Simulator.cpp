@@ -352,8 +352,9 @@ SimulationReport simulate(const SimulationSettings& settings, const std::functio
     SimulationReport report;
     const Replanner replanner(settings.replan);
     for (int job = 0; job < settings.jobs; ++job) {
-        const Workcell w = jobWorkcell(settings, job);
+        Workcell w = jobWorkcell(settings, job);
         PlanSettings ps;
+        if (settings.machine) applyMachine(*settings.machine, w, ps);
         ps.costs = settings.costs;
         ps.cache = settings.cache;
         ps.solver = settings.planSolver;

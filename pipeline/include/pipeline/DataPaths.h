@@ -9,9 +9,10 @@
 namespace gantryplan {
 
 std::filesystem::path dataDirectory();
-// dataDirectory()/models/NAME and dataDirectory()/scenarios/NAME.
+// dataDirectory()/models/NAME, dataDirectory()/scenarios/NAME and dataDirectory()/machines/NAME.
 std::filesystem::path shippedModel(const std::string& fileName);
 std::filesystem::path shippedScenario(const std::string& fileName);
+std::filesystem::path shippedMachine(const std::string& fileName);
 
 // The policy the `policy*` solvers read by default: $GANTRYPLAN_POLICY, else the paper model.
 std::filesystem::path defaultPolicyFile();
@@ -25,5 +26,7 @@ std::filesystem::path defaultPathAwarePolicyFile();
 std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::path& model);
 // The main job's default workcell (a shipped cluttered scenario).
 std::filesystem::path defaultScenarioFile();
+// The machine file planning commands read when none is named (machines/default.json).
+std::filesystem::path defaultMachineFile();
 
 }  // namespace gantryplan

@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "pipeline/Machine.h"
 #include "pipeline/Replan.h"
 
 namespace gantryplan {
@@ -27,6 +29,7 @@ struct SimulationSettings {
     std::filesystem::path cache = ".gantryplan-cache";
     std::string planSolver = "policy-greedy8";  // deterministic
     MotionSettings motion;                      // how the plans (and so their continuations) move
+    std::optional<Machine> machine;             // the machine the jobs run on (else each workcell as its file says)
     // Continuations: the local search on an iteration budget (deterministic; no time limit).
     ReplanSettings replan = [] {
         ReplanSettings r;
