@@ -1,6 +1,8 @@
 // The compiled half of `import gantryplan`: thin bindings over the library's value types. Arrays
 // cross as numpy arrays (metres, seconds, nails); gantryplan's errors become Python exceptions of
 // the matching kind (docs/python.md).
+#include <cmath>
+
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -57,6 +59,30 @@ std::vector<Point3> pointsFrom(const py::array_t<double, py::array::c_style | py
     auto a = array.unchecked<2>();
     for (py::ssize_t i = 0; i < array.shape(0); ++i) out.push_back(Point3{a(i, 0), a(i, 1), array.shape(1) == 3 ? a(i, 2) : 0.0});
     return out;
+}
+
+// The binding bounds its arguments as the CLI bounds its options (docs/python.md): a value
+// outside is an InputError (ValueError) naming the argument.
+double requireNumber(const char* name, double value, double lo, double hi) {
+    if (!std::isfinite(value) || value < lo || value > hi)
+        throw InputError(std::string(name) + " is " + std::to_string(value) + ", expected a number in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "]");
+    return value;
+}
+double requireTimeLimit(const char* name, double seconds) {
+    if (!(seconds > 0)) throw InputError(std::string(name) + " must be positive seconds");
+    return requireNumber(name, seconds, 0, 1e6);
+}
+long long requireInteger(const char* name, long long value, long long lo, long long hi) {
+    if (value < lo || value > hi)
+        throw InputError(std::string(name) + " is " + std::to_string(value) + ", expected " + std::to_string(lo) + ".." + std::to_string(hi));
+    return value;
+}
+// A warm start the solvers would otherwise drop without a word must be a feasible solution.
+void requireWarmStart(const Instance& instance, const std::optional<Solution>& warmStart) {
+    if (!warmStart) return;
+    const ValidationReport report = validateSolution(instance, *warmStart);
+    if (!report.valid()) throw InputError("warm_start is not a feasible solution of instance '" + instance.name() + "': " + report.errors.front());
 }
 
 SolverRegistry registryFor(const std::string& model) {
@@ -179,6 +205,8 @@ PYBIND11_MODULE(_gantryplan, m) {
     m.def(
         "paper_instances",
         [](std::uint64_t seed, int count, int capacity) {
+            requireInteger("count", count, 1, 100000);
+            requireInteger("capacity", capacity, 1, InstanceBounds::maxCapacityNails);
             FloorFrameRules rules;
             rules.capacityNails = capacity;
             return FloorFrameGenerator(rules).batch(seed, count);
@@ -197,6 +225,8 @@ PYBIND11_MODULE(_gantryplan, m) {
         "solve",
         [](const Instance& instance, const std::string& solver, double timeLimit, std::uint64_t seed, const std::string& model,
            const std::optional<Solution>& warmStart) {
+            requireTimeLimit("time_limit", timeLimit);
+            requireWarmStart(instance, warmStart);
             const SolverRegistry registry = registryFor(model);
             const auto s = registry.create(solver);
             SolveOptions options;
@@ -212,6 +242,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         "solve_batch",
         [](const std::vector<Instance>& instances, const std::string& solver, double timeLimit, std::uint64_t seed,
            const std::string& model) {
+            requireTimeLimit("time_limit", timeLimit);
             const SolverRegistry registry = registryFor(model);
             const auto s = registry.create(solver);
             SolveOptions options;
@@ -223,7 +254,9 @@ PYBIND11_MODULE(_gantryplan, m) {
         py::arg("instances"), py::arg("solver") = "policy", py::arg("time_limit") = 60.0, py::arg("seed") = 1, py::arg("model") = "",
         "solve and validate many instances: the policy solvers decode them as one batch (the same plans as one at a time; "
         "seconds is each instance's share), the others one at a time");
-    m.def("set_policy_threads", &setPolicyComputeThreads, py::arg("threads"));
+    m.def(
+        "set_policy_threads", [](int threads) { setPolicyComputeThreads(static_cast<int>(requireInteger("threads", threads, 1, 256))); },
+        py::arg("threads"));
 
     py::class_<Workcell>(m, "Workcell")
         .def_readonly("name", &Workcell::name)
@@ -276,7 +309,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         [](const Workcell& w, const std::string& builder, std::uint64_t seed, int threads, const std::string& cache) {
             CostMapOptions o;
             o.seed = seed;
-            o.threads = threads;
+            o.threads = static_cast<int>(requireInteger("threads", threads, 1, 256));
             const auto b = makeCostMatrixBuilder(builder);
             py::gil_scoped_release release;
             return buildCached(*b, w, o, cache);
@@ -321,6 +354,8 @@ PYBIND11_MODULE(_gantryplan, m) {
         [](const Workcell& w, const std::string& costs, const std::string& solver, const std::string& model, double timeLimit,
            double polish, std::uint64_t seed, const std::string& cache, const std::string& objective, const std::string& moves,
            double blendTolerance) {
+            requireTimeLimit("time_limit", timeLimit);
+            requireNumber("polish", polish, 0, PlanSettings::kMaxSeconds);
             PlanSettings s;
             s.costs = costs;
             s.solver = solver;

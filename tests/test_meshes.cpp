@@ -3,6 +3,9 @@
 // advancement against the same solid as a box, the descent check and path costs around a mesh.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstring>
+
 #include <octomap/OcTree.h>
 
 #include <cmath>
@@ -108,11 +111,13 @@ TEST(Meshes, StlAndObjAreReadScaledAndOffset) {
 TEST(Meshes, BadMeshesAreRefusedNamingTheWorkcellTheFieldAndTheMesh) {
     const fs::path dir = test::freshTempDir("mesh-bad");
     writeText(dir / "garbage.stl", "this is not a mesh\n");
+    writeText(dir / "garbage.obj", "this is not a mesh\n");
     writeText(dir / "empty.obj", "# nothing\nv 0 0 0\n");
     nlohmann::json doc = nlohmann::json::parse(workcellToJsonText(cell(ObstacleGeometry::Voxels)));
     for (const auto& [mesh, words] : std::vector<std::pair<nlohmann::json, std::string>>{
              {{{"type", "mesh"}, {"file", "missing.stl"}}, "no such mesh file"},
-             {{{"type", "mesh"}, {"file", "garbage.stl"}}, "cannot read the mesh"},
+             {{{"type", "mesh"}, {"file", "garbage.stl"}}, "a binary STL of 19 bytes, shorter than its 84-byte header"},
+             {{{"type", "mesh"}, {"file", "garbage.obj"}}, ""},
              {{{"type", "mesh"}, {"file", "empty.obj"}}, ""},
              {{{"type", "mesh"}, {"file", "garbage.stl"}, {"scale", -1}}, "scale"},
              {{{"type", "mesh"}}, "file"}}) {
@@ -129,6 +134,32 @@ TEST(Meshes, BadMeshesAreRefusedNamingTheWorkcellTheFieldAndTheMesh) {
             EXPECT_EQ(what.find('\n'), std::string::npos) << what;
         }
     }
+}
+
+TEST(Meshes, ACutShortOrOverDeclaredMeshIsRefusedBeforeItIsRead) {
+    const fs::path dir = test::freshTempDir("mesh-cut");
+    const std::string stl = boxStl({0, 0, 0}, {1, 1, 1});
+    // An ASCII STL cut at 60 %: refused, not read in part.
+    const fs::path cut = writeText(dir / "cut.stl", stl.substr(0, stl.size() * 6 / 10));
+    EXPECT_THROW(
+        try { readMeshObstacle(cut, 1.0, {}, "cut"); } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("without its closing 'endsolid'"), std::string::npos) << e.what();
+            throw;
+        },
+        InputError);
+    EXPECT_EQ(readMeshObstacle(writeText(dir / "whole.stl", stl), 1.0, {}, "whole").triangles.size(), 12u);
+    // A binary STL that declares more triangles than it holds.
+    std::string binary(84 + 50 * 2, '\0');
+    const std::uint32_t declared = 12;
+    std::memcpy(binary.data() + 80, &declared, 4);
+    EXPECT_THROW(readMeshObstacle(writeText(dir / "short.stl", binary), 1.0, {}, "short"), InputError);
+    // A PLY header that declares four billion vertices over a few random bytes: refused at once.
+    const fs::path ply = writeText(dir / "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+                                                     "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                                     "end_header\n\x01\x02\x03\x04\x05\x06\x07\x08");
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_THROW(readMeshObstacle(ply, 1.0, {}, "huge"), InputError);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 
 TEST(Meshes, TriangleBoxTestSeparatesOnEveryAxisAndTouchingIsNotMeeting) {

@@ -260,6 +260,23 @@ TEST(Replan, NothingChangedAtATaskContinuesWithTheRestOfThePlan) {
     }
 }
 
+TEST(Replan, AStateAtThePlansEndContinuesWithNothingToDoForEverySolver) {
+    const Plan& plan = optimalBeamsPlan();
+    const ExecutionState end = executionStateAt(plan, plan.trajectory.duration());
+    for (const std::string solver : {"auto", "exact", "ls", "ga", "nn", "policy"}) {
+        ReplanSettings settings;
+        settings.solver = solver;
+        const Plan next = replanFromState(plan, end, {}, settings);
+        EXPECT_EQ(next.result.cost, 0) << solver;
+        EXPECT_TRUE(next.check.valid) << solver << ": " << next.check.problem;
+        EXPECT_LT(next.trajectory.duration(), 1e-3) << solver;
+        // Its files are written like any plan's (the viewer page once failed on no segments).
+        const std::filesystem::path dir = test::freshTempDir("replan-end");
+        writePlanFiles(next, dir / solver, {});
+        EXPECT_TRUE(std::filesystem::exists(dir / solver / "plan.html")) << solver;
+    }
+}
+
 TEST(Replan, NothingChangedMidMoveFinishesTheMoveAndNeverTravelsMoreThanTheRest) {
     const Plan& plan = optimalBeamsPlan();
     const auto [t, seg] = midTravel(plan, 0.8);

@@ -166,4 +166,11 @@ DetourSummary detourSummary(const PathCostMatrix& m, const Workcell& w) {
     return s;
 }
 
+const std::vector<Point3>& PathCostMatrix::path(int i, int j) const {
+    const int n = static_cast<int>(paths_.size());
+    if (i < 0 || j < 0 || i >= n || j >= n)
+        throw InputError("path(" + std::to_string(i) + ", " + std::to_string(j) + "): the matrix has nodes 0.." + std::to_string(n - 1));
+    return paths_[static_cast<size_t>(i)][static_cast<size_t>(j)];
+}
+
 }  // namespace gantryplan

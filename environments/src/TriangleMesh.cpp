@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cctype>
 #include <cstring>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -19,6 +21,60 @@ namespace {
 Point3 sub(const Point3& a, const Point3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 Point3 cross(const Point3& a, const Point3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 double dot(const Point3& a, const Point3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// What a mesh file's own header promises, checked against its size before assimp reads it
+// (docs/formats.md "Bounds"): a cut-short file is refused, never read in part, and a header that
+// declares billions of elements never makes assimp allocate or loop for them.
+void requireCompleteMeshFile(const std::filesystem::path& file, const std::string& where) {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    if (ec) throw InputError(where + ": cannot read the mesh's size");
+    std::ifstream in(file, std::ios::binary);
+    std::string head(static_cast<size_t>(std::min<std::uintmax_t>(size, 65536)), '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    const std::string extension = lower(file.extension().string());
+    if (extension == ".stl") {
+        const bool ascii = lower(head.substr(0, 5)) == "solid" && lower(head).find("facet") != std::string::npos;
+        if (ascii) {
+            std::string tail(static_cast<size_t>(std::min<std::uintmax_t>(size, 1024)), '\0');
+            in.clear();
+            in.seekg(-static_cast<std::streamoff>(tail.size()), std::ios::end);
+            in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+            if (lower(tail).find("endsolid") == std::string::npos)
+                throw InputError(where + ": an ASCII STL without its closing 'endsolid' (is the file cut short?)");
+        } else {
+            if (size < 84) throw InputError(where + ": a binary STL of " + std::to_string(size) + " bytes, shorter than its 84-byte header");
+            std::uint32_t triangles = 0;
+            std::memcpy(&triangles, head.data() + 80, 4);  // little-endian, as the format and this machine are
+            const std::uintmax_t needed = 84 + std::uintmax_t{50} * triangles;
+            if (size < needed)
+                throw InputError(where + ": a binary STL that declares " + std::to_string(triangles) + " triangles (" + std::to_string(needed) +
+                                 " bytes) in " + std::to_string(size) + " bytes (is the file cut short?)");
+        }
+    } else if (extension == ".ply") {
+        const size_t end = head.find("end_header");
+        if (head.compare(0, 3, "ply") != 0 || end == std::string::npos) throw InputError(where + ": a PLY file without its header");
+        const std::uintmax_t body = size - std::min<std::uintmax_t>(size, end + 10);
+        std::istringstream lines(head.substr(0, end));
+        std::string line;
+        double minimumBytes = 0;
+        while (std::getline(lines, line)) {
+            std::istringstream words(line);
+            std::string keyword, name;
+            double count = 0;
+            if (!(words >> keyword) || keyword != "element") continue;
+            if (!(words >> name >> count) || !(count >= 0)) throw InputError(where + ": a PLY element line '" + line + "' without a count");
+            minimumBytes += count;  // every element takes at least a byte, in ASCII or binary
+        }
+        if (minimumBytes > static_cast<double>(body))
+            throw InputError(where + ": a PLY header that declares " + std::to_string(static_cast<long long>(std::min(minimumBytes, 9e18))) +
+                             " elements in " + std::to_string(body) + " bytes (is the file cut short?)");
+    }
+}
 }  // namespace
 
 MeshObstacle readMeshObstacle(const std::filesystem::path& file, double scale, const Point3& offset, std::string label) {
@@ -26,6 +82,7 @@ MeshObstacle readMeshObstacle(const std::filesystem::path& file, double scale, c
     if (!(scale > 0) || !std::isfinite(scale)) throw InputError(where + ": scale must be a positive number");
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec)) throw InputError(where + ": no such mesh file");
+    requireCompleteMeshFile(file, where);
     Assimp::Importer importer;
     // Points and lines are no obstacle: dropped. Node transforms are applied to the vertices.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

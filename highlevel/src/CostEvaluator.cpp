@@ -1,5 +1,7 @@
 #include "highlevel/CostEvaluator.h"
 
+#include "core/Error.h"
+
 namespace gantryplan {
 
 namespace {
@@ -26,6 +28,12 @@ double tourCost(const Instance& instance, const Solution& solution, size_t index
 }
 
 double solutionCost(const Instance& instance, const Solution& solution) {
+    // A task that does not exist is the caller's input (a solution built by hand, from Python).
+    for (const Tour& tour : solution.tours)
+        for (const Visit& v : tour.visits)
+            if (v.task < 1 || v.task > instance.numTasks())
+                throw InputError("the solution visits task " + std::to_string(v.task) + "; instance '" + instance.name() + "' has tasks 1.." +
+                                 std::to_string(instance.numTasks()));
     double cost = 0.0;
     for (size_t k = 0; k < solution.tours.size(); ++k) cost += tourCost(instance, solution, k);
     return cost;

@@ -213,8 +213,15 @@ TrajectoryState Trajectory::stateAt(double time) const {
 }
 
 std::vector<TrajectorySample> Trajectory::sample(double dt) const {
-    if (!(dt > 0)) throw InputError("sample interval must be positive");
+    if (!(dt > 0) || !std::isfinite(dt)) throw InputError("sample interval must be positive and finite");
+    double count = 1;
+    for (const TrajectorySegment& s : segments_) count += std::max(1.0, std::ceil(s.duration / dt - 1e-9));
+    if (count > kMaxSamples)
+        throw InputError("a sample interval of " + std::to_string(dt) + " s gives " + std::to_string(static_cast<long long>(std::min(count, 9e18))) +
+                         " samples of this " + std::to_string(duration()) + " s trajectory, at most " +
+                         std::to_string(static_cast<long long>(kMaxSamples)) + ": use a longer interval");
     std::vector<TrajectorySample> out;
+    out.reserve(static_cast<size_t>(count));
     for (size_t k = 0; k < segments_.size(); ++k) {
         const TrajectorySegment& s = segments_[k];
         const int steps = std::max(1, static_cast<int>(std::ceil(s.duration / dt - 1e-9)));

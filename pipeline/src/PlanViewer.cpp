@@ -165,6 +165,11 @@ PlanViewScene planViewScene(const Workcell& w, const octomap::OcTree& map, const
     scene.duration = trajectory.duration();
     const double step = std::max(limits.sampleSeconds, scene.duration / std::max(limits.maxSamples, 1));
     for (const TrajectorySample& s : trajectory.sample(step)) {
+        // A trajectory of no segments (a continuation with nothing left to do) is its rest pose.
+        if (s.segment < 0) {
+            scene.samples.push_back({s.time, s.position, "", 0, 0});
+            continue;
+        }
         const TrajectorySegment& segment = trajectory.segments().at(static_cast<size_t>(s.segment));
         scene.samples.push_back({s.time, s.position, toString(segment.kind), segment.node, segment.tour});
     }

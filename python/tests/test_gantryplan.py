@@ -96,3 +96,36 @@ def test_plan_in_3d_on_the_time_objective_is_quicker_and_says_how_it_moved(tmp_p
     assert doc["moves"]["direct"] > 0
     with pytest.raises(gp.InputError):
         gp.plan(w, costs="oracle", solver="ls", time_limit=1, moves="teleport")
+
+
+def test_hostile_arguments_raise_input_errors_never_crash_or_run_away():
+    """docs/python.md: every argument bounded as the CLI bounds its options (issue #43's cases)."""
+    w = gp.read_workcell(str(gp.default_scenario()))
+    oracle = gp.cost_matrix(w, "oracle")
+    n = oracle.costs.shape[0]
+    for i, j in ((-1, 99999), (0, n), (n, 0), (-1, 0)):
+        with pytest.raises(gp.InputError, match="the matrix has nodes"):
+            oracle.path(i, j)
+    inst = oracle.instance(w)
+    with pytest.raises(gp.InputError, match="visits task 999"):
+        inst.cost(gp.Solution([[(999, 5)]]))
+    for count in (-1, 0, 10**9):
+        with pytest.raises(gp.InputError, match="count"):
+            gp.paper_instances(count=count)
+    paper = gp.paper_instances(count=1)[0]
+    for limit in (-1, 0, float("nan"), 1e300):
+        with pytest.raises(gp.InputError, match="time_limit"):
+            gp.solve(paper, "nn", time_limit=limit)
+        with pytest.raises(gp.InputError, match="time_limit"):
+            gp.solve_batch([paper], "nn", time_limit=limit)
+    with pytest.raises(gp.InputError, match="threads"):
+        gp.set_policy_threads(0)
+    with pytest.raises(gp.InputError, match="warm_start"):
+        gp.solve(paper, "ls", time_limit=1, warm_start=gp.Solution([[(999, 1)]]))
+    plan = gp.plan(w, costs="oracle", solver="nn", time_limit=1)
+    for dt in (1e-6, 1e-12, 0.0, -1.0, float("nan")):
+        with pytest.raises(gp.InputError, match="sample interval"):
+            plan.trajectory.samples(dt)
+        with pytest.raises(gp.InputError, match="sample interval"):
+            plan.trajectory.csv(dt)
+    assert plan.trajectory.samples(0.01)["t"].shape[0] > 1000

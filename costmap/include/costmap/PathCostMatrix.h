@@ -41,7 +41,9 @@ public:
     int nodes() const { return static_cast<int>(cost_.size()); }
     double cost(int i, int j) const { return cost_[static_cast<size_t>(i)][static_cast<size_t>(j)]; }
     const std::vector<std::vector<double>>& costs() const { return cost_; }
-    const std::vector<Point3>& path(int i, int j) const { return paths_[static_cast<size_t>(i)][static_cast<size_t>(j)]; }
+    // The path from node i to node j; InputError for a node that does not exist (callers outside
+    // the library, Python among them, pass indices of their own).
+    const std::vector<Point3>& path(int i, int j) const;
     const PathTable& paths() const { return paths_; }
     bool hasStart() const { return !startCost_.empty(); }
     const Point3& startPoint() const { return startPoint_; }

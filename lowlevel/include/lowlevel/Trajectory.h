@@ -93,7 +93,10 @@ public:
 
     static TrajectoryState stateAt(const TrajectorySegment& segment, double localTime);
     TrajectoryState stateAt(double time) const;
-    // Samples every `dtSeconds` inside each segment, the start of each segment and the final end.
+    // Samples every `dtSeconds` inside each segment, the start of each segment and the final end;
+    // InputError when dt is not positive or would give more than kMaxSamples samples (counted
+    // before any is made).
+    static constexpr double kMaxSamples = 2e6;
     std::vector<TrajectorySample> sample(double dtSeconds) const;
 
 private:
