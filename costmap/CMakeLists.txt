@@ -8,6 +8,7 @@ add_library(gantryplan_costmap
   src/OracleCostBuilder.cpp
   src/LayeredMoveOracle.cpp
   src/TangentGraph.cpp
+  src/TravelCheck.cpp
   src/PathCostMatrix.cpp
   src/RandomTasks.cpp
   src/RrtStarCostBuilder.cpp

@@ -238,6 +238,18 @@ TEST(CostCache, DamagedEntriesAreReportedByFileAndRebuilt) {
         d["paths"][4]["waypoints_m"][0][0] = 1e9;  // a path that does not start where its node is
         poisons.push_back({"wrong path", d.dump()});
     }
+    {
+        // A detour replaced by the straight move between its ends: a path through an obstacle.
+        nlohmann::json d = doc;
+        bool straightened = false;
+        for (auto& p : d["paths"])
+            if (!straightened && p["waypoints_m"].size() > 2) {
+                p["waypoints_m"] = nlohmann::json::array({p["waypoints_m"].front(), p["waypoints_m"].back()});
+                straightened = true;
+            }
+        ASSERT_TRUE(straightened);
+        poisons.push_back({"path through an obstacle", d.dump()});
+    }
     poisons.push_back({"truncated", good.substr(0, good.size() / 2)});
     poisons.push_back({"not json", "\x01\x02garbage"});
     for (const auto& [what, text] : poisons) {
@@ -252,6 +264,20 @@ TEST(CostCache, DamagedEntriesAreReportedByFileAndRebuilt) {
         EXPECT_NE(warnings[0].find(entry.string()), std::string::npos) << what << ": " << warnings[0];
         EXPECT_TRUE(buildCached(oracle, w, o, dir).fromCache) << what;  // the rebuilt entry is good again
     }
+}
+
+TEST(PlanSettings, AnApproachStandoffAboveTheTravelHeightIsRefusedBeforeAnyPathIsPlanned) {
+    const Workcell w = shipped("mixed");
+    PlanSettings s = test::oraclePlanSettings("nn");
+    s.stitch.approachStandoff = 10;
+    try {
+        planWorkcell(w, s);
+        FAIL() << "a 10 m standoff under a " << w.travelHeight << " m travel height was kept";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("approach standoff 10.000000 m reaches above the travel height"), std::string::npos) << e.what();
+    }
+    s.stitch.approachStandoff = 0.05;
+    EXPECT_NO_THROW(planWorkcell(w, s));
 }
 
 TEST(AutoSolver, ProvesSmallInstancesAndIsNeverWorseThanTheLocalSearchAlone) {

@@ -7,6 +7,7 @@
 
 #include "core/AtomicFile.h"
 #include "core/JsonView.h"
+#include "costmap/TravelCheck.h"
 
 namespace gantryplan {
 
@@ -95,7 +96,17 @@ PathCostMatrix buildCached(const CostMatrixBuilder& builder, const Workcell& w, 
     std::error_code ec;
     if (std::filesystem::exists(file, ec)) {
         try {
-            return readCostMatrixCacheEntry(file, key, builder.name(), w);
+            PathCostMatrix cached = readCostMatrixCacheEntry(file, key, builder.name(), w);
+            // An entry is only as good as its paths: one that runs through an obstacle (a damaged
+            // or tampered file) is never used.
+            if (builder.name() != "euclidean") {
+                const TravelCheck travel = travelCheck(w, o);
+                for (int a = 0; a < cached.nodes(); ++a)
+                    for (int b = a + 1; b < cached.nodes(); ++b)
+                        if (!travel.isFree(cached.path(a, b)))
+                            throw InputError(file.string() + ": its path " + std::to_string(a) + "-" + std::to_string(b) + " meets an obstacle");
+            }
+            return cached;
         } catch (const Error& e) {
             // A damaged or foreign entry is never used: say which and rebuild it.
             if (o.warn) o.warn("cost cache: " + std::string(e.what()) + "; rebuilding " + file.string());

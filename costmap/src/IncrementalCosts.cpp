@@ -14,6 +14,7 @@
 #include "core/ParallelFor.h"
 #include "core/Stopwatch.h"
 #include "costmap/PrimitiveMargin.h"
+#include "costmap/TravelCheck.h"
 #include "environments/WorkcellMap.h"
 #include "lowlevel/MoveShaper.h"
 
@@ -125,10 +126,10 @@ PathCostMatrix updatePathCosts(const PreviousMatrix& previous, const Workcell& w
         throw InternalError("incremental path costs: a node correspondence of " + std::to_string(previous.nodeOf.size()) +
                             " nodes for a workcell of " + std::to_string(n));
     const bool straightOnly = previous.matrix.builder() == "euclidean";  // that builder ignores obstacles
-    const auto map = buildOccupancyMap(w);
-    const double step = options.planner.resolvedStep(map->getResolution());
-    const auto checker = ToolCollisionChecker(map, w, plannerPointMargin(w, options, map->getResolution()), exactPrimitiveMargin(options))
-                             .withTravelPlane(w.travelHeight);
+    const TravelCheck travel = travelCheck(w, options);
+    const auto& map = travel.map;
+    const double step = travel.step;
+    const auto& checker = travel.checker;
 
     // Every pair: its cached path when the old matrix has one between the same points.
     struct Pair {

@@ -229,6 +229,7 @@ std::shared_ptr<const MoveTable> buildMoveTable(const Workcell& w, const std::sh
                                                 const PathCostMatrix& matrix, const MotionSettings& motion,
                                                 const StitchSettings& stitch, const CostMapOptions& costOptions,
                                                 const std::optional<Point3>& rest) {
+    stitch.validateFor(w);
     const double resolution = map->getResolution();
     const double margin = costOptions.margin(resolution), plannerMargin = plannerPointMargin(w, costOptions, resolution);
     auto checker = std::make_shared<const ToolCollisionChecker>(map, w, margin, exactPrimitiveMargin(costOptions));

@@ -20,10 +20,23 @@ void StitchSettings::validate() const {
     if (!(approachStandoff >= 0) || !std::isfinite(approachStandoff)) throw InputError("approach standoff must not be negative");
 }
 
+void StitchSettings::validateFor(const Workcell& w) const {
+    validate();
+    // The feed starts `approachStandoff` above the work: above the travel height it would start
+    // where no move goes, so the setting could not mean what it says.
+    for (int node = 0; node <= static_cast<int>(w.tasks.size()); ++node) {
+        const double z = node == 0 ? w.storage.z : w.tasks[static_cast<size_t>(node - 1)].position.z;
+        if (z + approachStandoff > w.travelHeight + 1e-9)
+            throw InputError("approach standoff " + std::to_string(approachStandoff) + " m reaches above the travel height " +
+                             std::to_string(w.travelHeight) + " m of " + w.describe() + " (" + (node == 0 ? std::string("the storage") : "task " + std::to_string(node)) +
+                             " at z " + std::to_string(z) + " m): at most " + std::to_string(std::max(0.0, w.travelHeight - z)) + " m");
+    }
+}
+
 Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<StitchStop>>& tours,
                             const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings,
                             const StitchOrigin* origin) {
-    settings.validate();
+    settings.validateFor(w);
     const int nodes = static_cast<int>(w.tasks.size()) + 1;
     if (static_cast<int>(paths.size()) != nodes) throw InputError("path table does not match the workcell's tasks");
     if (origin && static_cast<int>(origin->pathsFromStart.size()) != nodes)
@@ -94,7 +107,7 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
 Trajectory stitchMoves(const Workcell& w, const std::vector<std::vector<StitchStop>>& tours,
                        const std::vector<std::vector<NodeMove>>& moves, const StitchSettings& settings, double blendTolerance,
                        const StitchOrigin* origin) {
-    settings.validate();
+    settings.validateFor(w);
     const int nodes = static_cast<int>(w.tasks.size()) + 1;
     if (static_cast<int>(moves.size()) != nodes) throw InputError("move table does not match the workcell's tasks");
     auto workPoint = [&](int node) { return node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position; };

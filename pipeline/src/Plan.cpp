@@ -42,6 +42,7 @@ std::vector<std::vector<StitchStop>> stitchStops(const Solution& solution) {
 Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCallbacks& callbacks) {
     settings.validate();
     w.validate();
+    settings.stitch.validateFor(w);  // before the path costs: a setting the cell cannot honour is refused at once
     Stopwatch total;
     const std::filesystem::path model = settings.resolvedModel();
     const SolverRegistry registry = shippedSolvers(model);

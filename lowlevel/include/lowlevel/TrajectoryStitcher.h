@@ -23,6 +23,8 @@ struct StitchSettings {
     double nailSeconds = 0.4;     // s per nail shot
     double refillSeconds = 5.0;   // s to refill the magazine at the storage
     void validate() const;        // throws InputError
+    // validate(), and the standoff fits under the workcell's travel height above every work point.
+    void validateFor(const Workcell& workcell) const;
 };
 
 // Where a continued plan's trajectory begins (docs/replanning.md): the lead-in from the tool's pose
