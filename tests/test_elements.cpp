@@ -2,7 +2,9 @@
 // (environments/Element.h, ElementWork.h), and generated frames as elements.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <functional>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -259,7 +261,7 @@ TEST(WupReader, ReadsKeywordsOfLaterVersionsAndCountsProcessingItDoesNotPlan) {
     // 3.8: references, tilted nails; processing planes and units are counted, not planned.
     const Element e = parseWup(std::string("TXT written by hand;\n") + kHeader +
                                    "ELEMENTID b1a2;\nMODELLREF x;\nNR 100,100,100,100,1,10,0,10,0;\nUNIT group;\nPAF 2,0,1;\nPP 0,0;\nPP 10,0;\n"
-                                   "ENDUNIT;\nRBE2 1,0,0,0,0,0,0;\nENDRBE2;\nSLI1 1,2,3;\nBT4 100,45,90,0,500,100,500,0,545,100,545,0,part,0;\n"
+                                   "ENDUNIT;\nRBE2 1,0,0,0,0,0,0;\nENDRBE2;\nSLI1 1,2,3;\nBT4 100,45,90,0,500,100,500,100,545,0,545,0,part,0;\n"
                                    "SZ 10,200;\n",
                                "v38.wup");
     EXPECT_EQ(e.nailCount(), 1);
@@ -276,6 +278,113 @@ TEST(WupReader, ReadsKeywordsOfLaterVersionsAndCountsProcessingItDoesNotPlan) {
     ASSERT_EQ(e.zones.size(), 1u);
     EXPECT_EQ(e.zones[0].kind, ZoneKind::BlockedPlate);
     EXPECT_EQ(e.zones[0].member, 1);
+}
+
+TEST(WupReader, ReadsTheLineEndsCommentsAndEncodingsOfOddFilesAsWritten) {
+    // Lone CR line ends (old Mac files) are lines too.
+    const Element cr = parseWup(std::string(kHeader).replace(0, 0, "").c_str() == nullptr ? "" : [] {
+        std::string t = kHeader;
+        std::replace(t.begin(), t.end(), '\n', '\r');
+        return t + "NR 100,100,100,400,150,10;\r";
+    }(), "cr.wup");
+    EXPECT_EQ(cr.members.size(), 1u);
+    EXPECT_EQ(cr.nailCount(), 3);
+    // A second statement after a ';' is a comment, with a warning.
+    const Element two = parseWup(std::string(kHeader) + "NR 100,100,100,100,0,10; NR 200,200,200,200,0,10;\n", "two.wup");
+    EXPECT_EQ(two.nailCount(), 1);
+    ASSERT_EQ(two.warnings.size(), 1u);
+    EXPECT_NE(two.warnings[0].find("two.wup:6: text after ';' ('NR 200,200"), std::string::npos) << two.warnings[0];
+    // Not valid UTF-8 (an encoded surrogate, an overlong '/'): read as Latin-1, never passed on.
+    const Element latin = parseWup("VERSION 3.4;\nELN bad\xED\xA0\x80name\xC0\xAF;\n" + std::string(kHeader).substr(13), "l.wup");
+    EXPECT_EQ(latin.name, "bad\xC3\xAD\xC2\xA0\xC2\x80name\xC3\x80\xC2\xAF");
+    // UTF-16BE without a BOM; a lone surrogate in UTF-16 is refused.
+    std::string be;
+    for (char c : std::string(kHeader)) be += '\0', be += c;
+    EXPECT_EQ(parseWup(be, "be.wup").members.size(), 1u);
+    EXPECT_EQ(readError(std::string("\xFF\xFE" "V\0" "\x00\xD8" "E\0", 8)).rfind("bad.wup: a lone UTF-16 surrogate", 0), 0u);
+    // ELA without a value is the default view; a TXT between NR and NBR keeps them together.
+    const Element view = parseWup(std::string(kHeader) + "ELA;\nNR 100,100,100,100,0,10;\nTXT pattern;\nNBR 10,0,10;\n", "v.wup");
+    EXPECT_EQ(view.viewedFrom, ElementSide::Inside);
+    EXPECT_EQ(view.nailCount(), 2);
+    EXPECT_NE(readError(std::string(kHeader) + "NR +-5,100,100,100,0,10;\n").find("'+-5' is not a number"), std::string::npos);
+    EXPECT_EQ(parseWup(std::string(kHeader) + "PLI01 1,1,1,0,0;\n", "p.wup").unknown.count("PLI01"), 1u);
+}
+
+TEST(WupReader, ReadsCornerPartsOutlinesArcsAndCircles) {
+    // BT4 and BT6 as the specification writes them: P1.1..P1.n, then P2.1..P2.n.
+    const Element parts = parseWup(std::string(kHeader) +
+                                       "BT4 2440,165,80,1375,80,1540,80,1540,1339,1375,1520,0,stud-S,0;\n"
+                                       "BT6 100,100,90,0,0,50,0,100,0,100,100,50,100,0,100,0,hex,0;\n"
+                                       "BTn 100,100,90,500,500,0,0,shaped;\nPP 500,500;\nPP 600,500;\nKB 600,600,50,Acc;\nPP 500,600;\nPP 500,500;\n",
+                                   "parts.wup");
+    ASSERT_EQ(parts.members.size(), 4u);
+    // The trapezoid of the specification's example: (165 + 181) / 2 * 1440 ... in m^2.
+    const double trapezoid = 0.5 * ((1.540 - 1.375) * (1.339 - 0.08) + (1.540 - 1.375) * (1.520 - 0.08));
+    EXPECT_NEAR(polygonArea(parts.members[1].outline), trapezoid, 1e-9);
+    EXPECT_NEAR(polygonArea(parts.members[2].outline), 0.1 * 0.1, 1e-12);
+    // A half-turn arc of radius 50 mm bulging out of the 100 x 100 mm square's right side, drawn
+    // with 16 chords a half turn.
+    const double square = 0.1 * 0.1, halfDisc = 0.5 * 0.05 * 0.05 * 16 * std::sin(3.14159265358979 / 16);
+    EXPECT_NEAR(polygonArea(parts.members[3].outline), square + halfDisc, 1e-9);
+    EXPECT_GT(boundsOf(parts.members[3].outline).maxX, 0.649);
+    // A radius 1 mm short of half its chord (exports round to the mm) is a half turn.
+    EXPECT_EQ(readError(std::string(kHeader) + "PSF;\nPP 0,0;\nKB 17,17,11.5,Acc;\nPP 0,17;\nPP 0,0;\n"), "");
+    EXPECT_NE(readError(std::string(kHeader) + "PSF;\nPP 0,0;\nKB 17,17,10,Acc;\nPP 0,17;\nPP 0,0;\n").find("shorter than half the chord"),
+              std::string::npos);
+}
+
+TEST(WupReader, HostileSizesAreReadOrRefusedInBoundedTime) {
+    auto seconds = [](const std::function<void()>& f) {
+        const auto start = std::chrono::steady_clock::now();
+        f();
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    // A megabyte of blank lines between statements.
+    EXPECT_LT(seconds([] { parseWup(std::string(kHeader) + std::string(1 << 20, '\n') + "TXT end;\n", "blank.wup"); }), 5.0);
+    // A million nails under a PSF of 8000 points.
+    std::string zone = "VERSION 3.4;\nELM 999999,1000,100;\nPLI1 999999,1000,10,0,0,40,b,90;\nNR 0,500,999999,500,1,10;\nPSF;\n";
+    for (int k = 0; k <= 8000; ++k) {
+        const double a = 2 * 3.14159265358979 * (k % 8000) / 8000;
+        zone += "PP " + std::to_string(500000 + 499000 * std::cos(a)) + "," + std::to_string(500 + 400 * std::sin(a)) + ";\n";
+    }
+    EXPECT_LT(seconds([&] {
+                  try {
+                      elementWork(parseWup(zone, "zone.wup"));
+                  } catch (const InputError& e) {
+                      EXPECT_NE(std::string(e.what()).find("zone.wup: taking the nails of its blocked zones out asks for more than"),
+                                std::string::npos) << e.what();
+                  }
+              }),
+              10.0);
+    // 40 000 members side by side, each touching its neighbours.
+    std::string members = "VERSION 3.4;\nELM 1000000,3000,100;\n";
+    for (int k = 0; k < 20000; ++k)
+        members += "QS 2000,10,90," + std::to_string(20 * k) + ",0,0,s,0;\nLS 10,10,90," + std::to_string(20 * k + 10) + ",500,0,n,0;\n";
+    EXPECT_LT(seconds([&] { elementWork(parseWup(members, "members.wup")); }), 10.0);
+}
+
+TEST(ElementWork, APsfBlocksNailsOnlyWithControlCodeZero) {
+    const std::string lines = std::string(kHeader) + "NR 100,100,100,400,150,10;\n";
+    for (const auto& [code, blocked] : std::vector<std::pair<int, int>>{{0, 1}, {1, 0}, {2, 0}}) {
+        const Element e = parseWup(lines + "PSF;\nPP 50,200,0," + std::to_string(code) + ";\nPP 150,200;\nPP 150,300;\nPP 50,300;\nPP 50,200;\n", "psf.wup");
+        ASSERT_EQ(e.zones.size(), 1u);
+        EXPECT_EQ(e.zones[0].code, code);
+        EXPECT_EQ(elementWork(e).nailsBlocked(), blocked) << "code " << code;
+        EXPECT_EQ(parseWup(writeWupText(e), "w.wup").zones[0].code, code);
+    }
+}
+
+TEST(ElementWork, AnElementViewedFromOutsideHasItsFrameNailedFromOutside) {
+    const Element e = parseWup("VERSION 3.4;\nELA AUSSEN;\nELM 1000,1000,100;\nUG 1000,45,90,0,0,0,p,0;\nQS 955,45,90,0,45,0,s,0;\n"
+                               "PLA1 1000,1000,10,0,0,40,b,-10;\nNR 22,100,22,900,200,10;\nPLI1 1000,1000,10,0,0,40,c,90;\nNR 22,100,22,900,200,10;\n",
+                               "out.wup");
+    const ElementWork w = elementWork(e);
+    ASSERT_EQ(w.phases.size(), 3u);
+    EXPECT_TRUE(w.phases[0].turned);
+    EXPECT_DOUBLE_EQ(w.phases[0].workPlane, 0);
+    EXPECT_EQ(w.phases[0].joints.size(), 1u);
+    EXPECT_EQ(w.phases[1].name, "PLA1");
+    EXPECT_EQ(w.phases[2].name, "PLI1");
 }
 
 TEST(ElementWork, PhasesFollowTheLayersBlockedSurfacesTakeTheirNailsAndProtectionZonesStand) {

@@ -376,7 +376,12 @@ TEST(FuzzReaders, WupElement) {
                             [](const std::string& text, const std::filesystem::path& file) {
                                 const Element e = parseWup(text, file.string());
                                 const ElementWork work = elementWork(e);
-                                if (work.nails() + work.nailsBlocked() < 0) throw InternalError("negative nail count");
+                                // Every nail of a line is set in its layer's phase or blocked there.
+                                int laid = 0;
+                                for (const ElementPhase& p : work.phases)
+                                    if (p.layer) laid += p.nails() + p.nailsBlocked;
+                                if (laid != e.nailCount()) throw InternalError("the phases set or block " + std::to_string(laid) + " of " +
+                                                                               std::to_string(e.nailCount()) + " nails");
                                 bool boardless = false;  // the writer needs a board to open a layer (a file's layers have one)
                                 for (const LayerId& id : e.layers())
                                     boardless |= !(id == LayerId{ElementSide::Inside, 0}) &&

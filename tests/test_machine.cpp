@@ -44,8 +44,12 @@ TEST(Machine, TheShippedDefaultMachineIsTheBuiltInOneAndChangesNoDefault) {
     EXPECT_DOUBLE_EQ(s.stitch.refillSeconds, defaultSettings.stitch.refillSeconds);
     EXPECT_DOUBLE_EQ(s.stitch.approachSpeed, defaultSettings.stitch.approachSpeed);
     EXPECT_DOUBLE_EQ(s.stitch.approachStandoff, defaultSettings.stitch.approachStandoff);
-    EXPECT_DOUBLE_EQ(s.stitch.limits.maxVelocity.z, defaultSettings.stitch.limits.maxVelocity.z);
-    EXPECT_DOUBLE_EQ(s.stitch.limits.maxAcceleration.x, defaultSettings.stitch.limits.maxAcceleration.x);
+    const AxisLimits &got = s.stitch.limits, &want = defaultSettings.stitch.limits;
+    for (const auto& [a, b] : {std::pair{got.maxVelocity, want.maxVelocity}, std::pair{got.maxAcceleration, want.maxAcceleration}}) {
+        EXPECT_DOUBLE_EQ(a.x, b.x);
+        EXPECT_DOUBLE_EQ(a.y, b.y);
+        EXPECT_DOUBLE_EQ(a.z, b.z);
+    }
 }
 
 TEST(Machine, AMachineSetsTheWorkcellsToolMagazineAndTheStitchTimes) {

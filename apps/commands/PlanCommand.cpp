@@ -13,6 +13,7 @@
 namespace gantryplan::cli {
 
 namespace {
+std::vector<double> xyz(const Point3& p) { return {p.x, p.y, p.z}; }
 Point3 vectorOption(const std::vector<double>& v, const char* name) {
     if (v.size() != 3) throw InputError(std::string(name) + " takes three values: x y z");
     return {v[0], v[1], v[2]};
@@ -24,7 +25,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         std::string scenario, cache = ".gantryplan-cache", model, out = "plan-out", machine;
         PlanSettings settings;
         PlanFileOptions files;
-        std::vector<double> maxVelocity{1.0, 1.0, 0.5}, maxAcceleration{2.0, 2.0, 1.0};
+        std::vector<double> maxVelocity = xyz(AxisLimits{}.maxVelocity), maxAcceleration = xyz(AxisLimits{}.maxAcceleration);
         std::string objective = "distance", moves = "plane";
     };
     auto a = std::make_shared<Args>();

@@ -72,12 +72,12 @@ std::string decodeUtf16(const std::string& bytes, size_t start, bool littleEndia
     };
     for (size_t i = start; i < bytes.size(); i += 2) {
         unsigned code = unitAt(i);
-        if (code >= 0xD800 && code < 0xDC00 && i + 3 < bytes.size()) {
-            const unsigned low = unitAt(i + 2);
-            if (low >= 0xDC00 && low < 0xE000) {
-                code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00);
-                i += 2;
-            }
+        if (code >= 0xD800 && code < 0xE000) {
+            const unsigned low = i + 3 < bytes.size() ? unitAt(i + 2) : 0;
+            if (code >= 0xDC00 || low < 0xDC00 || low >= 0xE000)
+                throw InputError(file + ": a lone UTF-16 surrogate at byte " + std::to_string(i) + " (not UTF-16 text?)");
+            code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00);
+            i += 2;
         }
         if (code == 0) throw InputError(file + ": a NUL character in UTF-16 text (not a WUP file?)");
         appendUtf8(out, code);
@@ -85,13 +85,30 @@ std::string decodeUtf16(const std::string& bytes, size_t start, bool littleEndia
     return out;
 }
 
+// Strict UTF-8 (no overlong forms, no surrogates, nothing above U+10FFFF): anything else is read
+// as Latin-1, so every name reaches the outputs as valid UTF-8.
 bool validUtf8(const std::string& s) {
+    auto at = [&](size_t i) { return static_cast<unsigned char>(s[i]); };
     for (size_t i = 0; i < s.size();) {
-        const auto c = static_cast<unsigned char>(s[i]);
-        const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
-        if (extra < 0 || (extra > 0 && i + extra >= s.size())) return false;
-        for (int k = 1; k <= extra; ++k)
-            if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
+        const unsigned c = at(i);
+        if (c < 0x80) {
+            ++i;
+            continue;
+        }
+        int extra = 0;
+        unsigned lo = 0x80, hi = 0xBF;  // the range of the byte after the lead
+        if (c >= 0xC2 && c <= 0xDF) extra = 1;
+        else if (c == 0xE0) extra = 2, lo = 0xA0;
+        else if (c == 0xED) extra = 2, hi = 0x9F;
+        else if (c >= 0xE1 && c <= 0xEF) extra = 2;
+        else if (c == 0xF0) extra = 3, lo = 0x90;
+        else if (c >= 0xF1 && c <= 0xF3) extra = 3;
+        else if (c == 0xF4) extra = 3, hi = 0x8F;
+        else return false;
+        if (i + extra >= s.size()) return false;  // cut short
+        if (at(i + 1) < lo || at(i + 1) > hi) return false;
+        for (int k = 2; k <= extra; ++k)
+            if ((at(i + k) >> 6) != 0x2) return false;
         i += extra + 1;
     }
     return true;
@@ -128,22 +145,25 @@ public:
         size_t pos = 0;
         int lineNumber = 0;
         size_t statements = 0;
+        // Where the last text ends: a statement cut short there is the file's end, not its middle.
+        const size_t lastText = text.find_last_not_of(" \t\r\n");
         while (pos < text.size()) {
-            size_t end = text.find('\n', pos);
+            // A line ends at LF, CR LF or a lone CR (old Mac line ends).
+            size_t end = text.find_first_of("\r\n", pos);
             if (end == std::string::npos) end = text.size();
             ++lineNumber;
             if (end - pos > WupBounds::maxLineCharacters)
                 throw InputError(where(lineNumber) + "line of " + std::to_string(end - pos) + " characters, at most " +
                                  std::to_string(WupBounds::maxLineCharacters));
             const std::string raw = text.substr(pos, end - pos);
-            const bool last = end >= text.size() || text.find_first_not_of(" \t\r\n", end) == std::string::npos;
-            pos = end + 1;
+            const bool last = lastText == std::string::npos || end > lastText;
+            pos = end + (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
             std::optional<Statement> s = split(raw, lineNumber, last);
             if (!s) continue;
             if (++statements > WupBounds::maxStatements)
                 throw InputError(where(lineNumber) + "more than " + std::to_string(WupBounds::maxStatements) + " statements");
             handle(*s);
-            previous_ = s->keyword;
+            if (s->keyword != "TXT") previous_ = s->keyword;  // a comment line between NR and its NBR keeps them together
         }
         finish(lineNumber);
         return std::move(element_);
@@ -159,6 +179,7 @@ private:
     LayerId layer_;
     int member_ = -1;
     Polygon* polygon_ = nullptr;  // where PP/KB/MP points go
+    int zone_ = -1;               // the zone whose outline polygon_ is, or -1
     bool polygonReplacesRectangle_ = false;  // the first PP replaces a board's or part's rectangle
     Polygon ignoredPolygon_;                 // the points of processing that is only counted
     std::string polygonOwner_;
@@ -183,11 +204,23 @@ private:
         if (warnedOnce_.insert(kind).second) element_.warnings.push_back(where(line) + what);
     }
 
-    std::optional<Statement> split(const std::string& raw, int line, bool lastLine) const {
+    // "QS 2510,45,...;" after a ';': a second statement on the line, which WUP does not allow.
+    static bool looksLikeStatement(const std::string& text) {
+        size_t k = 0;
+        while (k < text.size() && ((text[k] >= 'A' && text[k] <= 'Z') || (k > 0 && text[k] >= '0' && text[k] <= '9'))) ++k;
+        return k >= 2 && k < text.size() && (text[k] == ' ' || text[k] == '\t' || text[k] == ';') && text.find(';', k) != std::string::npos;
+    }
+
+    std::optional<Statement> split(const std::string& raw, int line, bool lastLine) {
         std::string body = raw;
         const size_t semicolon = body.find(';');
         const bool terminated = semicolon != std::string::npos;
-        if (terminated) body.resize(semicolon);  // the rest is a comment
+        if (terminated) {
+            const std::string rest = trim(raw.substr(semicolon + 1));
+            if (looksLikeStatement(rest))
+                warnOnce("two-statements", line, "text after ';' ('" + rest.substr(0, 40) + "') is read as a comment: one statement a line");
+            body.resize(semicolon);  // the rest is a comment
+        }
         body = trim(body);
         if (body.empty()) return std::nullopt;
         Statement s;
@@ -228,7 +261,9 @@ private:
             else ok = c == '.' || c == '+' || c == '-' || c == 'e' || c == 'E';
         }
         double value = 0;
-        const char* begin = t.data() + (t[0] == '+' ? 1 : 0);
+        const bool plus = t[0] == '+';
+        if (plus && t.size() > 1 && (t[1] == '-' || t[1] == '+')) failParameter(s, index, name, "'" + t + "' is not a number");
+        const char* begin = t.data() + (plus ? 1 : 0);
         const auto [ptr, ec] = std::from_chars(begin, t.data() + t.size(), value);
         if (!ok || !digit || ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(value))
             failParameter(s, index, name, "'" + t + "' is not a number");
@@ -260,6 +295,13 @@ private:
 
     void openPolygon(Polygon* target, const std::string& owner, bool replacesRectangle) {
         polygon_ = target, polygonOwner_ = owner, polygonReplacesRectangle_ = replacesRectangle;
+        zone_ = -1;
+    }
+
+    // A zone's control code is its first point's (PP's i, MP's i): what a PSF blocks.
+    void takeZoneCode(const Statement& s, size_t index) {
+        if (zone_ < 0 || !element_.zones[static_cast<size_t>(zone_)].outline.empty()) return;
+        element_.zones[static_cast<size_t>(zone_)].code = code(s, index, "i, control code");
     }
 
     void handle(const Statement& s) {
@@ -316,6 +358,7 @@ private:
 
     static std::optional<LayerId> layerKeyword(const std::string& k) {
         if (k.size() < 4 || k.size() > 5 || k.compare(0, 2, "PL") != 0 || (k[2] != 'I' && k[2] != 'A')) return std::nullopt;
+        if (k.size() == 5 && k[3] == '0') return std::nullopt;  // PLI01 is no layer of WUP's
         int n = 0;
         for (size_t i = 3; i < k.size(); ++i) {
             if (k[i] < '0' || k[i] > '9') return std::nullopt;
@@ -327,6 +370,7 @@ private:
 
     void readView(const Statement& s) {
         const std::string v = upper(text(s, 0));
+        if (v.empty()) return;  // the specification's default, INNEN
         if (v == "INNEN" || v == "INTERIOR" || v == "INTERNAL" || v == "INSIDE") element_.viewedFrom = ElementSide::Inside;
         else if (v == "AUSSEN" || v == "EXTERIOR" || v == "EXTERNAL" || v == "OUTSIDE") element_.viewedFrom = ElementSide::Outside;
         else failParameter(s, 0, "view", "'" + text(s, 0) + "' is not INNEN, AUSSEN, INTERIOR, EXTERIOR, INTERNAL or EXTERNAL");
@@ -389,7 +433,7 @@ private:
     }
 
     // BT4: lx,by,hz, 4 corners, i,name,z; BT6: lx,by,hz, 6 corners, i,name,z. The corners P1.1..P1.n
-    // and P2.1..P2.n are the member's two ends; the outline runs along one end and back the other.
+    // and P2.1..P2.n are the member's two ends; its outline runs through them in that order.
     void readCornerPart(const Statement& s) {
         const int perEnd = s.keyword == "BT4" ? 2 : 3;
         const double h = length(s, 2, "hz");
@@ -403,7 +447,7 @@ private:
                 ends[e].push_back(at(length(s, i, names[name]), length(s, i + 1, names[name + 1])));
             }
         Polygon outline = ends[0];
-        outline.insert(outline.end(), ends[1].rbegin(), ends[1].rend());
+        outline.insert(outline.end(), ends[1].begin(), ends[1].end());  // the specification's loop: P1.1..P1.n, P2.1..P2.n
         outline.push_back(outline.front());
         const size_t rest = 3 + 4 * perEnd;
         addMember(s, ElementMemberKind::Part, outline, length(s, rest + 2, "z", 0), h, code(s, rest, "i, material"), text(s, rest + 1));
@@ -476,6 +520,7 @@ private:
         requirePolygon(s);
         const double x = length(s, 0, "x"), y = length(s, 1, "y");
         for (size_t i = 2; i < std::min<size_t>(s.params.size(), 6); ++i) number(s, i, "t, i, alpha, z", 0.0);
+        takeZoneCode(s, 3);
         addPolygonPoint(s, at(x, y));
     }
 
@@ -494,7 +539,8 @@ private:
         const Point3 from = polygon_->back();
         const double dx = to.x - from.x, dy = to.y - from.y, chord = std::hypot(dx, dy);
         if (chord == 0) return;
-        if (r < chord / 2 - 1e-9) failParameter(s, 2, "r, radius", "is shorter than half the chord, " + formatMm(chord / 2) + " mm");
+        // Exports round points and radii to the mm: a radius up to 1 mm short of half the chord is a half turn.
+        if (r < chord / 2 - 1e-3) failParameter(s, 2, "r, radius", "is shorter than half the chord, " + formatMm(chord / 2) + " mm");
         const double h = std::sqrt(std::max(0.0, r * r - chord * chord / 4));
         // The centre lies left of the chord for a counter-clockwise arc of at most half a turn.
         const double side = (clockwise == large) ? 1 : -1;
@@ -521,6 +567,7 @@ private:
         for (size_t i = 3; i < std::min<size_t>(s.params.size(), 6); ++i) number(s, i, "t, i, zm", 0.0);
         if (r == 0) failParameter(s, 2, "r, radius", "must not be 0");
         polygon_->clear(), polygonReplacesRectangle_ = false;
+        takeZoneCode(s, 4);
         const Point3 c = at(x, y);
         for (int k = 0; k <= kCircleSegments; ++k) {
             const double a = 2 * kPi * (k % kCircleSegments) / kCircleSegments;
@@ -582,6 +629,7 @@ private:
         z.line = s.line;
         element_.zones.push_back(std::move(z));
         openPolygon(&element_.zones.back().outline, s.keyword, false);
+        zone_ = static_cast<int>(element_.zones.size()) - 1;
     }
 
     // SZ x,l: a stretch of the plate before it, from x along its length for l.
@@ -659,6 +707,7 @@ std::string decodeWupText(const std::string& bytes, const std::string& file) {
     if (starts("\xFE\xFF", 2)) return decodeUtf16(bytes, 2, false, file);
     // UTF-16LE without a BOM: its first character (a keyword's letter) has a zero high byte.
     if (bytes.size() >= 2 && bytes[0] != 0 && bytes[1] == 0) return decodeUtf16(bytes, 0, true, file);
+    if (bytes.size() >= 2 && bytes[0] == 0 && bytes[1] != 0) return decodeUtf16(bytes, 0, false, file);
     const std::string text = starts("\xEF\xBB\xBF", 3) ? bytes.substr(3) : bytes;
     if (text.find('\0') != std::string::npos) throw InputError(file + ": a NUL byte in the text (not a WUP file?)");
     if (validUtf8(text)) return text;

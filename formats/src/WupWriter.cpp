@@ -48,10 +48,12 @@ bool isRectangle(const Polygon& outline) {
     return true;
 }
 
-void writeOutline(std::ostringstream& os, const Polygon& outline) {
+// `code` >= 0: the control code its first point carries (a zone's).
+void writeOutline(std::ostringstream& os, const Polygon& outline, int code = -1) {
     Polygon p = openOutline(outline);
     p.push_back(p.front());
-    for (const Point3& q : p) os << "PP " << mm(q.x) << "," << mm(q.y) << ";\n";
+    for (size_t k = 0; k < p.size(); ++k)
+        os << "PP " << mm(p[k].x) << "," << mm(p[k].y) << (k == 0 && code >= 0 ? ",0," + std::to_string(code) : "") << ";\n";
 }
 
 void writeZones(std::ostringstream& os, const Element& e, bool onLayer, const LayerId& layer, int member) {
@@ -64,7 +66,7 @@ void writeZones(std::ostringstream& os, const Element& e, bool onLayer, const La
             continue;
         }
         os << (z.kind == ZoneKind::Protection ? "PSZ" : "PSF") << ";\n";
-        writeOutline(os, z.outline);
+        writeOutline(os, z.outline, z.code);
     }
 }
 

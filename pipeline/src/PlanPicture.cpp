@@ -51,6 +51,8 @@ std::string escapeMarkup(const std::string& text) {
         if (c == '<') out += "&lt;";
         else if (c == '>') out += "&gt;";
         else if (c == '&') out += "&amp;";
+        else if (c == '"') out += "&quot;";
+        else if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') out += '?';  // not allowed in XML
         else out += c;
     }
     return out;

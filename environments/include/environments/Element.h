@@ -105,7 +105,7 @@ double nailCount(double length, double spacing, NailSpacingRule rule);
 
 enum class ZoneKind {
     Protection,      // PSZ: the machine does not cross it (a flush box, a protruding part)
-    BlockedSurface,  // PSF: no nailing or stapling inside
+    BlockedSurface,  // PSF: no nailing or stapling inside (code 0; other codes block other work)
     BlockedPlate,    // SZ: a stretch of a plate that is not nailed
 };
 std::string toString(ZoneKind kind);
@@ -113,6 +113,9 @@ std::string toString(ZoneKind kind);
 struct ElementZone {
     ZoneKind kind = ZoneKind::Protection;
     Polygon outline;
+    // The control code of its first point: for a PSF what is kept off the surface (0 fixtures and
+    // attachments: no nails; 1 gluing, 2 plastering or cleaning, 3 an application line: nails may go).
+    int code = 0;
     bool onLayer = true;  // given for a board layer (`layer`), or for a member (`member`)
     LayerId layer;
     int member = -1;

@@ -34,7 +34,7 @@ struct PhaseObstacle {
 struct ElementPhase {
     std::string name;                // "frame", "PLI1", ...
     std::optional<LayerId> layer;    // none for the frame
-    double workPlane = 0;            // element z of the nail heads (the frame's top face for the frame)
+    double workPlane = 0;            // element z of the nail heads (the frame's face on the side up for the frame)
     bool turned = false;             // the element lies outside up (its outside layers)
     std::vector<FramingJoint> joints;  // the frame phase's work
     std::vector<NailLine> lines;       // a layer's work, with the nails of blocked zones taken out
@@ -54,6 +54,8 @@ struct ElementWork {
     int nailsBlocked() const;
 };
 
+// InputError naming the element when it asks for more than 2e8 tests of touching members or of
+// nails in zones (a hostile file; real elements ask for a few thousand).
 ElementWork elementWork(const Element& element, const ElementWorkRules& rules = {});
 
 }  // namespace gantryplan

@@ -29,7 +29,8 @@ struct WupReadOptions {
 };
 
 // `bytes` in any encoding real files use: ASCII, Latin-1, UTF-8 (with or without BOM), UTF-16LE
-// (with or without BOM) or UTF-16BE with BOM; CR/LF or LF. `file` names it in messages.
+// (with or without BOM) or UTF-16BE (with or without BOM); CR/LF, LF or CR. `file` names it in
+// messages.
 Element parseWup(const std::string& bytes, const std::string& file, const WupReadOptions& options = {});
 Element readWupFile(const std::filesystem::path& path, const WupReadOptions& options = {});
 

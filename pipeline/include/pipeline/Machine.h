@@ -11,6 +11,7 @@
 #include "core/Point3.h"
 #include "environments/Element.h"
 #include "environments/Workcell.h"
+#include "lowlevel/TrajectoryStitcher.h"
 
 namespace gantryplan {
 
@@ -19,8 +20,9 @@ struct PlanSettings;
 struct NailingUnit {
     int code = 10;               // the NR / NBR unit code that asks for it
     std::string name;            // "nailer", "stapler"
-    int magazineNails = 100;     // nails (or staples) a full magazine holds
-    double shotSeconds = 0.4;    // dwell per shot
+    // The defaults a workcell and the stitcher have (one source of the numbers).
+    int magazineNails = Workcell{}.capacityNails;       // nails (or staples) a full magazine holds
+    double shotSeconds = StitchSettings{}.nailSeconds;  // dwell per shot
     double feedSpeed = 0.2;      // m/s along a nail line between shots
     bool firesOnTheFly = false;  // shoots while moving along a line at the feed speed
     ToolShape tool;              // the unit's collision shape about its tip
@@ -33,11 +35,11 @@ struct Machine {
     std::filesystem::path file;           // where it was read from ("" for the built-in one)
     Point3 tableMin{0, 0, 0}, tableMax{14, 6, 2};  // the tool tip's reach, m
     Point3 elementOrigin{1, 1, 0};        // where an element's origin lies on the table
-    double travelHeight = 0.5;            // above the table top (an element's underside)
-    Point3 maxVelocity{1.0, 1.0, 0.5}, maxAcceleration{2.0, 2.0, 1.0};
-    double approachSpeed = 0.1, approachStandoff = 0.05;
+    double travelHeight = Workcell{}.travelHeight;  // above the table top (an element's underside)
+    Point3 maxVelocity = AxisLimits{}.maxVelocity, maxAcceleration = AxisLimits{}.maxAcceleration;
+    double approachSpeed = StitchSettings{}.approachSpeed, approachStandoff = StitchSettings{}.approachStandoff;
     Point3 refillStation{0.5, 0.5, 0};    // where magazines are refilled
-    double refillSeconds = 5.0;
+    double refillSeconds = StitchSettings{}.refillSeconds;
     NailSpacingRule nailSpacing = NailSpacingRule::Exact;
     bool nailsFraming = true;             // the machine nails the frame's joints itself
     std::vector<NailingUnit> units;       // at least one; the first is the default
@@ -48,7 +50,8 @@ struct Machine {
     void validate() const;                    // InputError naming the file and field
 };
 
-// The built-in default machine, equal to the shipped environments/machines/default.json.
+// The built-in default machine, equal to the shipped environments/machines/default.json: the
+// code's defaults and two units, a nailer (10) and a stapler (20), the codes cadwork exports use.
 Machine defaultMachine();
 Machine readMachineFile(const std::filesystem::path& path);  // InputError naming file and field
 std::string machineToJsonText(const Machine& machine);
