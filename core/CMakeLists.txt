@@ -4,6 +4,7 @@ add_library(gantryplan_core
   src/AtomicFile.cpp
   src/Csv.cpp
   src/Error.cpp
+  src/Fingerprint.cpp
   src/JsonView.cpp
   src/Point3.cpp
   src/Random.cpp

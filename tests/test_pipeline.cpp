@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "PlanFixture.h"
+#include "environments/WorkcellGenerator.h"
+#include "pipeline/MapPlacement.h"
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
@@ -264,6 +266,19 @@ TEST(CostCache, DamagedEntriesAreReportedByFileAndRebuilt) {
         EXPECT_NE(warnings[0].find(entry.string()), std::string::npos) << what << ": " << warnings[0];
         EXPECT_TRUE(buildCached(oracle, w, o, dir).fromCache) << what;  // the rebuilt entry is good again
     }
+}
+
+TEST(MapPlacement, AWindowOutsideTheMapIsRefusedNotWrittenAsACellOfUnknownSpace) {
+    const std::string map = std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/maps/geb079.bt";
+    const WorkcellGenerator generator;
+    try {
+        placeFrameInMap(generator, FrameKind::Floor, 123, 0, map, {100, 100, 105, 105});
+        FAIL() << "a window outside the map was placed";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("the map window 100.00 100.00 105.00 105.00 m reaches outside the map"), std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(placeFrameInMap(generator, FrameKind::Floor, 123, 0, map, {-2, 1.7, 8, 6.9}).octomapFile.has_value(), true);
 }
 
 TEST(PlanSettings, AnApproachStandoffAboveTheTravelHeightIsRefusedBeforeAnyPathIsPlanned) {

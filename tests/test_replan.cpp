@@ -419,6 +419,20 @@ TEST(Replan, BadStatesAreRefusedWithOneLineNamingTheFileAndField) {
     EXPECT_EQ(refusal([](nlohmann::json&) {}), "no error");
 }
 
+TEST(PlanFiles, APlanReadWithAnotherScenariosWorkcellIsRefused) {
+    const Plan& plan = optimalBeamsPlan();
+    const fs::path dir = test::freshTempDir("other-workcell");
+    writePlanFiles(plan, dir, {});
+    EXPECT_NO_THROW(readPlanFile(dir / "plan.json"));
+    writeFileAtomically(dir / "workcell.json", readTextFile(shippedScenario("mixed-s123-000.json")));
+    try {
+        readPlanFile(dir / "plan.json");
+        FAIL() << "a plan was read with another scenario's workcell";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("field 'workcell_fingerprint' does not match"), std::string::npos) << e.what();
+    }
+}
+
 TEST(PlanFiles, APlanAndItsContinuationReadBackAsTheyWereWritten) {
     const Plan& plan = optimalBeamsPlan();
     const fs::path dir = test::freshTempDir("readback");

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/AtomicFile.h"
+#include "core/Fingerprint.h"
 #include "core/JsonView.h"
 #include "costmap/TravelCheck.h"
 
@@ -14,11 +15,6 @@ namespace gantryplan {
 namespace {
 inline constexpr const char* kCacheSchema = "gantryplan.cost_cache";
 inline constexpr int kCacheVersion = 1;
-
-std::uint64_t fnv1a(const std::string& bytes, std::uint64_t h = 1469598103934665603ULL) {
-    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
-    return h;
-}
 
 nlohmann::json pointsJson(const std::vector<Point3>& path) {
     nlohmann::json out = nlohmann::json::array();

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "core/Fingerprint.h"
 
 namespace gantryplan {
 
@@ -323,17 +324,15 @@ std::vector<std::array<double, 2>> planViewHull(const MeshObstacle& mesh, double
 }
 
 std::string meshFingerprint(const MeshObstacle& mesh) {
-    std::uint64_t h = 1469598103934665603ULL;
+    std::uint64_t h = kFingerprintSeed;
     auto mix = [&](double v) {
-        unsigned char bytes[sizeof v];
-        std::memcpy(bytes, &v, sizeof v);
-        for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ULL;
+        std::string bytes(sizeof v, '\0');
+        std::memcpy(bytes.data(), &v, sizeof v);
+        h = fnv1a(bytes, h);
     };
     for (const Triangle& t : mesh.triangles)
         for (const Point3& p : {t.a, t.b, t.c}) mix(p.x), mix(p.y), mix(p.z);
-    std::ostringstream os;
-    os << std::hex << std::setw(16) << std::setfill('0') << h;
-    return os.str();
+    return fingerprintHex(h);
 }
 
 }  // namespace gantryplan

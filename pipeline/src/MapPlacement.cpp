@@ -1,5 +1,11 @@
 #include "pipeline/MapPlacement.h"
 
+#include <octomap/OcTree.h>
+
+#include <sstream>
+
+#include <iomanip>
+
 #include <algorithm>
 #include <cmath>
 
@@ -30,8 +36,19 @@ Workcell placeFrameInMap(const WorkcellGenerator& generator, FrameKind kind, std
     w.workspaceMax = Point3{window[2], window[3], 2.2};
     w.travelHeight = 0.9;
     w.octomapFile = std::filesystem::absolute(mapFile);
+    const std::shared_ptr<octomap::OcTree> map = buildOccupancyMap(w);
+    // A window the map does not reach would be a cell of unknown, so free, space: refused.
+    double mx0 = 0, my0 = 0, mz0 = 0, mx1 = 0, my1 = 0, mz1 = 0;
+    map->getMetricMin(mx0, my0, mz0);
+    map->getMetricMax(mx1, my1, mz1);
+    if (map->size() == 0 || window[0] < mx0 || window[1] < my0 || window[2] > mx1 || window[3] > my1) {
+        std::ostringstream os;
+        os << std::fixed << std::setprecision(2) << "the map window " << window[0] << " " << window[1] << " " << window[2] << " "
+           << window[3] << " m reaches outside the map " << mapFile << " (x " << mx0 << ".." << mx1 << ", y " << my0 << ".." << my1 << " m)";
+        throw InputError(os.str());
+    }
     // Placed with a margin above the planners' (their RRT* trees grow the tool by 3.75 cm).
-    const ToolCollisionChecker checker(buildOccupancyMap(w), w, 0.05);
+    const ToolCollisionChecker checker(map, w, 0.05);
     auto freeAt = [&](double x, double y) { return checker.isFree(Point3{x, y, w.travelHeight}); };
     // Free points reachable from the storage at travel height (flood fill on a 5 cm grid).
     const double step = 0.05;

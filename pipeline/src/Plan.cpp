@@ -1,5 +1,7 @@
 #include "pipeline/Plan.h"
 
+#include "core/Fingerprint.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -167,10 +169,8 @@ PlanOrigin firstPlanOrigin(const Workcell& w) {
 
 std::string planFingerprint(const Plan& plan) {
     // FNV-1a over what the plan does; two plans share it only when they would run the same.
-    std::uint64_t h = 1469598103934665603ULL;
-    auto mix = [&](const std::string& bytes) {
-        for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
-    };
+    std::uint64_t h = kFingerprintSeed;
+    auto mix = [&](const std::string& bytes) { h = fnv1a(bytes, h); };
     mix(workcellToJsonText(plan.workcell));
     mix(instanceToJson(plan.instance).dump());
     mix(formatSolution(plan.result.solution, plan.instance.hasStart()));
@@ -180,9 +180,7 @@ std::string planFingerprint(const Plan& plan) {
     mix(summary);
     mix(executionStateToJson(plan.origin.state).dump());
     if (plan.replan) mix(plan.replan->fromPlan);
-    char hex[17];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-    return hex;
+    return fingerprintHex(h);
 }
 
 }  // namespace gantryplan

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "core/Fingerprint.h"
 #include "core/JsonView.h"
 #include "environments/WorkcellMap.h"
 #include "highlevel/InstanceJson.h"
@@ -15,6 +16,11 @@
 #include "pipeline/PlanViewer.h"
 
 namespace gantryplan {
+
+namespace {
+// workcell.json as a plan writes it beside plan.json.
+std::string workcellFileText(const Workcell& w) { return workcellToJsonText(w) + "\n"; }
+}  // namespace
 
 namespace {
 nlohmann::json pointJson(const Point3& p) { return {p.x, p.y, p.z}; }
@@ -112,6 +118,8 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
                       {"stopped_corners", plan.moves->stoppedCorners},  {"seconds", plan.moves->seconds}};
     j["plan_id"] = plan.id;
     j["workcell_file"] = kPlanWorkcellFile;
+    // The workcell file's bytes as written beside it: a plan read with another cell's file is refused.
+    j["workcell_fingerprint"] = fingerprintHex(fnv1a(workcellFileText(plan.workcell)));
     j["solver_label"] = plan.solverLabel;
     j["instance"] = instanceToJson(plan.instance);
     j["solution"] = solutionToJson(plan.instance, plan.result);
@@ -194,7 +202,7 @@ std::vector<NamedFile> renderPlanFiles(const Plan& plan, const PlanFileOptions& 
     const std::string html = planHtml(
         planViewScene(w, *plan.map, panel.tourPaths, plan.result.solution, exported, panel.title, panel.legend, {}, view));
     return {{"plan.json", planToJson(plan, options).dump(1) + "\n"},
-            {kPlanWorkcellFile, workcellToJsonText(w) + "\n"},
+            {kPlanWorkcellFile, workcellFileText(w)},
             {"trajectory.csv", trajectoryToCsv(exported, options.sampleSeconds)},
             {"trajectory.json", trajectoryToJointTrajectoryJson(exported, options.sampleSeconds, "workcell").dump(1) + "\n"},
             {"program.gcode", trajectoryToGcode(exported, w.name + ", " + plan.solverLabel, plan.replan.has_value())},
@@ -216,7 +224,12 @@ Plan readPlanFile(const std::filesystem::path& file) {
     const JsonView root(doc, name);
     root.requireSchema(kPlanSchema, kPlanSchemaVersion);
     const std::string id = root.string("plan_id");
-    const Workcell workcell = readWorkcellFile(file.parent_path() / root.string("workcell_file"));
+    const std::filesystem::path workcellFile = file.parent_path() / root.string("workcell_file");
+    const std::string workcellText = readTextFile(workcellFile);
+    if (root.has("workcell_fingerprint") && root.string("workcell_fingerprint") != fingerprintHex(fnv1a(workcellText)))
+        root.at("workcell_fingerprint")
+            .fail("does not match " + workcellFile.string() + ": that file is not the workcell this plan was made for (another scenario's, or edited)");
+    const Workcell workcell = workcellFromJson(parseJsonText(workcellText, workcellFile.string()), workcellFile);
 
     const JsonView set = root.at("settings");
     PlanSettings settings;
