@@ -134,6 +134,14 @@ TEST(PlanFiles, AFolderNeverMixesTwoPlansAndForeignFilesSurvive) {
     fs::create_directories(root / "out.tmp.999999999");
     writePlanFiles(first, root / "out", {});
     EXPECT_EQ(names(root), (std::vector<std::string>{"out", "shared"}));
+    // A symbolic link to a folder is followed; one to nothing is refused by name.
+    fs::create_symlink(root / "out", root / "link");
+    writePlanFiles(second, root / "link", {});
+    EXPECT_TRUE(fs::is_symlink(root / "link"));
+    EXPECT_EQ(nlohmann::json::parse(readTextFile(root / "out" / "plan.json")).at("settings").at("solver"), "ls");
+    fs::create_symlink(root / "nowhere", root / "dangling");
+    EXPECT_THROW(writePlanFiles(first, root / "dangling", {}), InputError);
+    fs::remove(root / "link"), fs::remove(root / "dangling");
     // '.' or a file are refused before anything is written.
     EXPECT_THROW(writePlanFiles(first, root / ".", {}), InputError);
     std::ofstream(root / "afile") << "x";

@@ -123,7 +123,12 @@ void writeFileSetAtomically(const fs::path& folder, const std::vector<NamedFile>
     if (folderName.empty() || folderName == "." || folderName == "..")
         throw InputError(folder.string() + ": name the output folder itself (e.g. plan-out), not '" + folderName + "'");
     const Node node = nodeAt(folder);
-    if (node == Node::Other) throw InputError(folder.string() + ": is not a folder");
+    if (node == Node::Other) {
+        // A symbolic link to a folder is followed: the set is written where it points.
+        std::error_code ec;
+        if (fs::is_symlink(folder, ec) && fs::is_directory(folder, ec)) return writeFileSetAtomically(fs::canonical(folder, ec), files, lastFile);
+        throw InputError(folder.string() + (fs::is_symlink(folder, ec) ? ": is a symbolic link that leads to no folder" : ": is not a folder"));
+    }
     if (node == Node::Regular) throw InputError(folder.string() + ": is a file, expected an output folder");
     createFolders(parent);
     removeStaleTemporaries(parent, {folderName});

@@ -19,7 +19,7 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
 // empty, or holds nothing but files of an earlier set of the same names (swapped in atomically);
 // otherwise (other files live there) each file atomically with `lastFile` removed first and
 // written last, so its presence still means a complete set. Leftover temporaries of earlier runs
-// that were killed are removed.
+// that were killed are removed. A symbolic link to a folder is followed.
 using NamedFile = std::pair<std::string, std::string>;  // file name, content
 void writeFileSetAtomically(const std::filesystem::path& folder, const std::vector<NamedFile>& files,
                             const std::string& lastFile);
