@@ -128,9 +128,12 @@ PYBIND11_MODULE(_gantryplan, m) {
 
     // Errors by category (core/Error.h): Python callers catch the kind they can act on.
     static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
-    static py::exception<InputError> inputError(m, "InputError", PyExc_ValueError);
+    // Each is a gp.Error too (`except gp.Error` catches every kind), and the built-in kind it is.
+    static py::object inputBases = py::make_tuple(error, py::handle(PyExc_ValueError));
+    static py::object ioBases = py::make_tuple(error, py::handle(PyExc_OSError));
+    static py::exception<InputError> inputError(m, "InputError", inputBases);
     static py::exception<InfeasibleError> infeasibleError(m, "InfeasibleError", error.ptr());
-    static py::exception<IoError> ioError(m, "IoError", PyExc_OSError);
+    static py::exception<IoError> ioError(m, "IoError", ioBases);
     py::register_exception_translator([](std::exception_ptr p) {
         try {
             if (p) std::rethrow_exception(p);

@@ -231,6 +231,11 @@ TEST(ExecutionState, FollowsThePlanAndReadsBackAsWritten) {
     EXPECT_EQ(executionStateToJson(back), executionStateToJson(at));
     EXPECT_EQ(back.source, file.string());
     EXPECT_THROW(executionStateAt(plan, plan.trajectory.duration() + 1), InputError);
+    EXPECT_THROW(executionStateAt(plan, plan.trajectory.duration() + 0.006), InputError);
+    // The duration as `plan` prints it (0.01 s), rounded up, is the plan's end.
+    const double printed = std::ceil(plan.trajectory.duration() * 100) / 100;
+    EXPECT_EQ(executionStateToJson(executionStateAt(plan, printed)).dump(),
+              executionStateToJson(executionStateAt(plan, plan.trajectory.duration())).dump());
     EXPECT_THROW(executionStateAtEvent(plan, static_cast<int>(events.size())), InputError);
 }
 

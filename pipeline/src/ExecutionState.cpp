@@ -143,8 +143,11 @@ void writeExecutionStateFile(const std::filesystem::path& path, const ExecutionS
 
 ExecutionState executionStateAt(const Plan& plan, double time) {
     const double duration = plan.trajectory.duration();
-    if (!(time >= 0) || !(time <= duration + 1e-9))
+    // `plan` prints durations to 0.01 s: a time up to half of that past the end is the end.
+    constexpr double kPrintedRounding = 0.005;
+    if (!(time >= 0) || !(time <= duration + kPrintedRounding))
         throw InputError("time " + std::to_string(time) + " s is outside the plan's 0.." + std::to_string(duration) + " s");
+    time = std::min(time, duration);
     ExecutionState s = plan.origin.state;
     s.planId = plan.id;
     s.source.clear();

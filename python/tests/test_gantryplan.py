@@ -129,3 +129,12 @@ def test_hostile_arguments_raise_input_errors_never_crash_or_run_away():
         with pytest.raises(gp.InputError, match="sample interval"):
             plan.trajectory.csv(dt)
     assert plan.trajectory.samples(0.01)["t"].shape[0] > 1000
+
+
+def test_every_error_kind_is_a_gantryplan_error_and_its_builtin_kind():
+    for kind, builtin in ((gp.InputError, ValueError), (gp.IoError, OSError), (gp.InfeasibleError, RuntimeError)):
+        assert issubclass(kind, gp.Error) and issubclass(kind, builtin)
+    with pytest.raises(gp.Error):
+        gp.read_instance("/nonexistent/instance.json")
+    with pytest.raises(ValueError):
+        gp.paper_instances(count=-1)
