@@ -229,6 +229,24 @@ TEST(RankGroup, MeetsOnAnyFreePortAndAPeerThatLeavesEndsTheOthersCollectiveAtOnc
     EXPECT_EQ(failure.find('\n'), std::string::npos) << failure;
 }
 
+TEST(RankGroup, ARankWhosePeersNeverComeGivesUpAfterTheConnectTimeoutNotTheCollectiveOne) {
+    for (const bool tcp : {true, false}) {
+        const fs::path dir = test::freshTempDir("lonely");
+        DistributedOptions d = fileRendezvous(dir, 0, 2, 600);
+        d.connectTimeoutSeconds = 2;
+        if (tcp) d.rendezvousFile.clear(), d.masterPort = 0;
+        const auto start = std::chrono::steady_clock::now();
+        try {
+            RankGroup::join(d, {});
+            FAIL() << "joined without its peer";
+        } catch (const DistributedTrainingError& e) {
+            EXPECT_NE(std::string(e.what()).find("cannot join the other ranks"), std::string::npos) << e.what();
+        }
+        // Far below the 600 s collective timeout (the join once waited for it).
+        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 60.0) << (tcp ? "tcp" : "file");
+    }
+}
+
 TEST(RankGroup, APeerThatHangsEndsTheOthersCollectiveAfterTheTimeout) {
     const fs::path dir = test::freshTempDir("hang");
     constexpr double kTimeout = 1.0;

@@ -76,9 +76,14 @@ c10::intrusive_ptr<RankGroup> RankGroup::join(const DistributedOptions& o,
             where = o.masterAddress + ":" + std::to_string(tcp->getPort());
             if (o.rank == 0 && log)
                 log("rank 0 of " + std::to_string(o.worldSize) + ": rendezvous at " + where + ", waiting for the other ranks");
-            tcp->waitForWorkers();
             connection->store = tcp;
         }
+        // Every rank checks in through the store and waits for all the others within the connect
+        // timeout: Gloo's own mesh would wait for the (longer) collective timeout instead.
+        connection->store->set("gantryplan/joined/" + std::to_string(o.rank), std::vector<std::uint8_t>{1});
+        std::vector<std::string> joined;
+        for (int r = 0; r < o.worldSize; ++r) joined.push_back("gantryplan/joined/" + std::to_string(r));
+        connection->store->wait(joined, milliseconds(o.connectTimeoutSeconds));
         auto options = c10d::ProcessGroupGloo::Options::create(milliseconds(o.timeoutSeconds));
         options->devices.push_back(glooDevice(o));
         options->threads = 1;  // one collective at a time: the trainer waits for each
