@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <chrono>
 #include <cmath>
 #include <set>
 
@@ -420,6 +421,27 @@ TEST(Replan, BadStatesAreRefusedWithOneLineNamingTheFileAndField) {
                d["tool"]["velocity_m_s"] = {0, 0, 0};
            }),
            "tool.position_m");
+    // A tool faster than the plan's axes (1e9 m/s, or 5 m/s on a 1 m/s axis): said as that.
+    for (const double speed : {1e9, 5.0}) {
+        const std::string error = refusal([&](nlohmann::json& d) {
+            d["tool"].erase("time_s");
+            d["tool"]["position_m"] = {plan.workcell.storage.x, plan.workcell.storage.y, plan.workcell.travelHeight};
+            d["tool"]["velocity_m_s"] = {speed, 0, 0};
+        });
+        expect(error, "tool.velocity_m_s");
+        EXPECT_NE(error.find(speed > 340 ? "faster than any gantry" : "above the plan's axis limit of 1.000000 m/s"), std::string::npos) << error;
+    }
+    // More tasks than any instance may have: refused by the state's own field, before any work.
+    const auto start = std::chrono::steady_clock::now();
+    expect(refusal([](nlohmann::json& d) {
+               for (int k = static_cast<int>(d["tasks"].size()); k < 5100; ++k)
+                   d["tasks"].push_back({{"task", k + 1}, {"status", "added"}, {"demand_nails", 1}, {"owed_nails", 1}, {"position_m", {1, 1, 0}}});
+           }),
+           "tasks");
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 60.0);
+    // An added obstacle beyond every workcell's bound is the option's fault.
+    WorldChange far;
+    EXPECT_NE(errorOf([&] { parseObstacle("box:1e5,0,0,1e5,1,1", "--add-obstacle", far); }).find("--add-obstacle: 1e5 in"), std::string::npos);
     // A good state is taken.
     EXPECT_EQ(refusal([](nlohmann::json&) {}), "no error");
 }

@@ -93,12 +93,21 @@ ExecutionState executionStateFromJson(const nlohmann::json& document, const std:
     }
     if (tool.has("position_m")) s.tool.position = tool.at("position_m").point3();
     else if (!s.tool.planTime && !s.tool.planEvent) tool.fail("needs position_m, time_s or event (where the tool is)");
-    if (tool.has("velocity_m_s")) s.tool.velocity = tool.at("velocity_m_s").point3();
+    if (tool.has("velocity_m_s")) {
+        s.tool.velocity = tool.at("velocity_m_s").point3();
+        // The plan's axis limits are checked where the state meets its plan (pipeline/Replan.h);
+        // anything beyond the speed of sound is no gantry's, whatever the limits.
+        for (double v : {s.tool.velocity.x, s.tool.velocity.y, s.tool.velocity.z})
+            if (std::abs(v) > 340) tool.at("velocity_m_s").fail("is faster than any gantry moves (|v| > 340 m/s on an axis)");
+    }
     const long long magazine = root.integer("magazine_nails");
     if (magazine < 0 || magazine > 1000000000) root.at("magazine_nails").fail("must be a number of nails, 0 or more");
     s.magazineNails = static_cast<int>(magazine);
     const JsonView tasks = root.at("tasks");
     if (tasks.size() == 0) tasks.fail("must list every task of the plan");
+    // Bounded here, by this file's field, before anything is built from it.
+    if (tasks.size() > static_cast<size_t>(InstanceBounds::maxTasks))
+        tasks.fail("lists " + std::to_string(tasks.size()) + " tasks, at most " + std::to_string(InstanceBounds::maxTasks));
     for (size_t k = 0; k < tasks.size(); ++k) {
         const JsonView t = tasks.at(k);
         TaskProgress p;

@@ -172,6 +172,12 @@ Halt haltTool(const Plan& plan, const ExecutionState& state, const ToolCollision
               const std::vector<int>& liveNodeOf) {
     Halt h{Trajectory(state.tool.position), state.tool.position, "at rest", {}, {}, -1, -1};
     const Point3 p = state.tool.position, v = state.tool.velocity;
+    // No axis of the plan's machine moves faster than its limit: a state that says so is wrong.
+    const double vi[3] = {v.x, v.y, v.z}, vmax[3] = {limits.maxVelocity.x, limits.maxVelocity.y, limits.maxVelocity.z};
+    for (int i = 0; i < 3; ++i)
+        if (std::abs(vi[i]) > vmax[i] * (1 + 1e-6) + 1e-9)
+            state.fail("tool.velocity_m_s", "is " + describe(v) + ": " + std::to_string(std::abs(vi[i])) + " m/s on " + "xyz"[i] +
+                                                " is above the plan's axis limit of " + std::to_string(vmax[i]) + " m/s");
     if (!realTool.isFree(p))
         state.fail("tool.position_m", "is " + describe(p) + ", where the tool collides with the updated workcell or leaves its workspace");
     const double speed = norm(v);
@@ -579,6 +585,9 @@ void parseObstacle(const std::string& text, const std::string& option, WorldChan
         const double d = std::strtod(item.c_str(), &end);
         if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(d))
             throw InputError(option + ": '" + item + "' in '" + text + "' is not a number");
+        if (std::abs(d) > WorkcellBounds::maxCoordinateMetres)
+            throw InputError(option + ": " + item + " in '" + text + "' is beyond +-" + std::to_string(static_cast<long long>(WorkcellBounds::maxCoordinateMetres)) +
+                             " m, the bound of every workcell coordinate");
         v.push_back(d);
     }
     const size_t expected = kind == "box" ? 6 : 5;
