@@ -228,6 +228,14 @@ TEST(Cli, InspectShowsAnElementAndRefusesABadOneWritingNothing) {
     const CliRun plan = run("plan --machine m.json --costs oracle --solver nn --cache '' --out p", dir);
     EXPECT_EQ(plan.exitCode, 0) << plan.err;
     EXPECT_NE(plan.out.find("magazine 37 nails"), std::string::npos) << plan.out;
+    // costs --machine: a travel height above the beams leaves no detour.
+    machine.replace(machine.find("\"travel_height_m\": 0.5"), 22, "\"travel_height_m\": 1.5");
+    std::ofstream(dir / "high.json") << machine;
+    const std::string beams = std::string(GANTRYPLAN_SOURCE_DIR) + "/environments/scenarios/beams-s123-000.json";
+    const CliRun low = run("costs --workcell '" + beams + "' --costs oracle", dir);
+    const CliRun high = run("costs --workcell '" + beams + "' --costs oracle --machine high.json", dir);
+    EXPECT_EQ(low.out.find(" 0 longer than straight"), std::string::npos) << low.out;
+    EXPECT_NE(high.out.find(" 0 longer than straight"), std::string::npos) << high.out;
 }
 
 TEST(Cli, PlanDefaultRunsTheShippedScenarioEndToEnd) {

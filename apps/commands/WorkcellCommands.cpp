@@ -62,7 +62,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
     });
 
     struct CostArgs {
-        std::string workcell, builder = "rrtstar", compare, out, cache;
+        std::string workcell, builder = "rrtstar", compare, out, cache, machine;
         int threads = 2;
         std::uint64_t seed = 1;
         PlannerSettings planner;
@@ -95,9 +95,18 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
     costs->add_option("--approach-standoff", c->stitch.approachStandoff, "height above the work where 3d moves start and end, m")
         ->capture_default_str()
         ->check(numberIn(0, 10));
+    costs->add_option("--machine", c->machine, "machine file: its tool, magazine, travel height and axes replace the workcell's");
     costs->callback([c, &exitCode] {
         exitCode = runGuarded([&] {
-            const Workcell w = readWorkcellFile(c->workcell);
+            Workcell w = readWorkcellFile(c->workcell);
+            StitchSettings stitch = c->stitch;
+            if (!c->machine.empty()) {
+                PlanSettings settings;
+                settings.stitch = stitch;
+                applyMachine(readMachineFile(c->machine), w, settings);
+                settings.stitch.approachStandoff = c->stitch.approachStandoff;  // the option, as on plan
+                stitch = settings.stitch;
+            }
             CostMapOptions o;
             o.threads = c->threads;
             o.seed = c->seed;
@@ -121,7 +130,7 @@ void addWorkcellCommands(CLI::App& app, int& exitCode) {
             }
             const MotionSettings motion = MotionSettings::fromNames(c->objective, c->moves, c->blendTolerance);
             if (motion.usesMoveTable()) {
-                const auto table = buildMoveTable(w, buildOccupancyMap(w), m, motion, c->stitch, o);
+                const auto table = buildMoveTable(w, buildOccupancyMap(w), m, motion, stitch, o);
                 std::cout << "moves (" << motion.describe() << "): " << table->shapeSummary() << "; built in " << table->seconds
                           << " s\n";
                 if (!c->out.empty()) writeInstanceFile(c->out, table->instance(w));
