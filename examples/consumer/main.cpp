@@ -10,8 +10,7 @@ int main(int argc, char** argv) {
     try {
         const std::filesystem::path file = argc > 1 ? argv[1] : defaultScenarioFile();
         const Workcell workcell = readWorkcellFile(file);
-        PlanSettings settings;            // RRT* path costs, the path-aware policy, exact stops
-        settings.cache = "";              // no cost-matrix cache in this example
+        PlanSettings settings;            // RRT* path costs, the path-aware policy, exact stops, no cache
         settings.polishSeconds = 0.5;     // then half a second of local search
         const Plan plan = planWorkcell(workcell, settings);
         PlanFileOptions files;

@@ -28,7 +28,9 @@ struct PlanSettings {
     static constexpr int kMaxThreads = 256;
     static constexpr double kMinValidationStep = 1e-4;  // m
     std::string costs = "rrtstar";                        // euclidean | rrtstar | oracle
-    std::filesystem::path cache = ".gantryplan-cache";    // cost-matrix cache folder; empty = none
+    // Cost-matrix cache folder; empty = none. A library call writes nowhere it was not told to (the
+    // CLI's --cache defaults to .gantryplan-cache).
+    std::filesystem::path cache;
     std::string solver = "auto";
     std::filesystem::path model;                          // policy file; empty = defaultPathAwarePolicyFile()
     double timeLimitSeconds = 60.0;                       // solver budget
