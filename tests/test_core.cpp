@@ -1,6 +1,8 @@
 // core/: the CSV reader, files, errors.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -65,6 +67,54 @@ TEST(AtomicFile, NeverReplacesWhatIsNotARegularFile) {
     EXPECT_TRUE(S_ISCHR(st.st_mode));
     for (const auto& e : fs::recursive_directory_iterator(dir))
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(AtomicFile, ASetSharingAFolderWithTheUsersFilesAppearsWholeEvenWhenItsWriterIsKilled) {
+    namespace fs = std::filesystem;
+    const fs::path dir = test::freshTempDir("shared-set") / "out";
+    fs::create_directories(dir);
+    std::ofstream(dir / "notes.txt") << "mine";
+    struct stat before {};
+    ASSERT_EQ(::stat((dir / "notes.txt").c_str(), &before), 0);
+    const std::vector<std::string> names{"a.json", "b.csv", "c.json", "d.gcode", "e.svg", "f.html"};
+    auto set = [&](int generation) {
+        std::vector<NamedFile> files;
+        for (const std::string& n : names) files.push_back({n, "generation " + std::to_string(generation) + "\n" + std::string(1 << 20, 'x')});
+        return files;
+    };
+    auto generationOf = [&](const std::string& name) {
+        std::ifstream in(dir / name);
+        std::string word;
+        int g = -1;
+        in >> word >> g;
+        return g;
+    };
+    writeFileSetAtomically(dir, set(0), "a.json");
+    Rng rng(7);
+    for (int run = 0; run < 12; ++run) {
+        const pid_t child = ::fork();
+        ASSERT_GE(child, 0);
+        if (child == 0) {
+            for (int g = 1;; ++g) writeFileSetAtomically(dir, set(g), "a.json");
+        }
+        ::usleep(static_cast<useconds_t>(rng.uniformInt(2000, 60000)));
+        ::kill(child, SIGKILL);
+        int status = 0;
+        ::waitpid(child, &status, 0);
+        // Whatever moment the kill came, the folder holds one whole set and the user's file.
+        const int g = generationOf(names.front());
+        ASSERT_GE(g, 0) << "run " << run << ": no " << names.front();
+        for (const std::string& n : names) EXPECT_EQ(generationOf(n), g) << "run " << run << ": " << n << " of another set";
+        struct stat after {};
+        ASSERT_EQ(::stat((dir / "notes.txt").c_str(), &after), 0);
+        EXPECT_EQ(after.st_ino, before.st_ino) << "the user's file was replaced, not kept";
+    }
+    // The next writer cleans what the killed ones left beside the folder.
+    writeFileSetAtomically(dir, set(1000), "a.json");
+    std::vector<std::string> beside;
+    for (const auto& e : fs::directory_iterator(dir.parent_path())) beside.push_back(e.path().filename().string());
+    EXPECT_EQ(beside, std::vector<std::string>{"out"});
+    EXPECT_EQ(readTextFile(dir / "notes.txt"), "mine");
 }
 
 TEST(AtomicFile, ReadsOnlyBoundedRegularFiles) {

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -115,6 +116,54 @@ void writeFileAtomically(const fs::path& path, const std::string& content) {
     renameInto(temp, path);
 }
 
+namespace {
+// Entries of `folder` other than `names`, when each is a regular file or a symbolic link (what a
+// hard link or a copied link can carry into another folder); nullopt otherwise.
+std::optional<std::vector<fs::path>> sharedEntries(const fs::path& folder, const std::set<std::string>& names) {
+    std::vector<fs::path> out;
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        if (names.count(it->path().filename().string())) continue;
+        struct stat st {};
+        if (::lstat(it->path().c_str(), &st) != 0 || !(S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))) return std::nullopt;
+        out.push_back(it->path());
+    }
+    if (ec) return std::nullopt;
+    return out;
+}
+
+bool swapInWithSharedFiles(const fs::path& folder, const fs::path& parent, const std::string& folderName,
+                           const std::vector<NamedFile>& files, const std::set<std::string>& names) {
+    const std::optional<std::vector<fs::path>> shared = sharedEntries(folder, names);
+    if (!shared) return false;
+    const fs::path temp = (parent.empty() ? fs::path(".") : parent) / (folderName + tempSuffix());
+    std::error_code ec;
+    fs::remove_all(temp, ec);
+    createFolders(temp);
+    for (const fs::path& entry : *shared) {
+        const fs::path to = temp / entry.filename();
+        const bool linked = fs::is_symlink(entry, ec) ? (fs::copy_symlink(entry, to, ec), !ec) : ::link(entry.c_str(), to.c_str()) == 0;
+        if (!linked) {
+            fs::remove_all(temp, ec);
+            return false;
+        }
+    }
+    for (const auto& [name, content] : files) writeNewFile(temp / name, content, folder / name);
+    if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, folder.c_str(), RENAME_EXCHANGE) != 0) {
+        fs::remove_all(temp, ec);
+        return false;
+    }
+    // `temp` now holds the earlier folder. A file made there after it was listed moves back.
+    for (fs::directory_iterator it(temp, ec), end; !ec && it != end; it.increment(ec)) {
+        const fs::path name = it->path().filename();
+        std::error_code exists;
+        if (!names.count(name.string()) && !fs::exists(fs::symlink_status(folder / name, exists))) ::rename(it->path().c_str(), (folder / name).c_str());
+    }
+    fs::remove_all(temp, ec);
+    return true;
+}
+}  // namespace
+
 void writeFileSetAtomically(const fs::path& folder, const std::vector<NamedFile>& files, const std::string& lastFile) {
     std::set<std::string> names;
     for (const auto& [name, content] : files) names.insert(name);
@@ -161,7 +210,12 @@ void writeFileSetAtomically(const fs::path& folder, const std::vector<NamedFile>
         fs::remove_all(temp, ec);
         return;
     }
-    // Other files share the folder: it cannot be swapped. The last file goes first and comes last.
+    // Other files share the folder. A new folder holding the new set and a hard link of each of
+    // those files is swapped in with one system call, so the set still appears at once and the
+    // other files stay as they were (the same files, not copies).
+    if (swapInWithSharedFiles(folder, parent, folderName, files, names)) return;
+    // A sub-folder, a device or a file system without hard links: the last file goes first and
+    // comes last, each file atomically.
     const fs::path last = folder / lastFile;
     requireReplaceable(last);
     for (const auto& [name, content] : files) requireReplaceable(folder / name);

@@ -16,10 +16,13 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
 
 // A set of files that belong together (a plan's outputs), written so that a reader never sees a
 // folder that mixes two sets: into a fresh folder renamed into place when `folder` is missing,
-// empty, or holds nothing but files of an earlier set of the same names (swapped in atomically);
-// otherwise (other files live there) each file atomically with `lastFile` removed first and
-// written last, so its presence still means a complete set. Leftover temporaries of earlier runs
-// that were killed are removed. A symbolic link to a folder is followed.
+// and otherwise swapped in for it with one system call (renameat2 exchange). Files of the user's
+// in the folder go into the new one as hard links (the same files: their content, times and
+// owner stay) and files made there meanwhile are moved back. Only when the folder holds what a
+// hard link cannot carry (a sub-folder, a device) or the file system has no hard links is each
+// file written atomically with `lastFile` removed first and written last, so its presence still
+// means a complete set. Leftover temporaries of earlier runs that were killed are removed. A
+// symbolic link to a folder is followed.
 using NamedFile = std::pair<std::string, std::string>;  // file name, content
 void writeFileSetAtomically(const std::filesystem::path& folder, const std::vector<NamedFile>& files,
                             const std::string& lastFile);
