@@ -19,6 +19,8 @@
 #include "environments/Workcell.h"
 #include "highlevel/InstanceJson.h"
 #include "highlevel/SolutionJson.h"
+#include "pipeline/ElementInspection.h"
+#include "pipeline/Machine.h"
 
 namespace gantryplan {
 namespace {
@@ -86,6 +88,8 @@ std::string seedText(const std::string& kind) {
     if (kind == "workcell") return readTextFile(sourcePath("environments/scenarios/mixed-s123-000.json"));
     if (kind == "sd") return readTextFile(test::testDataDir() / "benchmarks" / "sdvrp" / "SET-4" / "eil22.sd");
     if (kind == "vrp") return readTextFile(test::testDataDir() / "benchmarks" / "cvrp" / "E-n22-k4.vrp");
+    if (kind == "wup") return readTextFile(test::testDataDir() / "wup" / "wall-latin1-crlf.wup");
+    if (kind == "machine") return readTextFile(sourcePath("environments/machines/default.json"));
     throw std::runtime_error("no seed of kind " + kind);
 }
 
@@ -128,6 +132,10 @@ std::string editLines(const std::string& seed, const Case& c) {
 void readAs(const std::string& kind, const std::filesystem::path& file) {
     if (kind == "workcell") {
         (void)readWorkcellFile(file);
+    } else if (kind == "wup") {
+        (void)inspectElementFile(file, defaultMachine());  // read, its units checked, worked into phases
+    } else if (kind == "machine") {
+        (void)readMachineFile(file);
     } else if (kind == "solution") {
         static const Instance instance = readInstanceFile(hostileDir() / "seeds" / "instance.json");
         (void)readWarmStartFile(file, instance);
@@ -145,13 +153,15 @@ TEST(HostileCorpus, HasAtLeast300CasesOfEveryKind) {
     std::map<std::string, int> perKind;
     for (const Case& c : corpus()) ++perKind[c.kind];
     EXPECT_GE(corpus().size(), 300u);
-    for (const char* kind : {"instance", "matrix-instance", "workcell", "solution", "sd", "vrp", "cli"}) EXPECT_GT(perKind[kind], 0) << kind;
+    for (const char* kind : {"instance", "matrix-instance", "workcell", "solution", "sd", "vrp", "wup", "machine", "cli"})
+        EXPECT_GT(perKind[kind], 0) << kind;
 }
 
 TEST(HostileCorpus, TheSeedsThemselvesAreRead) {
     const std::filesystem::path dir = test::freshTempDir("corpus-seeds");
     for (const auto& [kind, extension] : std::vector<std::pair<std::string, std::string>>{
-             {"instance", ".json"}, {"matrix-instance", ".json"}, {"workcell", ".json"}, {"solution", ".json"}, {"sd", ".sd"}, {"vrp", ".vrp"}}) {
+             {"instance", ".json"}, {"matrix-instance", ".json"}, {"workcell", ".json"}, {"solution", ".json"}, {"sd", ".sd"}, {"vrp", ".vrp"},
+             {"wup", ".wup"}, {"machine", ".json"}}) {
         const std::filesystem::path file = dir / (kind + extension);
         std::ofstream(file, std::ios::binary) << seedText(kind);
         EXPECT_NO_THROW(readAs(kind, file)) << kind;
@@ -163,7 +173,7 @@ TEST(HostileCorpus, EveryBadFileIsAnInputErrorNamingTheFileAndTheField) {
     int checked = 0;
     for (const Case& c : corpus()) {
         if (c.kind == "cli") continue;
-        const bool lines = c.kind == "sd" || c.kind == "vrp";
+        const bool lines = c.kind == "sd" || c.kind == "vrp" || c.kind == "wup";
         const std::string text = lines ? editLines(seedText(c.kind), c) : editJson(seedText(c.kind), c);
         const std::string name = "case-" + std::to_string(c.line) + (lines ? "." + c.kind : std::string(".json"));
         const std::filesystem::path file = dir / name;
@@ -197,6 +207,7 @@ int runCli(const std::vector<std::string>& args, std::string& stderrText) {
     cli::addWorkcellCommands(app, exitCode);
     cli::addCompareCommand(app, exitCode);
     cli::addReportCommand(app, exitCode);
+    cli::addInspectCommand(app, exitCode);
     std::vector<std::string> words{"gantryplan"};
     words.insert(words.end(), args.begin(), args.end());
     std::vector<char*> argv;
@@ -221,6 +232,7 @@ TEST(HostileCorpus, EveryBadCommandLineExitsWithCode2NamingTheOption) {
         if (c.kind != "cli") continue;
         std::string line = replaceAll(c.target, "{instance}", (hostileDir() / "seeds" / "instance.json").string());
         line = replaceAll(line, "{workcell}", sourcePath("environments/scenarios/mixed-s123-000.json").string());
+        line = replaceAll(line, "{wup}", (test::testDataDir() / "wup" / "wall-latin1-crlf.wup").string());
         line = replaceAll(line, "{out}", out.string());
         std::vector<std::string> args;
         for (const std::string& w : split(line, ' ')) args.push_back(w == "''" ? std::string() : w);

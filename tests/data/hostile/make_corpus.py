@@ -3,17 +3,19 @@
 
 Each row is one bad input and what must happen to it (tests/test_hostile_corpus.cpp):
   kind    instance | matrix-instance | workcell | solution  (a JSON seed edited at a field)
+          machine                                           (the shipped machine file, as JSON)
           sd | vrp                                          (a benchmark seed edited at a line)
+          wup                                               (tests/data/wup/wall-latin1-crlf.wup, by line)
           cli                                               (a command line, run in-process)
   target  JSON: a JSON pointer to set, '-POINTER' to remove, '=' for the whole text
           sd/vrp: a 1-based line number to replace, '+N' to insert before line N, '-N' to delete
           line N, '=' for the whole text
-          cli: the arguments ({instance}, {workcell}, {sd}, {out} are replaced by paths)
+          cli: the arguments ({instance}, {workcell}, {wup}, {sd}, {out} are replaced by paths)
   bad     the raw text put there (JSON text, so 1e400 and nan are written as they are); \\n = newline
           cli: the exit code
   expect  words the one-line error message must contain, '|'-separated (JSON and benchmark
           rows: the file's name is required as well)
-Every JSON, sd and vrp row must be refused as an InputError (exit code 2); every cli row exits 2.
+Every JSON, sd, vrp and wup row must be refused as an InputError (exit code 2); every cli row exits 2.
 Run: python3 tests/data/hostile/make_corpus.py  (rewrites corpus.tsv next to it).
 """
 import os
@@ -303,6 +305,71 @@ for opt, vals in [("--batch", ["0", "4097", "-1"]), ("--lr", ["0", "2", "nan"]),
                   ("--min-tasks", ["9", "301"])]:
     for v in vals:
         cli("train --out {out} " + opt + " " + v, opt)
+
+# ---- a WUP element (docs/elements.md), edited by line: every row one line, naming line and keyword ----
+W = "wup"
+row(W, 7, "ELM -5,2600,117,1;", "7: ELM: parameter 1 (lx)", "must not be negative")
+row(W, 7, "ELM 2400,2600;", "7: ELM: parameter 3 (hz)", "is missing")
+row(W, 13, "QS 2510,45,90;", "13: QS: parameter 4 (x)", "is missing")
+row(W, 13, "QS 2510,,90,0,45,0,s,0;", "13: QS: parameter 2 (bx)", "is empty")
+row(W, 13, "QS 2510,45,90,nan,45,0,s,0;", "13: QS: parameter 4 (x)", "not a number")
+row(W, 13, "QS 2510,45,90,1e12,45,0,s,0;", "13: QS: parameter 4 (x)", "beyond")
+row(W, "-18", "", "14: MODUL", "not closed by ENDMODUL")
+row(W, "+11", "ENDMODUL;", "11: ENDMODUL", "no MODUL is open")
+for bad, words in [("NR 22,20,22,2580,-160,10;", ["parameter 5 (a, spacing)", "must not be negative"]),
+                   ("NR 22,20,22,2580,0,10;", ["parameter 5 (a, spacing)", "is 0 on a line of 2560 mm"]),
+                   ("NR 22,20,22,2580,0.5,10;", ["parameter 5 (a, spacing)", "is under 1 mm"]),
+                   ("NR 22,20,22,2580,160;", ["parameter 6 (i, unit)", "is missing"]),
+                   ("NR 22,20,22,2580,160,1.5;", ["parameter 6 (i, unit)", "not a whole number"]),
+                   ("NR 22,20,22,25800,160,10;", ["NR: nail at", "lies outside the element"]),
+                   ("NR 22,20,22,2580,160,99;", ["NR: unit 99 is not a unit of", "units: 10, 20"]),
+                   ("NR 0,0,1000000,0,1,10;", ["NR: the file's nail lines hold more than 1000000 nails"]),
+                   ("NR 22,20,22,2580,160,10", ["29: NR: no ';' ends the statement"])]:
+    row(W, 29, bad, *words)
+row(W, "+35", "NBR 1,1,10;", "35: NBR", "must follow an NR")
+row(W, 37, "KB 700,1200,5,Acw;", "37: KB", "an arc needs a PP point before it")
+row(W, 38, "KB 700,1400,10,Acw;", "38: KB: parameter 3 (r, radius)", "shorter than half the chord")
+row(W, 38, "KB 700,1400,100,Sideways;", "38: KB: parameter 4 (type)", "is not Acw")
+row(W, "+42", "PSZ;", "42: PSZ", "outline of 0 points encloses no area")
+row(W, 6, "ELA SIDEWAYS;", "6: ELA: parameter 1 (view)", "is not INNEN")
+row(W, "+2", "PP 0,0;", "2: PP", "no polygon is open here")
+
+# ---- the machine file (docs/elements.md "The machine file") ----
+M = "machine"
+each(M, "/units/0/magazine_nails", ["0", "-1", "1000000001", "1.5", '"100"'], "units[0].magazine_nails")
+each(M, "/units/0/shot_s", ["-1", "3601", "nan", "null"], "units[0].shot_s")
+each(M, "/units/0/feed_m_s", ["0", "-1", "101"], "units[0].feed_m_s")
+each(M, "/units/0/change_s", ["-1", "1e400"], "units[0].change_s")
+each(M, "/units/0/tool/shape", ['"sphere"', "1"], "units[0].tool.shape")
+each(M, "/units/0/tool/size_m", ["[0.1, 0.1]", "[0.1, 0.1, 0]", "[0.1, 0.1, 11]"], "units[0].tool")
+each(M, "/units/0/code", ["-1", "1e10"], "units[0].code")
+row(M, "/units/1/code", "10", "unit code 10 appears twice")
+each(M, "/units", ["[]", "{}", "null"], "units")
+row(M, "-/units", "", "units")
+each(M, "/nail_spacing", ['"sometimes"', "1"], "nail_spacing")
+each(M, "/travel_height_m", ["0", "-1", "5", "nan"], "travel_height_m")
+each(M, "/axes/max_velocity_m_s", ["[1, -1, 0.5]", "[1, 1]", "[0, 1, 1]", "[1, 1, 101]"], "axes.max_velocity_m_s")
+each(M, "/axes/max_acceleration_m_s2", ["[2, 2, 0]", "[2, 2, 1001]"], "axes.max_acceleration_m_s2")
+each(M, "/approach/speed_m_s", ["0", "-0.1"], "approach.speed_m_s")
+each(M, "/approach/standoff_m", ["-0.01", "11"], "approach.standoff_m")
+each(M, "/refill_station/refill_s", ["-1", "86401"], "refill_station.refill_s")
+row(M, "/refill_station/position_m", "[1e9, 0, 0]", "coordinates must be finite")
+row(M, "/table_m/max", "[0, 0, 0]", "table_m: max must exceed min")
+row(M, "/table_m/max", "[1000, 6, 2]", "table_m: at most 200 m")
+row(M, "/element_origin_m", "[1, 1]", "element_origin_m")
+row(M, "/nails_framing", '"yes"', "nails_framing")
+row(M, "/version", "2", "version")
+row(M, "/schema", '"gantryplan.workcell"', "schema")
+row(M, "=", "{", "line")
+
+cli("inspect", "element")
+cli("inspect /nonexistent/e.wup --out {out}", "/nonexistent/e.wup")
+cli("inspect {wup} --machine /nonexistent/m.json --out {out}", "/nonexistent/m.json")
+cli("inspect {wup} --machine /dev/zero --out {out}", "/dev/zero")
+cli("inspect /dev/zero --out {out}", "/dev/zero")
+cli("plan --out {out} --machine /nonexistent/m.json", "/nonexistent/m.json")
+cli("costs --workcell {workcell} --machine /nonexistent/m.json", "/nonexistent/m.json")
+cli("compare --out {out} --scenario {workcell} --machine /nonexistent/m.json", "/nonexistent/m.json")
 
 here = os.path.dirname(os.path.abspath(__file__))
 with open(os.path.join(here, "corpus.tsv"), "w") as f:
