@@ -218,18 +218,32 @@ Machine machineOption(const std::string& machine) {
     return readMachineFile(machine.empty() ? defaultMachineFile() : std::filesystem::path(machine));
 }
 
+namespace {
+// Whether a progress line is open on stderr (no newline yet): what comes next starts a new line,
+// so a warning or an error is never glued to a progress bar.
+bool progressLineOpen = false;
+void endProgressLine() {
+    if (progressLineOpen) std::cerr << "\n";
+    progressLineOpen = false;
+}
+}  // namespace
+
 void printProgress(const std::string& what, int done, int total) {
     const int width = 30, filled = total ? done * width / total : width;
     std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"
               << total << std::flush;
-    if (done == total) std::cerr << "\n";
+    progressLineOpen = true;
+    if (done == total) endProgressLine();
 }
 
 std::function<void(int, int)> progressPrinter(const std::string& what) {
     return [what](int done, int total) { printProgress(what, done, total); };
 }
 
-void printWarning(const std::string& line) { std::cerr << "gantryplan: warning: " << line << "\n"; }
+void printWarning(const std::string& line) {
+    endProgressLine();
+    std::cerr << "gantryplan: warning: " << line << "\n";
+}
 
 std::vector<std::string> splitCommaList(const std::string& text, const std::string& option) {
     std::vector<std::string> out;
@@ -280,13 +294,16 @@ int runGuarded(const std::function<int()>& body) {
     try {
         return body();
     } catch (const Error& e) {
+        endProgressLine();
         std::cerr << "gantryplan: " << (e.category() == ErrorCategory::Internal ? "internal error: " : "error: ") << e.what()
                   << "\n";
         return exitCodeFor(e.category());
     } catch (const std::bad_alloc&) {
+        endProgressLine();
         std::cerr << "gantryplan: error: out of memory\n";
         return kExitInternal;
     } catch (const std::exception& e) {
+        endProgressLine();
         std::cerr << "gantryplan: internal error: " << e.what() << "\n";
         return kExitInternal;
     }
