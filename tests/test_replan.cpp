@@ -421,6 +421,17 @@ TEST(Replan, BadStatesAreRefusedWithOneLineNamingTheFileAndField) {
                d["tool"]["velocity_m_s"] = {0, 0, 0};
            }),
            "tool.position_m");
+    // A box dropped on the tool: the message names the box, not only the pose.
+    {
+        WorldChange dropped;
+        const Point3 at = plan.trajectory.stateAt(40.0).position;
+        parseObstacle("box:" + std::to_string(at.x - 0.2) + "," + std::to_string(at.y - 0.2) + "," + std::to_string(at.z - 0.1) + "," +
+                          std::to_string(at.x + 0.2) + "," + std::to_string(at.y + 0.2) + "," + std::to_string(at.z + 0.3) + ":fallen crate",
+                      "--add-obstacle", dropped);
+        const std::string error = refusal([](nlohmann::json&) {}, dropped);
+        expect(error, "tool.position_m");
+        EXPECT_NE(error.find("meets box 'fallen crate' of the updated workcell"), std::string::npos) << error;
+    }
     // A tool faster than the plan's axes (1e9 m/s, or 5 m/s on a 1 m/s axis): said as that.
     for (const double speed : {1e9, 5.0}) {
         const std::string error = refusal([&](nlohmann::json& d) {

@@ -174,6 +174,18 @@ void Workcell::validateValues() const {
     if (!octomapFile) requireBoundedMap(*this, resolution);
 }
 
+std::string Workcell::obstacleAt(const Point3& tip) const {
+    // The tool's body spans from the tip up by its height.
+    const double top = tip.z + tool.height;
+    for (const BoxObstacle& b : boxes)
+        if (b.min.z < top && b.max.z > tip.z && footprintMeetsRectangle(tool, tip.x, tip.y, b.min, b.max)) return "box '" + b.label + "'";
+    for (const CylinderObstacle& c : cylinders)
+        if (c.zMin < top && c.zMax > tip.z && footprintMeetsDisc(tool, tip.x, tip.y, c)) return "cylinder '" + c.label + "'";
+    for (const MeshObstacle& m : meshes)
+        if (meshMeetsToolColumn(m, tool, tip.x, tip.y, tip.z, top)) return "mesh '" + m.label + "'";
+    return "";
+}
+
 void Workcell::requireFreeDescents() const {
     auto require = [&](bool ok, const std::string& what) {
         if (!ok) throw InputError(describe() + ": " + what);

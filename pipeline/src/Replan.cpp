@@ -168,8 +168,9 @@ int planNodeAt(const Plan& plan, const Point3& point) {
 
 // `liveNodeOf[k]`: the continuation's node of the plan's node k (0 when it has none): the halt's
 // segments are part of the continuation and name its nodes.
-Halt haltTool(const Plan& plan, const ExecutionState& state, const ToolCollisionChecker& realTool, double step, const AxisLimits& limits,
-              const std::vector<int>& liveNodeOf) {
+// `live`: the updated workcell `realTool` checks against.
+Halt haltTool(const Plan& plan, const Workcell& live, const ExecutionState& state, const ToolCollisionChecker& realTool, double step,
+              const AxisLimits& limits, const std::vector<int>& liveNodeOf) {
     Halt h{Trajectory(state.tool.position), state.tool.position, "at rest", {}, {}, -1, -1};
     const Point3 p = state.tool.position, v = state.tool.velocity;
     // No axis of the plan's machine moves faster than its limit: a state that says so is wrong.
@@ -179,7 +180,13 @@ Halt haltTool(const Plan& plan, const ExecutionState& state, const ToolCollision
             state.fail("tool.velocity_m_s", "is " + describe(v) + ": " + std::to_string(std::abs(vi[i])) + " m/s on " + "xyz"[i] +
                                                 " is above the plan's axis limit of " + std::to_string(vmax[i]) + " m/s");
     if (!realTool.isFree(p))
-        state.fail("tool.position_m", "is " + describe(p) + ", where the tool collides with the updated workcell or leaves its workspace");
+    {
+        // Name what the tool meets: an obstacle dropped on it is the change's doing, not the pose's.
+        const std::string obstacle = live.obstacleAt(p);
+        state.fail("tool.position_m", "is " + describe(p) + ", where the tool " +
+                                          (obstacle.empty() ? std::string("collides with the updated workcell or leaves its workspace")
+                                                            : "meets " + obstacle + " of the updated workcell (move the tool or the obstacle)"));
+    }
     const double speed = norm(v);
     const TrajectorySegment* seg = state.tool.planTime ? segmentAt(plan.trajectory, *state.tool.planTime) : nullptr;
     const int node = seg ? liveNodeOf.at(static_cast<size_t>(seg->node)) : 0;
@@ -411,7 +418,7 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
     std::vector<int> liveNodeOfPlanNode(plan.origin.taskIds.size(), 0);
     for (size_t k = 1; k < plan.origin.taskIds.size(); ++k)
         if (const int job = plan.origin.taskIds[k]; job > 0) liveNodeOfPlanNode[k] = std::max(0, liveNodeOf.at(static_cast<size_t>(job)));
-    const Halt halt = haltTool(plan, state, realTool, step, settings.stitch.limits, liveNodeOfPlanNode);
+    const Halt halt = haltTool(plan, live, state, realTool, step, settings.stitch.limits, liveNodeOfPlanNode);
     record.halt = halt.description;
     const Point3 above{halt.rest.x, halt.rest.y, live.travelHeight};
     // The continuation's node of a plan node (-1: none, e.g. a cancelled task's).

@@ -114,6 +114,9 @@ struct Workcell {
     // covers as infeasible, not as bad input (pipeline/Replan.h).
     void validateValues() const;
     void requireFreeDescents() const;  // InputError naming the obstacle and the task it covers
+    // The first primitive obstacle the tool's body meets with its tip at `tip` ("box 'clamp 2'"),
+    // or "" when none does (a sensed map's voxels are not named).
+    std::string obstacleAt(const Point3& tip) const;
     // The file when known, else "workcell 'name'": how messages name this workcell.
     std::string describe() const;
 };
