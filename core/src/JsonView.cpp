@@ -187,4 +187,6 @@ Point3 JsonView::point3() const {
     return Point3{at(0).number(), at(1).number(), at(2).number()};
 }
 
+nlohmann::json point3Json(const Point3& p) { return nlohmann::json::array({p.x, p.y, p.z}); }
+
 }  // namespace gantryplan

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <utility>
 
 namespace gantryplan {
 
@@ -113,28 +114,26 @@ std::vector<LayerId> Element::layers() const {
     return order;
 }
 
-namespace {
-// The frame's members: what boards are laid on (built-in parts and raw parts are not).
 bool isFrameMember(const ElementMember& m) {
     return m.kind != ElementMemberKind::Unprocessed && m.kind != ElementMemberKind::BuiltIn;
 }
+
+namespace {
+// The lowest and highest z of the frame's members ({0, 0} without any).
+std::pair<double, double> frameSpan(const std::vector<ElementMember>& members) {
+    std::pair<double, double> span{0, 0};
+    bool any = false;
+    for (const ElementMember& m : members)
+        if (isFrameMember(m)) {
+            span = any ? std::pair{std::min(span.first, m.zMin), std::max(span.second, m.zMax)} : std::pair{m.zMin, m.zMax};
+            any = true;
+        }
+    return span;
+}
 }  // namespace
 
-double Element::frameTop() const {
-    double top = 0;
-    bool any = false;
-    for (const ElementMember& m : members)
-        if (isFrameMember(m)) top = any ? std::max(top, m.zMax) : m.zMax, any = true;
-    return top;
-}
-
-double Element::frameBottom() const {
-    double bottom = 0;
-    bool any = false;
-    for (const ElementMember& m : members)
-        if (isFrameMember(m)) bottom = any ? std::min(bottom, m.zMin) : m.zMin, any = true;
-    return bottom;
-}
+double Element::frameTop() const { return frameSpan(members).second; }
+double Element::frameBottom() const { return frameSpan(members).first; }
 
 double Element::nailingFace(const LayerId& layer) const {
     // The boards of a layer are nailed through their outer face: the top of the thickest board

@@ -14,8 +14,6 @@ constexpr double kProud = 1e-4;   // a solid this far above the work plane stand
 
 bool runsAlongY(const PlanBox& b) { return b.maxY - b.minY > b.maxX - b.minX; }
 
-bool isFraming(const ElementMember& m) { return m.kind != ElementMemberKind::Unprocessed && m.kind != ElementMemberKind::BuiltIn; }
-
 // How many candidate pairs (members that may touch, nails that may lie in a zone) an element may
 // ask to be tested: an element of any real size asks for far fewer, and a hostile one is refused
 // at once rather than worked on for hours (docs/elements.md "Bounds").
@@ -37,7 +35,7 @@ std::vector<FramingJoint> framingJoints(const Element& e, const WallNailing& nai
     std::vector<PlanBox> box(e.members.size());
     std::vector<Side> alongX, alongY;  // the long sides of the members running along x, along y
     for (size_t i = 0; i < e.members.size(); ++i) {
-        if (!isFraming(e.members[i])) continue;
+        if (!isFrameMember(e.members[i])) continue;
         box[i] = boundsOf(e.members[i].outline);
         auto& sides = runsAlongY(box[i]) ? alongY : alongX;
         const bool y = runsAlongY(box[i]);
@@ -51,7 +49,7 @@ std::vector<FramingJoint> framingJoints(const Element& e, const WallNailing& nai
     double tests = 0;
     for (size_t i = 0; i < e.members.size(); ++i) {
         const ElementMember& a = e.members[i];
-        if (!isFraming(a)) continue;
+        if (!isFrameMember(a)) continue;
         const PlanBox& ab = box[i];
         const bool aAlongY = runsAlongY(ab);
         const std::vector<Side>& sides = aAlongY ? alongX : alongY;

@@ -17,7 +17,6 @@ namespace gantryplan {
 namespace {
 constexpr const char* kWorkcellSchema = "gantryplan.workcell";
 
-nlohmann::json xyz(const Point3& p) { return nlohmann::json::array({p.x, p.y, p.z}); }
 }  // namespace
 
 ToolShape toolShapeFromJson(const JsonView& tool) {
@@ -214,8 +213,8 @@ std::string workcellToJsonText(const Workcell& w) {
     j["version"] = 1;
     j["name"] = w.name;
     j["family"] = w.family;
-    j["workspace_m"] = {{"min", xyz(w.workspaceMin)}, {"max", xyz(w.workspaceMax)}};
-    j["storage_m"] = xyz(w.storage);
+    j["workspace_m"] = {{"min", point3Json(w.workspaceMin)}, {"max", point3Json(w.workspaceMax)}};
+    j["storage_m"] = point3Json(w.storage);
     j["travel_height_m"] = w.travelHeight;
     j["tool"] = toolShapeToJson(w.tool);
     j["capacity_nails"] = w.capacityNails;
@@ -223,17 +222,17 @@ std::string workcellToJsonText(const Workcell& w) {
     // Only when not the default (voxels are asked for, docs/formats.md).
     if (w.geometry == ObstacleGeometry::Voxels) j["geometry"] = toString(w.geometry);
     nlohmann::json tasks = nlohmann::json::array();
-    for (const WorkcellTask& t : w.tasks) tasks.push_back({{"position_m", xyz(t.position)}, {"demand_nails", t.demandNails}});
+    for (const WorkcellTask& t : w.tasks) tasks.push_back({{"position_m", point3Json(t.position)}, {"demand_nails", t.demandNails}});
     j["tasks"] = tasks;
     nlohmann::json obstacles = nlohmann::json::array();
     for (const BoxObstacle& b : w.boxes)
-        obstacles.push_back({{"type", "box"}, {"min_m", xyz(b.min)}, {"max_m", xyz(b.max)}, {"label", b.label}});
+        obstacles.push_back({{"type", "box"}, {"min_m", point3Json(b.min)}, {"max_m", point3Json(b.max)}, {"label", b.label}});
     for (const CylinderObstacle& c : w.cylinders)
         obstacles.push_back({{"type", "cylinder"}, {"center_m", {c.x, c.y}}, {"radius_m", c.radius}, {"z_min_m", c.zMin},
                              {"z_max_m", c.zMax}, {"label", c.label}});
     // The digest makes the text (a cache key) follow the mesh's geometry, not only its file name.
     for (const MeshObstacle& m : w.meshes)
-        obstacles.push_back({{"type", "mesh"}, {"file", m.file.string()}, {"scale", m.scale}, {"offset_m", xyz(m.offset)},
+        obstacles.push_back({{"type", "mesh"}, {"file", m.file.string()}, {"scale", m.scale}, {"offset_m", point3Json(m.offset)},
                              {"label", m.label}, {"triangles", m.triangles.size()}, {"fingerprint", meshFingerprint(m)}});
     j["obstacles"] = obstacles;
     if (w.octomapFile) j["octomap"] = {{"file", w.octomapFile->string()}};

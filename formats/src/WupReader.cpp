@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
 
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "Millimetres.h"
 
 namespace gantryplan {
 
@@ -29,18 +31,6 @@ std::string trim(const std::string& s) {
     const size_t b = s.find_first_not_of(" \t\r\n");
     if (b == std::string::npos) return "";
     return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
-
-// Metres as mm for a message: fixed, at most 3 decimals, no exponent.
-std::string formatMm(double metres) {
-    std::ostringstream os;
-    os.setf(std::ios::fixed);
-    os.precision(3);
-    os << metres / kMetresPerMm;
-    std::string s = os.str();
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.pop_back();
-    return s == "-0" ? "0" : s;
 }
 
 void appendUtf8(std::string& out, unsigned code) {
@@ -191,6 +181,11 @@ private:
     std::string previous_;
     double nailsSoFar_ = 0;
     std::set<std::string> warnedOnce_;
+    // What a board without its z stacks on, kept as the file is read (a pass over every board or
+    // member for each board would make a file of many boards quadratic).
+    std::map<LayerId, double> thickest_;  // by layer
+    bool framed_ = false;
+    double frameBottom_ = 0, frameTop_ = 0;
 
     std::string where(int line) const { return file_ + ":" + std::to_string(line) + ": "; }
 
@@ -267,7 +262,7 @@ private:
         const auto [ptr, ec] = std::from_chars(begin, t.data() + t.size(), value);
         if (!ok || !digit || ec != std::errc() || ptr != t.data() + t.size() || !std::isfinite(value))
             failParameter(s, index, name, "'" + t + "' is not a number");
-        if (std::abs(value) > limit) failParameter(s, index, name, t + " is beyond +-" + formatMm(limit * kMetresPerMm));
+        if (std::abs(value) > limit) failParameter(s, index, name, t + " is beyond +-" + millimetres(limit * kMetresPerMm));
         return value;
     }
     double length(const Statement& s, size_t index, const char* name, std::optional<double> fallback = std::nullopt) const {
@@ -411,6 +406,11 @@ private:
         m.zMin = zMin + offset().z, m.zMax = m.zMin + height;
         m.module = moduleNames_.empty() ? "" : moduleNames_.back();
         m.line = s.line;
+        if (isFrameMember(m)) {
+            frameBottom_ = framed_ ? std::min(frameBottom_, m.zMin) : m.zMin;
+            frameTop_ = framed_ ? std::max(frameTop_, m.zMax) : m.zMax;
+            framed_ = true;
+        }
         element_.members.push_back(std::move(m));
         member_ = static_cast<int>(element_.members.size()) - 1;
         context_ = Context::Member, polygon_ = nullptr;
@@ -472,12 +472,6 @@ private:
         element_.members[member_].properties[s.params[0]] = value;
     }
 
-    double layerThickness(const LayerId& id) const {
-        double t = 0;
-        for (const ElementBoard& b : element_.boards)
-            if (b.layer == id) t = std::max(t, b.thickness);
-        return t;
-    }
 
     // PLIn / PLAn: lx,by,hz,x,y,i,name[,z]; z, when missing, stacks the layer on the ones below.
     void readBoard(const Statement& s, const LayerId& id) {
@@ -495,9 +489,11 @@ private:
             board.z = offset().z;
         } else {
             double stacked = 0;
-            for (int n = 1; n < id.number; ++n) stacked += layerThickness({id.side, n});
-            board.z = id.side == ElementSide::Inside ? element_.frameTop() + stacked : element_.frameBottom() - stacked - t;
+            for (int n = 1; n < id.number; ++n)
+                if (const auto it = thickest_.find({id.side, n}); it != thickest_.end()) stacked += it->second;
+            board.z = id.side == ElementSide::Inside ? frameTop_ + stacked : frameBottom_ - stacked - t;
         }
+        thickest_[id] = std::max(thickest_[id], t);
         board.line = s.line;
         element_.boards.push_back(std::move(board));
         context_ = Context::Layer, layer_ = id, member_ = -1;
@@ -540,7 +536,7 @@ private:
         const double dx = to.x - from.x, dy = to.y - from.y, chord = std::hypot(dx, dy);
         if (chord == 0) return;
         // Exports round points and radii to the mm: a radius up to 1 mm short of half the chord is a half turn.
-        if (r < chord / 2 - 1e-3) failParameter(s, 2, "r, radius", "is shorter than half the chord, " + formatMm(chord / 2) + " mm");
+        if (r < chord / 2 - 1e-3) failParameter(s, 2, "r, radius", "is shorter than half the chord, " + millimetres(chord / 2) + " mm");
         const double h = std::sqrt(std::max(0.0, r * r - chord * chord / 4));
         // The centre lies left of the chord for a counter-clockwise arc of at most half a turn.
         const double side = (clockwise == large) ? 1 : -1;
@@ -598,9 +594,9 @@ private:
         const double len = l.length();
         if (l.spacing < 0) failParameter(s, 4, "a, spacing", "must not be negative");
         if (len > 0 && l.spacing == 0)
-            failParameter(s, 4, "a, spacing", "is 0 on a line of " + formatMm(len) + " mm (a single nail has its first and last point equal)");
+            failParameter(s, 4, "a, spacing", "is 0 on a line of " + millimetres(len) + " mm (a single nail has its first and last point equal)");
         if (len > 0 && l.spacing < WupBounds::minSpacingMm * kMetresPerMm)
-            failParameter(s, 4, "a, spacing", "is under " + formatMm(WupBounds::minSpacingMm * kMetresPerMm) + " mm");
+            failParameter(s, 4, "a, spacing", "is under " + millimetres(WupBounds::minSpacingMm * kMetresPerMm) + " mm");
         if (len == 0) l.spacing = 0;
         bool tilted = false;
         for (size_t i = 6; i < std::min<size_t>(s.params.size(), 9); ++i) tilted |= number(s, i, "rx, ry, rz", 0.0, 360) != 0;
@@ -679,8 +675,11 @@ private:
         }
         const PlanBox extent = element_.extent();
         constexpr double tolerance = 1e-3;  // a nail up to 1 mm outside the element's parts (the mm rounding of the export)
+        std::map<LayerId, double> faces;  // one pass over the boards a layer, not one a line
         for (NailLine& l : element_.nailLines) {
-            const double face = element_.nailingFace(l.layer);
+            auto known = faces.find(l.layer);
+            if (known == faces.end()) known = faces.emplace(l.layer, element_.nailingFace(l.layer)).first;
+            const double face = known->second;
             l.first.z = l.last.z = face;
             for (const Point3& p : nailPositions(l.first, l.last, l.spacing, options_.nailSpacing)) {
                 l.nails.push_back({p, l.unit});
@@ -689,9 +688,9 @@ private:
             for (const Nail& n : l.nails)
                 if (n.position.x < extent.minX - tolerance || n.position.x > extent.maxX + tolerance ||
                     n.position.y < extent.minY - tolerance || n.position.y > extent.maxY + tolerance)
-                    throw InputError(where(l.line) + "NR: nail at (" + formatMm(n.position.x) + ", " + formatMm(n.position.y) +
-                                     ") mm lies outside the element (" + formatMm(extent.minX) + ".." + formatMm(extent.maxX) + " x " +
-                                     formatMm(extent.minY) + ".." + formatMm(extent.maxY) + " mm)");
+                    throw InputError(where(l.line) + "NR: nail at (" + millimetres(n.position.x) + ", " + millimetres(n.position.y) +
+                                     ") mm lies outside the element (" + millimetres(extent.minX) + ".." + millimetres(extent.maxX) + " x " +
+                                     millimetres(extent.minY) + ".." + millimetres(extent.maxY) + " mm)");
         }
         for (const auto& [keyword, c] : element_.unknown)
             element_.warnings.push_back(where(c.firstLine) + "unknown keyword '" + keyword + "' (" + std::to_string(c.count) +

@@ -5,22 +5,11 @@
 
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "Millimetres.h"
 
 namespace gantryplan {
 
 namespace {
-
-std::string mm(double metres) {
-    const double v = std::round(metres * 1e6) / 1e3;  // mm to 3 decimals, as WUP allows
-    std::ostringstream os;
-    os.setf(std::ios::fixed);
-    os.precision(3);
-    os << (v == 0 ? 0.0 : v);
-    std::string s = os.str();
-    while (s.back() == '0') s.pop_back();
-    if (s.back() == '.') s.pop_back();
-    return s;
-}
 
 // A name as WUP allows it: no ';' or ',' (they end a parameter).
 std::string clean(std::string name) {
@@ -53,7 +42,7 @@ void writeOutline(std::ostringstream& os, const Polygon& outline, int code = -1)
     Polygon p = openOutline(outline);
     p.push_back(p.front());
     for (size_t k = 0; k < p.size(); ++k)
-        os << "PP " << mm(p[k].x) << "," << mm(p[k].y) << (k == 0 && code >= 0 ? ",0," + std::to_string(code) : "") << ";\n";
+        os << "PP " << millimetres(p[k].x) << "," << millimetres(p[k].y) << (k == 0 && code >= 0 ? ",0," + std::to_string(code) : "") << ";\n";
 }
 
 void writeZones(std::ostringstream& os, const Element& e, bool onLayer, const LayerId& layer, int member) {
@@ -62,7 +51,7 @@ void writeZones(std::ostringstream& os, const Element& e, bool onLayer, const La
         if (z.kind == ZoneKind::BlockedPlate) {
             const PlanBox zone = boundsOf(z.outline);
             const bool alongY = e.members[member].kind == ElementMemberKind::Stud;
-            os << "SZ " << mm(alongY ? zone.minY : zone.minX) << "," << mm(alongY ? zone.maxY - zone.minY : zone.maxX - zone.minX) << ";\n";
+            os << "SZ " << millimetres(alongY ? zone.minY : zone.minX) << "," << millimetres(alongY ? zone.maxY - zone.minY : zone.maxX - zone.minX) << ";\n";
             continue;
         }
         os << (z.kind == ZoneKind::Protection ? "PSZ" : "PSF") << ";\n";
@@ -80,29 +69,29 @@ std::string writeWupText(const Element& e) {
     os << "ELB " << clean(e.type.empty() ? "WAND" : e.type) << ";\n";
     if (!e.name.empty()) os << "ELN " << clean(e.name) << ";\n";
     os << "ELA " << (e.viewedFrom == ElementSide::Inside ? "INNEN" : "AUSSEN") << ";\n";
-    os << "ELM " << mm(e.length) << "," << mm(e.width) << "," << mm(e.thickness) << "," << e.quantity << ";\n";
+    os << "ELM " << millimetres(e.length) << "," << millimetres(e.width) << "," << millimetres(e.thickness) << "," << e.quantity << ";\n";
     os << "CAD gantryplan;\n";
     writeZones(os, e, false, {}, -1);
     for (size_t i = 0; i < e.members.size(); ++i) {
         const ElementMember& m = e.members[i];
         const PlanBox b = boundsOf(m.outline);
         const std::string rest = std::to_string(m.material) + "," + clean(m.name);
-        const std::string height = mm(m.zMax - m.zMin);
+        const std::string height = millimetres(m.zMax - m.zMin);
         const bool rectangle = isRectangle(m.outline);
         if (m.kind == ElementMemberKind::Unprocessed || m.kind == ElementMemberKind::Part || !rectangle) {
-            os << (m.kind == ElementMemberKind::Unprocessed ? "RT " : "BTn ") << mm(b.maxX - b.minX) << "," << mm(b.maxY - b.minY) << ","
-               << height << "," << mm(b.minX) << "," << mm(b.minY) << "," << mm(m.zMin) << "," << rest << ";\n";
+            os << (m.kind == ElementMemberKind::Unprocessed ? "RT " : "BTn ") << millimetres(b.maxX - b.minX) << "," << millimetres(b.maxY - b.minY) << ","
+               << height << "," << millimetres(b.minX) << "," << millimetres(b.minY) << "," << millimetres(m.zMin) << "," << rest << ";\n";
             if (!rectangle) writeOutline(os, m.outline);
         } else if (m.kind == ElementMemberKind::Stud) {
-            os << "QS " << mm(b.maxY - b.minY) << "," << mm(b.maxX - b.minX) << "," << height << "," << mm(b.minX) << "," << mm(b.minY)
-               << "," << rest << "," << mm(m.zMin) << ";\n";
+            os << "QS " << millimetres(b.maxY - b.minY) << "," << millimetres(b.maxX - b.minX) << "," << height << "," << millimetres(b.minX) << "," << millimetres(b.minY)
+               << "," << rest << "," << millimetres(m.zMin) << ";\n";
         } else {
             const char* keyword = m.kind == ElementMemberKind::BottomPlate ? "UG"
                                   : m.kind == ElementMemberKind::TopPlate  ? "OG"
                                   : m.kind == ElementMemberKind::BuiltIn   ? "EBT"
                                                                            : "LS";
-            os << keyword << " " << mm(b.maxX - b.minX) << "," << mm(b.maxY - b.minY) << "," << height << "," << mm(b.minX) << ","
-               << mm(b.minY) << "," << rest << "," << mm(m.zMin) << ";\n";
+            os << keyword << " " << millimetres(b.maxX - b.minX) << "," << millimetres(b.maxY - b.minY) << "," << height << "," << millimetres(b.minX) << ","
+               << millimetres(b.minY) << "," << rest << "," << millimetres(m.zMin) << ";\n";
         }
         for (const auto& [name, value] : m.properties) os << "PROPERTY " << clean(name) << ",\"" << clean(value) << "\";\n";
         writeZones(os, e, false, {}, static_cast<int>(i));
@@ -110,9 +99,9 @@ std::string writeWupText(const Element& e) {
     auto writeLines = [&](const LayerId& layer) {
         for (const NailLine& l : e.nailLines) {
             if (!(l.layer == layer)) continue;
-            os << "NR " << mm(l.first.x) << "," << mm(l.first.y) << "," << mm(l.last.x) << "," << mm(l.last.y) << "," << mm(l.spacing)
+            os << "NR " << millimetres(l.first.x) << "," << millimetres(l.first.y) << "," << millimetres(l.last.x) << "," << millimetres(l.last.y) << "," << millimetres(l.spacing)
                << "," << l.unit << ";\n";
-            for (const NailPatternPoint& q : l.pattern) os << "NBR " << mm(q.dx) << "," << mm(q.dy) << "," << q.unit << ";\n";
+            for (const NailPatternPoint& q : l.pattern) os << "NBR " << millimetres(q.dx) << "," << millimetres(q.dy) << "," << q.unit << ";\n";
         }
     };
     auto hasBoard = [&](const LayerId& layer) {
@@ -132,8 +121,8 @@ std::string writeWupText(const Element& e) {
         for (const ElementBoard& b : e.boards) {
             if (!(b.layer == layer)) continue;
             const PlanBox box = boundsOf(b.outline);
-            os << layer.name() << " " << mm(box.maxX - box.minX) << "," << mm(box.maxY - box.minY) << "," << mm(b.thickness) << ","
-               << mm(box.minX) << "," << mm(box.minY) << "," << b.material << "," << clean(b.name) << "," << mm(b.z) << ";\n";
+            os << layer.name() << " " << millimetres(box.maxX - box.minX) << "," << millimetres(box.maxY - box.minY) << "," << millimetres(b.thickness) << ","
+               << millimetres(box.minX) << "," << millimetres(box.minY) << "," << b.material << "," << clean(b.name) << "," << millimetres(b.z) << ";\n";
             writeOutline(os, b.outline);
         }
         writeLines(layer);

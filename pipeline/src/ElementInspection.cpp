@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/AtomicFile.h"
+#include "core/JsonView.h"
 #include "formats/WupReader.h"
 #include "pipeline/PlanPicture.h"
 
@@ -22,7 +23,6 @@ nlohmann::json outlineJson(const Polygon& p) {
     for (const Point3& q : p) out.push_back({q.x, q.y});
     return out;
 }
-nlohmann::json xyz(const Point3& p) { return nlohmann::json::array({p.x, p.y, p.z}); }
 
 std::string mm(double metres) {
     std::ostringstream os;
@@ -128,7 +128,7 @@ std::string elementJsonText(const InspectedElement& in) {
     for (const NailLine& l : e.nailLines) {
         nlohmann::json nails = nlohmann::json::array();
         for (const Nail& n : l.nails) nails.push_back({n.position.x, n.position.y, n.unit});
-        lines.push_back({{"layer", l.layer.name()}, {"first_m", xyz(l.first)}, {"last_m", xyz(l.last)}, {"spacing_m", l.spacing},
+        lines.push_back({{"layer", l.layer.name()}, {"first_m", point3Json(l.first)}, {"last_m", point3Json(l.last)}, {"spacing_m", l.spacing},
                          {"unit", l.unit}, {"nails", nails}, {"line", l.line}});
     }
     for (const ElementZone& z : e.zones)
@@ -137,7 +137,7 @@ std::string elementJsonText(const InspectedElement& in) {
     for (const ElementPhase& p : in.work.phases) {
         nlohmann::json joints = nlohmann::json::array(), obstacles = nlohmann::json::array(), phaseLines = nlohmann::json::array();
         for (const FramingJoint& j : p.joints)
-            joints.push_back({{"position_m", xyz(j.position)}, {"demand_nails", j.demandNails}, {"members", {j.members[0], j.members[1]}}});
+            joints.push_back({{"position_m", point3Json(j.position)}, {"demand_nails", j.demandNails}, {"members", {j.members[0], j.members[1]}}});
         for (const NailLine& l : p.lines) phaseLines.push_back({{"line", l.line}, {"nails", l.nails.size()}});
         for (const PhaseObstacle& o : p.obstacles)
             obstacles.push_back({{"label", o.label}, {"protection_zone", o.protectionZone}, {"outline_m", outlineJson(o.outline)},

@@ -11,7 +11,6 @@
 namespace gantryplan {
 
 namespace {
-nlohmann::json xyz(const Point3& p) { return nlohmann::json::array({p.x, p.y, p.z}); }
 
 const std::pair<TaskStatus, const char*> kStatusNames[] = {
     {TaskStatus::Pending, "pending"}, {TaskStatus::Partial, "partial"},     {TaskStatus::Done, "done"},
@@ -58,7 +57,7 @@ nlohmann::json executionStateToJson(const ExecutionState& s) {
     j["schema"] = kExecutionStateSchema;
     j["version"] = kExecutionStateSchemaVersion;
     j["plan_id"] = s.planId;
-    j["tool"] = {{"position_m", xyz(s.tool.position)}, {"velocity_m_s", xyz(s.tool.velocity)}};
+    j["tool"] = {{"position_m", point3Json(s.tool.position)}, {"velocity_m_s", point3Json(s.tool.velocity)}};
     if (s.tool.planTime) j["tool"]["time_s"] = *s.tool.planTime;
     if (s.tool.planEvent) j["tool"]["event"] = *s.tool.planEvent;
     j["magazine_nails"] = s.magazineNails;
@@ -69,7 +68,7 @@ nlohmann::json executionStateToJson(const ExecutionState& s) {
                          {"demand_nails", t.demandNails},
                          {"done_nails", t.doneNails},
                          {"owed_nails", t.owedNails},
-                         {"position_m", xyz(t.position)}});
+                         {"position_m", point3Json(t.position)}});
     j["tasks"] = tasks;
     return j;
 }

@@ -15,7 +15,6 @@ constexpr const char* kMachineSchema = "gantryplan.machine";
 constexpr int kMachineVersion = 1;
 constexpr size_t kMaxUnits = 64;
 
-nlohmann::json xyz(const Point3& p) { return nlohmann::json::array({p.x, p.y, p.z}); }
 
 double positive(const JsonView& v, const std::string& key, double max) {
     const double x = v.number(key);
@@ -139,17 +138,17 @@ std::string machineToJsonText(const Machine& m) {
                          {"feed_m_s", u.feedSpeed},
                          {"fires_on_the_fly", u.firesOnTheFly},
                          {"tool", toolShapeToJson(u.tool)},
-                         {"offset_m", xyz(u.offset)},
+                         {"offset_m", point3Json(u.offset)},
                          {"change_s", u.changeSeconds}});
     const nlohmann::json j = {{"schema", kMachineSchema},
                               {"version", kMachineVersion},
                               {"name", m.name},
-                              {"table_m", {{"min", xyz(m.tableMin)}, {"max", xyz(m.tableMax)}}},
-                              {"element_origin_m", xyz(m.elementOrigin)},
+                              {"table_m", {{"min", point3Json(m.tableMin)}, {"max", point3Json(m.tableMax)}}},
+                              {"element_origin_m", point3Json(m.elementOrigin)},
                               {"travel_height_m", m.travelHeight},
-                              {"axes", {{"max_velocity_m_s", xyz(m.maxVelocity)}, {"max_acceleration_m_s2", xyz(m.maxAcceleration)}}},
+                              {"axes", {{"max_velocity_m_s", point3Json(m.maxVelocity)}, {"max_acceleration_m_s2", point3Json(m.maxAcceleration)}}},
                               {"approach", {{"speed_m_s", m.approachSpeed}, {"standoff_m", m.approachStandoff}}},
-                              {"refill_station", {{"position_m", xyz(m.refillStation)}, {"refill_s", m.refillSeconds}}},
+                              {"refill_station", {{"position_m", point3Json(m.refillStation)}, {"refill_s", m.refillSeconds}}},
                               {"nail_spacing", toString(m.nailSpacing)},
                               {"nails_framing", m.nailsFraming},
                               {"units", units}};

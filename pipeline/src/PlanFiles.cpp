@@ -23,10 +23,9 @@ std::string workcellFileText(const Workcell& w) { return workcellToJsonText(w) +
 }  // namespace
 
 namespace {
-nlohmann::json pointJson(const Point3& p) { return {p.x, p.y, p.z}; }
 nlohmann::json pathJson(const std::vector<Point3>& path) {
     nlohmann::json out = nlohmann::json::array();
-    for (const Point3& p : path) out.push_back(pointJson(p));
+    for (const Point3& p : path) out.push_back(point3Json(p));
     return out;
 }
 std::vector<Point3> readPath(const JsonView& v) {
@@ -67,11 +66,11 @@ nlohmann::json replanJson(const Plan& plan) {
                           {"validate", r.seconds.validate}, {"total", r.seconds.total}}}};
     // The lead-in, so that a reader stitches the same trajectory again.
     const Trajectory& t = plan.trajectory;
-    nlohmann::json lead = {{"tool_m", pointJson(t.startPosition())}};
+    nlohmann::json lead = {{"tool_m", point3Json(t.startPosition())}};
     if (!t.segments().empty() && t.segments().front().kind == SegmentKind::Halt) {
         const TrajectorySegment& h = t.segments().front();
         lead["halt"] = {{"node", h.node},
-                        {"to_m", pointJson(h.to)},
+                        {"to_m", point3Json(h.to)},
                         {"entry_speed_m_s", h.entrySpeed},
                         {"peak_speed_m_s", h.peakSpeed},
                         {"acceleration_m_s2", h.acceleration}};
@@ -100,8 +99,8 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
                      {"model", plan.model.string()},
                      {"polish_s", s.polishSeconds},
                      {"seed", s.seed},
-                     {"max_velocity_m_s", pointJson(s.stitch.limits.maxVelocity)},
-                     {"max_acceleration_m_s2", pointJson(s.stitch.limits.maxAcceleration)},
+                     {"max_velocity_m_s", point3Json(s.stitch.limits.maxVelocity)},
+                     {"max_acceleration_m_s2", point3Json(s.stitch.limits.maxAcceleration)},
                      {"approach_speed_m_s", s.stitch.approachSpeed},
                      {"approach_standoff_m", s.stitch.approachStandoff},
                      {"nail_s", s.stitch.nailSeconds},
@@ -131,7 +130,7 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
     if (plan.matrix.hasStart()) {
         nlohmann::json start = nlohmann::json::array();
         for (int b = 0; b < plan.matrix.nodes(); ++b) start.push_back(pathJson(plan.matrix.startPath(b)));
-        j["cost_matrix"]["start"] = {{"point_m", pointJson(plan.matrix.startPoint())}, {"paths", start}};
+        j["cost_matrix"]["start"] = {{"point_m", point3Json(plan.matrix.startPoint())}, {"paths", start}};
     }
     j["origin"] = {{"task_ids", plan.origin.taskIds}, {"state", executionStateToJson(plan.origin.state)}};
     if (plan.replan) j["replan"] = replanJson(plan);

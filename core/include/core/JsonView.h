@@ -50,4 +50,7 @@ private:
 inline constexpr std::size_t kMaxJsonDepth = 64;
 nlohmann::json parseJsonText(const std::string& text, const std::string& file);
 
+// [x, y, z]: how every artifact writes a point, the other side of JsonView::point3().
+nlohmann::json point3Json(const Point3& p);
+
 }  // namespace gantryplan

@@ -48,6 +48,11 @@ enum class ElementMemberKind {
 };
 std::string toString(ElementMemberKind kind);
 
+struct ElementMember;
+// The frame's members: what boards are laid on and what framing joints join (built-in parts
+// and raw parts are not).
+bool isFrameMember(const ElementMember& member);
+
 struct ElementMember {
     ElementMemberKind kind = ElementMemberKind::Stud;
     std::string keyword;   // as written: UG, QS, BT4, ...
