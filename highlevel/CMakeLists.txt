@@ -6,6 +6,7 @@ add_library(gantryplan_model
   src/BenchmarkReaders.cpp
   src/CostEvaluator.cpp
   src/Instance.cpp
+  src/LineInstance.cpp
   src/InstanceJson.cpp
   src/Solution.cpp
   src/GiantTour.cpp
@@ -28,6 +29,11 @@ add_library(gantryplan_highlevel
   src/ShortestPaths.cpp
   src/SubsetTsp.cpp
   src/SolverRegistry.cpp
+  src/PassSequence.cpp
+  src/lines/LineExactSolver.cpp
+  src/lines/LineLocalSearch.cpp
+  src/lines/LineNearestNeighbour.cpp
+  src/lines/LineSolvers.cpp
 )
 target_link_libraries(gantryplan_highlevel PUBLIC gantryplan_model PRIVATE PkgConfig::CBC)
 

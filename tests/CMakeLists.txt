@@ -27,6 +27,7 @@ add_executable(gantryplan_tests
   test_start_state.cpp
   test_regions.cpp
   test_elements.cpp
+  test_lines.cpp
 )
 target_link_libraries(gantryplan_tests PRIVATE gantryplan_test_helpers gantryplan_highlevel gantryplan_environments gantryplan_formats
                       GTest::gtest_main)

@@ -39,4 +39,32 @@ double solutionCost(const Instance& instance, const Solution& solution) {
     return cost;
 }
 
+double tourCost(const LineInstance& instance, const Solution& solution, size_t index) {
+    const Tour& tour = solution.tours.at(index);
+    LinePlace at = index == 0 && instance.hasStart() ? LinePlace::start() : LinePlace::storage();
+    double cost = 0.0;
+    for (const Visit& v : tour.visits) {
+        const std::vector<int> stations = visitStations(instance, v.task, v.station, v.nails, v.reversed);
+        cost += instance.travel(at, {v.task, stations.front()}) + instance.along(v.task, stations.front(), stations.back());
+        at = {v.task, stations.back()};
+    }
+    return cost + instance.travel(at, LinePlace::storage());
+}
+
+double solutionCost(const LineInstance& instance, const Solution& solution) {
+    double cost = 0.0;
+    for (size_t k = 0; k < solution.tours.size(); ++k) cost += tourCost(instance, solution, k);
+    return cost;
+}
+
+double passMetres(const LineInstance& instance, const Solution& solution) {
+    double metres = 0.0;
+    for (const Tour& tour : solution.tours)
+        for (const Visit& v : tour.visits) {
+            const std::vector<int> stations = visitStations(instance, v.task, v.station, v.nails, v.reversed);
+            metres += instance.along(v.task, stations.front(), stations.back());
+        }
+    return metres;
+}
+
 }  // namespace gantryplan

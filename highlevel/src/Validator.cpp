@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "core/Error.h"
+
 namespace gantryplan {
 
 std::string ValidationReport::summary() const {
@@ -61,6 +63,41 @@ ValidationReport validateSolution(const Instance& instance, const Solution& solu
         if (received[i] != instance.demand(i))
             fail("task " + std::to_string(i) + " receives " + std::to_string(received[i]) + " nails, demand is " +
                  std::to_string(instance.demand(i)));
+    return report;
+}
+
+ValidationReport validateSolution(const LineInstance& instance, const Solution& solution) {
+    ValidationReport report;
+    auto fail = [&report](const std::string& message) {
+        if (report.errors.size() < 50) report.errors.push_back(message);
+    };
+    std::vector<std::vector<int>> setTimes(static_cast<size_t>(instance.numTasks()) + 1);
+    for (int t = 1; t <= instance.numTasks(); ++t) setTimes[static_cast<size_t>(t)].assign(static_cast<size_t>(instance.task(t).nails()), 0);
+    if (instance.hasStart() && solution.tours.empty()) fail("no tour from the start: the first tour brings the tool to the storage");
+    for (size_t k = 0; k < solution.tours.size(); ++k) {
+        const bool fromStart = k == 0 && instance.hasStart();
+        const std::string where = "tour " + std::to_string(k + 1);
+        long long load = 0;
+        for (const Visit& v : solution.tours[k].visits) {
+            if (v.passThrough) {
+                fail(where + ": a pass-through visit of task " + std::to_string(v.task) + " (lines have none)");
+                continue;
+            }
+            try {
+                for (int s : visitStations(instance, v.task, v.station, v.nails, v.reversed)) ++setTimes[static_cast<size_t>(v.task)][static_cast<size_t>(s)];
+                load += v.nails;
+            } catch (const Error& e) {
+                fail(where + ": " + e.what());
+            }
+        }
+        const int capacity = fromStart ? instance.firstTourCapacity() : instance.capacity();
+        if (load > capacity) fail(where + " sets " + std::to_string(load) + " nails, more than its magazine's " + std::to_string(capacity));
+        if (load == 0 && !fromStart) fail(where + " sets no nail");
+    }
+    for (int t = 1; t <= instance.numTasks(); ++t)
+        for (size_t s = 0; s < setTimes[static_cast<size_t>(t)].size(); ++s)
+            if (setTimes[static_cast<size_t>(t)][s] != 1)
+                fail("nail " + std::to_string(s) + " of task " + std::to_string(t) + " is set " + std::to_string(setTimes[static_cast<size_t>(t)][s]) + " times");
     return report;
 }
 

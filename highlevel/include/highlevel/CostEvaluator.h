@@ -3,6 +3,7 @@
 // the depot; it starts there too, except the first tour of an instance with a start state, which
 // starts at the start (StartState.h).
 #include "highlevel/Instance.h"
+#include "highlevel/LineInstance.h"
 #include "highlevel/Solution.h"
 
 namespace gantryplan {
@@ -14,5 +15,13 @@ double firstTourCost(const Instance& instance, const Tour& tour);
 // Tour `index` of a solution: the first one from the start when the instance has one.
 double tourCost(const Instance& instance, const Solution& solution, size_t index);
 double solutionCost(const Instance& instance, const Solution& solution);
+
+// Nail lines (highlevel/LineInstance.h): every move priced by LineInstance::travel, each visit's
+// pass by the distance along its line between the first and the last nail it sets. InputError for
+// a visit that leaves its line.
+double tourCost(const LineInstance& instance, const Solution& solution, size_t index);
+double solutionCost(const LineInstance& instance, const Solution& solution);
+// The metres of a solution's nailing passes (part of solutionCost, which no order changes but splits).
+double passMetres(const LineInstance& instance, const Solution& solution);
 
 }  // namespace gantryplan

@@ -12,10 +12,18 @@ struct Visit {
     int task = 0;   // node index 1..n
     int nails = 0;  // nails delivered (> 0 unless passThrough)
     bool passThrough = false;
+    // A nail line's visit (highlevel/LineInstance.h): the nail it starts at (0-based, along the line
+    // from its first nail) and whether it nails toward the line's first nail; a point task's visit
+    // leaves both as they are.
+    int station = 0;
+    bool reversed = false;
 
     static Visit delivery(int task, int nails) { return {task, nails, false}; }
     static Visit passingThrough(int task) { return {task, 0, true}; }
-    bool operator==(const Visit& o) const { return task == o.task && nails == o.nails && passThrough == o.passThrough; }
+    static Visit pass(int task, int nails, int station, bool reversed) { return {task, nails, false, station, reversed}; }
+    bool operator==(const Visit& o) const {
+        return task == o.task && nails == o.nails && passThrough == o.passThrough && station == o.station && reversed == o.reversed;
+    }
 };
 
 struct Tour {

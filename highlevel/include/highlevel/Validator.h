@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "highlevel/Instance.h"
+#include "highlevel/LineInstance.h"
 #include "highlevel/Solution.h"
 
 namespace gantryplan {
@@ -21,5 +22,11 @@ struct ValidationReport {
 // start state (StartState.h) the first tour is the one from the start: it must exist (it brings
 // the tool back to the storage), carries at most the start's magazine and may deliver nothing.
 ValidationReport validateSolution(const Instance& instance, const Solution& solution, bool allowPassThrough = true);
+
+// Nail lines: feasible iff every visit names a task and sets nails of its line (a pass from
+// `station` toward one end), no visit passes through, every nail of every line is set exactly once,
+// every tour sets something and at most Q nails (the first tour from a start at most the start's
+// magazine, and it may set nothing).
+ValidationReport validateSolution(const LineInstance& instance, const Solution& solution);
 
 }  // namespace gantryplan

@@ -1,0 +1,50 @@
+#include "highlevel/LineSolvers.h"
+
+#include "core/Error.h"
+#include "core/Stopwatch.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/Validator.h"
+
+namespace gantryplan {
+
+const std::vector<std::string>& lineSolverNames() {
+    static const std::vector<std::string> names{"auto", "exact", "ls", "nn", "written"};
+    return names;
+}
+
+namespace {
+SolveResult fromOrder(const LineInstance& in, const char* name, const PassOrder& order, bool refillsPlaced) {
+    Stopwatch clock;
+    const PassPricer pricer(in);
+    SolveResult r;
+    r.solution = refillsPlaced ? pricer.split(order) : pricer.splitWhenEmpty(order);
+    r.stats.solver = name;
+    r.stats.status = SolveStatus::Feasible;
+    r.stats.seconds = clock.seconds();
+    return r;
+}
+}  // namespace
+
+SolveResult solveLines(const LineInstance& in, const std::string& solver, const SolveOptions& options) {
+    Stopwatch clock;
+    SolveResult result;
+    if (solver == "written") result = fromOrder(in, "written", writtenOrder(in), false);
+    else if (solver == "nn") result = fromOrder(in, "nn", nearestNeighbourOrder(in), false);
+    else if (solver == "ls") result = solveLinesLocally(in, options);
+    else if (solver == "exact") result = solveLinesExactly(in, options);
+    else if (solver == "auto") {
+        result = in.numTasks() <= kMaxExactLines ? solveLinesExactly(in, options) : solveLinesLocally(in, options);
+        result.stats.solver = "auto:" + result.stats.solver;
+    } else {
+        std::string names;
+        for (const std::string& n : lineSolverNames()) names += (names.empty() ? "" : ", ") + n;
+        throw InputError("solver '" + solver + "' does not plan nail lines (docs/lines.md); the ones that do: " + names);
+    }
+    const ValidationReport report = validateSolution(in, result.solution);
+    if (!report.valid()) throw InternalError("solver '" + solver + "' returned an invalid line solution for '" + in.name() + "': " + report.summary());
+    result.cost = solutionCost(in, result.solution);
+    result.stats.seconds = clock.seconds();
+    return result;
+}
+
+}  // namespace gantryplan
