@@ -22,3 +22,7 @@ target_link_libraries(gantryplan_region_models PRIVATE gantryplan_pipeline)
 # Regions decoded under each of the 8 symmetries (docs/benchmarks.md, "Orientation").
 add_executable(gantryplan_orientation orientation.cpp)
 target_link_libraries(gantryplan_orientation PRIVATE gantryplan_pipeline)
+
+# Real elements' sequences against the file's order, nearest neighbour and long ls (docs/benchmarks.md, "Nail lines").
+add_executable(gantryplan_element_sequencing element_sequencing.cpp)
+target_link_libraries(gantryplan_element_sequencing PRIVATE gantryplan_pipeline)

@@ -14,6 +14,7 @@ add_library(gantryplan_lowlevel
   src/AxisLimits.cpp
   src/Trajectory.cpp
   src/TrajectoryStitcher.cpp
+  src/PassStitcher.cpp
   src/TrajectoryValidator.cpp
   src/TrajectoryExport.cpp
   src/BlendedMove.cpp

@@ -22,6 +22,8 @@ add_library(gantryplan_pipeline
   src/Compare.cpp
   src/DataPaths.cpp
   src/ElementInspection.cpp
+  src/ElementPlan.cpp
+  src/ElementPlanFiles.cpp
   src/ExecutionState.cpp
   src/Machine.cpp
   src/MapPlacement.cpp

@@ -7,6 +7,7 @@
 #include "core/Stopwatch.h"
 #include "environments/Workcell.h"
 #include "pipeline/DataPaths.h"
+#include "pipeline/ElementPlan.h"
 #include "pipeline/Machine.h"
 #include "pipeline/PlanFiles.h"
 
@@ -22,7 +23,7 @@ Point3 vectorOption(const std::vector<double>& v, const char* name) {
 
 void addPlanCommand(CLI::App& app, int& exitCode) {
     struct Args {
-        std::string scenario, cache = ".gantryplan-cache", model, out = "plan-out", machine;
+        std::string scenario, element, cache = ".gantryplan-cache", model, out = "plan-out", machine;
         PlanSettings settings;
         PlanFileOptions files;
         std::vector<double> maxVelocity = xyz(AxisLimits{}.maxVelocity), maxAcceleration = xyz(AxisLimits{}.maxAcceleration);
@@ -33,6 +34,10 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
     CLI::App* cmd = app.add_subcommand(
         "plan", "plan a workcell end to end: path costs, sequence, stitched trajectory, exports (default: a shipped scenario)");
     cmd->add_option("--scenario", a->scenario, "workcell file (default: the shipped beams-s123-000.json)");
+    cmd->add_option("--element", a->element,
+                    "a real element (WUP file): its frame and board layers, phase by phase, nail lines and all, on the machine "
+                    "(--machine, default: the shipped default machine); writes plan.json, plan.svg and per phase <phase>.gcode, "
+                    "<phase>.csv (docs/lines.md)");
     cmd->add_option("--costs", s.costs, "travel costs: rrtstar | oracle | euclidean")->capture_default_str();
     cmd->add_option("--cache", a->cache, "cost-matrix cache folder ('' = none)")->capture_default_str();
     cmd->add_option("--solver", s.solver, "sequencing solver: policy | policy-sample | exact | ls | ga | nn | ...")
@@ -79,6 +84,30 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
             settings.cache = a->cache;
             settings.model = a->model;
             settings.motion = MotionSettings::fromNames(a->objective, a->moves, settings.motion.blendTolerance);
+            if (!a->element.empty()) {
+                if (!a->scenario.empty()) throw InputError("--element and --scenario name two things to plan; give one");
+                for (const char* workcellOnly : {"--polish", "--model", "--objective", "--moves", "--blend-tolerance", "--sample-seconds"})
+                    if (cmd->count(workcellOnly)) throw InputError(std::string(workcellOnly) + " does not apply to --element (docs/lines.md)");
+                // The machine gives the motion; an option given on the command line still wins.
+                Machine machine = a->machine.empty() ? defaultMachine() : readMachineFile(a->machine);
+                const StitchSettings& st = settings.stitch;
+                if (cmd->count("--max-velocity")) machine.maxVelocity = st.limits.maxVelocity;
+                if (cmd->count("--max-acceleration")) machine.maxAcceleration = st.limits.maxAcceleration;
+                if (cmd->count("--approach-speed")) machine.approachSpeed = st.approachSpeed;
+                if (cmd->count("--approach-standoff")) machine.approachStandoff = st.approachStandoff;
+                if (cmd->count("--refill-seconds")) machine.refillSeconds = st.refillSeconds;
+                if (cmd->count("--nail-seconds"))
+                    for (NailingUnit& u : machine.units) u.shotSeconds = st.nailSeconds;
+                if (a->out.empty()) throw InputError("--out must name a folder");
+                PlanCallbacks callbacks;
+                callbacks.pathPairs = progressPrinter("path-cost pairs");
+                callbacks.warn = printWarning;
+                const ElementPlan plan = planElementFile(a->element, machine, settings, callbacks);
+                writeElementPlanFiles(plan, a->out);
+                std::cout << elementPlanSummary(plan);
+                std::cout << "wrote " << a->out << "/{plan.json, plan.svg, and per phase <phase>.gcode, <phase>.csv}\n";
+                return 0;
+            }
             a->files.validate();
             a->files.scenarioFile = a->scenario.empty() ? defaultScenarioFile() : std::filesystem::path(a->scenario);
             Workcell w = readWorkcellFile(a->files.scenarioFile);

@@ -60,6 +60,7 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
         for (int j = i + 1; j < n; ++j) pairs.push_back({i, j});
     std::atomic<int> done{0};
     std::mutex progressMutex, resultMutex;
+    int shown = 0;  // the highest count reported (under progressMutex)
     // One planner per thread (each pair's plan is seeded by the pair, so any thread plans it alike).
     std::vector<std::unique_ptr<PairPlanner>> planners(static_cast<size_t>(std::max(1, options.threads)));
     parallelFor(pairs.size(), options.threads, [&](size_t k, int worker) {
@@ -75,8 +76,9 @@ PathCostMatrix RrtStarCostBuilder::build(const Workcell& w, const CostMapOptions
         }
         const int d = ++done;
         if (options.progress && (d % 16 == 0 || d == static_cast<int>(pairs.size()))) {
+            // Threads reach the lock in any order: a count below one already shown would end the line short.
             std::lock_guard<std::mutex> lock(progressMutex);
-            options.progress(d, static_cast<int>(pairs.size()));
+            if (d > shown) shown = d, options.progress(d, static_cast<int>(pairs.size()));
         }
     });
     // The corner roadmap's move where it is shorter than RRT*'s (another side of an obstacle, a

@@ -43,24 +43,32 @@ PassPricer::PassPricer(const LineInstance& in) : instance_(in) {
     }
 }
 
-void PassPricer::fill(const PassOrder& order, Stream& s) const {
+void PassPricer::fill(const PassOrder& order, Stream& s, size_t fromStep) const {
     if (static_cast<int>(order.size()) != instance_.numTasks()) throw InputError("a pass sequence must name every task once");
-    s.task.clear(), s.station.clear(), s.along.clear(), s.reversed.clear();
-    double along = 0;
-    for (const PassStep& step : order) {
+    const size_t keep = fromStep == 0 ? 0 : static_cast<size_t>(s.stepStart[fromStep]);
+    s.task.resize(keep), s.station.resize(keep), s.along.resize(keep), s.reversed.resize(keep), s.in.resize(keep), s.out.resize(keep);
+    s.stepStart.resize(fromStep);
+    double along = keep ? s.along.back() : 0.0;
+    for (size_t k = fromStep; k < order.size(); ++k) {
+        const PassStep& step = order[k];
         if (step.task < 1 || step.task > instance_.numTasks()) throw InputError("a pass sequence names task " + std::to_string(step.task));
+        s.stepStart.push_back(static_cast<int>(s.task.size()));
         const LineTask& l = instance_.task(step.task);
+        const std::vector<double>& in = in_[static_cast<size_t>(step.task)];
+        const std::vector<double>& out = out_[static_cast<size_t>(step.task)];
         const int m = l.nails();
-        for (int k = 0; k < m; ++k) {
-            const int station = step.reversed ? m - 1 - k : k;
+        for (int n = 0; n < m; ++n) {
+            const int station = step.reversed ? m - 1 - n : n;
             if (!s.task.empty()) {
-                along += k == 0 ? instance_.travel({s.task.back(), s.station.back()}, {step.task, station})
+                along += n == 0 ? instance_.travel({s.task.back(), s.station.back()}, {step.task, station})
                                 : std::abs(l.offsets[static_cast<size_t>(station)] - l.offsets[static_cast<size_t>(s.station.back())]);
             }
             s.task.push_back(step.task);
             s.reversed.push_back(step.reversed);
             s.station.push_back(station);
             s.along.push_back(along);
+            s.in.push_back(in[static_cast<size_t>(station)]);
+            s.out.push_back(out[static_cast<size_t>(station)]);
         }
     }
 }
@@ -69,33 +77,38 @@ void PassPricer::fill(const PassOrder& order, Stream& s) const {
 // sets nails [i, j): best[i] + storage -> nail i + along(i .. j-1) + nail j-1 -> storage, j - i <= Q.
 // The window minimum of best[i] + in(i) - along(i) is a monotone deque; the first tour from a
 // start (at most its magazine, or nothing and a full magazine after a refill) is priced apart.
-double PassPricer::run(const Stream& s, std::vector<int>* cutFrom, std::vector<char>* viaStorage) const {
+// best[0..fromNail] and key[0..fromNail-1] are those of a stream that agrees with `s` that far.
+double PassPricer::run(const Stream& s, Dp& dp, int fromNail, std::vector<int>* cutFrom, std::vector<char>* viaStorage) const {
     const int N = static_cast<int>(s.task.size());
     const int Q = instance_.capacity();
     const bool start = instance_.hasStart();
     const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double>& best = best_;
-    std::vector<double>& key = key_;
-    best.assign(static_cast<size_t>(N) + 1, inf);
-    key.assign(static_cast<size_t>(N) + 1, inf);
-    best[0] = 0;
+    std::vector<double>& best = dp.best;
+    std::vector<double>& key = dp.key;
+    best.resize(static_cast<size_t>(N) + 1, inf);
+    key.resize(static_cast<size_t>(N) + 1, inf);
+    if (fromNail == 0) best[0] = 0;
     if (cutFrom) cutFrom->assign(static_cast<size_t>(N) + 1, -1);
     if (viaStorage) viaStorage->assign(static_cast<size_t>(N) + 1, 0);
-    auto in = [&](int i) { return fromStorage(s.task[static_cast<size_t>(i)], s.station[static_cast<size_t>(i)]); };
-    // The monotone deque of candidate cuts, as a slice [head, tail) of window_.
-    std::vector<int>& window = window_;
+    // The monotone deque of candidate cuts, as a slice [head, tail) of dp.window, rebuilt over the
+    // window that ends where the stream changes.
+    std::vector<int>& window = dp.window;
     window.resize(static_cast<size_t>(N) + 1);
     size_t head = 0, tail = 0;
     const int firstWindowed = start ? 1 : 0;
+    for (int i = std::max(firstWindowed, fromNail - Q); i < fromNail; ++i) {
+        while (tail > head && key[static_cast<size_t>(window[tail - 1])] >= key[static_cast<size_t>(i)]) --tail;
+        window[tail++] = i;
+    }
     double firstViaStorage = inf, firstDirect = inf;
     if (start) {
         firstDirect = fromStart_[static_cast<size_t>(s.task[0])][static_cast<size_t>(s.station[0])];
-        firstViaStorage = instance_.startCost(0) + in(0);
+        firstViaStorage = instance_.startCost(0) + s.in[0];
     }
-    for (int j = 1; j <= N; ++j) {
+    for (int j = fromNail + 1; j <= N; ++j) {
         const int i = j - 1;
         if (i >= firstWindowed) {
-            key[static_cast<size_t>(i)] = best[static_cast<size_t>(i)] + in(i) - s.along[static_cast<size_t>(i)];
+            key[static_cast<size_t>(i)] = best[static_cast<size_t>(i)] + s.in[static_cast<size_t>(i)] - s.along[static_cast<size_t>(i)];
             while (tail > head && key[static_cast<size_t>(window[tail - 1])] >= key[static_cast<size_t>(i)]) --tail;
             window[tail++] = i;
         }
@@ -109,18 +122,24 @@ double PassPricer::run(const Stream& s, std::vector<int>* cutFrom, std::vector<c
             const double first = std::min(direct, viaS);
             if (first < value) value = first, from = 0, via = viaS < direct;
         }
-        if (from < 0) continue;
-        const double v = value + s.along[static_cast<size_t>(i)] + toStorage(s.task[static_cast<size_t>(i)], s.station[static_cast<size_t>(i)]);
-        best[static_cast<size_t>(j)] = v;
+        best[static_cast<size_t>(j)] = from < 0 ? inf : value + s.along[static_cast<size_t>(i)] + s.out[static_cast<size_t>(i)];
         if (cutFrom) (*cutFrom)[static_cast<size_t>(j)] = from;
         if (viaStorage) (*viaStorage)[static_cast<size_t>(j)] = from == 0 && via;
     }
     return best[static_cast<size_t>(N)];
 }
 
+// The stream and the shortest paths of the last sequence priced are kept: a sequence that starts
+// like it (a move changes a run of lines) is priced from its first changed line on.
 double PassPricer::cost(const PassOrder& order) const {
-    fill(order, scratch_);
-    return run(scratch_, nullptr, nullptr);
+    size_t same = 0;
+    if (cached_.size() == order.size())
+        while (same < order.size() && order[same] == cached_[same]) ++same;
+    if (same == order.size() && !order.empty()) return dp_.best.back();
+    fill(order, scratch_, same);
+    const double c = run(scratch_, dp_, same == 0 ? 0 : scratch_.stepStart[same], nullptr, nullptr);
+    cached_ = order;
+    return c;
 }
 
 Solution PassPricer::tours(const Stream& s, const std::vector<int>& cuts, bool emptyFirstTour) const {
@@ -146,7 +165,8 @@ Solution PassPricer::split(const PassOrder& order) const {
     const Stream s = stream(order);
     std::vector<int> from;
     std::vector<char> via;
-    if (!(run(s, &from, &via) < std::numeric_limits<double>::infinity())) throw InternalError("no split of a pass sequence");
+    Dp dp;
+    if (!(run(s, dp, 0, &from, &via) < std::numeric_limits<double>::infinity())) throw InternalError("no split of a pass sequence");
     std::vector<int> cuts;
     for (int j = static_cast<int>(s.task.size()); j > 0; j = from[static_cast<size_t>(j)]) cuts.push_back(j);
     cuts.push_back(0);

@@ -22,6 +22,7 @@ std::string toString(SegmentKind kind) {
         case SegmentKind::Nail: return "nail";
         case SegmentKind::Refill: return "refill";
         case SegmentKind::Halt: return "halt";
+        case SegmentKind::Pass: return "pass";
     }
     return "?";
 }
@@ -159,6 +160,13 @@ double Trajectory::travelLength() const {
     double sum = 0;
     for (const auto& s : segments_)
         if (s.kind == SegmentKind::Travel) sum += s.length();
+    return sum;
+}
+
+double Trajectory::lengthOf(SegmentKind kind) const {
+    double sum = 0;
+    for (const auto& s : segments_)
+        if (s.kind == kind) sum += s.length();
     return sum;
 }
 

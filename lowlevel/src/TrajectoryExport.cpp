@@ -82,6 +82,7 @@ std::string trajectoryToGcode(const Trajectory& trajectory, const std::string& t
                 lastTask = -1;
                 break;
             case SegmentKind::Approach:
+            case SegmentKind::Pass:
             case SegmentKind::Halt:
             case SegmentKind::Travel: {
                 if (s.profile == SegmentProfile::ConstantAcceleration) {

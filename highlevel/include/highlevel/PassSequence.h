@@ -39,25 +39,30 @@ private:
     struct Stream {
         std::vector<int> task, station;
         std::vector<char> reversed;
-        std::vector<double> along;  // metres from the stream's first nail, through every nail before
+        std::vector<double> along;    // metres from the stream's first nail, through every nail before
+        std::vector<double> in, out;  // from / to the storage
+        std::vector<int> stepStart;   // the stream index of each step's first nail
     };
-    void fill(const PassOrder& order, Stream& s) const;
+    struct Dp {
+        std::vector<double> best, key;
+        std::vector<int> window;
+    };
+    // The stream of `order`, from step `fromStep` on (`s` holds the steps before it already).
+    void fill(const PassOrder& order, Stream& s, size_t fromStep = 0) const;
     Stream stream(const PassOrder& order) const {
         Stream s;
         fill(order, s);
         return s;
     }
-    double run(const Stream& s, std::vector<int>* cutFrom, std::vector<char>* viaStorage) const;
+    double run(const Stream& s, Dp& dp, int fromNail, std::vector<int>* cutFrom, std::vector<char>* viaStorage) const;
     Solution tours(const Stream& s, const std::vector<int>& cuts, bool emptyFirstTour) const;
-    double fromStorage(int task, int station) const { return in_[static_cast<size_t>(task)][static_cast<size_t>(station)]; }
-    double toStorage(int task, int station) const { return out_[static_cast<size_t>(task)][static_cast<size_t>(station)]; }
 
     const LineInstance& instance_;
     std::vector<std::vector<double>> in_, out_, fromStart_;  // by task (1..n) and station
-    // cost()'s working memory, kept between calls (a pricer serves one thread).
+    // cost()'s last sequence, its stream and shortest paths (a pricer serves one thread).
+    mutable PassOrder cached_;
     mutable Stream scratch_;
-    mutable std::vector<double> best_, key_;
-    mutable std::vector<int> window_;
+    mutable Dp dp_;
 };
 
 }  // namespace gantryplan

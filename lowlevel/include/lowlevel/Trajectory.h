@@ -24,6 +24,7 @@ enum class SegmentKind {
     Nail,      // dwell: one nail shot
     Refill,    // dwell at the storage: the magazine is refilled
     Halt,      // a continued plan's first move: the move under way brought to rest (finished, or braked)
+    Pass,      // along a nail line at its nails' height: between two shots, or to and from the line's end
 };
 enum class SegmentProfile {
     Trapezoid,             // straight, speed up - cruise - brake along the segment (from rest but for a halt)
@@ -86,7 +87,8 @@ public:
     double duration() const;
     double pathLength() const;    // every move, metres
     double travelLength() const;  // travel moves only (what the cost matrix prices), metres
-    double secondsOf(SegmentKind kind) const;  // time spent in segments of that kind
+    double secondsOf(SegmentKind kind) const;
+    double lengthOf(SegmentKind kind) const;  // metres moved in segments of that kind  // time spent in segments of that kind
     // The same trajectory with every segment's node replaced by nodeIds[node] (e.g. a continued
     // plan's tasks by the ids of the plan they continue).
     Trajectory withNodeIds(const std::vector<int>& nodeIds) const;

@@ -1,0 +1,96 @@
+#pragma once
+// A real element planned end to end (docs/lines.md): the element's work phase by phase (frame,
+// then each board layer as laid, environments/ElementWork.h), each phase's nails by unit, laid on
+// the machine's table; for each, path costs between the storage and every line end (the obstacles
+// standing then), a sequence of nail lines (highlevel/LineSolvers.h), the stitched trajectory of its
+// passes (lowlevel/PassStitcher.h) and its re-validation with the real tool. Phases run one after
+// the other, each from the storage with what the unit's magazine still holds.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "costmap/PathCostMatrix.h"
+#include "environments/Element.h"
+#include "environments/Workcell.h"
+#include "highlevel/LineInstance.h"
+#include "highlevel/Solver.h"
+#include "lowlevel/Trajectory.h"
+#include "lowlevel/TrajectoryValidator.h"
+#include "pipeline/Machine.h"
+#include "pipeline/Plan.h"
+
+namespace gantryplan {
+
+// One task of a phase: a nail line, or a framing joint (its nails at one place).
+struct ElementTask {
+    std::string what;           // "NR line 40", "joint QS line 12 / UG line 3"
+    std::vector<Point3> nails;  // on the table, in the line's order from its first nail
+};
+
+// What the sequence is worth next to what a machine that does not plan would do, on the same
+// costs (metres): the file's order as written, nearest neighbour, and a lower bound on the moves
+// (all but the passes) of any sequence: each task entered once from its nearest other node, and
+// the fewest tours each ending from its nearest line end.
+struct PhaseBaselines {
+    double written = 0, nearestNeighbour = 0;
+    double writtenMoves = 0, nearestNeighbourMoves = 0;
+    double movesLowerBound = 0;
+};
+
+struct PhasePlan {
+    std::string name;        // "frame", "PLI1", ...; with " unit 20" when the phase holds several units
+    const NailingUnit* unit = nullptr;  // into the plan's machine
+    bool turned = false;     // the element lies outside up
+    double workHeight = 0;   // the nails' height above the table, m
+    double unitChangeSeconds = 0;  // made active before this phase (0 when it already was)
+    int startMagazine = 0;   // nails in its unit's magazine when the phase begins
+    std::vector<ElementTask> tasks;
+    Workcell workcell;       // the table, the storage, every line end as a task, the obstacles standing
+    StitchSettings stitch;   // the machine's motion with the unit's shot
+    std::optional<PathCostMatrix> matrix;
+    std::optional<LineInstance> instance;
+    SolveResult result;
+    double passMetres = 0;   // of the result: its moves are result.cost - passMetres
+    PhaseBaselines baselines;
+    Trajectory trajectory;
+    TrajectoryCheck check;
+};
+
+struct ElementPlanSeconds {
+    double costs = 0, solve = 0, stitch = 0, validate = 0, total = 0;
+};
+
+struct ElementPlan {
+    std::string file;        // the element's file ("" when made in memory)
+    std::string elementName;
+    Machine machine;
+    PlanSettings settings;
+    std::vector<PhasePlan> phases;
+    int nailsBlocked = 0;    // taken out by PSF / SZ
+    ElementPlanSeconds seconds;
+    double cycleSeconds() const;  // every phase's trajectory and unit change
+    int nails() const;
+};
+
+// Plans `element` on `machine`; settings give the costs, cache, solver, seeds and limits (the
+// machine gives the motion: applyMachine). InputError for an element the machine cannot nail (a
+// unit it lacks, a nail off its table), InfeasibleError when a line end cannot be reached,
+// InternalError when a trajectory fails re-validation or does not run what its sequence priced.
+ElementPlan planElement(const Element& element, const Machine& machine, const PlanSettings& settings, const PlanCallbacks& callbacks = {});
+
+// The same from a WUP file, read with the machine's nail spacing rule.
+ElementPlan planElementFile(const std::filesystem::path& wup, const Machine& machine, const PlanSettings& settings,
+                            const PlanCallbacks& callbacks = {});
+
+// The trajectory of another solution of a phase's instance, stitched as the plan's was (what a
+// baseline sequence would run; not re-validated).
+Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution);
+
+// One paragraph: phases, lines, nails, tours, metres against the baselines, cycle time by segment.
+std::string elementPlanSummary(const ElementPlan& plan);
+// plan.json ("gantryplan.plan" version 3, kind "element"), plan.svg, and per phase
+// <phase>.gcode and <phase>.csv, into `folder` (made if missing).
+void writeElementPlanFiles(const ElementPlan& plan, const std::filesystem::path& folder);
+
+}  // namespace gantryplan

@@ -1,0 +1,333 @@
+#include "pipeline/ElementPlan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "core/Error.h"
+#include "core/Stopwatch.h"
+#include "costmap/CostMatrixCache.h"
+#include "environments/ElementWork.h"
+#include "environments/WorkcellMap.h"
+#include "formats/WupReader.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/LineSolvers.h"
+#include "lowlevel/PassStitcher.h"
+#include "lowlevel/ToolCollisionChecker.h"
+
+namespace gantryplan {
+
+namespace {
+
+// How the element lies on the table in a phase (docs/lines.md "On the table"): its origin at the
+// machine's element origin, its underside on the table; turned over (outside up) it is mirrored
+// across its length (y -> the extent's far side).
+struct Placement {
+    Point3 origin;
+    bool turned = false;
+    double mirrorY = 0;     // minY + maxY of the element's extent
+    double workHeight = 0;  // nails' height above the table
+    Point3 onTable(double x, double y) const { return {origin.x + x, origin.y + (turned ? mirrorY - y : y), origin.z + workHeight}; }
+};
+
+double lowestOrHighest(const Element& e, const std::vector<LayerId>& laid, bool highest) {
+    double v = highest ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    for (const ElementMember& m : e.members)
+        if (m.kind != ElementMemberKind::Unprocessed) v = highest ? std::max(v, m.zMax) : std::min(v, m.zMin);
+    for (const ElementBoard& b : e.boards)
+        if (std::find(laid.begin(), laid.end(), b.layer) != laid.end()) v = highest ? std::max(v, b.z + b.thickness) : std::min(v, b.z);
+    return std::isfinite(v) ? v : 0.0;
+}
+
+std::string phaseLabel(const std::string& what, int line) { return what + (line > 0 ? " line " + std::to_string(line) : ""); }
+
+// Metres along the polyline through a task's nails from its first nail.
+std::vector<double> offsetsOf(const std::vector<Point3>& nails) {
+    std::vector<double> out{0.0};
+    for (size_t k = 1; k < nails.size(); ++k) out.push_back(out.back() + euclideanDistance(nails[k - 1], nails[k]));
+    return out;
+}
+
+// The working-height way from nail `from` to nail `to` of a task, through the nails between
+// (excluding `from`): the path along the line the cost prices.
+std::vector<Point3> wayAlong(const std::vector<Point3>& nails, int from, int to) {
+    std::vector<Point3> out;
+    for (int k = from; k != to;) {
+        k += to > from ? 1 : -1;
+        out.push_back(nails[static_cast<size_t>(k)]);
+    }
+    return out;
+}
+
+struct PhaseInput {
+    std::string name;
+    const NailingUnit* unit = nullptr;
+    Placement placement;
+    std::vector<ElementTask> tasks;
+    std::vector<PhaseObstacle> obstacles;
+};
+
+Workcell phaseWorkcell(const Machine& machine, const Element& e, const PhaseInput& in, PlanSettings& settings,
+                       std::vector<LineTask>& lineTasks) {
+    Workcell w;
+    w.name = (e.name.empty() ? std::string("element") : e.name) + " " + in.name;
+    w.workspaceMin = machine.tableMin, w.workspaceMax = machine.tableMax;
+    w.storage = machine.refillStation;
+    applyMachine(machine, w, settings);
+    w.tool = in.unit->tool;
+    w.capacityNails = in.unit->magazineNails;
+    settings.stitch.nailSeconds = in.unit->shotSeconds;
+    for (const ElementTask& t : in.tasks) {
+        LineTask lt;
+        lt.offsets = offsetsOf(t.nails);
+        w.tasks.push_back({t.nails.front(), 1});
+        lt.endA = static_cast<int>(w.tasks.size());
+        if (lt.length() > 0) {
+            w.tasks.push_back({t.nails.back(), 1});
+            lt.endB = static_cast<int>(w.tasks.size());
+        } else {
+            lt.endB = lt.endA;
+        }
+        lineTasks.push_back(std::move(lt));
+    }
+    const Placement& p = in.placement;
+    for (const PhaseObstacle& o : in.obstacles) {
+        const PlanBox b = boundsOf(o.outline);
+        const Point3 a = p.onTable(b.minX, b.minY), c = p.onTable(b.maxX, b.maxY);
+        BoxObstacle box;
+        box.min = {std::min(a.x, c.x), std::min(a.y, c.y), o.protectionZone ? p.origin.z + p.workHeight : p.origin.z + p.workHeight + o.zMin};
+        box.max = {std::max(a.x, c.x), std::max(a.y, c.y), o.protectionZone ? w.workspaceMax.z : p.origin.z + p.workHeight + o.zMax};
+        box.label = o.label;
+        w.boxes.push_back(box);
+    }
+    return w;
+}
+
+// Moves of any sequence: every task's first nail is reached from a node not at its ends, and
+// every tour that sets nails returns from a line end's node or along a line to one.
+double movesLowerBound(const LineInstance& in) {
+    double bound = 0, back = std::numeric_limits<double>::infinity();
+    for (int t = 1; t <= in.numTasks(); ++t) {
+        const LineTask& l = in.task(t);
+        double inbound = std::numeric_limits<double>::infinity();
+        for (int u = 0; u < in.numNodes(); ++u) {
+            if (u == l.endA || u == l.endB) continue;
+            inbound = std::min({inbound, in.cost(u, l.endA), in.cost(u, l.endB)});
+        }
+        if (in.hasStart()) inbound = std::min({inbound, in.startCost(l.endA), in.startCost(l.endB)});
+        bound += std::isfinite(inbound) ? inbound : 0.0;
+        back = std::min({back, in.cost(l.endA, 0), in.cost(l.endB, 0)});
+    }
+    return bound + in.minimumTours() * back;
+}
+
+// The tours of a line solution as the pass stitcher takes them: each visit's leg from where the
+// last one ended, by the route the cost took (LineInstance::route).
+std::vector<PassTour> passTours(const LineInstance& in, const std::vector<ElementTask>& tasks, const Solution& solution) {
+    std::vector<PassTour> out;
+    auto off = [&](const LinePlace& from, int node) {
+        if (from.task <= 0) return std::vector<Point3>{};
+        const LineTask& l = in.task(from.task);
+        return wayAlong(tasks[static_cast<size_t>(from.task - 1)].nails, from.station, node == l.endA ? 0 : l.nails() - 1);
+    };
+    auto on = [&](const LinePlace& to, int node) {
+        if (to.task <= 0) return std::vector<Point3>{};
+        const LineTask& l = in.task(to.task);
+        return wayAlong(tasks[static_cast<size_t>(to.task - 1)].nails, node == l.endA ? 0 : l.nails() - 1, to.station);
+    };
+    auto leg = [&](const LinePlace& from, const LinePlace& to) {
+        const LineRoute r = in.route(from, to);
+        PassLeg l;
+        if (r.alongOneLine) {
+            l.alongOneLine = true;
+            l.on = wayAlong(tasks[static_cast<size_t>(to.task - 1)].nails, from.station, to.station);
+            return l;
+        }
+        l.fromNode = r.fromNode, l.toNode = r.toNode;
+        l.off = off(from, r.fromNode);
+        l.on = on(to, r.toNode);
+        return l;
+    };
+    for (const Tour& tour : solution.tours) {
+        PassTour pt;
+        LinePlace at = LinePlace::storage();
+        for (const Visit& v : tour.visits) {
+            const std::vector<int> stations = visitStations(in, v.task, v.station, v.nails, v.reversed);
+            PassStop stop;
+            stop.leg = leg(at, {v.task, stations.front()});
+            for (int s : stations) stop.nails.push_back(tasks[static_cast<size_t>(v.task - 1)].nails[static_cast<size_t>(s)]);
+            stop.node = in.task(v.task).endA;
+            pt.stops.push_back(std::move(stop));
+            at = {v.task, stations.back()};
+        }
+        pt.home = leg(at, LinePlace::storage());
+        out.push_back(std::move(pt));
+    }
+    return out;
+}
+
+// Every phase's tasks, by unit (the frame's joints by the first unit), in the order the element is laid.
+std::vector<PhaseInput> phaseInputs(const Element& e, const Machine& machine, const ElementWork& work) {
+    const Point3 origin = machine.elementOrigin;
+    const PlanBox extent = e.extent();
+    std::vector<PhaseInput> out;
+    std::vector<LayerId> laid;
+    for (const ElementPhase& phase : work.phases) {
+        if (phase.layer) laid.push_back(*phase.layer);
+        Placement place;
+        place.origin = origin;
+        place.turned = phase.turned;
+        place.mirrorY = extent.minY + extent.maxY;
+        place.workHeight = phase.turned ? lowestOrHighest(e, laid, true) - phase.workPlane : phase.workPlane - lowestOrHighest(e, laid, false);
+        std::map<int, PhaseInput> byUnit;
+        std::vector<int> unitOrder;
+        auto inputFor = [&](int code) -> PhaseInput& {
+            auto it = byUnit.find(code);
+            if (it != byUnit.end()) return it->second;
+            unitOrder.push_back(code);
+            PhaseInput& in = byUnit[code];
+            in.unit = machine.unit(code);
+            if (!in.unit) throw InputError(e.file + ": phase " + phase.name + " asks for unit " + std::to_string(code) + ", which " + machine.describe() + " lacks");
+            in.placement = place;
+            in.obstacles = phase.obstacles;
+            return in;
+        };
+        for (const FramingJoint& j : phase.joints) {
+            ElementTask t;
+            t.what = "joint " + phaseLabel(e.members[static_cast<size_t>(j.members[1])].keyword, e.members[static_cast<size_t>(j.members[1])].line) + " / " +
+                     phaseLabel(e.members[static_cast<size_t>(j.members[0])].keyword, e.members[static_cast<size_t>(j.members[0])].line);
+            t.nails.assign(static_cast<size_t>(j.demandNails), place.onTable(j.position.x, j.position.y));
+            if (!t.nails.empty()) inputFor(machine.units.front().code).tasks.push_back(std::move(t));
+        }
+        for (const NailLine& l : phase.lines) {
+            ElementTask t;
+            t.what = phaseLabel("NR", l.line);
+            for (const Nail& n : l.nails) t.nails.push_back(place.onTable(n.position.x, n.position.y));
+            inputFor(l.unit).tasks.push_back(std::move(t));
+        }
+        for (int code : unitOrder) {
+            PhaseInput in = std::move(byUnit[code]);
+            in.name = phase.name + (unitOrder.size() > 1 ? " unit " + std::to_string(code) : "");
+            out.push_back(std::move(in));
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution) {
+    return stitchPasses(phase.workcell, passTours(*phase.instance, phase.tasks, solution), phase.matrix->paths(), phase.stitch, phase.unit->feedSpeed);
+}
+
+double ElementPlan::cycleSeconds() const {
+    double s = 0;
+    for (const PhasePlan& p : phases) s += p.trajectory.duration() + p.unitChangeSeconds;
+    return s;
+}
+
+int ElementPlan::nails() const {
+    int n = 0;
+    for (const PhasePlan& p : phases) n += p.instance ? p.instance->totalNails() : 0;
+    return n;
+}
+
+ElementPlan planElement(const Element& e, const Machine& machine, const PlanSettings& settings, const PlanCallbacks& callbacks) {
+    Stopwatch total;
+    settings.validate();
+    machine.validate();
+    requireUnits(machine, e);
+    ElementWorkRules rules;
+    rules.nailsFraming = machine.nailsFraming;
+    const ElementWork work = elementWork(e, rules);
+    ElementPlan plan;
+    plan.file = e.file;
+    plan.elementName = e.name;
+    plan.machine = machine;
+    plan.settings = settings;
+    plan.nailsBlocked = work.nailsBlocked();
+    std::map<int, int> magazine;  // by unit code: nails left after the last phase that used it
+    int activeUnit = machine.units.front().code;
+    for (PhaseInput& in : phaseInputs(e, plan.machine, work)) {
+        if (in.tasks.empty()) continue;
+        PhasePlan phase;
+        phase.name = in.name;
+        phase.unit = in.unit;
+        phase.turned = in.placement.turned;
+        phase.workHeight = in.placement.workHeight;
+        if (in.unit->code != activeUnit) phase.unitChangeSeconds = in.unit->changeSeconds, activeUnit = in.unit->code;
+        PlanSettings used = settings;
+        std::vector<LineTask> lineTasks;
+        phase.workcell = phaseWorkcell(plan.machine, e, in, used, lineTasks);
+        for (const WorkcellTask& t : phase.workcell.tasks)
+            if (t.position.x < machine.tableMin.x || t.position.x > machine.tableMax.x || t.position.y < machine.tableMin.y || t.position.y > machine.tableMax.y)
+                throw InputError((e.file.empty() ? "the element" : e.file) + ": phase " + phase.name + " has a nail at (" + std::to_string(t.position.x) + ", " +
+                                 std::to_string(t.position.y) + ") m on the table, off " + machine.describe() + "'s table");
+        phase.workcell.validate();
+        used.stitch.validateFor(phase.workcell);
+        phase.tasks = std::move(in.tasks);
+
+        Stopwatch stage;
+        CostMapOptions costOptions;
+        costOptions.seed = settings.seed;
+        costOptions.threads = settings.threads;
+        costOptions.progress = callbacks.pathPairs;
+        costOptions.warn = callbacks.warn;
+        phase.matrix.emplace(buildCached(*makeCostMatrixBuilder(settings.costs), phase.workcell, costOptions, settings.cache));
+        plan.seconds.costs += stage.seconds();
+
+        const int Q = in.unit->magazineNails;
+        const int left = magazine.count(in.unit->code) ? magazine[in.unit->code] : Q;
+        phase.startMagazine = left;
+        std::optional<LineStart> start;
+        if (left < Q) start = LineStart{left, phase.matrix->costs().front()};
+        phase.instance.emplace(LineInstance::make(phase.workcell.name, lineTasks, phase.matrix->costs(), Q, start));
+        const LineInstance& li = *phase.instance;
+
+        stage = Stopwatch();
+        SolveOptions options;
+        options.timeLimitSeconds = settings.timeLimitSeconds;
+        options.seed = settings.seed;
+        phase.result = solveLines(li, settings.solver, options);
+        phase.passMetres = passMetres(li, phase.result.solution);
+        const SolveResult written = solveLines(li, "written", options), nn = solveLines(li, "nn", options);
+        phase.baselines.written = written.cost, phase.baselines.nearestNeighbour = nn.cost;
+        phase.baselines.writtenMoves = written.cost - passMetres(li, written.solution);
+        phase.baselines.nearestNeighbourMoves = nn.cost - passMetres(li, nn.solution);
+        phase.baselines.movesLowerBound = movesLowerBound(li);
+        plan.seconds.solve += stage.seconds();
+
+        stage = Stopwatch();
+        phase.stitch = used.stitch;
+        phase.trajectory = stitchPhase(phase, phase.result.solution);
+        plan.seconds.stitch += stage.seconds();
+
+        stage = Stopwatch();
+        const auto map = buildOccupancyMap(phase.workcell);
+        const ToolCollisionChecker realTool(map, phase.workcell, 0.0);
+        const double step = settings.validationStep > 0 ? settings.validationStep : 0.25 * realTool.mapResolution();
+        phase.check = validateTrajectory(phase.trajectory, realTool, used.stitch.limits, step);
+        plan.seconds.validate += stage.seconds();
+        if (!phase.check.valid) throw InternalError(phase.workcell.name + ": the stitched trajectory failed re-validation: " + phase.check.problem);
+        const double ran = phase.trajectory.travelLength() + phase.trajectory.lengthOf(SegmentKind::Pass);
+        if (std::abs(ran - phase.result.cost) > 1e-6 * std::max(1.0, phase.result.cost))
+            throw InternalError(phase.workcell.name + ": the trajectory moves " + std::to_string(ran) + " m, its sequence priced " + std::to_string(phase.result.cost) + " m");
+        const Tour& last = phase.result.solution.tours.back();
+        magazine[in.unit->code] = (phase.result.solution.tours.size() == 1 && start ? left : Q) - last.nailsLoaded();
+        plan.phases.push_back(std::move(phase));
+    }
+    if (plan.phases.empty()) throw InputError((e.file.empty() ? "the element" : e.file) + ": nothing to nail (no framing joints the machine nails, no nail lines)");
+    plan.seconds.total = total.seconds();
+    return plan;
+}
+
+ElementPlan planElementFile(const std::filesystem::path& wup, const Machine& machine, const PlanSettings& settings, const PlanCallbacks& callbacks) {
+    machine.validate();
+    WupReadOptions options;
+    options.nailSpacing = machine.nailSpacing;
+    return planElement(readWupFile(wup, options), machine, settings, callbacks);
+}
+
+}  // namespace gantryplan
