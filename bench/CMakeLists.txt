@@ -26,3 +26,7 @@ target_link_libraries(gantryplan_orientation PRIVATE gantryplan_pipeline)
 # Real elements' sequences against the file's order, nearest neighbour and long ls (docs/benchmarks.md, "Nail lines").
 add_executable(gantryplan_element_sequencing element_sequencing.cpp)
 target_link_libraries(gantryplan_element_sequencing PRIVATE gantryplan_pipeline)
+
+# How ls on nail lines converges by patience and seed (docs/experiments/line-search.md).
+add_executable(gantryplan_line_search_sweep line_search_sweep.cpp)
+target_link_libraries(gantryplan_line_search_sweep PRIVATE gantryplan_pipeline)

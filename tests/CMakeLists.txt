@@ -52,7 +52,7 @@ gtest_discover_tests(gantryplan_policy_tests DISCOVERY_TIMEOUT 120 PROPERTIES LA
 
 # Low level (FCL, OMPL, OctoMap), cost matrices and the pipeline library.
 add_executable(gantryplan_lowlevel_tests test_lowlevel.cpp test_trajectory.cpp test_pipeline.cpp test_hostile_input.cpp test_replan.cpp
-  test_fuzz_readers.cpp test_hostile_corpus.cpp test_motion.cpp test_machine.cpp)
+  test_fuzz_readers.cpp test_hostile_corpus.cpp test_motion.cpp test_machine.cpp test_element_plan.cpp)
 # test_hostile_corpus.cpp runs command lines through the CLI's parser in-process (gantryplan_cli).
 target_link_libraries(gantryplan_lowlevel_tests PRIVATE gantryplan_test_helpers gantryplan_pipeline gantryplan_cli GTest::gtest_main)
 find_package(octomap REQUIRED)

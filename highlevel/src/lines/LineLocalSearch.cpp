@@ -67,6 +67,9 @@ public:
             queued[static_cast<size_t>(a)] = 0;
             int changedLo = -1, changedHi = -1;
             auto accept = [&](int lo, int hi) {
+                // Priced with its refills only when it shortens the moves between the lines it
+                // changes (the refills move little with a local change; docs/experiments/line-search.md).
+                if (joins(c, lo, hi) >= joins(order, lo, hi) - 1e-12) return false;
                 const double price = pricer_.cost(c);
                 if (!(price < cost - 1e-9)) return false;
                 order.swap(c), cost = price, changedLo = lo, changedHi = hi;
@@ -135,6 +138,25 @@ public:
     }
 
 private:
+    // The moves between consecutive lines k, k + 1 for k in [lo - 1, hi] (from the storage, or the
+    // start, before the first; to the storage after the last), refills left out.
+    double joins(const PassOrder& order, int lo, int hi) const {
+        const int n = static_cast<int>(order.size());
+        auto exitOf = [&](int k) {
+            if (k < 0) return in_.hasStart() ? LinePlace::start() : LinePlace::storage();
+            const PassStep& s = order[static_cast<size_t>(k)];
+            return LinePlace{s.task, s.reversed ? 0 : in_.task(s.task).nails() - 1};
+        };
+        auto entryOf = [&](int k) {
+            if (k >= n) return LinePlace::storage();
+            const PassStep& s = order[static_cast<size_t>(k)];
+            return LinePlace{s.task, s.reversed ? in_.task(s.task).nails() - 1 : 0};
+        };
+        double sum = 0;
+        for (int k = lo - 1; k <= hi; ++k) sum += in_.travel(exitOf(k), entryOf(k + 1));
+        return sum;
+    }
+
     const PassPricer& pricer_;
     const LineInstance& in_;
     Rng& rng_;
@@ -147,7 +169,7 @@ private:
 
 // Iterated local search from the better of nearest neighbour and the written order (or the warm
 // start): descend, kick the best sequence, descend, keep what is cheaper; it stops after
-// `iterationLimit` kicks in a row that found nothing cheaper (default: the number of lines, at
+// `iterationLimit` kicks in a row that found nothing cheaper (default: three times the number of lines, at
 // least 30) or at the time limit.
 SolveResult solveLinesLocally(const LineInstance& in, const SolveOptions& options) {
     Stopwatch clock;
@@ -164,7 +186,7 @@ SolveResult solveLinesLocally(const LineInstance& in, const SolveOptions& option
     std::vector<int> all;
     for (int t = 1; t <= in.numTasks(); ++t) all.push_back(t);
     descent.run(best, bestCost, all);
-    const long long patience = options.iterationLimit > 0 ? options.iterationLimit : std::max(30, in.numTasks());
+    const long long patience = options.iterationLimit > 0 ? options.iterationLimit : std::max(30, 3 * in.numTasks());
     long long kicks = 0;
     for (long long idle = 0; idle < patience && clock.seconds() < timeLimit; ++kicks) {
         PassOrder order = best;

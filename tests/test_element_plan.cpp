@@ -1,0 +1,129 @@
+// A real element planned end to end (pipeline/ElementPlan.h): every nail shot exactly once where it
+// is, phases in order with their units and magazines, the trajectory re-validated, the files.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "TestHelpers.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "formats/WupReader.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/Validator.h"
+#include "pipeline/ElementPlan.h"
+
+using namespace gantryplan;
+
+namespace {
+
+std::filesystem::path testWall() { return test::testDataDir() / "wup" / "wall-latin1-crlf.wup"; }
+
+const ElementPlan& wallPlan() {
+    static const ElementPlan plan = [] {
+        PlanSettings s;
+        s.seed = 3;
+        return planElementFile(testWall(), defaultMachine(), s);
+    }();
+    return plan;
+}
+
+std::vector<std::array<long long, 3>> micrometres(const std::vector<Point3>& points) {
+    std::vector<std::array<long long, 3>> out;
+    for (const Point3& p : points) out.push_back({std::llround(p.x * 1e6), std::llround(p.y * 1e6), std::llround(p.z * 1e6)});
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+}  // namespace
+
+TEST(ElementPlan, ShootsEveryNailOfTheElementOnceWhereItIs) {
+    const ElementPlan& plan = wallPlan();
+    ASSERT_EQ(plan.phases.size(), 3u);
+    EXPECT_EQ(plan.phases[0].name, "frame");
+    EXPECT_EQ(plan.phases[1].name, "PLI1");
+    EXPECT_EQ(plan.phases[2].name, "PLA1");
+    EXPECT_FALSE(plan.phases[1].turned);
+    EXPECT_TRUE(plan.phases[2].turned);
+    EXPECT_EQ(plan.phases[1].unit->code, 10);
+    EXPECT_EQ(plan.phases[2].unit->code, 20);
+    int shots = 0;
+    for (const PhasePlan& p : plan.phases) {
+        // The trajectory's shots, recounted where the tool stands for each, are the phase's nails.
+        std::vector<Point3> shot, owed;
+        for (const TrajectorySegment& s : p.trajectory.segments())
+            if (s.kind == SegmentKind::Nail) shot.push_back(s.from);
+        for (const ElementTask& t : p.tasks) owed.insert(owed.end(), t.nails.begin(), t.nails.end());
+        EXPECT_EQ(micrometres(shot), micrometres(owed)) << p.name;
+        shots += static_cast<int>(shot.size());
+        EXPECT_TRUE(validateSolution(*p.instance, p.result.solution).valid());
+        EXPECT_TRUE(p.check.valid) << p.check.problem;
+        EXPECT_GT(p.check.poses, 0);
+        // What the trajectory moves is what the sequence priced; better than the baselines, above the bound.
+        EXPECT_NEAR(p.trajectory.travelLength() + p.trajectory.lengthOf(SegmentKind::Pass), p.result.cost, 1e-6);
+        const double moves = p.result.cost - p.passMetres;
+        EXPECT_LE(moves, p.baselines.nearestNeighbourMoves + 1e-9) << p.name;
+        EXPECT_LE(moves, p.baselines.writtenMoves + 1e-9) << p.name;
+        EXPECT_GE(moves, p.baselines.movesLowerBound - 1e-9) << p.name;
+    }
+    // The wall's 86 nails in lines, one in a blocked surface, and the frame's joints.
+    EXPECT_EQ(plan.nailsBlocked, 1);
+    EXPECT_EQ(shots, plan.nails());
+    EXPECT_EQ(plan.phases[1].instance->totalNails() + plan.phases[2].instance->totalNails(), 85);
+    // A unit's magazine carries over from phase to phase; a change of unit costs its change time.
+    const PhasePlan &frame = plan.phases[0], &inside = plan.phases[1];
+    EXPECT_EQ(frame.startMagazine, frame.unit->magazineNails);
+    const int frameLeft = (frame.result.solution.tours.size() == 1 ? frame.startMagazine : frame.unit->magazineNails) -
+                          frame.result.solution.tours.back().nailsLoaded();
+    EXPECT_EQ(inside.startMagazine, frameLeft);
+    EXPECT_EQ(inside.unitChangeSeconds, 0);
+    EXPECT_EQ(plan.phases[2].unitChangeSeconds, plan.phases[2].unit->changeSeconds);
+    EXPECT_NEAR(plan.cycleSeconds(), frame.trajectory.duration() + inside.trajectory.duration() + plan.phases[2].trajectory.duration() +
+                                         plan.phases[2].unit->changeSeconds, 1e-9);
+}
+
+TEST(ElementPlan, TheTurnedPhaseIsMirroredAndItsProtectionZoneStands) {
+    const ElementPlan& plan = wallPlan();
+    const PhasePlan& outside = plan.phases[2];
+    const Machine m = defaultMachine();
+    // PLA1's line at x = 22 mm, y 20..2580 mm: turned over, its first nail lies at the far side.
+    const ElementTask& first = outside.tasks.front();
+    EXPECT_NEAR(first.nails.front().x, m.elementOrigin.x + 0.022, 1e-9);
+    EXPECT_NEAR(first.nails.front().y, m.elementOrigin.y + 2.6 - 0.020, 1e-9);
+    const bool zone = std::any_of(outside.workcell.boxes.begin(), outside.workcell.boxes.end(),
+                                  [](const BoxObstacle& b) { return b.label.rfind("PSZ", 0) == 0; });
+    EXPECT_TRUE(zone);
+    EXPECT_GT(outside.workHeight, 0);
+}
+
+TEST(ElementPlan, WritesItsFiles) {
+    const ElementPlan& plan = wallPlan();
+    const std::filesystem::path out = test::freshTempDir("element-plan");
+    writeElementPlanFiles(plan, out);
+    const nlohmann::json doc = nlohmann::json::parse(readTextFile(out / "plan.json"));
+    EXPECT_EQ(doc["version"], 3);
+    EXPECT_EQ(doc["kind"], "element");
+    ASSERT_EQ(doc["phases"].size(), plan.phases.size());
+    for (size_t k = 0; k < plan.phases.size(); ++k) {
+        int nails = 0;
+        for (const auto& tour : doc["phases"][k]["tours"]) nails += tour["nails"].get<int>();
+        EXPECT_EQ(nails, plan.phases[k].instance->totalNails());
+        const std::string gcode = readTextFile(out / (plan.phases[k].name + ".gcode"));
+        size_t shots = 0;
+        for (size_t at = gcode.find("\nM100 "); at != std::string::npos; at = gcode.find("\nM100 ", at + 1)) ++shots;
+        EXPECT_EQ(static_cast<int>(shots), nails) << plan.phases[k].name;
+        EXPECT_TRUE(std::filesystem::exists(out / (plan.phases[k].name + ".csv")));
+    }
+    EXPECT_NE(readTextFile(out / "plan.svg").find("phase-PLA1"), std::string::npos);
+}
+
+TEST(ElementPlan, RefusesAnElementOffTheTableAndAUnitTheMachineLacks) {
+    Machine small = defaultMachine();
+    small.tableMax.x = 2.0;  // the 2.4 m wall, placed at x = 1 m, reaches past it
+    PlanSettings s;
+    s.costs = "euclidean";
+    EXPECT_THROW(planElementFile(testWall(), small, s), InputError);
+    Machine oneUnit = defaultMachine();
+    oneUnit.units.resize(1);
+    EXPECT_THROW(planElementFile(testWall(), oneUnit, s), InputError);
+}
