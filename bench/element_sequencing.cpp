@@ -1,4 +1,4 @@
-// build/bench/gantryplan_element_sequencing [--costs rrtstar|euclidean] [--cache DIR] FILE.wup...
+// build/bench/gantryplan_element_sequencing [--costs rrtstar|euclidean] [--cache DIR] [--machine M] FILE.wup...
 // Each element planned on the default machine (pipeline/ElementPlan.h) and its sequence set
 // against the baselines on the same path costs (docs/benchmarks.md "Nail lines"): the file's order
 // as written and nearest neighbour (each refilling when empty), the best of three long ls runs,
@@ -36,10 +36,12 @@ int main(int argc, char** argv) {
     PlanSettings settings;
     settings.costs = "rrtstar";
     std::vector<std::string> files;
+    Machine machine = defaultMachine();
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
         if (a == "--costs" && k + 1 < argc) settings.costs = argv[++k];
         else if (a == "--cache" && k + 1 < argc) settings.cache = argv[++k];
+        else if (a == "--machine" && k + 1 < argc) machine = readMachineFile(argv[++k]);
         else files.push_back(a);
     }
     if (files.empty()) {
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
         const std::string name = f.substr(f.find_last_of('/') + 1);
         try {
             Stopwatch clock;
-            const ElementPlan plan = planElementFile(f, defaultMachine(), settings);
+            const ElementPlan plan = planElementFile(f, machine, settings);
             const double seconds = clock.seconds();
             double written = 0, nn = 0, autoMoves = 0, longMoves = 0, bound = 0, tWritten = 0, tNn = 0, tAuto = 0;
             int tasks = 0;

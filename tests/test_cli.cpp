@@ -467,3 +467,25 @@ TEST(Cli, StateReplanAndSimulateRunFromTheCommandLine) {
     EXPECT_EQ(sim.exitCode, 0) << sim.out << sim.err;
     EXPECT_NE(sim.out.find("all checks passed"), std::string::npos) << sim.out;
 }
+
+TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
+    const fs::path dir = tempDir("plan-element");
+    const std::string wall = std::string(GANTRYPLAN_SOURCE_DIR) + "/tests/data/wup/wall-latin1-crlf.wup";
+    const CliRun ok = run("plan --element '" + wall + "' --cache '' --out planned", dir);
+    EXPECT_EQ(ok.exitCode, 0) << ok.err;
+    EXPECT_NE(ok.out.find("phase PLA1 (unit 20 stapler)"), std::string::npos) << ok.out;
+    EXPECT_NE(ok.out.find("as written"), std::string::npos) << ok.out;
+    for (const char* file : {"plan.json", "plan.svg", "frame.gcode", "PLI1.gcode", "PLA1.gcode", "PLA1.csv"})
+        EXPECT_TRUE(fs::exists(dir / "planned" / file)) << file;
+    for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
+             {"plan --element '" + wall + "' --scenario x.json --out bad", "--element and --scenario"},
+             {"plan --element '" + wall + "' --solver ga --cache '' --out bad", "does not plan nail lines"},
+             {"plan --element '" + wall + "' --polish 2 --out bad", "--polish does not apply to --element"},
+             {"plan --element nowhere.wup --out bad", "nowhere.wup"}}) {
+        const CliRun r = run(args, dir);
+        EXPECT_EQ(r.exitCode, 2) << args;
+        EXPECT_EQ(lineCount(r.err), 1) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
+        EXPECT_FALSE(fs::exists(dir / "bad")) << args;
+    }
+}

@@ -238,6 +238,8 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
     Stopwatch total;
     settings.validate();
     machine.validate();
+    // A solver that plans no lines is refused before any path is planned.
+    requireLineSolver(settings.solver);
     requireUnits(machine, e);
     ElementWorkRules rules;
     rules.nailsFraming = machine.nailsFraming;

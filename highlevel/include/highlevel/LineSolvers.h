@@ -18,6 +18,8 @@
 namespace gantryplan {
 
 const std::vector<std::string>& lineSolverNames();
+// InputError naming the solver and the ones there are when `solver` plans no lines.
+void requireLineSolver(const std::string& solver);
 // InputError naming the solver and the ones there are for a name that plans no lines.
 SolveResult solveLines(const LineInstance& instance, const std::string& solver, const SolveOptions& options);
 

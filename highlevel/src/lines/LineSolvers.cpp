@@ -1,5 +1,7 @@
 #include "highlevel/LineSolvers.h"
 
+#include <algorithm>
+
 #include "core/Error.h"
 #include "core/Stopwatch.h"
 #include "highlevel/CostEvaluator.h"
@@ -10,6 +12,14 @@ namespace gantryplan {
 const std::vector<std::string>& lineSolverNames() {
     static const std::vector<std::string> names{"auto", "exact", "ls", "nn", "written"};
     return names;
+}
+
+void requireLineSolver(const std::string& solver) {
+    const std::vector<std::string>& names = lineSolverNames();
+    if (std::find(names.begin(), names.end(), solver) != names.end()) return;
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("solver '" + solver + "' does not plan nail lines (docs/lines.md); the ones that do: " + list);
 }
 
 namespace {
@@ -36,9 +46,7 @@ SolveResult solveLines(const LineInstance& in, const std::string& solver, const 
         result = in.numTasks() <= kMaxExactLines ? solveLinesExactly(in, options) : solveLinesLocally(in, options);
         result.stats.solver = "auto:" + result.stats.solver;
     } else {
-        std::string names;
-        for (const std::string& n : lineSolverNames()) names += (names.empty() ? "" : ", ") + n;
-        throw InputError("solver '" + solver + "' does not plan nail lines (docs/lines.md); the ones that do: " + names);
+        requireLineSolver(solver);
     }
     const ValidationReport report = validateSolution(in, result.solution);
     if (!report.valid()) throw InternalError("solver '" + solver + "' returned an invalid line solution for '" + in.name() + "': " + report.summary());
