@@ -113,6 +113,8 @@ TEST(ElementPlan, WritesItsFiles) {
         for (size_t at = gcode.find("\nM100 "); at != std::string::npos; at = gcode.find("\nM100 ", at + 1)) ++shots;
         EXPECT_EQ(static_cast<int>(shots), nails) << plan.phases[k].name;
         EXPECT_TRUE(std::filesystem::exists(out / (plan.phases[k].name + ".csv")));
+        const std::string page = readTextFile(out / (plan.phases[k].name + ".html"));
+        EXPECT_NE(page.find("phase " + plan.phases[k].name), std::string::npos);
     }
     EXPECT_NE(readTextFile(out / "plan.svg").find("phase-PLA1"), std::string::npos);
 }

@@ -37,7 +37,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--element", a->element,
                     "a real element (WUP file): its frame and board layers, phase by phase, nail lines and all, on the machine "
                     "(--machine, default: the shipped default machine); writes plan.json, plan.svg and per phase <phase>.gcode, "
-                    "<phase>.csv (docs/lines.md)");
+                    "<phase>.csv, <phase>.html (docs/lines.md)");
     cmd->add_option("--costs", s.costs, "travel costs: rrtstar | oracle | euclidean")->capture_default_str();
     cmd->add_option("--cache", a->cache, "cost-matrix cache folder ('' = none)")->capture_default_str();
     cmd->add_option("--solver", s.solver, "sequencing solver: policy | policy-sample | exact | ls | ga | nn | ...")
@@ -105,7 +105,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                 const ElementPlan plan = planElementFile(a->element, machine, settings, callbacks);
                 writeElementPlanFiles(plan, a->out);
                 std::cout << elementPlanSummary(plan);
-                std::cout << "wrote " << a->out << "/{plan.json, plan.svg, and per phase <phase>.gcode, <phase>.csv}\n";
+                std::cout << "wrote " << a->out << "/{plan.json, plan.svg, and per phase <phase>.gcode, <phase>.csv, <phase>.html}\n";
                 return 0;
             }
             a->files.validate();

@@ -8,7 +8,9 @@
 #include "highlevel/LineInstance.h"
 #include "lowlevel/TrajectoryExport.h"
 #include "pipeline/ElementPlan.h"
+#include "environments/WorkcellMap.h"
 #include "pipeline/PlanPicture.h"
+#include "pipeline/PlanViewer.h"
 
 namespace gantryplan {
 
@@ -119,6 +121,28 @@ std::string planSvg(const ElementPlan& plan) {
     return os.str();
 }
 
+// The phase in the 3D viewer (docs/viewer.md): each task drawn at its middle nail with its nails,
+// coloured by the tours that nail it, each tour's moves as the trajectory makes them.
+std::string phaseHtml(const ElementPlan& plan, const PhasePlan& p) {
+    Workcell view = p.workcell;
+    view.tasks.clear();
+    for (const ElementTask& t : p.tasks) view.tasks.push_back({t.nails[t.nails.size() / 2], static_cast<int>(t.nails.size())});
+    std::vector<std::vector<Point3>> paths(p.result.solution.tours.size());
+    for (const TrajectorySegment& s : p.trajectory.segments()) {
+        if (s.isDwell() || s.tour < 0 || static_cast<size_t>(s.tour) >= paths.size()) continue;
+        std::vector<Point3>& path = paths[static_cast<size_t>(s.tour)];
+        if (path.empty()) path.push_back(s.from);
+        path.push_back(s.to);
+    }
+    const auto map = buildOccupancyMap(view);
+    std::ostringstream legend;
+    legend << std::fixed << std::setprecision(1) << p.tasks.size() << " tasks, " << p.instance->totalNails() << " nails, "
+           << p.result.solution.tours.size() << " tours; cycle " << p.trajectory.duration() << " s";
+    return planHtml(planViewScene(view, *map, paths, p.result.solution, p.trajectory, plan.elementName + " — phase " + p.name + " (unit " +
+                                                                                        std::to_string(p.unit->code) + ")",
+                                  {legend.str()}));
+}
+
 }  // namespace
 
 std::string elementPlanSummary(const ElementPlan& plan) {
@@ -153,6 +177,7 @@ void writeElementPlanFiles(const ElementPlan& plan, const std::filesystem::path&
         const std::string stem = fileSafe(p.name);
         files.push_back({stem + ".gcode", trajectoryToGcode(p.trajectory, plan.elementName + " phase " + p.name)});
         files.push_back({stem + ".csv", trajectoryToCsv(p.trajectory, kCsvSampleSeconds)});
+        files.push_back({stem + ".html", phaseHtml(plan, p)});
     }
     const nlohmann::json doc{{"schema", "gantryplan.plan"},
                              {"version", 3},
