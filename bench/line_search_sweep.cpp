@@ -1,6 +1,6 @@
 // build/bench/gantryplan_line_search_sweep [--seeds N] FILE.wup...
 // How the ls of nail lines converges on real elements (docs/experiments/line-search.md): each
-// phase's moves (metres, all but the passes) by patience (kicks in a row without improvement, as a
+// phase's moves (seconds of the cycle but the shots and passes) by patience (kicks in a row without improvement, as a
 // multiple of the line count) and seed, with the time each run took.
 #include <cstdio>
 #include <string>
@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
         if (a == "--seeds" && k + 1 < argc) seeds = std::stoi(argv[++k]);
         else files.push_back(a);
     }
-    std::printf("| element | phase | lines | nails | patience x lines | seed | moves m | seconds |\n|---|---|---|---|---|---|---|---|\n");
+    std::printf("| element | phase | lines | nails | patience x lines | seed | moves s | run s |\n|---|---|---|---|---|---|---|---|\n");
     for (const std::string& f : files) {
         try {
             const ElementPlan plan = planElementFile(f, defaultMachine(), settings);
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
                         o.timeLimitSeconds = 600;
                         const SolveResult r = solveLines(in, "ls", o);
                         std::printf("| %s | %s | %d | %d | %.0f | %d | %.2f | %.2f |\n", f.substr(f.find_last_of('/') + 1).c_str(), p.name.c_str(),
-                                    in.numTasks(), in.totalNails(), patience, seed, r.cost - passMetres(in, r.solution), r.stats.seconds);
+                                    in.numTasks(), in.totalNails(), patience, seed, r.cost - passCost(in, r.solution), r.stats.seconds);
                         std::fflush(stdout);
                     }
             }

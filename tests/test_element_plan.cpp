@@ -60,8 +60,13 @@ TEST(ElementPlan, ShootsEveryNailOfTheElementOnceWhereItIs) {
         EXPECT_TRUE(p.check.valid) << p.check.problem;
         EXPECT_GT(p.check.poses, 0);
         // What the trajectory moves is what the sequence priced; better than the baselines, above the bound.
-        EXPECT_NEAR(p.trajectory.travelLength() + p.trajectory.lengthOf(SegmentKind::Pass), p.result.cost, 1e-6);
-        const double moves = p.result.cost - p.passMetres;
+        // What the trajectory takes but its shots is what the sequence priced (with a first plan's
+        // first refill, which it does not make).
+        const double refill = p.instance->hasStart() ? 0.0 : p.stitch.refillSeconds;
+        EXPECT_NEAR(p.trajectory.duration() - p.trajectory.secondsOf(SegmentKind::Nail) + refill, p.result.cost, 1e-6) << p.name;
+        EXPECT_GT(p.baselines.unavoidable, 0);
+        EXPECT_GE(p.baselines.movesLowerBound, p.baselines.unavoidable);
+        const double moves = p.result.cost - p.passCost;
         EXPECT_LE(moves, p.baselines.nearestNeighbourMoves + 1e-9) << p.name;
         EXPECT_LE(moves, p.baselines.writtenMoves + 1e-9) << p.name;
         EXPECT_GE(moves, p.baselines.movesLowerBound - 1e-9) << p.name;

@@ -57,7 +57,7 @@ double solutionCost(const LineInstance& instance, const Solution& solution) {
     return cost;
 }
 
-double passMetres(const LineInstance& instance, const Solution& solution) {
+double passCost(const LineInstance& instance, const Solution& solution) {
     double metres = 0.0;
     for (const Tour& tour : solution.tours)
         for (const Visit& v : tour.visits) {

@@ -43,10 +43,18 @@ double lowestOrHighest(const Element& e, const std::vector<LayerId>& laid, bool 
 
 std::string phaseLabel(const std::string& what, int line) { return what + (line > 0 ? " line " + std::to_string(line) : ""); }
 
-// Metres along the polyline through a task's nails from its first nail.
-std::vector<double> offsetsOf(const std::vector<Point3>& nails) {
+// Seconds of a straight move from rest to rest, as the stitcher makes it.
+double moveSeconds(const Point3& from, const Point3& to, const AxisLimits& limits, double speedCap) {
+    Trajectory t(from);
+    t.appendMove(SegmentKind::Travel, 0, 0, to, limits, speedCap);
+    return t.duration();
+}
+
+// Seconds from a task's first nail to each of its nails, stopping at every nail between, at the
+// unit's feed (what a pass and a way along the line take, shots aside).
+std::vector<double> offsetsOf(const std::vector<Point3>& nails, const AxisLimits& limits, double feed) {
     std::vector<double> out{0.0};
-    for (size_t k = 1; k < nails.size(); ++k) out.push_back(out.back() + euclideanDistance(nails[k - 1], nails[k]));
+    for (size_t k = 1; k < nails.size(); ++k) out.push_back(out.back() + moveSeconds(nails[k - 1], nails[k], limits, feed));
     return out;
 }
 
@@ -69,8 +77,14 @@ struct PhaseInput {
     std::vector<PhaseObstacle> obstacles;
 };
 
-Workcell phaseWorkcell(const Machine& machine, const Element& e, const PhaseInput& in, PlanSettings& settings,
-                       std::vector<LineTask>& lineTasks) {
+// Whether a task's nails all lie at one place (a joint, a single nail): one node, else one at each end.
+bool atOnePlace(const std::vector<Point3>& nails) {
+    for (size_t k = 1; k < nails.size(); ++k)
+        if (euclideanDistance(nails[k - 1], nails[k]) >= 1e-12) return false;
+    return true;
+}
+
+Workcell phaseWorkcell(const Machine& machine, const Element& e, const PhaseInput& in, PlanSettings& settings) {
     Workcell w;
     w.name = (e.name.empty() ? std::string("element") : e.name) + " " + in.name;
     w.workspaceMin = machine.tableMin, w.workspaceMax = machine.tableMax;
@@ -80,17 +94,8 @@ Workcell phaseWorkcell(const Machine& machine, const Element& e, const PhaseInpu
     w.capacityNails = in.unit->magazineNails;
     settings.stitch.nailSeconds = in.unit->shotSeconds;
     for (const ElementTask& t : in.tasks) {
-        LineTask lt;
-        lt.offsets = offsetsOf(t.nails);
         w.tasks.push_back({t.nails.front(), 1});
-        lt.endA = static_cast<int>(w.tasks.size());
-        if (lt.length() > 0) {
-            w.tasks.push_back({t.nails.back(), 1});
-            lt.endB = static_cast<int>(w.tasks.size());
-        } else {
-            lt.endB = lt.endA;
-        }
-        lineTasks.push_back(std::move(lt));
+        if (!atOnePlace(t.nails)) w.tasks.push_back({t.nails.back(), 1});
     }
     const Placement& p = in.placement;
     for (const PhaseObstacle& o : in.obstacles) {
@@ -218,6 +223,60 @@ std::vector<PhaseInput> phaseInputs(const Element& e, const Machine& machine, co
 
 }  // namespace
 
+namespace {
+// Up from each node's work point to travel height, and down to it as the stitcher descends (fast
+// to the standoff, then at the approach speed).
+struct VerticalSeconds {
+    std::vector<double> up, down;
+};
+VerticalSeconds verticalSeconds(const Workcell& w, const StitchSettings& st) {
+    VerticalSeconds v;
+    for (int i = 0; i <= static_cast<int>(w.tasks.size()); ++i) {
+        const Point3 p = i == 0 ? w.storage : w.tasks[static_cast<size_t>(i - 1)].position;
+        const Point3 above = w.travelPoint(i), standoff{p.x, p.y, p.z + st.approachStandoff};
+        v.up.push_back(moveSeconds(p, above, st.limits, 0));
+        v.down.push_back((above.z > standoff.z ? moveSeconds(above, standoff, st.limits, 0) : 0.0) +
+                         moveSeconds(above.z > standoff.z ? standoff : above, p, st.limits, st.approachSpeed));
+    }
+    return v;
+}
+}  // namespace
+
+LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths) {
+    const Workcell& w = phase.workcell;
+    const StitchSettings& st = phase.stitch;
+    const int nodes = static_cast<int>(w.tasks.size()) + 1;
+    if (static_cast<int>(paths.size()) != nodes) throw InternalError("phase instance: the path table does not match the phase's nodes");
+    const VerticalSeconds v = verticalSeconds(w, st);
+    const std::vector<double>&up = v.up, &down = v.down;
+    std::vector<std::vector<double>> seconds(static_cast<size_t>(nodes), std::vector<double>(static_cast<size_t>(nodes), 0.0));
+    for (int i = 0; i < nodes; ++i)
+        for (int j = 0; j < nodes; ++j) {
+            if (i == j) continue;
+            const std::vector<Point3>& path = paths[static_cast<size_t>(i)][static_cast<size_t>(j)];
+            double t = up[static_cast<size_t>(i)] + down[static_cast<size_t>(j)];
+            for (size_t k = 1; k < path.size(); ++k) t += moveSeconds(path[k - 1], path[k], st.limits, 0);
+            seconds[static_cast<size_t>(i)][static_cast<size_t>(j)] = t;
+        }
+    // Every tour from the storage begins with a refill (but a first plan's first: docs/lines.md
+    // "Costs"); a start at the storage leaves without one.
+    const std::vector<double> fromStorage = seconds.front();
+    for (int j = 1; j < nodes; ++j) seconds[0][static_cast<size_t>(j)] += st.refillSeconds;
+    std::vector<LineTask> tasks;
+    int next = 1;
+    for (const ElementTask& t : phase.tasks) {
+        LineTask lt;
+        lt.offsets = offsetsOf(t.nails, st.limits, phase.unit->feedSpeed);
+        lt.endA = next++;
+        lt.endB = atOnePlace(t.nails) ? lt.endA : next++;
+        tasks.push_back(std::move(lt));
+    }
+    const int Q = phase.unit->magazineNails;
+    std::optional<LineStart> start;
+    if (phase.startMagazine < Q) start = LineStart{phase.startMagazine, fromStorage};
+    return LineInstance::make(w.name, std::move(tasks), std::move(seconds), Q, start);
+}
+
 Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution) {
     return stitchPasses(phase.workcell, passTours(*phase.instance, phase.tasks, solution), phase.matrix->paths(), phase.stitch, phase.unit->feedSpeed);
 }
@@ -261,8 +320,7 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
         phase.workHeight = in.placement.workHeight;
         if (in.unit->code != activeUnit) phase.unitChangeSeconds = in.unit->changeSeconds, activeUnit = in.unit->code;
         PlanSettings used = settings;
-        std::vector<LineTask> lineTasks;
-        phase.workcell = phaseWorkcell(plan.machine, e, in, used, lineTasks);
+        phase.workcell = phaseWorkcell(plan.machine, e, in, used);
         for (const WorkcellTask& t : phase.workcell.tasks)
             if (t.position.x < machine.tableMin.x || t.position.x > machine.tableMax.x || t.position.y < machine.tableMin.y || t.position.y > machine.tableMax.y)
                 throw InputError((e.file.empty() ? "the element" : e.file) + ": phase " + phase.name + " has a nail at (" + std::to_string(t.position.x) + ", " +
@@ -283,9 +341,8 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
         const int Q = in.unit->magazineNails;
         const int left = magazine.count(in.unit->code) ? magazine[in.unit->code] : Q;
         phase.startMagazine = left;
-        std::optional<LineStart> start;
-        if (left < Q) start = LineStart{left, phase.matrix->costs().front()};
-        phase.instance.emplace(LineInstance::make(phase.workcell.name, lineTasks, phase.matrix->costs(), Q, start));
+        phase.stitch = used.stitch;
+        phase.instance.emplace(phaseInstance(phase, phase.matrix->paths()));
         const LineInstance& li = *phase.instance;
 
         stage = Stopwatch();
@@ -293,16 +350,21 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
         options.timeLimitSeconds = settings.timeLimitSeconds;
         options.seed = settings.seed;
         phase.result = solveLines(li, settings.solver, options);
-        phase.passMetres = passMetres(li, phase.result.solution);
+        phase.passCost = passCost(li, phase.result.solution);
         const SolveResult written = solveLines(li, "written", options), nn = solveLines(li, "nn", options);
         phase.baselines.written = written.cost, phase.baselines.nearestNeighbour = nn.cost;
-        phase.baselines.writtenMoves = written.cost - passMetres(li, written.solution);
-        phase.baselines.nearestNeighbourMoves = nn.cost - passMetres(li, nn.solution);
+        phase.baselines.writtenMoves = written.cost - passCost(li, written.solution);
+        phase.baselines.nearestNeighbourMoves = nn.cost - passCost(li, nn.solution);
         phase.baselines.movesLowerBound = movesLowerBound(li);
+        const VerticalSeconds v = verticalSeconds(phase.workcell, phase.stitch);
+        for (int t = 1; t <= li.numTasks(); ++t) {
+            const LineTask& l = li.task(t);
+            phase.baselines.unavoidable += std::min(v.down[static_cast<size_t>(l.endA)], v.down[static_cast<size_t>(l.endB)]) +
+                                           std::min(v.up[static_cast<size_t>(l.endA)], v.up[static_cast<size_t>(l.endB)]);
+        }
         plan.seconds.solve += stage.seconds();
 
         stage = Stopwatch();
-        phase.stitch = used.stitch;
         phase.trajectory = stitchPhase(phase, phase.result.solution);
         plan.seconds.stitch += stage.seconds();
 
@@ -313,11 +375,13 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
         phase.check = validateTrajectory(phase.trajectory, realTool, used.stitch.limits, step);
         plan.seconds.validate += stage.seconds();
         if (!phase.check.valid) throw InternalError(phase.workcell.name + ": the stitched trajectory failed re-validation: " + phase.check.problem);
-        const double ran = phase.trajectory.travelLength() + phase.trajectory.lengthOf(SegmentKind::Pass);
+        // The sequence priced the trajectory but its shots (and a first plan's first refill, which it does not make).
+        const double ran = phase.trajectory.duration() - phase.trajectory.secondsOf(SegmentKind::Nail) + (li.hasStart() ? 0.0 : used.stitch.refillSeconds);
         if (std::abs(ran - phase.result.cost) > 1e-6 * std::max(1.0, phase.result.cost))
-            throw InternalError(phase.workcell.name + ": the trajectory moves " + std::to_string(ran) + " m, its sequence priced " + std::to_string(phase.result.cost) + " m");
+            throw InternalError(phase.workcell.name + ": the trajectory takes " + std::to_string(ran) + " s but its shots, its sequence priced " +
+                                std::to_string(phase.result.cost) + " s");
         const Tour& last = phase.result.solution.tours.back();
-        magazine[in.unit->code] = (phase.result.solution.tours.size() == 1 && start ? left : Q) - last.nailsLoaded();
+        magazine[in.unit->code] = (phase.result.solution.tours.size() == 1 && li.hasStart() ? left : Q) - last.nailsLoaded();
         plan.phases.push_back(std::move(phase));
     }
     if (plan.phases.empty()) throw InputError((e.file.empty() ? "the element" : e.file) + ": nothing to nail (no framing joints the machine nails, no nail lines)");

@@ -52,15 +52,16 @@ nlohmann::json phaseJson(const PhasePlan& p) {
             {"solver", p.result.stats.solver},
             {"status", toString(p.result.stats.status)},
             {"tours", tours},
-            {"cost_m", p.result.cost},
-            {"pass_m", p.passMetres},
-            {"moves_m", p.result.cost - p.passMetres},
-            {"baselines_m",
+            {"cost_s", p.result.cost},
+            {"pass_s", p.passCost},
+            {"moves_s", p.result.cost - p.passCost},
+            {"baselines_s",
              {{"written", p.baselines.written},
               {"written_moves", p.baselines.writtenMoves},
               {"nearest_neighbour", p.baselines.nearestNeighbour},
               {"nearest_neighbour_moves", p.baselines.nearestNeighbourMoves},
-              {"moves_lower_bound", p.baselines.movesLowerBound}}},
+              {"moves_lower_bound", p.baselines.movesLowerBound},
+              {"unavoidable", p.baselines.unavoidable}}},
             {"path_costs", p.matrix->builder()},
             {"cycle_s", p.trajectory.duration() + p.unitChangeSeconds},
             {"seconds_by_segment", seconds},
@@ -87,7 +88,7 @@ std::string planSvg(const ElementPlan& plan) {
         auto Y = [&](double y) { return top + 35 + (m.tableMax.y - y) * scale; };
         os << "<g id=\"phase-" << fileSafe(p.name) << "\">\n<text x=\"20\" y=\"" << top + 20 << "\">" << escapeMarkup(plan.elementName) << " — phase "
            << escapeMarkup(p.name) << " (unit " << p.unit->code << "): " << p.result.solution.tours.size() << " tours, " << p.instance->totalNails()
-           << " nails, moves " << p.result.cost - p.passMetres << " m (as written " << p.baselines.writtenMoves << " m)</text>\n";
+           << " nails, moves " << p.result.cost - p.passCost << " s (as written " << p.baselines.writtenMoves << " s)</text>\n";
         os << "<rect x=\"" << X(m.tableMin.x) << "\" y=\"" << Y(m.tableMax.y) << "\" width=\"" << tableW * scale << "\" height=\"" << tableH * scale
            << "\" fill=\"none\" stroke=\"#bbb\"/>\n";
         for (const BoxObstacle& b : p.workcell.boxes)
@@ -155,9 +156,10 @@ std::string elementPlanSummary(const ElementPlan& plan) {
     double change = 0;
     for (const PhasePlan& p : plan.phases) {
         os << "phase " << p.name << " (unit " << p.unit->code << " " << p.unit->name << "): " << p.tasks.size() << " tasks, " << p.instance->totalNails()
-           << " nails, " << p.result.solution.tours.size() << " tours by " << p.result.stats.solver << "; moves " << p.result.cost - p.passMetres
-           << " m (as written " << p.baselines.writtenMoves << " m, nearest neighbour " << p.baselines.nearestNeighbourMoves << " m, lower bound "
-           << p.baselines.movesLowerBound << " m), passes " << p.passMetres << " m; " << p.trajectory.duration() + p.unitChangeSeconds << " s\n";
+           << " nails, " << p.result.solution.tours.size() << " tours by " << p.result.stats.solver << "; moves " << p.result.cost - p.passCost
+           << " s (as written " << p.baselines.writtenMoves << " s, nearest neighbour " << p.baselines.nearestNeighbourMoves << " s, lower bound "
+           << p.baselines.movesLowerBound << " s; " << p.baselines.unavoidable << " s of them no order avoids); cycle "
+           << p.trajectory.duration() + p.unitChangeSeconds << " s\n";
         for (size_t k = 0; k < std::size(kKinds); ++k) seconds[k] += p.trajectory.secondsOf(kKinds[k]);
         change += p.unitChangeSeconds;
     }

@@ -21,7 +21,8 @@ double solutionCost(const Instance& instance, const Solution& solution);
 // a visit that leaves its line.
 double tourCost(const LineInstance& instance, const Solution& solution, size_t index);
 double solutionCost(const LineInstance& instance, const Solution& solution);
-// The metres of a solution's nailing passes (part of solutionCost, which no order changes but splits).
-double passMetres(const LineInstance& instance, const Solution& solution);
+// The cost of a solution's nailing passes from nail to nail (part of solutionCost; no order changes
+// it but where a line is cut).
+double passCost(const LineInstance& instance, const Solution& solution);
 
 }  // namespace gantryplan

@@ -3,10 +3,11 @@
 // of nails set one after the other in a pass from either end (a point task is a line whose nails
 // all lie at one place). A visit enters a line at one of its nails and sets the next nails toward
 // one end; a magazine that runs out mid-line is refilled and the rest set in another visit.
-// Costs are metres: a dense matrix between the storage and every line end (what the path planners
-// price), and the distances along each line between its nails. The tool goes from a nail to a
-// place off its line by its line to an end and on by the matrix (the stitcher moves so too), so
-// one travel() prices every move of every solver and of the trajectory. It is apart from
+// Costs are in one unit (an element's plan gives seconds, pipeline/ElementPlan.h): a dense matrix
+// between the storage and every line end, and the cost along each line from its first nail to
+// each nail. The tool goes from a nail to a place off its line by its line to an end and on by
+// the matrix (the stitcher moves so too), so one route() prices every move of every solver and of
+// the trajectory. It is apart from
 // Instance (the point tasks' problem) because its nodes are line ends, not tasks.
 #include <optional>
 #include <string>
@@ -16,7 +17,7 @@ namespace gantryplan {
 
 struct LineTask {
     int endA = 0, endB = 0;       // matrix nodes at its first and its last nail (one node for a point)
-    std::vector<double> offsets;  // metres along the line from its first nail to each nail: 0, nondecreasing
+    std::vector<double> offsets;  // cost along the line from its first nail to each nail: 0, nondecreasing
     int nails() const { return static_cast<int>(offsets.size()); }
     double length() const { return offsets.back(); }
 };
@@ -69,7 +70,7 @@ public:
 
     LineRoute route(const LinePlace& from, const LinePlace& to) const;
     double travel(const LinePlace& from, const LinePlace& to) const { return route(from, to).metres; }
-    // The metres along a line between two of its nails.
+    // The cost along a line between two of its nails.
     double along(int task, int fromStation, int toStation) const;
 
 private:

@@ -169,7 +169,7 @@ private:
 
 // Iterated local search from the better of nearest neighbour and the written order (or the warm
 // start): descend, kick the best sequence, descend, keep what is cheaper; it stops after
-// `iterationLimit` kicks in a row that found nothing cheaper (default: three times the number of lines, at
+// `iterationLimit` kicks in a row that found nothing cheaper (default: ten times the number of lines, at
 // least 30) or at the time limit.
 SolveResult solveLinesLocally(const LineInstance& in, const SolveOptions& options) {
     Stopwatch clock;
@@ -186,7 +186,7 @@ SolveResult solveLinesLocally(const LineInstance& in, const SolveOptions& option
     std::vector<int> all;
     for (int t = 1; t <= in.numTasks(); ++t) all.push_back(t);
     descent.run(best, bestCost, all);
-    const long long patience = options.iterationLimit > 0 ? options.iterationLimit : std::max(30, 3 * in.numTasks());
+    const long long patience = options.iterationLimit > 0 ? options.iterationLimit : std::max(30, 10 * in.numTasks());
     long long kicks = 0;
     for (long long idle = 0; idle < patience && clock.seconds() < timeLimit; ++kicks) {
         PassOrder order = best;

@@ -29,13 +29,15 @@ struct ElementTask {
 };
 
 // What the sequence is worth next to what a machine that does not plan would do, on the same
-// costs (metres): the file's order as written, nearest neighbour, and a lower bound on the moves
-// (all but the passes) of any sequence: each task entered once from its nearest other node, and
-// the fewest tours each ending from its nearest line end.
+// costs (seconds): the file's order as written, nearest neighbour, and a lower bound on the moves
+// (all but the shots and the passes between them) of any sequence: each task entered once from its
+// nearest other node, and the fewest tours each ending from its nearest line end.
 struct PhaseBaselines {
     double written = 0, nearestNeighbour = 0;
     double writtenMoves = 0, nearestNeighbourMoves = 0;
     double movesLowerBound = 0;
+    // One descent to and one retract from every task, which no order avoids (part of every figure above).
+    double unavoidable = 0;
 };
 
 struct PhasePlan {
@@ -51,7 +53,7 @@ struct PhasePlan {
     std::optional<PathCostMatrix> matrix;
     std::optional<LineInstance> instance;
     SolveResult result;
-    double passMetres = 0;   // of the result: its moves are result.cost - passMetres
+    double passCost = 0;     // s of the result's passes between shots: its moves are result.cost - passCost
     PhaseBaselines baselines;
     Trajectory trajectory;
     TrajectoryCheck check;
@@ -82,6 +84,12 @@ ElementPlan planElement(const Element& element, const Machine& machine, const Pl
 // The same from a WUP file, read with the machine's nail spacing rule.
 ElementPlan planElementFile(const std::filesystem::path& wup, const Machine& machine, const PlanSettings& settings,
                             const PlanCallbacks& callbacks = {});
+
+// The phase's sequencing problem (docs/lines.md "Costs"), in seconds: between two nodes the
+// retract from the first's work point, the moves along `paths[i][j]` (its own path costs' paths, or
+// others between the same nodes) and the descent to the second's; along a line the moves from nail
+// to nail at the unit's feed; a refill before every tour from the storage.
+LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths);
 
 // The trajectory of another solution of a phase's instance, stitched as the plan's was (what a
 // baseline sequence would run; not re-validated).
