@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     }
     std::vector<double> vsWritten, vsNn, vsLong, vsEuclidean, planSeconds;
     std::vector<std::string> cycleRows;
+    std::vector<double> travelLess;
     std::printf("| element | phases | tasks | nails | as written s | nn s | auto on straight moves s | auto s | best long ls s | lower bound s | auto vs written | auto vs nn | auto vs long ls | plan s |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const std::string& f : files) {
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
             Stopwatch clock;
             const ElementPlan plan = planElementFile(f, machine, settings);
             const double seconds = clock.seconds();
+            double travelWritten = 0, travelAuto = 0;
             double written = 0, nn = 0, straight = 0, autoMoves = 0, longMoves = 0, bound = 0, bySegment[std::size(kSegments)] = {}, change = 0;
             int tasks = 0;
             for (const PhasePlan& p : plan.phases) {
@@ -80,6 +82,9 @@ int main(int argc, char** argv) {
                         lines[i][j] = {p.workcell.travelPoint(static_cast<int>(i)), p.workcell.travelPoint(static_cast<int>(j))};
                 straight += moves(in, solveLines(phaseInstance(p, lines), "auto", SolveOptions{}).solution) - fixed;
                 for (size_t k = 0; k < std::size(kSegments); ++k) bySegment[k] += p.trajectory.secondsOf(kSegments[k]);
+                // Metres at travel height, what the first look measured.
+                travelWritten += stitchPhase(p, solveLines(in, "written", SolveOptions{}).solution).travelLength();
+                travelAuto += p.trajectory.travelLength();
                 change += p.unitChangeSeconds;
             }
             vsWritten.push_back(1 - autoMoves / written), vsNn.push_back(1 - autoMoves / nn), vsLong.push_back(autoMoves / longMoves - 1);
@@ -88,18 +93,20 @@ int main(int argc, char** argv) {
                         plan.phases.size(), tasks, plan.nails(), written, nn, straight, autoMoves, longMoves, bound, 100 * vsWritten.back(),
                         100 * vsNn.back(), 100 * vsLong.back(), seconds);
             char row[512];
-            std::snprintf(row, sizeof row, "| %s | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |", name.c_str(), plan.cycleSeconds(), bySegment[0],
-                          bySegment[1], bySegment[2], bySegment[3], bySegment[4], bySegment[5], change);
+            std::snprintf(row, sizeof row, "| %s | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f / %.0f (%.0f %% less) |", name.c_str(),
+                          plan.cycleSeconds(), bySegment[0], bySegment[1], bySegment[2], bySegment[3], bySegment[4], bySegment[5], change, travelWritten,
+                          travelAuto, 100 * (1 - travelAuto / travelWritten));
+            travelLess.push_back(1 - travelAuto / travelWritten);
             cycleRows.push_back(row);
         } catch (const Error& e) {
             std::printf("| %s | refused: %s |\n", name.c_str(), e.what());
         }
         std::fflush(stdout);
     }
-    std::printf("\n| element | auto's cycle s | travel | pass | nail | approach | retract | refill | unit changes |\n|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("\n| element | auto's cycle s | travel | pass | nail | approach | retract | refill | unit changes | travel m as written / auto |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for (const std::string& r : cycleRows) std::printf("%s\n", r.c_str());
     std::printf("\nmedians over %zu elements: controllable time %.0f %% below the written order, %.0f %% below nearest neighbour, %+.2f %% from the "
-                "best long ls; auto on straight moves %+.1f %% on the path costs; plan %.1f s\n",
-                vsWritten.size(), 100 * median(vsWritten), 100 * median(vsNn), 100 * median(vsLong), 100 * median(vsEuclidean), median(planSeconds));
+                "best long ls; auto on straight moves %+.1f %% on the path costs; travel metres %.0f %% below the written order's; plan %.1f s\n",
+                vsWritten.size(), 100 * median(vsWritten), 100 * median(vsNn), 100 * median(vsLong), 100 * median(vsEuclidean), 100 * median(travelLess), median(planSeconds));
     return 0;
 }

@@ -20,6 +20,7 @@
 #include "highlevel/policy/PolicySolver.h"
 #include "lowlevel/TrajectoryExport.h"
 #include "pipeline/DataPaths.h"
+#include "pipeline/ElementPlan.h"
 #include "pipeline/PlanFiles.h"
 #include "pipeline/Solvers.h"
 
@@ -151,6 +152,8 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_readonly("task", &Visit::task)
         .def_readonly("nails", &Visit::nails)
         .def_readonly("pass_through", &Visit::passThrough)
+        .def_readonly("station", &Visit::station, "a nail line's visit: the nail it starts at (0-based)")
+        .def_readonly("reversed", &Visit::reversed, "a nail line's visit: toward the line's first nail")
         .def("__repr__", [](const Visit& v) { return "Visit(task=" + std::to_string(v.task) + ", nails=" + std::to_string(v.nails) + ")"; });
 
     py::class_<Solution>(m, "Solution")
@@ -376,4 +379,51 @@ PYBIND11_MODULE(_gantryplan, m) {
         py::arg("objective") = "distance", py::arg("moves") = "plane", py::arg("blend_tolerance") = 0.0,
         "the main job: path costs, sequence, stitched and re-validated trajectory (objective distance|time, "
         "moves plane|3d, blend_tolerance in m: docs/trajectories.md)");
+
+    // A real element planned end to end (docs/lines.md).
+    py::class_<PhasePlan>(m, "PhasePlan")
+        .def_readonly("name", &PhasePlan::name)
+        .def_property_readonly("unit", [](const PhasePlan& p) { return p.unit->code; })
+        .def_readonly("turned", &PhasePlan::turned)
+        .def_readonly("start_magazine", &PhasePlan::startMagazine)
+        .def_property_readonly("tasks", [](const PhasePlan& p) { return p.tasks.size(); })
+        .def_property_readonly("nails", [](const PhasePlan& p) { return p.instance->totalNails(); })
+        .def_property_readonly("solution", [](const PhasePlan& p) { return p.result.solution; })
+        .def_property_readonly("cost", [](const PhasePlan& p) { return p.result.cost; }, "s of the cycle but the shots")
+        .def_property_readonly("moves", [](const PhasePlan& p) { return p.result.cost - p.passCost; }, "s but the shots and the passes")
+        .def_property_readonly("baselines",
+                               [](const PhasePlan& p) {
+                                   const PhaseBaselines& b = p.baselines;
+                                   return std::map<std::string, double>{{"written_moves", b.writtenMoves},
+                                                                        {"nearest_neighbour_moves", b.nearestNeighbourMoves},
+                                                                        {"moves_lower_bound", b.movesLowerBound},
+                                                                        {"unavoidable", b.unavoidable}};
+                               })
+        .def_readonly("trajectory", &PhasePlan::trajectory)
+        .def_property_readonly("valid", [](const PhasePlan& p) { return p.check.valid; });
+    py::class_<ElementPlan>(m, "ElementPlan")
+        .def_readonly("element", &ElementPlan::elementName)
+        .def_readonly("phases", &ElementPlan::phases)
+        .def_property_readonly("nails", &ElementPlan::nails)
+        .def_property_readonly("cycle_seconds", &ElementPlan::cycleSeconds)
+        .def("summary", &elementPlanSummary)
+        .def("write", &writeElementPlanFiles, py::arg("folder"), "plan.json, plan.svg, per phase <phase>.gcode/.csv/.html");
+    m.def(
+        "plan_element",
+        [](const std::filesystem::path& wup, const std::filesystem::path& machine, const std::string& costs, const std::string& solver,
+           double timeLimit, std::uint64_t seed, const std::string& cache) {
+            requireTimeLimit("time_limit", timeLimit);
+            PlanSettings s;
+            s.costs = costs;
+            s.solver = solver;
+            s.timeLimitSeconds = timeLimit;
+            s.seed = seed;
+            s.cache = cache;
+            const Machine m = machine.empty() ? defaultMachine() : readMachineFile(machine);
+            py::gil_scoped_release release;
+            return planElementFile(wup, m, s);
+        },
+        py::arg("wup"), py::arg("machine") = "", py::arg("costs") = "rrtstar", py::arg("solver") = "auto", py::arg("time_limit") = 60.0,
+        py::arg("seed") = 1, py::arg("cache") = "",
+        "a WUP element on a machine (default: the shipped one), phase by phase: path costs, nail-line sequence, trajectories");
 }

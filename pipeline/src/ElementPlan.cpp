@@ -325,8 +325,13 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
             if (t.position.x < machine.tableMin.x || t.position.x > machine.tableMax.x || t.position.y < machine.tableMin.y || t.position.y > machine.tableMax.y)
                 throw InputError((e.file.empty() ? "the element" : e.file) + ": phase " + phase.name + " has a nail at (" + std::to_string(t.position.x) + ", " +
                                  std::to_string(t.position.y) + ") m on the table, off " + machine.describe() + "'s table");
-        phase.workcell.validate();
-        used.stitch.validateFor(phase.workcell);
+        try {
+            phase.workcell.validate();
+            used.stitch.validateFor(phase.workcell);
+        } catch (const InputError& error) {
+            // The phase's cell is the machine's table with the element on it: say which machine.
+            throw InputError(std::string(error.what()) + " (the element on " + machine.describe() + ")");
+        }
         phase.tasks = std::move(in.tasks);
 
         Stopwatch stage;

@@ -138,3 +138,19 @@ def test_every_error_kind_is_a_gantryplan_error_and_its_builtin_kind():
         gp.read_instance("/nonexistent/instance.json")
     with pytest.raises(ValueError):
         gp.paper_instances(count=-1)
+
+
+def test_plan_element_sets_every_nail_and_writes_its_programs(tmp_path):
+    wall = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data", "wup", "wall-latin1-crlf.wup")
+    plan = gp.plan_element(wall)
+    assert [p.name for p in plan.phases] == ["frame", "PLI1", "PLA1"]
+    assert all(p.valid for p in plan.phases)
+    assert sum(p.nails for p in plan.phases) == plan.nails
+    for p in plan.phases:
+        assert p.moves <= p.baselines["nearest_neighbour_moves"] + 1e-9
+        assert sum(v.nails for t in p.solution.tours for v in t) == p.nails
+    assert plan.cycle_seconds > 0 and "phase PLA1" in plan.summary()
+    plan.write(str(tmp_path / "out"))
+    assert {"plan.json", "plan.svg", "PLA1.gcode", "PLA1.html"} <= set(os.listdir(tmp_path / "out"))
+    with pytest.raises(gp.InputError):
+        gp.plan_element(wall, solver="ga")
