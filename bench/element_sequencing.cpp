@@ -59,8 +59,12 @@ int main(int argc, char** argv) {
             double travelWritten = 0, travelAuto = 0;
             double written = 0, nn = 0, straight = 0, autoMoves = 0, longMoves = 0, bound = 0, bySegment[std::size(kSegments)] = {}, change = 0;
             int tasks = 0;
-            for (const PhasePlan& p : plan.phases) {
+            const std::vector<PhaseCostComparison> straightRows = compareStraightMoves(plan);
+            for (size_t phaseIndex = 0; phaseIndex < plan.phases.size(); ++phaseIndex) {
+                const PhasePlan& p = plan.phases[phaseIndex];
                 const LineInstance& in = *p.instance;
+                // auto on straight moves between the same points, its sequence run on the path costs.
+                straight += straightRows[phaseIndex].straightMoves - p.baselines.unavoidable;
                 const double fixed = p.baselines.unavoidable;
                 tasks += in.numTasks();
                 written += p.baselines.writtenMoves - fixed, nn += p.baselines.nearestNeighbourMoves - fixed;
@@ -75,12 +79,6 @@ int main(int argc, char** argv) {
                     best = std::min(best, moves(in, solveLines(in, "ls", o).solution));
                 }
                 longMoves += best - fixed;
-                // auto on straight moves between the same points, its sequence priced on the path costs.
-                PathTable lines(p.workcell.tasks.size() + 1, std::vector<std::vector<Point3>>(p.workcell.tasks.size() + 1));
-                for (size_t i = 0; i < lines.size(); ++i)
-                    for (size_t j = 0; j < lines.size(); ++j)
-                        lines[i][j] = {p.workcell.travelPoint(static_cast<int>(i)), p.workcell.travelPoint(static_cast<int>(j))};
-                straight += moves(in, solveLines(phaseInstance(p, lines), "auto", SolveOptions{}).solution) - fixed;
                 for (size_t k = 0; k < std::size(kSegments); ++k) bySegment[k] += p.trajectory.secondsOf(kSegments[k]);
                 // Metres at travel height, what the first look measured.
                 travelWritten += stitchPhase(p, solveLines(in, "written", SolveOptions{}).solution).travelLength();

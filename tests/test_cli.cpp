@@ -477,11 +477,16 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
     EXPECT_NE(ok.out.find("as written"), std::string::npos) << ok.out;
     for (const char* file : {"plan.json", "plan.svg", "frame.gcode", "PLI1.gcode", "PLA1.gcode", "PLA1.csv"})
         EXPECT_TRUE(fs::exists(dir / "planned" / file)) << file;
+    const CliRun compared = run("compare --element '" + wall + "' --cache '' --out compared", dir);
+    EXPECT_EQ(compared.exitCode, 0) << compared.err;
+    EXPECT_NE(compared.out.find("| PLA1 |"), std::string::npos) << compared.out;
+    EXPECT_TRUE(fs::exists(dir / "compared" / "compare.md"));
     for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
              {"plan --element '" + wall + "' --scenario x.json --out bad", "--element and --scenario"},
              {"plan --element '" + wall + "' --solver ga --cache '' --out bad", "does not plan nail lines"},
              {"plan --element '" + wall + "' --polish 2 --out bad", "--polish does not apply to --element"},
-             {"plan --element nowhere.wup --out bad", "nowhere.wup"}}) {
+             {"plan --element nowhere.wup --out bad", "nowhere.wup"},
+             {"compare --element '" + wall + "' --solvers ls --out bad", "--solvers does not apply to --element"}}) {
         const CliRun r = run(args, dir);
         EXPECT_EQ(r.exitCode, 2) << args;
         EXPECT_EQ(lineCount(r.err), 1) << args << ": " << r.err;

@@ -8,6 +8,8 @@
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "environments/FrameElement.h"
+#include "environments/FrameGenerator.h"
 #include "formats/WupReader.h"
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/Validator.h"
@@ -133,4 +135,31 @@ TEST(ElementPlan, RefusesAnElementOffTheTableAndAUnitTheMachineLacks) {
     Machine oneUnit = defaultMachine();
     oneUnit.units.resize(1);
     EXPECT_THROW(planElementFile(testWall(), oneUnit, s), InputError);
+}
+
+TEST(ElementPlan, GoesAroundAProtectionZoneThatStraightMovesWouldCross) {
+    FrameRules rules;
+    rules.kind = FrameKind::Wall;
+    Element e = elementFromFrame(FrameGenerator(rules).frame(7, 0), "wall with a box");
+    // A flush box in the first bay, clear of every nail: a move from the foot of one stud to the
+    // head of the next at travel height must go around it.
+    ElementZone zone;
+    zone.kind = ZoneKind::Protection;
+    zone.layer = LayerId{ElementSide::Inside, 1};
+    zone.outline = {{0.145, 0.3, 0}, {0.5225, 0.3, 0}, {0.5225, 2.2, 0}, {0.145, 2.2, 0}};
+    for (const NailLine& l : e.nailLines)
+        for (const Nail& n : l.nails) ASSERT_FALSE(containsPoint(zone.outline, n.position.x, n.position.y)) << n.position.x << ", " << n.position.y;
+    e.zones.push_back(zone);
+    PlanSettings s;
+    s.costs = "oracle";
+    const ElementPlan plan = planElement(e, defaultMachine(), s);
+    const PhasePlan& layer = plan.phases.back();
+    ASSERT_EQ(layer.name, "PLI1");
+    EXPECT_GT(layer.matrix->detourPairs(), 0);
+    EXPECT_TRUE(layer.check.valid);
+    const std::vector<PhaseCostComparison> rows = compareStraightMoves(plan);
+    ASSERT_EQ(rows.size(), plan.phases.size());
+    EXPECT_NEAR(rows.back().pathCostMoves, layer.result.cost - layer.passCost, 1e-9);
+    EXPECT_GT(rows.back().straightMoves, 0);
+    EXPECT_NE(straightMovesMarkdown(plan, rows).find("| PLI1 |"), std::string::npos);
 }

@@ -7,6 +7,7 @@
 #include "environments/WorkcellGenerator.h"
 #include "pipeline/Compare.h"
 #include "pipeline/DataPaths.h"
+#include "pipeline/ElementPlan.h"
 #include "pipeline/Plan.h"
 #include "pipeline/Solvers.h"
 
@@ -19,6 +20,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
         std::string suite = "beams", costs = "oracle", solvers = "exact,ls,policy", out = "compare-out",
                     cache = ".gantryplan-cache", model, machine;
         std::vector<std::string> scenarios;
+        std::string element;
         int count = 20;
         std::string objective = "distance", moves = "plane", geometry = "exact";
         double blendTolerance = 0;
@@ -32,6 +34,9 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--suite", a->suite, "workcell family: " + workcellFamilyNames(" | "))->capture_default_str();
     cmd->add_option("--count", a->count, "workcells of the suite")->capture_default_str()->check(integerIn(1, 100000));
     cmd->add_option("--scenario", a->scenarios, "compare these workcell files instead of a generated suite (repeatable)");
+    cmd->add_option("--element", a->element,
+                    "a real element (WUP file) instead: each phase sequenced by auto on straight moves and on the path costs "
+                    "(--costs, --machine, --cache), both run on the path costs (docs/lines.md)");
     cmd->add_option("--costs", a->costs, "path-cost builder: oracle | rrtstar")->capture_default_str();
     cmd->add_option("--solvers", a->solvers, "comma-separated solvers")->capture_default_str();
     cmd->add_option("--model", a->model, "policy file for the policy solvers (default: the shipped path-aware.pt)");
@@ -42,8 +47,24 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     addGeometryOption(*cmd, a->geometry);
     cmd->footer("--objective time adds Euclidean, distance-optimal and time-optimal sequences, each priced in metres and in\n"
                 "seconds of execution with --moves / --blend-tolerance (compare.md, compare-objectives.csv).");
-    cmd->callback([a, &exitCode] {
+    cmd->callback([a, cmd, &exitCode] {
         exitCode = runGuarded([&] {
+            if (!a->element.empty()) {
+                for (const char* other : {"--scenario", "--suite", "--count", "--solvers", "--model", "--objective", "--moves", "--blend-tolerance", "--geometry"})
+                    if (cmd->count(other)) throw InputError(std::string(other) + " does not apply to --element (docs/lines.md)");
+                PlanSettings settings;
+                settings.costs = a->costs;
+                settings.cache = a->cache;
+                const Machine machine = a->machine.empty() ? defaultMachine() : readMachineFile(a->machine);
+                PlanCallbacks callbacks;
+                callbacks.pathPairs = progressPrinter("path-cost pairs");
+                callbacks.warn = printWarning;
+                const ElementPlan plan = planElementFile(a->element, machine, settings, callbacks);
+                const std::string md = straightMovesMarkdown(plan, compareStraightMoves(plan));
+                writeFileSetAtomically(a->out, {{"compare.md", md}}, "compare.md");
+                std::cout << md << "wrote " << a->out << "/compare.md\n";
+                return 0;
+            }
             if (a->count <= 0) throw InputError("--count must be positive");
             const SolverRegistry registry =
                 shippedSolvers(a->model.empty() ? defaultPathAwarePolicyFile() : std::filesystem::path(a->model));

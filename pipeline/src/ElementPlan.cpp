@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <iomanip>
 #include <sstream>
 
 #include "core/Error.h"
@@ -399,6 +400,40 @@ ElementPlan planElementFile(const std::filesystem::path& wup, const Machine& mac
     WupReadOptions options;
     options.nailSpacing = machine.nailSpacing;
     return planElement(readWupFile(wup, options), machine, settings, callbacks);
+}
+
+std::vector<PhaseCostComparison> compareStraightMoves(const ElementPlan& plan, const std::string& solver) {
+    requireLineSolver(solver);
+    std::vector<PhaseCostComparison> out;
+    for (const PhasePlan& p : plan.phases) {
+        const LineInstance& in = *p.instance;
+        const size_t nodes = p.workcell.tasks.size() + 1;
+        PathTable straight(nodes, std::vector<std::vector<Point3>>(nodes));
+        for (size_t i = 0; i < nodes; ++i)
+            for (size_t j = 0; j < nodes; ++j) straight[i][j] = {p.workcell.travelPoint(static_cast<int>(i)), p.workcell.travelPoint(static_cast<int>(j))};
+        SolveOptions options;
+        options.seed = plan.settings.seed;
+        options.timeLimitSeconds = plan.settings.timeLimitSeconds;
+        const Solution s = solveLines(phaseInstance(p, straight), solver, options).solution;
+        out.push_back({p.name, p.result.cost - p.passCost, solutionCost(in, s) - passCost(in, s)});
+    }
+    return out;
+}
+
+std::string straightMovesMarkdown(const ElementPlan& plan, const std::vector<PhaseCostComparison>& rows) {
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(1);
+    os << "# " << plan.elementName << ": sequenced on straight moves or on the path costs (" << plan.settings.costs << ")\n\n"
+       << "Moves: seconds of the cycle but the shots and the passes, each sequence run on the path costs.\n\n"
+       << "| phase | on path costs s | on straight moves s | straight costs more |\n| --- | --- | --- | --- |\n";
+    double a = 0, b = 0;
+    for (const PhaseCostComparison& r : rows) {
+        os << "| " << r.phase << " | " << r.pathCostMoves << " | " << r.straightMoves << " | " << std::setprecision(2)
+           << 100 * (r.straightMoves / r.pathCostMoves - 1) << " % |\n" << std::setprecision(1);
+        a += r.pathCostMoves, b += r.straightMoves;
+    }
+    os << "| all | " << a << " | " << b << " | " << std::setprecision(2) << 100 * (b / a - 1) << " % |\n";
+    return os.str();
 }
 
 }  // namespace gantryplan

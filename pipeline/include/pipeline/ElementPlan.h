@@ -95,6 +95,18 @@ LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths);
 // baseline sequence would run; not re-validated).
 Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution);
 
+// What sequencing on straight-line moves costs an element (docs/lines.md "Straight moves or path
+// costs"): per phase, the moves (s, all but the shots and the passes) of the plan's own sequence and
+// of `solver`'s sequence on straight moves between the same points at travel height, each run on
+// the path costs.
+struct PhaseCostComparison {
+    std::string phase;
+    double pathCostMoves = 0, straightMoves = 0;
+};
+std::vector<PhaseCostComparison> compareStraightMoves(const ElementPlan& plan, const std::string& solver = "auto");
+// The comparison as a markdown table with its totals.
+std::string straightMovesMarkdown(const ElementPlan& plan, const std::vector<PhaseCostComparison>& rows);
+
 // One paragraph: phases, lines, nails, tours, metres against the baselines, cycle time by segment.
 std::string elementPlanSummary(const ElementPlan& plan);
 // plan.json ("gantryplan.plan" version 3, kind "element"), plan.svg, and per phase
