@@ -39,7 +39,16 @@ std::vector<std::vector<int>> nearestLines(const LineInstance& in, int count) {
 class Descent {
 public:
     Descent(const PassPricer& pricer, Rng& rng, const Stopwatch& clock, double timeLimit)
-        : pricer_(pricer), in_(pricer.instance()), rng_(rng), clock_(clock), timeLimit_(timeLimit), near_(nearestLines(in_, 10)) {}
+        : pricer_(pricer), in_(pricer.instance()), rng_(rng), clock_(clock), timeLimit_(timeLimit), near_(nearestLines(in_, 10)) {
+        // The moves between every two line ends, kept when they fit in a modest table (a descent
+        // asks for them far more often than it prices a sequence).
+        const int n = in_.numTasks();
+        if (n > kMaxJoinTable) return;
+        const size_t ends = 2 * static_cast<size_t>(n);
+        join_.resize(ends * ends);
+        for (size_t a = 0; a < ends; ++a)
+            for (size_t b = 0; b < ends; ++b) join_[a * ends + b] = in_.travel(exitPlace(a), entryPlace(b));
+    }
 
     // To a local optimum from the lines in `queue` (don't-look bits: a line is looked at again
     // only when a move changed what is next to it): the first of these that lowers the price is
@@ -138,22 +147,30 @@ public:
     }
 
 private:
+    static constexpr int kMaxJoinTable = 1000;  // lines: a table of (2n)^2 costs, 32 MB at most
+
+    // A line's end as the step leaving by it (id 2(t-1) + 1: its last nail) or entering by it.
+    LinePlace exitPlace(size_t id) const {
+        const int t = static_cast<int>(id / 2) + 1;
+        return {t, id % 2 ? in_.task(t).nails() - 1 : 0};
+    }
+    LinePlace entryPlace(size_t id) const { return exitPlace(id); }
+    static size_t exitId(const PassStep& s) { return 2 * static_cast<size_t>(s.task - 1) + (s.reversed ? 0 : 1); }
+    static size_t entryId(const PassStep& s) { return 2 * static_cast<size_t>(s.task - 1) + (s.reversed ? 1 : 0); }
+
     // The moves between consecutive lines k, k + 1 for k in [lo - 1, hi] (from the storage, or the
     // start, before the first; to the storage after the last), refills left out.
     double joins(const PassOrder& order, int lo, int hi) const {
         const int n = static_cast<int>(order.size());
-        auto exitOf = [&](int k) {
-            if (k < 0) return in_.hasStart() ? LinePlace::start() : LinePlace::storage();
-            const PassStep& s = order[static_cast<size_t>(k)];
-            return LinePlace{s.task, s.reversed ? 0 : in_.task(s.task).nails() - 1};
-        };
-        auto entryOf = [&](int k) {
-            if (k >= n) return LinePlace::storage();
-            const PassStep& s = order[static_cast<size_t>(k)];
-            return LinePlace{s.task, s.reversed ? in_.task(s.task).nails() - 1 : 0};
-        };
+        const LinePlace first = in_.hasStart() ? LinePlace::start() : LinePlace::storage();
+        const size_t ends = 2 * static_cast<size_t>(n);
         double sum = 0;
-        for (int k = lo - 1; k <= hi; ++k) sum += in_.travel(exitOf(k), entryOf(k + 1));
+        for (int k = lo - 1; k <= hi; ++k) {
+            if (k < 0) sum += in_.travel(first, entryPlace(entryId(order[static_cast<size_t>(k + 1)])));
+            else if (k + 1 >= n) sum += in_.travel(exitPlace(exitId(order[static_cast<size_t>(k)])), LinePlace::storage());
+            else if (!join_.empty()) sum += join_[exitId(order[static_cast<size_t>(k)]) * ends + entryId(order[static_cast<size_t>(k + 1)])];
+            else sum += in_.travel(exitPlace(exitId(order[static_cast<size_t>(k)])), entryPlace(entryId(order[static_cast<size_t>(k + 1)])));
+        }
         return sum;
     }
 
@@ -163,6 +180,7 @@ private:
     const Stopwatch& clock_;
     double timeLimit_;
     std::vector<std::vector<int>> near_;
+    std::vector<double> join_;  // [exit end][entry end], or empty
 };
 
 }  // namespace
