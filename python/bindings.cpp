@@ -383,7 +383,7 @@ PYBIND11_MODULE(_gantryplan, m) {
     // A real element planned end to end (docs/lines.md).
     py::class_<PhasePlan>(m, "PhasePlan")
         .def_readonly("name", &PhasePlan::name)
-        .def_property_readonly("unit", [](const PhasePlan& p) { return p.unit->code; })
+        .def_property_readonly("unit", [](const PhasePlan& p) { return p.unit.code; })
         .def_readonly("turned", &PhasePlan::turned)
         .def_readonly("start_magazine", &PhasePlan::startMagazine)
         .def_property_readonly("tasks", [](const PhasePlan& p) { return p.tasks.size(); })

@@ -47,8 +47,8 @@ TEST(ElementPlan, ShootsEveryNailOfTheElementOnceWhereItIs) {
     EXPECT_EQ(plan.phases[2].name, "PLA1");
     EXPECT_FALSE(plan.phases[1].turned);
     EXPECT_TRUE(plan.phases[2].turned);
-    EXPECT_EQ(plan.phases[1].unit->code, 10);
-    EXPECT_EQ(plan.phases[2].unit->code, 20);
+    EXPECT_EQ(plan.phases[1].unit.code, 10);
+    EXPECT_EQ(plan.phases[2].unit.code, 20);
     int shots = 0;
     for (const PhasePlan& p : plan.phases) {
         // The trajectory's shots, recounted where the tool stands for each, are the phase's nails.
@@ -62,10 +62,9 @@ TEST(ElementPlan, ShootsEveryNailOfTheElementOnceWhereItIs) {
         EXPECT_TRUE(p.check.valid) << p.check.problem;
         EXPECT_GT(p.check.poses, 0);
         // What the trajectory moves is what the sequence priced; better than the baselines, above the bound.
-        // What the trajectory takes but its shots is what the sequence priced (with a first plan's
-        // first refill, which it does not make).
-        const double refill = p.instance->hasStart() ? 0.0 : p.stitch.refillSeconds;
-        EXPECT_NEAR(p.trajectory.duration() - p.trajectory.secondsOf(SegmentKind::Nail) + refill, p.result.cost, 1e-6) << p.name;
+        // What the trajectory takes but its shots is what the sequence priced.
+        EXPECT_NEAR(p.trajectory.duration() - p.trajectory.secondsOf(SegmentKind::Nail), p.result.cost, 1e-6) << p.name;
+        EXPECT_EQ(p.trajectory.secondsOf(SegmentKind::Refill), (static_cast<double>(p.result.solution.tours.size()) - 1) * p.stitch.refillSeconds);
         EXPECT_GT(p.baselines.unavoidable, 0);
         EXPECT_GE(p.baselines.movesLowerBound, p.baselines.unavoidable);
         const double moves = p.result.cost - p.passCost;
@@ -79,14 +78,14 @@ TEST(ElementPlan, ShootsEveryNailOfTheElementOnceWhereItIs) {
     EXPECT_EQ(plan.phases[1].instance->totalNails() + plan.phases[2].instance->totalNails(), 85);
     // A unit's magazine carries over from phase to phase; a change of unit costs its change time.
     const PhasePlan &frame = plan.phases[0], &inside = plan.phases[1];
-    EXPECT_EQ(frame.startMagazine, frame.unit->magazineNails);
-    const int frameLeft = (frame.result.solution.tours.size() == 1 ? frame.startMagazine : frame.unit->magazineNails) -
+    EXPECT_EQ(frame.startMagazine, frame.unit.magazineNails);
+    const int frameLeft = (frame.result.solution.tours.size() == 1 ? frame.startMagazine : frame.unit.magazineNails) -
                           frame.result.solution.tours.back().nailsLoaded();
     EXPECT_EQ(inside.startMagazine, frameLeft);
     EXPECT_EQ(inside.unitChangeSeconds, 0);
-    EXPECT_EQ(plan.phases[2].unitChangeSeconds, plan.phases[2].unit->changeSeconds);
+    EXPECT_EQ(plan.phases[2].unitChangeSeconds, plan.phases[2].unit.changeSeconds);
     EXPECT_NEAR(plan.cycleSeconds(), frame.trajectory.duration() + inside.trajectory.duration() + plan.phases[2].trajectory.duration() +
-                                         plan.phases[2].unit->changeSeconds, 1e-9);
+                                         plan.phases[2].unit.changeSeconds, 1e-9);
 }
 
 TEST(ElementPlan, TheTurnedPhaseIsMirroredAndItsProtectionZoneStands) {

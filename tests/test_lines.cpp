@@ -227,7 +227,8 @@ TEST(LineSolvers, ExactIsTheBestPassSequenceAndCloseToTheBestOverAllShots) {
         const LineInstance in = randomLines(100 + seed, 1 + static_cast<int>(seed % 3), 3, 1 + static_cast<int>(seed % 3), seed % 4 == 0);
         if (in.totalNails() > 9) continue;
         const SolveResult exact = solveLines(in, "exact", {});
-        EXPECT_EQ(exact.stats.status, SolveStatus::Optimal);
+        EXPECT_FALSE(exact.stats.hitTimeLimit);
+        EXPECT_FALSE(exact.stats.lowerBound);
         const double shots = bestOverShots(in);
         EXPECT_GE(exact.cost, shots - 1e-9) << "seed " << seed;
         for (const char* other : {"nn", "ls", "written"}) EXPECT_GE(solveLines(in, other, {}).cost, exact.cost - 1e-9) << other;
@@ -264,7 +265,7 @@ TEST(LineSolvers, AutoIsExactOnFewLinesAndTheStartIsHonoured) {
     const LineInstance small = randomLines(7, 4, 3, 4, true);
     const SolveResult a = solveLines(small, "auto", {});
     EXPECT_EQ(a.stats.solver, "auto:exact");
-    EXPECT_EQ(a.stats.status, SolveStatus::Optimal);
+    EXPECT_FALSE(a.stats.hitTimeLimit);
     int firstTour = 0;
     for (const Visit& v : a.solution.tours.at(0).visits) firstTour += v.nails;
     EXPECT_LE(firstTour, small.firstTourCapacity());

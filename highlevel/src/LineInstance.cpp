@@ -94,7 +94,7 @@ LineRoute LineInstance::route(const LinePlace& from, const LinePlace& to) const 
 std::vector<int> visitStations(const LineInstance& in, int task, int station, int nails, bool reversed) {
     if (task < 1 || task > in.numTasks()) throw InputError("a visit names task " + std::to_string(task) + "; there are 1.." + std::to_string(in.numTasks()));
     const int m = in.task(task).nails();
-    const int last = reversed ? station - nails + 1 : station + nails - 1;
+    const long long last = reversed ? static_cast<long long>(station) - nails + 1 : static_cast<long long>(station) + nails - 1;
     if (nails < 1 || station < 0 || station >= m || last < 0 || last >= m)
         throw InputError("a visit of task " + std::to_string(task) + " sets nails " + std::to_string(station) + ".." + std::to_string(last) +
                          " of its 0.." + std::to_string(m - 1));

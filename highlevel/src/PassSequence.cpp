@@ -43,6 +43,25 @@ PassPricer::PassPricer(const LineInstance& in) : instance_(in) {
     }
 }
 
+// Steps from `from` on name each task once that the steps before them do not (those agree with
+// the last sequence priced when `from` > 0): the work is the changed steps'.
+void PassPricer::requireEveryTaskOnce(const PassOrder& order, size_t from) const {
+    if (static_cast<int>(order.size()) != instance_.numTasks()) throw InputError("a pass sequence must name every task once");
+    stamp_ += 2;
+    if (mark_.size() != static_cast<size_t>(instance_.numTasks()) + 1) mark_.assign(static_cast<size_t>(instance_.numTasks()) + 1, 0);
+    // Owed: the tasks of the old steps from `from` on (every task when nothing is kept).
+    if (from == 0)
+        for (int t = 1; t <= instance_.numTasks(); ++t) mark_[static_cast<size_t>(t)] = stamp_;
+    else
+        for (size_t k = from; k < cached_.size(); ++k) mark_[static_cast<size_t>(cached_[k].task)] = stamp_;
+    for (size_t k = from; k < order.size(); ++k) {
+        const int t = order[k].task;
+        if (t < 1 || t > instance_.numTasks() || mark_[static_cast<size_t>(t)] != stamp_)
+            throw InputError("a pass sequence must name every task once (step " + std::to_string(k + 1) + " names task " + std::to_string(t) + ")");
+        mark_[static_cast<size_t>(t)] = stamp_ + 1;
+    }
+}
+
 void PassPricer::fill(const PassOrder& order, Stream& s, size_t fromStep) const {
     if (static_cast<int>(order.size()) != instance_.numTasks()) throw InputError("a pass sequence must name every task once");
     const size_t keep = fromStep == 0 ? 0 : static_cast<size_t>(s.stepStart[fromStep]);
@@ -136,6 +155,8 @@ double PassPricer::cost(const PassOrder& order) const {
     if (cached_.size() == order.size())
         while (same < order.size() && order[same] == cached_[same]) ++same;
     if (same == order.size() && !order.empty()) return dp_.best.back();
+    requireEveryTaskOnce(order, same);
+    cached_.clear();  // until the stream and the shortest paths are those of `order`
     fill(order, scratch_, same);
     const double c = run(scratch_, dp_, same == 0 ? 0 : scratch_.stepStart[same], nullptr, nullptr);
     cached_ = order;
@@ -162,6 +183,7 @@ Solution PassPricer::tours(const Stream& s, const std::vector<int>& cuts, bool e
 }
 
 Solution PassPricer::split(const PassOrder& order) const {
+    requireEveryTaskOnce(order, 0);
     const Stream s = stream(order);
     std::vector<int> from;
     std::vector<char> via;
@@ -176,6 +198,7 @@ Solution PassPricer::split(const PassOrder& order) const {
 }
 
 Solution PassPricer::splitWhenEmpty(const PassOrder& order) const {
+    requireEveryTaskOnce(order, 0);
     const Stream s = stream(order);
     const int N = static_cast<int>(s.task.size());
     std::vector<int> cuts{0};

@@ -8,9 +8,7 @@
 namespace gantryplan {
 
 namespace {
-bool near(const Point3& a, const Point3& b) {
-    return std::abs(a.x - b.x) < 1e-6 && std::abs(a.y - b.y) < 1e-6 && std::abs(a.z - b.z) < 1e-6;
-}
+bool near(const Point3& a, const Point3& b) { return sameStitchPoint(a, b); }
 }  // namespace
 
 Trajectory stitchPasses(const Workcell& w, const std::vector<PassTour>& tours, const std::vector<std::vector<std::vector<Point3>>>& paths,
@@ -30,13 +28,6 @@ Trajectory stitchPasses(const Workcell& w, const std::vector<PassTour>& tours, c
     auto along = [&](const std::vector<Point3>& way, int node, int tour) {
         for (const Point3& p : way) trajectory.appendMove(SegmentKind::Pass, node, tour, p, limits, feedSpeed);
     };
-    auto descend = [&](int node, int tour) {
-        const Point3 work = workPoint(node);
-        const double standoffZ = work.z + settings.approachStandoff;
-        if (trajectory.endPosition().z > standoffZ)
-            trajectory.appendMove(SegmentKind::Approach, node, tour, Point3{work.x, work.y, standoffZ}, limits, 0);
-        trajectory.appendMove(SegmentKind::Approach, node, tour, work, limits, settings.approachSpeed);
-    };
     auto leg = [&](const PassLeg& l, int node, int tour) {
         if (l.alongOneLine) {
             if (up) throw InputError("a leg along a line starts above it");
@@ -48,7 +39,7 @@ Trajectory stitchPasses(const Workcell& w, const std::vector<PassTour>& tours, c
             along(l.off, node, tour);
             if (!near(trajectory.endPosition(), workPoint(l.fromNode)))
                 throw InputError("a leg leaves its line away from node " + std::to_string(l.fromNode) + "'s work point");
-            trajectory.appendMove(SegmentKind::Retract, l.fromNode, tour, w.travelPoint(l.fromNode), limits, 0);
+            trajectory.appendMove(SegmentKind::Retract, node, tour, w.travelPoint(l.fromNode), limits, 0);
         } else if (l.fromNode != at) {
             throw InputError("a leg starts at node " + std::to_string(l.fromNode) + " but the tool is above node " + std::to_string(at));
         }
@@ -56,9 +47,9 @@ Trajectory stitchPasses(const Workcell& w, const std::vector<PassTour>& tours, c
             const std::vector<Point3>& path = paths[static_cast<size_t>(l.fromNode)].at(static_cast<size_t>(l.toNode));
             if (path.size() < 2 || !near(path.front(), w.travelPoint(l.fromNode)) || !near(path.back(), w.travelPoint(l.toNode)))
                 throw InputError("no cached path from node " + std::to_string(l.fromNode) + " to node " + std::to_string(l.toNode));
-            for (size_t k = 1; k < path.size(); ++k) trajectory.appendMove(SegmentKind::Travel, l.toNode, tour, path[k], limits, 0);
+            for (size_t k = 1; k < path.size(); ++k) trajectory.appendMove(SegmentKind::Travel, node, tour, path[k], limits, 0);
         }
-        descend(l.toNode, tour);
+        appendDescent(trajectory, workPoint(l.toNode), node, tour, settings);
         up = false, at = l.toNode;
         along(l.on, node, tour);
     };

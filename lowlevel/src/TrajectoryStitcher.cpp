@@ -7,10 +7,19 @@
 
 namespace gantryplan {
 
-namespace {
-bool near(const Point3& a, const Point3& b) {
+bool sameStitchPoint(const Point3& a, const Point3& b) {
     return std::abs(a.x - b.x) < 1e-6 && std::abs(a.y - b.y) < 1e-6 && std::abs(a.z - b.z) < 1e-6;
 }
+
+void appendDescent(Trajectory& trajectory, const Point3& work, int node, int tour, const StitchSettings& settings) {
+    const double standoffZ = work.z + settings.approachStandoff;
+    if (trajectory.endPosition().z > standoffZ)
+        trajectory.appendMove(SegmentKind::Approach, node, tour, Point3{work.x, work.y, standoffZ}, settings.limits, 0);
+    trajectory.appendMove(SegmentKind::Approach, node, tour, work, settings.limits, settings.approachSpeed);
+}
+
+namespace {
+bool near(const Point3& a, const Point3& b) { return sameStitchPoint(a, b); }
 }  // namespace
 
 void StitchSettings::validate() const {
@@ -45,13 +54,7 @@ Trajectory stitchTrajectory(const Workcell& w, const std::vector<std::vector<Sti
     auto workPoint = [&](int node) { return node == 0 ? w.storage : w.tasks[static_cast<size_t>(node - 1)].position; };
     Trajectory trajectory = origin ? origin->leadIn : Trajectory(w.storage);
     const AxisLimits& limits = settings.limits;
-    auto descend = [&](int node, int tour) {
-        const Point3 work = workPoint(node);
-        const double standoffZ = work.z + settings.approachStandoff;
-        if (trajectory.endPosition().z > standoffZ)
-            trajectory.appendMove(SegmentKind::Approach, node, tour, Point3{work.x, work.y, standoffZ}, limits, 0);
-        trajectory.appendMove(SegmentKind::Approach, node, tour, work, limits, settings.approachSpeed);
-    };
+    auto descend = [&](int node, int tour) { appendDescent(trajectory, workPoint(node), node, tour, settings); };
     auto follow = [&](const std::vector<Point3>& path, int to, int tour) {
         for (size_t k = 1; k < path.size(); ++k) trajectory.appendMove(SegmentKind::Travel, to, tour, path[k], limits, 0);
     };

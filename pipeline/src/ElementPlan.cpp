@@ -164,7 +164,7 @@ std::vector<PassTour> passTours(const LineInstance& in, const std::vector<Elemen
             PassStop stop;
             stop.leg = leg(at, {v.task, stations.front()});
             for (int s : stations) stop.nails.push_back(tasks[static_cast<size_t>(v.task - 1)].nails[static_cast<size_t>(s)]);
-            stop.node = in.task(v.task).endA;
+            stop.node = v.task;
             pt.stops.push_back(std::move(stop));
             at = {v.task, stations.back()};
         }
@@ -234,10 +234,10 @@ VerticalSeconds verticalSeconds(const Workcell& w, const StitchSettings& st) {
     VerticalSeconds v;
     for (int i = 0; i <= static_cast<int>(w.tasks.size()); ++i) {
         const Point3 p = i == 0 ? w.storage : w.tasks[static_cast<size_t>(i - 1)].position;
-        const Point3 above = w.travelPoint(i), standoff{p.x, p.y, p.z + st.approachStandoff};
-        v.up.push_back(moveSeconds(p, above, st.limits, 0));
-        v.down.push_back((above.z > standoff.z ? moveSeconds(above, standoff, st.limits, 0) : 0.0) +
-                         moveSeconds(above.z > standoff.z ? standoff : above, p, st.limits, st.approachSpeed));
+        v.up.push_back(moveSeconds(p, w.travelPoint(i), st.limits, 0));
+        Trajectory down(w.travelPoint(i));
+        appendDescent(down, p, i, 0, st);
+        v.down.push_back(down.duration());
     }
     return v;
 }
@@ -259,27 +259,25 @@ LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths) {
             for (size_t k = 1; k < path.size(); ++k) t += moveSeconds(path[k - 1], path[k], st.limits, 0);
             seconds[static_cast<size_t>(i)][static_cast<size_t>(j)] = t;
         }
-    // Every tour from the storage begins with a refill (but a first plan's first: docs/lines.md
-    // "Costs"); a start at the storage leaves without one.
+    // Every tour from the storage begins with a refill; a phase begins at the storage with what its
+    // unit's magazine holds (a start there), so its first tour leaves without one.
     const std::vector<double> fromStorage = seconds.front();
     for (int j = 1; j < nodes; ++j) seconds[0][static_cast<size_t>(j)] += st.refillSeconds;
     std::vector<LineTask> tasks;
     int next = 1;
     for (const ElementTask& t : phase.tasks) {
         LineTask lt;
-        lt.offsets = offsetsOf(t.nails, st.limits, phase.unit->feedSpeed);
+        lt.offsets = offsetsOf(t.nails, st.limits, phase.unit.feedSpeed);
         lt.endA = next++;
         lt.endB = atOnePlace(t.nails) ? lt.endA : next++;
         tasks.push_back(std::move(lt));
     }
-    const int Q = phase.unit->magazineNails;
-    std::optional<LineStart> start;
-    if (phase.startMagazine < Q) start = LineStart{phase.startMagazine, fromStorage};
-    return LineInstance::make(w.name, std::move(tasks), std::move(seconds), Q, start);
+    const int Q = phase.unit.magazineNails;
+    return LineInstance::make(w.name, std::move(tasks), std::move(seconds), Q, LineStart{phase.startMagazine, fromStorage});
 }
 
 Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution) {
-    return stitchPasses(phase.workcell, passTours(*phase.instance, phase.tasks, solution), phase.matrix->paths(), phase.stitch, phase.unit->feedSpeed);
+    return stitchPasses(phase.workcell, passTours(*phase.instance, phase.tasks, solution), phase.matrix->paths(), phase.stitch, phase.unit.feedSpeed);
 }
 
 double ElementPlan::cycleSeconds() const {
@@ -316,7 +314,7 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
         if (in.tasks.empty()) continue;
         PhasePlan phase;
         phase.name = in.name;
-        phase.unit = in.unit;
+        phase.unit = *in.unit;
         phase.turned = in.placement.turned;
         phase.workHeight = in.placement.workHeight;
         if (in.unit->code != activeUnit) phase.unitChangeSeconds = in.unit->changeSeconds, activeUnit = in.unit->code;
@@ -381,13 +379,13 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
         phase.check = validateTrajectory(phase.trajectory, realTool, used.stitch.limits, step);
         plan.seconds.validate += stage.seconds();
         if (!phase.check.valid) throw InternalError(phase.workcell.name + ": the stitched trajectory failed re-validation: " + phase.check.problem);
-        // The sequence priced the trajectory but its shots (and a first plan's first refill, which it does not make).
-        const double ran = phase.trajectory.duration() - phase.trajectory.secondsOf(SegmentKind::Nail) + (li.hasStart() ? 0.0 : used.stitch.refillSeconds);
+        // The sequence priced the trajectory but its shots.
+        const double ran = phase.trajectory.duration() - phase.trajectory.secondsOf(SegmentKind::Nail);
         if (std::abs(ran - phase.result.cost) > 1e-6 * std::max(1.0, phase.result.cost))
             throw InternalError(phase.workcell.name + ": the trajectory takes " + std::to_string(ran) + " s but its shots, its sequence priced " +
                                 std::to_string(phase.result.cost) + " s");
         const Tour& last = phase.result.solution.tours.back();
-        magazine[in.unit->code] = (phase.result.solution.tours.size() == 1 && li.hasStart() ? left : Q) - last.nailsLoaded();
+        magazine[in.unit->code] = (phase.result.solution.tours.size() == 1 ? left : Q) - last.nailsLoaded();
         plan.phases.push_back(std::move(phase));
     }
     if (plan.phases.empty()) throw InputError((e.file.empty() ? "the element" : e.file) + ": nothing to nail (no framing joints the machine nails, no nail lines)");

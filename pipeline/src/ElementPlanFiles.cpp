@@ -43,7 +43,7 @@ nlohmann::json phaseJson(const PhasePlan& p) {
     for (SegmentKind k : kKinds) seconds[toString(k)] = p.trajectory.secondsOf(k);
     seconds["unit_change"] = p.unitChangeSeconds;
     return {{"name", p.name},
-            {"unit", {{"code", p.unit->code}, {"name", p.unit->name}}},
+            {"unit", {{"code", p.unit.code}, {"name", p.unit.name}}},
             {"turned", p.turned},
             {"work_height_m", p.workHeight},
             {"start_magazine_nails", p.startMagazine},
@@ -87,7 +87,7 @@ std::string planSvg(const ElementPlan& plan) {
         auto X = [&](double x) { return 20 + (x - m.tableMin.x) * scale; };
         auto Y = [&](double y) { return top + 35 + (m.tableMax.y - y) * scale; };
         os << "<g id=\"phase-" << fileSafe(p.name) << "\">\n<text x=\"20\" y=\"" << top + 20 << "\">" << escapeMarkup(plan.elementName) << " — phase "
-           << escapeMarkup(p.name) << " (unit " << p.unit->code << "): " << p.result.solution.tours.size() << " tours, " << p.instance->totalNails()
+           << escapeMarkup(p.name) << " (unit " << p.unit.code << "): " << p.result.solution.tours.size() << " tours, " << p.instance->totalNails()
            << " nails, moves " << p.result.cost - p.passCost << " s (as written " << p.baselines.writtenMoves << " s)</text>\n";
         os << "<rect x=\"" << X(m.tableMin.x) << "\" y=\"" << Y(m.tableMax.y) << "\" width=\"" << tableW * scale << "\" height=\"" << tableH * scale
            << "\" fill=\"none\" stroke=\"#bbb\"/>\n";
@@ -140,7 +140,7 @@ std::string phaseHtml(const ElementPlan& plan, const PhasePlan& p) {
     legend << std::fixed << std::setprecision(1) << p.tasks.size() << " tasks, " << p.instance->totalNails() << " nails, "
            << p.result.solution.tours.size() << " tours; cycle " << p.trajectory.duration() << " s";
     return planHtml(planViewScene(view, *map, paths, p.result.solution, p.trajectory, plan.elementName + " — phase " + p.name + " (unit " +
-                                                                                        std::to_string(p.unit->code) + ")",
+                                                                                        std::to_string(p.unit.code) + ")",
                                   {legend.str()}));
 }
 
@@ -155,7 +155,7 @@ std::string elementPlanSummary(const ElementPlan& plan) {
     double seconds[std::size(kKinds)] = {};
     double change = 0;
     for (const PhasePlan& p : plan.phases) {
-        os << "phase " << p.name << " (unit " << p.unit->code << " " << p.unit->name << "): " << p.tasks.size() << " tasks, " << p.instance->totalNails()
+        os << "phase " << p.name << " (unit " << p.unit.code << " " << p.unit.name << "): " << p.tasks.size() << " tasks, " << p.instance->totalNails()
            << " nails, " << p.result.solution.tours.size() << " tours by " << p.result.stats.solver << "; moves " << p.result.cost - p.passCost
            << " s (as written " << p.baselines.writtenMoves << " s, nearest neighbour " << p.baselines.nearestNeighbourMoves << " s, lower bound "
            << p.baselines.movesLowerBound << " s; " << p.baselines.unavoidable << " s of them no order avoids); cycle "

@@ -5,7 +5,8 @@
 //   nn       nearest neighbour: the nearest end of a line not yet nailed, refill when empty
 //   ls       iterated local search over pass sequences (flip a line, move lines, reverse a run of
 //            lines), each sequence priced with its best refills (PassPricer)
-//   exact    every pass sequence of up to 7 lines: the proven optimum among pass sequences
+//   exact    every pass sequence of up to 7 lines: the best among pass sequences (not claimed
+//            optimal: a sequence of shots may beat it)
 //   auto     exact up to 7 lines, ls beyond
 // Every result is checked by the validator before it is returned (InternalError otherwise).
 #include <string>

@@ -55,6 +55,7 @@ private:
         return s;
     }
     double run(const Stream& s, Dp& dp, int fromNail, std::vector<int>* cutFrom, std::vector<char>* viaStorage) const;
+    void requireEveryTaskOnce(const PassOrder& order, size_t from) const;  // InputError otherwise
     Solution tours(const Stream& s, const std::vector<int>& cuts, bool emptyFirstTour) const;
 
     const LineInstance& instance_;
@@ -63,6 +64,8 @@ private:
     mutable PassOrder cached_;
     mutable Stream scratch_;
     mutable Dp dp_;
+    mutable std::vector<unsigned> mark_;  // requireEveryTaskOnce's marks, by task
+    mutable unsigned stamp_ = 0;
 };
 
 }  // namespace gantryplan

@@ -9,7 +9,8 @@
 namespace gantryplan {
 
 // Every order of the lines and every direction of each, priced with its best refills: the
-// optimum among pass sequences (docs/lines.md says what a pass sequence leaves out).
+// optimum among pass sequences (docs/lines.md says what a pass sequence leaves out); it reports
+// Feasible, since that is not proven the optimum of the problem, and hitTimeLimit when it stopped short.
 SolveResult solveLinesExactly(const LineInstance& in, const SolveOptions& options) {
     Stopwatch clock;
     const int n = in.numTasks();
@@ -29,8 +30,10 @@ SolveResult solveLinesExactly(const LineInstance& in, const SolveOptions& option
         int free = 0;
         for (int t : perm) free += directions[static_cast<size_t>(t - 1)];
         for (long long mask = 0; mask < (1LL << free); ++mask) {
+            // The mask's low bits turn the last lines: consecutive masks share the longest start,
+            // which the pricer does not price again.
             int bit = 0;
-            for (int k = 0; k < n; ++k) {
+            for (int k = n - 1; k >= 0; --k) {
                 const int t = perm[static_cast<size_t>(k)];
                 const bool reversed = directions[static_cast<size_t>(t - 1)] && ((mask >> bit++) & 1);
                 order[static_cast<size_t>(k)] = {t, reversed};
@@ -39,7 +42,7 @@ SolveResult solveLinesExactly(const LineInstance& in, const SolveOptions& option
             ++priced;
             if (c < bestCost - 1e-12) bestCost = c, best = order;
         }
-        if ((priced & 1023) == 0 && clock.seconds() > options.timeLimitSeconds) {
+        if (options.timeLimitSeconds > 0 && (priced & 1023) == 0 && clock.seconds() > options.timeLimitSeconds) {
             complete = false;
             break;
         }
@@ -48,10 +51,11 @@ SolveResult solveLinesExactly(const LineInstance& in, const SolveOptions& option
     result.solution = pricer.split(best);
     result.cost = bestCost;
     result.stats.solver = "exact";
-    result.stats.status = complete ? SolveStatus::Optimal : SolveStatus::Feasible;
+    // The best pass sequence, not a proven optimum of the problem (a sequence of shots may be
+    // cheaper: docs/lines.md "What a pass sequence leaves out"), so no lower bound is claimed.
+    result.stats.status = SolveStatus::Feasible;
     result.stats.hitTimeLimit = !complete;
     result.stats.iterations = priced;
-    if (complete) result.stats.lowerBound = bestCost;
     result.stats.seconds = clock.seconds();
     return result;
 }

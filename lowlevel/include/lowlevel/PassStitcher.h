@@ -25,7 +25,7 @@ struct PassLeg {
 struct PassStop {
     PassLeg leg;
     std::vector<Point3> nails;  // in the order they are shot
-    int node = 0;               // what the trajectory's segments name (an end's node)
+    int node = 0;               // what its segments name (an element plan: the phase's task, 1-based)
 };
 
 struct PassTour {

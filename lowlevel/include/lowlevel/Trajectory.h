@@ -87,8 +87,8 @@ public:
     double duration() const;
     double pathLength() const;    // every move, metres
     double travelLength() const;  // travel moves only (what the cost matrix prices), metres
-    double secondsOf(SegmentKind kind) const;
-    double lengthOf(SegmentKind kind) const;  // metres moved in segments of that kind  // time spent in segments of that kind
+    double secondsOf(SegmentKind kind) const;  // time spent in segments of that kind
+    double lengthOf(SegmentKind kind) const;   // metres moved in segments of that kind
     // The same trajectory with every segment's node replaced by nodeIds[node] (e.g. a continued
     // plan's tasks by the ids of the plan they continue).
     Trajectory withNodeIds(const std::vector<int>& nodeIds) const;

@@ -27,6 +27,11 @@ struct StitchSettings {
     void validateFor(const Workcell& workcell) const;
 };
 
+// The descent every stitcher makes to a work point: fast to `approachStandoff` above it (when the
+// tool is higher), then at the approach speed; and whether two points are one stitch point (1 um).
+void appendDescent(Trajectory& trajectory, const Point3& work, int node, int tour, const StitchSettings& settings);
+bool sameStitchPoint(const Point3& a, const Point3& b);
+
 // Where a continued plan's trajectory begins (docs/replanning.md): the lead-in from the tool's pose
 // to rest (a halt, or nothing when the tool is at rest) and the travel-height paths from the point
 // above where it rests to every node (PathCostMatrix::startPaths). The first tour then rises to

@@ -42,7 +42,7 @@ struct PhaseBaselines {
 
 struct PhasePlan {
     std::string name;        // "frame", "PLI1", ...; with " unit 20" when the phase holds several units
-    const NailingUnit* unit = nullptr;  // into the plan's machine
+    NailingUnit unit;        // the machine's unit that nails it
     bool turned = false;     // the element lies outside up
     double workHeight = 0;   // the nails' height above the table, m
     double unitChangeSeconds = 0;  // made active before this phase (0 when it already was)
