@@ -481,16 +481,35 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
     EXPECT_EQ(compared.exitCode, 0) << compared.err;
     EXPECT_NE(compared.out.find("| PLA1 |"), std::string::npos) << compared.out;
     EXPECT_TRUE(fs::exists(dir / "compared" / "compare.md"));
+    const CliRun continued = run("replan --element '" + wall + "' --phase PLI1 --time 60 --cancel-task 4 --cache '' --out continued", dir);
+    EXPECT_EQ(continued.exitCode, 0) << continued.err;
+    EXPECT_NE(continued.out.find("2 phases"), std::string::npos) << continued.out;
+    EXPECT_TRUE(fs::exists(dir / "continued" / "PLI1.gcode"));
     for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
              {"plan --element '" + wall + "' --scenario x.json --out bad", "--element and --scenario"},
              {"plan --element '" + wall + "' --solver ga --cache '' --out bad", "does not plan nail lines"},
              {"plan --element '" + wall + "' --polish 2 --out bad", "--polish does not apply to --element"},
              {"plan --element nowhere.wup --out bad", "nowhere.wup"},
-             {"compare --element '" + wall + "' --solvers ls --out bad", "--solvers does not apply to --element"}}) {
+             {"compare --element '" + wall + "' --solvers ls --out bad", "--solvers does not apply to --element"},
+             {"replan --element '" + wall + "' --out bad", "--element needs --phase"},
+             {"replan --element '" + wall + "' --phase PLI1 --map x.bt --out bad", "--map does not apply to --element"},
+             {"replan --out bad", "--plan is required"}}) {
         const CliRun r = run(args, dir);
         EXPECT_EQ(r.exitCode, 2) << args;
         EXPECT_EQ(lineCount(r.err), 1) << args << ": " << r.err;
         EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
+        EXPECT_FALSE(fs::exists(dir / "bad")) << args;
+    }
+    // Known only once the element is planned: after its progress lines, one error line.
+    for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
+             {"replan --element '" + wall + "' --phase PLX --cache '' --out bad", "--phase PLX is not a phase of the plan (frame, PLI1, PLA1)"},
+             {"replan --element '" + wall + "' --phase PLI1 --failed-nail 2-0 --cache '' --out bad", "--failed-nail takes TASK:NAIL"},
+             {"replan --element '" + wall + "' --phase PLI1 --time 1 --failed-nail 2:0 --cache '' --out bad", "was not shot by"}}) {
+        const CliRun r = run(args, dir);
+        EXPECT_EQ(r.exitCode, 2) << args;
+        const std::string last = r.err.substr(r.err.rfind("gantryplan: error:"));
+        EXPECT_EQ(lineCount(last), 1) << args << ": " << r.err;
+        EXPECT_NE(last.find(words), std::string::npos) << args << ": " << r.err;
         EXPECT_FALSE(fs::exists(dir / "bad")) << args;
     }
 }

@@ -13,6 +13,7 @@
 #include "formats/WupReader.h"
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/Validator.h"
+#include "lowlevel/TrajectoryStitcher.h"
 #include "pipeline/ElementPlan.h"
 
 using namespace gantryplan;
@@ -161,4 +162,76 @@ TEST(ElementPlan, GoesAroundAProtectionZoneThatStraightMovesWouldCross) {
     EXPECT_NEAR(rows.back().pathCostMoves, layer.result.cost - layer.passCost, 1e-9);
     EXPECT_GT(rows.back().straightMoves, 0);
     EXPECT_NE(straightMovesMarkdown(plan, rows).find("| PLI1 |"), std::string::npos);
+}
+
+TEST(ElementPlan, ContinuesAfterAJamMidLineAndACancelledLineSettingEveryOwedNailOnce) {
+    const ElementPlan& plan = wallPlan();
+    const PhasePlan& inside = plan.phases[1];
+    ElementDisruption d;
+    d.phase = 1;
+    d.time = 0.45 * inside.trajectory.duration();
+    // Recounted from the trajectory: the shots begun by then, the first of them failed.
+    std::vector<Point3> shotBefore;
+    int failedTask = 0;
+    for (const TrajectorySegment& s : inside.trajectory.segments())
+        if (s.kind == SegmentKind::Nail && s.startTime < d.time) {
+            if (shotBefore.empty()) failedTask = s.node;
+            shotBefore.push_back(s.from);
+        }
+    ASSERT_GT(shotBefore.size(), 2u);
+    const std::vector<Point3>& failedLine = inside.tasks[static_cast<size_t>(failedTask - 1)].nails;
+    const int failedNail = static_cast<int>(std::find_if(failedLine.begin(), failedLine.end(), [&](const Point3& p) { return sameStitchPoint(p, shotBefore.front()); }) -
+                                            failedLine.begin());
+    d.failedNails = {{failedTask, failedNail}};
+    // A task no nail of which was shot yet is cancelled.
+    int cancelled = 0;
+    for (int t = static_cast<int>(inside.tasks.size()); t >= 1 && !cancelled; --t) {
+        bool untouched = true;
+        for (const Point3& n : inside.tasks[static_cast<size_t>(t - 1)].nails)
+            for (const Point3& s : shotBefore) untouched = untouched && !sameStitchPoint(n, s);
+        if (untouched) cancelled = t;
+    }
+    ASSERT_GT(cancelled, 0);
+    d.cancelledTasks = {cancelled};
+    const ElementPlan continued = continueElementPlan(plan, d);
+    ASSERT_EQ(continued.phases.size(), 2u);
+    const PhasePlan& rest = continued.phases[0];
+    EXPECT_EQ(rest.name, "PLI1");
+    EXPECT_TRUE(rest.check.valid) << rest.check.problem;
+    EXPECT_TRUE(rest.origin.has_value());
+    // Shots before (but the failed one) and after are every nail of the phase but the cancelled task's, once each.
+    std::vector<Point3> shot(shotBefore.begin() + 1, shotBefore.end()), owed;
+    for (const TrajectorySegment& s : rest.trajectory.segments())
+        if (s.kind == SegmentKind::Nail) shot.push_back(s.from);
+    for (size_t t = 0; t < inside.tasks.size(); ++t)
+        if (static_cast<int>(t) + 1 != cancelled) owed.insert(owed.end(), inside.tasks[t].nails.begin(), inside.tasks[t].nails.end());
+    EXPECT_EQ(micrometres(shot), micrometres(owed));
+    // It starts where the tool stopped, with no more nails than the magazine held, and the next phase follows.
+    const Point3 start = rest.trajectory.startPosition();
+    EXPECT_TRUE(std::any_of(inside.trajectory.segments().begin(), inside.trajectory.segments().end(),
+                            [&](const TrajectorySegment& s) { return s.startTime < d.time && sameStitchPoint(s.to, start); }));
+    EXPECT_LE(rest.result.solution.tours.front().nailsLoaded(), rest.startMagazine);
+    EXPECT_LE(rest.startMagazine, rest.unit.magazineNails);
+    EXPECT_EQ(continued.phases[1].name, "PLA1");
+    EXPECT_EQ(continued.phases[1].instance->totalNails(), plan.phases[2].instance->totalNails());
+}
+
+TEST(ElementPlan, RefusesADisruptionThatDoesNotFit) {
+    const ElementPlan& plan = wallPlan();
+    ElementDisruption d;
+    d.phase = 7;
+    EXPECT_THROW(continueElementPlan(plan, d), InputError);
+    d.phase = 1;
+    d.time = 0;
+    d.failedNails = {{1, 0}};  // nothing is shot at 0 s
+    EXPECT_THROW(continueElementPlan(plan, d), InputError);
+    d.failedNails.clear();
+    d.cancelledTasks = {999};
+    EXPECT_THROW(continueElementPlan(plan, d), InputError);
+    d.cancelledTasks.clear();
+    for (int t = 1; t <= plan.phases[1].instance->numTasks(); ++t) d.cancelledTasks.push_back(t);
+    EXPECT_THROW(continueElementPlan(plan, d), InputError);
+    d.time = -1;
+    d.cancelledTasks.clear();
+    EXPECT_THROW(continueElementPlan(plan, d), InputError);
 }

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "CliSupport.h"
+#include "pipeline/ElementPlan.h"
 #include "core/Error.h"
 #include "core/Stopwatch.h"
 #include "pipeline/PlanFiles.h"
@@ -59,18 +60,73 @@ void addStateCommand(CLI::App& app, int& exitCode) {
     });
 }
 
+namespace {
+// replan --element: the element planned as plan --element plans it, stopped and continued.
+template <typename Args>
+int continueElement(const Args& a, const CLI::App& cmd) {
+    for (const char* other : {"--plan", "--state", "--workcell", "--add-obstacle", "--map", "--model", "--iterations", "--sample-seconds"})
+        if (cmd.count(other)) throw InputError(std::string(other) + " does not apply to --element (docs/lines.md)");
+    if (a.phase.empty()) throw InputError("--element needs --phase: the phase it stopped in");
+    PlanSettings settings;
+    settings.cache = a.cache;
+    settings.seed = a.settings.seed;
+    settings.threads = a.settings.threads;
+    settings.solver = a.settings.solver;
+    if (a.settings.timeLimitSeconds > 0) settings.timeLimitSeconds = a.settings.timeLimitSeconds;
+    const Machine machine = a.machine.empty() ? defaultMachine() : readMachineFile(a.machine);
+    PlanCallbacks callbacks;
+    callbacks.pathPairs = progressPrinter("path-cost pairs");
+    callbacks.warn = printWarning;
+    const ElementPlan plan = planElementFile(a.element, machine, settings, callbacks);
+    ElementDisruption d;
+    d.phase = plan.phases.size();
+    std::string names;
+    for (size_t k = 0; k < plan.phases.size(); ++k) {
+        if (plan.phases[k].name == a.phase) d.phase = k;
+        names += (names.empty() ? "" : ", ") + plan.phases[k].name;
+    }
+    if (d.phase == plan.phases.size()) throw InputError("--phase " + a.phase + " is not a phase of the plan (" + names + ")");
+    d.time = a.time;
+    for (const std::string& f : a.failedNails) {
+        const size_t colon = f.find(':');
+        const std::vector<int> v = colon == std::string::npos ? std::vector<int>{} : parseIntList(f.substr(0, colon) + "," + f.substr(colon + 1), "--failed-nail");
+        if (v.size() != 2) throw InputError("--failed-nail takes TASK:NAIL, e.g. 12:3; got '" + f + "'");
+        d.failedNails.push_back({v[0], v[1]});
+    }
+    d.cancelledTasks = a.cancelledTasks;
+    const ElementPlan next = continueElementPlan(plan, d, callbacks);
+    writeElementPlanFiles(next, a.out);
+    std::cout << elementPlanSummary(next);
+    std::cout << "wrote " << a.out << "/{plan.json, plan.svg, and per phase <phase>.gcode, <phase>.csv, <phase>.html}\n";
+    return 0;
+}
+}  // namespace
+
 void addReplanCommand(CLI::App& app, int& exitCode) {
     struct Args {
         std::string plan, state, workcell, map, out = "replan-out";
         std::vector<std::string> obstacles;
+        std::string element, machine, phase, cache = ".gantryplan-cache";
+        double time = 0;
+        std::vector<std::string> failedNails;
+        std::vector<int> cancelledTasks;
         ReplanSettings settings;
         PlanFileOptions files;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand(
         "replan", "continue a plan from an execution state after a change: the plan's files for the rest of the work (docs/replanning.md)");
-    cmd->add_option("--plan", a->plan, "plan.json of the plan that runs")->required();
-    cmd->add_option("--state", a->state, "execution state file (gantryplan state writes one)")->required();
+    cmd->add_option("--plan", a->plan, "plan.json of the plan that runs (required but with --element)");
+    cmd->add_option("--state", a->state, "execution state file (gantryplan state writes one; required but with --element)");
+    cmd->add_option("--element", a->element,
+                    "continue a real element's plan instead (docs/lines.md \"Continuing a plan\"): the element (WUP) planned as "
+                    "plan --element plans it (--machine, --cache, --seed), stopped at --time s into --phase");
+    cmd->add_option("--machine", a->machine, "with --element: the machine file (default: the shipped default machine)");
+    cmd->add_option("--cache", a->cache, "with --element: cost-matrix cache folder ('' = none)")->capture_default_str();
+    cmd->add_option("--phase", a->phase, "with --element: the phase it stopped in (frame, PLI1, ...)");
+    cmd->add_option("--time", a->time, "with --element: seconds into that phase")->check(numberIn(0, 1e7));
+    cmd->add_option("--failed-nail", a->failedNails, "with --element: TASK:NAIL, a nail shot that did not hold (1-based task, 0-based nail; repeat)");
+    cmd->add_option("--cancel-task", a->cancelledTasks, "with --element: a task of the phase not to be nailed (1-based; repeat)");
     cmd->add_option("--workcell", a->workcell, "a workcell whose obstacles and map replace the plan's");
     cmd->add_option("--add-obstacle", a->obstacles, "box:x0,y0,z0,x1,y1,z1 or cylinder:x,y,radius,z0,z1 [:label] (repeat for more)");
     cmd->add_option("--map", a->map, "an OctoMap (.bt/.ot) that replaces the plan's");
@@ -85,9 +141,12 @@ void addReplanCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--model", a->settings.model, "policy file (default: the plan's)");
     cmd->add_option("--sample-seconds", a->files.sampleSeconds, "sample interval of trajectory.csv / trajectory.json, s")->capture_default_str()->check(numberIn(1e-3, 3600));
     cmd->add_option("--out", a->out, "output folder")->capture_default_str();
-    cmd->callback([a, &exitCode] {
+    cmd->callback([a, cmd, &exitCode] {
         exitCode = runGuarded([&] {
             Stopwatch clock;
+            if (!a->element.empty()) return continueElement(*a, *cmd);
+            if (a->plan.empty()) throw InputError("--plan is required (or --element)");
+            if (a->state.empty()) throw InputError("--state is required (or --element)");
             a->files.validate();
             WorldChange change;
             if (!a->workcell.empty()) change.workcell = readWorkcellFile(a->workcell), change.workcellSource = a->workcell;

@@ -10,6 +10,7 @@
 #include "core/Error.h"
 #include "core/Stopwatch.h"
 #include "costmap/CostMatrixCache.h"
+#include "costmap/IncrementalCosts.h"
 #include "environments/ElementWork.h"
 #include "environments/WorkcellMap.h"
 #include "formats/WupReader.h"
@@ -131,7 +132,7 @@ double movesLowerBound(const LineInstance& in) {
 
 // The tours of a line solution as the pass stitcher takes them: each visit's leg from where the
 // last one ended, by the route the cost took (LineInstance::route).
-std::vector<PassTour> passTours(const LineInstance& in, const std::vector<ElementTask>& tasks, const Solution& solution) {
+std::vector<PassTour> passTours(const LineInstance& in, const std::vector<ElementTask>& tasks, const Solution& solution, bool fromStart) {
     std::vector<PassTour> out;
     auto off = [&](const LinePlace& from, int node) {
         if (from.task <= 0) return std::vector<Point3>{};
@@ -158,7 +159,7 @@ std::vector<PassTour> passTours(const LineInstance& in, const std::vector<Elemen
     };
     for (const Tour& tour : solution.tours) {
         PassTour pt;
-        LinePlace at = LinePlace::storage();
+        LinePlace at = fromStart && &tour == &solution.tours.front() ? LinePlace::start() : LinePlace::storage();
         for (const Visit& v : tour.visits) {
             const std::vector<int> stations = visitStations(in, v.task, v.station, v.nails, v.reversed);
             PassStop stop;
@@ -260,8 +261,20 @@ LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths) {
             seconds[static_cast<size_t>(i)][static_cast<size_t>(j)] = t;
         }
     // Every tour from the storage begins with a refill; a phase begins at the storage with what its
-    // unit's magazine holds (a start there), so its first tour leaves without one.
-    const std::vector<double> fromStorage = seconds.front();
+    // unit's magazine holds (a start there), so its first tour leaves without one; a continued
+    // phase begins where its origin rests.
+    std::vector<double> fromStart = seconds.front();
+    if (phase.origin) {
+        const PassOrigin& o = *phase.origin;
+        if (o.pathsFromStart.size() != static_cast<size_t>(nodes)) throw InternalError("phase instance: the start's paths do not match the nodes");
+        const double rise = moveSeconds(o.rest, {o.rest.x, o.rest.y, w.travelHeight}, st.limits, 0);
+        for (int j = 0; j < nodes; ++j) {
+            const std::vector<Point3>& path = o.pathsFromStart[static_cast<size_t>(j)];
+            double t = rise + down[static_cast<size_t>(j)];
+            for (size_t k = 1; k < path.size(); ++k) t += moveSeconds(path[k - 1], path[k], st.limits, 0);
+            fromStart[static_cast<size_t>(j)] = t;
+        }
+    }
     for (int j = 1; j < nodes; ++j) seconds[0][static_cast<size_t>(j)] += st.refillSeconds;
     std::vector<LineTask> tasks;
     int next = 1;
@@ -273,12 +286,67 @@ LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths) {
         tasks.push_back(std::move(lt));
     }
     const int Q = phase.unit.magazineNails;
-    return LineInstance::make(w.name, std::move(tasks), std::move(seconds), Q, LineStart{phase.startMagazine, fromStorage});
+    return LineInstance::make(w.name, std::move(tasks), std::move(seconds), Q, LineStart{phase.startMagazine, fromStart});
 }
 
 Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution) {
-    return stitchPasses(phase.workcell, passTours(*phase.instance, phase.tasks, solution), phase.matrix->paths(), phase.stitch, phase.unit.feedSpeed);
+    return stitchPasses(phase.workcell, passTours(*phase.instance, phase.tasks, solution, phase.origin.has_value()), phase.matrix->paths(), phase.stitch,
+                        phase.unit.feedSpeed, phase.origin ? &*phase.origin : nullptr);
 }
+
+namespace {
+
+// Solves, stitches and re-validates a phase whose workcell, path costs, tasks, motion, start
+// magazine (and origin, continued) are set; the baselines on the same instance.
+void completePhase(PhasePlan& phase, const PlanSettings& settings, ElementPlanSeconds& seconds) {
+    Stopwatch stage;
+    phase.baselines = {};
+    phase.instance.emplace(phaseInstance(phase, phase.matrix->paths()));
+    const LineInstance& li = *phase.instance;
+
+    SolveOptions options;
+    options.timeLimitSeconds = settings.timeLimitSeconds;
+    options.seed = settings.seed;
+    phase.result = solveLines(li, settings.solver, options);
+    phase.passCost = passCost(li, phase.result.solution);
+    const SolveResult written = solveLines(li, "written", options), nn = solveLines(li, "nn", options);
+    phase.baselines.written = written.cost, phase.baselines.nearestNeighbour = nn.cost;
+    phase.baselines.writtenMoves = written.cost - passCost(li, written.solution);
+    phase.baselines.nearestNeighbourMoves = nn.cost - passCost(li, nn.solution);
+    phase.baselines.movesLowerBound = movesLowerBound(li);
+    const VerticalSeconds v = verticalSeconds(phase.workcell, phase.stitch);
+    for (int t = 1; t <= li.numTasks(); ++t) {
+        const LineTask& l = li.task(t);
+        phase.baselines.unavoidable += std::min(v.down[static_cast<size_t>(l.endA)], v.down[static_cast<size_t>(l.endB)]) +
+                                       std::min(v.up[static_cast<size_t>(l.endA)], v.up[static_cast<size_t>(l.endB)]);
+    }
+    seconds.solve += stage.seconds();
+
+    stage = Stopwatch();
+    phase.trajectory = stitchPhase(phase, phase.result.solution);
+    seconds.stitch += stage.seconds();
+
+    stage = Stopwatch();
+    const auto map = buildOccupancyMap(phase.workcell);
+    const ToolCollisionChecker realTool(map, phase.workcell, 0.0);
+    const double step = settings.validationStep > 0 ? settings.validationStep : 0.25 * realTool.mapResolution();
+    phase.check = validateTrajectory(phase.trajectory, realTool, phase.stitch.limits, step);
+    seconds.validate += stage.seconds();
+    if (!phase.check.valid) throw InternalError(phase.workcell.name + ": the stitched trajectory failed re-validation: " + phase.check.problem);
+    // The sequence priced the trajectory but its shots.
+    const double ran = phase.trajectory.duration() - phase.trajectory.secondsOf(SegmentKind::Nail);
+    if (std::abs(ran - phase.result.cost) > 1e-6 * std::max(1.0, phase.result.cost))
+        throw InternalError(phase.workcell.name + ": the trajectory takes " + std::to_string(ran) + " s but its shots, its sequence priced " +
+                            std::to_string(phase.result.cost) + " s");
+}
+
+// What the phase's unit's magazine holds when it ends.
+int magazineLeft(const PhasePlan& phase) {
+    const Solution& s = phase.result.solution;
+    return (s.tours.size() == 1 ? phase.startMagazine : phase.unit.magazineNails) - s.tours.back().nailsLoaded();
+}
+
+}  // namespace
 
 double ElementPlan::cycleSeconds() const {
     double s = 0;
@@ -346,46 +414,8 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
         const int left = magazine.count(in.unit->code) ? magazine[in.unit->code] : Q;
         phase.startMagazine = left;
         phase.stitch = used.stitch;
-        phase.instance.emplace(phaseInstance(phase, phase.matrix->paths()));
-        const LineInstance& li = *phase.instance;
-
-        stage = Stopwatch();
-        SolveOptions options;
-        options.timeLimitSeconds = settings.timeLimitSeconds;
-        options.seed = settings.seed;
-        phase.result = solveLines(li, settings.solver, options);
-        phase.passCost = passCost(li, phase.result.solution);
-        const SolveResult written = solveLines(li, "written", options), nn = solveLines(li, "nn", options);
-        phase.baselines.written = written.cost, phase.baselines.nearestNeighbour = nn.cost;
-        phase.baselines.writtenMoves = written.cost - passCost(li, written.solution);
-        phase.baselines.nearestNeighbourMoves = nn.cost - passCost(li, nn.solution);
-        phase.baselines.movesLowerBound = movesLowerBound(li);
-        const VerticalSeconds v = verticalSeconds(phase.workcell, phase.stitch);
-        for (int t = 1; t <= li.numTasks(); ++t) {
-            const LineTask& l = li.task(t);
-            phase.baselines.unavoidable += std::min(v.down[static_cast<size_t>(l.endA)], v.down[static_cast<size_t>(l.endB)]) +
-                                           std::min(v.up[static_cast<size_t>(l.endA)], v.up[static_cast<size_t>(l.endB)]);
-        }
-        plan.seconds.solve += stage.seconds();
-
-        stage = Stopwatch();
-        phase.trajectory = stitchPhase(phase, phase.result.solution);
-        plan.seconds.stitch += stage.seconds();
-
-        stage = Stopwatch();
-        const auto map = buildOccupancyMap(phase.workcell);
-        const ToolCollisionChecker realTool(map, phase.workcell, 0.0);
-        const double step = settings.validationStep > 0 ? settings.validationStep : 0.25 * realTool.mapResolution();
-        phase.check = validateTrajectory(phase.trajectory, realTool, used.stitch.limits, step);
-        plan.seconds.validate += stage.seconds();
-        if (!phase.check.valid) throw InternalError(phase.workcell.name + ": the stitched trajectory failed re-validation: " + phase.check.problem);
-        // The sequence priced the trajectory but its shots.
-        const double ran = phase.trajectory.duration() - phase.trajectory.secondsOf(SegmentKind::Nail);
-        if (std::abs(ran - phase.result.cost) > 1e-6 * std::max(1.0, phase.result.cost))
-            throw InternalError(phase.workcell.name + ": the trajectory takes " + std::to_string(ran) + " s but its shots, its sequence priced " +
-                                std::to_string(phase.result.cost) + " s");
-        const Tour& last = phase.result.solution.tours.back();
-        magazine[in.unit->code] = (phase.result.solution.tours.size() == 1 ? left : Q) - last.nailsLoaded();
+        completePhase(phase, settings, plan.seconds);
+        magazine[in.unit->code] = magazineLeft(phase);
         plan.phases.push_back(std::move(phase));
     }
     if (plan.phases.empty()) throw InputError((e.file.empty() ? "the element" : e.file) + ": nothing to nail (no framing joints the machine nails, no nail lines)");
@@ -432,6 +462,116 @@ std::string straightMovesMarkdown(const ElementPlan& plan, const std::vector<Pha
     }
     os << "| all | " << a << " | " << b << " | " << std::setprecision(2) << 100 * (b / a - 1) << " % |\n";
     return os.str();
+}
+
+ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption& d, const PlanCallbacks& callbacks) {
+    Stopwatch total;
+    if (d.phase >= plan.phases.size())
+        throw InputError("the disruption names phase " + std::to_string(d.phase) + "; the plan has phases 0.." + std::to_string(plan.phases.size() - 1));
+    const PhasePlan& was = plan.phases[d.phase];
+    const LineInstance& in = *was.instance;
+    if (!(d.time >= 0 && d.time <= was.trajectory.duration()))
+        throw InputError("the disruption's time " + std::to_string(d.time) + " s is not within phase " + was.name + "'s 0.." +
+                         std::to_string(was.trajectory.duration()) + " s");
+    // Where the phase stands: the move under way finished; the shots so far are the first nails
+    // of the solution's visits, in their order; the magazine follows the shots and refills.
+    const std::vector<TrajectorySegment>& segments = was.trajectory.segments();
+    size_t under = 0;
+    while (under + 1 < segments.size() && segments[under].startTime + segments[under].duration < d.time) ++under;
+    int shots = 0, magazine = was.startMagazine;
+    for (size_t k = 0; k <= under && k < segments.size(); ++k) {
+        if (segments[k].kind == SegmentKind::Nail) ++shots, --magazine;
+        if (segments[k].kind == SegmentKind::Refill) magazine = was.unit.magazineNails;
+    }
+    const Point3 rest = segments.empty() ? was.workcell.storage : segments[under].to;
+    std::vector<std::vector<char>> owed(static_cast<size_t>(in.numTasks()) + 1);
+    for (int t = 1; t <= in.numTasks(); ++t) owed[static_cast<size_t>(t)].assign(static_cast<size_t>(in.task(t).nails()), 1);
+    int counted = 0;
+    for (const Tour& tour : was.result.solution.tours)
+        for (const Visit& v : tour.visits)
+            for (int s : visitStations(in, v.task, v.station, v.nails, v.reversed))
+                if (counted++ < shots) owed[static_cast<size_t>(v.task)][static_cast<size_t>(s)] = 0;
+    for (const auto& [task, nail] : d.failedNails) {
+        if (task < 1 || task > in.numTasks() || nail < 0 || nail >= in.task(task).nails())
+            throw InputError("failed nail " + std::to_string(nail) + " of task " + std::to_string(task) + " is not a nail of phase " + was.name);
+        if (owed[static_cast<size_t>(task)][static_cast<size_t>(nail)])
+            throw InputError("failed nail " + std::to_string(nail) + " of task " + std::to_string(task) + " of phase " + was.name + " was not shot by " +
+                             std::to_string(d.time) + " s");
+        owed[static_cast<size_t>(task)][static_cast<size_t>(nail)] = 1;
+    }
+    for (int task : d.cancelledTasks) {
+        if (task < 1 || task > in.numTasks())
+            throw InputError("cancelled task " + std::to_string(task) + " is not a task of phase " + was.name + " (1.." + std::to_string(in.numTasks()) + ")");
+        std::fill(owed[static_cast<size_t>(task)].begin(), owed[static_cast<size_t>(task)].end(), 0);
+    }
+    // Each run of consecutive owed nails of a task is a task of the continued phase.
+    PhasePlan next;
+    next.name = was.name;
+    next.unit = was.unit;
+    next.turned = was.turned;
+    next.workHeight = was.workHeight;
+    next.stitch = was.stitch;
+    next.startMagazine = std::max(0, magazine);
+    next.workcell = was.workcell;
+    next.workcell.tasks.clear();
+    for (int t = 1; t <= in.numTasks(); ++t) {
+        const std::vector<Point3>& nails = was.tasks[static_cast<size_t>(t - 1)].nails;
+        for (int s = 0; s < in.task(t).nails();) {
+            if (!owed[static_cast<size_t>(t)][static_cast<size_t>(s)]) {
+                ++s;
+                continue;
+            }
+            int e = s;
+            while (e + 1 < in.task(t).nails() && owed[static_cast<size_t>(t)][static_cast<size_t>(e + 1)]) ++e;
+            ElementTask run;
+            run.what = was.tasks[static_cast<size_t>(t - 1)].what + (s == 0 && e == in.task(t).nails() - 1 ? "" : " nails " + std::to_string(s) + ".." + std::to_string(e));
+            run.nails.assign(nails.begin() + s, nails.begin() + e + 1);
+            next.workcell.tasks.push_back({run.nails.front(), 1});
+            if (!atOnePlace(run.nails)) next.workcell.tasks.push_back({run.nails.back(), 1});
+            next.tasks.push_back(std::move(run));
+            s = e + 1;
+        }
+    }
+    if (next.tasks.empty()) throw InputError("nothing is left to nail in phase " + was.name + " at " + std::to_string(d.time) + " s");
+    // Path costs from the phase's own: nodes at the same place keep their paths (re-checked).
+    Stopwatch stage;
+    std::vector<int> nodeOf{0};
+    for (const WorkcellTask& t : next.workcell.tasks) {
+        int found = -1;
+        for (size_t k = 0; k < was.workcell.tasks.size() && found < 0; ++k)
+            if (sameStitchPoint(was.workcell.tasks[k].position, t.position)) found = static_cast<int>(k) + 1;
+        nodeOf.push_back(found);
+    }
+    CostMapOptions costOptions;
+    costOptions.seed = plan.settings.seed;
+    costOptions.threads = plan.settings.threads;
+    costOptions.progress = callbacks.pathPairs;
+    costOptions.warn = callbacks.warn;
+    MatrixStart start;
+    start.travelPoint = {rest.x, rest.y, next.workcell.travelHeight};
+    IncrementalCostReport report;
+    next.matrix.emplace(updatePathCosts(PreviousMatrix{*was.matrix, was.workcell, nullptr, nodeOf}, next.workcell, costOptions, start, report));
+    next.origin = PassOrigin{rest, next.matrix->startPaths()};
+    ElementPlan out;
+    out.file = plan.file;
+    out.elementName = plan.elementName;
+    out.machine = plan.machine;
+    out.settings = plan.settings;
+    out.nailsBlocked = plan.nailsBlocked;
+    out.seconds.costs += stage.seconds();
+    completePhase(next, plan.settings, out.seconds);
+    std::map<int, int> left{{next.unit.code, magazineLeft(next)}};
+    out.phases.push_back(std::move(next));
+    // The later phases again, each with what its unit's magazine now holds.
+    for (size_t k = d.phase + 1; k < plan.phases.size(); ++k) {
+        PhasePlan later = plan.phases[k];
+        if (left.count(later.unit.code)) later.startMagazine = left[later.unit.code];
+        completePhase(later, plan.settings, out.seconds);
+        left[later.unit.code] = magazineLeft(later);
+        out.phases.push_back(std::move(later));
+    }
+    out.seconds.total = total.seconds();
+    return out;
 }
 
 }  // namespace gantryplan

@@ -18,7 +18,7 @@ namespace gantryplan {
 struct PassLeg {
     bool alongOneLine = false;  // straight along the line the tool is on: only `on` is used
     std::vector<Point3> off;    // along the line it leaves, to `fromNode`'s work point (empty: it is there)
-    int fromNode = 0, toNode = 0;  // the cached path between the points above them (0: the storage)
+    int fromNode = 0, toNode = 0;  // the cached path between the points above them (0: the storage; from -1: the origin)
     std::vector<Point3> on;     // along the line it enters, from `toNode`'s work point to the pass's first nail
 };
 
@@ -33,9 +33,19 @@ struct PassTour {
     PassLeg home;  // to the storage (toNode 0, `on` empty)
 };
 
+// Where a continued phase begins (pipeline/ElementPlan.h continueElementPlan): the tool at rest at
+// `rest`; `pathsFromStart[j]` runs from the point above it at travel height to node j's
+// (PathCostMatrix::startPaths). The first tour rises from the rest point, follows the start's path
+// (a leg from node -1) and carries on like any tour; it has no refill.
+struct PassOrigin {
+    Point3 rest;
+    std::vector<std::vector<Point3>> pathsFromStart;
+};
+
 // `paths[i][j]` as for stitchTrajectory; `feedSpeed` caps the moves along a line. InputError when a
 // leg names a node or path that does not fit.
 Trajectory stitchPasses(const Workcell& workcell, const std::vector<PassTour>& tours,
-                        const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings, double feedSpeed);
+                        const std::vector<std::vector<std::vector<Point3>>>& paths, const StitchSettings& settings, double feedSpeed,
+                        const PassOrigin* origin = nullptr);
 
 }  // namespace gantryplan

@@ -15,6 +15,7 @@
 #include "environments/Workcell.h"
 #include "highlevel/LineInstance.h"
 #include "highlevel/Solver.h"
+#include "lowlevel/PassStitcher.h"
 #include "lowlevel/Trajectory.h"
 #include "lowlevel/TrajectoryValidator.h"
 #include "pipeline/Machine.h"
@@ -50,6 +51,7 @@ struct PhasePlan {
     std::vector<ElementTask> tasks;
     Workcell workcell;       // the table, the storage, every line end as a task, the obstacles standing
     StitchSettings stitch;   // the machine's motion with the unit's shot
+    std::optional<PassOrigin> origin;  // a continued phase: where the tool rests and its paths from there
     std::optional<PathCostMatrix> matrix;
     std::optional<LineInstance> instance;
     SolveResult result;
@@ -88,12 +90,31 @@ ElementPlan planElementFile(const std::filesystem::path& wup, const Machine& mac
 // The phase's sequencing problem (docs/lines.md "Costs"), in seconds: between two nodes the
 // retract from the first's work point, the moves along `paths[i][j]` (its own path costs' paths, or
 // others between the same nodes) and the descent to the second's; along a line the moves from nail
-// to nail at the unit's feed; a refill before every tour from the storage.
+// to nail at the unit's feed; a refill before every tour from the storage. It starts with
+// startMagazine nails at the storage, or where the origin rests (up from there, its path, down).
 LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths);
 
 // The trajectory of another solution of a phase's instance, stitched as the plan's was (what a
 // baseline sequence would run; not re-validated).
 Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution);
+
+// A plan stopped during a phase (docs/lines.md "Continuing a plan"): `time` seconds into the
+// trajectory of phase `phase` (the move under way is finished, a shot under way set), some nails
+// that were shot but did not hold (owed again), some of that phase's tasks no longer to be nailed.
+struct ElementDisruption {
+    size_t phase = 0;
+    double time = 0;
+    std::vector<std::pair<int, int>> failedNails;  // (task 1-based, nail 0-based along it)
+    std::vector<int> cancelledTasks;               // 1-based
+};
+
+// The element's plan from there: the stopped phase continued from where the tool rests with what
+// its magazine holds, its owed nails (each run of consecutive owed nails of a line a task of its
+// own, path costs updated from the phase's own), then every later phase planned again with the
+// magazine the continuation leaves. The phases before are done and not in it. InputError for a
+// disruption that does not fit the plan (a phase or task that is not there, a failed nail not yet
+// shot, nothing left to nail in the phase).
+ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption& disruption, const PlanCallbacks& callbacks = {});
 
 // What sequencing on straight-line moves costs an element (docs/lines.md "Straight moves or path
 // costs"): per phase, the moves (s, all but the shots and the passes) of the plan's own sequence and

@@ -381,6 +381,7 @@ cli("plan --element {wup} --time-limit 0 --out {out}", "time-limit")
 cli("compare --element {wup} --count 3 --out {out}", "--count does not apply to --element")
 cli("compare --element /nonexistent/e.wup --out {out}", "/nonexistent/e.wup")
 
+
 here = os.path.dirname(os.path.abspath(__file__))
 with open(os.path.join(here, "corpus.tsv"), "w") as f:
     f.write("# kind\ttarget\tbad\texpect  (written by make_corpus.py; see its docstring)\n")
