@@ -481,7 +481,7 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
     EXPECT_EQ(compared.exitCode, 0) << compared.err;
     EXPECT_NE(compared.out.find("| PLA1 |"), std::string::npos) << compared.out;
     EXPECT_TRUE(fs::exists(dir / "compared" / "compare.md"));
-    const CliRun continued = run("replan --element '" + wall + "' --phase PLI1 --time 60 --cancel-task 4 --cache '' --out continued", dir);
+    const CliRun continued = run("replan --element '" + wall + "' --phase PLI1 --time 60 --cancel-task 4 --add-obstacle box:0.7,0.2,0,0.85,1.4,1:stack --cache '' --out continued", dir);
     EXPECT_EQ(continued.exitCode, 0) << continued.err;
     EXPECT_NE(continued.out.find("2 phases"), std::string::npos) << continued.out;
     EXPECT_TRUE(fs::exists(dir / "continued" / "PLI1.gcode"));
@@ -493,6 +493,7 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
              {"compare --element '" + wall + "' --solvers ls --out bad", "--solvers does not apply to --element"},
              {"replan --element '" + wall + "' --out bad", "--element needs --phase"},
              {"replan --element '" + wall + "' --phase PLI1 --map x.bt --out bad", "--map does not apply to --element"},
+             {"replan --element '" + wall + "' --phase PLI1 --add-obstacle cylinder:1,1,0.1,0,1 --out bad", "takes boxes"},
              {"replan --out bad", "--plan is required"}}) {
         const CliRun r = run(args, dir);
         EXPECT_EQ(r.exitCode, 2) << args;

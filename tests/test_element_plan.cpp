@@ -235,3 +235,25 @@ TEST(ElementPlan, RefusesADisruptionThatDoesNotFit) {
     d.cancelledTasks.clear();
     EXPECT_THROW(continueElementPlan(plan, d), InputError);
 }
+
+TEST(ElementPlan, ContinuesAroundAStackSetDownOnTheTable) {
+    const ElementPlan& plan = wallPlan();
+    const PhasePlan& inside = plan.phases[1];
+    ElementDisruption d;
+    d.phase = 1;
+    d.time = 0.3 * inside.trajectory.duration();
+    // A stack set down beside the wall, between the storage and the element, reaching above the travel height.
+    const Point3 storage = inside.workcell.storage;
+    const double top = inside.workcell.travelHeight + 0.2;
+    d.addedBoxes.push_back({{storage.x + 0.2, storage.y - 0.3, 0}, {storage.x + 0.35, storage.y + 0.9, top}, "stack"});
+    const ElementPlan continued = continueElementPlan(plan, d);
+    const PhasePlan& rest = continued.phases.front();
+    EXPECT_TRUE(rest.check.valid) << rest.check.problem;
+    ASSERT_EQ(rest.workcell.boxes.size(), inside.workcell.boxes.size() + 1);
+    EXPECT_GT(rest.matrix->detourPairs(), 0);
+    // A stack on an owed nail is refused by name.
+    ElementDisruption over = d;
+    const Point3 owed = inside.tasks.back().nails.back();
+    over.addedBoxes = {{{owed.x - 0.05, owed.y - 0.05, 0}, {owed.x + 0.05, owed.y + 0.05, 1.5}, "box on a nail"}};
+    EXPECT_THROW(continueElementPlan(plan, over), InputError);
+}

@@ -64,7 +64,7 @@ namespace {
 // replan --element: the element planned as plan --element plans it, stopped and continued.
 template <typename Args>
 int continueElement(const Args& a, const CLI::App& cmd) {
-    for (const char* other : {"--plan", "--state", "--workcell", "--add-obstacle", "--map", "--model", "--iterations", "--sample-seconds"})
+    for (const char* other : {"--plan", "--state", "--workcell", "--map", "--model", "--iterations", "--sample-seconds"})
         if (cmd.count(other)) throw InputError(std::string(other) + " does not apply to --element (docs/lines.md)");
     if (a.phase.empty()) throw InputError("--element needs --phase: the phase it stopped in");
     PlanSettings settings;
@@ -73,19 +73,8 @@ int continueElement(const Args& a, const CLI::App& cmd) {
     settings.threads = a.settings.threads;
     settings.solver = a.settings.solver;
     if (a.settings.timeLimitSeconds > 0) settings.timeLimitSeconds = a.settings.timeLimitSeconds;
-    const Machine machine = a.machine.empty() ? defaultMachine() : readMachineFile(a.machine);
-    PlanCallbacks callbacks;
-    callbacks.pathPairs = progressPrinter("path-cost pairs");
-    callbacks.warn = printWarning;
-    const ElementPlan plan = planElementFile(a.element, machine, settings, callbacks);
+    // What the disruption says is read before the element is planned: a bad option fails at once.
     ElementDisruption d;
-    d.phase = plan.phases.size();
-    std::string names;
-    for (size_t k = 0; k < plan.phases.size(); ++k) {
-        if (plan.phases[k].name == a.phase) d.phase = k;
-        names += (names.empty() ? "" : ", ") + plan.phases[k].name;
-    }
-    if (d.phase == plan.phases.size()) throw InputError("--phase " + a.phase + " is not a phase of the plan (" + names + ")");
     d.time = a.time;
     for (const std::string& f : a.failedNails) {
         const size_t colon = f.find(':');
@@ -94,6 +83,22 @@ int continueElement(const Args& a, const CLI::App& cmd) {
         d.failedNails.push_back({v[0], v[1]});
     }
     d.cancelledTasks = a.cancelledTasks;
+    WorldChange change;
+    for (const std::string& o : a.obstacles) parseObstacle(o, "--add-obstacle", change);
+    if (!change.addCylinders.empty()) throw InputError("--add-obstacle with --element takes boxes (box:x0,y0,z0,x1,y1,z1)");
+    d.addedBoxes = change.addBoxes;
+    const Machine machine = a.machine.empty() ? defaultMachine() : readMachineFile(a.machine);
+    PlanCallbacks callbacks;
+    callbacks.pathPairs = progressPrinter("path-cost pairs");
+    callbacks.warn = printWarning;
+    const ElementPlan plan = planElementFile(a.element, machine, settings, callbacks);
+    d.phase = plan.phases.size();
+    std::string names;
+    for (size_t k = 0; k < plan.phases.size(); ++k) {
+        if (plan.phases[k].name == a.phase) d.phase = k;
+        names += (names.empty() ? "" : ", ") + plan.phases[k].name;
+    }
+    if (d.phase == plan.phases.size()) throw InputError("--phase " + a.phase + " is not a phase of the plan (" + names + ")");
     const ElementPlan next = continueElementPlan(plan, d, callbacks);
     writeElementPlanFiles(next, a.out);
     std::cout << elementPlanSummary(next);

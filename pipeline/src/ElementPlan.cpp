@@ -533,6 +533,8 @@ ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption
         }
     }
     if (next.tasks.empty()) throw InputError("nothing is left to nail in phase " + was.name + " at " + std::to_string(d.time) + " s");
+    next.workcell.boxes.insert(next.workcell.boxes.end(), d.addedBoxes.begin(), d.addedBoxes.end());
+    next.workcell.validate();  // an added obstacle over an owed nail is named
     // Path costs from the phase's own: nodes at the same place keep their paths (re-checked).
     Stopwatch stage;
     std::vector<int> nodeOf{0};
@@ -550,7 +552,11 @@ ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption
     MatrixStart start;
     start.travelPoint = {rest.x, rest.y, next.workcell.travelHeight};
     IncrementalCostReport report;
-    next.matrix.emplace(updatePathCosts(PreviousMatrix{*was.matrix, was.workcell, nullptr, nodeOf}, next.workcell, costOptions, start, report));
+    try {
+        next.matrix.emplace(updatePathCosts(PreviousMatrix{*was.matrix, was.workcell, nullptr, nodeOf}, next.workcell, costOptions, start, report));
+    } catch (const UnreachableTaskError& e) {
+        throw InfeasibleError("phase " + was.name + ": no collision-free path reaches every owed line any more (" + std::string(e.what()) + ")");
+    }
     next.origin = PassOrigin{rest, next.matrix->startPaths()};
     ElementPlan out;
     out.file = plan.file;

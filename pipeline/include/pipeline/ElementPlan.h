@@ -100,12 +100,14 @@ Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution);
 
 // A plan stopped during a phase (docs/lines.md "Continuing a plan"): `time` seconds into the
 // trajectory of phase `phase` (the move under way is finished, a shot under way set), some nails
-// that were shot but did not hold (owed again), some of that phase's tasks no longer to be nailed.
+// that were shot but did not hold (owed again), some of that phase's tasks no longer to be nailed,
+// obstacles that appeared (they stand for the rest of the phase).
 struct ElementDisruption {
     size_t phase = 0;
     double time = 0;
     std::vector<std::pair<int, int>> failedNails;  // (task 1-based, nail 0-based along it)
     std::vector<int> cancelledTasks;               // 1-based
+    std::vector<BoxObstacle> addedBoxes;           // on the table now (a clamp, a stack set down), table frame
 };
 
 // The element's plan from there: the stopped phase continued from where the tool rests with what
@@ -113,7 +115,8 @@ struct ElementDisruption {
 // own, path costs updated from the phase's own), then every later phase planned again with the
 // magazine the continuation leaves. The phases before are done and not in it. InputError for a
 // disruption that does not fit the plan (a phase or task that is not there, a failed nail not yet
-// shot, nothing left to nail in the phase).
+// shot, nothing left to nail in the phase, an obstacle over an owed nail); InfeasibleError when
+// an added obstacle cuts a line end off.
 ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption& disruption, const PlanCallbacks& callbacks = {});
 
 // What sequencing on straight-line moves costs an element (docs/lines.md "Straight moves or path
