@@ -1,6 +1,7 @@
 // The compiled half of `import gantryplan`: thin bindings over the library's value types. Arrays
 // cross as numpy arrays (metres, seconds, nails); gantryplan's errors become Python exceptions of
 // the matching kind (docs/python.md).
+#include <array>
 #include <cmath>
 
 #include <pybind11/functional.h>
@@ -426,4 +427,25 @@ PYBIND11_MODULE(_gantryplan, m) {
         py::arg("wup"), py::arg("machine") = "", py::arg("costs") = "rrtstar", py::arg("solver") = "auto", py::arg("time_limit") = 60.0,
         py::arg("seed") = 1, py::arg("cache") = "",
         "a WUP element on a machine (default: the shipped one), phase by phase: path costs, nail-line sequence, trajectories");
+    m.def(
+        "continue_element",
+        [](const ElementPlan& plan, const std::string& phase, double time, const std::vector<std::pair<int, int>>& failedNails,
+           const std::vector<int>& cancelledTasks, const std::vector<std::array<double, 6>>& boxes) {
+            ElementDisruption d;
+            d.phase = plan.phases.size();
+            for (size_t k = 0; k < plan.phases.size(); ++k)
+                if (plan.phases[k].name == phase) d.phase = k;
+            if (d.phase == plan.phases.size()) throw InputError("phase '" + phase + "' is not a phase of the plan");
+            requireNumber("time", time, 0, 1e7);
+            d.time = time;
+            d.failedNails = failedNails;
+            d.cancelledTasks = cancelledTasks;
+            for (const auto& b : boxes) d.addedBoxes.push_back({{b[0], b[1], b[2]}, {b[3], b[4], b[5]}, "added"});
+            py::gil_scoped_release release;
+            return continueElementPlan(plan, d);
+        },
+        py::arg("plan"), py::arg("phase"), py::arg("time"), py::arg("failed_nails") = std::vector<std::pair<int, int>>{},
+        py::arg("cancelled_tasks") = std::vector<int>{}, py::arg("added_boxes") = std::vector<std::array<double, 6>>{},
+        "the plan stopped `time` s into `phase` and continued: failed nails (task, nail) owed again, cancelled tasks dropped, "
+        "boxes (x0, y0, z0, x1, y1, z1) set on the table (docs/lines.md \"Continuing a plan\")");
 }

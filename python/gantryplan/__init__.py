@@ -23,6 +23,7 @@ from ._gantryplan import (  # noqa: F401
     Trajectory,
     Visit,
     Workcell,
+    continue_element,
     cost_matrix,
     data_directory,
     default_scenario,

@@ -154,3 +154,15 @@ def test_plan_element_sets_every_nail_and_writes_its_programs(tmp_path):
     assert {"plan.json", "plan.svg", "PLA1.gcode", "PLA1.html"} <= set(os.listdir(tmp_path / "out"))
     with pytest.raises(gp.InputError):
         gp.plan_element(wall, solver="ga")
+
+
+def test_continue_element_owes_the_rest_of_the_phase_and_refuses_a_bad_stop():
+    wall = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data", "wup", "wall-latin1-crlf.wup")
+    plan = gp.plan_element(wall)
+    inside = plan.phases[1]
+    cont = gp.continue_element(plan, "PLI1", 0.5 * inside.trajectory.duration, cancelled_tasks=[1])
+    assert [p.name for p in cont.phases] == ["PLI1", "PLA1"]
+    assert all(p.valid for p in cont.phases)
+    assert cont.phases[0].nails < inside.nails
+    with pytest.raises(gp.InputError):
+        gp.continue_element(plan, "PLX", 1.0)
