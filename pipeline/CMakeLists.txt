@@ -24,6 +24,7 @@ add_library(gantryplan_pipeline
   src/ElementInspection.cpp
   src/ElementPlan.cpp
   src/ElementPlanFiles.cpp
+  src/ElementSimulation.cpp
   src/ExecutionState.cpp
   src/Machine.cpp
   src/MapPlacement.cpp

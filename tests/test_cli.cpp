@@ -485,6 +485,9 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
     EXPECT_EQ(continued.exitCode, 0) << continued.err;
     EXPECT_NE(continued.out.find("2 phases"), std::string::npos) << continued.out;
     EXPECT_TRUE(fs::exists(dir / "continued" / "PLI1.gcode"));
+    const CliRun simulated = run("simulate --element '" + wall + "' --disruptions 6 --cache ''", dir);
+    EXPECT_EQ(simulated.exitCode, 0) << simulated.err;
+    EXPECT_NE(simulated.out.find("0 lost, 0 doubled"), std::string::npos) << simulated.out;
     for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
              {"plan --element '" + wall + "' --scenario x.json --out bad", "--element and --scenario"},
              {"plan --element '" + wall + "' --solver ga --cache '' --out bad", "does not plan nail lines"},
@@ -494,7 +497,8 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
              {"replan --element '" + wall + "' --out bad", "--element needs --phase"},
              {"replan --element '" + wall + "' --phase PLI1 --map x.bt --out bad", "--map does not apply to --element"},
              {"replan --element '" + wall + "' --phase PLI1 --add-obstacle cylinder:1,1,0.1,0,1 --out bad", "takes boxes"},
-             {"replan --out bad", "--plan is required"}}) {
+             {"replan --out bad", "--plan is required"},
+             {"simulate --element '" + wall + "' --jobs 2", "--jobs does not apply to --element"}}) {
         const CliRun r = run(args, dir);
         EXPECT_EQ(r.exitCode, 2) << args;
         EXPECT_EQ(lineCount(r.err), 1) << args << ": " << r.err;

@@ -15,6 +15,7 @@
 #include "highlevel/Validator.h"
 #include "lowlevel/TrajectoryStitcher.h"
 #include "pipeline/ElementPlan.h"
+#include "pipeline/ElementSimulation.h"
 
 using namespace gantryplan;
 
@@ -256,4 +257,15 @@ TEST(ElementPlan, ContinuesAroundAStackSetDownOnTheTable) {
     const Point3 owed = inside.tasks.back().nails.back();
     over.addedBoxes = {{{owed.x - 0.05, owed.y - 0.05, 0}, {owed.x + 0.05, owed.y + 0.05, 1.5}, "box on a nail"}};
     EXPECT_THROW(continueElementPlan(plan, over), InputError);
+}
+
+TEST(ElementPlan, SeededDisruptionsLoseAndDoubleNoNail) {
+    const ElementSimulationReport r = simulateElement(wallPlan(), 11, 24);
+    EXPECT_EQ(r.disruptions, 24);
+    EXPECT_LT(r.refused, 12);
+    EXPECT_GT(r.nailsOwed, 300);
+    EXPECT_EQ(r.nailsLost, 0);
+    EXPECT_EQ(r.nailsDoubled, 0);
+    EXPECT_EQ(r.invalidContinuations, 0);
+    EXPECT_TRUE(r.passed()) << (r.problems.empty() ? "" : r.problems.front());
 }

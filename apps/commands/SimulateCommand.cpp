@@ -7,6 +7,7 @@
 
 #include "CliSupport.h"
 #include "core/Stopwatch.h"
+#include "pipeline/ElementSimulation.h"
 #include "pipeline/Simulator.h"
 
 namespace gantryplan::cli {
@@ -18,6 +19,7 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
         std::string cache = ".gantryplan-cache", machine;
         std::string objective = "distance", moves = "plane";
         bool verbose = false;
+        std::string element;
     };
     auto a = std::make_shared<Args>();
     SimulationSettings& s = a->settings;
@@ -38,9 +40,32 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--threads", s.replan.threads, "path-planning threads")->capture_default_str()->check(threadCount());
     addMotionOptions(*cmd, a->objective, a->moves, s.motion.blendTolerance);
     cmd->add_flag("--verbose", a->verbose, "one line per disruption");
-    cmd->callback([a, &exitCode] {
+    cmd->add_option("--element", a->element,
+                    "disrupt a real element's plan instead (WUP; --machine, --cache, --seed, --disruptions): each stops it at a random "
+                    "time of a random phase, fails a shot nail or cancels a line not begun, continues it and recounts the nails "
+                    "(docs/lines.md)");
+    cmd->callback([a, cmd, &exitCode] {
         exitCode = runGuarded([&] {
             Stopwatch clock;
+            if (!a->element.empty()) {
+                for (const char* other : {"--jobs", "--scenario", "--family", "--tasks", "--costs", "--solver", "--iterations", "--time-limit",
+                                          "--objective", "--moves", "--blend-tolerance", "--verbose"})
+                    if (cmd->count(other)) throw InputError(std::string(other) + " does not apply to --element (docs/lines.md)");
+                PlanSettings plan;
+                plan.cache = a->cache;
+                plan.seed = a->settings.seed;
+                plan.threads = a->settings.replan.threads;
+                const Machine machine = a->machine.empty() ? defaultMachine() : readMachineFile(a->machine);
+                const ElementPlan planned = planElementFile(a->element, machine, plan);
+                const ElementSimulationReport r = simulateElement(planned, a->settings.seed, a->settings.disruptions);
+                std::cout << std::fixed << std::setprecision(3) << "simulated " << r.disruptions << " disruptions of " << planned.elementName << " ("
+                          << planned.phases.size() << " phases), " << r.refused << " refused (nothing left to nail)\n";
+                std::cout << "nails: " << r.nailsOwed << " owed, " << r.nailsSet << " set; " << r.nailsLost << " lost, " << r.nailsDoubled << " doubled\n";
+                std::cout << "continuations: " << r.invalidContinuations << " invalid; " << r.meanSeconds << " s mean, " << r.maxSeconds << " s max\n";
+                for (const std::string& p : r.problems) std::cout << "FAILED: " << p << "\n";
+                std::cout << (r.passed() ? "all checks passed" : "checks failed") << " in " << clock.seconds() << " s\n";
+                return r.passed() ? 0 : kExitInternal;
+            }
             SimulationSettings settings = a->settings;
             for (const std::string& f : a->scenarios) settings.scenarios.push_back(f);
             settings.cache = a->cache;
