@@ -31,6 +31,7 @@ add_library(gantryplan_highlevel
   src/SolverRegistry.cpp
   src/PassSequence.cpp
   src/lines/LineExactSolver.cpp
+  src/lines/LineGeneticSolver.cpp
   src/lines/LineLocalSearch.cpp
   src/lines/LineNearestNeighbour.cpp
   src/lines/LineSolvers.cpp

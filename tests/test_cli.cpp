@@ -490,7 +490,7 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
     EXPECT_NE(simulated.out.find("0 lost, 0 doubled"), std::string::npos) << simulated.out;
     for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
              {"plan --element '" + wall + "' --scenario x.json --out bad", "--element and --scenario"},
-             {"plan --element '" + wall + "' --solver ga --cache '' --out bad", "does not plan nail lines"},
+             {"plan --element '" + wall + "' --solver policy --cache '' --out bad", "does not plan nail lines"},
              {"plan --element '" + wall + "' --polish 2 --out bad", "--polish does not apply to --element"},
              {"plan --element nowhere.wup --out bad", "nowhere.wup"},
              {"compare --element '" + wall + "' --solvers ls --out bad", "--solvers does not apply to --element"},

@@ -231,7 +231,7 @@ TEST(LineSolvers, ExactIsTheBestPassSequenceAndCloseToTheBestOverAllShots) {
         EXPECT_FALSE(exact.stats.lowerBound);
         const double shots = bestOverShots(in);
         EXPECT_GE(exact.cost, shots - 1e-9) << "seed " << seed;
-        for (const char* other : {"nn", "ls", "written"}) EXPECT_GE(solveLines(in, other, {}).cost, exact.cost - 1e-9) << other;
+        for (const char* other : {"nn", "ls", "ga", "written"}) EXPECT_GE(solveLines(in, other, {}).cost, exact.cost - 1e-9) << other;
         ++cases;
         agree += exact.cost <= shots + 1e-9;
         worst = std::max(worst, exact.cost / shots - 1);
@@ -272,6 +272,7 @@ TEST(LineSolvers, AutoIsExactOnFewLinesAndTheStartIsHonoured) {
     const SolveResult big = solveLines(randomLines(8, 12, 5, 10), "auto", {});
     EXPECT_EQ(big.stats.solver, "auto:ls");
     EXPECT_THROW(solveLines(small, "policy", {}), InputError);
+    EXPECT_THROW(solveLines(small, "regions", {}), InputError);
     EXPECT_THROW(solveLines(randomLines(9, 8, 2, 4), "exact", {}), InputError);
 }
 
@@ -280,4 +281,18 @@ TEST(LineSolvers, AreDeterministicBySeed) {
     SolveOptions o;
     o.seed = 5;
     EXPECT_EQ(solveLines(in, "ls", o).solution, solveLines(in, "ls", o).solution);
+}
+
+TEST(LineSolvers, TheGeneticAlgorithmBeatsNearestNeighbourAndIsDeterministicBySeed) {
+    double ga = 0, nn = 0;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const LineInstance in = randomLines(400 + seed, 30, 10, 25);
+        SolveOptions o;
+        o.seed = seed;
+        o.iterationLimit = 15;
+        const SolveResult g = solveLines(in, "ga", o);
+        EXPECT_EQ(g.solution, solveLines(in, "ga", o).solution);
+        ga += g.cost, nn += solveLines(in, "nn", o).cost;
+    }
+    EXPECT_LT(ga, 0.97 * nn);
 }

@@ -153,7 +153,7 @@ def test_plan_element_sets_every_nail_and_writes_its_programs(tmp_path):
     plan.write(str(tmp_path / "out"))
     assert {"plan.json", "plan.svg", "PLA1.gcode", "PLA1.html"} <= set(os.listdir(tmp_path / "out"))
     with pytest.raises(gp.InputError):
-        gp.plan_element(wall, solver="ga")
+        gp.plan_element(wall, solver="policy")
 
 
 def test_continue_element_owes_the_rest_of_the_phase_and_refuses_a_bad_stop():

@@ -5,6 +5,7 @@
 //   nn       nearest neighbour: the nearest end of a line not yet nailed, refill when empty
 //   ls       iterated local search over pass sequences (flip a line, move lines, reverse a run of
 //            lines), each sequence priced with its best refills (PassPricer)
+//   ga       a memetic genetic algorithm over pass sequences: order crossover, each child descended
 //   exact    every pass sequence of up to 7 lines: the best among pass sequences (not claimed
 //            optimal: a sequence of shots may beat it)
 //   auto     exact up to 7 lines, ls beyond
@@ -27,6 +28,7 @@ SolveResult solveLines(const LineInstance& instance, const std::string& solver, 
 // The solvers themselves (one file each in highlevel/src/lines/).
 PassOrder nearestNeighbourOrder(const LineInstance& instance);
 SolveResult solveLinesLocally(const LineInstance& instance, const SolveOptions& options);
+SolveResult solveLinesGenetically(const LineInstance& instance, const SolveOptions& options);
 SolveResult solveLinesExactly(const LineInstance& instance, const SolveOptions& options);
 constexpr int kMaxExactLines = 7;
 

@@ -10,7 +10,7 @@
 namespace gantryplan {
 
 const std::vector<std::string>& lineSolverNames() {
-    static const std::vector<std::string> names{"auto", "exact", "ls", "nn", "written"};
+    static const std::vector<std::string> names{"auto", "exact", "ga", "ls", "nn", "written"};
     return names;
 }
 
@@ -41,6 +41,7 @@ SolveResult solveLines(const LineInstance& in, const std::string& solver, const 
     if (solver == "written") result = fromOrder(in, "written", writtenOrder(in), false);
     else if (solver == "nn") result = fromOrder(in, "nn", nearestNeighbourOrder(in), false);
     else if (solver == "ls") result = solveLinesLocally(in, options);
+    else if (solver == "ga") result = solveLinesGenetically(in, options);
     else if (solver == "exact") result = solveLinesExactly(in, options);
     else if (solver == "auto") {
         result = in.numTasks() <= kMaxExactLines ? solveLinesExactly(in, options) : solveLinesLocally(in, options);
