@@ -481,7 +481,7 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
     EXPECT_EQ(compared.exitCode, 0) << compared.err;
     EXPECT_NE(compared.out.find("| PLA1 |"), std::string::npos) << compared.out;
     EXPECT_TRUE(fs::exists(dir / "compared" / "compare.md"));
-    const CliRun continued = run("replan --element '" + wall + "' --phase PLI1 --time 60 --cancel-task 4 --add-obstacle box:0.7,0.2,0,0.85,1.4,1:stack --cache '' --out continued", dir);
+    const CliRun continued = run("replan --element '" + wall + "' --phase PLI1 --time 60 --cancel-task 4 --add-obstacle box:0.7,0.2,0,0.85,1.4,1:stack --add-line 2.2,1.5,2.2,2.5,0.2 --cache '' --out continued", dir);
     EXPECT_EQ(continued.exitCode, 0) << continued.err;
     EXPECT_NE(continued.out.find("2 phases"), std::string::npos) << continued.out;
     EXPECT_TRUE(fs::exists(dir / "continued" / "PLI1.gcode"));
@@ -498,7 +498,10 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
              {"replan --element '" + wall + "' --phase PLI1 --map x.bt --out bad", "--map does not apply to --element"},
              {"replan --element '" + wall + "' --phase PLI1 --add-obstacle cylinder:1,1,0.1,0,1 --out bad", "takes boxes"},
              {"replan --out bad", "--plan is required"},
-             {"simulate --element '" + wall + "' --jobs 2", "--jobs does not apply to --element"}}) {
+             {"simulate --element '" + wall + "' --jobs 2", "--jobs does not apply to --element"},
+             {"replan --element '" + wall + "' --phase PLI1 --add-line 1,1,2,x,0.1 --out bad", "--add-line takes"},
+             {"replan --element '" + wall + "' --phase PLI1 --add-line 1,1,2,2,0 --out bad", "SPACING > 0"},
+             {"replan --element '" + wall + "' --phase PLI1 --add-line 0,0,1e6,0,0.001 --out bad", "more than 10000 nails"}}) {
         const CliRun r = run(args, dir);
         EXPECT_EQ(r.exitCode, 2) << args;
         EXPECT_EQ(lineCount(r.err), 1) << args << ": " << r.err;

@@ -213,6 +213,20 @@ TEST(ElementPlan, ContinuesAfterAJamMidLineAndACancelledLineSettingEveryOwedNail
                             [&](const TrajectorySegment& s) { return s.startTime < d.time && sameStitchPoint(s.to, start); }));
     EXPECT_LE(rest.result.solution.tours.front().nailsLoaded(), rest.startMagazine);
     EXPECT_LE(rest.startMagazine, rest.unit.magazineNails);
+    // A line added at the same stop is nailed too, each of its nails once.
+    ElementDisruption more = d;
+    ElementTask added;
+    added.what = "added line";
+    const Point3 a = inside.tasks.front().nails.front();
+    for (int k = 0; k < 4; ++k) added.nails.push_back({a.x + 0.3, a.y + 0.1 + 0.15 * k, a.z});
+    more.addedTasks = {added};
+    const ElementPlan withLine = continueElementPlan(plan, more);
+    std::vector<Point3> after(shotBefore.begin() + 1, shotBefore.end());
+    for (const TrajectorySegment& s : withLine.phases.front().trajectory.segments())
+        if (s.kind == SegmentKind::Nail) after.push_back(s.from);
+    std::vector<Point3> owedMore = owed;
+    owedMore.insert(owedMore.end(), added.nails.begin(), added.nails.end());
+    EXPECT_EQ(micrometres(after), micrometres(owedMore));
     EXPECT_EQ(continued.phases[1].name, "PLA1");
     EXPECT_EQ(continued.phases[1].instance->totalNails(), plan.phases[2].instance->totalNails());
 }

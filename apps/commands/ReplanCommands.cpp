@@ -87,6 +87,25 @@ int continueElement(const Args& a, const CLI::App& cmd) {
     for (const std::string& o : a.obstacles) parseObstacle(o, "--add-obstacle", change);
     if (!change.addCylinders.empty()) throw InputError("--add-obstacle with --element takes boxes (box:x0,y0,z0,x1,y1,z1)");
     d.addedBoxes = change.addBoxes;
+    std::vector<std::vector<double>> lines;
+    for (const std::string& l : a.addedLines) {
+        std::vector<double> v;
+        for (const std::string& item : splitCommaList(l, "--add-line")) {
+            size_t used = 0;
+            double x = 0;
+            try {
+                x = std::stod(item, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != item.size() || !std::isfinite(x)) throw InputError("--add-line takes X0,Y0,X1,Y1,SPACING in m; got '" + l + "'");
+            v.push_back(x);
+        }
+        if (v.size() != 5 || !(v[4] > 0)) throw InputError("--add-line takes X0,Y0,X1,Y1,SPACING (SPACING > 0) in m; got '" + l + "'");
+        if (nailCount(std::hypot(v[2] - v[0], v[3] - v[1]), v[4], NailSpacingRule::AtMost) > 10000)
+            throw InputError("--add-line asks for more than 10000 nails: '" + l + "'");
+        lines.push_back(v);
+    }
     const Machine machine = a.machine.empty() ? defaultMachine() : readMachineFile(a.machine);
     PlanCallbacks callbacks;
     callbacks.pathPairs = progressPrinter("path-cost pairs");
@@ -99,6 +118,13 @@ int continueElement(const Args& a, const CLI::App& cmd) {
         names += (names.empty() ? "" : ", ") + plan.phases[k].name;
     }
     if (d.phase == plan.phases.size()) throw InputError("--phase " + a.phase + " is not a phase of the plan (" + names + ")");
+    const double z = plan.phases[d.phase].workcell.tasks.front().position.z;  // the phase's work height on the table
+    for (const std::vector<double>& v : lines) {
+        ElementTask t;
+        t.what = "added line";
+        for (const Point3& p : nailPositions({v[0], v[1], z}, {v[2], v[3], z}, v[4], machine.nailSpacing)) t.nails.push_back(p);
+        d.addedTasks.push_back(std::move(t));
+    }
     const ElementPlan next = continueElementPlan(plan, d, callbacks);
     writeElementPlanFiles(next, a.out);
     std::cout << elementPlanSummary(next);
@@ -115,6 +141,7 @@ void addReplanCommand(CLI::App& app, int& exitCode) {
         double time = 0;
         std::vector<std::string> failedNails;
         std::vector<int> cancelledTasks;
+        std::vector<std::string> addedLines;
         ReplanSettings settings;
         PlanFileOptions files;
     };
@@ -132,6 +159,8 @@ void addReplanCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--time", a->time, "with --element: seconds into that phase")->check(numberIn(0, 1e7));
     cmd->add_option("--failed-nail", a->failedNails, "with --element: TASK:NAIL, a nail shot that did not hold (1-based task, 0-based nail; repeat)");
     cmd->add_option("--cancel-task", a->cancelledTasks, "with --element: a task of the phase not to be nailed (1-based; repeat)");
+    cmd->add_option("--add-line", a->addedLines,
+                    "with --element: X0,Y0,X1,Y1,SPACING, a nail line to nail too (the table's frame, m; at the phase's work height; repeat)");
     cmd->add_option("--workcell", a->workcell, "a workcell whose obstacles and map replace the plan's");
     cmd->add_option("--add-obstacle", a->obstacles, "box:x0,y0,z0,x1,y1,z1 or cylinder:x,y,radius,z0,z1 [:label] (repeat for more)");
     cmd->add_option("--map", a->map, "an OctoMap (.bt/.ot) that replaces the plan's");

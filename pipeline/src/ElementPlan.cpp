@@ -532,6 +532,12 @@ ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption
             s = e + 1;
         }
     }
+    for (const ElementTask& added : d.addedTasks) {
+        if (added.nails.empty()) throw InputError("an added line of phase " + was.name + " has no nails");
+        next.workcell.tasks.push_back({added.nails.front(), 1});
+        if (!atOnePlace(added.nails)) next.workcell.tasks.push_back({added.nails.back(), 1});
+        next.tasks.push_back(added);
+    }
     if (next.tasks.empty()) throw InputError("nothing is left to nail in phase " + was.name + " at " + std::to_string(d.time) + " s");
     next.workcell.boxes.insert(next.workcell.boxes.end(), d.addedBoxes.begin(), d.addedBoxes.end());
     next.workcell.validate();  // an added obstacle over an owed nail is named

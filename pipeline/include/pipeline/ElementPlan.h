@@ -101,13 +101,14 @@ Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution);
 // A plan stopped during a phase (docs/lines.md "Continuing a plan"): `time` seconds into the
 // trajectory of phase `phase` (the move under way is finished, a shot under way set), some nails
 // that were shot but did not hold (owed again), some of that phase's tasks no longer to be nailed,
-// obstacles that appeared (they stand for the rest of the phase).
+// lines added to it, obstacles that appeared (they stand for the rest of the phase).
 struct ElementDisruption {
     size_t phase = 0;
     double time = 0;
     std::vector<std::pair<int, int>> failedNails;  // (task 1-based, nail 0-based along it)
     std::vector<int> cancelledTasks;               // 1-based
     std::vector<BoxObstacle> addedBoxes;           // on the table now (a clamp, a stack set down), table frame
+    std::vector<ElementTask> addedTasks;           // lines to nail too (nails on the table, at the phase's work height)
 };
 
 // The element's plan from there: the stopped phase continued from where the tool rests with what
