@@ -485,6 +485,9 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
     EXPECT_EQ(continued.exitCode, 0) << continued.err;
     EXPECT_NE(continued.out.find("2 phases"), std::string::npos) << continued.out;
     EXPECT_TRUE(fs::exists(dir / "continued" / "PLI1.gcode"));
+    const CliRun stateRun = run("state --element '" + wall + "' --phase PLI1 --time 60 --cache '' --out s.json", dir);
+    EXPECT_EQ(stateRun.exitCode, 0) << stateRun.err;
+    EXPECT_NE(slurp((dir / "s.json").string()).find("gantryplan.element_state"), std::string::npos);
     const CliRun simulated = run("simulate --element '" + wall + "' --disruptions 6 --cache ''", dir);
     EXPECT_EQ(simulated.exitCode, 0) << simulated.err;
     EXPECT_NE(simulated.out.find("0 lost, 0 doubled"), std::string::npos) << simulated.out;
@@ -498,6 +501,7 @@ TEST(Cli, PlansAnElementAndRefusesWhatDoesNotApplyWritingNothing) {
              {"replan --element '" + wall + "' --phase PLI1 --map x.bt --out bad", "--map does not apply to --element"},
              {"replan --element '" + wall + "' --phase PLI1 --add-obstacle cylinder:1,1,0.1,0,1 --out bad", "takes boxes"},
              {"replan --out bad", "--plan is required"},
+             {"state --element '" + wall + "' --time 3 --out bad", "--element needs --phase and --time"},
              {"simulate --element '" + wall + "' --jobs 2", "--jobs does not apply to --element"},
              {"replan --element '" + wall + "' --phase PLI1 --add-line 1,1,2,x,0.1 --out bad", "--add-line takes"},
              {"replan --element '" + wall + "' --phase PLI1 --add-line 1,1,2,2,0 --out bad", "SPACING > 0"},

@@ -283,3 +283,23 @@ TEST(ElementPlan, SeededDisruptionsLoseAndDoubleNoNail) {
     EXPECT_EQ(r.invalidContinuations, 0);
     EXPECT_TRUE(r.passed()) << (r.problems.empty() ? "" : r.problems.front());
 }
+
+TEST(ElementPlan, AStopSaysWhichNailsAreSetWhereTheToolIsAndWhatTheMagazineHolds) {
+    const ElementPlan& plan = wallPlan();
+    const PhasePlan& inside = plan.phases[1];
+    const double t = 0.6 * inside.trajectory.duration();
+    const ElementStop stop = elementStopAt(plan, 1, t);
+    int begun = 0, refills = 0, sinceRefill = 0;
+    for (const TrajectorySegment& s : inside.trajectory.segments()) {
+        if (!(s.startTime < t)) break;
+        if (s.kind == SegmentKind::Nail) ++begun, ++sinceRefill;
+        if (s.kind == SegmentKind::Refill) ++refills, sinceRefill = 0;
+    }
+    EXPECT_EQ(stop.nailsSet(), begun);
+    EXPECT_EQ(stop.magazineNails, (refills ? inside.unit.magazineNails : inside.startMagazine) - sinceRefill);
+    const nlohmann::json doc = nlohmann::json::parse(elementStopJsonText(plan, stop));
+    EXPECT_EQ(doc["schema"], "gantryplan.element_state");
+    EXPECT_EQ(doc["nails_set"], begun);
+    EXPECT_EQ(doc["nails_owed"], inside.instance->totalNails() - begun);
+    EXPECT_THROW(elementStopAt(plan, 1, inside.trajectory.duration() + 1), InputError);
+}

@@ -7,6 +7,7 @@
 
 #include "CliSupport.h"
 #include "pipeline/ElementPlan.h"
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/Stopwatch.h"
 #include "pipeline/PlanFiles.h"
@@ -37,16 +38,43 @@ void addStateCommand(CLI::App& app, int& exitCode) {
         std::string plan, out;
         double time = -1;
         int event = -1;
+        std::string element, machine, phase, cache = ".gantryplan-cache";
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand("state", "a plan's execution state at a time or event, as a replan reads it (docs/replanning.md)");
-    cmd->add_option("--plan", a->plan, "plan.json of the plan that runs")->required();
-    auto* time = cmd->add_option("--time", a->time, "seconds into the plan's trajectory")->check(numberIn(0, 1e9));
+    cmd->add_option("--plan", a->plan, "plan.json of the plan that runs (required but with --element)");
+    cmd->add_option("--element", a->element,
+                    "a real element's plan instead (WUP, planned as plan --element plans it; --machine, --cache): where it stands "
+                    "--time s into --phase (docs/lines.md)");
+    cmd->add_option("--machine", a->machine, "with --element: the machine file (default: the shipped default machine)");
+    cmd->add_option("--cache", a->cache, "with --element: cost-matrix cache folder ('' = none)")->capture_default_str();
+    cmd->add_option("--phase", a->phase, "with --element: the phase (frame, PLI1, ...)");
+    auto* time = cmd->add_option("--time", a->time, "seconds into the plan's trajectory (with --element: into the phase's)")->check(numberIn(0, 1e9));
     auto* event = cmd->add_option("--event", a->event, "the plan's event (trajectory.json events[k]): the state as it starts")->check(integerIn(0, 100000000));
     time->excludes(event);
     cmd->add_option("--out", a->out, "state file to write")->required();
     cmd->callback([a, &exitCode] {
         exitCode = runGuarded([&] {
+            if (!a->element.empty()) {
+                if (!a->plan.empty() || a->event >= 0) throw InputError("--plan and --event do not apply to --element (docs/lines.md)");
+                if (a->phase.empty() || a->time < 0) throw InputError("--element needs --phase and --time");
+                PlanSettings settings;
+                settings.cache = a->cache;
+                const Machine machine = a->machine.empty() ? defaultMachine() : readMachineFile(a->machine);
+                const ElementPlan plan = planElementFile(a->element, machine, settings);
+                size_t phase = plan.phases.size();
+                for (size_t k = 0; k < plan.phases.size(); ++k)
+                    if (plan.phases[k].name == a->phase) phase = k;
+                if (phase == plan.phases.size()) throw InputError("--phase " + a->phase + " is not a phase of the plan");
+                const ElementStop stop = elementStopAt(plan, phase, a->time);
+                writeFileAtomically(a->out, elementStopJsonText(plan, stop));
+                std::cout << std::fixed << std::setprecision(3) << plan.elementName << " phase " << a->phase << " at " << a->time << " s: tool at ("
+                          << stop.tool.x << ", " << stop.tool.y << ", " << stop.tool.z << "), magazine " << stop.magazineNails << " nails; "
+                          << stop.nailsSet() << " of " << plan.phases[phase].instance->totalNails() << " nails set\n";
+                std::cout << "wrote " << a->out << "\n";
+                return 0;
+            }
+            if (a->plan.empty()) throw InputError("--plan is required (or --element)");
             if (a->time < 0 && a->event < 0) throw InputError("state: give --time or --event");
             const Plan plan = readPlanFile(a->plan);
             const ExecutionState state = a->event >= 0 ? executionStateAtEvent(plan, a->event) : executionStateAt(plan, a->time);

@@ -464,33 +464,56 @@ std::string straightMovesMarkdown(const ElementPlan& plan, const std::vector<Pha
     return os.str();
 }
 
-ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption& d, const PlanCallbacks& callbacks) {
-    Stopwatch total;
-    if (d.phase >= plan.phases.size())
-        throw InputError("the disruption names phase " + std::to_string(d.phase) + "; the plan has phases 0.." + std::to_string(plan.phases.size() - 1));
-    const PhasePlan& was = plan.phases[d.phase];
+ElementStop elementStopAt(const ElementPlan& plan, size_t phaseIndex, double time) {
+    if (phaseIndex >= plan.phases.size())
+        throw InputError("the stop names phase " + std::to_string(phaseIndex) + "; the plan has phases 0.." + std::to_string(plan.phases.size() - 1));
+    const PhasePlan& was = plan.phases[phaseIndex];
     const LineInstance& in = *was.instance;
-    if (!(d.time >= 0 && d.time <= was.trajectory.duration()))
-        throw InputError("the disruption's time " + std::to_string(d.time) + " s is not within phase " + was.name + "'s 0.." +
+    if (!(time >= 0 && time <= was.trajectory.duration()))
+        throw InputError("the stop's time " + std::to_string(time) + " s is not within phase " + was.name + "'s 0.." +
                          std::to_string(was.trajectory.duration()) + " s");
-    // Where the phase stands: the move under way finished; the shots so far are the first nails
-    // of the solution's visits, in their order; the magazine follows the shots and refills.
+    // The move under way finished; the shots so far are the first nails of the solution's visits,
+    // in their order (the stitcher shoots them so); the magazine follows the shots and refills.
+    ElementStop stop;
+    stop.phase = phaseIndex;
+    stop.time = time;
     const std::vector<TrajectorySegment>& segments = was.trajectory.segments();
     size_t under = 0;
-    while (under + 1 < segments.size() && segments[under].startTime + segments[under].duration < d.time) ++under;
-    int shots = 0, magazine = was.startMagazine;
+    while (under + 1 < segments.size() && segments[under].startTime + segments[under].duration < time) ++under;
+    int shots = 0;
+    stop.magazineNails = was.startMagazine;
     for (size_t k = 0; k <= under && k < segments.size(); ++k) {
-        if (segments[k].kind == SegmentKind::Nail) ++shots, --magazine;
-        if (segments[k].kind == SegmentKind::Refill) magazine = was.unit.magazineNails;
+        if (segments[k].kind == SegmentKind::Nail) ++shots, --stop.magazineNails;
+        if (segments[k].kind == SegmentKind::Refill) stop.magazineNails = was.unit.magazineNails;
     }
-    const Point3 rest = segments.empty() ? was.workcell.storage : segments[under].to;
-    std::vector<std::vector<char>> owed(static_cast<size_t>(in.numTasks()) + 1);
-    for (int t = 1; t <= in.numTasks(); ++t) owed[static_cast<size_t>(t)].assign(static_cast<size_t>(in.task(t).nails()), 1);
+    stop.magazineNails = std::max(0, stop.magazineNails);
+    stop.tool = segments.empty() ? was.workcell.storage : segments[under].to;
+    stop.set.resize(static_cast<size_t>(in.numTasks()) + 1);
+    for (int t = 1; t <= in.numTasks(); ++t) stop.set[static_cast<size_t>(t)].assign(static_cast<size_t>(in.task(t).nails()), 0);
     int counted = 0;
     for (const Tour& tour : was.result.solution.tours)
         for (const Visit& v : tour.visits)
             for (int s : visitStations(in, v.task, v.station, v.nails, v.reversed))
-                if (counted++ < shots) owed[static_cast<size_t>(v.task)][static_cast<size_t>(s)] = 0;
+                if (counted++ < shots) stop.set[static_cast<size_t>(v.task)][static_cast<size_t>(s)] = 1;
+    return stop;
+}
+
+int ElementStop::nailsSet() const {
+    int n = 0;
+    for (const std::vector<char>& task : set) n += static_cast<int>(std::count(task.begin(), task.end(), 1));
+    return n;
+}
+
+ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption& d, const PlanCallbacks& callbacks) {
+    Stopwatch total;
+    const ElementStop stop = elementStopAt(plan, d.phase, d.time);
+    const PhasePlan& was = plan.phases[d.phase];
+    const LineInstance& in = *was.instance;
+    const int magazine = stop.magazineNails;
+    const Point3 rest = stop.tool;
+    std::vector<std::vector<char>> owed(stop.set.size());
+    for (size_t t = 1; t < stop.set.size(); ++t)
+        for (char done : stop.set[t]) owed[t].push_back(done ? 0 : 1);
     for (const auto& [task, nail] : d.failedNails) {
         if (task < 1 || task > in.numTasks() || nail < 0 || nail >= in.task(task).nails())
             throw InputError("failed nail " + std::to_string(nail) + " of task " + std::to_string(task) + " is not a nail of phase " + was.name);

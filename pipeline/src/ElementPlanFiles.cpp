@@ -171,6 +171,22 @@ std::string elementPlanSummary(const ElementPlan& plan) {
     return os.str();
 }
 
+std::string elementStopJsonText(const ElementPlan& plan, const ElementStop& stop) {
+    const PhasePlan& p = plan.phases.at(stop.phase);
+    nlohmann::json tasks = nlohmann::json::array();
+    int owed = 0;
+    for (size_t t = 1; t < stop.set.size(); ++t) {
+        nlohmann::json set = nlohmann::json::array();
+        for (char s : stop.set[t]) set.push_back(s != 0), owed += s == 0;
+        tasks.push_back({{"task", t}, {"what", p.tasks[t - 1].what}, {"nails_set", set}});
+    }
+    const nlohmann::json doc{{"schema", "gantryplan.element_state"}, {"version", 1},     {"element", plan.elementName},
+                             {"phase", p.name},                       {"time_s", stop.time}, {"tool_m", xyz(stop.tool)},
+                             {"magazine_nails", stop.magazineNails},  {"nails_set", stop.nailsSet()}, {"nails_owed", owed},
+                             {"tasks", tasks}};
+    return doc.dump(1) + "\n";
+}
+
 void writeElementPlanFiles(const ElementPlan& plan, const std::filesystem::path& folder) {
     nlohmann::json phases = nlohmann::json::array();
     std::vector<NamedFile> files;

@@ -98,6 +98,21 @@ LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths);
 // baseline sequence would run; not re-validated).
 Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution);
 
+// Where an element's plan stands `time` seconds into phase `phase` (the move under way finished, a
+// shot under way set): the nails set by then, where the tool rests, what the magazine holds.
+// InputError for a phase or time the plan does not have.
+struct ElementStop {
+    size_t phase = 0;
+    double time = 0;
+    Point3 tool;
+    int magazineNails = 0;
+    std::vector<std::vector<char>> set;  // [task 1..n][nail]: set by then
+    int nailsSet() const;
+};
+ElementStop elementStopAt(const ElementPlan& plan, size_t phase, double time);
+// Its file, schema "gantryplan.element_state" version 1 (docs/formats.md).
+std::string elementStopJsonText(const ElementPlan& plan, const ElementStop& stop);
+
 // A plan stopped during a phase (docs/lines.md "Continuing a plan"): `time` seconds into the
 // trajectory of phase `phase` (the move under way is finished, a shot under way set), some nails
 // that were shot but did not hold (owed again), some of that phase's tasks no longer to be nailed,
