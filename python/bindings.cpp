@@ -432,10 +432,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         [](const ElementPlan& plan, const std::string& phase, double time, const std::vector<std::pair<int, int>>& failedNails,
            const std::vector<int>& cancelledTasks, const std::vector<std::array<double, 6>>& boxes) {
             ElementDisruption d;
-            d.phase = plan.phases.size();
-            for (size_t k = 0; k < plan.phases.size(); ++k)
-                if (plan.phases[k].name == phase) d.phase = k;
-            if (d.phase == plan.phases.size()) throw InputError("phase '" + phase + "' is not a phase of the plan");
+            d.phase = phaseNamed(plan, phase);
             requireNumber("time", time, 0, 1e7);
             d.time = time;
             d.failedNails = failedNails;

@@ -62,10 +62,7 @@ void addStateCommand(CLI::App& app, int& exitCode) {
                 settings.cache = a->cache;
                 const Machine machine = a->machine.empty() ? defaultMachine() : readMachineFile(a->machine);
                 const ElementPlan plan = planElementFile(a->element, machine, settings);
-                size_t phase = plan.phases.size();
-                for (size_t k = 0; k < plan.phases.size(); ++k)
-                    if (plan.phases[k].name == a->phase) phase = k;
-                if (phase == plan.phases.size()) throw InputError("--phase " + a->phase + " is not a phase of the plan");
+                const size_t phase = phaseNamed(plan, a->phase);
                 const ElementStop stop = elementStopAt(plan, phase, a->time);
                 writeFileAtomically(a->out, elementStopJsonText(plan, stop));
                 std::cout << std::fixed << std::setprecision(3) << plan.elementName << " phase " << a->phase << " at " << a->time << " s: tool at ("
@@ -139,13 +136,7 @@ int continueElement(const Args& a, const CLI::App& cmd) {
     callbacks.pathPairs = progressPrinter("path-cost pairs");
     callbacks.warn = printWarning;
     const ElementPlan plan = planElementFile(a.element, machine, settings, callbacks);
-    d.phase = plan.phases.size();
-    std::string names;
-    for (size_t k = 0; k < plan.phases.size(); ++k) {
-        if (plan.phases[k].name == a.phase) d.phase = k;
-        names += (names.empty() ? "" : ", ") + plan.phases[k].name;
-    }
-    if (d.phase == plan.phases.size()) throw InputError("--phase " + a.phase + " is not a phase of the plan (" + names + ")");
+    d.phase = phaseNamed(plan, a.phase);
     const double z = plan.phases[d.phase].workcell.tasks.front().position.z;  // the phase's work height on the table
     for (const std::vector<double>& v : lines) {
         ElementTask t;

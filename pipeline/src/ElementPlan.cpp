@@ -86,6 +86,23 @@ bool atOnePlace(const std::vector<Point3>& nails) {
     return true;
 }
 
+// A task's nodes in its phase's workcell: its first nail's place, and its last nail's unless all
+// lie at one place (phaseInstance numbers them in the same order).
+void addTaskEnds(Workcell& w, const ElementTask& t) {
+    w.tasks.push_back({t.nails.front(), 1});
+    if (!atOnePlace(t.nails)) w.tasks.push_back({t.nails.back(), 1});
+}
+
+// The path planners' options of a plan's settings and observers.
+CostMapOptions costMapOptions(const PlanSettings& settings, const PlanCallbacks& callbacks) {
+    CostMapOptions o;
+    o.seed = settings.seed;
+    o.threads = settings.threads;
+    o.progress = callbacks.pathPairs;
+    o.warn = callbacks.warn;
+    return o;
+}
+
 Workcell phaseWorkcell(const Machine& machine, const Element& e, const PhaseInput& in, PlanSettings& settings) {
     Workcell w;
     w.name = (e.name.empty() ? std::string("element") : e.name) + " " + in.name;
@@ -95,10 +112,7 @@ Workcell phaseWorkcell(const Machine& machine, const Element& e, const PhaseInpu
     w.tool = in.unit->tool;
     w.capacityNails = in.unit->magazineNails;
     settings.stitch.nailSeconds = in.unit->shotSeconds;
-    for (const ElementTask& t : in.tasks) {
-        w.tasks.push_back({t.nails.front(), 1});
-        if (!atOnePlace(t.nails)) w.tasks.push_back({t.nails.back(), 1});
-    }
+    for (const ElementTask& t : in.tasks) addTaskEnds(w, t);
     const Placement& p = in.placement;
     for (const PhaseObstacle& o : in.obstacles) {
         const PlanBox b = boundsOf(o.outline);
@@ -402,12 +416,7 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
         phase.tasks = std::move(in.tasks);
 
         Stopwatch stage;
-        CostMapOptions costOptions;
-        costOptions.seed = settings.seed;
-        costOptions.threads = settings.threads;
-        costOptions.progress = callbacks.pathPairs;
-        costOptions.warn = callbacks.warn;
-        phase.matrix.emplace(buildCached(*makeCostMatrixBuilder(settings.costs), phase.workcell, costOptions, settings.cache));
+        phase.matrix.emplace(buildCached(*makeCostMatrixBuilder(settings.costs), phase.workcell, costMapOptions(settings, callbacks), settings.cache));
         plan.seconds.costs += stage.seconds();
 
         const int Q = in.unit->magazineNails;
@@ -462,6 +471,15 @@ std::string straightMovesMarkdown(const ElementPlan& plan, const std::vector<Pha
     }
     os << "| all | " << a << " | " << b << " | " << std::setprecision(2) << 100 * (b / a - 1) << " % |\n";
     return os.str();
+}
+
+size_t phaseNamed(const ElementPlan& plan, const std::string& name) {
+    std::string names;
+    for (size_t k = 0; k < plan.phases.size(); ++k) {
+        if (plan.phases[k].name == name) return k;
+        names += (names.empty() ? "" : ", ") + plan.phases[k].name;
+    }
+    throw InputError("--phase " + name + " is not a phase of the plan (" + names + ")");
 }
 
 ElementStop elementStopAt(const ElementPlan& plan, size_t phaseIndex, double time) {
@@ -549,16 +567,14 @@ ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption
             ElementTask run;
             run.what = was.tasks[static_cast<size_t>(t - 1)].what + (s == 0 && e == in.task(t).nails() - 1 ? "" : " nails " + std::to_string(s) + ".." + std::to_string(e));
             run.nails.assign(nails.begin() + s, nails.begin() + e + 1);
-            next.workcell.tasks.push_back({run.nails.front(), 1});
-            if (!atOnePlace(run.nails)) next.workcell.tasks.push_back({run.nails.back(), 1});
+            addTaskEnds(next.workcell, run);
             next.tasks.push_back(std::move(run));
             s = e + 1;
         }
     }
     for (const ElementTask& added : d.addedTasks) {
         if (added.nails.empty()) throw InputError("an added line of phase " + was.name + " has no nails");
-        next.workcell.tasks.push_back({added.nails.front(), 1});
-        if (!atOnePlace(added.nails)) next.workcell.tasks.push_back({added.nails.back(), 1});
+        addTaskEnds(next.workcell, added);
         next.tasks.push_back(added);
     }
     if (next.tasks.empty()) throw InputError("nothing is left to nail in phase " + was.name + " at " + std::to_string(d.time) + " s");
@@ -573,11 +589,7 @@ ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption
             if (sameStitchPoint(was.workcell.tasks[k].position, t.position)) found = static_cast<int>(k) + 1;
         nodeOf.push_back(found);
     }
-    CostMapOptions costOptions;
-    costOptions.seed = plan.settings.seed;
-    costOptions.threads = plan.settings.threads;
-    costOptions.progress = callbacks.pathPairs;
-    costOptions.warn = callbacks.warn;
+    const CostMapOptions costOptions = costMapOptions(plan.settings, callbacks);
     MatrixStart start;
     start.travelPoint = {rest.x, rest.y, next.workcell.travelHeight};
     IncrementalCostReport report;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/AtomicFile.h"
+#include "core/JsonView.h"
 #include "highlevel/LineInstance.h"
 #include "lowlevel/TrajectoryExport.h"
 #include "pipeline/ElementPlan.h"
@@ -25,13 +26,12 @@ std::string fileSafe(const std::string& name) {
     return out;
 }
 
-nlohmann::json xyz(const Point3& p) { return {p.x, p.y, p.z}; }
 
 nlohmann::json phaseJson(const PhasePlan& p) {
     nlohmann::json tasks = nlohmann::json::array(), tours = nlohmann::json::array(), seconds = nlohmann::json::object();
     for (const ElementTask& t : p.tasks) {
         nlohmann::json nails = nlohmann::json::array();
-        for (const Point3& n : t.nails) nails.push_back(xyz(n));
+        for (const Point3& n : t.nails) nails.push_back(point3Json(n));
         tasks.push_back({{"what", t.what}, {"nails_m", nails}});
     }
     for (const Tour& tour : p.result.solution.tours) {
@@ -181,7 +181,7 @@ std::string elementStopJsonText(const ElementPlan& plan, const ElementStop& stop
         tasks.push_back({{"task", t}, {"what", p.tasks[t - 1].what}, {"nails_set", set}});
     }
     const nlohmann::json doc{{"schema", "gantryplan.element_state"}, {"version", 1},     {"element", plan.elementName},
-                             {"phase", p.name},                       {"time_s", stop.time}, {"tool_m", xyz(stop.tool)},
+                             {"phase", p.name},                       {"time_s", stop.time}, {"tool_m", point3Json(stop.tool)},
                              {"magazine_nails", stop.magazineNails},  {"nails_set", stop.nailsSet()}, {"nails_owed", owed},
                              {"tasks", tasks}};
     return doc.dump(1) + "\n";

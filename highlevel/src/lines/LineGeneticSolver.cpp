@@ -74,15 +74,7 @@ SolveResult solveLinesGenetically(const LineInstance& in, const SolveOptions& op
         if (cost < costs[static_cast<size_t>(worst)] - 1e-9 && !alike) members[static_cast<size_t>(worst)] = std::move(child), costs[static_cast<size_t>(worst)] = cost;
     }
     const auto best = std::min_element(costs.begin(), costs.end()) - costs.begin();
-    SolveResult result;
-    result.solution = pricer.split(members[static_cast<size_t>(best)]);
-    result.cost = costs[static_cast<size_t>(best)];
-    result.stats.solver = "ga";
-    result.stats.status = SolveStatus::Feasible;
-    result.stats.hitTimeLimit = clock.seconds() >= timeLimit;
-    result.stats.iterations = made;
-    result.stats.seconds = clock.seconds();
-    return result;
+    return searchResult(pricer, members[static_cast<size_t>(best)], costs[static_cast<size_t>(best)], "ga", made, clock, timeLimit);
 }
 
 }  // namespace gantryplan

@@ -39,15 +39,7 @@ SolveResult solveLinesLocally(const LineInstance& in, const SolveOptions& option
         if (cost < bestCost - 1e-9) best = std::move(order), bestCost = cost, idle = 0;
         else ++idle;
     }
-    SolveResult result;
-    result.solution = pricer.split(best);
-    result.cost = bestCost;
-    result.stats.solver = "ls";
-    result.stats.status = SolveStatus::Feasible;
-    result.stats.hitTimeLimit = clock.seconds() >= timeLimit;
-    result.stats.iterations = kicks;
-    result.stats.seconds = clock.seconds();
-    return result;
+    return searchResult(pricer, best, bestCost, "ls", kicks, clock, timeLimit);
 }
 
 }  // namespace gantryplan

@@ -186,4 +186,18 @@ private:
 };
 
 
+// The result of a search that ended on `best`: its solution with the refills placed best.
+inline SolveResult searchResult(const PassPricer& pricer, const PassOrder& best, double cost, const char* solver, long long iterations,
+                                const Stopwatch& clock, double timeLimit) {
+    SolveResult result;
+    result.solution = pricer.split(best);
+    result.cost = cost;
+    result.stats.solver = solver;
+    result.stats.status = SolveStatus::Feasible;
+    result.stats.hitTimeLimit = clock.seconds() >= timeLimit;
+    result.stats.iterations = iterations;
+    result.stats.seconds = clock.seconds();
+    return result;
+}
+
 }  // namespace gantryplan::passdescent

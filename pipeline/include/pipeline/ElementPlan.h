@@ -110,6 +110,8 @@ struct ElementStop {
     int nailsSet() const;
 };
 ElementStop elementStopAt(const ElementPlan& plan, size_t phase, double time);
+// The index of the phase of that name; InputError "--phase X is not a phase of the plan (...)".
+size_t phaseNamed(const ElementPlan& plan, const std::string& name);
 // Its file, schema "gantryplan.element_state" version 1 (docs/formats.md).
 std::string elementStopJsonText(const ElementPlan& plan, const ElementStop& stop);
 
