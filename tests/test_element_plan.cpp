@@ -124,7 +124,37 @@ TEST(ElementPlan, WritesItsFiles) {
         const std::string page = readTextFile(out / (plan.phases[k].name + ".html"));
         EXPECT_NE(page.find("phase " + plan.phases[k].name), std::string::npos);
     }
-    EXPECT_NE(readTextFile(out / "plan.svg").find("phase-PLA1"), std::string::npos);
+    const std::string svg = readTextFile(out / "plan.svg");
+    EXPECT_NE(svg.find("phase-PLA1"), std::string::npos);
+    size_t laid = 0, polygons = 0;
+    for (const PhasePlan& p : plan.phases) laid += p.laid.size();
+    for (size_t at = svg.find("<polygon"); at != std::string::npos; at = svg.find("<polygon", at + 1)) ++polygons;
+    EXPECT_EQ(polygons, laid);
+}
+
+TEST(ElementPlan, LaysTheBoardsBeingNailedWithTheirFaceAtTheNails) {
+    // Each board layer's phase draws the frame and the boards laid so far; those it nails have their
+    // upper face where the nail heads are, turned over or not, and lie under its nails.
+    const ElementPlan& plan = wallPlan();
+    const Machine m = defaultMachine();
+    for (const PhasePlan& p : plan.phases) {
+        const size_t members = static_cast<size_t>(std::count_if(p.laid.begin(), p.laid.end(), [](const LaidPart& l) { return !l.board; }));
+        EXPECT_GT(members, 0u) << p.name;
+        int nailed = 0;
+        for (const LaidPart& l : p.laid) {
+            EXPECT_GE(l.zMin, m.elementOrigin.z - 1e-9) << l.what;
+            if (!l.nailedNow) continue;
+            ++nailed;
+            EXPECT_NEAR(l.zMax, m.elementOrigin.z + p.workHeight, 1e-9) << p.name << " " << l.what;
+        }
+        EXPECT_EQ(nailed > 0, p.name != "frame") << p.name;
+        for (const ElementTask& t : p.tasks) {
+            if (p.name == "frame") continue;
+            for (const Point3& n : t.nails)
+                EXPECT_TRUE(std::any_of(p.laid.begin(), p.laid.end(), [&](const LaidPart& l) { return l.nailedNow && containsPoint(l.outline, n.x, n.y); }))
+                    << p.name << " " << t.what << " nail at " << n.x << ", " << n.y << " lies on no board it nails";
+        }
+    }
 }
 
 TEST(ElementPlan, RefusesAnElementOffTheTableAndAUnitTheMachineLacks) {

@@ -16,6 +16,7 @@
 #include "PlanFixture.h"
 #include "pipeline/PlanPicture.h"
 #include "pipeline/PlanViewer.h"
+#include "pipeline/ElementPlan.h"
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
 
@@ -206,6 +207,37 @@ TEST(PlanViewerBrowser, MapCellsAndACylinderToolRender) {
     ASSERT_EQ(page.root.count("data-viewer-state"), 1u);
     EXPECT_EQ(page.root.at("data-viewer-state"), "ready");
     EXPECT_EQ(page.root.at("data-voxels"), std::to_string(scene.voxels.size()));
+    const Image shot = readPng(page.screenshot);
+    EXPECT_GT(drawnShare(shot), 0.15) << "mostly background";
+}
+
+TEST(PlanViewerBrowser, AnElementPhaseShowsItsBoardsLinesAndTheNailsSetByThen) {
+    PlanSettings settings;
+    settings.costs = "euclidean";
+    settings.seed = 3;
+    const ElementPlan plan = planElementFile(test::testDataDir() / "wup" / "wall-latin1-crlf.wup", defaultMachine(), settings);
+    const PhasePlan& phase = plan.phases.at(1);  // PLI1: boards on the frame
+    ASSERT_EQ(phase.name, "PLI1");
+    const auto dir = test::freshTempDir("browser-element");
+    writeElementPlanFiles(plan, dir);
+    // Halfway: the nails whose shot is done by then are set, the others remain.
+    const double t = 0.5 * phase.trajectory.duration();
+    int setByThen = 0, nails = 0;
+    for (const PhaseShot& shot : phaseShots(phase)) {
+        const TrajectorySegment& s = phase.trajectory.segments()[shot.segment];
+        setByThen += s.startTime + s.duration <= t;
+        ++nails;
+    }
+    ASSERT_GT(setByThen, 0);
+    ASSERT_LT(setByThen, nails);
+    const Page page = openInChromium(dir / "PLI1.html", "t=" + std::to_string(t), dir);
+    EXPECT_EQ(page.root.count("data-viewer-errors"), 0u) << page.root.at("data-viewer-errors");
+    ASSERT_EQ(page.root.count("data-viewer-state"), 1u);
+    ASSERT_EQ(page.root.at("data-viewer-state"), "ready");
+    EXPECT_EQ(page.root.at("data-solids"), std::to_string(phase.laid.size()));
+    EXPECT_EQ(page.root.at("data-lines"), std::to_string(phase.tasks.size()));
+    EXPECT_EQ(page.root.at("data-nails"), std::to_string(nails));
+    EXPECT_EQ(page.readout.at("data-nails-set"), std::to_string(setByThen));
     const Image shot = readPng(page.screenshot);
     EXPECT_GT(drawnShare(shot), 0.15) << "mostly background";
 }

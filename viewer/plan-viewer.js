@@ -8,9 +8,10 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 const TOUR_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#bcbd22', '#7f7f7f'];
 const BACKGROUND = '#f3f4f6';
 const TOOL_COLOUR = '#f0a020';
-const PATH_RADIUS = 0.014;
 
 const plan = JSON.parse(document.getElementById('plan-scene').textContent);
+// Thinner over an element's nail lines, so the nails and pass arrows under a path still show.
+const PATH_RADIUS = (plan.lines || []).length ? 0.005 : 0.014;
 const root = document.documentElement;
 const tourColour = (tour) => TOUR_COLOURS[tour % TOUR_COLOURS.length];
 const vec = (p) => new THREE.Vector3(p[0], p[1], p[2]);
@@ -138,6 +139,71 @@ function addTourPaths() {
   });
 }
 
+// An element's members and boards on the table (plan.solids): drawn, not avoided, so translucent
+// wood; the boards being nailed a little stronger.
+const MEMBER_MATERIAL = new THREE.MeshLambertMaterial({ color: 0xc8a070, transparent: true, opacity: 0.55 });
+const BOARD_MATERIAL = new THREE.MeshLambertMaterial({ color: 0xe6d3a3, transparent: true, opacity: 0.3, depthWrite: false });
+const NAILED_BOARD_MATERIAL = new THREE.MeshLambertMaterial({ color: 0xe6c98a, transparent: true, opacity: 0.5, depthWrite: false });
+function addSolids() {
+  for (const s of plan.solids || []) {
+    if (s.outline.length < 3) continue;
+    const shape = new THREE.Shape(s.outline.map(([x, y]) => new THREE.Vector2(x, y)));
+    const geometry = new THREE.ExtrudeGeometry(shape, { depth: Math.max(s.z[1] - s.z[0], 1e-4), bevelEnabled: false });
+    const material = !s.board ? MEMBER_MATERIAL : s.highlighted ? NAILED_BOARD_MATERIAL : BOARD_MATERIAL;
+    const mesh = outlined(new THREE.Mesh(geometry, material), s.board ? 0x8a7040 : 0x6a4a20);
+    mesh.position.z = s.z[0];
+    mesh.name = s.label;
+    scene.add(mesh);
+  }
+}
+
+// An element's nail lines (plan.lines): each nail a dot, yellow until its shot is done, then its
+// tour's colour (setTime updates them); an arrow per pass in the direction nailed.
+const REMAINING_NAIL = new THREE.Color('#f5c542');  // as a task not yet visited
+const lineNails = [];  // [shot time, tour] per dot of nailDots
+let nailDots = null;
+function addLines() {
+  const lines = plan.lines || [];
+  const rails = [];
+  for (const line of lines) {
+    for (const n of line.nails) lineNails.push([n[3], n[4]]);
+    const first = line.nails[0], last = line.nails[line.nails.length - 1];
+    rails.push(new THREE.Vector3(first[0], first[1], first[2]), new THREE.Vector3(last[0], last[1], last[2]));
+    for (const [from, to, tour] of line.passes) {
+      const a = vec(line.nails[from]), b = vec(line.nails[to]);
+      const along = new THREE.Vector3().subVectors(b, a);
+      const length = along.length();
+      if (length < 1e-6) continue;
+      const head = Math.min(0.06, 0.4 * length);
+      const arrow = new THREE.ArrowHelper(along.normalize(), a.setZ(a.z + 0.02), length, new THREE.Color(tourColour(tour)), head, 0.5 * head);
+      arrow.name = 'pass of ' + line.label;
+      scene.add(arrow);
+    }
+  }
+  if (!lineNails.length) return;
+  scene.add(new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(rails), new THREE.LineBasicMaterial({ color: 0x777777 })));
+  nailDots = new THREE.InstancedMesh(new THREE.SphereGeometry(0.018, 10, 6), new THREE.MeshBasicMaterial(), lineNails.length);
+  const place = new THREE.Matrix4();
+  let i = 0;
+  for (const line of lines) for (const n of line.nails) nailDots.setMatrixAt(i++, place.makeTranslation(n[0], n[1], n[2] + 0.004));
+  nailDots.name = 'nails';
+  scene.add(nailDots);
+}
+
+// Colours the nails shot by `t`; returns how many.
+function showNailsShot(t) {
+  if (!nailDots) return 0;
+  let shot = 0;
+  const colour = new THREE.Color();
+  lineNails.forEach(([time, tour], i) => {
+    const done = time >= 0 && time <= t;
+    shot += done;
+    nailDots.setColorAt(i, done ? colour.set(tourColour(tour)) : REMAINING_NAIL);
+  });
+  nailDots.instanceColor.needsUpdate = true;
+  return shot;
+}
+
 // The tool body above its tip (the tip is the trajectory's point), as the workcell describes it.
 function makeTool() {
   const t = plan.tool;
@@ -157,29 +223,45 @@ function makeTool() {
 addWorkspace();
 addObstacles();
 addTasks();
+addSolids();
+addLines();
 addTourPaths();
 const tool = makeTool();
 
-// Camera: from the front left, above, just far enough that all eight workspace corners are in view.
+// What the camera frames: the workspace, or an element's plan's table with the element, its
+// storage and the tours' paths on it (a long table would leave the element a speck).
+function framedBox() {
+  if (!(plan.solids || []).length) return [workspaceMin, workspaceMax];
+  const box = new THREE.Box3();
+  for (const s of plan.solids) for (const [x, y] of s.outline) box.expandByPoint(new THREE.Vector3(x, y, s.z[1]));
+  box.expandByPoint(vec(plan.storage));
+  for (const tour of plan.tours) for (const p of tour.path) box.expandByPoint(vec(p));
+  box.expandByPoint(new THREE.Vector3(box.min.x, box.min.y, workspaceMin.z));
+  return [box.min, box.max];
+}
+
+// Camera: from the front left, above, just far enough that all eight corners of what it frames are in view.
 const camera = new THREE.PerspectiveCamera(40, window.innerWidth / Math.max(window.innerHeight, 1), 0.01, 1000);
 camera.up.set(0, 0, 1);
+const [frameMin, frameMax] = framedBox();
+const frameCentre = new THREE.Vector3().addVectors(frameMin, frameMax).multiplyScalar(0.5);
 function fitCamera() {
   const back = new THREE.Vector3(-0.35, -0.85, 0.75).normalize();  // from the target towards the camera
   const right = new THREE.Vector3().crossVectors(camera.up, back).normalize();
   const up = new THREE.Vector3().crossVectors(back, right);
   const tanV = Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)), tanH = tanV * camera.aspect;
   let distance = 0;
-  for (const x of [workspaceMin.x, workspaceMax.x]) for (const y of [workspaceMin.y, workspaceMax.y]) for (const z of [workspaceMin.z, workspaceMax.z]) {
-    const corner = new THREE.Vector3(x, y, z).sub(workspaceCentre);
+  for (const x of [frameMin.x, frameMax.x]) for (const y of [frameMin.y, frameMax.y]) for (const z of [frameMin.z, frameMax.z]) {
+    const corner = new THREE.Vector3(x, y, z).sub(frameCentre);
     const towards = corner.dot(back);
     distance = Math.max(distance, towards + Math.abs(corner.dot(right)) / tanH, towards + Math.abs(corner.dot(up)) / tanV);
   }
-  camera.position.copy(workspaceCentre).addScaledVector(back, 1.15 * distance);
-  camera.lookAt(workspaceCentre);
+  camera.position.copy(frameCentre).addScaledVector(back, 1.15 * distance);
+  camera.lookAt(frameCentre);
 }
 fitCamera();
 const controls = new OrbitControls(camera, renderer.domElement);
-controls.target.copy(workspaceCentre);
+controls.target.copy(frameCentre);
 controls.update();
 
 // --- time: samples are [t, x, y, z, kind, task, tour]; the tool moves linearly between them.
@@ -205,7 +287,7 @@ function sampleBefore(t) {  // the last sample at or before t
 function describe(sample) {
   const kind = kinds[sample[4]], node = sample[5] === 0 ? 'storage' : 'task ' + sample[5], tour = 'tour ' + (sample[6] + 1);
   const what = { travel: 'travel to ' + node, approach: 'approach ' + node, retract: 'retract from ' + node,
-                 nail: 'nail at ' + node, refill: 'refill at storage' }[kind] || kind + ' ' + node;
+                 nail: 'nail at ' + node, pass: 'pass along ' + node, refill: 'refill at storage' }[kind] || kind + ' ' + node;
   return what + ', ' + tour;
 }
 
@@ -220,6 +302,11 @@ function setTime(t) {
   readout.dataset.segment = kinds[a[4]];
   readout.dataset.task = String(a[5]);
   readout.dataset.tour = String(a[6]);
+  if (nailDots) {
+    const shot = showNailsShot(now);
+    readout.textContent += ' · ' + shot + ' / ' + lineNails.length + ' nails set';
+    readout.dataset.nailsSet = String(shot);
+  }
 }
 
 function render() { renderer.render(scene, camera); }
@@ -297,5 +384,8 @@ requestAnimationFrame(() => {
   root.dataset.samples = String(samples.length);
   root.dataset.voxels = String(plan.voxels.length);
   root.dataset.obstacles = String(plan.boxes.length + plan.cylinders.length + (plan.meshes || []).length);
+  root.dataset.solids = String((plan.solids || []).length);
+  root.dataset.lines = String((plan.lines || []).length);
+  root.dataset.nails = String(lineNails.length);
   root.dataset.viewerState = 'ready';
 });

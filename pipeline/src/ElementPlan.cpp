@@ -31,7 +31,18 @@ struct Placement {
     bool turned = false;
     double mirrorY = 0;     // minY + maxY of the element's extent
     double workHeight = 0;  // nails' height above the table
+    double lowest = 0, highest = 0;  // the element's z extent as laid so far
     Point3 onTable(double x, double y) const { return {origin.x + x, origin.y + (turned ? mirrorY - y : y), origin.z + workHeight}; }
+    double heightOnTable(double z) const { return origin.z + (turned ? highest - z : z - lowest); }
+    // A solid's outline and z range (element frame) on the table.
+    LaidPart laid(const std::string& what, const Polygon& outline, double zMin, double zMax) const {
+        LaidPart part;
+        part.what = what;
+        for (const Point3& p : outline) part.outline.push_back(onTable(p.x, p.y));
+        const double a = heightOnTable(zMin), b = heightOnTable(zMax);
+        part.zMin = std::min(a, b), part.zMax = std::max(a, b);
+        return part;
+    }
 };
 
 double lowestOrHighest(const Element& e, const std::vector<LayerId>& laid, bool highest) {
@@ -76,6 +87,7 @@ struct PhaseInput {
     const NailingUnit* unit = nullptr;
     Placement placement;
     std::vector<ElementTask> tasks;
+    std::vector<LaidPart> laid;
     std::vector<PhaseObstacle> obstacles;
 };
 
@@ -201,7 +213,18 @@ std::vector<PhaseInput> phaseInputs(const Element& e, const Machine& machine, co
         place.origin = origin;
         place.turned = phase.turned;
         place.mirrorY = extent.minY + extent.maxY;
-        place.workHeight = phase.turned ? lowestOrHighest(e, laid, true) - phase.workPlane : phase.workPlane - lowestOrHighest(e, laid, false);
+        place.lowest = lowestOrHighest(e, laid, false), place.highest = lowestOrHighest(e, laid, true);
+        place.workHeight = phase.turned ? place.highest - phase.workPlane : phase.workPlane - place.lowest;
+        std::vector<LaidPart> onTable;
+        for (const ElementMember& m : e.members)
+            if (m.kind != ElementMemberKind::Unprocessed) onTable.push_back(place.laid(phaseLabel(m.keyword, m.line), m.outline, m.zMin, m.zMax));
+        for (const ElementBoard& b : e.boards) {
+            if (std::find(laid.begin(), laid.end(), b.layer) == laid.end()) continue;
+            LaidPart part = place.laid(phaseLabel(b.layer.name() + " board", b.line), b.outline, b.z, b.z + b.thickness);
+            part.board = true;
+            part.nailedNow = phase.layer && b.layer == *phase.layer;
+            onTable.push_back(std::move(part));
+        }
         std::map<int, PhaseInput> byUnit;
         std::vector<int> unitOrder;
         auto inputFor = [&](int code) -> PhaseInput& {
@@ -212,6 +235,7 @@ std::vector<PhaseInput> phaseInputs(const Element& e, const Machine& machine, co
             in.unit = machine.unit(code);
             if (!in.unit) throw InputError(e.file + ": phase " + phase.name + " asks for unit " + std::to_string(code) + ", which " + machine.describe() + " lacks");
             in.placement = place;
+            in.laid = onTable;
             in.obstacles = phase.obstacles;
             return in;
         };
@@ -414,6 +438,7 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
             throw InputError(std::string(error.what()) + " (the element on " + machine.describe() + ")");
         }
         phase.tasks = std::move(in.tasks);
+        phase.laid = std::move(in.laid);
 
         Stopwatch stage;
         phase.matrix.emplace(buildCached(*makeCostMatrixBuilder(settings.costs), phase.workcell, costMapOptions(settings, callbacks), settings.cache));
@@ -482,6 +507,23 @@ size_t phaseNamed(const ElementPlan& plan, const std::string& name) {
     throw InputError("--phase " + name + " is not a phase of the plan (" + names + ")");
 }
 
+std::vector<PhaseShot> phaseShots(const PhasePlan& phase) {
+    // The stitcher shoots the nails of the solution's visits in their order, one Nail segment each.
+    std::vector<PhaseShot> shots;
+    for (const Tour& tour : phase.result.solution.tours)
+        for (const Visit& v : tour.visits)
+            for (int s : visitStations(*phase.instance, v.task, v.station, v.nails, v.reversed)) shots.push_back({v.task, s, 0});
+    size_t next = 0;
+    const std::vector<TrajectorySegment>& segments = phase.trajectory.segments();
+    for (size_t k = 0; k < segments.size(); ++k)
+        if (segments[k].kind == SegmentKind::Nail) {
+            if (next == shots.size()) throw InternalError("phase " + phase.name + ": the trajectory shoots more nails than its sequence sets");
+            shots[next++].segment = k;
+        }
+    if (next != shots.size()) throw InternalError("phase " + phase.name + ": the trajectory shoots fewer nails than its sequence sets");
+    return shots;
+}
+
 ElementStop elementStopAt(const ElementPlan& plan, size_t phaseIndex, double time) {
     if (phaseIndex >= plan.phases.size())
         throw InputError("the stop names phase " + std::to_string(phaseIndex) + "; the plan has phases 0.." + std::to_string(plan.phases.size() - 1));
@@ -490,29 +532,24 @@ ElementStop elementStopAt(const ElementPlan& plan, size_t phaseIndex, double tim
     if (!(time >= 0 && time <= was.trajectory.duration()))
         throw InputError("the stop's time " + std::to_string(time) + " s is not within phase " + was.name + "'s 0.." +
                          std::to_string(was.trajectory.duration()) + " s");
-    // The move under way finished; the shots so far are the first nails of the solution's visits,
-    // in their order (the stitcher shoots them so); the magazine follows the shots and refills.
+    // The move under way finished; the magazine follows the shots and refills.
     ElementStop stop;
     stop.phase = phaseIndex;
     stop.time = time;
     const std::vector<TrajectorySegment>& segments = was.trajectory.segments();
     size_t under = 0;
     while (under + 1 < segments.size() && segments[under].startTime + segments[under].duration < time) ++under;
-    int shots = 0;
     stop.magazineNails = was.startMagazine;
     for (size_t k = 0; k <= under && k < segments.size(); ++k) {
-        if (segments[k].kind == SegmentKind::Nail) ++shots, --stop.magazineNails;
+        if (segments[k].kind == SegmentKind::Nail) --stop.magazineNails;
         if (segments[k].kind == SegmentKind::Refill) stop.magazineNails = was.unit.magazineNails;
     }
     stop.magazineNails = std::max(0, stop.magazineNails);
     stop.tool = segments.empty() ? was.workcell.storage : segments[under].to;
     stop.set.resize(static_cast<size_t>(in.numTasks()) + 1);
     for (int t = 1; t <= in.numTasks(); ++t) stop.set[static_cast<size_t>(t)].assign(static_cast<size_t>(in.task(t).nails()), 0);
-    int counted = 0;
-    for (const Tour& tour : was.result.solution.tours)
-        for (const Visit& v : tour.visits)
-            for (int s : visitStations(in, v.task, v.station, v.nails, v.reversed))
-                if (counted++ < shots) stop.set[static_cast<size_t>(v.task)][static_cast<size_t>(s)] = 1;
+    for (const PhaseShot& shot : phaseShots(was))
+        if (shot.segment <= under) stop.set[static_cast<size_t>(shot.task)][static_cast<size_t>(shot.nail)] = 1;
     return stop;
 }
 
@@ -553,6 +590,7 @@ ElementPlan continueElementPlan(const ElementPlan& plan, const ElementDisruption
     next.workHeight = was.workHeight;
     next.stitch = was.stitch;
     next.startMagazine = std::max(0, magazine);
+    next.laid = was.laid;
     next.workcell = was.workcell;
     next.workcell.tasks.clear();
     for (int t = 1; t <= in.numTasks(); ++t) {

@@ -68,7 +68,7 @@ nlohmann::json phaseJson(const PhasePlan& p) {
             {"check", {{"valid", p.check.valid}, {"poses", p.check.poses}}}};
 }
 
-// Each phase in its own panel: the element's tasks as grey lines, each tour's moves dashed in its
+// Each phase in its own panel: the members and boards on the table, the element's tasks as grey lines, each tour's moves dashed in its
 // colour, each pass as an arrow in the direction it is nailed.
 std::string planSvg(const ElementPlan& plan) {
     static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
@@ -88,9 +88,18 @@ std::string planSvg(const ElementPlan& plan) {
         auto Y = [&](double y) { return top + 35 + (m.tableMax.y - y) * scale; };
         os << "<g id=\"phase-" << fileSafe(p.name) << "\">\n<text x=\"20\" y=\"" << top + 20 << "\">" << escapeMarkup(plan.elementName) << " — phase "
            << escapeMarkup(p.name) << " (unit " << p.unit.code << "): " << p.result.solution.tours.size() << " tours, " << p.instance->totalNails()
-           << " nails, moves " << p.result.cost - p.passCost << " s (as written " << p.baselines.writtenMoves << " s)</text>\n";
+           << " nails, moves " << p.result.cost - p.passCost << " s (as written " << p.baselines.writtenMoves << " s)";
+        if (p.unitChangeSeconds > 0) os << "; unit change " << p.unitChangeSeconds << " s";
+        os << "</text>\n";
         os << "<rect x=\"" << X(m.tableMin.x) << "\" y=\"" << Y(m.tableMax.y) << "\" width=\"" << tableW * scale << "\" height=\"" << tableH * scale
            << "\" fill=\"none\" stroke=\"#bbb\"/>\n";
+        // What lies on the table: members, then the boards laid so far over them (this phase's darker).
+        for (const LaidPart& part : p.laid) {
+            os << "<polygon points=\"";
+            for (const Point3& q : part.outline) os << X(q.x) << "," << Y(q.y) << " ";
+            os << "\" fill=\"" << (!part.board ? "#d8b98a" : part.nailedNow ? "#ecd9a8" : "#f4ead2") << "\" fill-opacity=\"" << (part.board ? 0.5 : 0.9)
+               << "\" stroke=\"" << (part.board ? "#a08850" : "#8a6a3a") << "\" stroke-width=\"0.5\"><title>" << escapeMarkup(part.what) << "</title></polygon>\n";
+        }
         for (const BoxObstacle& b : p.workcell.boxes)
             os << "<rect x=\"" << X(b.min.x) << "\" y=\"" << Y(b.max.y) << "\" width=\"" << (b.max.x - b.min.x) * scale << "\" height=\""
                << (b.max.y - b.min.y) * scale << "\" fill=\"#c00\" fill-opacity=\"0.15\" stroke=\"#c00\"><title>" << escapeMarkup(b.label) << "</title></rect>\n";
@@ -122,8 +131,9 @@ std::string planSvg(const ElementPlan& plan) {
     return os.str();
 }
 
-// The phase in the 3D viewer (docs/viewer.md): each task drawn at its middle nail with its nails,
-// coloured by the tours that nail it, each tour's moves as the trajectory makes them.
+// The phase in the 3D viewer (docs/viewer.md "Elements"): the members and boards on the table, each
+// nail line with its nails (yellow until shot, then their tour's colour) and an arrow per pass in the
+// direction nailed, each tour's moves as the trajectory makes them.
 std::string phaseHtml(const ElementPlan& plan, const PhasePlan& p) {
     Workcell view = p.workcell;
     view.tasks.clear();
@@ -139,9 +149,26 @@ std::string phaseHtml(const ElementPlan& plan, const PhasePlan& p) {
     std::ostringstream legend;
     legend << std::fixed << std::setprecision(1) << p.tasks.size() << " tasks, " << p.instance->totalNails() << " nails, "
            << p.result.solution.tours.size() << " tours; cycle " << p.trajectory.duration() << " s";
-    return planHtml(planViewScene(view, *map, paths, p.result.solution, p.trajectory, plan.elementName + " — phase " + p.name + " (unit " +
-                                                                                        std::to_string(p.unit.code) + ")",
-                                  {legend.str()}));
+    std::vector<std::string> notes{legend.str()};
+    if (p.unitChangeSeconds > 0) notes.push_back("unit " + std::to_string(p.unit.code) + " made active before it: " + std::to_string(p.unitChangeSeconds) + " s");
+    PlanViewScene scene = planViewScene(view, *map, paths, p.result.solution, p.trajectory,
+                                        plan.elementName + " — phase " + p.name + " (unit " + std::to_string(p.unit.code) + ")", notes);
+    scene.tasks.clear();  // the lines below stand for them
+    for (const LaidPart& part : p.laid) scene.solids.push_back({part.what, part.outline, part.zMin, part.zMax, part.board, part.nailedNow});
+    for (const ElementTask& t : p.tasks) scene.lines.push_back({t.what, t.nails, std::vector<double>(t.nails.size(), -1.0), std::vector<int>(t.nails.size(), -1), {}});
+    const std::vector<TrajectorySegment>& segments = p.trajectory.segments();
+    for (const PhaseShot& shot : phaseShots(p)) {
+        PlanViewLine& line = scene.lines[static_cast<size_t>(shot.task - 1)];
+        const TrajectorySegment& s = segments[shot.segment];
+        line.shotTimes[static_cast<size_t>(shot.nail)] = s.startTime + s.duration;
+        line.shotTours[static_cast<size_t>(shot.nail)] = s.tour;
+    }
+    for (size_t k = 0; k < p.result.solution.tours.size(); ++k)
+        for (const Visit& v : p.result.solution.tours[k].visits) {
+            const std::vector<int> st = visitStations(*p.instance, v.task, v.station, v.nails, v.reversed);
+            scene.lines[static_cast<size_t>(v.task - 1)].passes.push_back({st.front(), st.back(), static_cast<int>(k)});
+        }
+    return planHtml(scene);
 }
 
 }  // namespace

@@ -223,6 +223,28 @@ nlohmann::json planViewJson(const PlanViewScene& scene) {
         if (!t.state.empty()) j["tasks"].back()["state"] = t.state;
     }
     if (scene.toolStart) j["tool_start"] = pointJson(*scene.toolStart);
+    j["solids"] = nlohmann::json::array();
+    for (const PlanViewSolid& solid : scene.solids) {
+        nlohmann::json outline = nlohmann::json::array();
+        for (const Point3& p : solid.outline) outline.push_back({rounded(p.x), rounded(p.y)});
+        j["solids"].push_back({{"label", solid.label}, {"outline", std::move(outline)}, {"z", {rounded(solid.zMin), rounded(solid.zMax)}},
+                               {"board", solid.board}, {"highlighted", solid.highlighted}});
+    }
+    // A line's nails as rows [x, y, z, shot time, tour]; its passes as [from nail, to nail, tour].
+    j["lines"] = nlohmann::json::array();
+    for (const PlanViewLine& line : scene.lines) {
+        if (line.shotTimes.size() != line.nails.size() || line.shotTours.size() != line.nails.size())
+            throw InternalError("plan viewer: line " + line.label + " needs a shot time and tour per nail");
+        nlohmann::json nails = nlohmann::json::array(), passes = nlohmann::json::array();
+        for (size_t k = 0; k < line.nails.size(); ++k) {
+            nlohmann::json row = pointJson(line.nails[k]);
+            row.push_back(line.shotTimes[k] < 0 ? -1.0 : rounded(line.shotTimes[k]));
+            row.push_back(line.shotTours[k]);
+            nails.push_back(std::move(row));
+        }
+        for (const PlanViewLine::Pass& pass : line.passes) passes.push_back({pass.fromNail, pass.toNail, pass.tour});
+        j["lines"].push_back({{"label", line.label}, {"nails", std::move(nails)}, {"passes", std::move(passes)}});
+    }
     j["tours"] = nlohmann::json::array();
     for (const PlanViewTour& tour : scene.tours) {
         nlohmann::json path = nlohmann::json::array();

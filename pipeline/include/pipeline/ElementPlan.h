@@ -41,6 +41,16 @@ struct PhaseBaselines {
     double unavoidable = 0;
 };
 
+// What lies on the table during a phase, in the table's frame (what the pictures draw; the
+// obstacles among it are in the workcell): the frame's members and the boards laid so far.
+struct LaidPart {
+    std::string what;  // "QS line 12", "PLI1 board line 17"
+    Polygon outline;   // on the table (x, y; z unused)
+    double zMin = 0, zMax = 0;
+    bool board = false;
+    bool nailedNow = false;  // a board of the layer this phase nails
+};
+
 struct PhasePlan {
     std::string name;        // "frame", "PLI1", ...; with " unit 20" when the phase holds several units
     NailingUnit unit;        // the machine's unit that nails it
@@ -49,6 +59,7 @@ struct PhasePlan {
     double unitChangeSeconds = 0;  // made active before this phase (0 when it already was)
     int startMagazine = 0;   // nails in its unit's magazine when the phase begins
     std::vector<ElementTask> tasks;
+    std::vector<LaidPart> laid;
     Workcell workcell;       // the table, the storage, every line end as a task, the obstacles standing
     StitchSettings stitch;   // the machine's motion with the unit's shot
     std::optional<PassOrigin> origin;  // a continued phase: where the tool rests and its paths from there
@@ -97,6 +108,14 @@ LineInstance phaseInstance(const PhasePlan& phase, const PathTable& paths);
 // The trajectory of another solution of a phase's instance, stitched as the plan's was (what a
 // baseline sequence would run; not re-validated).
 Trajectory stitchPhase(const PhasePlan& phase, const Solution& solution);
+
+// Each shot of a phase's trajectory in the order it is made: the nail (task 1-based, nail 0-based
+// along it) and its Nail segment.
+struct PhaseShot {
+    int task = 0, nail = 0;
+    size_t segment = 0;
+};
+std::vector<PhaseShot> phaseShots(const PhasePlan& phase);
 
 // Where an element's plan stands `time` seconds into phase `phase` (the move under way finished, a
 // shot under way set): the nails set by then, where the tool rests, what the magazine holds.

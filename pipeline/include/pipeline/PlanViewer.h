@@ -46,6 +46,29 @@ struct PlanViewSample {
     int tour = 0;             // 0-based
 };
 
+// A part drawn but not avoided (an element's members and boards on the table; its obstacles are
+// among the boxes).
+struct PlanViewSolid {
+    std::string label;
+    std::vector<Point3> outline;  // x, y; closed
+    double zMin = 0, zMax = 0;
+    bool board = false;
+    bool highlighted = false;  // the boards being nailed
+};
+
+// A nail line: its nails, when each is shot and by which tour, and each pass along it.
+struct PlanViewLine {
+    std::string label;
+    std::vector<Point3> nails;
+    std::vector<double> shotTimes;  // per nail: s into the trajectory when its shot is done; -1: not in it
+    std::vector<int> shotTours;     // per nail: the 0-based tour that shoots it (-1: none)
+    struct Pass {
+        int fromNail = 0, toNail = 0;  // 0-based along the line, in the direction nailed
+        int tour = 0;
+    };
+    std::vector<Pass> passes;
+};
+
 struct PlanViewScene {
     std::string title;
     std::vector<std::string> legend;
@@ -61,6 +84,8 @@ struct PlanViewScene {
     ToolShape tool;
     Point3 storage;
     std::vector<PlanViewTask> tasks;
+    std::vector<PlanViewSolid> solids;  // an element's plan: what lies on the table
+    std::vector<PlanViewLine> lines;    // an element's plan: its nail lines (they replace the task markers)
     std::vector<PlanViewTour> tours;
     std::vector<PlanViewSample> samples;  // by time; the page moves the tool linearly between them
     double duration = 0;                  // s
