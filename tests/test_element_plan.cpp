@@ -333,3 +333,18 @@ TEST(ElementPlan, AStopSaysWhichNailsAreSetWhereTheToolIsAndWhatTheMagazineHolds
     EXPECT_EQ(doc["nails_owed"], inside.instance->totalNails() - begun);
     EXPECT_THROW(elementStopAt(plan, 1, inside.trajectory.duration() + 1), InputError);
 }
+
+TEST(ElementPlan, SaysWhenAUnitThatFiresOnTheFlyIsPlannedWithStops) {
+    PlanSettings s;
+    s.costs = "euclidean";
+    std::vector<std::string> warnings;
+    PlanCallbacks callbacks;
+    callbacks.warn = [&](const std::string& line) { warnings.push_back(line); };
+    planElementFile(testWall(), defaultMachine(), s, callbacks);
+    EXPECT_TRUE(warnings.empty());
+    Machine flying = defaultMachine();
+    flying.units.front().firesOnTheFly = true;  // unit 10: the frame and PLI1
+    planElementFile(testWall(), flying, s, callbacks);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("unit 10 fires on the fly"), std::string::npos) << warnings[0];
+}

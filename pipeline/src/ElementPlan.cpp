@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <iomanip>
 #include <sstream>
 
@@ -416,8 +417,14 @@ ElementPlan planElement(const Element& e, const Machine& machine, const PlanSett
     plan.nailsBlocked = work.nailsBlocked();
     std::map<int, int> magazine;  // by unit code: nails left after the last phase that used it
     int activeUnit = machine.units.front().code;
+    std::set<int> warned;
     for (PhaseInput& in : phaseInputs(e, plan.machine, work)) {
         if (in.tasks.empty()) continue;
+        // Passes are stitched with a stop at every nail (docs/lines.md "Trajectory"): say so rather
+        // than plan a unit that fires on the fly as if the machine file did not ask for it.
+        if (in.unit->firesOnTheFly && warned.insert(in.unit->code).second && callbacks.warn)
+            callbacks.warn(machine.describe() + ": unit " + std::to_string(in.unit->code) +
+                           " fires on the fly; gantryplan plans its passes with a stop at each nail (docs/lines.md)");
         PhasePlan phase;
         phase.name = in.name;
         phase.unit = *in.unit;
