@@ -329,6 +329,16 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_property_readonly("travel_length", &Trajectory::travelLength)
         .def_property_readonly("path_length", &Trajectory::pathLength)
         .def_property_readonly("segment_count", [](const Trajectory& t) { return t.segments().size(); })
+        .def(
+            "seconds_by_segment",
+            [](const Trajectory& t) {
+                std::map<std::string, double> out;
+                for (SegmentKind k : {SegmentKind::Travel, SegmentKind::Approach, SegmentKind::Retract, SegmentKind::Nail, SegmentKind::Refill,
+                                      SegmentKind::Halt, SegmentKind::Pass})
+                    out[toString(k)] = t.secondsOf(k);
+                return out;
+            },
+            "s spent in each kind of segment: travel, approach, retract, nail, refill, halt, pass")
         .def("samples", &trajectorySamples, py::arg("dt") = 0.05,
              "dict of arrays: t (s), position and velocity (n x 3, m and m/s), segment, node, tour, kind")
         .def("csv", &trajectoryToCsv, py::arg("dt") = 0.05)
@@ -360,9 +370,10 @@ PYBIND11_MODULE(_gantryplan, m) {
         "plan",
         [](const Workcell& w, const std::string& costs, const std::string& solver, const std::string& model, double timeLimit,
            double polish, std::uint64_t seed, const std::string& cache, const std::string& objective, const std::string& moves,
-           double blendTolerance) {
+           double blendTolerance, double clearance) {
             requireTimeLimit("time_limit", timeLimit);
             requireNumber("polish", polish, 0, PlanSettings::kMaxSeconds);
+            requireNumber("clearance", clearance, 0, PlanSettings::kMaxClearance);
             PlanSettings s;
             s.costs = costs;
             s.solver = solver;
@@ -372,14 +383,16 @@ PYBIND11_MODULE(_gantryplan, m) {
             s.seed = seed;
             s.cache = cache;
             s.motion = MotionSettings::fromNames(objective, moves, blendTolerance);
+            s.clearance = clearance;
             py::gil_scoped_release release;
             return planWorkcell(w, s);
         },
         py::arg("workcell"), py::arg("costs") = "rrtstar", py::arg("solver") = "auto", py::arg("model") = "",
         py::arg("time_limit") = 60.0, py::arg("polish") = 0.0, py::arg("seed") = 1, py::arg("cache") = "",
-        py::arg("objective") = "distance", py::arg("moves") = "plane", py::arg("blend_tolerance") = 0.0,
+        py::arg("objective") = toString(MotionSettings::shortestCycle().objective), py::arg("moves") = movesName(MotionSettings::shortestCycle().threeD),
+        py::arg("blend_tolerance") = MotionSettings::shortestCycle().blendTolerance, py::arg("clearance") = PlanSettings::kDefaultClearance,
         "the main job: path costs, sequence, stitched and re-validated trajectory (objective distance|time, "
-        "moves plane|3d, blend_tolerance in m: docs/trajectories.md)");
+        "moves plane|3d, blend_tolerance in m: docs/trajectories.md; clearance: m the tool keeps from every obstacle)");
 
     // A real element planned end to end (docs/lines.md).
     py::class_<PhasePlan>(m, "PhasePlan")

@@ -309,3 +309,20 @@ TEST(ExactGeometry, LayeredOracleLiftsOverALowRailByHandAndTheMoveTableMatchesIt
     voxels.geometry = ObstacleGeometry::Voxels;
     EXPECT_THROW(layeredMoveOracle(voxels, standoff), InputError);
 }
+
+TEST(ExactGeometry, TheClearanceClosesAGapNarrowerThanTheToolAndTwiceIt) {
+    // 3 mm wider than the tool: threaded with no clearance; with 5 mm each side it is closed, and
+    // every planner goes around a wall's end on paths that keep the clearance.
+    const Workcell w = wallsWithGap(0.103);
+    CostMapOptions kept;
+    kept.clearance = 0.005;
+    EXPECT_NEAR(OracleCostBuilder().build(w, {}).cost(1, 2), 2.0, 1e-12);
+    const PathCostMatrix oracle = OracleCostBuilder().build(w, kept);
+    EXPECT_GT(oracle.cost(1, 2), 2.6);
+    const ToolCollisionChecker grown(buildOccupancyMap(w), w, 0.0049, 0.0049);
+    EXPECT_TRUE(grown.isPathFree(oracle.path(1, 2), 1e-3));
+    kept.seed = 1;
+    const PathCostMatrix rrt = RrtStarCostBuilder().build(w, kept);
+    EXPECT_NEAR(rrt.cost(1, 2), oracle.cost(1, 2), 0.005 * oracle.cost(1, 2));
+    EXPECT_TRUE(grown.isPathFree(rrt.path(1, 2), 1e-3));
+}

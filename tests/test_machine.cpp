@@ -68,6 +68,12 @@ TEST(Machine, AMachineSetsTheWorkcellsToolMagazineAndTheStitchTimes) {
     EXPECT_DOUBLE_EQ(w.travelHeight, 0.9);
     EXPECT_DOUBLE_EQ(s.stitch.nailSeconds, 0.7);
     EXPECT_DOUBLE_EQ(s.stitch.refillSeconds, 9);
+    EXPECT_DOUBLE_EQ(s.clearance, PlanSettings::kDefaultClearance);  // the file gives none: the plan's default stands
+    m.clearance = 0.02;
+    const std::filesystem::path file = test::freshTempDir("machine-clearance") / "m.json";
+    std::ofstream(file) << machineToJsonText(m);
+    applyMachine(readMachineFile(file), w, s);
+    EXPECT_DOUBLE_EQ(s.clearance, 0.02);
 }
 
 TEST(Machine, RefusesABadFileByField) {
@@ -89,6 +95,7 @@ TEST(Machine, RefusesABadFileByField) {
              {edited("\"max_velocity_m_s\": [1.0, 1.0, 0.5]", "\"max_velocity_m_s\": [1.0, -1.0, 0.5]"), "field 'axes.max_velocity_m_s'"},
              {edited("\"shape\": \"box\"", "\"shape\": \"sphere\""), "field 'units[0].tool.shape'"},
              {edited("\"units\": [", "\"unitz\": ["), "units"},
+             {edited("\"nails_framing\": true", "\"nails_framing\": true, \"clearance_m\": 0.9"), "clearance_m"},
          }) {
         const std::string message = machineError(text);
         EXPECT_NE(message.find(expected), std::string::npos) << "expected " << expected << ", got: " << message;

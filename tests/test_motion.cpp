@@ -320,8 +320,10 @@ TEST(MotionPlans, TheDefaultScenarioIn3dOnTheTimeObjectiveIsValidAndQuicker) {
     const Workcell w = readWorkcellFile(defaultScenarioFile());
     PlanSettings settings = test::oraclePlanSettings("ls");
     settings.timeLimitSeconds = 1;
+    settings.motion = MotionSettings{};  // the paper's model
     const Plan before = planWorkcell(w, settings);
-    settings.motion.threeD = true, settings.motion.objective = Objective::Time, settings.motion.blendTolerance = 0.01;
+    settings.motion = MotionSettings::shortestCycle();  // the plan's default
+    EXPECT_EQ(settings.motion.describe(), PlanSettings{}.motion.describe());
     const Plan after = planWorkcell(w, settings);
     ASSERT_TRUE(after.check.valid) << after.check.problem;
     ASSERT_TRUE(after.moves);

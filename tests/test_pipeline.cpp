@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <iomanip>
 #include <fstream>
 
+#include "ExactCells.h"
 #include "PlanFixture.h"
+#include "environments/WorkcellMap.h"
 #include "environments/WorkcellGenerator.h"
 #include "pipeline/MapPlacement.h"
 #include "TestHelpers.h"
@@ -55,7 +58,11 @@ TEST(Plan, DefaultScenarioEndToEndIsValidAndMatchesItsSequence) {
     EXPECT_EQ(plan.matrix.builder(), "rrtstar");
     EXPECT_GT(plan.matrix.detourPairs(), 0);
     EXPECT_TRUE(validateSolution(plan.instance, plan.result.solution).valid());
-    EXPECT_NEAR(plan.trajectory.travelLength(), solutionCost(plan.instance, plan.result.solution), 1e-6);
+    // The shortest cycle by default: 3D moves on the time objective, the sequence's seconds those
+    // of the trajectory's moves.
+    ASSERT_TRUE(plan.moves);
+    EXPECT_EQ(plan.settings.motion.objective, Objective::Time);
+    EXPECT_NEAR(plan.trajectory.secondsOf(SegmentKind::Travel), solutionCost(plan.instance, plan.result.solution), 1e-6 * plan.result.cost);
     EXPECT_TRUE(plan.check.valid) << plan.check.problem;
     EXPECT_LE(plan.check.maxVelocityRatio, 1.0 + 1e-9);
     EXPECT_EQ(plan.model, defaultPathAwarePolicyFile());
@@ -68,7 +75,8 @@ TEST(Plan, DefaultScenarioEndToEndIsValidAndMatchesItsSequence) {
     const nlohmann::json j = nlohmann::json::parse(readTextFile(out / "plan.json"));
     EXPECT_EQ(j.at("schema"), "gantryplan.plan");
     EXPECT_EQ(j.at("scenario").at("name"), "beams-s123-000");
-    EXPECT_NEAR(j.at("trajectory").at("travel_m").get<double>(), plan.result.cost, 1e-9);
+    EXPECT_NEAR(j.at("trajectory").at("travel_m").get<double>(), plan.trajectory.travelLength(), 1e-9);
+    EXPECT_EQ(j.at("settings").at("clearance_m").get<double>(), PlanSettings::kDefaultClearance);
     EXPECT_NE(readTextFile(out / "plan.svg").find("</svg>"), std::string::npos);
 }
 
@@ -659,4 +667,28 @@ TEST(PolicyOrientation, GeneratedFramesAreReadAsGivenAndTheSameFramesLaidAlongYG
     // A matrix-only or scattered instance is read as given (no rows either way).
     Rng rng(3);
     EXPECT_FALSE(policyReadsTurned(test::randomInstance(rng, 30, 40, 9)));
+}
+
+TEST(Pipeline, EveryMoveKeepsTheClearanceFromTheObstacles) {
+    // Around a column between the tasks the shortest moves touch it; the plan keeps the clearance
+    // (checked with the tool grown by a little less), with plane moves, and with 3D moves, time and
+    // blends, and the same plans made without one do not.
+    Workcell w = test::exactCell();
+    w.boxes.push_back({{1.8, 1.0, 0.0}, {2.2, 2.0, 2.0}, "column"});  // up to the ceiling: nothing lifts over it
+    w.capacityNails = 10;
+    const auto map = buildOccupancyMap(w);
+    const ToolCollisionChecker grown(map, w, 0.0049, 0.0049);
+    for (const bool threeD : {false, true}) {
+        PlanSettings s;
+        s.costs = "oracle";
+        s.solver = "exact";
+        s.motion = threeD ? MotionSettings::fromNames("time", "3d", 0.0) : MotionSettings{};
+        ASSERT_EQ(s.clearance, PlanSettings::kDefaultClearance);
+        const Plan kept = planWorkcell(w, s);
+        EXPECT_TRUE(validateTrajectory(kept.trajectory, grown, s.stitch.limits, 1e-3).valid) << (threeD ? "3d" : "plane");
+        s.clearance = 0;
+        const Plan touching = planWorkcell(w, s);
+        EXPECT_FALSE(validateTrajectory(touching.trajectory, grown, s.stitch.limits, 1e-3).valid) << (threeD ? "3d" : "plane");
+        EXPECT_LT(touching.matrix.cost(1, 2), kept.matrix.cost(1, 2));  // the path around the column is longer by the clearance
+    }
 }

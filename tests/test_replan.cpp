@@ -39,7 +39,13 @@ double dist(const Point3& a, const Point3& b) { return euclideanDistance(a, b); 
 
 Workcell beams() { return readWorkcellFile(shippedScenario("beams-s123-000.json")); }
 
-PlanSettings oracle(const std::string& solver) { return test::oraclePlanSettings(solver); }
+// The paper's model (plane moves, distance, exact stops): what these tests check is that a
+// continuation's cost is the travel it leaves, metre for metre (3D continuations: test_motion.cpp).
+PlanSettings oracle(const std::string& solver) {
+    PlanSettings s = test::oraclePlanSettings(solver);
+    s.motion = MotionSettings{};
+    return s;
+}
 
 // The shipped default scenario planned once with a proven-optimal sequence (shared by the tests).
 const Plan& optimalBeamsPlan() {

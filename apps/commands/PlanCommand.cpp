@@ -27,7 +27,8 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         PlanSettings settings;
         PlanFileOptions files;
         std::vector<double> maxVelocity = xyz(AxisLimits{}.maxVelocity), maxAcceleration = xyz(AxisLimits{}.maxAcceleration);
-        std::string objective = "distance", moves = "plane";
+        // The plan's defaults (PlanSettings::motion), as names.
+        std::string objective = toString(MotionSettings::shortestCycle().objective), moves = movesName(MotionSettings::shortestCycle().threeD);
     };
     auto a = std::make_shared<Args>();
     PlanSettings& s = a->settings;
@@ -70,6 +71,9 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         ->check(numberIn(1e-3, 3600));
     cmd->add_option("--validation-step", s.validationStep, "re-validation spacing, m (default: a quarter voxel)")
         ->check(numberIn(PlanSettings::kMinValidationStep, 1.0));
+    cmd->add_option("--clearance", s.clearance, "what the tool keeps from every obstacle in every move, m (also the machine file's clearance_m)")
+        ->capture_default_str()
+        ->check(numberIn(0, PlanSettings::kMaxClearance));
     addMotionOptions(*cmd, a->objective, a->moves, s.motion.blendTolerance);
     cmd->add_option("--machine", a->machine,
                     "machine file: its first unit's tool and magazine, travel height, axes, approach, shot and refill times "
@@ -98,6 +102,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                 if (cmd->count("--refill-seconds")) machine.refillSeconds = st.refillSeconds;
                 if (cmd->count("--nail-seconds"))
                     for (NailingUnit& u : machine.units) u.shotSeconds = st.nailSeconds;
+                if (cmd->count("--clearance")) machine.clearance = settings.clearance;
                 if (a->out.empty()) throw InputError("--out must name a folder");
                 PlanCallbacks callbacks;
                 callbacks.pathPairs = progressPrinter("path-cost pairs");
@@ -123,6 +128,7 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
                 if (!cmd->count("--approach-standoff")) st.approachStandoff = m.approachStandoff;
                 if (!cmd->count("--nail-seconds")) st.nailSeconds = m.nailSeconds;
                 if (!cmd->count("--refill-seconds")) st.refillSeconds = m.refillSeconds;
+                if (!cmd->count("--clearance")) settings.clearance = fromMachine.clearance;
             }
             PlanCallbacks callbacks;
             callbacks.pathPairs = progressPrinter("path-cost pairs");

@@ -17,7 +17,8 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
         SimulationSettings settings;
         std::vector<std::string> scenarios;
         std::string cache = ".gantryplan-cache", machine;
-        std::string objective = "distance", moves = "plane";
+        // The plan's defaults (PlanSettings::motion), as names.
+        std::string objective = toString(MotionSettings::shortestCycle().objective), moves = movesName(MotionSettings::shortestCycle().threeD);
         bool verbose = false;
         std::string element;
     };

@@ -41,6 +41,14 @@ MotionSettings MotionSettings::fromNames(const std::string& objective, const std
     return m;
 }
 
+MotionSettings MotionSettings::shortestCycle() {
+    MotionSettings m;
+    m.objective = Objective::Time;
+    m.threeD = true;
+    m.blendTolerance = 0.01;
+    return m;
+}
+
 void MotionSettings::validate() const {
     if (!(blendTolerance >= 0 && blendTolerance <= 1.0)) throw InputError("blend tolerance must be in [0, 1] m");
 }

@@ -106,15 +106,6 @@ void addTaskEnds(Workcell& w, const ElementTask& t) {
     if (!atOnePlace(t.nails)) w.tasks.push_back({t.nails.back(), 1});
 }
 
-// The path planners' options of a plan's settings and observers.
-CostMapOptions costMapOptions(const PlanSettings& settings, const PlanCallbacks& callbacks) {
-    CostMapOptions o;
-    o.seed = settings.seed;
-    o.threads = settings.threads;
-    o.progress = callbacks.pathPairs;
-    o.warn = callbacks.warn;
-    return o;
-}
 
 Workcell phaseWorkcell(const Machine& machine, const Element& e, const PhaseInput& in, PlanSettings& settings) {
     Workcell w;
@@ -367,7 +358,7 @@ void completePhase(PhasePlan& phase, const PlanSettings& settings, ElementPlanSe
 
     stage = Stopwatch();
     const auto map = buildOccupancyMap(phase.workcell);
-    const ToolCollisionChecker realTool(map, phase.workcell, 0.0);
+    const ToolCollisionChecker realTool = clearanceChecker(map, phase.workcell, settings);
     const double step = settings.validationStep > 0 ? settings.validationStep : 0.25 * realTool.mapResolution();
     phase.check = validateTrajectory(phase.trajectory, realTool, phase.stitch.limits, step);
     seconds.validate += stage.seconds();
@@ -399,8 +390,10 @@ int ElementPlan::nails() const {
     return n;
 }
 
-ElementPlan planElement(const Element& e, const Machine& machine, const PlanSettings& settings, const PlanCallbacks& callbacks) {
+ElementPlan planElement(const Element& e, const Machine& machine, const PlanSettings& given, const PlanCallbacks& callbacks) {
     Stopwatch total;
+    PlanSettings settings = given;
+    if (machine.clearance) settings.clearance = *machine.clearance;  // the machine's, as applyMachine gives each phase
     settings.validate();
     machine.validate();
     // A solver that plans no lines is refused before any path is planned.

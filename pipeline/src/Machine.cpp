@@ -102,6 +102,7 @@ Machine readMachineFile(const std::filesystem::path& path) {
     else if (spacing == "at-most") m.nailSpacing = NailSpacingRule::AtMost;
     else root.at("nail_spacing").fail("is '" + spacing + "', expected 'exact' or 'at-most'");
     if (root.has("nails_framing")) m.nailsFraming = root.at("nails_framing").boolean();
+    if (root.has("clearance_m")) m.clearance = nonNegative(root, "clearance_m", PlanSettings::kMaxClearance);
     const JsonView units = root.at("units");
     if (units.size() < 1 || units.size() > kMaxUnits) units.fail("must list 1.." + std::to_string(kMaxUnits) + " units");
     for (size_t i = 0; i < units.size(); ++i) {
@@ -152,7 +153,9 @@ std::string machineToJsonText(const Machine& m) {
                               {"nail_spacing", toString(m.nailSpacing)},
                               {"nails_framing", m.nailsFraming},
                               {"units", units}};
-    return j.dump(2) + "\n";
+    nlohmann::json out = j;
+    if (m.clearance) out["clearance_m"] = *m.clearance;
+    return out.dump(2) + "\n";
 }
 
 void applyMachine(const Machine& machine, Workcell& workcell, PlanSettings& settings) {
@@ -167,6 +170,7 @@ void applyMachine(const Machine& machine, Workcell& workcell, PlanSettings& sett
     settings.stitch.approachStandoff = machine.approachStandoff;
     settings.stitch.nailSeconds = unit.shotSeconds;
     settings.stitch.refillSeconds = machine.refillSeconds;
+    if (machine.clearance) settings.clearance = *machine.clearance;
 }
 
 void requireUnits(const Machine& machine, const Element& element) {

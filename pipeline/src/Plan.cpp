@@ -27,7 +27,22 @@ void PlanSettings::validate() const {
     if (threads < 1 || threads > kMaxThreads) throw InputError("threads must be 1.." + std::to_string(kMaxThreads));
     if (!(validationStep == 0 || (validationStep >= kMinValidationStep && validationStep <= 1.0)))
         throw InputError("validation step must be 0 (a quarter voxel) or in [0.0001, 1] m");
+    if (!(clearance >= 0 && clearance <= kMaxClearance)) throw InputError("clearance must be a number of metres in [0, 0.5]");
     makeCostMatrixBuilder(costs);  // names the builder when it is unknown
+}
+
+CostMapOptions costMapOptions(const PlanSettings& settings, const PlanCallbacks& callbacks) {
+    CostMapOptions o;
+    o.seed = settings.seed;
+    o.threads = settings.threads;
+    o.clearance = settings.clearance;
+    o.progress = callbacks.pathPairs;
+    o.warn = callbacks.warn;
+    return o;
+}
+
+ToolCollisionChecker clearanceChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell, const PlanSettings& settings) {
+    return ToolCollisionChecker(std::move(map), workcell, settings.clearance, settings.clearance);
 }
 
 std::filesystem::path PlanSettings::resolvedModel() const { return model.empty() ? defaultPathAwarePolicyFile() : model; }
@@ -54,7 +69,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     const auto map = buildOccupancyMap(w);
     PlanStageSeconds seconds;
     seconds.map = stage.seconds();
-    const ToolCollisionChecker realTool(map, w, 0.0);
+    const ToolCollisionChecker realTool = clearanceChecker(map, w, settings);
     PlanSettings used = settings;
     if (used.validationStep <= 0) used.validationStep = 0.25 * realTool.mapResolution();
     // The descents re-validation will check, checked before any planning: a task under an
@@ -75,11 +90,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     }
 
     stage = Stopwatch();
-    CostMapOptions costOptions;
-    costOptions.seed = settings.seed;
-    costOptions.threads = settings.threads;
-    costOptions.progress = callbacks.pathPairs;
-    costOptions.warn = callbacks.warn;
+    const CostMapOptions costOptions = costMapOptions(settings, callbacks);
     PathCostMatrix matrix = buildCached(*makeCostMatrixBuilder(settings.costs), w, costOptions, settings.cache);
     Instance instance = matrix.instance(w);
     std::shared_ptr<const MoveTable> moves;

@@ -106,6 +106,7 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
                      {"nail_s", s.stitch.nailSeconds},
                      {"refill_s", s.stitch.refillSeconds},
                      {"validation_step_m", s.validationStep},
+                     {"clearance_m", s.clearance},
                      {"objective", toString(s.motion.objective)},
                      {"moves", movesName(s.motion.threeD)},
                      {"blend_tolerance_m", s.motion.blendTolerance}};
@@ -244,7 +245,12 @@ Plan readPlanFile(const std::filesystem::path& file) {
     settings.stitch.nailSeconds = set.number("nail_s");
     settings.stitch.refillSeconds = set.number("refill_s");
     settings.validationStep = set.number("validation_step_m");
+    // Plans made before the clearance existed kept none.
+    settings.clearance = set.has("clearance_m") ? set.number("clearance_m") : 0.0;
+    if (!(settings.clearance >= 0 && settings.clearance <= PlanSettings::kMaxClearance))
+        set.at("clearance_m").fail("must be a number of metres in [0, 0.5]");
     // Plans made before these settings existed moved in the travel plane, by distance, with stops.
+    settings.motion = MotionSettings{};
     if (set.has("objective")) {
         try {
             settings.motion.objective = parseObjective(set.string("objective"));
@@ -354,7 +360,7 @@ Plan readPlanFile(const std::filesystem::path& file) {
         try {
             settings.motion.validate();
             const std::optional<Point3> rest = stitchOrigin ? std::optional<Point3>(stitchOrigin->leadIn.endPosition()) : std::nullopt;
-            moves = buildMoveTable(workcell, map, matrix, settings.motion, settings.stitch, CostMapOptions{}, rest);
+            moves = buildMoveTable(workcell, map, matrix, settings.motion, settings.stitch, costMapOptions(settings), rest);
         } catch (const InputError& e) {
             set.fail(e.what());
         }

@@ -405,7 +405,7 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
     const auto map = buildOccupancyMap(live);
     PlanStageSeconds seconds;
     seconds.map = stage.seconds();
-    const ToolCollisionChecker realTool(map, live, 0.0);
+    const ToolCollisionChecker realTool = clearanceChecker(map, live, plan.settings);
     PlanSettings settings = plan.settings;
     settings.solver = settings_.solver;
     settings.seed = settings_.seed;
@@ -475,11 +475,7 @@ Plan Replanner::continuePlan(const Plan& plan, const ExecutionState& given, cons
         candidate(halt.ahead, halt.aheadNode);
         candidate(halt.behind, halt.behindNode);
     }
-    CostMapOptions costOptions;
-    costOptions.seed = settings.seed;
-    costOptions.threads = settings.threads;
-    costOptions.progress = callbacks.pathPairs;
-    costOptions.warn = callbacks.warn;
+    const CostMapOptions costOptions = costMapOptions(settings, callbacks);
     PathCostMatrix matrix = [&] {
         try {
             return updatePathCosts(PreviousMatrix{plan.matrix, plan.workcell, plan.map, previousNode}, live, costOptions, start, record.paths);

@@ -297,7 +297,7 @@ private:
     void check(const Plan& plan, double time, const Point3& velocity, const Plan& next, const SimulationEvent& event) {
         const std::string at = event.kind + " at " + std::to_string(time) + " s: ";
         const auto map = buildOccupancyMap(next.workcell);
-        const ToolCollisionChecker realTool(map, next.workcell, 0.0);
+        const ToolCollisionChecker realTool = clearanceChecker(map, next.workcell, next.settings);
         const TrajectoryCheck c = validateTrajectory(next.trajectory, realTool, next.settings.stitch.limits, next.settings.validationStep, velocity);
         if (!c.valid) {
             ++report_.invalidContinuations;

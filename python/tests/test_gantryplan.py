@@ -70,7 +70,8 @@ def test_plan_end_to_end_gives_arrays_and_writes_the_exports(tmp_path):
     plan = gp.plan(gp.read_workcell(str(gp.default_scenario())), costs="oracle", solver="ls", time_limit=2)
     assert plan.valid
     assert plan.workcell.name == "beams-s123-000"
-    assert plan.trajectory.travel_length == pytest.approx(plan.result.cost, rel=1e-9)
+    # The shortest cycle by default: the sequence's cost is the seconds of the trajectory's moves.
+    assert plan.trajectory.seconds_by_segment()["travel"] == pytest.approx(plan.result.cost, rel=1e-6)
     s = plan.trajectory.samples(0.1)
     assert s["position"].shape == (len(s["t"]), 3)
     assert np.all(np.diff(s["t"]) >= 0)
@@ -86,8 +87,9 @@ def test_plan_end_to_end_gives_arrays_and_writes_the_exports(tmp_path):
 
 def test_plan_in_3d_on_the_time_objective_is_quicker_and_says_how_it_moved(tmp_path):
     w = gp.read_workcell(str(gp.default_scenario()))
-    plane = gp.plan(w, costs="oracle", solver="ls", time_limit=1)
-    moves = gp.plan(w, costs="oracle", solver="ls", time_limit=1, objective="time", moves="3d", blend_tolerance=0.01)
+    plane = gp.plan(w, costs="oracle", solver="ls", time_limit=1, objective="distance", moves="plane", blend_tolerance=0)
+    assert plane.trajectory.travel_length == pytest.approx(plane.result.cost, rel=1e-9)
+    moves = gp.plan(w, costs="oracle", solver="ls", time_limit=1)  # the defaults: time, 3d, blends within 0.01 m
     assert moves.valid
     assert moves.trajectory.duration < plane.trajectory.duration
     moves.write(str(tmp_path / "out"))

@@ -38,6 +38,9 @@ struct MotionSettings {
     std::string describe() const;  // e.g. "3d moves, time objective, blends within 0.01 m"
     // From the names the command line, files and Python use; validated.
     static MotionSettings fromNames(const std::string& objective, const std::string& moves, double blendTolerance);
+    // What a plan moves by unless told otherwise (docs/trajectories.md "Defaults"): 3D moves, the
+    // time objective, corners blended within a centimetre: the shortest cycle.
+    static MotionSettings shortestCycle();
 };
 
 class MoveTable {

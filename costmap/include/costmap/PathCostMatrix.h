@@ -74,7 +74,12 @@ struct CostMapOptions {
     // (what makes sampled checks prove continuous moves free). Every builder plans for the same
     // grown tool, so their matrices are comparable.
     double toolMargin = -1.0;
-    double margin(double mapResolution) const { return toolMargin >= 0 ? toolMargin : 0.5 * planner.resolvedStep(mapResolution); }
+    // The clearance the tool keeps from every obstacle, m (docs/lowlevel.md "Clearance"): it grows
+    // the tool in every check, beneath any margin the checks need to be safe.
+    double clearance = 0.0;
+    double margin(double mapResolution) const {
+        return clearance + (toolMargin >= 0 ? toolMargin : 0.5 * planner.resolvedStep(mapResolution));
+    }
     int threads = 2;
     std::uint64_t seed = 1;
     PlannerSettings planner;

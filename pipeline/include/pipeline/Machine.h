@@ -5,6 +5,7 @@
 // (environments/machines/default.json) holds the values every planning command used before
 // machine files existed; `--machine` names another.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,7 @@ struct Machine {
     double refillSeconds = StitchSettings{}.refillSeconds;
     NailSpacingRule nailSpacing = NailSpacingRule::Exact;
     bool nailsFraming = true;             // the machine nails the frame's joints itself
+    std::optional<double> clearance;      // m the tool keeps from obstacles ("clearance_m"); none: the plan's default
     std::vector<NailingUnit> units;       // at least one; the first is the default
 
     const NailingUnit* unit(int code) const;  // nullptr when the machine has none of that code

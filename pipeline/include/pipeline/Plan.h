@@ -38,8 +38,12 @@ struct PlanSettings {
     std::uint64_t seed = 1;                               // planner and solver seed
     int threads = 2;                                      // path-planning threads
     StitchSettings stitch;
-    MotionSettings motion;                                // 3D moves, objective, blending (default: the paper's model)
+    MotionSettings motion = MotionSettings::shortestCycle();  // 3D moves, objective, blending
     double validationStep = 0.0;                          // re-validation spacing, m; 0 = a quarter voxel
+    // What the tool keeps from every obstacle in every path, move, blend and continuation, and what
+    // re-validation checks (docs/lowlevel.md "Clearance"), m.
+    static constexpr double kDefaultClearance = 0.005, kMaxClearance = 0.5;
+    double clearance = kDefaultClearance;
     void validate() const;                                // InputError naming the setting
     std::filesystem::path resolvedModel() const;
 };
@@ -49,6 +53,11 @@ struct PlanCallbacks {
     std::function<void(int done, int total)> pathPairs;  // path-cost pairs planned
     std::function<void(const std::string& line)> warn;   // e.g. a damaged cache entry rebuilt
 };
+
+// The path planners' options of a plan's settings and observers: seed, threads, clearance.
+CostMapOptions costMapOptions(const PlanSettings& settings, const PlanCallbacks& callbacks = {});
+// What re-validation checks a plan's trajectory with: the real tool grown by the clearance.
+ToolCollisionChecker clearanceChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell, const PlanSettings& settings);
 
 struct PlanStageSeconds {
     double map = 0, costMatrix = 0, solve = 0, stitch = 0, validate = 0, total = 0;
@@ -89,7 +98,7 @@ struct Plan {
     SolveResult result;           // the sequence (after polishing)
     std::string solverLabel;      // e.g. "policy-multistart+ls"
     Trajectory trajectory;
-    TrajectoryCheck check;        // re-validation with the real tool, no margin
+    TrajectoryCheck check;        // re-validation with the real tool grown by the clearance
     PlanStageSeconds seconds;
     PlanOrigin origin;
     std::optional<ReplanRecord> replan;  // set for a continued plan

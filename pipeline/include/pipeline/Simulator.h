@@ -28,7 +28,7 @@ struct SimulationSettings {
     std::string costs = "rrtstar";   // the first plans' path costs (continuations update them)
     std::filesystem::path cache = ".gantryplan-cache";
     std::string planSolver = "policy-greedy8";  // deterministic
-    MotionSettings motion;                      // how the plans (and so their continuations) move
+    MotionSettings motion = MotionSettings::shortestCycle();  // how the plans (and so their continuations) move
     std::optional<Machine> machine;             // the machine the jobs run on (else each workcell as its file says)
     // Continuations: the local search on an iteration budget (deterministic; no time limit).
     ReplanSettings replan = [] {
