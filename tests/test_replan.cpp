@@ -272,6 +272,25 @@ TEST(Replan, NothingChangedAtATaskContinuesWithTheRestOfThePlan) {
     }
 }
 
+TEST(Replan, NothingChangedAtATaskContinuesWithTheRestOfAShortestCyclePlan) {
+    // The default motion: 3D moves, time, blends. Stopped at a task, the tool works on where it
+    // rests (it does not rise to the standoff point and come down again): the continuation runs
+    // the rest of the plan, second for second and pose for pose.
+    const Plan plan = planWorkcell(beams(), test::oraclePlanSettings("exact"));
+    ASSERT_TRUE(plan.moves);
+    const std::vector<double> events = planEventTimes(plan);
+    for (int k : {5, static_cast<int>(events.size()) / 2}) {
+        const double t = events[static_cast<size_t>(k)];
+        const Plan next = replanFromState(plan, executionStateAtEvent(plan, k), {});
+        EXPECT_TRUE(next.replan->restOfPlanKept) << next.solverLabel;
+        EXPECT_EQ(eventsFrom(next, 0), eventsFrom(plan, t)) << "event " << k;
+        EXPECT_NEAR(next.trajectory.duration(), plan.trajectory.duration() - t, 1e-6) << "event " << k;
+        for (double tau = 0; tau < next.trajectory.duration(); tau += 1.7)
+            EXPECT_LT(dist(next.trajectory.stateAt(tau).position, plan.trajectory.stateAt(t + tau).position), 1e-6) << tau;
+        EXPECT_TRUE(next.check.valid) << next.check.problem;
+    }
+}
+
 TEST(Replan, AStateAtThePlansEndContinuesWithNothingToDoForEverySolver) {
     const Plan& plan = optimalBeamsPlan();
     const ExecutionState end = executionStateAt(plan, plan.trajectory.duration());

@@ -118,12 +118,16 @@ Trajectory stitchMoves(const Workcell& w, const std::vector<std::vector<StitchSt
     const AxisLimits& limits = settings.limits;
     if (origin && static_cast<int>(origin->movesFromStart.size()) != nodes) throw InputError("the start's moves do not match the workcell's tasks");
     Trajectory trajectory = origin ? origin->leadIn : Trajectory(w.storage);
-    // from -1: the continued plan's first move, from where the lead-in rests.
-    auto move = [&](int from, int to, int tour) {
+    // from -1: the continued plan's first move, from where the lead-in rests. A tool resting right
+    // below the standoff point (MoveTable::startMoves: a single waypoint there) descends from where
+    // it is when it works there, and else first rises to the standoff point.
+    auto move = [&](int from, int to, int tour, bool descendsThere) {
         if (from < 0) {
             const NodeMove& m = origin->movesFromStart[static_cast<size_t>(to)];
-            if (m.waypoints.empty() || !near(m.waypoints.front(), trajectory.endPosition()) || !near(m.waypoints.back(), standoff(to)))
+            const bool rightBelow = m.waypoints.size() == 1 && near(m.waypoints.front(), trajectory.endPosition());
+            if (m.waypoints.empty() || !near(m.waypoints.front(), trajectory.endPosition()) || (!rightBelow && !near(m.waypoints.back(), standoff(to))))
                 throw InputError("no move from the start to node " + std::to_string(to));
+            if (rightBelow && !descendsThere) trajectory.appendMove(SegmentKind::Retract, to, tour, standoff(to), limits, 0);
             if (m.waypoints.size() >= 2)
                 trajectory.appendBlendedMove(SegmentKind::Travel, to, tour, blendPolyline(m.waypoints, m.cornerTolerance, limits), blendTolerance);
             return;
@@ -147,7 +151,7 @@ Trajectory stitchMoves(const Workcell& w, const std::vector<std::vector<StitchSt
             trajectory.serveStop(static_cast<int>(&stop - tours[t].data()));
             if (stop.node < 1 || stop.node >= nodes) throw InputError("stop at unknown task " + std::to_string(stop.node));
             if (stop.nails < 0) throw InputError("negative nail count at task " + std::to_string(stop.node));
-            move(at, stop.node, tour);
+            move(at, stop.node, tour, stop.nails > 0);
             at = stop.node;
             if (stop.nails == 0) continue;
             trajectory.appendMove(SegmentKind::Approach, at, tour, workPoint(at), limits, settings.approachSpeed);
@@ -155,7 +159,7 @@ Trajectory stitchMoves(const Workcell& w, const std::vector<std::vector<StitchSt
             trajectory.appendMove(SegmentKind::Retract, at, tour, standoff(at), limits, 0);
         }
         trajectory.serveStop(-1);
-        move(at, 0, tour);
+        move(at, 0, tour, true);
         trajectory.appendMove(SegmentKind::Approach, 0, tour, w.storage, limits, settings.approachSpeed);
     }
     return trajectory;
