@@ -35,19 +35,23 @@ add_library(gantryplan_highlevel
   src/lines/LineLocalSearch.cpp
   src/lines/LineNearestNeighbour.cpp
   src/lines/LineSolvers.cpp
+  src/PolicyConfig.cpp
+  src/PolicySolver.cpp
 )
-target_link_libraries(gantryplan_highlevel PUBLIC gantryplan_model PRIVATE PkgConfig::CBC)
+target_link_libraries(gantryplan_highlevel PUBLIC gantryplan_model PRIVATE PkgConfig::CBC ${CMAKE_DL_LIBS})
+# The policy solvers load the policy library beside this one on their first decode (PolicyPlugin.h).
+target_compile_definitions(gantryplan_highlevel PRIVATE GANTRYPLAN_POLICY_LIBRARY_NAME="$<TARGET_FILE_NAME:gantryplan_policy>")
 
-# gantryplan_policy: the attention policy (libtorch). Kept in its own library so that only these
-# translation units pay for torch headers.
+# gantryplan_policy: the attention policy (libtorch). Its own shared library, loaded with dlopen by
+# gantryplan_highlevel's PolicySolver on the first decode (src/PolicyPlugin.h), so that nothing
+# else links torch or pays for its headers and a program that never decodes never loads it.
 find_package(Torch REQUIRED)
-add_library(gantryplan_policy
+add_library(gantryplan_policy SHARED
   src/policy/AttentionModel.cpp
   src/policy/ModelFile.cpp
   src/policy/PolicyBatch.cpp
-  src/policy/PolicyConfig.cpp
   src/policy/TrainingLog.cpp
-  src/policy/PolicySolver.cpp
+  src/policy/TorchPolicySolver.cpp
   src/policy/RankGroup.cpp
   src/policy/Rollout.cpp
   src/policy/RolloutRandomStreams.cpp
@@ -55,7 +59,7 @@ add_library(gantryplan_policy
   src/policy/SynchronizedBatchNorm.cpp
   src/policy/Trainer.cpp
 )
-target_include_directories(gantryplan_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/policy)
+target_include_directories(gantryplan_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/policy ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Distributed training uses torch's c10d Gloo process group (RankGroup.cpp). Its header needs
 # Gloo's headers (libgloo-dev) and is guarded by the macro torch was built with.
 find_path(GLOO_INCLUDE_DIR gloo/algorithm.h REQUIRED)

@@ -43,7 +43,9 @@ add_library(gantryplan_pipeline
 )
 target_include_directories(gantryplan_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
-target_link_libraries(gantryplan_pipeline PUBLIC gantryplan_highlevel gantryplan_policy gantryplan_environments gantryplan_formats
+# Not linked: the policy library, which the policy solvers load when they first decode (built with it).
+add_dependencies(gantryplan_pipeline gantryplan_policy)
+target_link_libraries(gantryplan_pipeline PUBLIC gantryplan_highlevel gantryplan_environments gantryplan_formats
                       gantryplan_costmap gantryplan_lowlevel PRIVATE ${CMAKE_DL_LIBS} ${OCTOMAP_LIBRARIES})
 find_package(octomap REQUIRED)
 target_include_directories(gantryplan_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -1,8 +1,8 @@
 #pragma once
-// The attention policy as an SDVRP solver. No torch in this header: the model lives behind a
-// pointer, loaded when the solver is created.
+// The attention policy's solvers and the rules of the shipped ones (docs/policy.md).
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "highlevel/Solver.h"
@@ -10,13 +10,16 @@
 
 namespace gantryplan {
 
+// The attention policy as an SDVRP solver. No torch here, nor in the process until a policy
+// decodes: the decoder and its models live in the policy library (libgantryplan_policy), loaded on
+// the first decode (docs/policy.md "Loading"), so a program that never decodes never loads torch.
 class PolicySolver final : public Solver {
 public:
-    // Loads `modelFile` (InputError naming the file when it is missing or not a policy file), and
-    // `regionModelFiles` for the regions of region decoding (empty: `modelFile` decodes them):
-    // every region is decoded by each of them and keeps the shortest tours.
-    // `wideRegionModelFiles` decode the regions of DecodeOptions::wideCutMagazines magazines (each
-    // region the shortest of them); InputError when that cut is asked for without them.
+    // `modelFile` (InputError naming the file when it is missing; a file that is not a policy file
+    // is refused on the first decode), and `regionModelFiles` for the regions of region decoding
+    // (empty: `modelFile` decodes them): every region is decoded by each of them and keeps the
+    // shortest tours. `wideRegionModelFiles` decode the regions of DecodeOptions::wideCutMagazines
+    // magazines (each region the shortest of them); InputError when that cut is asked for without them.
     PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
                  const std::vector<std::filesystem::path>& regionModelFiles = {},
                  const std::vector<std::filesystem::path>& wideRegionModelFiles = {});
@@ -32,30 +35,17 @@ public:
     bool solvesInBatches() const override { return true; }
 
 private:
-    struct Model;
-    // solveBatch on instances in the models' orientation (policyReadsTurned already applied).
-    std::vector<SolveResult> solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const;
-    // Instances decoded whole by one model, instance i's multistart from up to maxStarts[i] tasks.
-    struct DecodeRequest {
-        const Model* model = nullptr;
-        std::vector<const Instance*> instances;
-        std::vector<int> maxStarts;
-        std::vector<int> paddedNodes;  // per instance: decoded padded to this many nodes, 0 = unpadded; empty: none
-        std::vector<int> augmentations;  // per instance: read under this many symmetries; empty: DecodeOptions::augmentations
-    };
-    // Each request's results, in request order. The decode jobs of all requests (a model's
-    // instances of one size and start set, as one batch) run on up to decode_.threads threads.
-    std::vector<std::vector<SolveResult>> decodeWhole(const std::vector<DecodeRequest>& requests, const SolveOptions& options) const;
+    const Solver& decoder() const;  // loads the policy library and the models on first use
     std::string name_;
-    // Set once at construction; inference does not change them.
-    std::shared_ptr<Model> model_;
-    std::vector<std::shared_ptr<Model>> regionModels_;  // at least one
-    std::vector<std::shared_ptr<Model>> wideRegionModels_;  // the wide cut's (DecodeOptions::wideCutMagazines)
+    std::filesystem::path modelFile_;
     DecodeOptions decode_;
+    std::vector<std::filesystem::path> regionModelFiles_, wideRegionModelFiles_;
+    mutable std::once_flag loaded_;
+    mutable std::unique_ptr<Solver> decoder_;
 };
 
 // Threads of torch's CPU pool for every policy in this process (process-wide by torch's design;
-// also OpenBLAS's). Until an application sets it, the first policy created sets 1: inference is
+// also OpenBLAS's). Until an application sets it, the first policy loaded sets 1: inference is
 // per instance, where one thread is fastest and deterministic.
 void setPolicyComputeThreads(int threads);
 

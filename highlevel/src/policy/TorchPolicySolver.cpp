@@ -1,4 +1,8 @@
+#include "TorchPolicySolver.h"
+
 #include "highlevel/policy/PolicySolver.h"
+#include "highlevel/policy/Trainer.h"
+#include "PolicyPlugin.h"
 
 #include <ATen/CPUGeneratorImpl.h>
 
@@ -47,18 +51,18 @@ void keepFreedMemoryForTheNextBatch() {
 }
 }  // namespace
 
-void setPolicyComputeThreads(int threads) {
+void setTorchComputeThreads(int threads) {
     std::call_once(defaultThreads, [] {});  // an explicit choice wins over the default
     policy::setComputeThreads(threads);
 }
 
-struct PolicySolver::Model {
+struct TorchPolicySolver::Model {
     // The module holder is a shared handle: inference through a const Model is fine (eval mode,
     // no gradients, nothing cached in the module).
     policy::AttentionModel net{nullptr};
 };
 
-PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
+TorchPolicySolver::TorchPolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
                            const std::vector<std::filesystem::path>& regionModelFiles,
                            const std::vector<std::filesystem::path>& wideRegionModelFiles)
     : name_(std::move(name)), decode_(decode) {
@@ -80,9 +84,9 @@ PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelF
         for (const std::filesystem::path& file : wideRegionModelFiles) wideRegionModels_.push_back(load(file));
 }
 
-PolicySolver::~PolicySolver() = default;
+TorchPolicySolver::~TorchPolicySolver() = default;
 
-SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& options) const {
+SolveResult TorchPolicySolver::solve(const Instance& instance, const SolveOptions& options) const {
     return solveBatch({&instance}, options).front();
 }
 
@@ -130,23 +134,7 @@ void keepBest(const policy::Rollout& r, int64_t offset, const policy::PolicyBatc
 }
 }  // namespace
 
-bool decodesInRegions(const Instance& instance, int regionsFromTasks) {
-    return regionsFromTasks > 0 && instance.hasCoordinates() && instance.numTasks() >= regionsFromTasks;
-}
-
-bool policyReadsTurned(const Instance& instance) {
-    if (!instance.hasCoordinates()) return false;
-    std::set<long long> xs, ys;
-    for (int i = 1; i <= instance.numTasks(); ++i) {
-        xs.insert(std::llround(instance.coordinates()[static_cast<size_t>(i)].x * 1000.0));
-        ys.insert(std::llround(instance.coordinates()[static_cast<size_t>(i)].y * 1000.0));
-    }
-    // Clearly fewer: a quarter more distinct y than x and at least two, so that scattered points
-    // whose millimetres happen to coincide once are read as given.
-    return ys.size() >= xs.size() + std::max<size_t>(2, (xs.size() + 3) / 4);
-}
-
-std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
+std::vector<SolveResult> TorchPolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     // Turned copies where the models read an instance turned; the plans are the same node sequences.
     std::vector<Instance> turned;
     turned.reserve(instances.size());
@@ -159,7 +147,7 @@ std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instan
     return solveOriented(oriented, options);
 }
 
-std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
+std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
     // Frames decoded whole read under wholeFrameAugmentations symmetries from their size or their
     // path costs on (and so are the regions of a frame decoded both ways, below).
     auto readWholeMore = [&](const Instance& frame) {
@@ -328,7 +316,7 @@ std::vector<SolveResult> PolicySolver::solveOriented(const std::vector<const Ins
     return results;
 }
 
-std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vector<DecodeRequest>& requests, const SolveOptions& options) const {
+std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::vector<DecodeRequest>& requests, const SolveOptions& options) const {
     Stopwatch clock;
     // A job: instances of one request that decode together because their rows line up (the same
     // number of nodes, symmetries and start tasks), at most a chunk of rollout rows. Small chunks keep
@@ -499,87 +487,16 @@ std::vector<std::vector<SolveResult>> PolicySolver::decodeWhole(const std::vecto
     return results;
 }
 
-std::vector<std::filesystem::path> firstRegionModels(const std::vector<std::filesystem::path>& regionModelFiles, int count) {
-    const size_t kept = std::min(regionModelFiles.size(), static_cast<size_t>(std::max(0, count)));
-    return {regionModelFiles.begin(), regionModelFiles.begin() + static_cast<std::ptrdiff_t>(kept)};
-}
-
-DecodeOptions shippedDecodeOptions(int regionsFromTasks) {
-    DecodeOptions d;
-    d.regionsFromTasks = regionsFromTasks;
-    d.regionsBelowToo = true;
-    d.regionModelsBelow = kPolicyRegionModelsBelow;
-    d.padRegions = true;
-    d.threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kPolicyDecodeThreads);
-    return d;
-}
-
 namespace {
-// Every shipped solver cuts frames of kPolicyStripCutsFromTasks tasks and more along strips too,
-// decoded by the first kPolicyStripCutModels regions models.
-DecodeOptions withStripCuts(DecodeOptions d) {
-    d.stripCutsFromTasks = kPolicyStripCutsFromTasks;
-    d.stripCutModels = kPolicyStripCutModels;
-    return d;
+std::unique_ptr<Solver> makeDecoder(const std::string& name, const std::filesystem::path& modelFile, const DecodeOptions& decode,
+                                    const std::vector<std::filesystem::path>& regionModelFiles,
+                                    const std::vector<std::filesystem::path>& wideRegionModelFiles) {
+    return std::make_unique<TorchPolicySolver>(name, modelFile, decode, regionModelFiles, wideRegionModelFiles);
 }
+
+const PolicyPluginApi kPlugin{kPolicyPluginVersion, makeDecoder, setTorchComputeThreads, trainPolicyWithTorch, exportPolicyWithTorch};
 }  // namespace
 
-DecodeOptions greedyPolicyDecodeOptions(int regionsFromTasks) {
-    DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
-    d.cuts = kPolicyGreedyCuts;
-    d.furtherCutModels = kPolicyFurtherCutModels;
-    d.regionAugmentations = kPolicyGreedyRegionSymmetries;
-    d.wholeFrameAugmentations = kPolicyWholeFrameSymmetries;
-    d.wholeFrameAugmentationsFromTasks = kPolicyWholeFrameSymmetriesFromTasks;
-    d.pathCostFramesReadFully = true;
-    return d;
-}
-
-void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path& modelFile, int regionsFromTasks,
-                           const std::vector<std::filesystem::path>& regionModelFiles) {
-    SolverTraits traits;
-    traits.readsPolicyModel = true;
-    // Greedy8 decodes every region with each regions model, the shorter kept: on the validation
-    // seed 0.3 points shorter at 30-200 tasks for a second region decode. Greedy takes the first two
-    // and reads large frames' regions mirrored too (kPolicyGreedyRegionModels), multistart the first
-    // two (kPolicyMultistartRegionModels), within the issue's 20 ms and 0.3 s at 100 tasks; sampling
-    // the first (docs/benchmarks.md, "Two regions models", "Multistart by two regions models",
-    // "Mirrored regions in `policy`").
-    const std::vector<std::filesystem::path> singleRegionModel = firstRegionModels(regionModelFiles, 1);
-    const std::vector<std::filesystem::path> greedyRegionModels = firstRegionModels(regionModelFiles, kPolicyGreedyRegionModels);
-    const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
-    registry.add("policy",
-                 "attention policy, one greedy rollout (" + modelFile.filename().string() +
-                     "), large frames cut two ways (150+ tasks also along strips) and read as given and mirrored, frames of 20-49 tasks and path-cost frames read four ways (path-cost frames of 50+ tasks also cut along strips, every cut by both regions models)",
-                 traits, [modelFile, regionsFromTasks, greedyRegionModels] {
-                     return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks), greedyRegionModels);
-                 });
-    registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries, 150+ tasks also cut along strips", traits,
-                 [modelFile, regionsFromTasks, multistartRegionModels] {
-                     DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
-                     d.multiStart = true;
-                     d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
-                     // Frames of several regions: half the time and the same gaps on the validation
-                     // seed; a frame of one region keeps 24 (docs/benchmarks.md, "Multistart from 12
-                     // starts a region").
-                     d.regionMaxStarts = 12;
-                     d.augmentations = 8;
-                     return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, multistartRegionModels);
-                 });
-    registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch), large frames cut two ways (150+ tasks also along strips)", traits,
-                 [modelFile, regionsFromTasks, regionModelFiles] {
-                     DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
-                     d.augmentations = 8;
-                     d.cuts = kPolicyGreedyCuts;
-                     return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFiles);
-                 });
-    registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept, 150+ tasks also cut along strips", traits,
-                 [modelFile, regionsFromTasks, singleRegionModel] {
-                     DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
-                     d.samples = 16;
-                     d.augmentations = 8;
-                     return std::make_unique<PolicySolver>("policy-sample", modelFile, d, singleRegionModel);
-                 });
-}
-
 }  // namespace gantryplan
+
+extern "C" const gantryplan::PolicyPluginApi* gantryplan_policy_plugin() { return &gantryplan::kPlugin; }
