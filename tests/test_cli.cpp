@@ -253,6 +253,21 @@ TEST(Cli, PlanDefaultRunsTheShippedScenarioEndToEnd) {
     EXPECT_NE(r.out.find("plan.html}"), std::string::npos) << r.out;
 }
 
+TEST(Cli, LoadsTorchOnlyWhenAPolicyDecodes) {
+    // The dynamic loader lists every library it loads (LD_DEBUG=files, on stderr): a plan that
+    // decodes no policy never loads the policy library or torch; a policy solve loads both.
+    const fs::path dir = tempDir("lazy-torch");
+    const CliRun plan = run("plan --costs oracle --solver exact --cache ''", dir, "LD_DEBUG=files");
+    ASSERT_EQ(plan.exitCode, 0) << plan.err.substr(0, 2000);
+    EXPECT_EQ(plan.err.find("libtorch"), std::string::npos);
+    EXPECT_EQ(plan.err.find("libgantryplan_policy"), std::string::npos);
+    const std::string instance = std::string(GANTRYPLAN_SOURCE_DIR) + "/tests/data/benchmarks/sdvrp/SET-4/eil22.sd";
+    const CliRun solve = run("solve --solver policy --instance '" + instance + "'", dir, "LD_DEBUG=files");
+    ASSERT_EQ(solve.exitCode, 0) << solve.err.substr(0, 2000);
+    EXPECT_NE(solve.err.find("libgantryplan_policy"), std::string::npos);
+    EXPECT_NE(solve.err.find("libtorch_cpu"), std::string::npos);
+}
+
 TEST(Cli, ReportDrawsATrainingLogAndRefusesBadOnes) {
     const fs::path dir = tempDir("report");
     const std::string log = std::string(GANTRYPLAN_SOURCE_DIR) + "/models/paper-q100.log.csv";
