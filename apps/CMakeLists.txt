@@ -20,5 +20,4 @@ target_include_directories(gantryplan_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gantryplan_cli PUBLIC gantryplan_pipeline CLI11::CLI11)
 
 add_executable(gantryplan main.cpp)
-target_compile_definitions(gantryplan PRIVATE GANTRYPLAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gantryplan PRIVATE gantryplan_cli)

@@ -2,11 +2,12 @@
 #include <CLI/CLI.hpp>
 
 #include "CliSupport.h"
+#include "pipeline/DataPaths.h"
 
 int main(int argc, char** argv) {
     CLI::App app{"gantryplan: sequencing and planning for gantry robots doing nailing work (SDVRP)"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", std::string("gantryplan ") + GANTRYPLAN_VERSION);
+    app.set_version_flag("--version", "gantryplan " + gantryplan::gantryplanVersion());
     int exitCode = 0;
     gantryplan::cli::addGenerateCommand(app, exitCode);
     gantryplan::cli::addSolveCommand(app, exitCode);

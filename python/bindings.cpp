@@ -127,6 +127,7 @@ py::dict trajectorySamples(const Trajectory& t, double dt) {
 
 PYBIND11_MODULE(_gantryplan, m) {
     m.doc() = "gantryplan: obstacle-aware task planning for gantry nailing robots (SDVRP)";
+    m.attr("__version__") = gantryplanVersion();
 
     // Errors by category (core/Error.h): Python callers catch the kind they can act on.
     static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
@@ -149,7 +150,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         }
     });
 
-    py::class_<Visit>(m, "Visit")
+    py::class_<Visit>(m, "Visit", "one stop of a tour: the task, the nails set there (a split delivery sets part of a demand); for a nail line also the nail it starts at (station) and its direction (reversed)")
         .def_readonly("task", &Visit::task)
         .def_readonly("nails", &Visit::nails)
         .def_readonly("pass_through", &Visit::passThrough)
@@ -157,7 +158,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_readonly("reversed", &Visit::reversed, "a nail line's visit: toward the line's first nail")
         .def("__repr__", [](const Visit& v) { return "Visit(task=" + std::to_string(v.task) + ", nails=" + std::to_string(v.nails) + ")"; });
 
-    py::class_<Solution>(m, "Solution")
+    py::class_<Solution>(m, "Solution", "tours of visits from and back to the storage, each within the magazine; validate and price it with an Instance")
         .def(py::init([](const std::vector<std::vector<std::pair<int, int>>>& tours) {
                  Solution s;
                  for (const auto& t : tours) {
@@ -176,7 +177,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def("__str__", [](const Solution& s) { return formatSolution(s); })
         .def("__eq__", [](const Solution& a, const Solution& b) { return a == b; });
 
-    py::class_<Instance>(m, "Instance")
+    py::class_<Instance>(m, "Instance", "an SDVRP instance: tasks with nail demands, a magazine of capacity nails, a cost matrix (metres or seconds) and its source")
         .def_static(
             "from_coordinates",
             [](const std::string& name, const py::array_t<double>& nodes, const std::vector<int>& demands, int capacity) {
@@ -220,7 +221,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         },
         py::arg("seed") = 123, py::arg("count") = 100, py::arg("capacity") = 100, "the paper's §4.1 floor frames");
 
-    py::class_<SolveResult>(m, "SolveResult")
+    py::class_<SolveResult>(m, "SolveResult", "what a solver returned: the solution, its cost, the solver, the status (optimal, feasible, ...) and the seconds it took")
         .def_readonly("solution", &SolveResult::solution)
         .def_readonly("cost", &SolveResult::cost)
         .def_property_readonly("status", [](const SolveResult& r) { return toString(r.stats.status); })
@@ -265,7 +266,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         "set_policy_threads", [](int threads) { setPolicyComputeThreads(static_cast<int>(requireInteger("threads", threads, 1, 256))); },
         py::arg("threads"));
 
-    py::class_<Workcell>(m, "Workcell")
+    py::class_<Workcell>(m, "Workcell", "a gantry workcell: workspace, storage, tasks, obstacles (boxes, cylinders, meshes, an OctoMap), the tool and its magazine (docs/workcells.md)")
         .def_readonly("name", &Workcell::name)
         .def_readonly("family", &Workcell::family)
         .def_readonly("capacity", &Workcell::capacityNails)
@@ -302,7 +303,7 @@ PYBIND11_MODULE(_gantryplan, m) {
     m.def("shipped_scenario", &shippedScenario, py::arg("file_name"));
     m.def("data_directory", &dataDirectory);
 
-    py::class_<PathCostMatrix>(m, "PathCostMatrix")
+    py::class_<PathCostMatrix>(m, "PathCostMatrix", "collision-free travel costs between the storage and every task (m), with the path behind each entry (docs/lowlevel.md)")
         .def_property_readonly("builder", &PathCostMatrix::builder)
         .def_property_readonly("costs", [](const PathCostMatrix& c) { return matrixArray(c.costs()); })
         .def("path", [](const PathCostMatrix& c, int i, int j) { return pointsArray(c.path(i, j)); }, py::arg("i"), py::arg("j"))
@@ -324,7 +325,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         py::arg("workcell"), py::arg("builder") = "rrtstar", py::arg("seed") = 1, py::arg("threads") = 2, py::arg("cache") = "",
         "collision-free path costs between the storage and every task: euclidean | rrtstar | oracle");
 
-    py::class_<Trajectory>(m, "Trajectory")
+    py::class_<Trajectory>(m, "Trajectory", "the stitched, time-parameterised tool-tip trajectory of a plan: segments with per-axis limits, samples, CSV and G-code (docs/trajectories.md)")
         .def_property_readonly("duration", &Trajectory::duration)
         .def_property_readonly("travel_length", &Trajectory::travelLength)
         .def_property_readonly("path_length", &Trajectory::pathLength)
@@ -345,7 +346,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def("gcode", [](const Trajectory& t, const std::string& title) { return trajectoryToGcode(t, title); },
              py::arg("title") = "gantryplan");
 
-    py::class_<Plan>(m, "Plan")
+    py::class_<Plan>(m, "Plan", "a workcell planned end to end: path costs, instance, sequence, trajectory and its re-validation, stage times (docs/python.md)")
         .def_readonly("workcell", &Plan::workcell)
         .def_readonly("matrix", &Plan::matrix)
         .def_readonly("instance", &Plan::instance)
@@ -395,7 +396,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         "moves plane|3d, blend_tolerance in m: docs/trajectories.md; clearance: m the tool keeps from every obstacle)");
 
     // A real element planned end to end (docs/lines.md).
-    py::class_<PhasePlan>(m, "PhasePlan")
+    py::class_<PhasePlan>(m, "PhasePlan", "one phase of an element plan (the frame or a board layer, by one unit): its lines, sequence, trajectory and baselines (docs/lines.md)")
         .def_readonly("name", &PhasePlan::name)
         .def_property_readonly("unit", [](const PhasePlan& p) { return p.unit.code; })
         .def_readonly("turned", &PhasePlan::turned)
@@ -415,7 +416,7 @@ PYBIND11_MODULE(_gantryplan, m) {
                                })
         .def_readonly("trajectory", &PhasePlan::trajectory)
         .def_property_readonly("valid", [](const PhasePlan& p) { return p.check.valid; });
-    py::class_<ElementPlan>(m, "ElementPlan")
+    py::class_<ElementPlan>(m, "ElementPlan", "a real element (WUP file) planned phase by phase on a machine: every nail line, each nail set once (docs/lines.md)")
         .def_readonly("element", &ElementPlan::elementName)
         .def_readonly("phases", &ElementPlan::phases)
         .def_property_readonly("nails", &ElementPlan::nails)

@@ -19,6 +19,10 @@
 #include "highlevel/CostEvaluator.h"
 #include "highlevel/NearestNeighbourSolver.h"
 #include "highlevel/Validator.h"
+#include "highlevel/InstanceJson.h"
+#include "highlevel/SolutionJson.h"
+#include "pipeline/ExecutionState.h"
+#include "pipeline/ElementPlan.h"
 #include "pipeline/Compare.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/PlanFiles.h"
@@ -29,6 +33,7 @@
 #include "environments/TaskCountTarget.h"
 
 #include <set>
+#include <tuple>
 
 using namespace gantryplan;
 namespace fs = std::filesystem;
@@ -48,6 +53,25 @@ TEST(DataPaths, ShippedDataIsFoundBesideTheLibraryOrWhereTheEnvironmentSays) {
     EXPECT_EQ(shippedModel("x.pt"), dir / "models" / "x.pt");
     unsetenv("GANTRYPLAN_DATA_DIR");
     EXPECT_NE(shippedModel("x.pt").parent_path().parent_path(), dir);
+}
+
+TEST(DataPaths, TheFormatsDocumentNamesTheSchemaVersionsAndTheVersionTheCodeWrites) {
+    // Each "## ... — `gantryplan.X`, version N" heading of docs/formats.md against the constant the
+    // writer uses, and its example plan's gantryplan_version against this build's.
+    const std::string doc = readTextFile(test::testDataDir().parent_path().parent_path() / "docs" / "formats.md");
+    const std::vector<std::tuple<std::string, std::string, int>> expected{
+        {"Instance", kInstanceSchema, kInstanceSchemaVersion},
+        {"Solution", kSolutionSchema, kSolutionSchemaVersion},
+        {"Plan", kPlanSchema, kPlanSchemaVersion},
+        {"Element plan", kPlanSchema, kElementPlanSchemaVersion},
+        {"Element state", kElementStateSchema, kElementStateSchemaVersion},
+        {"Execution state", kExecutionStateSchema, kExecutionStateSchemaVersion},
+    };
+    for (const auto& [title, schema, version] : expected) {
+        const std::string heading = "\n## " + title + " — `" + schema + "`, version " + std::to_string(version);
+        EXPECT_NE(doc.find(heading), std::string::npos) << "docs/formats.md lacks: " << heading.substr(1);
+    }
+    EXPECT_NE(doc.find("\"gantryplan_version\": \"" + gantryplanVersion() + "\""), std::string::npos) << gantryplanVersion();
 }
 
 TEST(Plan, DefaultScenarioEndToEndIsValidAndMatchesItsSequence) {

@@ -25,6 +25,8 @@ std::filesystem::path dataDirectory() {
     return dir;
 }
 
+std::string gantryplanVersion() { return GANTRYPLAN_VERSION; }
+
 std::filesystem::path shippedModel(const std::string& fileName) { return dataDirectory() / "models" / fileName; }
 
 std::filesystem::path shippedScenario(const std::string& fileName) { return dataDirectory() / "scenarios" / fileName; }

@@ -9,6 +9,7 @@
 #include "highlevel/LineInstance.h"
 #include "lowlevel/TrajectoryExport.h"
 #include "pipeline/ElementPlan.h"
+#include "pipeline/PlanFiles.h"
 #include "environments/WorkcellMap.h"
 #include "pipeline/PlanPicture.h"
 #include "pipeline/PlanViewer.h"
@@ -207,7 +208,7 @@ std::string elementStopJsonText(const ElementPlan& plan, const ElementStop& stop
         for (char s : stop.set[t]) set.push_back(s != 0), owed += s == 0;
         tasks.push_back({{"task", t}, {"what", p.tasks[t - 1].what}, {"nails_set", set}});
     }
-    const nlohmann::json doc{{"schema", "gantryplan.element_state"}, {"version", 1},     {"element", plan.elementName},
+    const nlohmann::json doc{{"schema", kElementStateSchema}, {"version", kElementStateSchemaVersion},     {"element", plan.elementName},
                              {"phase", p.name},                       {"time_s", stop.time}, {"tool_m", point3Json(stop.tool)},
                              {"magazine_nails", stop.magazineNails},  {"nails_set", stop.nailsSet()}, {"nails_owed", owed},
                              {"tasks", tasks}};
@@ -224,8 +225,8 @@ void writeElementPlanFiles(const ElementPlan& plan, const std::filesystem::path&
         files.push_back({stem + ".csv", trajectoryToCsv(p.trajectory, kCsvSampleSeconds)});
         files.push_back({stem + ".html", phaseHtml(plan, p)});
     }
-    const nlohmann::json doc{{"schema", "gantryplan.plan"},
-                             {"version", 3},
+    const nlohmann::json doc{{"schema", kPlanSchema},
+                             {"version", kElementPlanSchemaVersion},
                              {"kind", "element"},
                              {"element", {{"file", plan.file}, {"name", plan.elementName}, {"nails_blocked", plan.nailsBlocked}}},
                              {"machine", plan.machine.describe()},

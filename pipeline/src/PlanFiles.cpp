@@ -1,5 +1,7 @@
 #include "pipeline/PlanFiles.h"
 
+#include "pipeline/DataPaths.h"
+
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -92,7 +94,7 @@ nlohmann::json planToJson(const Plan& plan, const PlanFileOptions& options) {
     nlohmann::json j;
     j["schema"] = kPlanSchema;
     j["version"] = kPlanSchemaVersion;
-    j["gantryplan_version"] = GANTRYPLAN_VERSION;
+    j["gantryplan_version"] = gantryplanVersion();
     j["scenario"] = {{"name", plan.workcell.name}, {"file", options.scenarioFile.string()}, {"family", plan.workcell.family}};
     j["settings"] = {{"costs", s.costs},
                      {"solver", s.solver},

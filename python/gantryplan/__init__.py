@@ -9,6 +9,7 @@ re-validated trajectory and its exports. See docs/python.md.
     print(plan.result.cost, plan.trajectory.duration)
 """
 from ._gantryplan import (  # noqa: F401
+    __version__,
     Error,
     InfeasibleError,
     InputError,

@@ -168,3 +168,10 @@ def test_continue_element_owes_the_rest_of_the_phase_and_refuses_a_bad_stop():
     assert cont.phases[0].nails < inside.nails
     with pytest.raises(gp.InputError):
         gp.continue_element(plan, "PLX", 1.0)
+
+
+def test_the_package_says_its_version_and_every_class_what_it_is():
+    assert len(gp.__version__.split(".")) == 3 and all(part.isdigit() for part in gp.__version__.split("."))
+    for cls in (gp.Visit, gp.Solution, gp.Instance, gp.SolveResult, gp.Workcell, gp.PathCostMatrix, gp.Trajectory, gp.Plan,
+                gp.PhasePlan, gp.ElementPlan):
+        assert cls.__doc__ and len(cls.__doc__) > 20, cls

@@ -11,6 +11,8 @@ namespace gantryplan {
 std::filesystem::path dataDirectory();
 // dataDirectory()/models/NAME, dataDirectory()/scenarios/NAME and dataDirectory()/machines/NAME.
 std::filesystem::path shippedModel(const std::string& fileName);
+// This build's version (CMake's project version), as plan files, `--version` and Python give it.
+std::string gantryplanVersion();
 std::filesystem::path shippedScenario(const std::string& fileName);
 std::filesystem::path shippedMachine(const std::string& fileName);
 

@@ -168,6 +168,11 @@ std::vector<PhaseCostComparison> compareStraightMoves(const ElementPlan& plan, c
 // The comparison as a markdown table with its totals.
 std::string straightMovesMarkdown(const ElementPlan& plan, const std::vector<PhaseCostComparison>& rows);
 
+// The schema versions of an element's plan.json ("gantryplan.plan", kind "element") and stop file.
+inline constexpr int kElementPlanSchemaVersion = 3;
+inline constexpr const char* kElementStateSchema = "gantryplan.element_state";
+inline constexpr int kElementStateSchemaVersion = 1;
+
 // One paragraph: phases, lines, nails, tours, metres against the baselines, cycle time by segment.
 std::string elementPlanSummary(const ElementPlan& plan);
 // plan.json ("gantryplan.plan" version 3, kind "element"), plan.svg, and per phase
