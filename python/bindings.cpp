@@ -150,15 +150,20 @@ PYBIND11_MODULE(_gantryplan, m) {
         }
     });
 
-    py::class_<Visit>(m, "Visit", "one stop of a tour: the task, the nails set there (a split delivery sets part of a demand); for a nail line also the nail it starts at (station) and its direction (reversed)")
+    py::class_<Visit>(m, "Visit",
+                      "one stop of a tour: the task, the nails set there (a split delivery sets part of a demand); for a nail "
+                      "line also the nail it starts at (station) and its direction (reversed)")
         .def_readonly("task", &Visit::task)
         .def_readonly("nails", &Visit::nails)
         .def_readonly("pass_through", &Visit::passThrough)
         .def_readonly("station", &Visit::station, "a nail line's visit: the nail it starts at (0-based)")
         .def_readonly("reversed", &Visit::reversed, "a nail line's visit: toward the line's first nail")
-        .def("__repr__", [](const Visit& v) { return "Visit(task=" + std::to_string(v.task) + ", nails=" + std::to_string(v.nails) + ")"; });
+        .def("__repr__",
+             [](const Visit& v) { return "Visit(task=" + std::to_string(v.task) + ", nails=" + std::to_string(v.nails) + ")"; });
 
-    py::class_<Solution>(m, "Solution", "tours of visits from and back to the storage, each within the magazine; validate and price it with an Instance")
+    py::class_<Solution>(
+        m, "Solution",
+        "tours of visits from and back to the storage, each within the magazine; validate and price it with an Instance")
         .def(py::init([](const std::vector<std::vector<std::pair<int, int>>>& tours) {
                  Solution s;
                  for (const auto& t : tours) {
@@ -177,7 +182,9 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def("__str__", [](const Solution& s) { return formatSolution(s); })
         .def("__eq__", [](const Solution& a, const Solution& b) { return a == b; });
 
-    py::class_<Instance>(m, "Instance", "an SDVRP instance: tasks with nail demands, a magazine of capacity nails, a cost matrix (metres or seconds) and its source")
+    py::class_<Instance>(m, "Instance",
+                         "an SDVRP instance: tasks with nail demands, a magazine of capacity nails, a cost matrix (metres or "
+                         "seconds) and its source")
         .def_static(
             "from_coordinates",
             [](const std::string& name, const py::array_t<double>& nodes, const std::vector<int>& demands, int capacity) {
@@ -201,10 +208,12 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_property_readonly("coordinates", [](const Instance& i) { return pointsArray(i.coordinates()); })
         .def_property_readonly("cost_source", &Instance::costSource)
         .def("with_capacity", &Instance::withCapacity, py::arg("capacity"))
-        .def("cost", [](const Instance& i, const Solution& s) { return solutionCost(i, s); }, py::arg("solution"),
-             "travel of a solution, metres (the one cost evaluation)")
-        .def("validate", [](const Instance& i, const Solution& s) { return validateSolution(i, s).errors; }, py::arg("solution"),
-             "the independent feasibility check: an empty list when the solution is valid")
+        .def(
+            "cost", [](const Instance& i, const Solution& s) { return solutionCost(i, s); }, py::arg("solution"),
+            "travel of a solution, metres (the one cost evaluation)")
+        .def(
+            "validate", [](const Instance& i, const Solution& s) { return validateSolution(i, s).errors; }, py::arg("solution"),
+            "the independent feasibility check: an empty list when the solution is valid")
         .def("__repr__", [](const Instance& i) {
             return "Instance('" + i.name() + "', tasks=" + std::to_string(i.numTasks()) + ", Q=" + std::to_string(i.capacity()) + ")";
         });
@@ -221,7 +230,9 @@ PYBIND11_MODULE(_gantryplan, m) {
         },
         py::arg("seed") = 123, py::arg("count") = 100, py::arg("capacity") = 100, "the paper's §4.1 floor frames");
 
-    py::class_<SolveResult>(m, "SolveResult", "what a solver returned: the solution, its cost, the solver, the status (optimal, feasible, ...) and the seconds it took")
+    py::class_<SolveResult>(
+        m, "SolveResult",
+        "what a solver returned: the solution, its cost, the solver, the status (optimal, feasible, ...) and the seconds it took")
         .def_readonly("solution", &SolveResult::solution)
         .def_readonly("cost", &SolveResult::cost)
         .def_property_readonly("status", [](const SolveResult& r) { return toString(r.stats.status); })
@@ -266,7 +277,9 @@ PYBIND11_MODULE(_gantryplan, m) {
         "set_policy_threads", [](int threads) { setPolicyComputeThreads(static_cast<int>(requireInteger("threads", threads, 1, 256))); },
         py::arg("threads"));
 
-    py::class_<Workcell>(m, "Workcell", "a gantry workcell: workspace, storage, tasks, obstacles (boxes, cylinders, meshes, an OctoMap), the tool and its magazine (docs/workcells.md)")
+    py::class_<Workcell>(m, "Workcell",
+                         "a gantry workcell: workspace, storage, tasks, obstacles (boxes, cylinders, meshes, an OctoMap), the "
+                         "tool and its magazine (docs/workcells.md)")
         .def_readonly("name", &Workcell::name)
         .def_readonly("family", &Workcell::family)
         .def_readonly("capacity", &Workcell::capacityNails)
@@ -287,11 +300,13 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_property_readonly("boxes",
                                [](const Workcell& w) {
                                    std::vector<std::pair<py::array_t<double>, py::array_t<double>>> out;
-                                   for (const BoxObstacle& b : w.boxes) out.push_back({pointsArray({b.min}), pointsArray({b.max})});
+                                   for (const BoxObstacle& b : w.boxes)
+                                       out.push_back({pointsArray({b.min}), pointsArray({b.max})});
                                    return out;
                                })
         .def("euclidean_instance", &Workcell::euclideanInstance)
-        .def("write", [](const Workcell& w, const std::filesystem::path& path) { writeWorkcellFile(path, w); }, py::arg("path"));
+        .def(
+            "write", [](const Workcell& w, const std::filesystem::path& path) { writeWorkcellFile(path, w); }, py::arg("path"));
     m.def("read_workcell", &readWorkcellFile, py::arg("path"));
     m.def(
         "generate_workcell",
@@ -303,10 +318,13 @@ PYBIND11_MODULE(_gantryplan, m) {
     m.def("shipped_scenario", &shippedScenario, py::arg("file_name"));
     m.def("data_directory", &dataDirectory);
 
-    py::class_<PathCostMatrix>(m, "PathCostMatrix", "collision-free travel costs between the storage and every task (m), with the path behind each entry (docs/lowlevel.md)")
+    py::class_<PathCostMatrix>(
+        m, "PathCostMatrix",
+        "collision-free travel costs between the storage and every task (m), with the path behind each entry (docs/lowlevel.md)")
         .def_property_readonly("builder", &PathCostMatrix::builder)
         .def_property_readonly("costs", [](const PathCostMatrix& c) { return matrixArray(c.costs()); })
-        .def("path", [](const PathCostMatrix& c, int i, int j) { return pointsArray(c.path(i, j)); }, py::arg("i"), py::arg("j"))
+        .def(
+            "path", [](const PathCostMatrix& c, int i, int j) { return pointsArray(c.path(i, j)); }, py::arg("i"), py::arg("j"))
         .def_property_readonly("detour_pairs", &PathCostMatrix::detourPairs)
         .def_property_readonly("straight_pairs", &PathCostMatrix::straightPairs)
         .def_readonly("seconds", &PathCostMatrix::seconds)
@@ -325,7 +343,9 @@ PYBIND11_MODULE(_gantryplan, m) {
         py::arg("workcell"), py::arg("builder") = "rrtstar", py::arg("seed") = 1, py::arg("threads") = 2, py::arg("cache") = "",
         "collision-free path costs between the storage and every task: euclidean | rrtstar | oracle");
 
-    py::class_<Trajectory>(m, "Trajectory", "the stitched, time-parameterised tool-tip trajectory of a plan: segments with per-axis limits, samples, CSV and G-code (docs/trajectories.md)")
+    py::class_<Trajectory>(m, "Trajectory",
+                           "the stitched, time-parameterised tool-tip trajectory of a plan: segments with per-axis limits, "
+                           "samples, CSV and G-code (docs/trajectories.md)")
         .def_property_readonly("duration", &Trajectory::duration)
         .def_property_readonly("travel_length", &Trajectory::travelLength)
         .def_property_readonly("path_length", &Trajectory::pathLength)
@@ -334,8 +354,8 @@ PYBIND11_MODULE(_gantryplan, m) {
             "seconds_by_segment",
             [](const Trajectory& t) {
                 std::map<std::string, double> out;
-                for (SegmentKind k : {SegmentKind::Travel, SegmentKind::Approach, SegmentKind::Retract, SegmentKind::Nail, SegmentKind::Refill,
-                                      SegmentKind::Halt, SegmentKind::Pass})
+                for (SegmentKind k : {SegmentKind::Travel, SegmentKind::Approach, SegmentKind::Retract, SegmentKind::Nail,
+                                      SegmentKind::Refill, SegmentKind::Halt, SegmentKind::Pass})
                     out[toString(k)] = t.secondsOf(k);
                 return out;
             },
@@ -343,10 +363,13 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def("samples", &trajectorySamples, py::arg("dt") = 0.05,
              "dict of arrays: t (s), position and velocity (n x 3, m and m/s), segment, node, tour, kind")
         .def("csv", &trajectoryToCsv, py::arg("dt") = 0.05)
-        .def("gcode", [](const Trajectory& t, const std::string& title) { return trajectoryToGcode(t, title); },
-             py::arg("title") = "gantryplan");
+        .def(
+            "gcode", [](const Trajectory& t, const std::string& title) { return trajectoryToGcode(t, title); },
+            py::arg("title") = "gantryplan");
 
-    py::class_<Plan>(m, "Plan", "a workcell planned end to end: path costs, instance, sequence, trajectory and its re-validation, stage times (docs/python.md)")
+    py::class_<Plan>(m, "Plan",
+                     "a workcell planned end to end: path costs, instance, sequence, trajectory and its re-validation, stage "
+                     "times (docs/python.md)")
         .def_readonly("workcell", &Plan::workcell)
         .def_readonly("matrix", &Plan::matrix)
         .def_readonly("instance", &Plan::instance)
@@ -361,7 +384,9 @@ PYBIND11_MODULE(_gantryplan, m) {
                                                                         {"solve", s.solve},   {"stitch", s.stitch},
                                                                         {"validate", s.validate}, {"total", s.total}};
                                })
-        .def("write", [](const Plan& p, const std::filesystem::path& folder, double sampleSeconds) {
+        .def(
+            "write",
+            [](const Plan& p, const std::filesystem::path& folder, double sampleSeconds) {
                 PlanFileOptions o;
                 o.sampleSeconds = sampleSeconds;
                 writePlanFiles(p, folder, o);
@@ -390,13 +415,17 @@ PYBIND11_MODULE(_gantryplan, m) {
         },
         py::arg("workcell"), py::arg("costs") = "rrtstar", py::arg("solver") = "auto", py::arg("model") = "",
         py::arg("time_limit") = 60.0, py::arg("polish") = 0.0, py::arg("seed") = 1, py::arg("cache") = "",
-        py::arg("objective") = toString(MotionSettings::shortestCycle().objective), py::arg("moves") = movesName(MotionSettings::shortestCycle().threeD),
-        py::arg("blend_tolerance") = MotionSettings::shortestCycle().blendTolerance, py::arg("clearance") = PlanSettings::kDefaultClearance,
+        py::arg("objective") = toString(MotionSettings::shortestCycle().objective),
+        py::arg("moves") = movesName(MotionSettings::shortestCycle().threeD),
+        py::arg("blend_tolerance") = MotionSettings::shortestCycle().blendTolerance,
+        py::arg("clearance") = PlanSettings::kDefaultClearance,
         "the main job: path costs, sequence, stitched and re-validated trajectory (objective distance|time, "
         "moves plane|3d, blend_tolerance in m: docs/trajectories.md; clearance: m the tool keeps from every obstacle)");
 
     // A real element planned end to end (docs/lines.md).
-    py::class_<PhasePlan>(m, "PhasePlan", "one phase of an element plan (the frame or a board layer, by one unit): its lines, sequence, trajectory and baselines (docs/lines.md)")
+    py::class_<PhasePlan>(m, "PhasePlan",
+                          "one phase of an element plan (the frame or a board layer, by one unit): its lines, sequence, "
+                          "trajectory and baselines (docs/lines.md)")
         .def_readonly("name", &PhasePlan::name)
         .def_property_readonly("unit", [](const PhasePlan& p) { return p.unit.code; })
         .def_readonly("turned", &PhasePlan::turned)
@@ -404,8 +433,10 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_property_readonly("tasks", [](const PhasePlan& p) { return p.tasks.size(); })
         .def_property_readonly("nails", [](const PhasePlan& p) { return p.instance->totalNails(); })
         .def_property_readonly("solution", [](const PhasePlan& p) { return p.result.solution; })
-        .def_property_readonly("cost", [](const PhasePlan& p) { return p.result.cost; }, "s of the cycle but the shots")
-        .def_property_readonly("moves", [](const PhasePlan& p) { return p.result.cost - p.passCost; }, "s but the shots and the passes")
+        .def_property_readonly(
+            "cost", [](const PhasePlan& p) { return p.result.cost; }, "s of the cycle but the shots")
+        .def_property_readonly(
+            "moves", [](const PhasePlan& p) { return p.result.cost - p.passCost; }, "s but the shots and the passes")
         .def_property_readonly("baselines",
                                [](const PhasePlan& p) {
                                    const PhaseBaselines& b = p.baselines;
@@ -416,7 +447,9 @@ PYBIND11_MODULE(_gantryplan, m) {
                                })
         .def_readonly("trajectory", &PhasePlan::trajectory)
         .def_property_readonly("valid", [](const PhasePlan& p) { return p.check.valid; });
-    py::class_<ElementPlan>(m, "ElementPlan", "a real element (WUP file) planned phase by phase on a machine: every nail line, each nail set once (docs/lines.md)")
+    py::class_<ElementPlan>(
+        m, "ElementPlan",
+        "a real element (WUP file) planned phase by phase on a machine: every nail line, each nail set once (docs/lines.md)")
         .def_readonly("element", &ElementPlan::elementName)
         .def_readonly("phases", &ElementPlan::phases)
         .def_property_readonly("nails", &ElementPlan::nails)

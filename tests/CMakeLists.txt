@@ -69,6 +69,10 @@ target_include_directories(gantryplan_exact_geometry_tests SYSTEM PRIVATE ${OCTO
 target_link_libraries(gantryplan_exact_geometry_tests PRIVATE ${OCTOMAP_LIBRARIES})
 gtest_discover_tests(gantryplan_exact_geometry_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)
 
+# The C++ lines the last commit changed are formatted (.clang-format; scripts/check-format.sh).
+add_test(NAME Format.TheLastCommitsChangedLinesAreFormatted COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(Format.TheLastCommitsChangedLinesAreFormatted PROPERTIES LABELS fast TIMEOUT 120)
+
 # The installed package, as another project uses it.
 add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

@@ -138,7 +138,8 @@ TEST(ElementPlan, LaysTheBoardsBeingNailedWithTheirFaceAtTheNails) {
     const ElementPlan& plan = wallPlan();
     const Machine m = defaultMachine();
     for (const PhasePlan& p : plan.phases) {
-        const size_t members = static_cast<size_t>(std::count_if(p.laid.begin(), p.laid.end(), [](const LaidPart& l) { return !l.board; }));
+        const size_t members =
+            static_cast<size_t>(std::count_if(p.laid.begin(), p.laid.end(), [](const LaidPart& l) { return !l.board; }));
         EXPECT_GT(members, 0u) << p.name;
         int nailed = 0;
         for (const LaidPart& l : p.laid) {
@@ -151,7 +152,8 @@ TEST(ElementPlan, LaysTheBoardsBeingNailedWithTheirFaceAtTheNails) {
         for (const ElementTask& t : p.tasks) {
             if (p.name == "frame") continue;
             for (const Point3& n : t.nails)
-                EXPECT_TRUE(std::any_of(p.laid.begin(), p.laid.end(), [&](const LaidPart& l) { return l.nailedNow && containsPoint(l.outline, n.x, n.y); }))
+                EXPECT_TRUE(std::any_of(p.laid.begin(), p.laid.end(),
+                                        [&](const LaidPart& l) { return l.nailedNow && containsPoint(l.outline, n.x, n.y); }))
                     << p.name << " " << t.what << " nail at " << n.x << ", " << n.y << " lies on no board it nails";
         }
     }

@@ -2,38 +2,37 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <iomanip>
 #include <fstream>
+#include <iomanip>
+#include <set>
+#include <tuple>
 
 #include "ExactCells.h"
 #include "PlanFixture.h"
-#include "environments/WorkcellMap.h"
-#include "environments/WorkcellGenerator.h"
-#include "pipeline/MapPlacement.h"
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "costmap/CostMatrixCache.h"
 #include "costmap/OracleCostBuilder.h"
 #include "environments/FloorFrameGenerator.h"
+#include "environments/FrameGenerator.h"
+#include "environments/TaskCountTarget.h"
+#include "environments/WorkcellGenerator.h"
+#include "environments/WorkcellMap.h"
 #include "highlevel/CostEvaluator.h"
-#include "highlevel/NearestNeighbourSolver.h"
-#include "highlevel/Validator.h"
 #include "highlevel/InstanceJson.h"
+#include "highlevel/NearestNeighbourSolver.h"
 #include "highlevel/SolutionJson.h"
-#include "pipeline/ExecutionState.h"
-#include "pipeline/ElementPlan.h"
+#include "highlevel/Validator.h"
 #include "pipeline/Compare.h"
 #include "pipeline/DataPaths.h"
+#include "pipeline/ElementPlan.h"
+#include "pipeline/ExecutionState.h"
+#include "pipeline/MapPlacement.h"
 #include "pipeline/PlanFiles.h"
 #include "pipeline/SizeSweep.h"
 #include "pipeline/Solvers.h"
 #include "pipeline/TrainingDistributions.h"
-#include "environments/FrameGenerator.h"
-#include "environments/TaskCountTarget.h"
-
-#include <set>
-#include <tuple>
 
 using namespace gantryplan;
 namespace fs = std::filesystem;
@@ -86,7 +85,8 @@ TEST(Plan, DefaultScenarioEndToEndIsValidAndMatchesItsSequence) {
     // of the trajectory's moves.
     ASSERT_TRUE(plan.moves);
     EXPECT_EQ(plan.settings.motion.objective, Objective::Time);
-    EXPECT_NEAR(plan.trajectory.secondsOf(SegmentKind::Travel), solutionCost(plan.instance, plan.result.solution), 1e-6 * plan.result.cost);
+    EXPECT_NEAR(plan.trajectory.secondsOf(SegmentKind::Travel), solutionCost(plan.instance, plan.result.solution),
+                1e-6 * plan.result.cost);
     EXPECT_TRUE(plan.check.valid) << plan.check.problem;
     EXPECT_LE(plan.check.maxVelocityRatio, 1.0 + 1e-9);
     EXPECT_EQ(plan.model, defaultPathAwarePolicyFile());

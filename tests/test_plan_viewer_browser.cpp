@@ -14,11 +14,11 @@
 #include <regex>
 
 #include "PlanFixture.h"
-#include "pipeline/PlanPicture.h"
-#include "pipeline/PlanViewer.h"
-#include "pipeline/ElementPlan.h"
 #include "TestHelpers.h"
 #include "core/AtomicFile.h"
+#include "pipeline/ElementPlan.h"
+#include "pipeline/PlanPicture.h"
+#include "pipeline/PlanViewer.h"
 
 using namespace gantryplan;
 

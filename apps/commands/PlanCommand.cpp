@@ -28,7 +28,8 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         PlanFileOptions files;
         std::vector<double> maxVelocity = xyz(AxisLimits{}.maxVelocity), maxAcceleration = xyz(AxisLimits{}.maxAcceleration);
         // The plan's defaults (PlanSettings::motion), as names.
-        std::string objective = toString(MotionSettings::shortestCycle().objective), moves = movesName(MotionSettings::shortestCycle().threeD);
+        std::string objective = toString(MotionSettings::shortestCycle().objective),
+                    moves = movesName(MotionSettings::shortestCycle().threeD);
     };
     auto a = std::make_shared<Args>();
     PlanSettings& s = a->settings;
@@ -71,7 +72,8 @@ void addPlanCommand(CLI::App& app, int& exitCode) {
         ->check(numberIn(1e-3, 3600));
     cmd->add_option("--validation-step", s.validationStep, "re-validation spacing, m (default: a quarter voxel)")
         ->check(numberIn(PlanSettings::kMinValidationStep, 1.0));
-    cmd->add_option("--clearance", s.clearance, "what the tool keeps from every obstacle in every move, m (also the machine file's clearance_m)")
+    cmd->add_option("--clearance", s.clearance,
+                    "what the tool keeps from every obstacle in every move, m (also the machine file's clearance_m)")
         ->capture_default_str()
         ->check(numberIn(0, PlanSettings::kMaxClearance));
     addMotionOptions(*cmd, a->objective, a->moves, s.motion.blendTolerance);

@@ -18,7 +18,8 @@ void addSimulateCommand(CLI::App& app, int& exitCode) {
         std::vector<std::string> scenarios;
         std::string cache = ".gantryplan-cache", machine;
         // The plan's defaults (PlanSettings::motion), as names.
-        std::string objective = toString(MotionSettings::shortestCycle().objective), moves = movesName(MotionSettings::shortestCycle().threeD);
+        std::string objective = toString(MotionSettings::shortestCycle().objective),
+                    moves = movesName(MotionSettings::shortestCycle().threeD);
         bool verbose = false;
         std::string element;
     };

@@ -179,7 +179,8 @@ MoveTable::MoveTable(const Workcell& w, const PathCostMatrix& matrix, const Move
             // Resting at the standoff point, or right below it above the work point (a stop at a
             // task): no move; the stitcher descends from there, or rises when it only passes.
             const Point3 work = j == 0 ? w.storage : w.tasks[static_cast<size_t>(j - 1)].position;
-            if (std::abs(rest->x - to.x) < 1e-9 && std::abs(rest->y - to.y) < 1e-9 && rest->z <= to.z + 1e-9 && rest->z >= work.z - 1e-9) {
+            if (std::abs(rest->x - to.x) < 1e-9 && std::abs(rest->y - to.y) < 1e-9 && rest->z <= to.z + 1e-9 &&
+                rest->z >= work.z - 1e-9) {
                 startMoves_.push_back(NodeMove{MoveShape::Direct, {*rest}, {}, 0.0, 0.0, -1});
                 continue;
             }

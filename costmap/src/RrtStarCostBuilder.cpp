@@ -26,8 +26,9 @@ std::string RrtStarCostBuilder::settingsKey(const CostMapOptions& o) const {
     std::ostringstream os;
     // v3: exact-geometry workcells plan with continuous tree edges and no margin. v4: the corner
     // roadmap's moves where shorter. v5: a voxel face on the tool body's end meets it.
-    os << "rrtstar-v5 margin=" << o.toolMargin << " clearance=" << o.clearance << " seed=" << o.seed << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution
-       << " attempts=" << o.planner.attempts << " bestof=" << o.planner.bestOf << " step=" << o.planner.checkStep << " bias=" << o.planner.goalBias
+    os << "rrtstar-v5 margin=" << o.toolMargin << " clearance=" << o.clearance << " seed=" << o.seed
+       << " it=" << o.planner.iterations << " after=" << o.planner.iterationsAfterSolution << " attempts=" << o.planner.attempts
+       << " bestof=" << o.planner.bestOf << " step=" << o.planner.checkStep << " bias=" << o.planner.goalBias
        << " range=" << o.planner.range << " naive=" << naiveSeconds_ << " extra=" << o.planner.extraIfDisagree << "@"
        << o.planner.disagreement << " corners=" << o.planner.cornerBias;
     return os.str();

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
 #include "core/Error.h"
 #include "core/JsonView.h"
 #include "highlevel/Instance.h"
@@ -9,11 +10,9 @@
 namespace gantryplan {
 
 std::string PolicyConfig::toJson() const {
-    return nlohmann::json{{"embedding_dim", embeddingDim},     {"heads", heads},
-                          {"encoder_layers", encoderLayers},   {"feed_forward_dim", feedForwardDim},
-                          {"tanh_clip", tanhClip},             {"matrix_bias", matrixBias},
-                          {"detour_bias", detourBias},         {"candidates", candidates},
-                          {"model", "kool-attention-sdvrp-v1"}}
+    return nlohmann::json{{"embedding_dim", embeddingDim},      {"heads", heads},           {"encoder_layers", encoderLayers},
+                          {"feed_forward_dim", feedForwardDim}, {"tanh_clip", tanhClip},    {"matrix_bias", matrixBias},
+                          {"detour_bias", detourBias},          {"candidates", candidates}, {"model", "kool-attention-sdvrp-v1"}}
         .dump();
 }
 
@@ -23,10 +22,11 @@ void PolicyConfig::validate() const {
     };
     require(embeddingDim >= 1 && embeddingDim <= 1024, "embedding_dim must be 1..1024, got " + std::to_string(embeddingDim));
     require(heads >= 1 && heads <= 64, "heads must be 1..64, got " + std::to_string(heads));
-    require(embeddingDim % heads == 0, "embedding_dim " + std::to_string(embeddingDim) + " must be a multiple of heads " +
-                                           std::to_string(heads));
+    require(embeddingDim % heads == 0,
+            "embedding_dim " + std::to_string(embeddingDim) + " must be a multiple of heads " + std::to_string(heads));
     require(encoderLayers >= 0 && encoderLayers <= 16, "encoder_layers must be 0..16, got " + std::to_string(encoderLayers));
-    require(feedForwardDim >= 1 && feedForwardDim <= 8192, "feed_forward_dim must be 1..8192, got " + std::to_string(feedForwardDim));
+    require(feedForwardDim >= 1 && feedForwardDim <= 8192,
+            "feed_forward_dim must be 1..8192, got " + std::to_string(feedForwardDim));
     require(tanhClip > 0 && tanhClip <= 1000, "tanh_clip must be in (0, 1000]");
     require(candidates >= 0 && candidates <= InstanceBounds::maxTasks,
             "candidates must be 0.." + std::to_string(InstanceBounds::maxTasks) + ", got " + std::to_string(candidates));

@@ -19,7 +19,8 @@ inline constexpr int kPolicyPluginVersion = 1;
 
 struct PolicyPluginApi {
     int version = 0;
-    std::unique_ptr<Solver> (*makeDecoder)(const std::string& name, const std::filesystem::path& modelFile, const DecodeOptions& decode,
+    std::unique_ptr<Solver> (*makeDecoder)(const std::string& name, const std::filesystem::path& modelFile,
+                                           const DecodeOptions& decode,
                                            const std::vector<std::filesystem::path>& regionModelFiles,
                                            const std::vector<std::filesystem::path>& wideRegionModelFiles) = nullptr;
     void (*setComputeThreads)(int threads) = nullptr;

@@ -40,8 +40,8 @@ const PolicyPluginApi& loadPolicyPlugin() {
     auto entry = reinterpret_cast<Entry>(dlsym(library, "gantryplan_policy_plugin"));
     const PolicyPluginApi* api = entry ? entry() : nullptr;
     if (!api || api->version != kPolicyPluginVersion)
-        throw IoError(file.string() + " is not this build's policy library (plugin version " + std::to_string(api ? api->version : 0) + ", expected " +
-                      std::to_string(kPolicyPluginVersion) + ")");
+        throw IoError(file.string() + " is not this build's policy library (plugin version " +
+                      std::to_string(api ? api->version : 0) + ", expected " + std::to_string(kPolicyPluginVersion) + ")");
     if (const int threads = requestedThreads.load(); threads > 0) api->setComputeThreads(threads);
     loaded = true;
     return *api;
@@ -62,12 +62,18 @@ void setPolicyComputeThreads(int threads) {
 
 TrainSummary trainPolicy(const TrainOptions& options) { return policyPlugin().train(options); }
 
-void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile) { policyPlugin().exportPolicy(checkpoint, modelFile); }
+void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile) {
+    policyPlugin().exportPolicy(checkpoint, modelFile);
+}
 
 PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
                            const std::vector<std::filesystem::path>& regionModelFiles,
                            const std::vector<std::filesystem::path>& wideRegionModelFiles)
-    : name_(std::move(name)), modelFile_(modelFile), decode_(decode), regionModelFiles_(regionModelFiles), wideRegionModelFiles_(wideRegionModelFiles) {
+    : name_(std::move(name)),
+      modelFile_(modelFile),
+      decode_(decode),
+      regionModelFiles_(regionModelFiles),
+      wideRegionModelFiles_(wideRegionModelFiles) {
     if (decode_.wideCutMagazines < 0 || (decode_.wideCutMagazines > 0 && wideRegionModelFiles.empty()))
         throw InputError(name_ + ": a cut of " + std::to_string(decode_.wideCutMagazines) +
                          " magazines per region needs its own region models (none given)");
@@ -90,9 +96,12 @@ const Solver& PolicySolver::decoder() const {
     return *decoder_;
 }
 
-SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& options) const { return decoder().solve(instance, options); }
+SolveResult PolicySolver::solve(const Instance& instance, const SolveOptions& options) const {
+    return decoder().solve(instance, options);
+}
 
-std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
+std::vector<SolveResult> PolicySolver::solveBatch(const std::vector<const Instance*>& instances,
+                                                  const SolveOptions& options) const {
     return decoder().solveBatch(instances, options);
 }
 
@@ -120,16 +129,19 @@ IndexRange validationShare(int total, int rank, int worldSize) {
 namespace {
 void requireValidationBatches(int batches, int total) {
     if (batches < 1 || batches > std::max(1, total))
-        throw InputError("validation: the batch count must be in 1.." + std::to_string(std::max(1, total)) + ", got " + std::to_string(batches));
+        throw InputError("validation: the batch count must be in 1.." + std::to_string(std::max(1, total)) + ", got " +
+                         std::to_string(batches));
 }
 }  // namespace
 
-std::vector<Instance> validationInstances(const InstanceGenerator& generate, std::uint64_t seed, int total, int batches, IndexRange share) {
+std::vector<Instance> validationInstances(const InstanceGenerator& generate, std::uint64_t seed, int total, int batches,
+                                          IndexRange share) {
     requireValidationBatches(batches, total);
     return validationInstances(std::vector<InstanceGenerator>(static_cast<size_t>(batches), generate), seed, total, share);
 }
 
-std::vector<Instance> validationInstances(const std::vector<InstanceGenerator>& batchStreams, std::uint64_t seed, int total, IndexRange share) {
+std::vector<Instance> validationInstances(const std::vector<InstanceGenerator>& batchStreams, std::uint64_t seed, int total,
+                                          IndexRange share) {
     const int batches = static_cast<int>(batchStreams.size());
     requireValidationBatches(batches, total);
     std::vector<Instance> out;
@@ -138,7 +150,8 @@ std::vector<Instance> validationInstances(const std::vector<InstanceGenerator>& 
         const IndexRange batch = validationShare(total, k, batches);
         const int from = std::max(share.first, batchFirst), to = std::min(share.first + share.count, batchFirst + batch.count);
         if (from < to) {
-            std::vector<Instance> part = batchStreams[static_cast<size_t>(k)](seed + (static_cast<std::uint64_t>(k) << 40), from - batchFirst, to - from);
+            std::vector<Instance> part =
+                batchStreams[static_cast<size_t>(k)](seed + (static_cast<std::uint64_t>(k) << 40), from - batchFirst, to - from);
             for (Instance& instance : part) out.push_back(std::move(instance));
         }
         batchFirst += batch.count;
@@ -194,15 +207,21 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     // "Mirrored regions in `policy`").
     const std::vector<std::filesystem::path> singleRegionModel = firstRegionModels(regionModelFiles, 1);
     const std::vector<std::filesystem::path> greedyRegionModels = firstRegionModels(regionModelFiles, kPolicyGreedyRegionModels);
-    const std::vector<std::filesystem::path> multistartRegionModels = firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
+    const std::vector<std::filesystem::path> multistartRegionModels =
+        firstRegionModels(regionModelFiles, kPolicyMultistartRegionModels);
     registry.add("policy",
                  "attention policy, one greedy rollout (" + modelFile.filename().string() +
-                     "), large frames cut two ways (150+ tasks also along strips) and read as given and mirrored, frames of 20-49 tasks and path-cost frames read four ways (path-cost frames of 50+ tasks also cut along strips, every cut by both regions models)",
+                     "), large frames cut two ways (150+ tasks also along strips) and read as given and mirrored, frames of "
+                     "20-49 tasks and path-cost frames read four ways (path-cost frames of 50+ tasks also cut along strips, "
+                     "every cut by both regions models)",
                  traits, [modelFile, regionsFromTasks, greedyRegionModels] {
-                     return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks), greedyRegionModels);
+                     return std::make_unique<PolicySolver>("policy", modelFile, greedyPolicyDecodeOptions(regionsFromTasks),
+                                                           greedyRegionModels);
                  });
-    registry.add("policy-multistart", "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries, 150+ tasks also cut along strips", traits,
-                 [modelFile, regionsFromTasks, multistartRegionModels] {
+    registry.add("policy-multistart",
+                 "attention policy: best greedy rollout over up to 24 start tasks (12 per region) x 8 symmetries, 150+ tasks "
+                 "also cut along strips",
+                 traits, [modelFile, regionsFromTasks, multistartRegionModels] {
                      DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
                      d.multiStart = true;
                      d.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
@@ -213,15 +232,18 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
                      d.augmentations = 8;
                      return std::make_unique<PolicySolver>("policy-multistart", modelFile, d, multistartRegionModels);
                  });
-    registry.add("policy-greedy8", "attention policy: best greedy rollout over the 8 symmetries (one batch), large frames cut two ways (150+ tasks also along strips)", traits,
-                 [modelFile, regionsFromTasks, regionModelFiles] {
+    registry.add("policy-greedy8",
+                 "attention policy: best greedy rollout over the 8 symmetries (one batch), large frames cut two ways (150+ tasks "
+                 "also along strips)",
+                 traits, [modelFile, regionsFromTasks, regionModelFiles] {
                      DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
                      d.augmentations = 8;
                      d.cuts = kPolicyGreedyCuts;
                      return std::make_unique<PolicySolver>("policy-greedy8", modelFile, d, regionModelFiles);
                  });
-    registry.add("policy-sample", "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept, 150+ tasks also cut along strips", traits,
-                 [modelFile, regionsFromTasks, singleRegionModel] {
+    registry.add("policy-sample",
+                 "attention policy: 8 symmetries x (greedy + 16 top-p 0.95 samples), best kept, 150+ tasks also cut along strips",
+                 traits, [modelFile, regionsFromTasks, singleRegionModel] {
                      DecodeOptions d = withStripCuts(shippedDecodeOptions(regionsFromTasks));
                      d.samples = 16;
                      d.augmentations = 8;

@@ -125,7 +125,8 @@ Trajectory stitchMoves(const Workcell& w, const std::vector<std::vector<StitchSt
         if (from < 0) {
             const NodeMove& m = origin->movesFromStart[static_cast<size_t>(to)];
             const bool rightBelow = m.waypoints.size() == 1 && near(m.waypoints.front(), trajectory.endPosition());
-            if (m.waypoints.empty() || !near(m.waypoints.front(), trajectory.endPosition()) || (!rightBelow && !near(m.waypoints.back(), standoff(to))))
+            if (m.waypoints.empty() || !near(m.waypoints.front(), trajectory.endPosition()) ||
+                (!rightBelow && !near(m.waypoints.back(), standoff(to))))
                 throw InputError("no move from the start to node " + std::to_string(to));
             if (rightBelow && !descendsThere) trajectory.appendMove(SegmentKind::Retract, to, tour, standoff(to), limits, 0);
             if (m.waypoints.size() >= 2)

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <set>
-#include <iomanip>
 #include <sstream>
 
 #include "core/Error.h"
@@ -105,7 +105,6 @@ void addTaskEnds(Workcell& w, const ElementTask& t) {
     w.tasks.push_back({t.nails.front(), 1});
     if (!atOnePlace(t.nails)) w.tasks.push_back({t.nails.back(), 1});
 }
-
 
 Workcell phaseWorkcell(const Machine& machine, const Element& e, const PhaseInput& in, PlanSettings& settings) {
     Workcell w;
@@ -209,7 +208,8 @@ std::vector<PhaseInput> phaseInputs(const Element& e, const Machine& machine, co
         place.workHeight = phase.turned ? place.highest - phase.workPlane : phase.workPlane - place.lowest;
         std::vector<LaidPart> onTable;
         for (const ElementMember& m : e.members)
-            if (m.kind != ElementMemberKind::Unprocessed) onTable.push_back(place.laid(phaseLabel(m.keyword, m.line), m.outline, m.zMin, m.zMax));
+            if (m.kind != ElementMemberKind::Unprocessed)
+                onTable.push_back(place.laid(phaseLabel(m.keyword, m.line), m.outline, m.zMin, m.zMax));
         for (const ElementBoard& b : e.boards) {
             if (std::find(laid.begin(), laid.end(), b.layer) == laid.end()) continue;
             LaidPart part = place.laid(phaseLabel(b.layer.name() + " board", b.line), b.outline, b.z, b.z + b.thickness);
@@ -517,10 +517,12 @@ std::vector<PhaseShot> phaseShots(const PhasePlan& phase) {
     const std::vector<TrajectorySegment>& segments = phase.trajectory.segments();
     for (size_t k = 0; k < segments.size(); ++k)
         if (segments[k].kind == SegmentKind::Nail) {
-            if (next == shots.size()) throw InternalError("phase " + phase.name + ": the trajectory shoots more nails than its sequence sets");
+            if (next == shots.size())
+                throw InternalError("phase " + phase.name + ": the trajectory shoots more nails than its sequence sets");
             shots[next++].segment = k;
         }
-    if (next != shots.size()) throw InternalError("phase " + phase.name + ": the trajectory shoots fewer nails than its sequence sets");
+    if (next != shots.size())
+        throw InternalError("phase " + phase.name + ": the trajectory shoots fewer nails than its sequence sets");
     return shots;
 }
 

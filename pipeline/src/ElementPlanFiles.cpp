@@ -6,11 +6,11 @@
 
 #include "core/AtomicFile.h"
 #include "core/JsonView.h"
+#include "environments/WorkcellMap.h"
 #include "highlevel/LineInstance.h"
 #include "lowlevel/TrajectoryExport.h"
 #include "pipeline/ElementPlan.h"
 #include "pipeline/PlanFiles.h"
-#include "environments/WorkcellMap.h"
 #include "pipeline/PlanPicture.h"
 #include "pipeline/PlanViewer.h"
 
@@ -69,8 +69,8 @@ nlohmann::json phaseJson(const PhasePlan& p) {
             {"check", {{"valid", p.check.valid}, {"poses", p.check.poses}}}};
 }
 
-// Each phase in its own panel: the members and boards on the table, the element's tasks as grey lines, each tour's moves dashed in its
-// colour, each pass as an arrow in the direction it is nailed.
+// Each phase in its own panel: the members and boards on the table, the element's tasks as grey lines, each tour's moves dashed
+// in its colour, each pass as an arrow in the direction it is nailed.
 std::string planSvg(const ElementPlan& plan) {
     static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
     const Machine& m = plan.machine;
@@ -87,9 +87,10 @@ std::string planSvg(const ElementPlan& plan) {
         const double top = panel * static_cast<double>(k);
         auto X = [&](double x) { return 20 + (x - m.tableMin.x) * scale; };
         auto Y = [&](double y) { return top + 35 + (m.tableMax.y - y) * scale; };
-        os << "<g id=\"phase-" << fileSafe(p.name) << "\">\n<text x=\"20\" y=\"" << top + 20 << "\">" << escapeMarkup(plan.elementName) << " — phase "
-           << escapeMarkup(p.name) << " (unit " << p.unit.code << "): " << p.result.solution.tours.size() << " tours, " << p.instance->totalNails()
-           << " nails, moves " << p.result.cost - p.passCost << " s (as written " << p.baselines.writtenMoves << " s)";
+        os << "<g id=\"phase-" << fileSafe(p.name) << "\">\n<text x=\"20\" y=\"" << top + 20 << "\">"
+           << escapeMarkup(plan.elementName) << " — phase " << escapeMarkup(p.name) << " (unit " << p.unit.code
+           << "): " << p.result.solution.tours.size() << " tours, " << p.instance->totalNails() << " nails, moves "
+           << p.result.cost - p.passCost << " s (as written " << p.baselines.writtenMoves << " s)";
         if (p.unitChangeSeconds > 0) os << "; unit change " << p.unitChangeSeconds << " s";
         os << "</text>\n";
         os << "<rect x=\"" << X(m.tableMin.x) << "\" y=\"" << Y(m.tableMax.y) << "\" width=\"" << tableW * scale << "\" height=\"" << tableH * scale
@@ -98,8 +99,12 @@ std::string planSvg(const ElementPlan& plan) {
         for (const LaidPart& part : p.laid) {
             os << "<polygon points=\"";
             for (const Point3& q : part.outline) os << X(q.x) << "," << Y(q.y) << " ";
-            os << "\" fill=\"" << (!part.board ? "#d8b98a" : part.nailedNow ? "#ecd9a8" : "#f4ead2") << "\" fill-opacity=\"" << (part.board ? 0.5 : 0.9)
-               << "\" stroke=\"" << (part.board ? "#a08850" : "#8a6a3a") << "\" stroke-width=\"0.5\"><title>" << escapeMarkup(part.what) << "</title></polygon>\n";
+            os << "\" fill=\""
+               << (!part.board      ? "#d8b98a"
+                   : part.nailedNow ? "#ecd9a8"
+                                    : "#f4ead2")
+               << "\" fill-opacity=\"" << (part.board ? 0.5 : 0.9) << "\" stroke=\"" << (part.board ? "#a08850" : "#8a6a3a")
+               << "\" stroke-width=\"0.5\"><title>" << escapeMarkup(part.what) << "</title></polygon>\n";
         }
         for (const BoxObstacle& b : p.workcell.boxes)
             os << "<rect x=\"" << X(b.min.x) << "\" y=\"" << Y(b.max.y) << "\" width=\"" << (b.max.x - b.min.x) * scale << "\" height=\""
@@ -151,12 +156,18 @@ std::string phaseHtml(const ElementPlan& plan, const PhasePlan& p) {
     legend << std::fixed << std::setprecision(1) << p.tasks.size() << " tasks, " << p.instance->totalNails() << " nails, "
            << p.result.solution.tours.size() << " tours; cycle " << p.trajectory.duration() << " s";
     std::vector<std::string> notes{legend.str()};
-    if (p.unitChangeSeconds > 0) notes.push_back("unit " + std::to_string(p.unit.code) + " made active before it: " + std::to_string(p.unitChangeSeconds) + " s");
-    PlanViewScene scene = planViewScene(view, *map, paths, p.result.solution, p.trajectory,
-                                        plan.elementName + " — phase " + p.name + " (unit " + std::to_string(p.unit.code) + ")", notes);
+    if (p.unitChangeSeconds > 0)
+        notes.push_back("unit " + std::to_string(p.unit.code) + " made active before it: " + std::to_string(p.unitChangeSeconds) +
+                        " s");
+    PlanViewScene scene =
+        planViewScene(view, *map, paths, p.result.solution, p.trajectory,
+                      plan.elementName + " — phase " + p.name + " (unit " + std::to_string(p.unit.code) + ")", notes);
     scene.tasks.clear();  // the lines below stand for them
-    for (const LaidPart& part : p.laid) scene.solids.push_back({part.what, part.outline, part.zMin, part.zMax, part.board, part.nailedNow});
-    for (const ElementTask& t : p.tasks) scene.lines.push_back({t.what, t.nails, std::vector<double>(t.nails.size(), -1.0), std::vector<int>(t.nails.size(), -1), {}});
+    for (const LaidPart& part : p.laid)
+        scene.solids.push_back({part.what, part.outline, part.zMin, part.zMax, part.board, part.nailedNow});
+    for (const ElementTask& t : p.tasks)
+        scene.lines.push_back(
+            {t.what, t.nails, std::vector<double>(t.nails.size(), -1.0), std::vector<int>(t.nails.size(), -1), {}});
     const std::vector<TrajectorySegment>& segments = p.trajectory.segments();
     for (const PhaseShot& shot : phaseShots(p)) {
         PlanViewLine& line = scene.lines[static_cast<size_t>(shot.task - 1)];
@@ -208,9 +219,15 @@ std::string elementStopJsonText(const ElementPlan& plan, const ElementStop& stop
         for (char s : stop.set[t]) set.push_back(s != 0), owed += s == 0;
         tasks.push_back({{"task", t}, {"what", p.tasks[t - 1].what}, {"nails_set", set}});
     }
-    const nlohmann::json doc{{"schema", kElementStateSchema}, {"version", kElementStateSchemaVersion},     {"element", plan.elementName},
-                             {"phase", p.name},                       {"time_s", stop.time}, {"tool_m", point3Json(stop.tool)},
-                             {"magazine_nails", stop.magazineNails},  {"nails_set", stop.nailsSet()}, {"nails_owed", owed},
+    const nlohmann::json doc{{"schema", kElementStateSchema},
+                             {"version", kElementStateSchemaVersion},
+                             {"element", plan.elementName},
+                             {"phase", p.name},
+                             {"time_s", stop.time},
+                             {"tool_m", point3Json(stop.tool)},
+                             {"magazine_nails", stop.magazineNails},
+                             {"nails_set", stop.nailsSet()},
+                             {"nails_owed", owed},
                              {"tasks", tasks}};
     return doc.dump(1) + "\n";
 }

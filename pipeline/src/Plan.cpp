@@ -41,7 +41,8 @@ CostMapOptions costMapOptions(const PlanSettings& settings, const PlanCallbacks&
     return o;
 }
 
-ToolCollisionChecker clearanceChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell, const PlanSettings& settings) {
+ToolCollisionChecker clearanceChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell,
+                                      const PlanSettings& settings) {
     return ToolCollisionChecker(std::move(map), workcell, settings.clearance, settings.clearance);
 }
 

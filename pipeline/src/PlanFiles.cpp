@@ -1,7 +1,5 @@
 #include "pipeline/PlanFiles.h"
 
-#include "pipeline/DataPaths.h"
-
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -14,6 +12,7 @@
 #include "highlevel/SolutionJson.h"
 #include "highlevel/Validator.h"
 #include "lowlevel/TrajectoryExport.h"
+#include "pipeline/DataPaths.h"
 #include "pipeline/PlanPicture.h"
 #include "pipeline/PlanViewer.h"
 

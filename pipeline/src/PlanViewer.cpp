@@ -227,8 +227,11 @@ nlohmann::json planViewJson(const PlanViewScene& scene) {
     for (const PlanViewSolid& solid : scene.solids) {
         nlohmann::json outline = nlohmann::json::array();
         for (const Point3& p : solid.outline) outline.push_back({rounded(p.x), rounded(p.y)});
-        j["solids"].push_back({{"label", solid.label}, {"outline", std::move(outline)}, {"z", {rounded(solid.zMin), rounded(solid.zMax)}},
-                               {"board", solid.board}, {"highlighted", solid.highlighted}});
+        j["solids"].push_back({{"label", solid.label},
+                               {"outline", std::move(outline)},
+                               {"z", {rounded(solid.zMin), rounded(solid.zMax)}},
+                               {"board", solid.board},
+                               {"highlighted", solid.highlighted}});
     }
     // A line's nails as rows [x, y, z, shot time, tour]; its passes as [from nail, to nail, tour].
     j["lines"] = nlohmann::json::array();

@@ -16,7 +16,8 @@ class OracleCostBuilder final : public CostMatrixBuilder {
 public:
     std::string name() const override { return "oracle"; }
     std::string settingsKey(const CostMapOptions& o) const override {
-        return "oracle-v1 margin=" + std::to_string(o.toolMargin) + " clearance=" + std::to_string(o.clearance) + " step=" + std::to_string(o.planner.checkStep);
+        return "oracle-v1 margin=" + std::to_string(o.toolMargin) + " clearance=" + std::to_string(o.clearance) +
+               " step=" + std::to_string(o.planner.checkStep);
     }
     PathCostMatrix build(const Workcell& workcell, const CostMapOptions& options) const override;
 };

@@ -3,13 +3,15 @@
 // continuous checks under geometry "exact" (ToolCollisionChecker's exact margin, the oracle's
 // growth). The default CostMapOptions margin, half the check step, is there to make sampled
 // checks prove continuous moves free; exact segment decisions need none, so only a margin asked
-// for explicitly (toolMargin >= 0) applies, on top of the clearance the tool keeps. Point checks, and with them OMPL's sampled tree
-// edges and the sensed map, keep CostMapOptions::margin.
+// for explicitly (toolMargin >= 0) applies, on top of the clearance the tool keeps. Point checks, and with them OMPL's sampled
+// tree edges and the sensed map, keep CostMapOptions::margin.
 #include "costmap/PathCostMatrix.h"
 
 namespace gantryplan {
 
-inline double exactPrimitiveMargin(const CostMapOptions& options) { return options.clearance + (options.toolMargin >= 0 ? options.toolMargin : 0.0); }
+inline double exactPrimitiveMargin(const CostMapOptions& options) {
+    return options.clearance + (options.toolMargin >= 0 ? options.toolMargin : 0.0);
+}
 
 // The margin of the planners' point checks: half the check step, so that sampled checks are safe,
 // unless the workcell is decided exactly everywhere (geometry "exact", no sensed map): then tree

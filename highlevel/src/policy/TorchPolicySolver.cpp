@@ -1,9 +1,5 @@
 #include "TorchPolicySolver.h"
 
-#include "highlevel/policy/PolicySolver.h"
-#include "highlevel/policy/Trainer.h"
-#include "PolicyPlugin.h"
-
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <algorithm>
@@ -15,6 +11,10 @@
 #include <set>
 #include <thread>
 #include <tuple>
+
+#include "PolicyPlugin.h"
+#include "highlevel/policy/PolicySolver.h"
+#include "highlevel/policy/Trainer.h"
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -22,12 +22,12 @@
 #include "ComputeThreads.h"
 #include "ModelFile.h"
 #include "Rollout.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/SolverRegistry.h"
-#include "highlevel/Regions.h"
 #include "core/Error.h"
 #include "core/ParallelFor.h"
 #include "core/Stopwatch.h"
+#include "highlevel/CostEvaluator.h"
+#include "highlevel/Regions.h"
+#include "highlevel/SolverRegistry.h"
 
 namespace gantryplan {
 
@@ -63,8 +63,8 @@ struct TorchPolicySolver::Model {
 };
 
 TorchPolicySolver::TorchPolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
-                           const std::vector<std::filesystem::path>& regionModelFiles,
-                           const std::vector<std::filesystem::path>& wideRegionModelFiles)
+                                     const std::vector<std::filesystem::path>& regionModelFiles,
+                                     const std::vector<std::filesystem::path>& wideRegionModelFiles)
     : name_(std::move(name)), decode_(decode) {
     if (decode_.wideCutMagazines < 0 || (decode_.wideCutMagazines > 0 && wideRegionModelFiles.empty()))
         throw InputError(name_ + ": a cut of " + std::to_string(decode_.wideCutMagazines) +
@@ -121,12 +121,14 @@ struct Best {
 };
 
 // The rollout's rows from `offset` on are those of `batch` (a stacked rollout's model).
-void keepBest(const policy::Rollout& r, int64_t offset, const policy::PolicyBatch& batch, const std::vector<const Instance*>& instances,
-              int perInstance, std::vector<Best>& best) {
-    const torch::Tensor metres = (r.cost.narrow(0, offset, batch.size()) * batch.scale).view({static_cast<int64_t>(instances.size()), perInstance});
+void keepBest(const policy::Rollout& r, int64_t offset, const policy::PolicyBatch& batch,
+              const std::vector<const Instance*>& instances, int perInstance, std::vector<Best>& best) {
+    const torch::Tensor metres =
+        (r.cost.narrow(0, offset, batch.size()) * batch.scale).view({static_cast<int64_t>(instances.size()), perInstance});
     const torch::Tensor rows = metres.argmin(1);
     for (size_t i = 0; i < instances.size(); ++i) {
-        const int row = static_cast<int>(offset) + static_cast<int>(i) * perInstance + static_cast<int>(rows[static_cast<int64_t>(i)].item<int64_t>());
+        const int row = static_cast<int>(offset) + static_cast<int>(i) * perInstance +
+                        static_cast<int>(rows[static_cast<int64_t>(i)].item<int64_t>());
         Solution candidate = decodeFor(*instances[i], r, row);
         const double c = solutionCost(*instances[i], candidate);
         if (c < best[i].cost) best[i].cost = c, best[i].solution = std::move(candidate);
@@ -134,7 +136,8 @@ void keepBest(const policy::Rollout& r, int64_t offset, const policy::PolicyBatc
 }
 }  // namespace
 
-std::vector<SolveResult> TorchPolicySolver::solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
+std::vector<SolveResult> TorchPolicySolver::solveBatch(const std::vector<const Instance*>& instances,
+                                                       const SolveOptions& options) const {
     // Turned copies where the models read an instance turned; the plans are the same node sequences.
     std::vector<Instance> turned;
     turned.reserve(instances.size());
@@ -147,7 +150,8 @@ std::vector<SolveResult> TorchPolicySolver::solveBatch(const std::vector<const I
     return solveOriented(oriented, options);
 }
 
-std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const {
+std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<const Instance*>& instances,
+                                                          const SolveOptions& options) const {
     // Frames decoded whole read under wholeFrameAugmentations symmetries from their size or their
     // path costs on (and so are the regions of a frame decoded both ways, below).
     auto readWholeMore = [&](const Instance& frame) {
@@ -174,9 +178,9 @@ std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<cons
         bool strip;    // along one of stripOrders
     };
     std::vector<std::vector<Cut>> cutsOf(instances.size());
-    std::vector<Instance> parts;  // the regions, in `owner` order
-    std::vector<int> partStarts;  // their multistart bounds: regionMaxStarts where the frame has several
-    std::vector<int> partPadding;  // their padded node counts (0 = unpadded)
+    std::vector<Instance> parts;         // the regions, in `owner` order
+    std::vector<int> partStarts;         // their multistart bounds: regionMaxStarts where the frame has several
+    std::vector<int> partPadding;        // their padded node counts (0 = unpadded)
     std::vector<int> partAugmentations;  // the symmetries they are read under
     std::vector<const Instance*> whole;
     std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
@@ -203,17 +207,20 @@ std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<cons
         if (alone && count > 1 && stripsFrom > 0 && instances[i]->numTasks() >= stripsFrom)
             for (std::vector<int>& order : stripOrders(*instances[i])) orders.push_back(std::move(order));
         for (const std::vector<int>& order : orders)
-            cutsOf[i].push_back({i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false, cutsOf[i].size() >= tourOrders});
+            cutsOf[i].push_back(
+                {i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false, cutsOf[i].size() >= tourOrders});
         const int wide = decode_.wideCutMagazines;
         if (wide > 1 && count > 1 && alone)
             cutsOf[i].push_back({i, cutRegions(*instances[i], (count + wide - 1) / wide, orders.front()), true, true, false});
     });
-    const int regionAugmentationsFrom = decode_.regionAugmentationsFromTasks > 0 ? decode_.regionAugmentationsFromTasks : decode_.regionsFromTasks;
+    const int regionAugmentationsFrom =
+        decode_.regionAugmentationsFromTasks > 0 ? decode_.regionAugmentationsFromTasks : decode_.regionsFromTasks;
     for (size_t i = 0; i < instances.size(); ++i) {
         const Instance& instance = *instances[i];
         const bool both = cut(instance) && !decodesInRegions(instance, decode_.regionsFromTasks);
-        int augmentations =
-            decode_.regionAugmentations > 0 && instance.numTasks() >= regionAugmentationsFrom ? decode_.regionAugmentations : decode_.augmentations;
+        int augmentations = decode_.regionAugmentations > 0 && instance.numTasks() >= regionAugmentationsFrom
+                                ? decode_.regionAugmentations
+                                : decode_.augmentations;
         if ((both && readWholeMore(instance)) || (readFully(instance) && decode_.wholeFrameAugmentations > 0))
             augmentations = decode_.wholeFrameAugmentations;
         if (cutsOf[i].empty() || both) {
@@ -229,7 +236,8 @@ std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<cons
                 if (c.wide != wide) continue;
                 for (size_t r = 0; r < c.regions.size(); ++r) {
                     parts.push_back(regionInstance(instance, c.regions[r], static_cast<int>(r)));
-                    partStarts.push_back(c.regions.size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts : decode_.maxStarts);
+                    partStarts.push_back(c.regions.size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts
+                                                                                             : decode_.maxStarts);
                     owner.emplace_back(cuts.size(), static_cast<int>(r));
                 }
                 cuts.push_back(&c);
@@ -260,8 +268,9 @@ std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<cons
         for (size_t k = 0; k < parts.size(); ++k) {
             const Cut& c = *cuts[owner[k].first];
             const bool bounded = (takesFurther || !c.further) && (takesStrips || !c.strip);
-            const bool takes =
-                wideModel ? c.wide : !c.wide && (takesSmall || wholeIndex[c.instance] < 0) && (bounded || readFully(*instances[c.instance]));
+            const bool takes = wideModel ? c.wide
+                                         : !c.wide && (takesSmall || wholeIndex[c.instance] < 0) &&
+                                               (bounded || readFully(*instances[c.instance]));
             if (!takes) continue;
             indices.push_back(k);
             request.instances.push_back(&parts[k]);
@@ -316,7 +325,8 @@ std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<cons
     return results;
 }
 
-std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::vector<DecodeRequest>& requests, const SolveOptions& options) const {
+std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::vector<DecodeRequest>& requests,
+                                                                     const SolveOptions& options) const {
     Stopwatch clock;
     // A job: instances of one request that decode together because their rows line up (the same
     // number of nodes, symmetries and start tasks), at most a chunk of rollout rows. Small chunks keep
@@ -329,7 +339,7 @@ std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::
         std::vector<size_t> members;
         std::vector<int64_t> starts;  // multistart's; empty otherwise
         size_t rowsPerInstance;
-        double work;  // rows x nodes^2, to start the largest first
+        double work;      // rows x nodes^2, to start the largest first
         int paddedNodes;  // 0: the members' own size
         int augmentations;
     };
@@ -344,7 +354,8 @@ std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::
             std::vector<int64_t> starts = startTasks(*request.instances[i], request.maxStarts[i]);
             if (starts.empty()) continue;  // nothing to deliver: no tours
             const int padded = request.paddedNodes.empty() ? 0 : request.paddedNodes[i];
-            const int augmentations = std::max(1, request.augmentations.empty() ? decode_.augmentations : request.augmentations[i]);
+            const int augmentations =
+                std::max(1, request.augmentations.empty() ? decode_.augmentations : request.augmentations[i]);
             byKey[{padded > 0 ? padded : policy::policyNodes(*request.instances[i]), padded > 0, augmentations,
                    decode_.multiStart ? std::move(starts) : std::vector<int64_t>{}}]
                 .push_back(i);
@@ -366,15 +377,17 @@ std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::
         const size_t n = group.members.size();
         const size_t perChunk = std::max<size_t>(1, kChunkRows / group.rowsPerInstance);
         const size_t forThreads =
-            decode_.threads > 1 ? static_cast<size_t>(std::ceil(group.work * decode_.threads / std::max(totalWork, 1e-9) - 1e-9)) : 1;
+            decode_.threads > 1 ? static_cast<size_t>(std::ceil(group.work * decode_.threads / std::max(totalWork, 1e-9) - 1e-9))
+                                : 1;
         const size_t count = std::max((n + perChunk - 1) / perChunk, std::min(n, forThreads));
         for (size_t p = 0; p < count; ++p) {
             const size_t from = n * p / count, to = n * (p + 1) / count;
             pieces.push_back({group.request,
                               std::vector<size_t>(group.members.begin() + static_cast<std::ptrdiff_t>(from),
                                                   group.members.begin() + static_cast<std::ptrdiff_t>(to)),
-                              group.starts, group.rowsPerInstance, group.work * static_cast<double>(to - from) / static_cast<double>(n),
-                              group.paddedNodes, group.augmentations});
+                              group.starts, group.rowsPerInstance,
+                              group.work * static_cast<double>(to - from) / static_cast<double>(n), group.paddedNodes,
+                              group.augmentations});
         }
     }
     // Pieces of different models on the same instances (the regions models on a frame's regions)
@@ -404,20 +417,25 @@ std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::
                 auto same = std::find_if(byArchitecture.begin(), byArchitecture.end(), [&](const std::vector<size_t>& a) {
                     return requests[pieces[a.front()].request].model->net->decodesAlike(net);
                 });
-                if (same == byArchitecture.end()) byArchitecture.push_back({j});
-                else same->push_back(j);
+                if (same == byArchitecture.end())
+                    byArchitecture.push_back({j});
+                else
+                    same->push_back(j);
             }
             for (const std::vector<size_t>& a : byArchitecture) {
-                const size_t perStack = (a.size() + static_cast<size_t>(std::max(1, decode_.threads)) - 1) / static_cast<size_t>(std::max(1, decode_.threads));
+                const size_t perStack = (a.size() + static_cast<size_t>(std::max(1, decode_.threads)) - 1) /
+                                        static_cast<size_t>(std::max(1, decode_.threads));
                 for (size_t from = 0; from < a.size(); from += perStack) {
                     Stack stack;
-                    for (size_t k = from; k < std::min(a.size(), from + perStack); ++k) stack.pieces.push_back(a[k]), stack.work += pieces[a[k]].work;
+                    for (size_t k = from; k < std::min(a.size(), from + perStack); ++k)
+                        stack.pieces.push_back(a[k]), stack.work += pieces[a[k]].work;
                     stacks.push_back(std::move(stack));
                 }
             }
         }
     }
-    if (decode_.threads > 1) std::stable_sort(stacks.begin(), stacks.end(), [](const Stack& a, const Stack& b) { return a.work > b.work; });
+    if (decode_.threads > 1)
+        std::stable_sort(stacks.begin(), stacks.end(), [](const Stack& a, const Stack& b) { return a.work > b.work; });
     std::vector<std::vector<Best>> best(requests.size());
     for (size_t q = 0; q < requests.size(); ++q) best[q].resize(requests[q].instances.size());
     parallelFor(stacks.size(), decode_.threads, [&](size_t s, int) {
@@ -449,21 +467,21 @@ std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::
                 const int R = static_cast<int>(first.starts.size());
                 policy::RolloutOptions o = greedy;
                 o.forcedFirst = torch::tensor(first.starts, torch::kLong).repeat({static_cast<int64_t>(part.size()) * A});
-                keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded[m], R), batch.repeatEach(R), o), 0, batch.repeatEach(R),
-                         part, A * R, partBest[m]);
+                keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded[m], R), batch.repeatEach(R), o), 0,
+                         batch.repeatEach(R), part, A * R, partBest[m]);
             }
             if (decode_.samples > 0) {
                 // One random stream per rollout of an instance (seeded by the options and the decode
                 // seed), so an instance samples the same tours alone or in any batch.
                 const int S = decode_.samples;
-                policy::RolloutRandomStreams streams =
-                    policy::RolloutRandomStreams::perBlock(options.seed ^ decode_.seed, static_cast<int64_t>(part.size()), int64_t{A} * S);
+                policy::RolloutRandomStreams streams = policy::RolloutRandomStreams::perBlock(
+                    options.seed ^ decode_.seed, static_cast<int64_t>(part.size()), int64_t{A} * S);
                 policy::RolloutOptions o = greedy;
                 o.choice = policy::Choice::Sample;
                 o.topP = decode_.topP;
                 o.streams = &streams;
-                keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded[m], S), batch.repeatEach(S), o), 0, batch.repeatEach(S),
-                         part, A * S, partBest[m]);
+                keepBest(policy::inferenceRollout(net, policy::repeatEach(encoded[m], S), batch.repeatEach(S), o), 0,
+                         batch.repeatEach(S), part, A * S, partBest[m]);
             }
             const Job& piece = pieces[stack.pieces[m]];
             for (size_t i = 0; i < part.size(); ++i) best[piece.request][piece.members[i]] = std::move(partBest[m][i]);
@@ -494,7 +512,8 @@ std::unique_ptr<Solver> makeDecoder(const std::string& name, const std::filesyst
     return std::make_unique<TorchPolicySolver>(name, modelFile, decode, regionModelFiles, wideRegionModelFiles);
 }
 
-const PolicyPluginApi kPlugin{kPolicyPluginVersion, makeDecoder, setTorchComputeThreads, trainPolicyWithTorch, exportPolicyWithTorch};
+const PolicyPluginApi kPlugin{kPolicyPluginVersion, makeDecoder, setTorchComputeThreads, trainPolicyWithTorch,
+                              exportPolicyWithTorch};
 }  // namespace
 
 }  // namespace gantryplan

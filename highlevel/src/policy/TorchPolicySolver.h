@@ -18,8 +18,8 @@ public:
     // `wideRegionModelFiles` decode the regions of DecodeOptions::wideCutMagazines magazines (each
     // region the shortest of them); InputError when that cut is asked for without them.
     TorchPolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
-                 const std::vector<std::filesystem::path>& regionModelFiles = {},
-                 const std::vector<std::filesystem::path>& wideRegionModelFiles = {});
+                      const std::vector<std::filesystem::path>& regionModelFiles = {},
+                      const std::vector<std::filesystem::path>& wideRegionModelFiles = {});
     ~TorchPolicySolver() override;
 
     std::string name() const override { return name_; }
@@ -28,7 +28,8 @@ public:
     SolveResult solve(const Instance& instance, const SolveOptions& options) const override;
     // Many instances at once: those of one size decode as one batch (one encoder pass for all their
     // symmetries), with the same tours as one at a time. stats.seconds is the batch's time per instance.
-    std::vector<SolveResult> solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const override;
+    std::vector<SolveResult> solveBatch(const std::vector<const Instance*>& instances,
+                                        const SolveOptions& options) const override;
     bool solvesInBatches() const override { return true; }
 
 private:
@@ -40,16 +41,17 @@ private:
         const Model* model = nullptr;
         std::vector<const Instance*> instances;
         std::vector<int> maxStarts;
-        std::vector<int> paddedNodes;  // per instance: decoded padded to this many nodes, 0 = unpadded; empty: none
+        std::vector<int> paddedNodes;    // per instance: decoded padded to this many nodes, 0 = unpadded; empty: none
         std::vector<int> augmentations;  // per instance: read under this many symmetries; empty: DecodeOptions::augmentations
     };
     // Each request's results, in request order. The decode jobs of all requests (a model's
     // instances of one size and start set, as one batch) run on up to decode_.threads threads.
-    std::vector<std::vector<SolveResult>> decodeWhole(const std::vector<DecodeRequest>& requests, const SolveOptions& options) const;
+    std::vector<std::vector<SolveResult>> decodeWhole(const std::vector<DecodeRequest>& requests,
+                                                      const SolveOptions& options) const;
     std::string name_;
     // Set once at construction; inference does not change them.
     std::shared_ptr<Model> model_;
-    std::vector<std::shared_ptr<Model>> regionModels_;  // at least one
+    std::vector<std::shared_ptr<Model>> regionModels_;      // at least one
     std::vector<std::shared_ptr<Model>> wideRegionModels_;  // the wide cut's (DecodeOptions::wideCutMagazines)
     DecodeOptions decode_;
 };

@@ -1,7 +1,5 @@
 #include "highlevel/policy/Trainer.h"
 
-#include "PolicyPlugin.h"
-
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -10,6 +8,7 @@
 
 #include "ComputeThreads.h"
 #include "ModelFile.h"
+#include "PolicyPlugin.h"
 #include "RankGroup.h"
 #include "Rollout.h"
 #include "TrainingLog.h"

@@ -57,7 +57,8 @@ struct PlanCallbacks {
 // The path planners' options of a plan's settings and observers: seed, threads, clearance.
 CostMapOptions costMapOptions(const PlanSettings& settings, const PlanCallbacks& callbacks = {});
 // What re-validation checks a plan's trajectory with: the real tool grown by the clearance.
-ToolCollisionChecker clearanceChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell, const PlanSettings& settings);
+ToolCollisionChecker clearanceChecker(std::shared_ptr<const octomap::OcTree> map, const Workcell& workcell,
+                                      const PlanSettings& settings);
 
 struct PlanStageSeconds {
     double map = 0, costMatrix = 0, solve = 0, stitch = 0, validate = 0, total = 0;
@@ -98,7 +99,7 @@ struct Plan {
     SolveResult result;           // the sequence (after polishing)
     std::string solverLabel;      // e.g. "policy-multistart+ls"
     Trajectory trajectory;
-    TrajectoryCheck check;        // re-validation with the real tool grown by the clearance
+    TrajectoryCheck check;  // re-validation with the real tool grown by the clearance
     PlanStageSeconds seconds;
     PlanOrigin origin;
     std::optional<ReplanRecord> replan;  // set for a continued plan
