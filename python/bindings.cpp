@@ -1,14 +1,16 @@
 // The compiled half of `import gantryplan`: thin bindings over the library's value types. Arrays
 // cross as numpy arrays (metres, seconds, nails); gantryplan's errors become Python exceptions of
 // the matching kind (docs/python.md).
-#include <array>
-#include <cmath>
-
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <mutex>
 
 #include "core/Error.h"
 #include "costmap/CostMatrixCache.h"
@@ -89,6 +91,25 @@ void requireWarmStart(const Instance& instance, const std::optional<Solution>& w
 
 SolverRegistry registryFor(const std::string& model) {
     return shippedSolvers(model.empty() ? defaultPolicyFile() : std::filesystem::path(model));
+}
+
+// The shipped solver of that name reading `model`, made once per process and kept, so that a
+// policy's models are loaded on its first decode and not again on every call (docs/python.md).
+// Solvers are stateless between calls: one may serve calls from several threads at once.
+const Solver& keptSolver(const std::string& name, const std::string& model) {
+    static std::mutex mutex;
+    static std::map<std::pair<std::string, std::string>, std::unique_ptr<Solver>> kept;
+    const std::lock_guard<std::mutex> lock(mutex);
+    std::unique_ptr<Solver>& s = kept[{name, model}];
+    if (!s) {
+        try {
+            s = registryFor(model).create(name);
+        } catch (...) {
+            kept.erase({name, model});
+            throw;
+        }
+    }
+    return *s;
 }
 
 py::dict trajectorySamples(const Trajectory& t, double dt) {
@@ -246,14 +267,13 @@ PYBIND11_MODULE(_gantryplan, m) {
            const std::optional<Solution>& warmStart) {
             requireTimeLimit("time_limit", timeLimit);
             requireWarmStart(instance, warmStart);
-            const SolverRegistry registry = registryFor(model);
-            const auto s = registry.create(solver);
+            const Solver& s = keptSolver(solver, model);
             SolveOptions options;
             options.timeLimitSeconds = timeLimit;
             options.seed = seed;
             options.warmStart = warmStart;
             py::gil_scoped_release release;
-            return solveValidated(*s, instance, options);
+            return solveValidated(s, instance, options);
         },
         py::arg("instance"), py::arg("solver") = "ls", py::arg("time_limit") = 60.0, py::arg("seed") = 1, py::arg("model") = "",
         py::arg("warm_start") = py::none(), "solve and validate; model: policy file for the policy solvers");
@@ -262,13 +282,12 @@ PYBIND11_MODULE(_gantryplan, m) {
         [](const std::vector<Instance>& instances, const std::string& solver, double timeLimit, std::uint64_t seed,
            const std::string& model) {
             requireTimeLimit("time_limit", timeLimit);
-            const SolverRegistry registry = registryFor(model);
-            const auto s = registry.create(solver);
+            const Solver& s = keptSolver(solver, model);
             SolveOptions options;
             options.timeLimitSeconds = timeLimit;
             options.seed = seed;
             py::gil_scoped_release release;
-            return solveValidatedBatch(*s, instances, options);
+            return solveValidatedBatch(s, instances, options);
         },
         py::arg("instances"), py::arg("solver") = "policy", py::arg("time_limit") = 60.0, py::arg("seed") = 1, py::arg("model") = "",
         "solve and validate many instances: the policy solvers decode them as one batch (the same plans as one at a time; "

@@ -175,3 +175,16 @@ def test_the_package_says_its_version_and_every_class_what_it_is():
     for cls in (gp.Visit, gp.Solution, gp.Instance, gp.SolveResult, gp.Workcell, gp.PathCostMatrix, gp.Trajectory, gp.Plan,
                 gp.PhasePlan, gp.ElementPlan):
         assert cls.__doc__ and len(cls.__doc__) > 20, cls
+
+
+def test_solvers_are_kept_between_calls_and_answer_the_same():
+    inst = gp.paper_instances(seed=11, count=1)[0]
+    first = gp.solve(inst, solver="policy")
+    again = gp.solve(inst, solver="policy")
+    def stops(result):
+        return [[(v.task, v.nails) for v in tour] for tour in result.solution.tours]
+
+    assert again.cost == first.cost and stops(again) == stops(first)
+    for _ in range(2):  # a name that is not a solver is refused every time, never kept
+        with pytest.raises(gp.InputError):
+            gp.solve(inst, solver="teleport")
