@@ -1,16 +1,18 @@
-#include "core/Error.h"
 #include "CliSupport.h"
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <limits>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <new>
 #include <sstream>
 #include <tuple>
 
+#include "core/Error.h"
 #include "pipeline/DataPaths.h"
 #include "pipeline/Solvers.h"
 
@@ -229,6 +231,19 @@ void endProgressLine() {
 }  // namespace
 
 void printProgress(const std::string& what, int done, int total) {
+    // Into a file or a pipe (a log, CI) a bar redrawn with \r would be thousands of lines: a line
+    // at each tenth of the work instead.
+    static const bool terminal = isatty(STDERR_FILENO) != 0;
+    if (!terminal) {
+        static std::string lastWhat;
+        static int lastTenth = -1;
+        const int tenth = total > 0 ? static_cast<int>(10LL * done / total) : 10;
+        if (what != lastWhat || tenth < lastTenth) lastWhat = what, lastTenth = -1;
+        if (tenth == lastTenth) return;
+        lastTenth = tenth;
+        std::cerr << what << ": " << done << "/" << total << "\n";
+        return;
+    }
     const int width = 30, filled = total ? done * width / total : width;
     std::cerr << "\r" << what << " [" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/"
               << total << std::flush;

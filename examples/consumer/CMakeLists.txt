@@ -3,6 +3,6 @@
 cmake_minimum_required(VERSION 3.22)
 project(gantryplan_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
-find_package(gantryplan 0.2 REQUIRED)
+find_package(gantryplan 0.3 REQUIRED)
 add_executable(plan_workcell main.cpp)
 target_link_libraries(plan_workcell PRIVATE gantryplan::pipeline)

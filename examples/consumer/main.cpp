@@ -10,14 +10,15 @@ int main(int argc, char** argv) {
     try {
         const std::filesystem::path file = argc > 1 ? argv[1] : defaultScenarioFile();
         const Workcell workcell = readWorkcellFile(file);
-        PlanSettings settings;            // RRT* path costs, the path-aware policy, exact stops, no cache
+        PlanSettings settings;            // RRT* path costs, auto, the shortest cycle, a 5 mm clearance, no cache
         settings.polishSeconds = 0.5;     // then half a second of local search
         const Plan plan = planWorkcell(workcell, settings);
         PlanFileOptions files;
         files.scenarioFile = file;
         writePlanFiles(plan, argc > 2 ? argv[2] : "consumer-out", files);
-        std::cout << workcell.name << ": " << plan.result.solution.tours.size() << " tours, travel " << plan.result.cost
-                  << " m, execution " << plan.trajectory.duration() << " s, re-validated "
+        const CostWording cost = costWording(plan);  // seconds of moves by default, metres for the paper's model
+        std::cout << workcell.name << ": " << plan.result.solution.tours.size() << " tours, " << cost.noun << " "
+                  << plan.result.cost << " " << cost.unit << ", execution " << plan.trajectory.duration() << " s, re-validated "
                   << (plan.check.valid ? "collision-free" : "with a collision") << "\n"
                   << formatSolution(plan.result.solution);
         return plan.check.valid ? 0 : 1;

@@ -24,8 +24,10 @@ mv "$work/prefix" "$work/moved"
 cd "$work"
 # The consumer's RPATH names the old prefix: point the loader at the moved libraries.
 libdir=$(cd "$work/moved" && dirname "$(find . -name libgantryplan_pipeline.so | head -1)")
-env -u GANTRYPLAN_DATA_DIR -u GANTRYPLAN_POLICY LD_LIBRARY_PATH="$work/moved/$libdir" "$work/consumer/plan_workcell" > consumer.txt
+env -u GANTRYPLAN_DATA_DIR -u GANTRYPLAN_POLICY LD_DEBUG=files LD_LIBRARY_PATH="$work/moved/$libdir" "$work/consumer/plan_workcell" > consumer.txt 2> loader.txt
 grep -q "beams-s123-000: 2 tours" consumer.txt || { cat consumer.txt; exit 1; }
+# auto proves this plan with exact: no policy decodes, so the consumer never loads torch.
+if grep -q libtorch loader.txt; then echo "the consumer loaded libtorch though no policy decoded"; exit 1; fi
 grep -q "collision-free" consumer.txt
 test -s consumer-out/plan.json
 env -u GANTRYPLAN_DATA_DIR -u GANTRYPLAN_POLICY "$work/moved/bin/gantryplan" plan --costs oracle --cache '' --out cli-out > cli.txt
