@@ -84,6 +84,11 @@ if(GANTRYPLAN_BUILD_PYTHON)
            COMMAND ${GANTRYPLAN_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
   set_tests_properties(Python.Bindings PROPERTIES LABELS slow ENVIRONMENT "PYTHONPATH=${GANTRYPLAN_PYTHON_BUILD_ROOT}"
                        TIMEOUT 600)
+  # The package as a user installs it: pip install ./python into a fresh virtual environment.
+  add_test(NAME Python.PackageInstallsIntoAVirtualEnvironment
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/python_package_test.sh ${GANTRYPLAN_PYTHON_EXECUTABLE} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Python.PackageInstallsIntoAVirtualEnvironment PROPERTIES LABELS install TIMEOUT 300)
 endif()
 
 # The pipeline's pictures in-process: the plan viewer's scene and page, training-log pictures.
