@@ -11,6 +11,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <sstream>
 
 #include "core/Error.h"
 #include "costmap/CostMatrixCache.h"
@@ -203,6 +204,16 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def("__str__", [](const Solution& s) { return formatSolution(s); })
         .def("__eq__", [](const Solution& a, const Solution& b) { return a == b; });
 
+    py::class_<ValidationReport>(m, "Validation",
+                                 "the independent feasibility check of a solution: true when valid; errors says what is wrong")
+        .def_property_readonly("valid", &ValidationReport::valid)
+        .def_readonly("errors", &ValidationReport::errors)
+        .def("__bool__", &ValidationReport::valid)
+        .def("__repr__", [](const ValidationReport& r) {
+            return r.valid() ? std::string("Validation(valid=True)")
+                             : "Validation(valid=False, " + std::to_string(r.errors.size()) + " errors: " + r.summary() + ")";
+        });
+
     py::class_<Instance>(m, "Instance",
                          "an SDVRP instance: tasks with nail demands, a magazine of capacity nails, a cost matrix (metres or "
                          "seconds) and its source")
@@ -223,7 +234,10 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_property_readonly("name", &Instance::name)
         .def_property_readonly("num_tasks", &Instance::numTasks)
         .def_property_readonly("capacity", &Instance::capacity)
-        .def_property_readonly("demands", &Instance::demands)
+        .def_property_readonly(
+            "demands",
+            [](const Instance& i) { return std::vector<int>(i.demands().begin() + 1, i.demands().end()); },
+            "nails of tasks 1..n, as the constructors take them (the storage, node 0, has none)")
         .def_property_readonly("total_demand", &Instance::totalDemand)
         .def_property_readonly("cost_matrix", [](const Instance& i) { return matrixArray(i.matrixRows()); })
         .def_property_readonly("coordinates", [](const Instance& i) { return pointsArray(i.coordinates()); })
@@ -233,8 +247,8 @@ PYBIND11_MODULE(_gantryplan, m) {
             "cost", [](const Instance& i, const Solution& s) { return solutionCost(i, s); }, py::arg("solution"),
             "travel of a solution, metres (the one cost evaluation)")
         .def(
-            "validate", [](const Instance& i, const Solution& s) { return validateSolution(i, s).errors; }, py::arg("solution"),
-            "the independent feasibility check: an empty list when the solution is valid")
+            "validate", [](const Instance& i, const Solution& s) { return validateSolution(i, s); }, py::arg("solution"),
+            "the independent feasibility check: a Validation, true when the solution is valid (.errors says why not)")
         .def("__repr__", [](const Instance& i) {
             return "Instance('" + i.name() + "', tasks=" + std::to_string(i.numTasks()) + ", Q=" + std::to_string(i.capacity()) + ")";
         });
@@ -259,7 +273,13 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_property_readonly("status", [](const SolveResult& r) { return toString(r.stats.status); })
         .def_property_readonly("seconds", [](const SolveResult& r) { return r.stats.seconds; })
         .def_property_readonly("lower_bound", [](const SolveResult& r) { return r.stats.lowerBound; })
-        .def_property_readonly("solver", [](const SolveResult& r) { return r.stats.solver; });
+        .def_property_readonly("solver", [](const SolveResult& r) { return r.stats.solver; })
+        .def("__repr__", [](const SolveResult& r) {
+            std::ostringstream os;
+            os << "SolveResult(solver='" << r.stats.solver << "', status=" << toString(r.stats.status) << ", cost=" << r.cost
+               << ", tours=" << r.solution.tours.size() << ", seconds=" << r.stats.seconds << ")";
+            return os.str();
+        });
     m.def("solvers", [] { return registryFor("").names(); }, "names of the shipped solvers");
     m.def(
         "solve",

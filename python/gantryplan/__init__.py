@@ -22,6 +22,7 @@ from ._gantryplan import (  # noqa: F401
     Solution,
     SolveResult,
     Trajectory,
+    Validation,
     Visit,
     Workcell,
     continue_element,

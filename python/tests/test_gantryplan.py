@@ -16,7 +16,7 @@ def test_solvers_on_paper_instances_are_valid_and_exact_is_best():
         assert exact.status == "optimal"
         for name in ("nn", "ls", "policy"):
             r = gp.solve(inst, name, time_limit=5)
-            assert inst.validate(r.solution) == []
+            assert inst.validate(r.solution)
             assert r.cost == pytest.approx(inst.cost(r.solution))
             assert r.cost >= exact.cost - 1e-9
 
@@ -27,7 +27,7 @@ def test_solve_batch_gives_the_plans_of_one_at_a_time():
         batch = gp.solve_batch(instances, name)
         assert len(batch) == len(instances)
         for inst, r in zip(instances, batch):
-            assert inst.validate(r.solution) == []
+            assert inst.validate(r.solution)
             assert r.cost == pytest.approx(gp.solve(inst, name).cost, abs=1e-12)
 
 
@@ -48,7 +48,9 @@ def test_instances_from_numpy_round_trip_and_bad_input_raises_input_error(tmp_pa
     with pytest.raises(ValueError, match="unknown solver 'magic'"):
         gp.solve(inst, "magic")
     bad = gp.Solution([[(1, 5), (2, 6)]])  # task 3 never served
-    assert any("task 3" in e for e in inst.validate(bad))
+    check = inst.validate(bad)
+    assert not check and not check.valid and any("task 3" in e for e in check.errors)
+    assert "valid=False" in repr(check)
 
 
 def test_cost_matrix_of_a_cluttered_workcell_detours_and_drives_the_sequence():
@@ -188,3 +190,11 @@ def test_solvers_are_kept_between_calls_and_answer_the_same():
     for _ in range(2):  # a name that is not a solver is refused every time, never kept
         with pytest.raises(gp.InputError):
             gp.solve(inst, solver="teleport")
+
+
+def test_an_instance_gives_the_demands_its_constructors_take():
+    coordinates = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 2.0]])
+    inst = gp.Instance.from_coordinates("three", coordinates, [5, 7], 10)
+    assert inst.demands == [5, 7] and inst.num_tasks == 2 and inst.total_demand == 12
+    result = gp.solve(inst, solver="exact")
+    assert inst.validate(result.solution) and "solver='exact'" in repr(result)
