@@ -235,8 +235,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_property_readonly("num_tasks", &Instance::numTasks)
         .def_property_readonly("capacity", &Instance::capacity)
         .def_property_readonly(
-            "demands",
-            [](const Instance& i) { return std::vector<int>(i.demands().begin() + 1, i.demands().end()); },
+            "demands", [](const Instance& i) { return std::vector<int>(i.demands().begin() + 1, i.demands().end()); },
             "nails of tasks 1..n, as the constructors take them (the storage, node 0, has none)")
         .def_property_readonly("total_demand", &Instance::totalDemand)
         .def_property_readonly("cost_matrix", [](const Instance& i) { return matrixArray(i.matrixRows()); })
