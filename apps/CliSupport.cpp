@@ -12,9 +12,9 @@
 #include <sstream>
 #include <tuple>
 
-#include "core/Error.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan::cli {
 

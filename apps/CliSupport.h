@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "core/Error.h"
-#include "costmap/MoveTable.h"
-#include "environments/FloorFrameGenerator.h"
-#include "environments/TaskCountTarget.h"
-#include "environments/Workcell.h"
-#include "highlevel/SolverRegistry.h"
-#include "pipeline/Machine.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/costmap/MoveTable.h"
+#include "gantryplan/environments/FloorFrameGenerator.h"
+#include "gantryplan/environments/TaskCountTarget.h"
+#include "gantryplan/environments/Workcell.h"
+#include "gantryplan/highlevel/SolverRegistry.h"
+#include "gantryplan/pipeline/Machine.h"
 
 namespace gantryplan::cli {
 

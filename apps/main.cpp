@@ -2,7 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include "CliSupport.h"
-#include "pipeline/DataPaths.h"
+#include "gantryplan/pipeline/DataPaths.h"
 
 int main(int argc, char** argv) {
     CLI::App app{"gantryplan: sequencing and planning for gantry robots doing nailing work (SDVRP)"};

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "pipeline/DataPaths.h"
-#include "pipeline/SizeSweep.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/SizeSweep.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 using namespace gantryplan;
 

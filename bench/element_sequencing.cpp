@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "core/Error.h"
-#include "core/Stopwatch.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/LineSolvers.h"
-#include "pipeline/ElementPlan.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/LineSolvers.h"
+#include "gantryplan/pipeline/ElementPlan.h"
 
 using namespace gantryplan;
 

@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "core/Stopwatch.h"
-#include "costmap/LayeredMoveOracle.h"
-#include "costmap/MoveTable.h"
-#include "costmap/OracleCostBuilder.h"
-#include "costmap/RrtStarCostBuilder.h"
-#include "environments/TriangleMesh.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/costmap/LayeredMoveOracle.h"
+#include "gantryplan/costmap/MoveTable.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
+#include "gantryplan/environments/TriangleMesh.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
 
 using namespace gantryplan;
 

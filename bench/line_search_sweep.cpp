@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "core/Error.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/LineSolvers.h"
-#include "pipeline/ElementPlan.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/LineSolvers.h"
+#include "gantryplan/pipeline/ElementPlan.h"
 
 using namespace gantryplan;
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "highlevel/Regions.h"
-#include "highlevel/policy/PolicySolver.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/SizeSweep.h"
+#include "gantryplan/highlevel/Regions.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/SizeSweep.h"
 
 using namespace gantryplan;
 

@@ -11,9 +11,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "highlevel/LocalSearchSolver.h"
-#include "highlevel/Regions.h"
-#include "pipeline/SizeSweep.h"
+#include "gantryplan/highlevel/LocalSearchSolver.h"
+#include "gantryplan/highlevel/Regions.h"
+#include "gantryplan/pipeline/SizeSweep.h"
 
 using namespace gantryplan;
 

@@ -23,10 +23,10 @@
 #include <string>
 #include <vector>
 
-#include "highlevel/LocalSearchSolver.h"
-#include "highlevel/policy/PolicySolver.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/SizeSweep.h"
+#include "gantryplan/highlevel/LocalSearchSolver.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/SizeSweep.h"
 
 using namespace gantryplan;
 

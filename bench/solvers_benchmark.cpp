@@ -9,13 +9,13 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "environments/FloorFrameGenerator.h"
-#include "environments/FrameGenerator.h"
-#include "highlevel/Regions.h"
-#include "highlevel/policy/PolicySolver.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/SizeSweep.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/environments/FloorFrameGenerator.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/highlevel/Regions.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/SizeSweep.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 using namespace gantryplan;
 

@@ -10,5 +10,5 @@ add_library(gantryplan_core
   src/Random.cpp
 )
 target_include_directories(gantryplan_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gantryplan_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads)

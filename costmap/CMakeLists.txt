@@ -14,7 +14,7 @@ add_library(gantryplan_costmap
   src/RrtStarCostBuilder.cpp
 )
 target_include_directories(gantryplan_costmap PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(octomap REQUIRED)
 target_include_directories(gantryplan_costmap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(gantryplan_costmap PUBLIC gantryplan_lowlevel gantryplan_model PRIVATE ${OCTOMAP_LIBRARIES})

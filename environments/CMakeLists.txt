@@ -19,6 +19,6 @@ add_library(gantryplan_environments
   src/WorkcellMap.cpp
 )
 target_include_directories(gantryplan_environments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(gantryplan_environments SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(gantryplan_environments PUBLIC gantryplan_model PRIVATE ${OCTOMAP_LIBRARIES} assimp::assimp)

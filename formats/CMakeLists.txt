@@ -5,5 +5,5 @@ add_library(gantryplan_formats
   src/WupWriter.cpp
 )
 target_include_directories(gantryplan_formats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gantryplan_formats PUBLIC gantryplan_environments)

@@ -16,7 +16,7 @@ add_library(gantryplan_model
   src/Validator.cpp
 )
 target_include_directories(gantryplan_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gantryplan_model PUBLIC gantryplan_core)
 
 pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)

@@ -21,6 +21,6 @@ add_library(gantryplan_lowlevel
   src/MoveShaper.cpp
 )
 target_include_directories(gantryplan_lowlevel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(gantryplan_lowlevel SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(gantryplan_lowlevel PUBLIC gantryplan_environments PRIVATE ${OMPL_LIBRARIES} fcl Eigen3::Eigen ${OCTOMAP_LIBRARIES})

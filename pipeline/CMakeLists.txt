@@ -42,7 +42,7 @@ add_library(gantryplan_pipeline
   src/ViewerAssets.cpp
 )
 target_include_directories(gantryplan_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gantryplan>)
+                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Not linked: the policy library, which the policy solvers load when they first decode (built with it).
 add_dependencies(gantryplan_pipeline gantryplan_policy)
 target_link_libraries(gantryplan_pipeline PUBLIC gantryplan_highlevel gantryplan_environments gantryplan_formats

@@ -13,20 +13,20 @@
 #include <mutex>
 #include <sstream>
 
-#include "core/Error.h"
-#include "costmap/CostMatrixCache.h"
-#include "environments/FloorFrameGenerator.h"
-#include "environments/WorkcellGenerator.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/InstanceJson.h"
-#include "highlevel/SolutionJson.h"
-#include "highlevel/Validator.h"
-#include "highlevel/policy/PolicySolver.h"
-#include "lowlevel/TrajectoryExport.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/ElementPlan.h"
-#include "pipeline/PlanFiles.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/costmap/CostMatrixCache.h"
+#include "gantryplan/environments/FloorFrameGenerator.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/SolutionJson.h"
+#include "gantryplan/highlevel/Validator.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
+#include "gantryplan/lowlevel/TrajectoryExport.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/PlanFiles.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace py = pybind11;
 using namespace gantryplan;

@@ -1,7 +1,7 @@
 #pragma once
 // The small exact-geometry workcell the geometry tests build on (test_exact_geometry.cpp,
 // test_meshes.cpp).
-#include "environments/Workcell.h"
+#include "gantryplan/environments/Workcell.h"
 
 namespace gantryplan::test {
 

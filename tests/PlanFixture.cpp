@@ -1,6 +1,6 @@
 #include "PlanFixture.h"
 
-#include "pipeline/DataPaths.h"
+#include "gantryplan/pipeline/DataPaths.h"
 
 namespace gantryplan::test {
 

@@ -4,7 +4,7 @@
 // the pipeline's own tests cover RRT* and the solvers.
 #include <string>
 
-#include "pipeline/Plan.h"
+#include "gantryplan/pipeline/Plan.h"
 
 namespace gantryplan::test {
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "TestHelpers.h"
-#include "highlevel/policy/PolicyConfig.h"
+#include "gantryplan/highlevel/policy/PolicyConfig.h"
 
 namespace gantryplan::test {
 

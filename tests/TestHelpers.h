@@ -1,11 +1,11 @@
 #pragma once
 #include <filesystem>
 #include <map>
-#include <vector>
 #include <string>
+#include <vector>
 
-#include "highlevel/Instance.h"
-#include "core/Random.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/highlevel/Instance.h"
 
 namespace gantryplan::test {
 

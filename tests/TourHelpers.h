@@ -3,8 +3,8 @@
 // the next task's nails would overflow the magazine.
 #include <vector>
 
-#include "environments/Workcell.h"
-#include "lowlevel/TrajectoryStitcher.h"
+#include "gantryplan/environments/Workcell.h"
+#include "gantryplan/lowlevel/TrajectoryStitcher.h"
 
 namespace gantryplan::test {
 

@@ -5,9 +5,9 @@
 #include <sstream>
 
 #include "TestHelpers.h"
-#include "highlevel/BenchmarkReaders.h"
-#include "core/Error.h"
-#include "highlevel/InstanceJson.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/BenchmarkReaders.h"
+#include "gantryplan/highlevel/InstanceJson.h"
 
 using namespace gantryplan;
 namespace fs = std::filesystem;

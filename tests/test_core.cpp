@@ -9,9 +9,9 @@
 #include <fstream>
 
 #include "TestHelpers.h"
-#include "core/AtomicFile.h"
-#include "core/Csv.h"
-#include "core/Error.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Csv.h"
+#include "gantryplan/core/Error.h"
 
 using namespace gantryplan;
 namespace fs = std::filesystem;

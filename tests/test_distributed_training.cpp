@@ -14,8 +14,8 @@
 #include "RankGroup.h"
 #include "Rollout.h"
 #include "SynchronizedBatchNorm.h"
-#include "core/Error.h"
-#include "highlevel/policy/Trainer.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/policy/Trainer.h"
 
 using namespace gantryplan;
 using namespace gantryplan::policy;

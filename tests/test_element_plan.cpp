@@ -6,16 +6,16 @@
 #include <nlohmann/json.hpp>
 
 #include "TestHelpers.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "environments/FrameElement.h"
-#include "environments/FrameGenerator.h"
-#include "formats/WupReader.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/Validator.h"
-#include "lowlevel/TrajectoryStitcher.h"
-#include "pipeline/ElementPlan.h"
-#include "pipeline/ElementSimulation.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/FrameElement.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/formats/WupReader.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/Validator.h"
+#include "gantryplan/lowlevel/TrajectoryStitcher.h"
+#include "gantryplan/pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/ElementSimulation.h"
 
 using namespace gantryplan;
 

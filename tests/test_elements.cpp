@@ -4,18 +4,18 @@
 
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 
 #include "TestHelpers.h"
-#include "core/Error.h"
-#include "environments/ElementWork.h"
-#include "environments/FrameElement.h"
-#include "environments/FrameGenerator.h"
-#include "formats/WupReader.h"
-#include "formats/WupWriter.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/ElementWork.h"
+#include "gantryplan/environments/FrameElement.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/formats/WupReader.h"
+#include "gantryplan/formats/WupWriter.h"
 
 namespace gantryplan {
 namespace {

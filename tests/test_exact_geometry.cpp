@@ -1,27 +1,26 @@
 // Geometry "exact": primitives checked as the real boxes and cylinders (ToolCollisionChecker),
 // continuous segment decisions, and the oracle's tangent graph, against hand-computed geometry.
-#include <gtest/gtest.h>
-
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "core/Error.h"
-#include "core/Random.h"
-#include "costmap/LayeredMoveOracle.h"
-#include "costmap/MoveTable.h"
-#include "costmap/OracleCostBuilder.h"
-#include "costmap/RrtStarCostBuilder.h"
-#include "environments/WorkcellGenerator.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/ToolCollisionChecker.h"
 #include "ExactCells.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/costmap/LayeredMoveOracle.h"
+#include "gantryplan/costmap/MoveTable.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
 
 using namespace gantryplan;
 using gantryplan::test::exactCell;

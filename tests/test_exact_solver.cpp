@@ -3,13 +3,13 @@
 #include <map>
 #include <queue>
 
-#include "core/Error.h"
 #include "TestHelpers.h"
-#include "environments/FloorFrameGenerator.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/ExactSolver.h"
-#include "highlevel/SolverRegistry.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/FloorFrameGenerator.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/ExactSolver.h"
+#include "gantryplan/highlevel/SolverRegistry.h"
+#include "gantryplan/highlevel/Validator.h"
 
 using namespace gantryplan;
 

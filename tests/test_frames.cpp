@@ -7,10 +7,10 @@
 #include <map>
 #include <set>
 
-#include "core/Error.h"
-#include "environments/FrameGenerator.h"
-#include "environments/TaskCountTarget.h"
-#include "highlevel/InstanceJson.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/environments/TaskCountTarget.h"
+#include "gantryplan/highlevel/InstanceJson.h"
 
 using namespace gantryplan;
 

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <set>
 
-#include "core/Error.h"
-#include "environments/FloorFrameGenerator.h"
-#include "highlevel/InstanceJson.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/FloorFrameGenerator.h"
+#include "gantryplan/highlevel/InstanceJson.h"
 
 using namespace gantryplan;
 

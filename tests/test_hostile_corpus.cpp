@@ -14,13 +14,13 @@
 
 #include "CliSupport.h"
 #include "TestHelpers.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "environments/Workcell.h"
-#include "highlevel/InstanceJson.h"
-#include "highlevel/SolutionJson.h"
-#include "pipeline/ElementInspection.h"
-#include "pipeline/Machine.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/Workcell.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/SolutionJson.h"
+#include "gantryplan/pipeline/ElementInspection.h"
+#include "gantryplan/pipeline/Machine.h"
 
 namespace gantryplan {
 namespace {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/Error.h"
-#include "highlevel/Instance.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/Instance.h"
 
 using namespace gantryplan;
 

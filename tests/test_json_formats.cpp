@@ -3,11 +3,11 @@
 #include <fstream>
 
 #include "TestHelpers.h"
-#include "environments/FloorFrameGenerator.h"
-#include "core/Error.h"
-#include "highlevel/InstanceJson.h"
-#include "highlevel/NearestNeighbourSolver.h"
-#include "highlevel/SolutionJson.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/FloorFrameGenerator.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/NearestNeighbourSolver.h"
+#include "gantryplan/highlevel/SolutionJson.h"
 
 using namespace gantryplan;
 namespace fs = std::filesystem;

@@ -9,11 +9,11 @@
 #include <map>
 #include <queue>
 
-#include "core/Error.h"
-#include "core/Random.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/LineSolvers.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/LineSolvers.h"
+#include "gantryplan/highlevel/Validator.h"
 
 using namespace gantryplan;
 

@@ -5,10 +5,10 @@
 #include <sstream>
 
 #include "TestHelpers.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/InstanceJson.h"
-#include "highlevel/LocalSearchSolver.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/LocalSearchSolver.h"
+#include "gantryplan/highlevel/Validator.h"
 
 using namespace gantryplan;
 

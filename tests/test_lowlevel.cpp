@@ -1,19 +1,19 @@
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <octomap/OcTree.h>
 
 #include "TestHelpers.h"
-#include "costmap/CostMatrixCache.h"
-#include "costmap/OracleCostBuilder.h"
-#include "costmap/RrtStarCostBuilder.h"
-#include "environments/FrameGenerator.h"
-#include "environments/WorkcellGenerator.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/ToolCollisionChecker.h"
-#include "core/Random.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/costmap/CostMatrixCache.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
 
 using namespace gantryplan;
 

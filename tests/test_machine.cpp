@@ -6,13 +6,13 @@
 #include <regex>
 
 #include "TestHelpers.h"
-#include "core/Error.h"
-#include "core/JsonView.h"
-#include "formats/WupReader.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/ElementInspection.h"
-#include "pipeline/Machine.h"
-#include "pipeline/Plan.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/formats/WupReader.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/ElementInspection.h"
+#include "gantryplan/pipeline/Machine.h"
+#include "gantryplan/pipeline/Plan.h"
 
 namespace gantryplan {
 namespace {

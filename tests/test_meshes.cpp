@@ -2,13 +2,11 @@
 // (surface and the inside of a closed mesh), the exact checker's FCL tests and conservative
 // advancement against the same solid as a box, the descent check and path costs around a mesh.
 #include <gtest/gtest.h>
-
-#include <chrono>
-#include <cstring>
-
 #include <octomap/OcTree.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -16,14 +14,14 @@
 
 #include "ExactCells.h"
 #include "TestHelpers.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Random.h"
-#include "costmap/OracleCostBuilder.h"
-#include "costmap/RrtStarCostBuilder.h"
-#include "environments/TriangleMesh.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
+#include "gantryplan/environments/TriangleMesh.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
 
 using namespace gantryplan;
 namespace fs = std::filesystem;

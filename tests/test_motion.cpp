@@ -1,25 +1,25 @@
 // Moves in 3D (direct, hop, lift, around), blended time parameterisation, and the time objective.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 
-#include "costmap/MoveTable.h"
-#include "costmap/OracleCostBuilder.h"
-#include "costmap/RrtStarCostBuilder.h"
-#include "environments/WorkcellMap.h"
-#include "highlevel/Validator.h"
-#include "lowlevel/BlendedMove.h"
-#include "lowlevel/ToolCollisionChecker.h"
-#include "lowlevel/TrajectoryStitcher.h"
-#include "lowlevel/TrajectoryValidator.h"
+#include "PlanFixture.h"
 #include "TestHelpers.h"
 #include "TourHelpers.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/Plan.h"
-#include "pipeline/PlanFiles.h"
-#include "pipeline/Replan.h"
-#include <unistd.h>
-#include "PlanFixture.h"
+#include "gantryplan/costmap/MoveTable.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/highlevel/Validator.h"
+#include "gantryplan/lowlevel/BlendedMove.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/lowlevel/TrajectoryStitcher.h"
+#include "gantryplan/lowlevel/TrajectoryValidator.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/Plan.h"
+#include "gantryplan/pipeline/PlanFiles.h"
+#include "gantryplan/pipeline/Replan.h"
 
 using namespace gantryplan;
 

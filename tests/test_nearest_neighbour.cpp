@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/NearestNeighbourSolver.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/NearestNeighbourSolver.h"
+#include "gantryplan/highlevel/Validator.h"
 
 using namespace gantryplan;
 

@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "TestHelpers.h"
-#include "environments/FloorFrameGenerator.h"
-#include "environments/WorkcellGenerator.h"
-#include "highlevel/InstanceJson.h"
+#include "gantryplan/environments/FloorFrameGenerator.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/highlevel/InstanceJson.h"
 
 using namespace gantryplan;
 

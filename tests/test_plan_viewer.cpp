@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "PlanFixture.h"
-#include "pipeline/PlanPicture.h"
-#include "pipeline/PlanViewer.h"
 #include "ViewerAssets.h"
+#include "gantryplan/pipeline/PlanPicture.h"
+#include "gantryplan/pipeline/PlanViewer.h"
 
 using namespace gantryplan;
 

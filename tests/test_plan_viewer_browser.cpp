@@ -15,10 +15,10 @@
 
 #include "PlanFixture.h"
 #include "TestHelpers.h"
-#include "core/AtomicFile.h"
-#include "pipeline/ElementPlan.h"
-#include "pipeline/PlanPicture.h"
-#include "pipeline/PlanViewer.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/PlanPicture.h"
+#include "gantryplan/pipeline/PlanViewer.h"
 
 using namespace gantryplan;
 

@@ -13,12 +13,12 @@
 #include "Rollout.h"
 #include "RolloutRandomStreams.h"
 #include "SdvrpState.h"
-#include "highlevel/CostEvaluator.h"
-#include "core/Error.h"
-#include "highlevel/Regions.h"
-#include "highlevel/Validator.h"
-#include "highlevel/policy/PolicySolver.h"
-#include "highlevel/policy/Trainer.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/Regions.h"
+#include "gantryplan/highlevel/Validator.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
+#include "gantryplan/highlevel/policy/Trainer.h"
 
 using namespace gantryplan;
 using namespace gantryplan::policy;

@@ -2,7 +2,7 @@
 
 #include <set>
 
-#include "core/Random.h"
+#include "gantryplan/core/Random.h"
 
 using namespace gantryplan;
 

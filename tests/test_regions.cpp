@@ -7,12 +7,12 @@
 #include <set>
 
 #include "TestHelpers.h"
-#include "core/Error.h"
-#include "environments/TaskCountTarget.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/GiantTour.h"
-#include "highlevel/Regions.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/TaskCountTarget.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/GiantTour.h"
+#include "gantryplan/highlevel/Regions.h"
+#include "gantryplan/highlevel/Validator.h"
 
 using namespace gantryplan;
 

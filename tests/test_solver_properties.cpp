@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "TestHelpers.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/SolverRegistry.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/SolverRegistry.h"
+#include "gantryplan/highlevel/Validator.h"
 
 using namespace gantryplan;
 

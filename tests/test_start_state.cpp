@@ -3,14 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "TestHelpers.h"
-#include "core/Error.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/DeliveryFlow.h"
-#include "highlevel/InstanceJson.h"
-#include "highlevel/NearestNeighbourSolver.h"
-#include "highlevel/ShortestPaths.h"
-#include "highlevel/SolutionJson.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/DeliveryFlow.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/NearestNeighbourSolver.h"
+#include "gantryplan/highlevel/ShortestPaths.h"
+#include "gantryplan/highlevel/SolutionJson.h"
+#include "gantryplan/highlevel/Validator.h"
 
 using namespace gantryplan;
 

@@ -6,8 +6,8 @@
 #include <regex>
 
 #include "TestHelpers.h"
-#include "pipeline/TrainingCurve.h"
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/pipeline/TrainingCurve.h"
 
 using namespace gantryplan;
 

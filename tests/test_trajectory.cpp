@@ -6,16 +6,16 @@
 #include <regex>
 #include <sstream>
 
-#include "core/Error.h"
-#include "costmap/OracleCostBuilder.h"
-#include "costmap/RrtStarCostBuilder.h"
-#include "environments/WorkcellGenerator.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/ToolCollisionChecker.h"
-#include "lowlevel/TrajectoryExport.h"
-#include "lowlevel/TrajectoryStitcher.h"
-#include "lowlevel/TrajectoryValidator.h"
 #include "TourHelpers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/lowlevel/TrajectoryExport.h"
+#include "gantryplan/lowlevel/TrajectoryStitcher.h"
+#include "gantryplan/lowlevel/TrajectoryValidator.h"
 
 using namespace gantryplan;
 

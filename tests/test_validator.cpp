@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/Validator.h"
 
 using namespace gantryplan;
 

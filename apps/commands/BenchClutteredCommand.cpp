@@ -6,16 +6,16 @@
 #include <memory>
 #include <sstream>
 
-#include "environments/WorkcellMap.h"
-#include "pipeline/BenchBatch.h"
-#include "pipeline/Plan.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/Solvers.h"
 #include "CliSupport.h"
-#include "costmap/OracleCostBuilder.h"
-#include "environments/WorkcellGenerator.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/pipeline/BenchBatch.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/Plan.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan::cli {
 

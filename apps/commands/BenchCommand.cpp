@@ -5,17 +5,17 @@
 #include <memory>
 #include <sstream>
 
-#include "core/Csv.h"
-#include "pipeline/BenchBatch.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/PaperReference.h"
-#include "pipeline/Solvers.h"
 #include "CliSupport.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "highlevel/InstanceJson.h"
-#include "core/JsonView.h"
-#include "core/Stopwatch.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Csv.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/pipeline/BenchBatch.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/PaperReference.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan::cli {
 

@@ -6,11 +6,11 @@
 #include <sstream>
 
 #include "CliSupport.h"
-#include "core/AtomicFile.h"
-#include "costmap/OracleCostBuilder.h"
-#include "costmap/RandomTasks.h"
-#include "costmap/RrtStarCostBuilder.h"
-#include "pipeline/DataPaths.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/RandomTasks.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
+#include "gantryplan/pipeline/DataPaths.h"
 
 namespace gantryplan::cli {
 

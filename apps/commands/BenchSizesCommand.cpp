@@ -5,10 +5,10 @@
 #include <sstream>
 
 #include "CliSupport.h"
-#include "core/AtomicFile.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/SizeSweep.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/SizeSweep.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan::cli {
 

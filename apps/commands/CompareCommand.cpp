@@ -3,13 +3,13 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "costmap/CostMatrixCache.h"
-#include "environments/WorkcellGenerator.h"
-#include "pipeline/Compare.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/ElementPlan.h"
-#include "pipeline/Plan.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/costmap/CostMatrixCache.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/pipeline/Compare.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/Plan.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan::cli {
 

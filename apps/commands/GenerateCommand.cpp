@@ -2,11 +2,11 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "core/Error.h"
-#include "environments/FrameElement.h"
-#include "environments/FrameGenerator.h"
-#include "formats/WupWriter.h"
-#include "highlevel/InstanceJson.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/FrameElement.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/formats/WupWriter.h"
+#include "gantryplan/highlevel/InstanceJson.h"
 
 namespace gantryplan::cli {
 

@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/ElementInspection.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/ElementInspection.h"
 
 namespace gantryplan::cli {
 

@@ -4,12 +4,12 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "core/Stopwatch.h"
-#include "environments/Workcell.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/ElementPlan.h"
-#include "pipeline/Machine.h"
-#include "pipeline/PlanFiles.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/environments/Workcell.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/Machine.h"
+#include "gantryplan/pipeline/PlanFiles.h"
 
 namespace gantryplan::cli {
 

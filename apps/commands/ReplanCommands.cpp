@@ -6,12 +6,12 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "pipeline/ElementPlan.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Stopwatch.h"
-#include "pipeline/PlanFiles.h"
-#include "pipeline/Replan.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/PlanFiles.h"
+#include "gantryplan/pipeline/Replan.h"
 
 namespace gantryplan::cli {
 

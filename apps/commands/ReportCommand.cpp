@@ -5,8 +5,8 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "pipeline/TrainingCurve.h"
-#include "core/AtomicFile.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/pipeline/TrainingCurve.h"
 
 namespace gantryplan::cli {
 

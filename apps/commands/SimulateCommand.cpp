@@ -6,9 +6,9 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "core/Stopwatch.h"
-#include "pipeline/ElementSimulation.h"
-#include "pipeline/Simulator.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/pipeline/ElementSimulation.h"
+#include "gantryplan/pipeline/Simulator.h"
 
 namespace gantryplan::cli {
 

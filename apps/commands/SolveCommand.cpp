@@ -3,10 +3,10 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "core/Error.h"
-#include "highlevel/InstanceJson.h"
-#include "highlevel/SolutionJson.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/SolutionJson.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan::cli {
 

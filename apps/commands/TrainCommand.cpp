@@ -6,10 +6,10 @@
 #include <optional>
 
 #include "CliSupport.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "highlevel/policy/Trainer.h"
-#include "pipeline/TrainingDistributions.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/policy/Trainer.h"
+#include "gantryplan/pipeline/TrainingDistributions.h"
 
 namespace gantryplan::cli {
 

@@ -5,13 +5,13 @@
 #include <memory>
 
 #include "CliSupport.h"
-#include "environments/WorkcellMap.h"
-#include "pipeline/Plan.h"
-#include "core/Error.h"
-#include "costmap/CostMatrixCache.h"
-#include "environments/WorkcellGenerator.h"
-#include "highlevel/InstanceJson.h"
-#include "pipeline/MapPlacement.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/costmap/CostMatrixCache.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/pipeline/MapPlacement.h"
+#include "gantryplan/pipeline/Plan.h"
 
 namespace gantryplan::cli {
 

@@ -1,4 +1,4 @@
-#include "core/AtomicFile.h"
+#include "gantryplan/core/AtomicFile.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -14,7 +14,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

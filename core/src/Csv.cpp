@@ -1,11 +1,11 @@
-#include "core/Csv.h"
+#include "gantryplan/core/Csv.h"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

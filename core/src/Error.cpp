@@ -1,4 +1,4 @@
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

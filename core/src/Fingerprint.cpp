@@ -1,4 +1,4 @@
-#include "core/Fingerprint.h"
+#include "gantryplan/core/Fingerprint.h"
 
 #include <cstdio>
 

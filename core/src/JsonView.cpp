@@ -1,10 +1,10 @@
-#include "core/JsonView.h"
+#include "gantryplan/core/JsonView.h"
 
 #include <climits>
 #include <cmath>
 #include <cstdint>
 
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "core/Point3.h"
+#include "gantryplan/core/Point3.h"
 
 #include <cmath>
 

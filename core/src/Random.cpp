@@ -1,7 +1,8 @@
-#include "core/Random.h"
+#include "gantryplan/core/Random.h"
 
 #include <stdexcept>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,14 +1,14 @@
-#include "costmap/CostMatrixCache.h"
+#include "gantryplan/costmap/CostMatrixCache.h"
 
 #include <cmath>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Fingerprint.h"
-#include "core/JsonView.h"
-#include "costmap/TravelCheck.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Fingerprint.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/costmap/TravelCheck.h"
 
 namespace gantryplan {
 

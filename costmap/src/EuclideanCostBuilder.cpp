@@ -1,6 +1,6 @@
-#include "costmap/EuclideanCostBuilder.h"
+#include "gantryplan/costmap/EuclideanCostBuilder.h"
 
-#include "core/Stopwatch.h"
+#include "gantryplan/core/Stopwatch.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "costmap/IncrementalCosts.h"
+#include "gantryplan/costmap/IncrementalCosts.h"
 
 #include <octomap/OcTree.h>
 
@@ -6,17 +6,17 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <queue>
 #include <unordered_map>
-#include <memory>
 
-#include "core/ParallelFor.h"
-#include "core/Stopwatch.h"
-#include "costmap/PrimitiveMargin.h"
-#include "costmap/TravelCheck.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/MoveShaper.h"
+#include "gantryplan/core/ParallelFor.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/costmap/PrimitiveMargin.h"
+#include "gantryplan/costmap/TravelCheck.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/MoveShaper.h"
 
 namespace gantryplan {
 

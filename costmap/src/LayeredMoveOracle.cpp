@@ -1,14 +1,14 @@
-#include "costmap/LayeredMoveOracle.h"
+#include "gantryplan/costmap/LayeredMoveOracle.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "TangentGraph.h"
-#include "core/Error.h"
-#include "lowlevel/GrownFootprint.h"
-#include "lowlevel/MoveShaper.h"
-#include "lowlevel/TravelPlanner.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/lowlevel/GrownFootprint.h"
+#include "gantryplan/lowlevel/MoveShaper.h"
+#include "gantryplan/lowlevel/TravelPlanner.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "costmap/MoveTable.h"
+#include "gantryplan/costmap/MoveTable.h"
 
 #include <octomap/OcTree.h>
 
@@ -7,12 +7,11 @@
 #include <limits>
 #include <sstream>
 
-#include "core/ParallelFor.h"
-#include "costmap/PrimitiveMargin.h"
-
-#include "core/Error.h"
-#include "core/Stopwatch.h"
-#include "lowlevel/BlendedMove.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/ParallelFor.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/costmap/PrimitiveMargin.h"
+#include "gantryplan/lowlevel/BlendedMove.h"
 
 namespace gantryplan {
 

@@ -1,15 +1,15 @@
-#include "costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "TangentGraph.h"
-#include "costmap/PrimitiveMargin.h"
-#include "environments/Workcell.h"
-#include "lowlevel/GrownFootprint.h"
-#include "core/Stopwatch.h"
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/costmap/PrimitiveMargin.h"
+#include "gantryplan/environments/Workcell.h"
+#include "gantryplan/lowlevel/GrownFootprint.h"
 
 namespace gantryplan {
 

@@ -1,13 +1,13 @@
-#include "costmap/PathCostMatrix.h"
+#include "gantryplan/costmap/PathCostMatrix.h"
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "core/Error.h"
-#include "costmap/EuclideanCostBuilder.h"
-#include "costmap/OracleCostBuilder.h"
-#include "costmap/RrtStarCostBuilder.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/costmap/EuclideanCostBuilder.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
 
 namespace gantryplan {
 

@@ -1,8 +1,8 @@
-#include "costmap/RandomTasks.h"
+#include "gantryplan/costmap/RandomTasks.h"
 
-#include "core/Error.h"
-#include "core/Random.h"
-#include "costmap/OracleCostBuilder.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,6 @@
-#include "costmap/RrtStarCostBuilder.h"
+#include "gantryplan/costmap/RrtStarCostBuilder.h"
+
+#include <octomap/OcTree.h>
 
 #include <atomic>
 #include <cmath>
@@ -6,13 +8,12 @@
 #include <mutex>
 #include <sstream>
 
-#include "core/ParallelFor.h"
-#include "costmap/PrimitiveMargin.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/CornerRoadmap.h"
-#include "lowlevel/NaiveTravelPlanner.h"
-#include "core/Stopwatch.h"
-#include <octomap/OcTree.h>
+#include "gantryplan/core/ParallelFor.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/costmap/PrimitiveMargin.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/CornerRoadmap.h"
+#include "gantryplan/lowlevel/NaiveTravelPlanner.h"
 
 namespace gantryplan {
 

@@ -12,7 +12,7 @@
 // thousands of corners per cylinder; the tangent graph needs four tangents per pair of circles.
 #include <vector>
 
-#include "lowlevel/GrownFootprint.h"
+#include "gantryplan/lowlevel/GrownFootprint.h"
 
 namespace gantryplan {
 

@@ -1,9 +1,9 @@
-#include "costmap/TravelCheck.h"
+#include "gantryplan/costmap/TravelCheck.h"
 
 #include <octomap/OcTree.h>
 
-#include "costmap/PrimitiveMargin.h"
-#include "environments/WorkcellMap.h"
+#include "gantryplan/costmap/PrimitiveMargin.h"
+#include "gantryplan/environments/WorkcellMap.h"
 
 namespace gantryplan {
 

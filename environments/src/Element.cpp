@@ -1,4 +1,4 @@
-#include "environments/Element.h"
+#include "gantryplan/environments/Element.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "environments/ElementWork.h"
+#include "gantryplan/environments/ElementWork.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

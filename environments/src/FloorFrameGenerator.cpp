@@ -1,11 +1,11 @@
-#include "environments/FloorFrameGenerator.h"
+#include "gantryplan/environments/FloorFrameGenerator.h"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "core/Random.h"
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
 
 namespace gantryplan {
 

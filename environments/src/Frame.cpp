@@ -1,11 +1,11 @@
-#include "core/Error.h"
-#include "environments/Frame.h"
-
-#include "environments/WorkspaceLayout.h"
+#include "gantryplan/environments/Frame.h"
 
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
+
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/WorkspaceLayout.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "environments/FrameElement.h"
+#include "gantryplan/environments/FrameElement.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "environments/FrameGenerator.h"
+#include "gantryplan/environments/FrameGenerator.h"
 
 #include <utility>
 

@@ -1,9 +1,10 @@
-#include "core/Error.h"
-#include "environments/MultiFrameLayout.h"
+#include "gantryplan/environments/MultiFrameLayout.h"
 
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

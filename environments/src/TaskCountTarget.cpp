@@ -1,11 +1,12 @@
-#include "core/Error.h"
-#include "environments/TaskCountTarget.h"
+#include "gantryplan/environments/TaskCountTarget.h"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,20 +1,20 @@
-#include "environments/TriangleMesh.h"
+#include "gantryplan/environments/TriangleMesh.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 
-#include "core/Error.h"
-#include "core/Fingerprint.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Fingerprint.h"
 
 namespace gantryplan {
 

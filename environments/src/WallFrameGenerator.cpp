@@ -1,10 +1,11 @@
-#include "core/Error.h"
-#include "environments/WallFrameGenerator.h"
+#include "gantryplan/environments/WallFrameGenerator.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,16 +1,16 @@
-#include "environments/Workcell.h"
+#include "gantryplan/environments/Workcell.h"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/JsonView.h"
-#include "environments/TriangleMesh.h"
-#include "environments/WorkcellMap.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/environments/TriangleMesh.h"
+#include "gantryplan/environments/WorkcellMap.h"
 
 namespace gantryplan {
 

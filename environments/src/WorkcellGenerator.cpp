@@ -1,4 +1,4 @@
-#include "environments/WorkcellGenerator.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "core/Random.h"
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
 
 namespace gantryplan {
 

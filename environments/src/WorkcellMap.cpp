@@ -1,4 +1,4 @@
-#include "environments/WorkcellMap.h"
+#include "gantryplan/environments/WorkcellMap.h"
 
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
@@ -12,9 +12,9 @@
 #include <map>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "environments/TriangleMesh.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/TriangleMesh.h"
 
 namespace gantryplan {
 

@@ -1,10 +1,11 @@
-#include "core/Error.h"
-#include "environments/WorkspaceLayout.h"
+#include "gantryplan/environments/WorkspaceLayout.h"
 
 #include <algorithm>
 #include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -2,8 +2,8 @@
 // (default: the shipped beams scenario; writes plan.json, trajectories, G-code and SVG).
 #include <iostream>
 
-#include "pipeline/DataPaths.h"
-#include "pipeline/PlanFiles.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/PlanFiles.h"
 
 int main(int argc, char** argv) {
     using namespace gantryplan;

@@ -1,4 +1,4 @@
-#include "formats/WupReader.h"
+#include "gantryplan/formats/WupReader.h"
 
 #include <algorithm>
 #include <charconv>
@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
 #include "Millimetres.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,11 +1,11 @@
-#include "formats/WupWriter.h"
+#include "gantryplan/formats/WupWriter.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
 #include "Millimetres.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

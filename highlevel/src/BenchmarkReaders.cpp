@@ -1,4 +1,4 @@
-#include "highlevel/BenchmarkReaders.h"
+#include "gantryplan/highlevel/BenchmarkReaders.h"
 
 #include <cerrno>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <map>
 #include <optional>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

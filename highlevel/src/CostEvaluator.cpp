@@ -1,6 +1,6 @@
-#include "highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
 
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

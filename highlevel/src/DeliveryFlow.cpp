@@ -1,4 +1,4 @@
-#include "highlevel/DeliveryFlow.h"
+#include "gantryplan/highlevel/DeliveryFlow.h"
 
 #include <algorithm>
 #include <limits>

@@ -1,11 +1,10 @@
-#include "highlevel/ExactSolver.h"
-
-#include <coin/CbcModel.hpp>
-#include <coin/CoinPackedMatrix.hpp>
-#include <coin/OsiClpSolverInterface.hpp>
+#include "gantryplan/highlevel/ExactSolver.h"
 
 #include <algorithm>
 #include <cmath>
+#include <coin/CbcModel.hpp>
+#include <coin/CoinPackedMatrix.hpp>
+#include <coin/OsiClpSolverInterface.hpp>
 #include <functional>
 #include <limits>
 #include <map>
@@ -15,14 +14,14 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/DeliveryFlow.h"
-#include "highlevel/LocalSearchSolver.h"
-#include "highlevel/ShortestPaths.h"
-#include "core/Stopwatch.h"
-#include "highlevel/SubsetTsp.h"
-#include "highlevel/Validator.h"
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/DeliveryFlow.h"
+#include "gantryplan/highlevel/LocalSearchSolver.h"
+#include "gantryplan/highlevel/ShortestPaths.h"
+#include "gantryplan/highlevel/SubsetTsp.h"
+#include "gantryplan/highlevel/Validator.h"
 
 namespace gantryplan {
 

@@ -1,12 +1,12 @@
-#include "highlevel/GeneticSolver.h"
+#include "gantryplan/highlevel/GeneticSolver.h"
 
 #include <algorithm>
 #include <numeric>
 
-#include "highlevel/CostEvaluator.h"
-#include "core/Random.h"
-#include "highlevel/ShortestPaths.h"
-#include "core/Stopwatch.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/ShortestPaths.h"
 
 namespace gantryplan {
 

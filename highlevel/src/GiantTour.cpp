@@ -1,10 +1,10 @@
-#include "highlevel/GiantTour.h"
+#include "gantryplan/highlevel/GiantTour.h"
 
 #include <algorithm>
 #include <deque>
 #include <numeric>
 
-#include "core/Random.h"
+#include "gantryplan/core/Random.h"
 
 namespace gantryplan {
 namespace {

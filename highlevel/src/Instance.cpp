@@ -1,10 +1,11 @@
-#include "highlevel/Instance.h"
+#include "gantryplan/highlevel/Instance.h"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

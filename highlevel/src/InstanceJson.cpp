@@ -1,11 +1,11 @@
-#include "highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/InstanceJson.h"
 
 #include <stdexcept>
 
-#include "core/AtomicFile.h"
-#include "highlevel/BenchmarkReaders.h"
-#include "core/Error.h"
-#include "core/JsonView.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/highlevel/BenchmarkReaders.h"
 
 namespace gantryplan {
 

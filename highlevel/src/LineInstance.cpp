@@ -1,10 +1,10 @@
-#include "highlevel/LineInstance.h"
+#include "gantryplan/highlevel/LineInstance.h"
 
 #include <cmath>
 #include <limits>
 
-#include "core/Error.h"
-#include "highlevel/Instance.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/Instance.h"
 
 namespace gantryplan {
 

@@ -1,15 +1,15 @@
-#include "highlevel/LocalSearchSolver.h"
+#include "gantryplan/highlevel/LocalSearchSolver.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/NearestNeighbourSolver.h"
-#include "core/Random.h"
-#include "highlevel/ShortestPaths.h"
-#include "core/Stopwatch.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/NearestNeighbourSolver.h"
+#include "gantryplan/highlevel/ShortestPaths.h"
+#include "gantryplan/highlevel/Validator.h"
 
 namespace gantryplan {
 

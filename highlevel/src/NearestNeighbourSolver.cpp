@@ -1,9 +1,9 @@
-#include "highlevel/NearestNeighbourSolver.h"
+#include "gantryplan/highlevel/NearestNeighbourSolver.h"
 
 #include <algorithm>
 
-#include "highlevel/CostEvaluator.h"
-#include "core/Stopwatch.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
 
 namespace gantryplan {
 

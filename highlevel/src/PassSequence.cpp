@@ -1,10 +1,10 @@
-#include "highlevel/PassSequence.h"
+#include "gantryplan/highlevel/PassSequence.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,11 +1,11 @@
-#include "highlevel/policy/PolicyConfig.h"
+#include "gantryplan/highlevel/policy/PolicyConfig.h"
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "core/Error.h"
-#include "core/JsonView.h"
-#include "highlevel/Instance.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/highlevel/Instance.h"
 
 namespace gantryplan {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "highlevel/Solver.h"
-#include "highlevel/policy/PolicyConfig.h"
-#include "highlevel/policy/Trainer.h"
+#include "gantryplan/highlevel/Solver.h"
+#include "gantryplan/highlevel/policy/PolicyConfig.h"
+#include "gantryplan/highlevel/policy/Trainer.h"
 
 namespace gantryplan {
 

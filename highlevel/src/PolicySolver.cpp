@@ -1,6 +1,6 @@
 // The policy solvers without torch: the shipped decode rules, and a PolicySolver that loads the
 // policy library (PolicyPlugin.h) and its decoder on the first decode (docs/policy.md "Loading").
-#include "highlevel/policy/PolicySolver.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
 
 #include <dlfcn.h>
 
@@ -12,9 +12,9 @@
 #include <thread>
 
 #include "PolicyPlugin.h"
-#include "core/Error.h"
-#include "highlevel/SolverRegistry.h"
-#include "highlevel/policy/Trainer.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/SolverRegistry.h"
+#include "gantryplan/highlevel/policy/Trainer.h"
 
 namespace gantryplan {
 

@@ -1,11 +1,11 @@
-#include "highlevel/Regions.h"
+#include "gantryplan/highlevel/Regions.h"
 
 #include <algorithm>
 #include <cstdlib>
 #include <string>
 
-#include "core/Error.h"
-#include "highlevel/GiantTour.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/GiantTour.h"
 
 namespace gantryplan {
 namespace {

@@ -1,4 +1,4 @@
-#include "highlevel/ShortestPaths.h"
+#include "gantryplan/highlevel/ShortestPaths.h"
 
 namespace gantryplan {
 

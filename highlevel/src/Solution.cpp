@@ -1,4 +1,4 @@
-#include "highlevel/Solution.h"
+#include "gantryplan/highlevel/Solution.h"
 
 #include <sstream>
 

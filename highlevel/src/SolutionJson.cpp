@@ -1,10 +1,10 @@
-#include "highlevel/SolutionJson.h"
+#include "gantryplan/highlevel/SolutionJson.h"
 
-#include "core/AtomicFile.h"
-#include "highlevel/CostEvaluator.h"
-#include "core/Error.h"
-#include "core/JsonView.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/Validator.h"
 
 namespace gantryplan {
 

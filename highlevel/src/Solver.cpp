@@ -1,4 +1,4 @@
-#include "highlevel/Solver.h"
+#include "gantryplan/highlevel/Solver.h"
 
 #include <algorithm>
 

@@ -1,13 +1,13 @@
-#include "highlevel/SolverRegistry.h"
+#include "gantryplan/highlevel/SolverRegistry.h"
 
 #include <stdexcept>
 
-#include "highlevel/ExactSolver.h"
-#include "highlevel/GeneticSolver.h"
-#include "highlevel/LocalSearchSolver.h"
-#include "highlevel/NearestNeighbourSolver.h"
-#include "highlevel/SubsetTsp.h"
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/ExactSolver.h"
+#include "gantryplan/highlevel/GeneticSolver.h"
+#include "gantryplan/highlevel/LocalSearchSolver.h"
+#include "gantryplan/highlevel/NearestNeighbourSolver.h"
+#include "gantryplan/highlevel/SubsetTsp.h"
 
 namespace gantryplan {
 

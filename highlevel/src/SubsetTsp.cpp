@@ -1,8 +1,9 @@
-#include "highlevel/SubsetTsp.h"
+#include "gantryplan/highlevel/SubsetTsp.h"
 
 #include <limits>
 #include <stdexcept>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

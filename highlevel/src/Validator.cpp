@@ -1,8 +1,8 @@
-#include "highlevel/Validator.h"
+#include "gantryplan/highlevel/Validator.h"
 
 #include <sstream>
 
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

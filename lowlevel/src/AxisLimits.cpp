@@ -1,8 +1,9 @@
-#include "lowlevel/AxisLimits.h"
+#include "gantryplan/lowlevel/AxisLimits.h"
 
 #include <cmath>
 #include <stdexcept>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

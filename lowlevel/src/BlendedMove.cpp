@@ -1,11 +1,11 @@
-#include "lowlevel/BlendedMove.h"
+#include "gantryplan/lowlevel/BlendedMove.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,10 +1,10 @@
-#include "lowlevel/CornerRoadmap.h"
+#include "gantryplan/lowlevel/CornerRoadmap.h"
 
 #include <cmath>
 #include <limits>
 #include <queue>
 
-#include "core/ParallelFor.h"
+#include "gantryplan/core/ParallelFor.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "lowlevel/GrownFootprint.h"
+#include "gantryplan/lowlevel/GrownFootprint.h"
 
 #include <algorithm>
 #include <cmath>

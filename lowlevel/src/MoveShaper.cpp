@@ -1,11 +1,11 @@
-#include "lowlevel/MoveShaper.h"
+#include "gantryplan/lowlevel/MoveShaper.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 
-#include "core/Error.h"
-#include "lowlevel/CornerRoadmap.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/lowlevel/CornerRoadmap.h"
 
 namespace gantryplan {
 

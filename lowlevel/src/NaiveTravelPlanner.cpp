@@ -1,4 +1,4 @@
-#include "lowlevel/NaiveTravelPlanner.h"
+#include "gantryplan/lowlevel/NaiveTravelPlanner.h"
 
 #include <chrono>
 

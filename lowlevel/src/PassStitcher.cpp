@@ -1,9 +1,9 @@
-#include "lowlevel/PassStitcher.h"
+#include "gantryplan/lowlevel/PassStitcher.h"
 
 #include <cmath>
 #include <string>
 
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

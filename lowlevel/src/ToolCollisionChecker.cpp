@@ -1,4 +1,4 @@
-#include "lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/octree/octree.h>
@@ -13,9 +13,10 @@
 #include <cmath>
 #include <stdexcept>
 #include <vector>
-#include "core/Error.h"
-#include "environments/TriangleMesh.h"
-#include "lowlevel/GrownFootprint.h"
+
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/TriangleMesh.h"
+#include "gantryplan/lowlevel/GrownFootprint.h"
 
 namespace gantryplan {
 

@@ -1,10 +1,11 @@
-#include "lowlevel/Trajectory.h"
+#include "gantryplan/lowlevel/Trajectory.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "lowlevel/TrajectoryExport.h"
+#include "gantryplan/lowlevel/TrajectoryExport.h"
 
 #include <cmath>
 #include <iomanip>

@@ -1,9 +1,10 @@
-#include "lowlevel/TrajectoryStitcher.h"
+#include "gantryplan/lowlevel/TrajectoryStitcher.h"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -1,10 +1,11 @@
-#include "lowlevel/TrajectoryValidator.h"
+#include "gantryplan/lowlevel/TrajectoryValidator.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

@@ -7,7 +7,7 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 
-#include "core/Random.h"
+#include "gantryplan/core/Random.h"
 
 namespace gantryplan::travel {
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
 
 namespace gantryplan::travel {
 

@@ -1,11 +1,11 @@
-#include "lowlevel/TravelPlanner.h"
+#include "gantryplan/lowlevel/TravelPlanner.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "TravelPlane.h"
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

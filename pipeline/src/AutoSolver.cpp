@@ -1,13 +1,13 @@
-#include "pipeline/AutoSolver.h"
+#include "gantryplan/pipeline/AutoSolver.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/Stopwatch.h"
-#include "highlevel/ExactSolver.h"
-#include "highlevel/LocalSearchSolver.h"
-#include "highlevel/SubsetTsp.h"
-#include "highlevel/policy/PolicySolver.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/ExactSolver.h"
+#include "gantryplan/highlevel/LocalSearchSolver.h"
+#include "gantryplan/highlevel/SubsetTsp.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
 
 namespace gantryplan {
 

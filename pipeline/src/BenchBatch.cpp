@@ -1,11 +1,11 @@
-#include "pipeline/BenchBatch.h"
+#include "gantryplan/pipeline/BenchBatch.h"
 
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
-#include "core/Error.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan {
 

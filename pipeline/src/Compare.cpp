@@ -1,14 +1,14 @@
-#include "pipeline/Compare.h"
+#include "gantryplan/pipeline/Compare.h"
 
 #include <algorithm>
 #include <iomanip>
 #include <sstream>
 
-#include "highlevel/CostEvaluator.h"
-#include "environments/WorkcellMap.h"
-#include "pipeline/Plan.h"
-#include "pipeline/PlanPicture.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/pipeline/Plan.h"
+#include "gantryplan/pipeline/PlanPicture.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan {
 

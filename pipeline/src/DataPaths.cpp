@@ -1,4 +1,4 @@
-#include "pipeline/DataPaths.h"
+#include "gantryplan/pipeline/DataPaths.h"
 
 #include <dlfcn.h>
 

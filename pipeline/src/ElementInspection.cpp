@@ -1,4 +1,4 @@
-#include "pipeline/ElementInspection.h"
+#include "gantryplan/pipeline/ElementInspection.h"
 
 #include <cmath>
 #include <iomanip>
@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/JsonView.h"
-#include "formats/WupReader.h"
-#include "pipeline/PlanPicture.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/formats/WupReader.h"
+#include "gantryplan/pipeline/PlanPicture.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/ElementPlan.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,17 +8,17 @@
 #include <set>
 #include <sstream>
 
-#include "core/Error.h"
-#include "core/Stopwatch.h"
-#include "costmap/CostMatrixCache.h"
-#include "costmap/IncrementalCosts.h"
-#include "environments/ElementWork.h"
-#include "environments/WorkcellMap.h"
-#include "formats/WupReader.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/LineSolvers.h"
-#include "lowlevel/PassStitcher.h"
-#include "lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/costmap/CostMatrixCache.h"
+#include "gantryplan/costmap/IncrementalCosts.h"
+#include "gantryplan/environments/ElementWork.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/formats/WupReader.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/LineSolvers.h"
+#include "gantryplan/lowlevel/PassStitcher.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
 
 namespace gantryplan {
 

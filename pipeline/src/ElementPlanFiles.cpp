@@ -4,15 +4,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/JsonView.h"
-#include "environments/WorkcellMap.h"
-#include "highlevel/LineInstance.h"
-#include "lowlevel/TrajectoryExport.h"
-#include "pipeline/ElementPlan.h"
-#include "pipeline/PlanFiles.h"
-#include "pipeline/PlanPicture.h"
-#include "pipeline/PlanViewer.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/highlevel/LineInstance.h"
+#include "gantryplan/lowlevel/TrajectoryExport.h"
+#include "gantryplan/pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/PlanFiles.h"
+#include "gantryplan/pipeline/PlanPicture.h"
+#include "gantryplan/pipeline/PlanViewer.h"
 
 namespace gantryplan {
 

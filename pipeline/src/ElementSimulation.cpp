@@ -1,13 +1,13 @@
-#include "pipeline/ElementSimulation.h"
+#include "gantryplan/pipeline/ElementSimulation.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
 
-#include "core/Error.h"
-#include "core/Random.h"
-#include "core/Stopwatch.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/core/Stopwatch.h"
 
 namespace gantryplan {
 

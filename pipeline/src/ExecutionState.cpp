@@ -1,12 +1,12 @@
-#include "pipeline/ExecutionState.h"
+#include "gantryplan/pipeline/ExecutionState.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/JsonView.h"
-#include "pipeline/Plan.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/pipeline/Plan.h"
 
 namespace gantryplan {
 

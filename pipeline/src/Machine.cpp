@@ -1,12 +1,12 @@
-#include "pipeline/Machine.h"
+#include "gantryplan/pipeline/Machine.h"
 
 #include <cmath>
 #include <set>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/JsonView.h"
-#include "pipeline/Plan.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/pipeline/Plan.h"
 
 namespace gantryplan {
 

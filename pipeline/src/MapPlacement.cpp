@@ -1,17 +1,15 @@
-#include "pipeline/MapPlacement.h"
+#include "gantryplan/pipeline/MapPlacement.h"
 
 #include <octomap/OcTree.h>
 
-#include <sstream>
-
-#include <iomanip>
-
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
-#include "core/Error.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "pipeline/PaperReference.h"
+#include "gantryplan/pipeline/PaperReference.h"
 
 #include <iomanip>
 #include <sstream>

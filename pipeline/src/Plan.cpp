@@ -1,20 +1,18 @@
-#include "pipeline/Plan.h"
-
-#include "core/Fingerprint.h"
+#include "gantryplan/pipeline/Plan.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
-#include <cstdio>
-
-#include "core/Error.h"
-#include "highlevel/InstanceJson.h"
-#include "core/Stopwatch.h"
-#include "costmap/CostMatrixCache.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/ToolCollisionChecker.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Fingerprint.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/costmap/CostMatrixCache.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan {
 

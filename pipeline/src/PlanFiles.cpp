@@ -1,20 +1,20 @@
-#include "pipeline/PlanFiles.h"
+#include "gantryplan/pipeline/PlanFiles.h"
 
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
-#include "core/Error.h"
-#include "core/Fingerprint.h"
-#include "core/JsonView.h"
-#include "environments/WorkcellMap.h"
-#include "highlevel/InstanceJson.h"
-#include "highlevel/SolutionJson.h"
-#include "highlevel/Validator.h"
-#include "lowlevel/TrajectoryExport.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/PlanPicture.h"
-#include "pipeline/PlanViewer.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Fingerprint.h"
+#include "gantryplan/core/JsonView.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/SolutionJson.h"
+#include "gantryplan/highlevel/Validator.h"
+#include "gantryplan/lowlevel/TrajectoryExport.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/PlanPicture.h"
+#include "gantryplan/pipeline/PlanViewer.h"
 
 namespace gantryplan {
 

@@ -1,15 +1,14 @@
-#include "pipeline/PlanPicture.h"
-
-#include <functional>
+#include "gantryplan/pipeline/PlanPicture.h"
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 
-#include "environments/TriangleMesh.h"
-#include "environments/Workcell.h"
-#include "environments/WorkcellMap.h"
+#include "gantryplan/environments/TriangleMesh.h"
+#include "gantryplan/environments/Workcell.h"
+#include "gantryplan/environments/WorkcellMap.h"
 
 namespace gantryplan {
 

@@ -1,4 +1,4 @@
-#include "pipeline/PlanViewer.h"
+#include "gantryplan/pipeline/PlanViewer.h"
 
 #include <octomap/OcTree.h>
 
@@ -6,11 +6,11 @@
 #include <cctype>
 #include <cmath>
 #include <map>
-#include "core/Error.h"
 #include <tuple>
 
-#include "pipeline/PlanPicture.h"
 #include "ViewerAssets.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/pipeline/PlanPicture.h"
 
 namespace gantryplan {
 

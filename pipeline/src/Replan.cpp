@@ -1,19 +1,19 @@
-#include "pipeline/Replan.h"
+#include "gantryplan/pipeline/Replan.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "core/Error.h"
-#include "core/Stopwatch.h"
-#include "environments/WorkcellMap.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/DeliveryFlow.h"
-#include "highlevel/Validator.h"
-#include "lowlevel/MoveShaper.h"
-#include "lowlevel/ToolCollisionChecker.h"
-#include "pipeline/DataPaths.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/DeliveryFlow.h"
+#include "gantryplan/highlevel/Validator.h"
+#include "gantryplan/lowlevel/MoveShaper.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/pipeline/DataPaths.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan {
 

@@ -1,18 +1,18 @@
-#include "pipeline/Simulator.h"
+#include "gantryplan/pipeline/Simulator.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "core/Error.h"
-#include "core/Random.h"
-#include "costmap/PathCostMatrix.h"
-#include "environments/FrameGenerator.h"
-#include "environments/TaskCountTarget.h"
-#include "environments/WorkcellGenerator.h"
-#include "environments/WorkcellMap.h"
-#include "lowlevel/ToolCollisionChecker.h"
-#include "pipeline/DataPaths.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/costmap/PathCostMatrix.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/environments/TaskCountTarget.h"
+#include "gantryplan/environments/WorkcellGenerator.h"
+#include "gantryplan/environments/WorkcellMap.h"
+#include "gantryplan/lowlevel/ToolCollisionChecker.h"
+#include "gantryplan/pipeline/DataPaths.h"
 
 namespace gantryplan {
 

@@ -1,17 +1,17 @@
-#include "pipeline/SizeSweep.h"
+#include "gantryplan/pipeline/SizeSweep.h"
 
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 
-#include "core/Error.h"
-#include "costmap/OracleCostBuilder.h"
-#include "environments/FrameGenerator.h"
-#include "environments/TaskCountTarget.h"
-#include "highlevel/ExactSolver.h"
-#include "highlevel/LocalSearchSolver.h"
-#include "highlevel/SubsetTsp.h"
-#include "pipeline/Solvers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/environments/TaskCountTarget.h"
+#include "gantryplan/highlevel/ExactSolver.h"
+#include "gantryplan/highlevel/LocalSearchSolver.h"
+#include "gantryplan/highlevel/SubsetTsp.h"
+#include "gantryplan/pipeline/Solvers.h"
 
 namespace gantryplan {
 

@@ -1,11 +1,11 @@
-#include "pipeline/Solvers.h"
+#include "gantryplan/pipeline/Solvers.h"
 
-#include "core/Error.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/Validator.h"
-#include "highlevel/policy/PolicySolver.h"
-#include "pipeline/AutoSolver.h"
-#include "pipeline/DataPaths.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/Validator.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
+#include "gantryplan/pipeline/AutoSolver.h"
+#include "gantryplan/pipeline/DataPaths.h"
 
 namespace gantryplan {
 

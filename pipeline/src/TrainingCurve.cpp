@@ -1,13 +1,13 @@
-#include "pipeline/TrainingCurve.h"
+#include "gantryplan/pipeline/TrainingCurve.h"
 
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
-#include "pipeline/PlanPicture.h"
-#include "core/Csv.h"
-#include "core/Error.h"
+#include "gantryplan/core/Csv.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/pipeline/PlanPicture.h"
 
 namespace gantryplan {
 

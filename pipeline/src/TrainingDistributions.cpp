@@ -1,18 +1,18 @@
-#include "pipeline/TrainingDistributions.h"
-
-#include "core/Error.h"
-#include "core/Random.h"
-#include "costmap/OracleCostBuilder.h"
-#include "environments/FrameGenerator.h"
-#include "environments/TaskCountTarget.h"
-#include "highlevel/Regions.h"
+#include "gantryplan/pipeline/TrainingDistributions.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <optional>
 #include <memory>
 #include <mutex>
+#include <optional>
+
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/costmap/OracleCostBuilder.h"
+#include "gantryplan/environments/FrameGenerator.h"
+#include "gantryplan/environments/TaskCountTarget.h"
+#include "gantryplan/highlevel/Regions.h"
 
 namespace gantryplan {
 

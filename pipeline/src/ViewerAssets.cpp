@@ -1,7 +1,8 @@
 #include "ViewerAssets.h"
 
-#include "core/Error.h"
 #include <string>
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan {
 

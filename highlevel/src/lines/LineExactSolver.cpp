@@ -2,9 +2,9 @@
 #include <limits>
 #include <numeric>
 
-#include "core/Error.h"
-#include "core/Stopwatch.h"
-#include "highlevel/LineSolvers.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/LineSolvers.h"
 
 namespace gantryplan {
 

@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "PassDescent.h"
-#include "highlevel/LineSolvers.h"
+#include "gantryplan/highlevel/LineSolvers.h"
 
 namespace gantryplan {
 

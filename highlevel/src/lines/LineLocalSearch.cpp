@@ -1,10 +1,10 @@
 #include <algorithm>
 #include <limits>
 
-#include "core/Random.h"
-#include "core/Stopwatch.h"
-#include "highlevel/LineSolvers.h"
 #include "PassDescent.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/LineSolvers.h"
 
 namespace gantryplan {
 

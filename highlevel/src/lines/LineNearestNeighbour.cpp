@@ -1,6 +1,6 @@
 #include <limits>
 
-#include "highlevel/LineSolvers.h"
+#include "gantryplan/highlevel/LineSolvers.h"
 
 namespace gantryplan {
 

@@ -1,11 +1,11 @@
-#include "highlevel/LineSolvers.h"
+#include "gantryplan/highlevel/LineSolvers.h"
 
 #include <algorithm>
 
-#include "core/Error.h"
-#include "core/Stopwatch.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/Validator.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/Validator.h"
 
 namespace gantryplan {
 

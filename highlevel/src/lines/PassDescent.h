@@ -5,9 +5,9 @@
 #include <limits>
 #include <vector>
 
-#include "core/Random.h"
-#include "core/Stopwatch.h"
-#include "highlevel/LineSolvers.h"
+#include "gantryplan/core/Random.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/LineSolvers.h"
 
 namespace gantryplan::passdescent {
 

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "SynchronizedBatchNorm.h"
-#include "core/Error.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan::policy {
 

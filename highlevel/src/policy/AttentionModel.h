@@ -5,7 +5,7 @@
 #include "PolicyBatch.h"
 #include "RankGroup.h"
 #include "SdvrpState.h"
-#include "highlevel/policy/PolicyConfig.h"
+#include "gantryplan/highlevel/policy/PolicyConfig.h"
 
 namespace gantryplan::policy {
 

@@ -2,8 +2,8 @@
 
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan::policy {
 

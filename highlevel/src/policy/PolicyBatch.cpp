@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan::policy {
 

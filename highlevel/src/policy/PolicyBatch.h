@@ -13,7 +13,7 @@
 
 #include <vector>
 
-#include "highlevel/Instance.h"
+#include "gantryplan/highlevel/Instance.h"
 
 namespace gantryplan::policy {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "highlevel/policy/Trainer.h"
+#include "gantryplan/highlevel/policy/Trainer.h"
 
 namespace gantryplan::policy {
 

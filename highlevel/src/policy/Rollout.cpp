@@ -4,7 +4,8 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
-#include "core/Error.h"
+
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan::policy {
 

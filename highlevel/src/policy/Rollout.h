@@ -6,7 +6,7 @@
 
 #include "AttentionModel.h"
 #include "RolloutRandomStreams.h"
-#include "highlevel/Solution.h"
+#include "gantryplan/highlevel/Solution.h"
 
 namespace gantryplan::policy {
 

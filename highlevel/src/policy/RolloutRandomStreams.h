@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/Random.h"
+#include "gantryplan/core/Random.h"
 
 namespace gantryplan::policy {
 

@@ -13,8 +13,8 @@
 #include <tuple>
 
 #include "PolicyPlugin.h"
-#include "highlevel/policy/PolicySolver.h"
-#include "highlevel/policy/Trainer.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
+#include "gantryplan/highlevel/policy/Trainer.h"
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -22,12 +22,12 @@
 #include "ComputeThreads.h"
 #include "ModelFile.h"
 #include "Rollout.h"
-#include "core/Error.h"
-#include "core/ParallelFor.h"
-#include "core/Stopwatch.h"
-#include "highlevel/CostEvaluator.h"
-#include "highlevel/Regions.h"
-#include "highlevel/SolverRegistry.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/ParallelFor.h"
+#include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/Regions.h"
+#include "gantryplan/highlevel/SolverRegistry.h"
 
 namespace gantryplan {
 

@@ -5,8 +5,8 @@
 #include <memory>
 #include <vector>
 
-#include "highlevel/Solver.h"
-#include "highlevel/policy/PolicyConfig.h"
+#include "gantryplan/highlevel/Solver.h"
+#include "gantryplan/highlevel/policy/PolicyConfig.h"
 
 namespace gantryplan {
 

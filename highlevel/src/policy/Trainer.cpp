@@ -1,4 +1,4 @@
-#include "highlevel/policy/Trainer.h"
+#include "gantryplan/highlevel/policy/Trainer.h"
 
 #include <cmath>
 #include <fstream>
@@ -12,9 +12,9 @@
 #include "RankGroup.h"
 #include "Rollout.h"
 #include "TrainingLog.h"
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Stopwatch.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Error.h"
+#include "gantryplan/core/Stopwatch.h"
 
 namespace gantryplan {
 

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/AtomicFile.h"
-#include "core/Csv.h"
-#include "core/Error.h"
+#include "gantryplan/core/AtomicFile.h"
+#include "gantryplan/core/Csv.h"
+#include "gantryplan/core/Error.h"
 
 namespace gantryplan::policy {
 

@@ -1,0 +1,16 @@
+#pragma once
+#include <chrono>
+
+namespace gantryplan {
+
+// Wall-clock seconds since construction (steady clock).
+class Stopwatch {
+public:
+    Stopwatch() : start_(std::chrono::steady_clock::now()) {}
+    double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+private:
+    std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace gantryplan
