@@ -69,11 +69,18 @@ TEST(AtomicFile, NeverReplacesWhatIsNotARegularFile) {
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
 
-TEST(AtomicFile, ASetSharingAFolderWithTheUsersFilesAppearsWholeEvenWhenItsWriterIsKilled) {
+namespace {
+// Sets written into a folder the user shares (a file, and a sub-folder of their own when asked),
+// the writer killed at random moments twelve times.
+void writeSetsKilledAtRandom(bool withSubFolder) {
     namespace fs = std::filesystem;
     const fs::path dir = test::freshTempDir("shared-set") / "out";
     fs::create_directories(dir);
     std::ofstream(dir / "notes.txt") << "mine";
+    if (withSubFolder) {
+        fs::create_directories(dir / "photos");
+        std::ofstream(dir / "photos" / "table.jpg") << "a photo";
+    }
     struct stat before {};
     ASSERT_EQ(::stat((dir / "notes.txt").c_str(), &before), 0);
     const std::vector<std::string> names{"a.json", "b.csv", "c.json", "d.gcode", "e.svg", "f.html"};
@@ -115,7 +122,13 @@ TEST(AtomicFile, ASetSharingAFolderWithTheUsersFilesAppearsWholeEvenWhenItsWrite
     for (const auto& e : fs::directory_iterator(dir.parent_path())) beside.push_back(e.path().filename().string());
     EXPECT_EQ(beside, std::vector<std::string>{"out"});
     EXPECT_EQ(readTextFile(dir / "notes.txt"), "mine");
+    if (withSubFolder) EXPECT_EQ(readTextFile(dir / "photos" / "table.jpg"), "a photo");  // back where it was, whatever the kills
 }
+}  // namespace
+
+TEST(AtomicFile, ASetSharingAFolderWithTheUsersFilesAppearsWholeEvenWhenItsWriterIsKilled) { writeSetsKilledAtRandom(false); }
+
+TEST(AtomicFile, ASetSharingAFolderWithTheUsersSubFoldersAppearsWholeEvenWhenItsWriterIsKilled) { writeSetsKilledAtRandom(true); }
 
 TEST(AtomicFile, ReadsOnlyBoundedRegularFiles) {
     const fs::path dir = test::freshTempDir("read");

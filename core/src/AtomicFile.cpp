@@ -97,12 +97,24 @@ bool staleTemporary(const std::string& name, const std::string& base) {
     return p != ::getpid() && ::kill(static_cast<pid_t>(p), 0) != 0 && errno == ESRCH;
 }
 
+// A killed writer's leftovers named after `bases` are removed. A set never holds a folder, so a
+// folder inside a leftover is one of the user's that a killed swap had not moved back yet
+// (swapInWithSharedFiles): it goes back beside the set first.
 void removeStaleTemporaries(const fs::path& folder, const std::set<std::string>& bases) {
     std::error_code ec;
-    for (fs::directory_iterator it(folder.empty() ? fs::path(".") : folder, ec), end; !ec && it != end; it.increment(ec))
+    const fs::path where = folder.empty() ? fs::path(".") : folder;
+    for (fs::directory_iterator it(where, ec), end; !ec && it != end; it.increment(ec))
         for (const std::string& base : bases)
             if (staleTemporary(it->path().filename().string(), base)) {
                 std::error_code ignored;
+                for (fs::directory_iterator inner(it->path(), ignored), last; !ignored && inner != last;
+                     inner.increment(ignored)) {
+                    struct stat st {};
+                    const fs::path back = where / base / inner->path().filename();
+                    if (::lstat(inner->path().c_str(), &st) == 0 && S_ISDIR(st.st_mode) &&
+                        !fs::exists(fs::symlink_status(back, ec)))
+                        ::rename(inner->path().c_str(), back.c_str());
+                }
                 fs::remove_all(it->path(), ignored);
             }
 }
@@ -117,16 +129,25 @@ void writeFileAtomically(const fs::path& path, const std::string& content) {
 }
 
 namespace {
-// Entries of `folder` other than `names`, when each is a regular file or a symbolic link (what a
-// hard link or a copied link can carry into another folder); nullopt otherwise.
-std::optional<std::vector<fs::path>> sharedEntries(const fs::path& folder, const std::set<std::string>& names) {
-    std::vector<fs::path> out;
+// Entries of `folder` other than `names`: regular files and symbolic links (what a hard link or
+// a copied link can carry into another folder) and folders (moved back after the swap); nullopt
+// when another kind (a device, a FIFO) is there.
+struct SharedEntries {
+    std::vector<fs::path> files, folders;
+};
+std::optional<SharedEntries> sharedEntries(const fs::path& folder, const std::set<std::string>& names) {
+    SharedEntries out;
     std::error_code ec;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
         if (names.count(it->path().filename().string())) continue;
         struct stat st {};
-        if (::lstat(it->path().c_str(), &st) != 0 || !(S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))) return std::nullopt;
-        out.push_back(it->path());
+        if (::lstat(it->path().c_str(), &st) != 0) return std::nullopt;
+        if (S_ISDIR(st.st_mode))
+            out.folders.push_back(it->path().filename());
+        else if (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode))
+            out.files.push_back(it->path());
+        else
+            return std::nullopt;
     }
     if (ec) return std::nullopt;
     return out;
@@ -134,13 +155,13 @@ std::optional<std::vector<fs::path>> sharedEntries(const fs::path& folder, const
 
 bool swapInWithSharedFiles(const fs::path& folder, const fs::path& parent, const std::string& folderName,
                            const std::vector<NamedFile>& files, const std::set<std::string>& names) {
-    const std::optional<std::vector<fs::path>> shared = sharedEntries(folder, names);
+    const std::optional<SharedEntries> shared = sharedEntries(folder, names);
     if (!shared) return false;
     const fs::path temp = (parent.empty() ? fs::path(".") : parent) / (folderName + tempSuffix());
     std::error_code ec;
     fs::remove_all(temp, ec);
     createFolders(temp);
-    for (const fs::path& entry : *shared) {
+    for (const fs::path& entry : shared->files) {
         const fs::path to = temp / entry.filename();
         const bool linked = fs::is_symlink(entry, ec) ? (fs::copy_symlink(entry, to, ec), !ec) : ::link(entry.c_str(), to.c_str()) == 0;
         if (!linked) {
@@ -153,7 +174,10 @@ bool swapInWithSharedFiles(const fs::path& folder, const fs::path& parent, const
         fs::remove_all(temp, ec);
         return false;
     }
-    // `temp` now holds the earlier folder. A file made there after it was listed moves back.
+    // `temp` now holds the earlier folder: the user's folders move back (a kill before they do
+    // leaves them to the next writer's removeStaleTemporaries), and so does a file made there
+    // after it was listed.
+    for (const fs::path& name : shared->folders) ::rename((temp / name).c_str(), (folder / name).c_str());
     for (fs::directory_iterator it(temp, ec), end; !ec && it != end; it.increment(ec)) {
         const fs::path name = it->path().filename();
         std::error_code exists;
@@ -214,8 +238,8 @@ void writeFileSetAtomically(const fs::path& folder, const std::vector<NamedFile>
     // those files is swapped in with one system call, so the set still appears at once and the
     // other files stay as they were (the same files, not copies).
     if (swapInWithSharedFiles(folder, parent, folderName, files, names)) return;
-    // A sub-folder, a device or a file system without hard links: the last file goes first and
-    // comes last, each file atomically.
+    // A device or FIFO in the folder, or a file system without hard links: the last file goes
+    // first and comes last, each file atomically.
     const fs::path last = folder / lastFile;
     requireReplaceable(last);
     for (const auto& [name, content] : files) requireReplaceable(folder / name);
