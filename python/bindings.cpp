@@ -25,7 +25,9 @@
 #include "gantryplan/lowlevel/TrajectoryExport.h"
 #include "gantryplan/pipeline/DataPaths.h"
 #include "gantryplan/pipeline/ElementPlan.h"
+#include "gantryplan/pipeline/ExecutionState.h"
 #include "gantryplan/pipeline/PlanFiles.h"
+#include "gantryplan/pipeline/Replan.h"
 #include "gantryplan/pipeline/Solvers.h"
 
 namespace py = pybind11;
@@ -530,4 +532,60 @@ PYBIND11_MODULE(_gantryplan, m) {
         py::arg("cancelled_tasks") = std::vector<int>{}, py::arg("added_boxes") = std::vector<std::array<double, 6>>{},
         "the plan stopped `time` s into `phase` and continued: failed nails (task, nail) owed again, cancelled tasks dropped, "
         "boxes (x0, y0, z0, x1, y1, z1) set on the table (docs/lines.md \"Continuing a plan\")");
+
+    // Replanning a workcell plan during execution (docs/replanning.md): where it stands, and its continuation.
+    py::class_<ExecutionState>(
+        m, "ExecutionState",
+        "where a plan stands: the tool (position, velocity), the magazine, every task's nails done and owed "
+        "(docs/replanning.md); write() gives the file `gantryplan state` writes")
+        .def_readonly("plan_id", &ExecutionState::planId)
+        .def_readonly("magazine_nails", &ExecutionState::magazineNails)
+        .def_property_readonly("owed_nails", &ExecutionState::owedNails)
+        .def_property_readonly("tool_position", [](const ExecutionState& st) { return pointsArray({st.tool.position}); })
+        .def_property_readonly("tool_velocity", [](const ExecutionState& st) { return pointsArray({st.tool.velocity}); })
+        .def_property_readonly(
+            "owed",
+            [](const ExecutionState& st) {
+                std::vector<int> out;
+                for (const TaskProgress& t : st.tasks) out.push_back(t.owedNails);
+                return out;
+            },
+            "nails still owed by task 1..n")
+        .def(
+            "write", [](const ExecutionState& st, const std::string& path) { writeExecutionStateFile(path, st); },
+            py::arg("path"))
+        .def("__repr__", [](const ExecutionState& st) {
+            return "ExecutionState(plan=" + st.planId + ", magazine=" + std::to_string(st.magazineNails) +
+                   ", owed=" + std::to_string(st.owedNails()) + " nails)";
+        });
+    m.def(
+        "state",
+        [](const Plan& plan, double time) {
+            requireNumber("time", time, 0, PlanSettings::kMaxSeconds);
+            return executionStateAt(plan, time);
+        },
+        py::arg("plan"), py::arg("time"),
+        "where `plan` stands `time` s in, had everything gone as planned (InputError past its end)");
+    m.def("read_state", &readExecutionStateFile, py::arg("path"), "a state file (`gantryplan state`, or one a machine wrote)");
+    m.def(
+        "replan",
+        [](const Plan& plan, const ExecutionState& state, const std::vector<std::array<double, 6>>& boxes,
+           const std::string& solver, double timeLimit, std::uint64_t seed) {
+            if (timeLimit != 0) requireTimeLimit("time_limit", timeLimit);
+            WorldChange change;
+            for (const auto& b : boxes)
+                change.addBoxes.push_back(
+                    {{b[0], b[1], b[2]}, {b[3], b[4], b[5]}, "added obstacle " + std::to_string(change.addBoxes.size() + 1)});
+            ReplanSettings settings;
+            settings.solver = solver;
+            settings.timeLimitSeconds = timeLimit;
+            settings.seed = seed;
+            py::gil_scoped_release release;
+            return replanFromState(plan, state, change, settings);
+        },
+        py::arg("plan"), py::arg("state"), py::arg("added_boxes") = std::vector<std::array<double, 6>>{},
+        py::arg("solver") = "auto", py::arg("time_limit") = 0.0, py::arg("seed") = 1,
+        "the continuation of `plan` from `state`, with boxes (x0, y0, z0, x1, y1, z1) that appeared; time_limit 0: the "
+        "replanner's "
+        "own budget (docs/replanning.md)");
 }

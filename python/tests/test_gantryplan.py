@@ -198,3 +198,20 @@ def test_an_instance_gives_the_demands_its_constructors_take():
     assert inst.demands == [5, 7] and inst.num_tasks == 2 and inst.total_demand == 12
     result = gp.solve(inst, solver="exact")
     assert inst.validate(result.solution) and "solver='exact'" in repr(result)
+
+
+def test_a_plan_stopped_halfway_is_continued_with_what_it_still_owes(tmp_path):
+    plan = gp.plan(gp.read_workcell(str(gp.default_scenario())), costs="oracle", solver="exact")
+    half = gp.state(plan, plan.trajectory.duration / 2)
+    assert 0 < half.owed_nails < plan.instance.total_demand and sum(half.owed) == half.owed_nails
+    half.write(str(tmp_path / "state.json"))
+    back = gp.read_state(str(tmp_path / "state.json"))
+    assert back.owed_nails == half.owed_nails and back.plan_id == half.plan_id
+    going_on = gp.replan(plan, back)
+    assert going_on.valid and going_on.trajectory.duration < plan.trajectory.duration
+    assert sum(v.nails for tour in going_on.result.solution.tours for v in tour) == half.owed_nails
+    # A box set down in the middle of the table: the continuation goes around it, still valid.
+    around = gp.replan(plan, back, added_boxes=[(2.0, 1.0, 0.0, 2.2, 1.2, 1.5)])
+    assert around.valid
+    with pytest.raises(gp.InputError):
+        gp.state(plan, plan.trajectory.duration + 10)
