@@ -203,7 +203,7 @@ void registerPolicySolvers(SolverRegistry& registry, const std::filesystem::path
     // seed 0.3 points shorter at 30-200 tasks for a second region decode. Greedy takes the first two
     // and reads large frames' regions mirrored too (kPolicyGreedyRegionModels), multistart the first
     // two (kPolicyMultistartRegionModels), within the 20 ms and 0.3 s at 100 tasks; sampling
-    // the first (docs/benchmarks.md, "Two regions models", "Multistart by two regions models",
+    // the first (docs/experiments/policy-decoding.md, "Two regions models", "Multistart by two regions models",
     // "Mirrored regions in `policy`").
     const std::vector<std::filesystem::path> singleRegionModel = firstRegionModels(regionModelFiles, 1);
     const std::vector<std::filesystem::path> greedyRegionModels = firstRegionModels(regionModelFiles, kPolicyGreedyRegionModels);

@@ -47,7 +47,7 @@ std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::p
     if (const char* env = std::getenv("GANTRYPLAN_POLICY"); env && *env) return {model};
     const auto regions = shippedModel("regions.pt");
     // Every shipped model: none of the others was trained on regions (the general model's greedy
-    // decode of them was 124-680 % long at 100-200 tasks: docs/benchmarks.md, "Region decoding").
+    // decode of them was 124-680 % long at 100-200 tasks: docs/experiments/policy-decoding.md, "Region decoding").
     // The same file however it is spelled (`--model models/general.pt` in a checkout names the
     // shipped file through a relative path and the build's link to the source's models).
     bool shipped = false;
@@ -57,7 +57,7 @@ std::vector<std::filesystem::path> regionPolicyFilesFor(const std::filesystem::p
     }
     if (!shipped || !std::filesystem::exists(regions)) return {model};
     // The further regions models, where installed: each region keeps the shortest of the models'
-    // tours (docs/benchmarks.md, "Two regions models", "A third regions model", "A fourth regions model").
+    // tours (docs/experiments/policy-decoding.md, "Two regions models", "A third regions model", "A fourth regions model").
     std::vector<std::filesystem::path> files{regions};
     for (const char* name : {"regions-cluttered.pt", "regions-walls.pt", "regions-floors.pt"})
         if (std::filesystem::exists(shippedModel(name))) files.push_back(shippedModel(name));

@@ -332,7 +332,7 @@ std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::
     // number of nodes, symmetries and start tasks), at most a chunk of rollout rows. Small chunks keep
     // a decoding step's tensors in cache: on 1024 paper frames (one thread) greedy decoded 1233 /s
     // in chunks of 4096 rows, 1973 /s in chunks of 256 (128: the same), greedy8 51 -> 246 /s; the
-    // tours do not depend on it (docs/benchmarks.md, "Decoding on two threads").
+    // tours do not depend on it (docs/experiments/policy-decoding.md, "Decoding on two threads").
     constexpr size_t kChunkRows = 256;
     struct Job {
         size_t request;

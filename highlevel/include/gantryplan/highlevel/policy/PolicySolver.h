@@ -59,20 +59,20 @@ inline constexpr int kPolicyRegionsFromTasks = 50;
 
 // The threads the shipped policy solvers decode on (DecodeOptions::threads), fewer on a machine
 // of fewer cores: on this project's 2-core machines 2 threads decode a batch of 256 paper frames
-// 1.85x as fast as one and one frame 1.5x (docs/benchmarks.md, "Decoding on two threads").
+// 1.85x as fast as one and one frame 1.5x (docs/experiments/policy-decoding.md, "Decoding on two threads").
 inline constexpr int kPolicyDecodeThreads = 2;
 
 // How many region models decode the regions of the shipped solvers' frames below
 // kPolicyRegionsFromTasks (DecodeOptions::regionModelsBelow): the first two. A third region decode
 // of the paper's 18-task frames cost the batched greedy 1091 -> 848 frames/s on two threads
-// (docs/benchmarks.md, "A third regions model"), and their plans stay those of Table 2.
+// (docs/experiments/policy-decoding.md, "A third regions model"), and their plans stay those of Table 2.
 inline constexpr int kPolicyRegionModelsBelow = 2;
 
 // How many ways `policy` and `policy-greedy8` (and `auto`'s greedy8 decode) cut a frame of
 // kPolicyRegionsFromTasks tasks or more (DecodeOptions::cuts): two, the second along another
 // rotation of the same closed tour. On the validation seed the second cut, decoded by every
 // regions model, took greedy8 0.2-0.8 points shorter at 100 tasks (walls the most) for twice the
-// region decodes (docs/benchmarks.md, "Two cuts"). Multistart and sampling keep one cut.
+// region decodes (docs/experiments/policy-decoding.md, "Two cuts"). Multistart and sampling keep one cut.
 inline constexpr int kPolicyGreedyCuts = 2;
 
 // `policy` on frames decoded in regions alone (kPolicyRegionsFromTasks tasks and more): the first
@@ -81,7 +81,7 @@ inline constexpr int kPolicyGreedyCuts = 2;
 // (DecodeOptions::furtherCutModels). A region read mirrored is often decoded shorter, walls the
 // most; against four models with the second cut by two and no mirror, a 98-task frame on one
 // thread in 18.1 instead of 19.4 ms and on the validation seed 0.26 % shorter (open; walls of
-// 50-200 0.5-0.9 points) (docs/benchmarks.md, "Mirrored regions in `policy`").
+// 50-200 0.5-0.9 points) (docs/experiments/policy-decoding.md, "Mirrored regions in `policy`").
 inline constexpr int kPolicyGreedyRegionModels = 2;
 inline constexpr int kPolicyGreedyRegionSymmetries = 2;
 inline constexpr int kPolicyFurtherCutModels = 1;
@@ -98,7 +98,7 @@ inline constexpr int kPolicyFurtherCutModels = 1;
 // path-cost frame's matrix does not turn with the coordinates, so its readings disagree more, and
 // the matrix took seconds where the decode takes milliseconds; the paper's Euclidean 18-task frames
 // keep one reading (read twice, the batched paper frames 1161 -> 750 /s, under the 1000)
-// (docs/benchmarks.md, "Frames below 50 tasks read four ways").
+// (docs/experiments/policy-decoding.md, "Frames below 50 tasks read four ways").
 // `policy` also cuts frames of kPolicyStripCutsFromTasks tasks and more along strips
 // (DecodeOptions::stripCutsFromTasks, stripOrders in Regions.h): four further cuts, each decoded
 // as the second cut is. Long frames served from one end want petals, out along one strip of rows
@@ -117,7 +117,7 @@ inline constexpr int kPolicyStripCutsFromTasks = 150;
 // longer; a 200-task frame on two threads: multistart 0.18-0.24 -> 0.50-0.63 s, greedy8
 // 0.36-0.48 -> 0.50-0.65 s, sampling 0.19-0.25 -> 0.90-1.31 s. Every model on the strip cuts:
 // 0.05-0.2 points more for greedy8 and multistart on the validation seed, for twice (multistart)
-// to four times (greedy8) the strip decodes (docs/benchmarks.md, "Strip cuts in every decoder").
+// to four times (greedy8) the strip decodes (docs/experiments/policy-decoding.md, "Strip cuts in every decoder").
 inline constexpr int kPolicyStripCutModels = 1;
 inline constexpr int kPolicyWholeFrameSymmetries = 4;
 inline constexpr int kPolicyWholeFrameSymmetriesFromTasks = 20;
@@ -152,7 +152,7 @@ bool decodesInRegions(const Instance& instance, int regionsFromTasks);
 // How many regions models (the first) decode the regions of the shipped multistart, in `auto`
 // too: two. The second took multistart 0.18-0.20 points shorter on the mean of the 50-200-task
 // cells of the validation seed (walls of 30-50 tasks 0.5-0.9), as much as a second cut (0.18-0.22,
-// large frames only), for twice the rollouts (docs/benchmarks.md, "Multistart by two regions models").
+// large frames only), for twice the rollouts (docs/experiments/policy-decoding.md, "Multistart by two regions models").
 inline constexpr int kPolicyMultistartRegionModels = 2;
 
 // The first `count` of `regionModelFiles` (all of them if there are fewer), for the decoders
