@@ -177,9 +177,9 @@ PYBIND11_MODULE(_gantryplan, m) {
     py::class_<Visit>(m, "Visit",
                       "one stop of a tour: the task, the nails set there (a split delivery sets part of a demand); for a nail "
                       "line also the nail it starts at (station) and its direction (reversed)")
-        .def_readonly("task", &Visit::task)
-        .def_readonly("nails", &Visit::nails)
-        .def_readonly("pass_through", &Visit::passThrough)
+        .def_readonly("task", &Visit::task, "the task visited (1-based)")
+        .def_readonly("nails", &Visit::nails, "nails set at this visit")
+        .def_readonly("pass_through", &Visit::passThrough, "a visit that only passes (non-metric matrices): sets no nails")
         .def_readonly("station", &Visit::station, "a nail line's visit: the nail it starts at (0-based)")
         .def_readonly("reversed", &Visit::reversed, "a nail line's visit: toward the line's first nail")
         .def("__repr__",
@@ -197,19 +197,21 @@ PYBIND11_MODULE(_gantryplan, m) {
                  return s;
              }),
              py::arg("tours"), "tours as lists of (task, nails) pairs")
-        .def_property_readonly("tours",
-                               [](const Solution& s) {
-                                   std::vector<std::vector<Visit>> out;
-                                   for (const Tour& t : s.tours) out.push_back(t.visits);
-                                   return out;
-                               })
+        .def_property_readonly(
+            "tours",
+            [](const Solution& s) {
+                std::vector<std::vector<Visit>> out;
+                for (const Tour& t : s.tours) out.push_back(t.visits);
+                return out;
+            },
+            "lists of Visits, one list a tour")
         .def("__str__", [](const Solution& s) { return formatSolution(s); })
         .def("__eq__", [](const Solution& a, const Solution& b) { return a == b; });
 
     py::class_<ValidationReport>(m, "Validation",
                                  "the independent feasibility check of a solution: true when valid; errors says what is wrong")
-        .def_property_readonly("valid", &ValidationReport::valid)
-        .def_readonly("errors", &ValidationReport::errors)
+        .def_property_readonly("valid", &ValidationReport::valid, "whether the solution is feasible")
+        .def_readonly("errors", &ValidationReport::errors, "what makes it infeasible, one line each (empty when valid)")
         .def("__bool__", &ValidationReport::valid)
         .def("__repr__", [](const ValidationReport& r) {
             return r.valid() ? std::string("Validation(valid=True)")
@@ -233,17 +235,22 @@ PYBIND11_MODULE(_gantryplan, m) {
                 return Instance::fromMatrix(name, matrixFrom(matrix), demands, capacity, nodes ? pointsFrom(*nodes) : std::vector<Point3>{});
             },
             py::arg("name"), py::arg("matrix"), py::arg("demands"), py::arg("capacity"), py::arg("nodes") = py::none())
-        .def_property_readonly("name", &Instance::name)
-        .def_property_readonly("num_tasks", &Instance::numTasks)
-        .def_property_readonly("capacity", &Instance::capacity)
+        .def_property_readonly("name", &Instance::name, "the instance's name")
+        .def_property_readonly("num_tasks", &Instance::numTasks, "tasks, not counting the storage")
+        .def_property_readonly("capacity", &Instance::capacity, "magazine capacity Q, nails")
         .def_property_readonly(
             "demands", [](const Instance& i) { return std::vector<int>(i.demands().begin() + 1, i.demands().end()); },
             "nails of tasks 1..n, as the constructors take them (the storage, node 0, has none)")
-        .def_property_readonly("total_demand", &Instance::totalDemand)
-        .def_property_readonly("cost_matrix", [](const Instance& i) { return matrixArray(i.matrixRows()); })
-        .def_property_readonly("coordinates", [](const Instance& i) { return pointsArray(i.coordinates()); })
-        .def_property_readonly("cost_source", &Instance::costSource)
-        .def("with_capacity", &Instance::withCapacity, py::arg("capacity"))
+        .def_property_readonly("total_demand", &Instance::totalDemand, "nails of all tasks")
+        .def_property_readonly(
+            "cost_matrix", [](const Instance& i) { return matrixArray(i.matrixRows()); },
+            "(n+1) x (n+1) travel costs, node 0 the storage (metres, or seconds on a move table)")
+        .def_property_readonly(
+            "coordinates", [](const Instance& i) { return pointsArray(i.coordinates()); },
+            "(n+1) x 3 node positions, m (empty when the instance has none)")
+        .def_property_readonly("cost_source", &Instance::costSource,
+                               "where the costs came from (euclidean, oracle, rrtstar, ...)")
+        .def("with_capacity", &Instance::withCapacity, py::arg("capacity"), "the same instance with another magazine capacity")
         .def(
             "cost", [](const Instance& i, const Solution& s) { return solutionCost(i, s); }, py::arg("solution"),
             "travel of a solution, metres (the one cost evaluation)")
@@ -254,7 +261,7 @@ PYBIND11_MODULE(_gantryplan, m) {
             return "Instance('" + i.name() + "', tasks=" + std::to_string(i.numTasks()) + ", Q=" + std::to_string(i.capacity()) + ")";
         });
     m.def("read_instance", &readInstanceFile, py::arg("path"), "gantryplan JSON, DIMACS .sd or TSPLIB .vrp");
-    m.def("write_instance", &writeInstanceFile, py::arg("path"), py::arg("instance"));
+    m.def("write_instance", &writeInstanceFile, py::arg("path"), py::arg("instance"), "writes an instance as gantryplan JSON");
     m.def(
         "paper_instances",
         [](std::uint64_t seed, int count, int capacity) {
@@ -269,12 +276,18 @@ PYBIND11_MODULE(_gantryplan, m) {
     py::class_<SolveResult>(
         m, "SolveResult",
         "what a solver returned: the solution, its cost, the solver, the status (optimal, feasible, ...) and the seconds it took")
-        .def_readonly("solution", &SolveResult::solution)
-        .def_readonly("cost", &SolveResult::cost)
-        .def_property_readonly("status", [](const SolveResult& r) { return toString(r.stats.status); })
-        .def_property_readonly("seconds", [](const SolveResult& r) { return r.stats.seconds; })
-        .def_property_readonly("lower_bound", [](const SolveResult& r) { return r.stats.lowerBound; })
-        .def_property_readonly("solver", [](const SolveResult& r) { return r.stats.solver; })
+        .def_readonly("solution", &SolveResult::solution, "the tours")
+        .def_readonly("cost", &SolveResult::cost, "its cost on the instance's matrix")
+        .def_property_readonly(
+            "status", [](const SolveResult& r) { return toString(r.stats.status); },
+            "optimal, feasible, time-limit, no-solution, ...")
+        .def_property_readonly(
+            "seconds", [](const SolveResult& r) { return r.stats.seconds; }, "solve time, s")
+        .def_property_readonly(
+            "lower_bound", [](const SolveResult& r) { return r.stats.lowerBound; },
+            "a proven lower bound on the optimum, where the solver gives one (else 0)")
+        .def_property_readonly(
+            "solver", [](const SolveResult& r) { return r.stats.solver; }, "the solver that produced it")
         .def("__repr__", [](const SolveResult& r) {
             std::ostringstream os;
             os << "SolveResult(solver='" << r.stats.solver << "', status=" << toString(r.stats.status) << ", cost=" << r.cost
@@ -314,61 +327,72 @@ PYBIND11_MODULE(_gantryplan, m) {
         "solve and validate many instances: the policy solvers decode them as one batch (the same plans as one at a time; "
         "seconds is each instance's share), the others one at a time");
     m.def(
-        "set_policy_threads", [](int threads) { setPolicyComputeThreads(static_cast<int>(requireInteger("threads", threads, 1, 256))); },
-        py::arg("threads"));
+        "set_policy_threads",
+        [](int threads) { setPolicyComputeThreads(static_cast<int>(requireInteger("threads", threads, 1, 256))); },
+        py::arg("threads"), "threads of torch's CPU pool for every policy in this process (1..256)");
 
     py::class_<Workcell>(m, "Workcell",
                          "a gantry workcell: workspace, storage, tasks, obstacles (boxes, cylinders, meshes, an OctoMap), the "
                          "tool and its magazine (docs/workcells.md)")
-        .def_readonly("name", &Workcell::name)
-        .def_readonly("family", &Workcell::family)
-        .def_readonly("capacity", &Workcell::capacityNails)
-        .def_readonly("travel_height", &Workcell::travelHeight)
-        .def_property_readonly("storage", [](const Workcell& w) { return pointsArray({w.storage}); })
-        .def_property_readonly("tasks",
-                               [](const Workcell& w) {
-                                   std::vector<Point3> p;
-                                   for (const auto& t : w.tasks) p.push_back(t.position);
-                                   return pointsArray(p);
-                               })
-        .def_property_readonly("demands",
-                               [](const Workcell& w) {
-                                   std::vector<int> d;
-                                   for (const auto& t : w.tasks) d.push_back(t.demandNails);
-                                   return d;
-                               })
-        .def_property_readonly("boxes",
-                               [](const Workcell& w) {
-                                   std::vector<std::pair<py::array_t<double>, py::array_t<double>>> out;
-                                   for (const BoxObstacle& b : w.boxes)
-                                       out.push_back({pointsArray({b.min}), pointsArray({b.max})});
-                                   return out;
-                               })
-        .def("euclidean_instance", &Workcell::euclideanInstance)
+        .def_readonly("name", &Workcell::name, "the workcell's name")
+        .def_readonly("family", &Workcell::family, "the generator family it came from (\"\" when hand-made)")
+        .def_readonly("capacity", &Workcell::capacityNails, "magazine capacity, nails")
+        .def_readonly("travel_height", &Workcell::travelHeight, "tool-tip height for moves, m")
+        .def_property_readonly(
+            "storage", [](const Workcell& w) { return pointsArray({w.storage}); }, "1 x 3 position of the refill station, m")
+        .def_property_readonly(
+            "tasks",
+            [](const Workcell& w) {
+                std::vector<Point3> p;
+                for (const auto& t : w.tasks) p.push_back(t.position);
+                return pointsArray(p);
+            },
+            "n x 3 nailing points, m")
+        .def_property_readonly(
+            "demands",
+            [](const Workcell& w) {
+                std::vector<int> d;
+                for (const auto& t : w.tasks) d.push_back(t.demandNails);
+                return d;
+            },
+            "nails of tasks 1..n")
+        .def_property_readonly(
+            "boxes",
+            [](const Workcell& w) {
+                std::vector<std::pair<py::array_t<double>, py::array_t<double>>> out;
+                for (const BoxObstacle& b : w.boxes) out.push_back({pointsArray({b.min}), pointsArray({b.max})});
+                return out;
+            },
+            "(min, max) corners of each box obstacle, m")
+        .def("euclidean_instance", &Workcell::euclideanInstance, "its SDVRP instance on straight-line distances")
         .def(
-            "write", [](const Workcell& w, const std::filesystem::path& path) { writeWorkcellFile(path, w); }, py::arg("path"));
-    m.def("read_workcell", &readWorkcellFile, py::arg("path"));
+            "write", [](const Workcell& w, const std::filesystem::path& path) { writeWorkcellFile(path, w); }, py::arg("path"),
+            "writes the workcell file (gantryplan.workcell)");
+    m.def("read_workcell", &readWorkcellFile, py::arg("path"), "a workcell file (docs/workcells.md)");
     m.def(
         "generate_workcell",
         [](const std::string& family, std::uint64_t seed, int index) {
             return WorkcellGenerator().generate(parseWorkcellFamily(family), seed, index);
         },
         py::arg("family"), py::arg("seed") = 123, py::arg("index") = 0, "a random cluttered workcell (docs/workcells.md)");
-    m.def("default_scenario", [] { return defaultScenarioFile(); });
-    m.def("shipped_scenario", &shippedScenario, py::arg("file_name"));
-    m.def("data_directory", &dataDirectory);
+    m.def(
+        "default_scenario", [] { return defaultScenarioFile(); }, "the shipped default scenario's file");
+    m.def("shipped_scenario", &shippedScenario, py::arg("file_name"), "a shipped scenario's file by name");
+    m.def("data_directory", &dataDirectory, "where shipped data (models, scenarios, machines) is found");
 
     py::class_<PathCostMatrix>(
         m, "PathCostMatrix",
         "collision-free travel costs between the storage and every task (m), with the path behind each entry (docs/lowlevel.md)")
-        .def_property_readonly("builder", &PathCostMatrix::builder)
-        .def_property_readonly("costs", [](const PathCostMatrix& c) { return matrixArray(c.costs()); })
+        .def_property_readonly("builder", &PathCostMatrix::builder, "the builder that made it (rrtstar, oracle, euclidean)")
+        .def_property_readonly(
+            "costs", [](const PathCostMatrix& c) { return matrixArray(c.costs()); }, "(n+1) x (n+1) collision-free travel, m")
         .def(
-            "path", [](const PathCostMatrix& c, int i, int j) { return pointsArray(c.path(i, j)); }, py::arg("i"), py::arg("j"))
-        .def_property_readonly("detour_pairs", &PathCostMatrix::detourPairs)
-        .def_property_readonly("straight_pairs", &PathCostMatrix::straightPairs)
-        .def_readonly("seconds", &PathCostMatrix::seconds)
-        .def_readonly("from_cache", &PathCostMatrix::fromCache)
+            "path", [](const PathCostMatrix& c, int i, int j) { return pointsArray(c.path(i, j)); }, py::arg("i"), py::arg("j"),
+            "k x 3 collision-free polyline from node i to node j at travel height (InputError for a node that does not exist)")
+        .def_property_readonly("detour_pairs", &PathCostMatrix::detourPairs, "pairs whose path bends around an obstacle")
+        .def_property_readonly("straight_pairs", &PathCostMatrix::straightPairs, "pairs whose path is straight")
+        .def_readonly("seconds", &PathCostMatrix::seconds, "build time, s")
+        .def_readonly("from_cache", &PathCostMatrix::fromCache, "read from a cache entry instead of built")
         .def("instance", &PathCostMatrix::instance, py::arg("workcell"), "the workcell's SDVRP instance on these costs");
     m.def(
         "cost_matrix",
@@ -386,10 +410,11 @@ PYBIND11_MODULE(_gantryplan, m) {
     py::class_<Trajectory>(m, "Trajectory",
                            "the stitched, time-parameterised tool-tip trajectory of a plan: segments with per-axis limits, "
                            "samples, CSV and G-code (docs/trajectories.md)")
-        .def_property_readonly("duration", &Trajectory::duration)
-        .def_property_readonly("travel_length", &Trajectory::travelLength)
-        .def_property_readonly("path_length", &Trajectory::pathLength)
-        .def_property_readonly("segment_count", [](const Trajectory& t) { return t.segments().size(); })
+        .def_property_readonly("duration", &Trajectory::duration, "s from start to end")
+        .def_property_readonly("travel_length", &Trajectory::travelLength, "m of travel moves")
+        .def_property_readonly("path_length", &Trajectory::pathLength, "m of every move (travel, approach, retract, passes)")
+        .def_property_readonly(
+            "segment_count", [](const Trajectory& t) { return t.segments().size(); }, "segments (moves and dwells)")
         .def(
             "seconds_by_segment",
             [](const Trajectory& t) {
@@ -402,28 +427,31 @@ PYBIND11_MODULE(_gantryplan, m) {
             "s spent in each kind of segment: travel, approach, retract, nail, refill, halt, pass")
         .def("samples", &trajectorySamples, py::arg("dt") = 0.05,
              "dict of arrays: t (s), position and velocity (n x 3, m and m/s), segment, node, tour, kind")
-        .def("csv", &trajectoryToCsv, py::arg("dt") = 0.05)
+        .def("csv", &trajectoryToCsv, py::arg("dt") = 0.05, "samples every dt s as CSV text (the file plan writes)")
         .def(
             "gcode", [](const Trajectory& t, const std::string& title) { return trajectoryToGcode(t, title); },
-            py::arg("title") = "gantryplan");
+            py::arg("title") = "gantryplan", "the G-code program plan writes (program.gcode)");
 
     py::class_<Plan>(m, "Plan",
                      "a workcell planned end to end: path costs, instance, sequence, trajectory and its re-validation, stage "
                      "times (docs/python.md)")
-        .def_readonly("workcell", &Plan::workcell)
-        .def_readonly("matrix", &Plan::matrix)
-        .def_readonly("instance", &Plan::instance)
-        .def_readonly("result", &Plan::result)
-        .def_readonly("solver", &Plan::solverLabel)
-        .def_readonly("trajectory", &Plan::trajectory)
-        .def_property_readonly("valid", [](const Plan& p) { return p.check.valid; })
-        .def_property_readonly("stage_seconds",
-                               [](const Plan& p) {
-                                   const PlanStageSeconds& s = p.seconds;
-                                   return std::map<std::string, double>{{"map", s.map},       {"cost_matrix", s.costMatrix},
-                                                                        {"solve", s.solve},   {"stitch", s.stitch},
-                                                                        {"validate", s.validate}, {"total", s.total}};
-                               })
+        .def_readonly("workcell", &Plan::workcell, "the workcell planned")
+        .def_readonly("matrix", &Plan::matrix, "its path-cost matrix")
+        .def_readonly("instance", &Plan::instance, "the SDVRP instance sequenced")
+        .def_readonly("result", &Plan::result, "the sequence and its cost")
+        .def_readonly("solver", &Plan::solverLabel, "the solver label (e.g. auto: exact (proven))")
+        .def_readonly("trajectory", &Plan::trajectory, "the stitched, re-validated trajectory")
+        .def_property_readonly(
+            "valid", [](const Plan& p) { return p.check.valid; },
+            "whether re-validation found it collision-free within the limits")
+        .def_property_readonly(
+            "stage_seconds",
+            [](const Plan& p) {
+                const PlanStageSeconds& s = p.seconds;
+                return std::map<std::string, double>{{"map", s.map},       {"cost_matrix", s.costMatrix}, {"solve", s.solve},
+                                                     {"stitch", s.stitch}, {"validate", s.validate},      {"total", s.total}};
+            },
+            "s of each planning stage: map, cost_matrix, solve, stitch, validate, total")
         .def(
             "write",
             [](const Plan& p, const std::filesystem::path& folder, double sampleSeconds) {
@@ -466,35 +494,42 @@ PYBIND11_MODULE(_gantryplan, m) {
     py::class_<PhasePlan>(m, "PhasePlan",
                           "one phase of an element plan (the frame or a board layer, by one unit): its lines, sequence, "
                           "trajectory and baselines (docs/lines.md)")
-        .def_readonly("name", &PhasePlan::name)
-        .def_property_readonly("unit", [](const PhasePlan& p) { return p.unit.code; })
-        .def_readonly("turned", &PhasePlan::turned)
-        .def_readonly("start_magazine", &PhasePlan::startMagazine)
-        .def_property_readonly("tasks", [](const PhasePlan& p) { return p.tasks.size(); })
-        .def_property_readonly("nails", [](const PhasePlan& p) { return p.instance->totalNails(); })
-        .def_property_readonly("solution", [](const PhasePlan& p) { return p.result.solution; })
+        .def_readonly("name", &PhasePlan::name, "the phase (frame, PLI1, ...; with its unit when several share a layer)")
+        .def_property_readonly(
+            "unit", [](const PhasePlan& p) { return p.unit.code; }, "the WUP code of the unit that nails it")
+        .def_readonly("turned", &PhasePlan::turned, "the element lies outside up")
+        .def_readonly("start_magazine", &PhasePlan::startMagazine, "nails in the unit's magazine when the phase begins")
+        .def_property_readonly(
+            "tasks", [](const PhasePlan& p) { return p.tasks.size(); }, "nail lines and joints of the phase")
+        .def_property_readonly(
+            "nails", [](const PhasePlan& p) { return p.instance->totalNails(); }, "nails of the phase")
+        .def_property_readonly(
+            "solution", [](const PhasePlan& p) { return p.result.solution; }, "its sequence of line visits")
         .def_property_readonly(
             "cost", [](const PhasePlan& p) { return p.result.cost; }, "s of the cycle but the shots")
         .def_property_readonly(
             "moves", [](const PhasePlan& p) { return p.result.cost - p.passCost; }, "s but the shots and the passes")
-        .def_property_readonly("baselines",
-                               [](const PhasePlan& p) {
-                                   const PhaseBaselines& b = p.baselines;
-                                   return std::map<std::string, double>{{"written_moves", b.writtenMoves},
-                                                                        {"nearest_neighbour_moves", b.nearestNeighbourMoves},
-                                                                        {"moves_lower_bound", b.movesLowerBound},
-                                                                        {"unavoidable", b.unavoidable}};
-                               })
-        .def_readonly("trajectory", &PhasePlan::trajectory)
-        .def_property_readonly("valid", [](const PhasePlan& p) { return p.check.valid; });
+        .def_property_readonly(
+            "baselines",
+            [](const PhasePlan& p) {
+                const PhaseBaselines& b = p.baselines;
+                return std::map<std::string, double>{{"written_moves", b.writtenMoves},
+                                                     {"nearest_neighbour_moves", b.nearestNeighbourMoves},
+                                                     {"moves_lower_bound", b.movesLowerBound},
+                                                     {"unavoidable", b.unavoidable}};
+            },
+            "s of the file order, nearest neighbour and a lower bound on the same costs (docs/lines.md)")
+        .def_readonly("trajectory", &PhasePlan::trajectory, "its trajectory")
+        .def_property_readonly(
+            "valid", [](const PhasePlan& p) { return p.check.valid; }, "whether re-validation found it collision-free");
     py::class_<ElementPlan>(
         m, "ElementPlan",
         "a real element (WUP file) planned phase by phase on a machine: every nail line, each nail set once (docs/lines.md)")
-        .def_readonly("element", &ElementPlan::elementName)
-        .def_readonly("phases", &ElementPlan::phases)
-        .def_property_readonly("nails", &ElementPlan::nails)
-        .def_property_readonly("cycle_seconds", &ElementPlan::cycleSeconds)
-        .def("summary", &elementPlanSummary)
+        .def_readonly("element", &ElementPlan::elementName, "the element's name")
+        .def_readonly("phases", &ElementPlan::phases, "the PhasePlans in the order they run")
+        .def_property_readonly("nails", &ElementPlan::nails, "nails of every phase")
+        .def_property_readonly("cycle_seconds", &ElementPlan::cycleSeconds, "every phase's trajectory and unit change, s")
+        .def("summary", &elementPlanSummary, "the paragraph plan --element prints")
         .def("write", &writeElementPlanFiles, py::arg("folder"), "plan.json, plan.svg, per phase <phase>.gcode/.csv/.html");
     m.def(
         "plan_element",
@@ -538,11 +573,13 @@ PYBIND11_MODULE(_gantryplan, m) {
         m, "ExecutionState",
         "where a plan stands: the tool (position, velocity), the magazine, every task's nails done and owed "
         "(docs/replanning.md); write() gives the file `gantryplan state` writes")
-        .def_readonly("plan_id", &ExecutionState::planId)
-        .def_readonly("magazine_nails", &ExecutionState::magazineNails)
-        .def_property_readonly("owed_nails", &ExecutionState::owedNails)
-        .def_property_readonly("tool_position", [](const ExecutionState& st) { return pointsArray({st.tool.position}); })
-        .def_property_readonly("tool_velocity", [](const ExecutionState& st) { return pointsArray({st.tool.velocity}); })
+        .def_readonly("plan_id", &ExecutionState::planId, "the plan it is of")
+        .def_readonly("magazine_nails", &ExecutionState::magazineNails, "nails in the magazine")
+        .def_property_readonly("owed_nails", &ExecutionState::owedNails, "nails still owed, all tasks")
+        .def_property_readonly(
+            "tool_position", [](const ExecutionState& st) { return pointsArray({st.tool.position}); }, "1 x 3 tool tip, m")
+        .def_property_readonly(
+            "tool_velocity", [](const ExecutionState& st) { return pointsArray({st.tool.velocity}); }, "1 x 3 tool velocity, m/s")
         .def_property_readonly(
             "owed",
             [](const ExecutionState& st) {
@@ -553,7 +590,7 @@ PYBIND11_MODULE(_gantryplan, m) {
             "nails still owed by task 1..n")
         .def(
             "write", [](const ExecutionState& st, const std::string& path) { writeExecutionStateFile(path, st); },
-            py::arg("path"))
+            py::arg("path"), "writes the state file (gantryplan.execution_state, what `gantryplan state` writes)")
         .def("__repr__", [](const ExecutionState& st) {
             return "ExecutionState(plan=" + st.planId + ", magazine=" + std::to_string(st.magazineNails) +
                    ", owed=" + std::to_string(st.owedNails()) + " nails)";

@@ -172,11 +172,29 @@ def test_continue_element_owes_the_rest_of_the_phase_and_refuses_a_bad_stop():
         gp.continue_element(plan, "PLX", 1.0)
 
 
-def test_the_package_says_its_version_and_every_class_what_it_is():
+def test_the_package_says_its_version_and_every_class_function_and_property_what_it_is():
     assert len(gp.__version__.split(".")) == 3 and all(part.isdigit() for part in gp.__version__.split("."))
-    for cls in (gp.Visit, gp.Solution, gp.Instance, gp.SolveResult, gp.Workcell, gp.PathCostMatrix, gp.Trajectory, gp.Plan,
-                gp.PhasePlan, gp.ElementPlan):
-        assert cls.__doc__ and len(cls.__doc__) > 20, cls
+    undocumented = []
+    for name in dir(gp):
+        if name.startswith("_"):
+            continue
+        thing = getattr(gp, name)
+        if isinstance(thing, type):
+            if issubclass(thing, Exception):
+                continue
+            if not (thing.__doc__ and len(thing.__doc__) > 20):
+                undocumented.append(name)
+            for member, value in vars(thing).items():
+                if member.startswith("_"):
+                    continue
+                doc = value.__doc__ if isinstance(value, property) else getattr(value, "__doc__", "")
+                # pybind11 writes a function's signature as its first line: a docstring adds more.
+                lines = [line for line in (doc or "").split("\n") if line.strip()]
+                if not lines or (not isinstance(value, property) and len(lines) < 2):
+                    undocumented.append(name + "." + member)
+        elif callable(thing) and len([line for line in (thing.__doc__ or "").split("\n") if line.strip()]) < 2:
+            undocumented.append(name)
+    assert undocumented == []
 
 
 def test_solvers_are_kept_between_calls_and_answer_the_same():
