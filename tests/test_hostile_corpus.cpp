@@ -19,8 +19,11 @@
 #include "gantryplan/environments/Workcell.h"
 #include "gantryplan/highlevel/InstanceJson.h"
 #include "gantryplan/highlevel/SolutionJson.h"
+#include "gantryplan/pipeline/DataPaths.h"
 #include "gantryplan/pipeline/ElementInspection.h"
+#include "gantryplan/pipeline/ExecutionState.h"
 #include "gantryplan/pipeline/Machine.h"
+#include "gantryplan/pipeline/PlanFiles.h"
 
 namespace gantryplan {
 namespace {
@@ -208,6 +211,9 @@ int runCli(const std::vector<std::string>& args, std::string& stderrText) {
     cli::addCompareCommand(app, exitCode);
     cli::addReportCommand(app, exitCode);
     cli::addInspectCommand(app, exitCode);
+    cli::addStateCommand(app, exitCode);
+    cli::addReplanCommand(app, exitCode);
+    cli::addSimulateCommand(app, exitCode);
     std::vector<std::string> words{"gantryplan"};
     words.insert(words.end(), args.begin(), args.end());
     std::vector<char*> argv;
@@ -226,11 +232,22 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
 }
 
 TEST(HostileCorpus, EveryBadCommandLineExitsWithCode2NamingTheOption) {
-    const std::filesystem::path out = test::freshTempDir("corpus-cli") / "out";
+    const std::filesystem::path work = test::freshTempDir("corpus-cli"), out = work / "out";
+    // The plan and state the state/replan rows start from: the default scenario, planned quickly.
+    PlanSettings settings;
+    settings.costs = "oracle";
+    settings.solver = "nn";
+    const Plan plan = planWorkcell(readWorkcellFile(defaultScenarioFile()), settings);
+    PlanFileOptions files;
+    files.scenarioFile = defaultScenarioFile();
+    writePlanFiles(plan, work / "plan", files);
+    writeExecutionStateFile(work / "state.json", executionStateAt(plan, 30));
     int checked = 0;
     for (const Case& c : corpus()) {
         if (c.kind != "cli") continue;
         std::string line = replaceAll(c.target, "{instance}", (hostileDir() / "seeds" / "instance.json").string());
+        line = replaceAll(line, "{plan}", (work / "plan" / "plan.json").string());
+        line = replaceAll(line, "{state}", (work / "state.json").string());
         line = replaceAll(line, "{workcell}", sourcePath("environments/scenarios/mixed-s123-000.json").string());
         line = replaceAll(line, "{wup}", (test::testDataDir() / "wup" / "wall-latin1-crlf.wup").string());
         line = replaceAll(line, "{out}", out.string());

@@ -381,6 +381,26 @@ cli("plan --element {wup} --time-limit 0 --out {out}", "time-limit")
 cli("compare --element {wup} --count 3 --out {out}", "--count does not apply to --element")
 cli("compare --element /nonexistent/e.wup --out {out}", "/nonexistent/e.wup")
 
+# Where a plan stands and its continuation ({plan}: a plan of the default scenario, {state}: its
+# state at 30 s, both written by the test before these rows run).
+cli("state --plan {plan} --time -1 --out {out}", "--time")
+cli("state --plan {plan} --time 1e9 --out {out}", "outside the plan's")
+cli("state --plan {plan} --event 99999 --out {out}", "event 99999", "plan's events")
+cli("state --plan /nonexistent/plan.json --time 1 --out {out}", "/nonexistent/plan.json", "no such file")
+cli("state --plan {instance} --time 1 --out {out}", "schema", "gantryplan.plan")
+cli("replan --plan {plan} --state {state} --add-obstacle box:1,2,3 --out {out}", "--add-obstacle", "a box takes 6")
+cli("replan --plan {plan} --state {state} --add-obstacle box:0,0,0,1e9,1e9,1e9 --out {out}", "--add-obstacle", "10000 m")
+cli("replan --plan {plan} --state {state} --add-obstacle cylinder:1,1,-1,0,1 --out {out}", "--add-obstacle", "radius > 0")
+cli("replan --plan {plan} --state {instance} --out {out}", "schema", "gantryplan.execution_state")
+cli("replan --plan {plan} --state {state} --solver teleport --out {out}", "teleport")
+cli("replan --plan {plan} --state /nonexistent/state.json --out {out}", "/nonexistent/state.json")
+cli("state --element {wup} --phase nowhere --time 1 --out {out}", "--phase nowhere", "not a phase")
+cli("replan --element {wup} --phase PLI1 --time 1 --failed-nail 99:99 --out {out}", "failed nail 99", "not a nail of phase PLI1")
+cli("replan --element {wup} --phase PLI1 --time 1e9 --out {out}", "--time")
+cli("replan --element {wup} --phase PLI1 --time 5 --add-line 0,0,0,0,0 --out {out}", "--add-line", "SPACING > 0")
+cli("simulate --disruptions -1", "--disruptions")
+cli("simulate --element {wup} --disruptions 1000001", "--disruptions")
+
 
 here = os.path.dirname(os.path.abspath(__file__))
 with open(os.path.join(here, "corpus.tsv"), "w") as f:
