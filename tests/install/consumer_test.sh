@@ -33,4 +33,8 @@ test -s consumer-out/plan.json
 env -u GANTRYPLAN_DATA_DIR -u GANTRYPLAN_POLICY "$work/moved/bin/gantryplan" plan --costs oracle --cache '' --out cli-out > cli.txt
 grep -q "scenario beams-s123-000" cli.txt || { cat cli.txt; exit 1; }
 test -s cli-out/plan.json
+# A policy decode from the moved prefix: the policy library is found beside the others and loaded.
+env -u GANTRYPLAN_DATA_DIR -u GANTRYPLAN_POLICY "$work/moved/bin/gantryplan" solve --solver policy \
+    --instance "$source/tests/data/benchmarks/sdvrp/SET-4/eil22.sd" > policy.txt
+grep -q "tour 1" policy.txt || { cat policy.txt; exit 1; }
 echo "installed package: consumer and CLI planned the shipped scenario from a moved prefix"
