@@ -268,6 +268,19 @@ TEST(Cli, LoadsTorchOnlyWhenAPolicyDecodes) {
     EXPECT_NE(solve.err.find("libtorch_cpu"), std::string::npos);
 }
 
+TEST(Cli, ACutMapIsRefusedOnOneLineWithOctoMapsReasonAndNothingElseOnStderr) {
+    // OctoMap prints its own "ERROR: ..." to stderr while it reads; that is captured and becomes
+    // the reason in our one line.
+    const fs::path dir = tempDir("cut-map");
+    const std::string whole = slurp(fs::path(GANTRYPLAN_SOURCE_DIR) / "environments" / "scenarios" / "maps" / "geb079.bt");
+    std::ofstream(dir / "cut.bt", std::ios::binary) << whole.substr(0, 3000);
+    const CliRun r = run("workcells --map cut.bt --map-window 0 0 5 5 --out cells", dir);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("cut.bt: cannot read binary OctoMap (.bt): Tree size mismatch"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "cells"));
+}
+
 TEST(Cli, ReportDrawsATrainingLogAndRefusesBadOnes) {
     const fs::path dir = tempDir("report");
     const std::string log = std::string(GANTRYPLAN_SOURCE_DIR) + "/models/paper-q100.log.csv";

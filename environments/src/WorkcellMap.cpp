@@ -2,10 +2,12 @@
 
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
@@ -100,28 +102,58 @@ std::string formatCount(double count) {
 
 // Holds the library's own diagnostics while it reads a map (it prints them on std::cerr/std::cout
 // and returns only false): they are kept for the error message instead of printed.
+// What OctoMap prints while it reads a file (std::cout, std::cerr, and stderr itself, where its
+// OCTOMAP_ERROR writes): kept off the terminal and given back as the reason a read failed, so
+// that an error is one line of ours. Redirecting stderr is process-wide: maps are read before any
+// other thread of ours writes there.
 class CapturedLibraryOutput {
 public:
-    CapturedLibraryOutput() : err_(std::cerr.rdbuf(text_.rdbuf())), out_(std::cout.rdbuf(text_.rdbuf())) {}
+    CapturedLibraryOutput() : err_(std::cerr.rdbuf(text_.rdbuf())), out_(std::cout.rdbuf(text_.rdbuf())) {
+        std::fflush(stderr);
+        file_ = std::tmpfile();
+        saved_ = file_ ? ::dup(STDERR_FILENO) : -1;
+        if (saved_ >= 0) ::dup2(::fileno(file_), STDERR_FILENO);
+    }
     ~CapturedLibraryOutput() {
+        restoreStderr();
+        if (file_) std::fclose(file_);
         std::cerr.rdbuf(err_);
         std::cout.rdbuf(out_);
     }
+    CapturedLibraryOutput(const CapturedLibraryOutput&) = delete;
+    CapturedLibraryOutput& operator=(const CapturedLibraryOutput&) = delete;
     // The last "ERROR: ..." line the library printed, as ": ..." (or "").
-    std::string lastError() const {
-        std::istringstream lines(text_.str());
+    std::string lastError() {
+        restoreStderr();
+        std::string all = text_.str();
+        if (file_) {
+            std::rewind(file_);
+            char buffer[4096];
+            for (size_t got; (got = std::fread(buffer, 1, sizeof buffer, file_)) > 0;) all.append(buffer, got);
+        }
+        std::istringstream lines(all);
         std::string line, last;
         while (std::getline(lines, line))
             if (line.rfind("ERROR: ", 0) == 0) last = line.substr(7);
         for (char& c : last)
             if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+        while (!last.empty() && last.back() == ' ') last.pop_back();
         return last.empty() ? "" : ": " + last;
     }
 
 private:
+    void restoreStderr() {
+        if (saved_ < 0) return;
+        std::fflush(stderr);
+        ::dup2(saved_, STDERR_FILENO);
+        ::close(saved_);
+        saved_ = -1;
+    }
     std::ostringstream text_;
     std::streambuf* err_;
     std::streambuf* out_;
+    std::FILE* file_ = nullptr;
+    int saved_ = -1;
 };
 
 // The header both OctoMap formats share ("id", "size", "res", then "data"), checked before the
