@@ -36,7 +36,9 @@ add_library(gantryplan_highlevel
   src/lines/LineNearestNeighbour.cpp
   src/lines/LineSolvers.cpp
   src/PolicyConfig.cpp
+  src/PolicyPlugin.cpp
   src/PolicySolver.cpp
+  src/ValidationShares.cpp
 )
 target_link_libraries(gantryplan_highlevel PUBLIC gantryplan_model PRIVATE PkgConfig::CBC ${CMAKE_DL_LIBS})
 # The policy solvers load the policy library beside this one on their first decode (PolicyPlugin.h).

@@ -111,8 +111,9 @@ void removeStaleTemporaries(const fs::path& folder, const std::set<std::string>&
                      inner.increment(ignored)) {
                     struct stat st {};
                     const fs::path back = where / base / inner->path().filename();
+                    std::error_code missing;  // not the outer loop's code: an error there ends that loop
                     if (::lstat(inner->path().c_str(), &st) == 0 && S_ISDIR(st.st_mode) &&
-                        !fs::exists(fs::symlink_status(back, ec)))
+                        !fs::exists(fs::symlink_status(back, missing)))
                         ::rename(inner->path().c_str(), back.c_str());
                 }
                 fs::remove_all(it->path(), ignored);

@@ -1,70 +1,17 @@
-// The policy solvers without torch: the shipped decode rules, and a PolicySolver that loads the
-// policy library (PolicyPlugin.h) and its decoder on the first decode (docs/policy.md "Loading").
+// The policy solvers without torch: the shipped decode rules, and a PolicySolver that makes its
+// decoder in the policy library (PolicyPlugin.h) on the first decode (docs/policy.md "Loading").
 #include "gantryplan/highlevel/policy/PolicySolver.h"
 
-#include <dlfcn.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <set>
 #include <thread>
 
 #include "PolicyPlugin.h"
 #include "gantryplan/core/Error.h"
 #include "gantryplan/highlevel/SolverRegistry.h"
-#include "gantryplan/highlevel/policy/Trainer.h"
 
 namespace gantryplan {
-
-namespace {
-std::atomic<bool> loaded{false};
-std::atomic<int> requestedThreads{0};  // set before the library was loaded: applied when it is
-
-// The policy library beside this one (the build's lib/ or the installed lib/), unless
-// GANTRYPLAN_POLICY_LIBRARY names another file.
-std::filesystem::path policyLibraryFile() {
-    if (const char* named = std::getenv("GANTRYPLAN_POLICY_LIBRARY"); named && *named) return named;
-    Dl_info self{};
-    if (dladdr(reinterpret_cast<void*>(&policyPluginLoaded), &self) && self.dli_fname)
-        return std::filesystem::path(self.dli_fname).parent_path() / GANTRYPLAN_POLICY_LIBRARY_NAME;
-    return GANTRYPLAN_POLICY_LIBRARY_NAME;
-}
-
-const PolicyPluginApi& loadPolicyPlugin() {
-    const std::filesystem::path file = policyLibraryFile();
-    void* library = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!library) throw IoError("cannot load the policy library " + file.string() + ": " + dlerror());
-    using Entry = const PolicyPluginApi* (*)();
-    auto entry = reinterpret_cast<Entry>(dlsym(library, "gantryplan_policy_plugin"));
-    const PolicyPluginApi* api = entry ? entry() : nullptr;
-    if (!api || api->version != kPolicyPluginVersion)
-        throw IoError(file.string() + " is not this build's policy library (plugin version " +
-                      std::to_string(api ? api->version : 0) + ", expected " + std::to_string(kPolicyPluginVersion) + ")");
-    if (const int threads = requestedThreads.load(); threads > 0) api->setComputeThreads(threads);
-    loaded = true;
-    return *api;
-}
-}  // namespace
-
-const PolicyPluginApi& policyPlugin() {
-    static const PolicyPluginApi& api = loadPolicyPlugin();
-    return api;
-}
-
-bool policyPluginLoaded() { return loaded; }
-
-void setPolicyComputeThreads(int threads) {
-    requestedThreads = threads;
-    if (loaded) policyPlugin().setComputeThreads(threads);
-}
-
-TrainSummary trainPolicy(const TrainOptions& options) { return policyPlugin().train(options); }
-
-void exportPolicy(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile) {
-    policyPlugin().exportPolicy(checkpoint, modelFile);
-}
 
 PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
                            const std::vector<std::filesystem::path>& regionModelFiles,
@@ -78,13 +25,13 @@ PolicySolver::PolicySolver(std::string name, const std::filesystem::path& modelF
         throw InputError(name_ + ": a cut of " + std::to_string(decode_.wideCutMagazines) +
                          " magazines per region needs its own region models (none given)");
     // A missing file is named now, before any long work; its contents are read on the first decode.
-    for (const std::vector<std::filesystem::path>* files : {&regionModelFiles_, &wideRegionModelFiles_})
-        for (const std::filesystem::path& f : *files) {
-            std::error_code ec;
-            if (!std::filesystem::exists(f, ec)) throw InputError(f.string() + ": no such policy file");
-        }
-    std::error_code ec;
-    if (!std::filesystem::exists(modelFile_, ec)) throw InputError(modelFile_.string() + ": no such policy file");
+    std::vector<std::filesystem::path> files{modelFile_};
+    files.insert(files.end(), regionModelFiles_.begin(), regionModelFiles_.end());
+    files.insert(files.end(), wideRegionModelFiles_.begin(), wideRegionModelFiles_.end());
+    for (const std::filesystem::path& f : files) {
+        std::error_code ec;
+        if (!std::filesystem::exists(f, ec)) throw InputError(f.string() + ": no such policy file");
+    }
 }
 
 PolicySolver::~PolicySolver() = default;
@@ -119,44 +66,6 @@ bool policyReadsTurned(const Instance& instance) {
     // Clearly fewer: a quarter more distinct y than x and at least two, so that scattered points
     // whose millimetres happen to coincide once are read as given.
     return ys.size() >= xs.size() + std::max<size_t>(2, (xs.size() + 3) / 4);
-}
-
-IndexRange validationShare(int total, int rank, int worldSize) {
-    const int base = total / worldSize, extra = total % worldSize;
-    return IndexRange{rank * base + std::min(rank, extra), base + (rank < extra ? 1 : 0)};
-}
-
-namespace {
-void requireValidationBatches(int batches, int total) {
-    if (batches < 1 || batches > std::max(1, total))
-        throw InputError("validation: the batch count must be in 1.." + std::to_string(std::max(1, total)) + ", got " +
-                         std::to_string(batches));
-}
-}  // namespace
-
-std::vector<Instance> validationInstances(const InstanceGenerator& generate, std::uint64_t seed, int total, int batches,
-                                          IndexRange share) {
-    requireValidationBatches(batches, total);
-    return validationInstances(std::vector<InstanceGenerator>(static_cast<size_t>(batches), generate), seed, total, share);
-}
-
-std::vector<Instance> validationInstances(const std::vector<InstanceGenerator>& batchStreams, std::uint64_t seed, int total,
-                                          IndexRange share) {
-    const int batches = static_cast<int>(batchStreams.size());
-    requireValidationBatches(batches, total);
-    std::vector<Instance> out;
-    int batchFirst = 0;  // the set's index of batch k's first instance
-    for (int k = 0; k < batches; ++k) {
-        const IndexRange batch = validationShare(total, k, batches);
-        const int from = std::max(share.first, batchFirst), to = std::min(share.first + share.count, batchFirst + batch.count);
-        if (from < to) {
-            std::vector<Instance> part =
-                batchStreams[static_cast<size_t>(k)](seed + (static_cast<std::uint64_t>(k) << 40), from - batchFirst, to - from);
-            for (Instance& instance : part) out.push_back(std::move(instance));
-        }
-        batchFirst += batch.count;
-    }
-    return out;
 }
 
 std::vector<std::filesystem::path> firstRegionModels(const std::vector<std::filesystem::path>& regionModelFiles, int count) {

@@ -141,21 +141,21 @@ std::string machineToJsonText(const Machine& m) {
                          {"tool", toolShapeToJson(u.tool)},
                          {"offset_m", point3Json(u.offset)},
                          {"change_s", u.changeSeconds}});
-    const nlohmann::json j = {{"schema", kMachineSchema},
-                              {"version", kMachineVersion},
-                              {"name", m.name},
-                              {"table_m", {{"min", point3Json(m.tableMin)}, {"max", point3Json(m.tableMax)}}},
-                              {"element_origin_m", point3Json(m.elementOrigin)},
-                              {"travel_height_m", m.travelHeight},
-                              {"axes", {{"max_velocity_m_s", point3Json(m.maxVelocity)}, {"max_acceleration_m_s2", point3Json(m.maxAcceleration)}}},
-                              {"approach", {{"speed_m_s", m.approachSpeed}, {"standoff_m", m.approachStandoff}}},
-                              {"refill_station", {{"position_m", point3Json(m.refillStation)}, {"refill_s", m.refillSeconds}}},
-                              {"nail_spacing", toString(m.nailSpacing)},
-                              {"nails_framing", m.nailsFraming},
-                              {"units", units}};
-    nlohmann::json out = j;
-    if (m.clearance) out["clearance_m"] = *m.clearance;
-    return out.dump(2) + "\n";
+    nlohmann::json j = {
+        {"schema", kMachineSchema},
+        {"version", kMachineVersion},
+        {"name", m.name},
+        {"table_m", {{"min", point3Json(m.tableMin)}, {"max", point3Json(m.tableMax)}}},
+        {"element_origin_m", point3Json(m.elementOrigin)},
+        {"travel_height_m", m.travelHeight},
+        {"axes", {{"max_velocity_m_s", point3Json(m.maxVelocity)}, {"max_acceleration_m_s2", point3Json(m.maxAcceleration)}}},
+        {"approach", {{"speed_m_s", m.approachSpeed}, {"standoff_m", m.approachStandoff}}},
+        {"refill_station", {{"position_m", point3Json(m.refillStation)}, {"refill_s", m.refillSeconds}}},
+        {"nail_spacing", toString(m.nailSpacing)},
+        {"nails_framing", m.nailsFraming},
+        {"units", units}};
+    if (m.clearance) j["clearance_m"] = *m.clearance;
+    return j.dump(2) + "\n";
 }
 
 void applyMachine(const Machine& machine, Workcell& workcell, PlanSettings& settings) {

@@ -12,22 +12,15 @@ namespace gantryplan {
 
 class TorchPolicySolver final : public Solver {
 public:
-    // Loads `modelFile` (InputError naming the file when it is missing or not a policy file), and
-    // `regionModelFiles` for the regions of region decoding (empty: `modelFile` decodes them):
-    // every region is decoded by each of them and keeps the shortest tours.
-    // `wideRegionModelFiles` decode the regions of DecodeOptions::wideCutMagazines magazines (each
-    // region the shortest of them); InputError when that cut is asked for without them.
+    // As PolicySolver's (highlevel/policy/PolicySolver.h), with the models loaded here: InputError
+    // naming a file that is missing or not a policy file.
     TorchPolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
                       const std::vector<std::filesystem::path>& regionModelFiles = {},
                       const std::vector<std::filesystem::path>& wideRegionModelFiles = {});
     ~TorchPolicySolver() override;
 
     std::string name() const override { return name_; }
-    // Decodes with the instance's own matrix (coordinates required); sampling draws from a
-    // generator seeded by options.seed and the decode seed, so calls never share random state.
     SolveResult solve(const Instance& instance, const SolveOptions& options) const override;
-    // Many instances at once: those of one size decode as one batch (one encoder pass for all their
-    // symmetries), with the same tours as one at a time. stats.seconds is the batch's time per instance.
     std::vector<SolveResult> solveBatch(const std::vector<const Instance*>& instances,
                                         const SolveOptions& options) const override;
     bool solvesInBatches() const override { return true; }
