@@ -17,6 +17,8 @@ PACKAGES=(
   coinor-libcbc-dev coinor-libcgl-dev coinor-libclp-dev coinor-libosi-dev coinor-libcoinutils-dev
   libtbb-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
+  python3-venv python3-pip python3-setuptools python3-wheel  # the Python package's install test
+  clang-format  # scripts/check-format.sh (git clang-format-14), run by the test suite
   zlib1g-dev chromium  # the plan viewer's browser test: headless page load, PNG decoding
 )
 
