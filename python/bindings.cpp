@@ -115,6 +115,58 @@ const Solver& keptSolver(const std::string& name, const std::string& model) {
     return *s;
 }
 
+// plan()'s and Planner()'s settings, bounded as the CLI bounds its options.
+PlanSettings planSettingsFrom(const std::string& costs, const std::string& solver, const std::string& model, double timeLimit,
+                              double polish, std::uint64_t seed, const std::string& cache, const std::string& objective,
+                              const std::string& moves, double blendTolerance, double clearance) {
+    requireTimeLimit("time_limit", timeLimit);
+    requireNumber("polish", polish, 0, PlanSettings::kMaxSeconds);
+    requireNumber("clearance", clearance, 0, PlanSettings::kMaxClearance);
+    PlanSettings s;
+    s.costs = costs;
+    s.solver = solver;
+    s.model = model;
+    s.timeLimitSeconds = timeLimit;
+    s.polishSeconds = polish;
+    s.seed = seed;
+    s.cache = cache;
+    s.motion = MotionSettings::fromNames(objective, moves, blendTolerance);
+    s.clearance = clearance;
+    return s;
+}
+#define PLAN_SETTINGS_ARGS                                                                                         \
+    py::arg("costs") = "rrtstar", py::arg("solver") = "auto", py::arg("model") = "", py::arg("time_limit") = 60.0, \
+    py::arg("polish") = 0.0, py::arg("seed") = 1, py::arg("cache") = "",                                           \
+    py::arg("objective") = toString(MotionSettings::shortestCycle().objective),                                    \
+    py::arg("moves") = movesName(MotionSettings::shortestCycle().threeD),                                          \
+    py::arg("blend_tolerance") = MotionSettings::shortestCycle().blendTolerance,                                   \
+    py::arg("clearance") = PlanSettings::kDefaultClearance
+
+ReplanSettings keptReplanSettings(const PlanSettings& s) {
+    ReplanSettings r;
+    r.solver = s.solver;
+    r.model = s.model;
+    r.seed = s.seed;
+    r.threads = s.threads;
+    return r;
+}
+
+// A Planner and a Replanner of the same solver, model and seed: what gp.Planner keeps.
+struct KeptPlanner {
+    explicit KeptPlanner(PlanSettings s) : planner(s), replanner(keptReplanSettings(s)) {}
+    Planner planner;
+    Replanner replanner;
+};
+
+// Boxes (x0, y0, z0, x1, y1, z1) that appeared, named as `replan --add-obstacle` names them.
+WorldChange addedBoxes(const std::vector<std::array<double, 6>>& boxes) {
+    WorldChange change;
+    for (const auto& b : boxes)
+        change.addBoxes.push_back(
+            {{b[0], b[1], b[2]}, {b[3], b[4], b[5]}, "added obstacle " + std::to_string(change.addBoxes.size() + 1)});
+    return change;
+}
+
 py::dict trajectorySamples(const Trajectory& t, double dt) {
     if (!(dt > 0)) throw InputError("sample interval must be positive");
     const auto samples = t.sample(dt);
@@ -440,6 +492,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         .def_readonly("instance", &Plan::instance, "the SDVRP instance sequenced")
         .def_readonly("result", &Plan::result, "the sequence and its cost")
         .def_readonly("solver", &Plan::solverLabel, "the solver label (e.g. auto: exact (proven))")
+        .def_readonly("id", &Plan::id, "the plan's fingerprint: the states of this plan name it")
         .def_readonly("trajectory", &Plan::trajectory, "the stitched, re-validated trajectory")
         .def_property_readonly(
             "valid", [](const Plan& p) { return p.check.valid; },
@@ -465,30 +518,50 @@ PYBIND11_MODULE(_gantryplan, m) {
         [](const Workcell& w, const std::string& costs, const std::string& solver, const std::string& model, double timeLimit,
            double polish, std::uint64_t seed, const std::string& cache, const std::string& objective, const std::string& moves,
            double blendTolerance, double clearance) {
-            requireTimeLimit("time_limit", timeLimit);
-            requireNumber("polish", polish, 0, PlanSettings::kMaxSeconds);
-            requireNumber("clearance", clearance, 0, PlanSettings::kMaxClearance);
-            PlanSettings s;
-            s.costs = costs;
-            s.solver = solver;
-            s.model = model;
-            s.timeLimitSeconds = timeLimit;
-            s.polishSeconds = polish;
-            s.seed = seed;
-            s.cache = cache;
-            s.motion = MotionSettings::fromNames(objective, moves, blendTolerance);
-            s.clearance = clearance;
+            const PlanSettings s = planSettingsFrom(costs, solver, model, timeLimit, polish, seed, cache, objective, moves,
+                                                    blendTolerance, clearance);
             py::gil_scoped_release release;
             return planWorkcell(w, s);
         },
-        py::arg("workcell"), py::arg("costs") = "rrtstar", py::arg("solver") = "auto", py::arg("model") = "",
-        py::arg("time_limit") = 60.0, py::arg("polish") = 0.0, py::arg("seed") = 1, py::arg("cache") = "",
-        py::arg("objective") = toString(MotionSettings::shortestCycle().objective),
-        py::arg("moves") = movesName(MotionSettings::shortestCycle().threeD),
-        py::arg("blend_tolerance") = MotionSettings::shortestCycle().blendTolerance,
-        py::arg("clearance") = PlanSettings::kDefaultClearance,
+        py::arg("workcell"), PLAN_SETTINGS_ARGS,
         "the main job: path costs, sequence, stitched and re-validated trajectory (objective distance|time, "
         "moves plane|3d, blend_tolerance in m: docs/trajectories.md; clearance: m the tool keeps from every obstacle)");
+    py::class_<KeptPlanner>(m, "Planner",
+                            "plans and replans workcells with one set of settings (those of plan()), its solvers made once "
+                            "and kept: a policy's models load on its first decode, not on every call (docs/python.md)")
+        .def(py::init([](const std::string& costs, const std::string& solver, const std::string& model, double timeLimit,
+                         double polish, std::uint64_t seed, const std::string& cache, const std::string& objective,
+                         const std::string& moves, double blendTolerance, double clearance) {
+                 return std::make_unique<KeptPlanner>(planSettingsFrom(costs, solver, model, timeLimit, polish, seed, cache,
+                                                                       objective, moves, blendTolerance, clearance));
+             }),
+             PLAN_SETTINGS_ARGS)
+        .def(
+            "plan",
+            [](const KeptPlanner& p, const Workcell& w) {
+                py::gil_scoped_release release;
+                return p.planner.plan(w);
+            },
+            py::arg("workcell"), "the main job with this planner's settings (as plan())")
+        .def(
+            "replan",
+            [](const KeptPlanner& p, const Plan& plan, const ExecutionState& state,
+               const std::vector<std::array<double, 6>>& boxes) {
+                const WorldChange change = addedBoxes(boxes);
+                py::gil_scoped_release release;
+                return p.replanner.continuePlan(plan, state, change);
+            },
+            py::arg("plan"), py::arg("state"), py::arg("added_boxes") = std::vector<std::array<double, 6>>{},
+            "the continuation of `plan` from `state` with this planner's solver, model and seed and the replanner's own "
+            "budget (as replan() with time_limit 0)")
+        .def("__repr__", [](const KeptPlanner& p) {
+            const PlanSettings& s = p.planner.settings();
+            std::ostringstream os;
+            os << "Planner(costs='" << s.costs << "', solver='" << s.solver << "', time_limit=" << s.timeLimitSeconds
+               << ", objective='" << toString(s.motion.objective) << "', moves='" << movesName(s.motion.threeD)
+               << "', clearance=" << s.clearance << ")";
+            return os.str();
+        });
 
     // A real element planned end to end (docs/lines.md).
     py::class_<PhasePlan>(m, "PhasePlan",
@@ -609,10 +682,7 @@ PYBIND11_MODULE(_gantryplan, m) {
         [](const Plan& plan, const ExecutionState& state, const std::vector<std::array<double, 6>>& boxes,
            const std::string& solver, double timeLimit, std::uint64_t seed) {
             if (timeLimit != 0) requireTimeLimit("time_limit", timeLimit);
-            WorldChange change;
-            for (const auto& b : boxes)
-                change.addBoxes.push_back(
-                    {{b[0], b[1], b[2]}, {b[3], b[4], b[5]}, "added obstacle " + std::to_string(change.addBoxes.size() + 1)});
+            const WorldChange change = addedBoxes(boxes);
             ReplanSettings settings;
             settings.solver = solver;
             settings.timeLimitSeconds = timeLimit;

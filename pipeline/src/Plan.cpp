@@ -55,14 +55,28 @@ std::vector<std::vector<StitchStop>> stitchStops(const Solution& solution) {
     return tours;
 }
 
+Planner::Planner(PlanSettings settings) : settings_(std::move(settings)) {
+    settings_.validate();
+    const std::filesystem::path model = settings_.resolvedModel();
+    const SolverRegistry registry = shippedSolvers(model);
+    solver_ = registry.create(settings_.solver);
+    if (settings_.polishSeconds > 0) polisher_ = registry.create("ls");
+    if (registry.traits(settings_.solver).readsPolicyModel) model_ = model;
+}
+
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
+
 Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCallbacks& callbacks) {
-    settings.validate();
+    return Planner(settings).plan(w, callbacks);
+}
+
+Plan Planner::plan(const Workcell& w, const PlanCallbacks& callbacks) const {
+    const PlanSettings& settings = settings_;
     w.validate();
     settings.stitch.validateFor(w);  // before the path costs: a setting the cell cannot honour is refused at once
     Stopwatch total;
-    const std::filesystem::path model = settings.resolvedModel();
-    const SolverRegistry registry = shippedSolvers(model);
-    const auto solver = registry.create(settings.solver);  // before any long work: a bad name or model fails fast
 
     Stopwatch stage;
     const auto map = buildOccupancyMap(w);
@@ -103,7 +117,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     SolveOptions solveOptions;
     solveOptions.timeLimitSeconds = settings.timeLimitSeconds;
     solveOptions.seed = settings.seed;
-    SolveResult result = solveValidated(*solver, instance, solveOptions);
+    SolveResult result = solveValidated(*solver_, instance, solveOptions);
     if (result.stats.status == SolveStatus::NoSolution)
         throw InfeasibleError(w.describe() + ": solver '" + settings.solver + "' found no sequence within " +
                               std::to_string(settings.timeLimitSeconds) + " s");
@@ -112,7 +126,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
         SolveOptions polish = solveOptions;
         polish.timeLimitSeconds = settings.polishSeconds;
         polish.warmStart = result.solution;
-        const SolveResult better = solveValidated(*registry.create("ls"), instance, polish);
+        const SolveResult better = solveValidated(*polisher_, instance, polish);
         if (better.stats.status != SolveStatus::NoSolution && better.cost < result.cost - 1e-9)
             result.solution = better.solution, result.cost = better.cost;
         label += "+ls";
@@ -135,7 +149,7 @@ Plan planWorkcell(const Workcell& w, const PlanSettings& settings, const PlanCal
     Plan plan{w,
               map,
               used,
-              registry.traits(settings.solver).readsPolicyModel ? model : std::filesystem::path(),
+              model_,
               std::move(matrix),
               std::move(instance),
               std::move(result),

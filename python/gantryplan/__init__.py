@@ -19,6 +19,7 @@ from ._gantryplan import (  # noqa: F401
     ElementPlan,
     ExecutionState,
     Plan,
+    Planner,
     PhasePlan,
     Solution,
     SolveResult,

@@ -233,3 +233,27 @@ def test_a_plan_stopped_halfway_is_continued_with_what_it_still_owes(tmp_path):
     assert around.valid
     with pytest.raises(gp.InputError):
         gp.state(plan, plan.trajectory.duration + 10)
+
+
+def test_a_planner_keeps_its_solvers_and_their_models_between_plans(tmp_path):
+    # The model is read on a solver's first decode and kept: once the planner has planned and
+    # replanned, the file may go and it still plans the same; a one-shot plan() reads it again.
+    model = tmp_path / "policy.pt"
+    model.write_bytes(open(os.path.join(gp.data_directory(), "models", "path-aware.pt"), "rb").read())
+    cell = gp.read_workcell(str(gp.default_scenario()))
+    planner = gp.Planner(costs="oracle", solver="policy", model=str(model))
+    assert "solver='policy'" in repr(planner)
+    first = planner.plan(cell)
+    half = gp.state(first, first.trajectory.duration / 2)
+    assert planner.replan(first, half).valid
+    model.unlink()
+    again = planner.plan(cell)
+    assert again.result.cost == first.result.cost and again.id == first.id
+    going_on = planner.replan(first, half, added_boxes=[(2.0, 1.0, 0.0, 2.2, 1.2, 1.5)])
+    assert going_on.valid and sum(v.nails for tour in going_on.result.solution.tours for v in tour) == half.owed_nails
+    with pytest.raises(gp.InputError):
+        gp.plan(cell, costs="oracle", solver="policy", model=str(model))
+    with pytest.raises(gp.InputError):  # a bad setting fails when the planner is made, before any work
+        gp.Planner(solver="teleport")
+    with pytest.raises(gp.InputError):
+        gp.Planner(time_limit=-1)

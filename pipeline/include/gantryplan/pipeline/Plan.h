@@ -112,9 +112,29 @@ PlanOrigin firstPlanOrigin(const Workcell& workcell);
 // The fingerprint of a plan's workcell, sequence, trajectory and origin.
 std::string planFingerprint(const Plan& plan);
 
-// Plans `workcell` end to end. InputError for bad settings or workcells, InfeasibleError when a
-// task cannot be reached or no sequence is found within the limits, InternalError when the
-// stitched trajectory fails the independent re-validation.
+// Plans workcells with one set of settings. Its solvers are made once (a bad solver name or model
+// fails here, before any long work) and kept, so a policy's models load on its first decode and
+// not again for each plan (docs/library.md "Planner"). plan() may be called from several threads.
+class Planner {
+public:
+    explicit Planner(PlanSettings settings);
+    ~Planner();
+    Planner(Planner&&) noexcept;
+    Planner& operator=(Planner&&) noexcept;
+
+    // Plans `workcell` end to end. InputError for a bad workcell, InfeasibleError when a task
+    // cannot be reached or no sequence is found within the limits, InternalError when the
+    // stitched trajectory fails the independent re-validation.
+    Plan plan(const Workcell& workcell, const PlanCallbacks& callbacks = {}) const;
+    const PlanSettings& settings() const { return settings_; }
+
+private:
+    PlanSettings settings_;
+    std::filesystem::path model_;  // the policy file the solver reads; empty when it reads none
+    std::unique_ptr<const Solver> solver_, polisher_;
+};
+
+// One plan (creates a Planner).
 Plan planWorkcell(const Workcell& workcell, const PlanSettings& settings, const PlanCallbacks& callbacks = {});
 
 // How a plan's sequence cost reads: "moves" in seconds (the time objective on a move table), else
