@@ -3,7 +3,6 @@
 // shipped one, without the noise of two processes' time-limited references.
 //   region_models A.pt B.pt [instances per cell (4)] [seed (7)] [ls seconds (2)] [open|cluttered (open)]
 //                 [B's cuts (1)] [decoders (3)] [B's models for further cuts (0 = all)]
-//                 [B's wide models W.pt[+V.pt] (- = none)] [their magazines per region (2)]
 //                 [B's multistart starts a region (12)]
 // Floor, wall and multi frames of 30, 40, 50, 100 and 200 tasks (SizeSweep.h), open or cluttered
 // (oracle path costs, the families of `bench sizes` in turn); every frame is
@@ -13,9 +12,8 @@
 // A or B may name several models joined by '+' (X.pt+Y.pt): each region keeps the shortest of
 // their decodes, as the shipped solvers do with the shipped regions models. B's cuts: B cuts every
 // frame that many ways (DecodeOptions::cuts; A one); decoders: 1 greedy only, 2 also greedy8, 3
-// also multistart; B's models for further cuts: DecodeOptions::furtherCutModels of B; B's wide
-// models decode B's further cut of that many magazines per region (DecodeOptions::wideCutMagazines);
-// B's multistart starts a region: its DecodeOptions::regionMaxStarts.
+// also multistart; B's models for further cuts: DecodeOptions::furtherCutModels of B; B's
+// multistart starts a region: its DecodeOptions::regionMaxStarts.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -32,7 +30,10 @@ using namespace gantryplan;
 
 int main(int argc, char** argv) {
     if (argc < 3) {
-        std::fprintf(stderr, "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds] [open|cluttered] [B's cuts] [decoders] [B's models for further cuts] [B's wide models|-] [their magazines] [B's starts a region]\n", argv[0]);
+        std::fprintf(stderr,
+                     "usage: %s A.pt B.pt [instances per cell] [seed] [ls seconds] [open|cluttered] [B's cuts] [decoders] [B's "
+                     "models for further cuts] [B's starts a region]\n",
+                     argv[0]);
         return 2;
     }
     const int count = argc > 3 ? std::atoi(argv[3]) : 4;
@@ -46,11 +47,12 @@ int main(int argc, char** argv) {
     const int cutsOfB = argc > 7 ? std::atoi(argv[7]) : 1;
     const int decoders = argc > 8 ? std::atoi(argv[8]) : 3;  // greedy, greedy8, multistart
     const int furtherCutModelsOfB = argc > 9 ? std::atoi(argv[9]) : 0;
-    const bool wideOfB = argc > 10 && std::string(argv[10]) != "-";
-    const int wideMagazinesOfB = wideOfB ? (argc > 11 ? std::atoi(argv[11]) : 2) : 0;
-    const int regionStartsOfB = argc > 12 ? std::atoi(argv[12]) : 12;
-    if (cutsOfB < 1 || decoders < 1 || decoders > 3 || furtherCutModelsOfB < 0 || (wideOfB && wideMagazinesOfB < 2) || regionStartsOfB < 1) {
-        std::fprintf(stderr, "%s: B's cuts must be at least 1, the decoders 1, 2 or 3, B's models for further cuts at least 0, the wide magazines at least 2, B's starts a region at least 1\n", argv[0]);
+    const int regionStartsOfB = argc > 10 ? std::atoi(argv[10]) : 12;
+    if (cutsOfB < 1 || decoders < 1 || decoders > 3 || furtherCutModelsOfB < 0 || regionStartsOfB < 1) {
+        std::fprintf(stderr,
+                     "%s: B's cuts must be at least 1, the decoders 1, 2 or 3, B's models for further cuts at least 0, B's "
+                     "starts a region at least 1\n",
+                     argv[0]);
         return 2;
     }
     const std::vector<WorkcellFamily> families = clutteredSweepFamilies();
@@ -63,7 +65,6 @@ int main(int argc, char** argv) {
             rest = rest.substr(plus + 1);
         }
     };
-    const std::vector<std::filesystem::path> wideFilesOfB = wideOfB ? filesOf(argv[10]) : std::vector<std::filesystem::path>{};
     std::unique_ptr<PolicySolver> solvers[2][3];
     for (int m = 0; m < 2; ++m) {
         const std::vector<std::filesystem::path> files = filesOf(argv[1 + m]);
@@ -74,10 +75,10 @@ int main(int argc, char** argv) {
             if (d >= 1) options.augmentations = 8;
             if (d == 2) options.multiStart = true, options.maxStarts = 24, options.regionMaxStarts = 12;  // as policy-multistart
             if (m == 1) {
-                options.cuts = cutsOfB, options.furtherCutModels = furtherCutModelsOfB, options.wideCutMagazines = wideMagazinesOfB;
+                options.cuts = cutsOfB, options.furtherCutModels = furtherCutModelsOfB;
                 if (d == 2) options.regionMaxStarts = regionStartsOfB;
             }
-            solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, files, m == 1 ? wideFilesOfB : std::vector<std::filesystem::path>{});
+            solvers[m][d] = std::make_unique<PolicySolver>("policy", defaultPolicyFile(), options, files);
         }
     }
     const char* decoderNames[3] = {"greedy", "greedy8", "multistart"};

@@ -124,7 +124,7 @@ void decodeSweepWall(benchmark::State& state, const DecodeOptions& d) {
 // argument's symmetries, whole and in regions (DecodeOptions::wholeFrameAugmentations from 20 tasks;
 // shipped: kPolicyWholeFrameSymmetries; 0 = once, as the paper's 18-task frames).
 void policyGreedyWholeFrames(benchmark::State& state) {
-    DecodeOptions d = greedyPolicyDecodeOptions();
+    DecodeOptions d = policyPreset("policy").rules;
     d.threads = 1;
     d.wholeFrameAugmentations = static_cast<int>(state.range(2));
     decodeSweepWall(state, d);
@@ -134,7 +134,7 @@ void policyGreedyWholeFrames(benchmark::State& state) {
 // path-cost frames read fully (third argument 1, shipped) or as Euclidean ones (0)
 // (DecodeOptions::pathCostFramesReadFully).
 void policyGreedyPathCostFrames(benchmark::State& state) {
-    DecodeOptions d = greedyPolicyDecodeOptions();
+    DecodeOptions d = policyPreset("policy").rules;
     d.threads = 1;
     d.pathCostFramesReadFully = state.range(2) != 0;
     decodeSweepWall(state, d);
@@ -143,7 +143,7 @@ void policyGreedyPathCostFrames(benchmark::State& state) {
 // cuts from the second argument's task count on (DecodeOptions::stripCutsFromTasks; 0 = none;
 // shipped: kPolicyStripCutsFromTasks).
 void policyGreedyStripCuts(benchmark::State& state) {
-    DecodeOptions d = greedyPolicyDecodeOptions();
+    DecodeOptions d = policyPreset("policy").rules;
     d.threads = 1;
     d.stripCutsFromTasks = static_cast<int>(state.range(1));
     decodeCassette(state, static_cast<int>(state.range(0)), "policy", d, kPolicyGreedyRegionModels);
@@ -172,7 +172,7 @@ void policyGreedyThroughput(benchmark::State& state) {
     const std::vector<const Instance*>& all = paperBatch();
     DecodeOptions whole;
     whole.threads = static_cast<int>(state.range(2));
-    DecodeOptions shipped = greedyPolicyDecodeOptions();
+    DecodeOptions shipped = policyPreset("policy").rules;
     shipped.threads = whole.threads;
     const PolicySolver solver = state.range(1) == 0 ? PolicySolver("policy", defaultPolicyFile(), whole)
                                                     : PolicySolver("policy", defaultPolicyFile(), shipped,

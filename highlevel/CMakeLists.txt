@@ -35,6 +35,7 @@ add_library(gantryplan_highlevel
   src/lines/LineLocalSearch.cpp
   src/lines/LineNearestNeighbour.cpp
   src/lines/LineSolvers.cpp
+  src/DecodePlan.cpp
   src/PolicyConfig.cpp
   src/PolicyPlugin.cpp
   src/PolicySolver.cpp

@@ -26,6 +26,7 @@ add_executable(gantryplan_tests
   test_local_search.cpp
   test_start_state.cpp
   test_regions.cpp
+  test_decode_plan.cpp
   test_elements.cpp
   test_lines.cpp
 )

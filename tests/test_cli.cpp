@@ -266,6 +266,15 @@ TEST(Cli, LoadsTorchOnlyWhenAPolicyDecodes) {
     ASSERT_EQ(solve.exitCode, 0) << solve.err.substr(0, 2000);
     EXPECT_NE(solve.err.find("libgantryplan_policy"), std::string::npos);
     EXPECT_NE(solve.err.find("libtorch_cpu"), std::string::npos);
+    // --explain plans the decode and prints it: nothing decoded, nothing loaded, nothing written.
+    const CliRun explain =
+        run("solve --solver policy --explain --out never.json --instance '" + instance + "'", dir, "LD_DEBUG=files");
+    ASSERT_EQ(explain.exitCode, 0) << explain.err.substr(0, 2000);
+    EXPECT_EQ(explain.err.find("libtorch"), std::string::npos);
+    EXPECT_EQ(explain.err.find("libgantryplan_policy"), std::string::npos);
+    EXPECT_EQ(explain.out.rfind("policy on 'eil22' (21 tasks", 0), 0u) << explain.out;
+    EXPECT_NE(explain.out.find("the whole frame by the frame model under 4 symmetries"), std::string::npos) << explain.out;
+    EXPECT_FALSE(fs::exists(dir / "never.json"));
 }
 
 TEST(Cli, ACutMapIsRefusedOnOneLineWithOctoMapsReasonAndNothingElseOnStderr) {

@@ -24,6 +24,7 @@
 #include "gantryplan/highlevel/NearestNeighbourSolver.h"
 #include "gantryplan/highlevel/SolutionJson.h"
 #include "gantryplan/highlevel/Validator.h"
+#include "gantryplan/highlevel/policy/PolicySolver.h"
 #include "gantryplan/pipeline/Compare.h"
 #include "gantryplan/pipeline/DataPaths.h"
 #include "gantryplan/pipeline/ElementPlan.h"
@@ -368,6 +369,38 @@ TEST(AutoSolver, ProvesSmallInstancesAndIsNeverWorseThanTheLocalSearchAlone) {
     second.timeLimitSeconds = 1;
     const SolveResult a = solveValidated(*solver, large, second);
     EXPECT_EQ(a.stats.solver.rfind("auto: policy", 0), 0u) << a.stats.solver;
+}
+
+TEST(AutoSolver, DecodesWithTheShippedPolicySolversAndExplainsItsStepsAsItTakesThem) {
+    const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
+    const auto solver = registry.create("auto");
+    SolveOptions minute;
+    minute.timeLimitSeconds = 60;
+    const std::string paper = solver->explain(FloorFrameGenerator().instance(123, 0), minute);
+    EXPECT_EQ(paper.rfind("auto, 60 s:\n1. exact for up to 10 s", 0), 0u) << paper;
+    EXPECT_NE(paper.find("2. policy-multistart"), std::string::npos) << paper;
+    FrameRules rules;
+    rules.kind = FrameKind::Wall;
+    const Instance wall = FrameGenerator(sizeForTaskCount(rules, 100).rules).instance(7, 0);
+    // With a minute: the fullest decode, greedy8's own plan, word for word.
+    const std::string ample = solver->explain(wall, minute);
+    const auto greedy8 = registry.create("policy-greedy8");
+    const std::string greedy8Plan = dynamic_cast<const PolicySolver&>(*greedy8).plan(wall).describe();
+    EXPECT_NE(ample.find("1. policy-greedy8"), std::string::npos) << ample;
+    EXPECT_NE(ample.find(greedy8Plan), std::string::npos) << ample << greedy8Plan;
+    // With 3 s: the decoder its explanation names is the one it decodes with.
+    SolveOptions seconds;
+    seconds.timeLimitSeconds = 3;
+    const std::string tight = solver->explain(wall, seconds);
+    const size_t from = tight.find("1. ") + 3, to = tight.find(' ', from);
+    const std::string decoder = tight.substr(from, to - from);
+    ASSERT_EQ(decoder.rfind("policy", 0), 0u) << tight;
+    const SolveResult result = solveValidated(*solver, wall, seconds);
+    EXPECT_EQ(result.stats.solver.rfind("auto: " + decoder + " -> ls", 0), 0u) << result.stats.solver << "\n" << tight;
+    // A hundredth of a second fits no decode.
+    SolveOptions instant;
+    instant.timeLimitSeconds = 0.01;
+    EXPECT_NE(solver->explain(wall, instant).find("1. no decode"), std::string::npos);
 }
 
 TEST(DataPaths, TheShippedModelsDecodeRegionsWithTheRegionsModelsAndAUsersModelItsOwn) {

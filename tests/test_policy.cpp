@@ -751,46 +751,6 @@ TEST(PolicySolver, StripCutsAreDecodedByTheFirstStripCutModelsAlone) {
     EXPECT_GT(modelsDiffer, 0) << "the second model never changed a plan: the test would not see stripCutModels";
 }
 
-TEST(PolicySolver, AWideCutIsDecodedByTheWideModelsAloneAndTheShorterPlanKept) {
-    const auto dir = savedTinyModels(17, "policywidecut", {"m.pt", "r.pt", "w.pt"});
-    const DecodeOptions oneCut = paddedRegionsFrom45();
-    DecodeOptions wide = oneCut;
-    wide.wideCutMagazines = 2;
-    const PolicySolver single("p", dir / "m.pt", oneCut, {dir / "r.pt"}), withWide("p", dir / "m.pt", wide, {dir / "r.pt"}, {dir / "w.pt"}),
-        wideAlone("p", dir / "w.pt", DecodeOptions{});
-    EXPECT_THROW(PolicySolver("p", dir / "m.pt", wide, {dir / "r.pt"}), InputError);  // the wide cut without its models
-    Rng rng(84);
-    std::vector<Instance> frames;
-    for (int k = 0; k < 6; ++k) frames.push_back(test::randomInstance(rng, 50 + 5 * k, 6 + k, 12));
-    std::vector<const Instance*> pointers;
-    for (const Instance& frame : frames) pointers.push_back(&frame);
-    const std::vector<SolveResult> batch = withWide.solveBatch(pointers, {});
-    int fromWide = 0;
-    for (size_t k = 0; k < frames.size(); ++k) {
-        SCOPED_TRACE(k);
-        const int magazines = frames[k].minimumTours();
-        ASSERT_GE(magazines, 3);  // several regions of two magazines
-        // Regions of two magazines along the first order's tour, each decoded alone by the wide model.
-        const std::vector<int> order = regionOrders(frames[k], 1).front();
-        const auto wideRegions = cutRegions(frames[k], (magazines + 1) / 2, order);
-        EXPECT_EQ(static_cast<int>(wideRegions.size()), (magazines + 1) / 2);
-        const Solution wideTours = regionByRegion(frames[k], wideAlone, order, (magazines + 1) / 2);
-        const SolveResult first = single.solve(frames[k], {});
-        const bool wideShorter = solutionCost(frames[k], wideTours) < first.cost - 1e-9;
-        const SolveResult alone = withWide.solve(frames[k], {});
-        EXPECT_EQ(alone.solution, wideShorter ? wideTours : first.solution);
-        EXPECT_EQ(batch[k].solution, alone.solution);
-        EXPECT_TRUE(validateSolution(frames[k], alone.solution).valid());
-        fromWide += wideShorter;
-    }
-    EXPECT_GT(fromWide, 0) << "no wide cut was the shorter: the test would not see it decoded";
-    // A continued plan: valid, never longer than the one cut.
-    const Instance continued = test::withStartAt(frames[0], frames[0].coordinates()[5], 4);
-    const SolveResult fromStart = withWide.solve(continued, {});
-    EXPECT_TRUE(validateSolution(continued, fromStart.solution).valid());
-    EXPECT_LE(fromStart.cost, single.solve(continued, {}).cost + 1e-9);
-}
-
 TEST(PolicySolver, RegionAugmentationsReadTheRegionsOfFramesFromTheirSizeOnUnderThatManySymmetries) {
     const auto dir = savedTinyModels(18, "policyregionsymmetries", {"m.pt", "r.pt"});
     const DecodeOptions plain = bothWaysBelow45();
@@ -819,23 +779,6 @@ TEST(PolicySolver, RegionAugmentationsReadTheRegionsOfFramesFromTheirSizeOnUnder
         EXPECT_EQ(batch[0].solution, asGiven.solve(small, {}).solution);
     }
     EXPECT_GT(shorter, 0) << "the mirrored reading never shortened a region: the test would not see it";
-    // From 30 tasks (regionAugmentationsFromTasks) a frame decoded both ways has its regions read
-    // twice and its whole decode once: the shorter of the two plans.
-    DecodeOptions fromThirty = mirrored;
-    fromThirty.regionAugmentationsFromTasks = 30;
-    const PolicySolver smallToo("p", dir / "m.pt", fromThirty, {dir / "r.pt"}), wholeAlone("p", dir / "m.pt", DecodeOptions{});
-    const Instance smaller = test::randomInstance(rng, 29, 30, 15);
-    EXPECT_EQ(smallToo.solve(smaller, {}).solution, asGiven.solve(smaller, {}).solution);  // below 30: one reading
-    int regionsWon = 0;
-    for (int k = 0; k < 4; ++k) {
-        const Instance frame = test::randomInstance(rng, 30 + 4 * k, 30, 15);
-        const SolveResult whole = wholeAlone.solve(frame, {});
-        const Solution regions = regionByRegion(frame, regionTwice);
-        const bool regionsShorter = solutionCost(frame, regions) < whole.cost - 1e-9;
-        EXPECT_EQ(smallToo.solve(frame, {}).solution, regionsShorter ? regions : whole.solution) << k;
-        regionsWon += regionsShorter;
-    }
-    EXPECT_GT(regionsWon, 0) << "no small frame's regions won: the test would not see them read twice";
 }
 
 namespace {

@@ -20,6 +20,7 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
         std::uint64_t seed = 1;
         bool quiet = false;
         bool verbose = false;
+        bool explain = false;
         bool strict = false;
         long long iterations = -1;
     };
@@ -37,6 +38,8 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
         ->check(integerIn(1, 1000000000000LL));
     cmd->add_flag("--quiet", args->quiet, "print only the summary line per instance");
     cmd->add_flag("--verbose", args->verbose, "print solver progress on stderr");
+    cmd->add_flag("--explain", args->explain,
+                  "print what the solver would do on each instance (a policy's decode plan, auto's steps) and solve nothing");
     cmd->add_flag("--no-pass-through", args->strict,
                   "strict: every visit delivers at least one nail (no pass-through visits along shortest paths)");
     cmd->callback([args, &exitCode] {
@@ -56,6 +59,10 @@ void addSolveCommand(CLI::App& app, int& exitCode) {
             options.passThrough = !args->strict;
             if (args->verbose) options.log = [](const std::string& line) { std::cerr << line << std::endl; };
             if (!args->warmStart.empty()) options.warmStart = readWarmStartFile(args->warmStart, instances.front());
+            if (args->explain) {
+                for (const Instance& inst : instances) std::cout << solver->explain(inst, options);
+                return 0;
+            }
             // A batching solver (the policy's) decodes a folder as one batch, the same tours as one
             // at a time; the others solve one at a time, each printed as it is done.
             std::vector<SolveResult> batched;

@@ -15,14 +15,13 @@
 namespace gantryplan {
 
 // Bumped when the table changes: a library of another build is refused by name, not called.
-inline constexpr int kPolicyPluginVersion = 1;
+inline constexpr int kPolicyPluginVersion = 2;
 
 struct PolicyPluginApi {
     int version = 0;
     std::unique_ptr<Solver> (*makeDecoder)(const std::string& name, const std::filesystem::path& modelFile,
                                            const DecodeOptions& decode,
-                                           const std::vector<std::filesystem::path>& regionModelFiles,
-                                           const std::vector<std::filesystem::path>& wideRegionModelFiles) = nullptr;
+                                           const std::vector<std::filesystem::path>& regionModelFiles) = nullptr;
     void (*setComputeThreads)(int threads) = nullptr;
     TrainSummary (*train)(const TrainOptions& options) = nullptr;
     void (*exportPolicy)(const std::filesystem::path& checkpoint, const std::filesystem::path& modelFile) = nullptr;

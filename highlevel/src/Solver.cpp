@@ -26,4 +26,10 @@ std::vector<SolveResult> Solver::solveBatch(const std::vector<const Instance*>& 
     return results;
 }
 
+std::string Solver::explain(const Instance& instance, const SolveOptions& options) const {
+    return name() + ": one search over the whole instance '" + instance.name() + "' within " +
+           (options.timeLimitSeconds > 0 ? std::to_string(options.timeLimitSeconds) + " s" : std::string("its own budgets")) +
+           " (no decode plan: it does not decode a policy)\n";
+}
+
 }  // namespace gantryplan

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "gantryplan/core/Stopwatch.h"
 #include "gantryplan/highlevel/ExactSolver.h"
@@ -22,21 +23,62 @@ int tasksWithDemand(const Instance& instance) {
 AutoSolver::AutoSolver(const std::filesystem::path& policyModel, AutoSettings settings, const std::vector<std::filesystem::path>& regionModels)
     : settings_(settings), exact_(std::make_unique<ExactSolver>()),
       ls_(std::make_unique<LocalSearchSolver>(LocalSearchSolver::Settings{settings.warmStartChains})) {
-    // The shipped solvers' decoding: large frames in regions (the time estimates below follow it).
-    // greedy8 cuts large frames as `policy-greedy8` does; the one greedy rollout, the decode for
-    // budgets too tight for greedy8, keeps one cut (half its region decodes).
-    const DecodeOptions greedy = shippedDecodeOptions();
-    DecodeOptions symmetries = greedy;
-    symmetries.augmentations = 8;
-    symmetries.cuts = kPolicyGreedyCuts;
-    // As the shipped solvers: greedy and greedy8 with every regions model, multistart with the first two.
-    greedy8_ = std::make_unique<PolicySolver>("policy-greedy8", policyModel, symmetries, regionModels);
-    greedy1_ = std::make_unique<PolicySolver>("policy", policyModel, greedy, regionModels);
-    DecodeOptions multistart = symmetries;
-    multistart.multiStart = true;
-    multistart_ = std::make_unique<PolicySolver>("policy-multistart", policyModel, multistart,
-                                               firstRegionModels(regionModels, kPolicyMultistartRegionModels));
-    greedyRegionDecodes_ = static_cast<double>(std::max<size_t>(1, regionModels.size()));
+    // The shipped policy solvers themselves (policyPresets): `auto`'s decodes are theirs.
+    for (const char* name : {"policy-multistart", "policy-greedy8", "policy"})
+        decoders_.push_back(makePolicySolver(policyPreset(name), policyModel, regionModels));
+}
+
+double AutoSolver::exactBudget(const Instance& instance, double limit) const {
+    const int tasks = tasksWithDemand(instance);
+    const double budget = std::min(settings_.exactMaxSeconds, settings_.exactShare * limit);
+    // The exact solver's route enumeration (2^k subsets x k^2) runs to its end whatever the time
+    // limit: try it only when that part fits the budget (measured: ~1 s for 20 tasks, 0.2 s for 18).
+    const double enumerationSeconds = 2.5e-9 * std::ldexp(1.0, tasks) * tasks * tasks;
+    return tasks <= SubsetTsp::kMaxCustomers && enumerationSeconds <= budget ? budget : 0.0;
+}
+
+const PolicySolver* AutoSolver::decoderFor(const Instance& instance, double secondsLeft, DecodePlan* plan) const {
+    // Multistart on small frames; beyond, the fullest decode whose plan fits policyShare of the time left.
+    const std::vector<const PolicySolver*> candidates =
+        tasksWithDemand(instance) <= settings_.multistartMaxTasks
+            ? std::vector<const PolicySolver*>{decoders_[0].get()}
+            : std::vector<const PolicySolver*>{decoders_[1].get(), decoders_[2].get()};
+    for (const PolicySolver* decoder : candidates) {
+        DecodePlan p = decoder->plan(instance);
+        if (decoder == decoders_[0].get() || p.estimatedSeconds() <= settings_.policyShare * secondsLeft) {
+            if (plan) *plan = std::move(p);
+            return decoder;
+        }
+    }
+    return nullptr;
+}
+
+bool AutoSolver::lsAloneFirst(const Instance& instance, double secondsLeft) const {
+    const double tasks = tasksWithDemand(instance);
+    return settings_.lsSecondsPerTask2 * tasks * tasks <= settings_.lsAloneFirstShare * secondsLeft;
+}
+
+std::string AutoSolver::explain(const Instance& instance, const SolveOptions& options) const {
+    const double limit = options.timeLimitSeconds > 0 ? options.timeLimitSeconds : 60.0;
+    std::ostringstream os;
+    os << "auto, " << limit << " s:\n";
+    const double exact = exactBudget(instance, limit);
+    if (exact > 0)
+        os << "1. exact for up to " << exact << " s; a proven optimum is the answer, otherwise on with what it found\n";
+    const double left = limit - exact;
+    DecodePlan plan;
+    const PolicySolver* decoder = decoderFor(instance, left, &plan);
+    int step = exact > 0 ? 2 : 1;
+    if (decoder)
+        os << step++ << ". " << decoder->name() << " (about " << plan.estimatedSeconds()
+           << " s on one thread): " << plan.describe();
+    else
+        os << step++ << ". no decode: none fits " << settings_.policyShare << " of the " << left << " s left\n";
+    os << step << ". ls for the rest of the time, restarted from the best while time is left"
+       << (lsAloneFirst(instance, left) ? "; its first run alone (its own start), the decode seeding the runs after it"
+                                        : ", its first run seeded by the best so far")
+       << "\n";
+    return os.str();
 }
 
 AutoSolver::~AutoSolver() = default;
@@ -57,14 +99,9 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
             best = std::move(r);
         }
     };
-    const int tasks = tasksWithDemand(instance);
-    const double exactBudget = std::min(settings_.exactMaxSeconds, settings_.exactShare * limit);
-    // The exact solver's route enumeration (2^k subsets x k^2) runs to its end whatever the time
-    // limit: try it only when that part fits the budget (measured: ~1 s for 20 tasks, 0.2 s for 18).
-    const double enumerationSeconds = 2.5e-9 * std::ldexp(1.0, tasks) * tasks * tasks;
-    if (tasks <= SubsetTsp::kMaxCustomers && enumerationSeconds <= exactBudget) {
+    if (const double budget = exactBudget(instance, limit); budget > 0) {
         SolveOptions exact = options;
-        exact.timeLimitSeconds = exactBudget;
+        exact.timeLimitSeconds = budget;
         SolveResult r = exact_->solve(instance, exact);
         log("exact in " + std::to_string(r.stats.seconds) + " s: " + toString(r.stats.status));
         const bool proven = r.stats.status == SolveStatus::Optimal;
@@ -75,28 +112,7 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
             return best;
         }
     }
-    // Decoding time, measured on one core: ~2.7e-6 s x nodes^2 per greedy rollout in a batch of 8,
-    // ~5.4e-6 s x nodes^2 for a rollout alone; in regions, the nodes^2 of one magazine's region
-    // (its tasks and the storage, a split task at each end) per magazine, once per regions model
-    // for the greedy decodes, and the cut, ~3e-5 s a task
-    // (2.8 ms for 98 tasks, 4.6 ms for 194: docs/benchmarks.md); smaller frames both ways. On the
-    // shipped decode's two threads the decode takes less: these stay upper bounds.
-    const bool cutOnly = decodesInRegions(instance, kPolicyRegionsFromTasks);
-    const double wholeNodes2 = cutOnly ? 0.0 : static_cast<double>(instance.numNodes()) * instance.numNodes();
-    double greedyRegionNodes2 = 0.0, cutSeconds = 0.0;
-    if (instance.hasCoordinates()) {
-        const double magazines = std::max(1, instance.minimumTours());
-        const double regionNodes = instance.numTasks() / magazines + 3;
-        greedyRegionNodes2 = greedyRegionDecodes_ * magazines * regionNodes * regionNodes;
-        cutSeconds = 3e-5 * instance.numTasks();
-    }
-    // greedy8 decodes the regions of each of its cuts (kPolicyGreedyCuts where the frame is cut only).
-    const double greedy8Cuts = cutOnly ? kPolicyGreedyCuts : 1;
-    const double decodeBudget = settings_.policyShare * (limit - clock.seconds()) - cutSeconds;
-    const Solver* policy = tasks <= settings_.multistartMaxTasks                                           ? multistart_.get()
-                           : 8 * 2.7e-6 * (wholeNodes2 + greedy8Cuts * greedyRegionNodes2) <= decodeBudget ? greedy8_.get()
-                           : 5.4e-6 * (wholeNodes2 + greedyRegionNodes2) <= decodeBudget                   ? greedy1_.get()
-                                                                                                           : nullptr;
+    const PolicySolver* policy = decoderFor(instance, limit - clock.seconds(), nullptr);
     if (policy) {
         SolveResult decoded = policy->solve(instance, options);
         log(policy->name() + " in " + std::to_string(decoded.stats.seconds) + " s");
@@ -106,7 +122,7 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
     // (its seed, its own start, no warm start) comes first: `auto` is then never longer than `ls`
     // with the same budget, and the decode seeds the runs after it. Otherwise the decode seeds the
     // first run, whose time `ls` alone would spend on its own start.
-    const bool lsAloneFirst = settings_.lsSecondsPerTask2 * tasks * tasks <= settings_.lsAloneFirstShare * (limit - clock.seconds());
+    const bool aloneFirst = lsAloneFirst(instance, limit - clock.seconds());
     // The local search from the best sequence so far, restarted (next seed, from the best) while
     // time is left: one run stops at its iteration budget, long limits buy further runs.
     const std::string decodedBy = path;
@@ -114,7 +130,7 @@ SolveResult AutoSolver::solve(const Instance& instance, const SolveOptions& opti
         SolveOptions polish = options;
         polish.timeLimitSeconds = limit - clock.seconds();
         polish.seed = options.seed + static_cast<std::uint64_t>(run);
-        const bool alone = run == 0 && lsAloneFirst;
+        const bool alone = run == 0 && aloneFirst;
         if (best.stats.status != SolveStatus::NoSolution && !alone) polish.warmStart = best.solution;
         SolveResult r = ls_->solve(instance, polish);
         const bool outOfTime = r.stats.hitTimeLimit;

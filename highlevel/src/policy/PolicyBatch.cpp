@@ -56,8 +56,6 @@ PolicyBatch makeAugmentedBatch(const std::vector<const Instance*>& instances, in
                        interleave([](const PolicyBatch& p) { return p.ownNode; })};
 }
 
-int policyNodes(const Instance& instance) { return instance.numNodes() + (instance.hasStart() ? 1 : 0); }
-
 PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation, int paddedNodes) {
     if (instances.empty()) throw InternalError("policy: empty batch");
     const bool padded = paddedNodes > 0;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gantryplan/highlevel/Instance.h"
+#include "gantryplan/highlevel/policy/DecodePlan.h"
 
 namespace gantryplan::policy {
 
@@ -35,8 +36,6 @@ struct PolicyBatch {
     PolicyBatch tile(int times) const;
 };
 
-// Nodes of an instance in a batch: its own, and the start's when it has one.
-int policyNodes(const Instance& instance);
 // All instances must have coordinates (and their starts a position) and, unpadded (paddedNodes 0),
 // the same policyNodes; otherwise each is padded to paddedNodes, at least its policyNodes.
 PolicyBatch makeBatch(const std::vector<const Instance*>& instances, int augmentation = 0, int paddedNodes = 0);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <set>
@@ -28,6 +29,7 @@
 #include "gantryplan/highlevel/CostEvaluator.h"
 #include "gantryplan/highlevel/Regions.h"
 #include "gantryplan/highlevel/SolverRegistry.h"
+#include "gantryplan/highlevel/policy/DecodePlan.h"
 
 namespace gantryplan {
 
@@ -63,12 +65,8 @@ struct TorchPolicySolver::Model {
 };
 
 TorchPolicySolver::TorchPolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
-                                     const std::vector<std::filesystem::path>& regionModelFiles,
-                                     const std::vector<std::filesystem::path>& wideRegionModelFiles)
+                                     const std::vector<std::filesystem::path>& regionModelFiles)
     : name_(std::move(name)), decode_(decode) {
-    if (decode_.wideCutMagazines < 0 || (decode_.wideCutMagazines > 0 && wideRegionModelFiles.empty()))
-        throw InputError(name_ + ": a cut of " + std::to_string(decode_.wideCutMagazines) +
-                         " magazines per region needs its own region models (none given)");
     std::call_once(defaultThreads, [] { policy::setComputeThreads(1); });
     std::call_once(allocatorSettings, keepFreedMemoryForTheNextBatch);
     auto load = [](const std::filesystem::path& file) {
@@ -80,8 +78,6 @@ TorchPolicySolver::TorchPolicySolver(std::string name, const std::filesystem::pa
     model_ = load(modelFile);
     for (const std::filesystem::path& file : regionModelFiles) regionModels_.push_back(file == modelFile ? model_ : load(file));
     if (regionModels_.empty()) regionModels_.push_back(model_);
-    if (decode_.wideCutMagazines > 0)
-        for (const std::filesystem::path& file : wideRegionModelFiles) wideRegionModels_.push_back(load(file));
 }
 
 TorchPolicySolver::~TorchPolicySolver() = default;
@@ -138,190 +134,120 @@ void keepBest(const policy::Rollout& r, int64_t offset, const policy::PolicyBatc
 
 std::vector<SolveResult> TorchPolicySolver::solveBatch(const std::vector<const Instance*>& instances,
                                                        const SolveOptions& options) const {
-    // Turned copies where the models read an instance turned; the plans are the same node sequences.
-    std::vector<Instance> turned;
-    turned.reserve(instances.size());
-    std::vector<const Instance*> oriented = instances;
-    for (const Instance*& instance : oriented)
-        if (decode_.turnRowsAlongX && policyReadsTurned(*instance)) {
-            turned.push_back(instance->withAxesSwapped());
-            instance = &turned.back();
-        }
-    return solveOriented(oriented, options);
-}
-
-std::vector<SolveResult> TorchPolicySolver::solveOriented(const std::vector<const Instance*>& instances,
-                                                          const SolveOptions& options) const {
-    // Frames decoded whole read under wholeFrameAugmentations symmetries from their size or their
-    // path costs on (and so are the regions of a frame decoded both ways, below).
-    auto readWholeMore = [&](const Instance& frame) {
-        return decode_.wholeFrameAugmentations > 0 &&
-               (frame.numTasks() >= decode_.wholeFrameAugmentationsFromTasks || !frame.isEuclideanFromCoordinates());
-    };
-    auto wholeRequest = [&](std::vector<const Instance*> frames) {
-        DecodeRequest request{model_.get(), std::move(frames), {}, {}, {}};
-        for (const Instance* frame : request.instances) {
-            request.maxStarts.push_back(decode_.maxStarts);
-            request.augmentations.push_back(readWholeMore(*frame) ? decode_.wholeFrameAugmentations : decode_.augmentations);
-        }
-        return request;
-    };
-    if (decode_.regionsFromTasks <= 0) return decodeWhole({wholeRequest(instances)}, options).front();
     Stopwatch clock;
-    // Every instance as its regions (of each of its cuts) and/or itself, all decoded in one call:
-    // regions of one size share batches.
-    struct Cut {
+    // Each instance's plan (DecodePlan.h), run all together: the readings of every instance by one
+    // model are one request, whose instances of one size share batches.
+    std::vector<DecodePlan> plans(instances.size());
+    parallelFor(instances.size(), decode_.threads,
+                [&](size_t i, int) { plans[i] = planDecode(*instances[i], decode_, static_cast<int>(regionModels_.size())); });
+    std::vector<Instance> turned;  // the turned copies the plans read (the plans are the same node sequences)
+    turned.reserve(instances.size());
+    std::vector<const Instance*> frames = instances;
+    for (size_t i = 0; i < instances.size(); ++i)
+        if (plans[i].turned) {
+            turned.push_back(instances[i]->withAxesSwapped());
+            frames[i] = &turned.back();
+        }
+    // The parts to decode: whole frames and the regions of every cut, each with the readings' models.
+    struct Part {
         size_t instance;
-        std::vector<Region> regions;
-        bool further;  // not the frame's first cut
-        bool wide;     // of wideCutMagazines magazines per region, for the wide region models alone
-        bool strip;    // along one of stripOrders
+        size_t reading;  // into plans[instance].readings
+        int region;      // -1: the whole frame
     };
-    std::vector<std::vector<Cut>> cutsOf(instances.size());
-    std::vector<Instance> parts;         // the regions, in `owner` order
-    std::vector<int> partStarts;         // their multistart bounds: regionMaxStarts where the frame has several
-    std::vector<int> partPadding;        // their padded node counts (0 = unpadded)
-    std::vector<int> partAugmentations;  // the symmetries they are read under
-    std::vector<const Instance*> whole;
-    std::vector<int> wholeIndex(instances.size(), -1);  // the instance's row in `whole`, -1 if not decoded whole
-    std::vector<const Cut*> cuts;                       // every instance's cuts, instance by instance
-    std::vector<std::pair<size_t, int>> owner;          // (cut, region) of each part
-    // Path-cost frames decoded in regions alone, read fully (DecodeOptions::pathCostFramesReadFully).
-    auto readFully = [&](const Instance& frame) {
-        return decode_.pathCostFramesReadFully && !frame.isEuclideanFromCoordinates() &&
-               decodesInRegions(frame, decode_.regionsFromTasks);
-    };
-    auto cut = [&](const Instance& instance) {
-        return decodesInRegions(instance, decode_.regionsFromTasks) || (decode_.regionsBelowToo && instance.hasCoordinates());
-    };
-    // One magazine per region; a frame of one magazine is one region, still the region model's.
-    parallelFor(instances.size(), decode_.threads, [&](size_t i, int) {
-        if (!cut(*instances[i])) return;
-        const int count = std::max(1, instances[i]->minimumTours());
-        // Further cuts only for frames decoded in regions alone (smaller ones are also decoded whole).
-        const bool alone = decodesInRegions(*instances[i], decode_.regionsFromTasks);
-        const int cutCount = alone ? std::max(1, decode_.cuts) : 1;
-        std::vector<std::vector<int>> orders = regionOrders(*instances[i], cutCount);
-        const size_t tourOrders = orders.size();
-        const int stripsFrom = readFully(*instances[i]) ? decode_.regionsFromTasks : decode_.stripCutsFromTasks;
-        if (alone && count > 1 && stripsFrom > 0 && instances[i]->numTasks() >= stripsFrom)
-            for (std::vector<int>& order : stripOrders(*instances[i])) orders.push_back(std::move(order));
-        for (const std::vector<int>& order : orders)
-            cutsOf[i].push_back(
-                {i, cutRegions(*instances[i], count, order), !cutsOf[i].empty(), false, cutsOf[i].size() >= tourOrders});
-        const int wide = decode_.wideCutMagazines;
-        if (wide > 1 && count > 1 && alone)
-            cutsOf[i].push_back({i, cutRegions(*instances[i], (count + wide - 1) / wide, orders.front()), true, true, false});
-    });
-    const int regionAugmentationsFrom =
-        decode_.regionAugmentationsFromTasks > 0 ? decode_.regionAugmentationsFromTasks : decode_.regionsFromTasks;
+    std::deque<Instance> regionParts;  // the regions' instances (stable addresses)
+    std::vector<Part> parts;
+    std::vector<const Instance*> partInstance;
+    std::vector<int> partPadding;
     for (size_t i = 0; i < instances.size(); ++i) {
-        const Instance& instance = *instances[i];
-        const bool both = cut(instance) && !decodesInRegions(instance, decode_.regionsFromTasks);
-        int augmentations = decode_.regionAugmentations > 0 && instance.numTasks() >= regionAugmentationsFrom
-                                ? decode_.regionAugmentations
-                                : decode_.augmentations;
-        if ((both && readWholeMore(instance)) || (readFully(instance) && decode_.wholeFrameAugmentations > 0))
-            augmentations = decode_.wholeFrameAugmentations;
-        if (cutsOf[i].empty() || both) {
-            wholeIndex[i] = static_cast<int>(whole.size());
-            whole.push_back(&instance);
-        }
-        // A frame decoded in regions alone: the regions of its one-magazine cuts padded to their
-        // largest, one batch per model, and those of its wide cut to theirs. Not in multistart,
-        // whose regions' start sets differ anyway (each would be padded alone).
-        for (const bool wide : {false, true}) {
-            const size_t firstPart = parts.size();
-            for (const Cut& c : cutsOf[i]) {
-                if (c.wide != wide) continue;
-                for (size_t r = 0; r < c.regions.size(); ++r) {
-                    parts.push_back(regionInstance(instance, c.regions[r], static_cast<int>(r)));
-                    partStarts.push_back(c.regions.size() > 1 && decode_.regionMaxStarts > 0 ? decode_.regionMaxStarts
-                                                                                             : decode_.maxStarts);
-                    owner.emplace_back(cuts.size(), static_cast<int>(r));
-                }
-                cuts.push_back(&c);
+        const size_t first = parts.size();
+        int largest = 0;
+        for (size_t r = 0; r < plans[i].readings.size(); ++r) {
+            const DecodeReading& reading = plans[i].readings[r];
+            if (reading.kind == DecodeReading::Kind::Whole) {
+                parts.push_back({i, r, -1});
+                partInstance.push_back(frames[i]);
+                continue;
             }
-            int largest = 0;
-            if (decode_.padRegions && !decode_.multiStart && wholeIndex[i] < 0 && parts.size() - firstPart > 1)
-                for (size_t k = firstPart; k < parts.size(); ++k) largest = std::max(largest, policy::policyNodes(parts[k]));
-            partPadding.resize(parts.size(), largest);
+            for (size_t k = 0; k < reading.regions.size(); ++k) {
+                regionParts.push_back(regionInstance(*frames[i], reading.regions[k], static_cast<int>(k)));
+                parts.push_back({i, r, static_cast<int>(k)});
+                partInstance.push_back(&regionParts.back());
+                if (reading.padded) largest = std::max(largest, policyNodes(regionParts.back()));
+            }
         }
-        partAugmentations.resize(parts.size(), augmentations);
+        for (size_t k = first; k < parts.size(); ++k) partPadding.push_back(parts[k].region >= 0 ? largest : 0);
     }
-    // Whole frames by the model, regions by every region model (the first is often the model
-    // itself), each region's shortest tours kept: a region's tours serve its nails alone, so the
-    // shortest per region is the shortest combination.
-    // The regions of small frames (decoded both ways, so also whole: wholeIndex set) only by the
-    // first regionModelsBelow models.
-    std::vector<DecodeRequest> requests{wholeRequest(whole)};
-    // The wide cut's regions only by the wide region models.
-    std::vector<std::vector<size_t>> partsOfModel;  // per request after the first, its parts (indices into parts)
-    const size_t models = regionModels_.size() + wideRegionModels_.size();
-    for (size_t m = 0; m < models && !parts.empty(); ++m) {
-        const bool wideModel = m >= regionModels_.size();
-        const bool takesSmall = decode_.regionModelsBelow <= 0 || static_cast<int>(m) < decode_.regionModelsBelow;
-        const bool takesFurther = decode_.furtherCutModels <= 0 || static_cast<int>(m) < decode_.furtherCutModels;
-        const bool takesStrips = takesFurther && (decode_.stripCutModels <= 0 || static_cast<int>(m) < decode_.stripCutModels);
-        DecodeRequest request{(wideModel ? wideRegionModels_[m - regionModels_.size()] : regionModels_[m]).get(), {}, {}, {}, {}};
-        std::vector<size_t> indices;
-        for (size_t k = 0; k < parts.size(); ++k) {
-            const Cut& c = *cuts[owner[k].first];
-            const bool bounded = (takesFurther || !c.further) && (takesStrips || !c.strip);
-            const bool takes = wideModel ? c.wide
-                                         : !c.wide && (takesSmall || wholeIndex[c.instance] < 0) &&
-                                               (bounded || readFully(*instances[c.instance]));
-            if (!takes) continue;
-            indices.push_back(k);
-            request.instances.push_back(&parts[k]);
-            request.maxStarts.push_back(partStarts[k]);
-            request.paddedNodes.push_back(partPadding[k]);
-            request.augmentations.push_back(partAugmentations[k]);
+    // Request 0: whole frames by the frame model; request 1 + m: the regions region model m decodes.
+    std::vector<DecodeRequest> requests(1 + regionModels_.size());
+    requests[0].model = model_.get();
+    for (size_t m = 0; m < regionModels_.size(); ++m) requests[1 + m].model = regionModels_[m].get();
+    std::vector<std::vector<size_t>> partsOf(requests.size());
+    for (size_t k = 0; k < parts.size(); ++k) {
+        const DecodeReading& reading = plans[parts[k].instance].readings[parts[k].reading];
+        for (const int m : reading.models) {
+            const size_t q = parts[k].region < 0 ? 0 : 1 + static_cast<size_t>(m);
+            partsOf[q].push_back(k);
+            requests[q].instances.push_back(partInstance[k]);
+            requests[q].maxStarts.push_back(reading.maxStarts);
+            requests[q].paddedNodes.push_back(partPadding[k]);
+            requests[q].augmentations.push_back(reading.symmetries);
         }
-        if (indices.empty()) continue;
-        partsOfModel.push_back(std::move(indices));
-        requests.push_back(std::move(request));
     }
     std::vector<std::vector<SolveResult>> decoded = decodeWhole(requests, options);
-    const std::vector<SolveResult>& wholeResults = decoded.front();
-    // Every part is decoded by at least one model (the first region model takes every one-magazine
-    // part: regionModelsBelow and furtherCutModels 0 or at least 1; the first wide one every wide part).
-    std::vector<SolveResult> regionResults(parts.size());
+    // Each part's shortest tours over its models (the first on a tie): a region's tours serve its
+    // nails alone, so the shortest per region is the shortest combination.
+    std::vector<SolveResult> partResults(parts.size());
     std::vector<bool> decodedPart(parts.size(), false);
-    for (size_t m = 0; m < partsOfModel.size(); ++m)
-        for (size_t j = 0; j < partsOfModel[m].size(); ++j) {
-            const size_t k = partsOfModel[m][j];
-            if (!decodedPart[k] || decoded[m + 1][j].cost < regionResults[k].cost - 1e-9)
-                regionResults[k] = std::move(decoded[m + 1][j]), decodedPart[k] = true;
+    for (size_t q = 0; q < requests.size(); ++q)
+        for (size_t j = 0; j < partsOf[q].size(); ++j) {
+            const size_t k = partsOf[q][j];
+            if (!decodedPart[k] || decoded[q][j].cost < partResults[k].cost - 1e-9)
+                partResults[k] = std::move(decoded[q][j]), decodedPart[k] = true;
         }
-    std::vector<Solution> cutSolutions(cuts.size());
-    for (size_t k = 0; k < owner.size(); ++k) {
-        const auto [c, r] = owner[k];
-        const Cut& frameCut = *cuts[c];
-        // A continued plan's first tour is the start's: empty when its magazine was (no region continues it).
-        if (r == 0 && instances[frameCut.instance]->hasStart() && !frameCut.regions.front().continuesStart)
-            cutSolutions[c].tours.emplace_back();
-        for (Tour& tour : liftRegionSolution(frameCut.regions[static_cast<size_t>(r)], regionResults[k].solution).tours)
-            cutSolutions[c].tours.push_back(std::move(tour));
+    // Each reading's plan: the whole decode, or its regions' tours lifted into the frame.
+    std::vector<std::vector<Solution>> readingPlans(instances.size());
+    std::vector<std::vector<bool>> isWhole(instances.size());
+    for (size_t i = 0; i < instances.size(); ++i) {
+        readingPlans[i].resize(plans[i].readings.size());
+        isWhole[i].resize(plans[i].readings.size(), false);
     }
+    for (size_t k = 0; k < parts.size(); ++k) {
+        const Part& part = parts[k];
+        Solution& plan = readingPlans[part.instance][part.reading];
+        if (part.region < 0) {
+            plan = std::move(partResults[k].solution);
+            isWhole[part.instance][part.reading] = true;
+            continue;
+        }
+        const DecodeReading& reading = plans[part.instance].readings[part.reading];
+        // A continued plan's first tour is the start's: empty when its magazine was (no region continues it).
+        if (part.region == 0 && instances[part.instance]->hasStart() && !reading.regions.front().continuesStart)
+            plan.tours.emplace_back();
+        for (Tour& tour : liftRegionSolution(reading.regions[static_cast<size_t>(part.region)], partResults[k].solution).tours)
+            plan.tours.push_back(std::move(tour));
+    }
+    // Each frame's shortest plan over its readings (the earlier one on a tie).
     const double seconds = clock.seconds() / std::max<size_t>(1, instances.size());
     std::vector<SolveResult> results(instances.size());
-    std::vector<bool> planned(instances.size(), false);
-    for (size_t i = 0; i < instances.size(); ++i)
-        if (wholeIndex[i] >= 0) results[i] = wholeResults[static_cast<size_t>(wholeIndex[i])], planned[i] = true;
-    // Each frame's shortest plan: its whole decode or one of its cuts (the earlier one on a tie).
-    for (size_t c = 0; c < cuts.size(); ++c) {
-        const size_t i = cuts[c]->instance;
-        const double cutCost = solutionCost(*instances[i], cutSolutions[c]);
-        if (planned[i] && cutCost >= results[i].cost - 1e-9) continue;
-        const size_t count = cuts[c]->regions.size();
-        results[i].solution = std::move(cutSolutions[c]);
-        results[i].cost = cutCost;
-        results[i].stats.solver = name_ + " (" + std::to_string(count) + (count == 1 ? " region)" : " regions)");
-        results[i].stats.status = SolveStatus::Feasible;
-        planned[i] = true;
+    for (size_t i = 0; i < instances.size(); ++i) {
+        SolveResult& result = results[i];
+        result.stats.solver = name_;
+        result.stats.status = SolveStatus::Feasible;
+        bool planned = false;
+        for (size_t r = 0; r < readingPlans[i].size(); ++r) {
+            const double cost = solutionCost(*instances[i], readingPlans[i][r]);
+            if (planned && cost >= result.cost - 1e-9) continue;
+            result.solution = std::move(readingPlans[i][r]);
+            result.cost = cost;
+            planned = true;
+            if (!isWhole[i][r]) {
+                const size_t count = plans[i].readings[r].regions.size();
+                result.stats.solver = name_ + " (" + std::to_string(count) + (count == 1 ? " region)" : " regions)");
+            } else
+                result.stats.solver = name_;
+        }
+        result.stats.seconds = seconds;
     }
-    for (SolveResult& result : results) result.stats.seconds = seconds;
     return results;
 }
 
@@ -356,7 +282,7 @@ std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::
             const int padded = request.paddedNodes.empty() ? 0 : request.paddedNodes[i];
             const int augmentations =
                 std::max(1, request.augmentations.empty() ? decode_.augmentations : request.augmentations[i]);
-            byKey[{padded > 0 ? padded : policy::policyNodes(*request.instances[i]), padded > 0, augmentations,
+            byKey[{padded > 0 ? padded : policyNodes(*request.instances[i]), padded > 0, augmentations,
                    decode_.multiStart ? std::move(starts) : std::vector<int64_t>{}}]
                 .push_back(i);
         }
@@ -507,9 +433,8 @@ std::vector<std::vector<SolveResult>> TorchPolicySolver::decodeWhole(const std::
 
 namespace {
 std::unique_ptr<Solver> makeDecoder(const std::string& name, const std::filesystem::path& modelFile, const DecodeOptions& decode,
-                                    const std::vector<std::filesystem::path>& regionModelFiles,
-                                    const std::vector<std::filesystem::path>& wideRegionModelFiles) {
-    return std::make_unique<TorchPolicySolver>(name, modelFile, decode, regionModelFiles, wideRegionModelFiles);
+                                    const std::vector<std::filesystem::path>& regionModelFiles) {
+    return std::make_unique<TorchPolicySolver>(name, modelFile, decode, regionModelFiles);
 }
 
 const PolicyPluginApi kPlugin{kPolicyPluginVersion, makeDecoder, setTorchComputeThreads, trainPolicyWithTorch,

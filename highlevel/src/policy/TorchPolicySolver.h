@@ -15,8 +15,7 @@ public:
     // As PolicySolver's (highlevel/policy/PolicySolver.h), with the models loaded here: InputError
     // naming a file that is missing or not a policy file.
     TorchPolicySolver(std::string name, const std::filesystem::path& modelFile, DecodeOptions decode,
-                      const std::vector<std::filesystem::path>& regionModelFiles = {},
-                      const std::vector<std::filesystem::path>& wideRegionModelFiles = {});
+                      const std::vector<std::filesystem::path>& regionModelFiles = {});
     ~TorchPolicySolver() override;
 
     std::string name() const override { return name_; }
@@ -27,8 +26,6 @@ public:
 
 private:
     struct Model;
-    // solveBatch on instances in the models' orientation (policyReadsTurned already applied).
-    std::vector<SolveResult> solveOriented(const std::vector<const Instance*>& instances, const SolveOptions& options) const;
     // Instances decoded whole by one model, instance i's multistart from up to maxStarts[i] tasks.
     struct DecodeRequest {
         const Model* model = nullptr;
@@ -44,8 +41,7 @@ private:
     std::string name_;
     // Set once at construction; inference does not change them.
     std::shared_ptr<Model> model_;
-    std::vector<std::shared_ptr<Model>> regionModels_;      // at least one
-    std::vector<std::shared_ptr<Model>> wideRegionModels_;  // the wide cut's (DecodeOptions::wideCutMagazines)
+    std::vector<std::shared_ptr<Model>> regionModels_;  // at least one
     DecodeOptions decode_;
 };
 

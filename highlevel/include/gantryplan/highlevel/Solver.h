@@ -60,6 +60,10 @@ public:
     // work, and stats.seconds is then the batch's wall time per instance.
     virtual std::vector<SolveResult> solveBatch(const std::vector<const Instance*>& instances, const SolveOptions& options) const;
     virtual bool solvesInBatches() const { return false; }
+    // What it would do on `instance` with `options`, in a few lines (`gantryplan solve --explain`):
+    // the policy solvers their decode plan, `auto` its steps; this default says it solves the
+    // instance as one search.
+    virtual std::string explain(const Instance& instance, const SolveOptions& options) const;
 };
 
 }  // namespace gantryplan

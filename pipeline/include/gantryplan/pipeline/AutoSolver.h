@@ -14,13 +14,14 @@
 namespace gantryplan {
 
 class PolicySolver;
+struct DecodePlan;
 
 struct AutoSettings {
     double exactShare = 0.5;        // of the time limit the exact solver may use, at most...
     double exactMaxSeconds = 10.0;  // ...and never more than this
-    // Multistart decoding (every start x 8 symmetries) up to this many tasks with demand; beyond,
-    // greedy under the 8 symmetries, or one greedy rollout, whichever fits `policyShare` of the time
-    // limit (decoding costs about size^2 x rollouts; see AutoSolver.cpp), or none.
+    // `policy-multistart` up to this many tasks with demand; beyond, `policy-greedy8` or `policy`,
+    // the first whose decode plan's estimate (DecodePlan::estimatedSeconds) fits `policyShare` of
+    // the time left, or none.
     int multistartMaxTasks = 20;
     double policyShare = 0.2;
     // Of the local search's annealing chains, those that start from the decoded sequence; the
@@ -44,10 +45,18 @@ public:
     std::string name() const override { return "auto"; }
     SolveResult solve(const Instance& instance, const SolveOptions& options) const override;
 
+    // The steps it takes on `instance` within the options' time limit, the decode's plan with them.
+    std::string explain(const Instance& instance, const SolveOptions& options) const override;
+
 private:
+    // The exact solver's budget on `instance`, 0 when its enumeration would not fit.
+    double exactBudget(const Instance& instance, double limit) const;
+    // The decoder of `instance` with `secondsLeft` (nullptr: none fits), its plan into `plan`.
+    const PolicySolver* decoderFor(const Instance& instance, double secondsLeft, DecodePlan* plan) const;
+    bool lsAloneFirst(const Instance& instance, double secondsLeft) const;
     AutoSettings settings_;
-    std::unique_ptr<const Solver> exact_, ls_, greedy1_, greedy8_, multistart_;
-    double greedyRegionDecodes_ = 1;  // greedy and greedy8 decode the regions once per regions model
+    std::unique_ptr<const Solver> exact_, ls_;
+    std::vector<std::unique_ptr<const PolicySolver>> decoders_;  // multistart, greedy8, greedy (policyPresets)
 };
 
 }  // namespace gantryplan

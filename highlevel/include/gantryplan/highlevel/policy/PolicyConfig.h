@@ -40,11 +40,9 @@ struct DecodeOptions {
     int samples = 0;        // 0: greedy only; otherwise this many top-p samples per augmentation
     double topP = 0.95;     // nucleus mass kept when sampling
     int augmentations = 1;  // 1..8 symmetric transforms of the coordinates (the first: as given, mirrored in x, ...)
-    // With regionsFromTasks > 0: the regions of frames of regionAugmentationsFromTasks tasks or
-    // more read under this many symmetries instead (their whole decodes, and smaller frames, keep
-    // `augmentations`); 0 = augmentations.
+    // With regionsFromTasks > 0: the regions of frames decoded in regions alone read under this
+    // many symmetries instead (smaller frames keep `augmentations`); 0 = augmentations.
     int regionAugmentations = 0;
-    int regionAugmentationsFromTasks = 0;  // 0: regionsFromTasks (the frames decoded in regions alone)
     // Frames decoded whole (below regionsFromTasks; every frame when it is 0) of
     // wholeFrameAugmentationsFromTasks tasks or more, and at any size those whose matrix is not the
     // Euclidean distance of their coordinates (path costs, a matrix of the user's): read under this
@@ -80,11 +78,6 @@ struct DecodeOptions {
     // With stripCutsFromTasks > 0: how many of the region models (the first ones, among those that
     // decode further cuts) decode the strip cuts' regions; 0 = every one that decodes further cuts.
     int stripCutModels = 0;
-    // With regionsFromTasks > 0 and wide region models (PolicySolver): each frame of
-    // regionsFromTasks tasks or more is also cut into regions of this many full magazines each
-    // (its first order's closed tour; a frame of fewer magazines is not), decoded by the wide
-    // region models alone, the shortest plan kept; 0 = no such cut.
-    int wideCutMagazines = 0;
     // With regionsBelowToo: how many of the region models (the first ones) decode the regions of
     // those smaller frames; 0 = all. Frames of regionsFromTasks and more always take every one.
     int regionModelsBelow = 0;
