@@ -73,6 +73,9 @@ gtest_discover_tests(gantryplan_exact_geometry_tests DISCOVERY_TIMEOUT 60 PROPER
 # The C++ lines the last commit changed are formatted (.clang-format; scripts/check-format.sh).
 add_test(NAME Format.TheLastCommitsChangedLinesAreFormatted COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(Format.TheLastCommitsChangedLinesAreFormatted PROPERTIES LABELS fast TIMEOUT 120)
+# Every block of docs/benchmarks.md that scripts/benchmarks.sh regenerates has its markers, and no other.
+add_test(NAME Docs.EveryBenchmarkBlockHasItsCommandAndMarkers COMMAND ${CMAKE_SOURCE_DIR}/scripts/benchmarks.sh --check)
+set_tests_properties(Docs.EveryBenchmarkBlockHasItsCommandAndMarkers PROPERTIES LABELS fast TIMEOUT 60)
 
 # The installed package, as another project uses it.
 add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage
