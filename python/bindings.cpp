@@ -364,6 +364,17 @@ PYBIND11_MODULE(_gantryplan, m) {
         py::arg("instance"), py::arg("solver") = "ls", py::arg("time_limit") = 60.0, py::arg("seed") = 1, py::arg("model") = "",
         py::arg("warm_start") = py::none(), "solve and validate; model: policy file for the policy solvers");
     m.def(
+        "explain",
+        [](const Instance& instance, const std::string& solver, double timeLimit, const std::string& model) {
+            requireTimeLimit("time_limit", timeLimit);
+            SolveOptions options;
+            options.timeLimitSeconds = timeLimit;
+            return keptSolver(solver, model).explain(instance, options);
+        },
+        py::arg("instance"), py::arg("solver") = "auto", py::arg("time_limit") = 60.0, py::arg("model") = "",
+        "what `solver` would do on `instance` (`gantryplan solve --explain`): a policy's decode plan, auto's steps; "
+        "solves nothing");
+    m.def(
         "solve_batch",
         [](const std::vector<Instance>& instances, const std::string& solver, double timeLimit, std::uint64_t seed,
            const std::string& model) {

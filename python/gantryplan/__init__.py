@@ -30,6 +30,7 @@ from ._gantryplan import (  # noqa: F401
     continue_element,
     cost_matrix,
     data_directory,
+    explain,
     default_scenario,
     generate_workcell,
     paper_instances,

@@ -257,3 +257,12 @@ def test_a_planner_keeps_its_solvers_and_their_models_between_plans(tmp_path):
         gp.Planner(solver="teleport")
     with pytest.raises(gp.InputError):
         gp.Planner(time_limit=-1)
+
+
+def test_explain_says_what_a_solver_would_decode_and_solves_nothing():
+    inst = gp.paper_instances(seed=5, count=1)[0]
+    plan = gp.explain(inst, solver="policy")
+    assert plan.startswith("policy on ") and "the whole frame by the frame model" in plan
+    assert "1. exact" in gp.explain(inst)  # auto proves small frames first
+    with pytest.raises(gp.InputError):
+        gp.explain(inst, solver="teleport")
