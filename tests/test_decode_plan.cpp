@@ -4,9 +4,9 @@
 
 #include <algorithm>
 
+#include "FrameHelpers.h"
 #include "TestHelpers.h"
 #include "gantryplan/core/Error.h"
-#include "gantryplan/environments/TaskCountTarget.h"
 #include "gantryplan/highlevel/SolverRegistry.h"
 #include "gantryplan/highlevel/policy/DecodePlan.h"
 #include "gantryplan/highlevel/policy/PolicySolver.h"
@@ -14,12 +14,6 @@
 using namespace gantryplan;
 
 namespace {
-Instance frameOfAbout(FrameKind kind, int tasks, int index) {
-    FrameRules base;
-    base.kind = kind;
-    return FrameGenerator(sizeForTaskCount(base, tasks).rules).instance(7, index);
-}
-
 std::vector<int> modelsOf(const DecodeReading& r) { return r.models; }
 
 int countOf(const DecodePlan& plan, DecodeReading::Kind kind) {
@@ -58,7 +52,7 @@ TEST(DecodePlan, APaperFrameIsReadWholeAndInRegionsByTheFirstTwoRegionModels) {
 
 TEST(DecodePlan, LargeFramesAreCutTwoWaysTheSecondByFewerModelsAndFromOneFiftyAlongStrips) {
     const DecodeOptions rules = policyPreset("policy").rules;
-    const Instance hundred = frameOfAbout(FrameKind::Wall, 100, 0);
+    const Instance hundred = test::frameOfAbout(FrameKind::Wall, 100, 7, 0);
     // `policy` takes the first kPolicyGreedyRegionModels of the region models (makePolicySolver).
     ASSERT_EQ(policyPreset("policy").regionModels, 2);
     const DecodePlan plan = planDecode(hundred, rules, 2);
@@ -72,7 +66,7 @@ TEST(DecodePlan, LargeFramesAreCutTwoWaysTheSecondByFewerModelsAndFromOneFiftyAl
         EXPECT_TRUE(r.padded);
         EXPECT_TRUE(coversEveryNail(hundred, r));
     }
-    const Instance twoHundred = frameOfAbout(FrameKind::Floor, 200, 0);
+    const Instance twoHundred = test::frameOfAbout(FrameKind::Floor, 200, 7, 0);
     ASSERT_GE(twoHundred.numTasks(), 150);
     const DecodePlan large = planDecode(twoHundred, rules, 2);
     ASSERT_GT(countOf(large, DecodeReading::Kind::StripCut), 0);
@@ -88,7 +82,7 @@ TEST(DecodePlan, LargeFramesAreCutTwoWaysTheSecondByFewerModelsAndFromOneFiftyAl
 }
 
 TEST(DecodePlan, APathCostFrameIsReadFullyEveryCutByEveryModelUnderFourSymmetries) {
-    const Instance open = frameOfAbout(FrameKind::Floor, 100, 1);
+    const Instance open = test::frameOfAbout(FrameKind::Floor, 100, 7, 1);
     ASSERT_GE(open.numTasks(), 50);
     ASSERT_LT(open.numTasks(), 150);
     // The same frame with a detour on every move from the storage: no longer its Euclidean distances.
@@ -106,7 +100,7 @@ TEST(DecodePlan, APathCostFrameIsReadFullyEveryCutByEveryModelUnderFourSymmetrie
 }
 
 TEST(DecodePlan, AFrameWhoseRowsRunAlongYIsReadTurnedAndItsRegionsAreOfTheTurnedFrame) {
-    const Instance frame = frameOfAbout(FrameKind::Wall, 60, 2);
+    const Instance frame = test::frameOfAbout(FrameKind::Wall, 60, 7, 2);
     const Instance turned = frame.withAxesSwapped();
     const DecodeOptions rules = policyPreset("policy-greedy8").rules;
     const DecodePlan asGiven = planDecode(frame, rules, 1), ofTurned = planDecode(turned, rules, 1);
@@ -123,7 +117,7 @@ TEST(DecodePlan, AFrameWhoseRowsRunAlongYIsReadTurnedAndItsRegionsAreOfTheTurned
 }
 
 TEST(DecodePlan, TheEstimateGrowsWithWhatIsRead) {
-    const Instance frame = frameOfAbout(FrameKind::Floor, 100, 3);
+    const Instance frame = test::frameOfAbout(FrameKind::Floor, 100, 7, 3);
     const double greedy = planDecode(frame, policyPreset("policy").rules, 2).estimatedSeconds();
     const double greedy8 = planDecode(frame, policyPreset("policy-greedy8").rules, 2).estimatedSeconds();
     const double multistart = planDecode(frame, policyPreset("policy-multistart").rules, 2).estimatedSeconds();

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "ExactCells.h"
+#include "FrameHelpers.h"
 #include "PlanFixture.h"
 #include "TestHelpers.h"
 #include "gantryplan/core/AtomicFile.h"
@@ -379,9 +380,7 @@ TEST(AutoSolver, DecodesWithTheShippedPolicySolversAndExplainsItsStepsAsItTakesT
     const std::string paper = solver->explain(FloorFrameGenerator().instance(123, 0), minute);
     EXPECT_EQ(paper.rfind("auto, 60 s:\n1. exact for up to 10 s", 0), 0u) << paper;
     EXPECT_NE(paper.find("2. policy-multistart"), std::string::npos) << paper;
-    FrameRules rules;
-    rules.kind = FrameKind::Wall;
-    const Instance wall = FrameGenerator(sizeForTaskCount(rules, 100).rules).instance(7, 0);
+    const Instance wall = test::frameOfAbout(FrameKind::Wall, 100, 7, 0);
     // With a minute: the fullest decode, greedy8's own plan, word for word.
     const std::string ample = solver->explain(wall, minute);
     const auto greedy8 = registry.create("policy-greedy8");

@@ -6,9 +6,9 @@
 #include <numeric>
 #include <set>
 
+#include "FrameHelpers.h"
 #include "TestHelpers.h"
 #include "gantryplan/core/Error.h"
-#include "gantryplan/environments/TaskCountTarget.h"
 #include "gantryplan/highlevel/CostEvaluator.h"
 #include "gantryplan/highlevel/GiantTour.h"
 #include "gantryplan/highlevel/Regions.h"
@@ -16,18 +16,11 @@
 
 using namespace gantryplan;
 
-namespace {
-Instance frameOfAbout(FrameKind kind, int tasks, int index) {
-    FrameRules base;
-    base.kind = kind;
-    return FrameGenerator(sizeForTaskCount(base, tasks).rules).instance(123, index);
-}
-}  // namespace
-
 TEST(Regions, EveryNailFallsInExactlyOneRegionOfWholeMagazines) {
     Rng rng(4);
-    std::vector<Instance> instances{frameOfAbout(FrameKind::Floor, 200, 0), frameOfAbout(FrameKind::Wall, 100, 1),
-                                    frameOfAbout(FrameKind::Multi, 150, 2), test::randomInstance(rng, 60, 7, 15)};
+    std::vector<Instance> instances{test::frameOfAbout(FrameKind::Floor, 200, 123, 0),
+                                    test::frameOfAbout(FrameKind::Wall, 100, 123, 1),
+                                    test::frameOfAbout(FrameKind::Multi, 150, 123, 2), test::randomInstance(rng, 60, 7, 15)};
     for (const Instance& instance : instances) {
         for (const int count : {1, 2, 3, 7}) {
             SCOPED_TRACE(instance.name() + ", " + std::to_string(count) + " regions");
@@ -56,7 +49,7 @@ TEST(Regions, EveryNailFallsInExactlyOneRegionOfWholeMagazines) {
 
 TEST(GiantTour, IsEveryTaskOnceAndNoTwoOptOrSingleTaskMoveShortensIt) {
     Rng rng(12);
-    for (const Instance& instance : {test::randomInstance(rng, 60, 7, 15), frameOfAbout(FrameKind::Wall, 100, 3)}) {
+    for (const Instance& instance : {test::randomInstance(rng, 60, 7, 15), test::frameOfAbout(FrameKind::Wall, 100, 123, 3)}) {
         SCOPED_TRACE(instance.name());
         std::vector<int> tour = giantTour(instance);
         std::vector<int> sorted = tour;
@@ -119,7 +112,7 @@ TEST(Regions, CutsWhereWholeMagazinesMakeTheShortestToursNotAcrossAGroupOfTasks)
 }
 
 TEST(Regions, ARegionIsAnInstanceOfItsOwnWhoseToursLiftBackValid) {
-    const Instance instance = frameOfAbout(FrameKind::Floor, 100, 0);
+    const Instance instance = test::frameOfAbout(FrameKind::Floor, 100, 123, 0);
     const auto regions = cutRegions(instance, instance.minimumTours());
     ASSERT_EQ(static_cast<int>(regions.size()), instance.minimumTours());
     ASSERT_GT(regions.size(), 1u);
@@ -148,8 +141,9 @@ TEST(Regions, ARegionIsAnInstanceOfItsOwnWhoseToursLiftBackValid) {
 
 TEST(Regions, FurtherOrdersCutTheSameClosedTourIntoOtherRegions) {
     Rng rng(5);
-    std::vector<Instance> instances{frameOfAbout(FrameKind::Floor, 100, 0), frameOfAbout(FrameKind::Wall, 100, 1),
-                                    frameOfAbout(FrameKind::Multi, 150, 2), test::randomInstance(rng, 60, 7, 15)};
+    std::vector<Instance> instances{test::frameOfAbout(FrameKind::Floor, 100, 123, 0),
+                                    test::frameOfAbout(FrameKind::Wall, 100, 123, 1),
+                                    test::frameOfAbout(FrameKind::Multi, 150, 123, 2), test::randomInstance(rng, 60, 7, 15)};
     for (const Instance& instance : instances) {
         SCOPED_TRACE(instance.name());
         const auto orders = regionOrders(instance, 3);
@@ -192,7 +186,8 @@ TEST(Regions, FurtherOrdersCutTheSameClosedTourIntoOtherRegions) {
 }
 
 TEST(Regions, StripOrdersRunAlongXInStripsOfYAndBackServingEveryOwedTaskOnce) {
-    for (const Instance& instance : {frameOfAbout(FrameKind::Floor, 200, 0), frameOfAbout(FrameKind::Wall, 200, 1)}) {
+    for (const Instance& instance :
+         {test::frameOfAbout(FrameKind::Floor, 200, 123, 0), test::frameOfAbout(FrameKind::Wall, 200, 123, 1)}) {
         SCOPED_TRACE(instance.name());
         const auto orders = stripOrders(instance);
         ASSERT_EQ(orders.size(), 4u);  // two and three strips, each started both ways
@@ -257,7 +252,7 @@ TEST(Regions, RefusesWhatItCannotCut) {
 }
 
 TEST(Regions, AContinuedPlansFirstRegionIsTheStartsMagazineFromTheStart) {
-    const Instance frame = frameOfAbout(FrameKind::Floor, 100, 4);
+    const Instance frame = test::frameOfAbout(FrameKind::Floor, 100, 123, 4);
     // The tool stands over a task far along the frame with some nails left.
     const int over = frame.numTasks() / 2;
     for (const int magazine : {0, 7, frame.capacity()}) {
