@@ -59,6 +59,7 @@ add_library(gantryplan_policy SHARED
   src/policy/Rollout.cpp
   src/policy/RolloutRandomStreams.cpp
   src/policy/SdvrpState.cpp
+  src/policy/TeacherActions.cpp
   src/policy/SynchronizedBatchNorm.cpp
   src/policy/Trainer.cpp
 )

@@ -13,8 +13,11 @@
 #include "Rollout.h"
 #include "RolloutRandomStreams.h"
 #include "SdvrpState.h"
+#include "TeacherActions.h"
 #include "gantryplan/core/Error.h"
 #include "gantryplan/highlevel/CostEvaluator.h"
+#include "gantryplan/highlevel/ExactSolver.h"
+#include "gantryplan/highlevel/NearestNeighbourSolver.h"
 #include "gantryplan/highlevel/Regions.h"
 #include "gantryplan/highlevel/Validator.h"
 #include "gantryplan/highlevel/policy/PolicySolver.h"
@@ -181,6 +184,112 @@ TEST(Policy, ShortTrainingRunClearlyLowersGreedyCost) {
     AttentionModel trained = loadModel(dir / "t.ckpt");
     const double after = greedyMean(trained);
     EXPECT_LT(after, 0.85 * before) << "before " << before << " after " << after;
+}
+
+TEST(Policy, ATeachersToursReplayIntoTheEnvironmentsActionsEitherWay) {
+    AttentionModel model(tinyConfig());
+    model->eval();
+    const ExactSolver exact;
+    for (const Instance& instance : randomBatch(71, 6, 8, 15, 6)) {
+        SCOPED_TRACE(instance.name());
+        const SolveResult teacher = exact.solve(instance, {});
+        for (const bool reversed : {false, true}) {
+            const std::vector<int64_t> actions = teacherActions(instance, teacher.solution, reversed);
+            ASSERT_EQ(actions.back(), 0);
+            // Forced through the environment: every action allowed, every nail served when they end.
+            std::vector<torch::Tensor> steps;
+            for (const int64_t a : actions) steps.push_back(torch::tensor({a}, torch::kLong));
+            RolloutOptions forced;
+            forced.teacher = &steps;
+            const PolicyBatch batch = makeBatch({&instance});
+            const Rollout r = rollout(model, model->encode(batch), batch, forced);
+            EXPECT_EQ(r.actions.size(), actions.size());
+            EXPECT_TRUE(std::isfinite(r.logProb.item<double>()));
+            // The environment delivers all it can at a visit: with its split visits driven last
+            // each tour delivers what the teacher's does, at the teacher's length.
+            EXPECT_NEAR((r.cost * batch.scale).item<double>(), teacher.cost, 0.001 * teacher.cost);
+        }
+    }
+    // One tour (a magazine for everything): the actions are the tour's tasks in its order or reversed.
+    const Instance single = randomBatch(72, 1, 6, 1000, 6).front();
+    Solution tour;
+    tour.tours.push_back({{{3, single.demand(3)},
+                           {1, single.demand(1)},
+                           {6, single.demand(6)},
+                           {2, single.demand(2)},
+                           {5, single.demand(5)},
+                           {4, single.demand(4)}}});
+    EXPECT_EQ(teacherActions(single, tour), (std::vector<int64_t>{3, 1, 6, 2, 5, 4, 0}));
+    EXPECT_EQ(teacherActions(single, tour, true), (std::vector<int64_t>{4, 5, 2, 6, 1, 3, 0}));
+    // A tour that leaves nails owed: the replay delivers them, nearest first, before the storage.
+    Solution partial;
+    partial.tours.push_back({{{3, single.demand(3)}}});
+    const std::vector<int64_t> completed = teacherActions(single, partial);
+    EXPECT_EQ(completed.front(), 3);
+    EXPECT_EQ(completed.size(), 8u);  // the storage after 3, then the five others and the storage
+}
+
+TEST(Policy, ImitationTeachesAModelToDecodeItsTeachersTours) {
+    // The teacher is nearest neighbour, a policy a small model can learn: after a short imitation
+    // run the teacher's next node is far likelier and the greedy tours' lengths closer to its.
+    const auto dir = test::freshTempDir("imitate");
+    const NearestNeighbourSolver nn;
+    TrainOptions o;
+    o.config = tinyConfig();
+    o.generate = [](std::uint64_t seed, int first, int count) { return test::randomBatchSlice(seed, first, count, 8, 15, 6); };
+    o.validation = randomBatch(424243, 64, 8, 15, 6);
+    o.teacher = [&nn](const Instance& instance) { return nn.solve(instance, {}).solution; };
+    o.batchSize = 32;
+    o.learningRate = 1e-3;
+    o.maxSteps = 0;
+    o.checkpoint = dir / "t.ckpt";
+    o.seed = 9;
+    trainPolicy(o);
+    AttentionModel initial = loadModel(dir / "t.ckpt");
+    std::vector<const Instance*> val = ptrs(o.validation);
+    auto distanceToTeacher = [&](AttentionModel& m) {
+        torch::NoGradGuard g;
+        m->eval();
+        const PolicyBatch b = makeBatch(val);
+        const Rollout r = rollout(m, m->encode(b), b, {});
+        double gap = 0;
+        for (size_t i = 0; i < val.size(); ++i)
+            gap += std::abs((r.cost[static_cast<int64_t>(i)] * b.scale[static_cast<int64_t>(i)]).item<double>() -
+                            nn.solve(*val[i], {}).cost);
+        return gap / static_cast<double>(val.size());
+    };
+    // The teacher's next node's negative log-likelihood per step, on the validation frames.
+    auto nllPerStep = [&](AttentionModel& m) {
+        torch::NoGradGuard g;
+        m->eval();
+        double nll = 0;
+        size_t count = 0;
+        for (const Instance* instance : val) {
+            const std::vector<int64_t> actions = teacherActions(*instance, nn.solve(*instance, {}).solution);
+            std::vector<torch::Tensor> steps;
+            for (const int64_t a : actions) steps.push_back(torch::tensor({a}, torch::kLong));
+            RolloutOptions forced;
+            forced.teacher = &steps;
+            const PolicyBatch b = makeBatch({instance});
+            nll -= rollout(m, m->encode(b), b, forced).logProb.item<double>();
+            count += actions.size();
+        }
+        return nll / static_cast<double>(count);
+    };
+    const double before = distanceToTeacher(initial), nllBefore = nllPerStep(initial);
+    o.maxSteps = 300;
+    o.evalEvery = 100;
+    o.resume = true;
+    EXPECT_EQ(trainPolicy(o).steps, 300);
+    AttentionModel trained = loadModel(dir / "t.ckpt");
+    const double after = distanceToTeacher(trained), nllAfter = nllPerStep(trained);
+    EXPECT_LT(nllAfter, 0.4 * nllBefore) << nllBefore << " -> " << nllAfter;
+    EXPECT_LT(after, 0.8 * before) << "before " << before << " after " << after;
+    // A teacher's move may lie beyond the nearest candidates: refused before any step.
+    o.config.candidates = 3;
+    o.resume = false;
+    o.checkpoint = dir / "c.ckpt";
+    EXPECT_THROW(trainPolicy(o), InputError);
 }
 
 TEST(Policy, AValidationSetOfSeveralBatchesIsTheirSlicesInOrderSharedByRanksAndEvaluatesAcrossSizes) {

@@ -8,7 +8,13 @@
 #include "CliSupport.h"
 #include "gantryplan/core/AtomicFile.h"
 #include "gantryplan/core/Error.h"
+#include "gantryplan/core/Fingerprint.h"
+#include "gantryplan/highlevel/InstanceJson.h"
+#include "gantryplan/highlevel/SolutionJson.h"
+#include "gantryplan/highlevel/Validator.h"
 #include "gantryplan/highlevel/policy/Trainer.h"
+#include "gantryplan/pipeline/SizeSweep.h"
+#include "gantryplan/pipeline/Solvers.h"
 #include "gantryplan/pipeline/TrainingDistributions.h"
 
 namespace gantryplan::cli {
@@ -101,12 +107,40 @@ SamplingStreams samplingStreams(const std::string& name, int worldSize) {
                          ") needs per-rollout streams");
     return SamplingStreams::Batch;
 }
+// The imitation teacher of `spec` (SOLVER@SECONDS): each instance solved once, its solution kept in
+// `labels` by the instance's fingerprint and read back by later steps and runs (docs/policy.md
+// "Imitation"); a damaged or foreign label is solved again.
+std::function<Solution(const Instance&)> cachedTeacher(const std::string& spec, const std::filesystem::path& labels,
+                                                       std::uint64_t seed) {
+    const std::vector<BudgetedSolver> solvers = budgetedSolvers({spec}, solverRegistry(), 0);
+    if (solvers.front().seconds <= 0) throw InputError("--teacher must be SOLVER@SECONDS, e.g. ls@0.5, not '" + spec + "'");
+    createFolders(labels);
+    return [teacher = solvers.front(), labels, seed](const Instance& instance) {
+        const std::filesystem::path file =
+            labels / (fingerprintHex(fnv1a(instanceToJson(instance).dump())) + "." + teacher.label + ".solution.json");
+        std::error_code ec;
+        if (std::filesystem::exists(file, ec)) {
+            try {
+                Solution cached = readSolutionFile(file);
+                if (validateSolution(instance, cached).valid()) return cached;
+            } catch (const Error&) {
+            }
+        }
+        SolveOptions options;
+        options.timeLimitSeconds = teacher.seconds;
+        options.seed = seed;
+        const SolveResult result = solveValidated(*teacher.solver, instance, options);
+        writeSolutionFile(file, instance, result);
+        return result.solution;
+    };
+}
 }  // namespace
 
 void addTrainCommand(CLI::App& app, int& exitCode) {
     struct Args {
         GeneratorOptions generator;
-        std::string distribution = "paper", out = "models/paper-q100", baseline = "pomo", reference = "ls", init;
+        std::string distribution = "paper", out = "models/paper-q100", baseline = "pomo", reference = "ls", init,
+                    teacher = "none";
         // Every family but open; the hold-down arms twice: theirs are the long detours that change the best order.
         std::string families = "columns,stacks,clamps,mixed,beams,beams";
         long long steps = 1000;
@@ -150,6 +184,10 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
         ->capture_default_str();
     cmd->add_option("--out", a->out, "prefix: PREFIX.pt (model), PREFIX.ckpt (checkpoint), PREFIX.log.csv")->capture_default_str();
     cmd->add_option("--baseline", a->baseline, "pomo (shared multi-start) | rollout (Kool's greedy rollout + t-test)")
+        ->capture_default_str();
+    cmd->add_option("--teacher", a->teacher,
+                    "imitation instead of REINFORCE: SOLVER@SECONDS (e.g. ls@0.5) solves each training instance once, its "
+                    "tours cached in PREFIX.labels/, and the policy learns to reproduce them step by step; none: REINFORCE")
         ->capture_default_str();
     cmd->add_option("--steps", a->steps, "total optimisation steps (a resumed run counts earlier ones)")
         ->capture_default_str()
@@ -219,6 +257,10 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             if (a->config.embeddingDim % a->config.heads != 0) throw InputError("--embedding must be a multiple of --heads");
             a->config.validate();
             if (a->baseline != "pomo" && a->baseline != "rollout") throw InputError("--baseline must be pomo or rollout");
+            if (a->teacher != "none" && a->config.candidates > 0)
+                throw InputError(
+                    "--teacher: imitation decodes among every task (--candidates 0): a teacher's move may lie beyond the " +
+                    std::to_string(a->config.candidates) + " nearest");
             TrainOptions o;
             o.distributed = distributedOptions(a->distributed, *cmd);
             o.sampling = samplingStreams(a->distributed.sampling, o.distributed.worldSize);
@@ -235,6 +277,7 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
             // path that cannot be created fails before the validation set is drawn and solved).
             createFolders(std::filesystem::path(a->out).parent_path());
             o.baseline = a->baseline == "pomo" ? BaselineKind::Pomo : BaselineKind::Rollout;
+            if (a->teacher != "none") o.teacher = cachedTeacher(a->teacher, a->out + ".labels", a->seed);
             o.batchSize = a->batch;
             o.learningRate = a->lr;
             o.maxSteps = a->steps;

@@ -62,6 +62,16 @@ Rollout rollout(AttentionModel& model, const EncodedBatch& encoded, const Policy
         torch::Tensor action;
         if (step == 0 && options.forcedFirst.defined()) {
             action = options.forcedFirst;
+        } else if (options.teacher) {
+            const torch::Tensor lp = model->nextLogProbabilities(encoded, batch, state, candidates);
+            action = static_cast<size_t>(step) < options.teacher->size() ? (*options.teacher)[static_cast<size_t>(step)]
+                                                                         : torch::zeros({batch.size()}, torch::kLong);
+            const torch::Tensor chosen = lp.gather(1, action.unsqueeze(1)).squeeze(1);
+            // An action the environment forbids (a teacher replayed wrongly) would make the loss infinite.
+            if (!torch::isfinite(chosen).all().item<bool>())
+                throw InternalError("imitation: step " + std::to_string(step) + " takes an action the environment forbids");
+            logProb = logProb + chosen;
+            out.stepLogProb.push_back(chosen);
         } else {
             const torch::Tensor lp = model->nextLogProbabilities(encoded, batch, state, candidates);
             action = options.choice == Choice::Greedy ? lp.argmax(1) : sampleTopP(lp.detach(), options.topP, options.streams);

@@ -20,12 +20,16 @@ struct RolloutOptions {
     // generator.
     RolloutRandomStreams* streams = nullptr;
     int candidates = -1;                 // -1: the model's PolicyConfig::candidates
+    // Imitation (rollout() only): step s takes (*teacher)[s] (R) long, the storage once they end;
+    // logProb sums the model's log-probabilities of those actions (TeacherActions.h).
+    const std::vector<torch::Tensor>* teacher = nullptr;
 };
 
 struct Rollout {
     torch::Tensor cost;     // (R) in scaled units
     torch::Tensor logProb;  // (R) sum of log-probabilities of the chosen (not forced) actions
     std::vector<torch::Tensor> actions, delivered;  // per step, (R)
+    std::vector<torch::Tensor> stepLogProb;         // imitation only: per step, (R), with gradients
 };
 
 EncodedBatch repeatEach(const EncodedBatch& e, int times);

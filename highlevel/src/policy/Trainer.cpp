@@ -1,8 +1,10 @@
 #include "gantryplan/highlevel/policy/Trainer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
@@ -11,10 +13,13 @@
 #include "PolicyPlugin.h"
 #include "RankGroup.h"
 #include "Rollout.h"
+#include "TeacherActions.h"
 #include "TrainingLog.h"
 #include "gantryplan/core/AtomicFile.h"
 #include "gantryplan/core/Error.h"
+#include "gantryplan/core/ParallelFor.h"
 #include "gantryplan/core/Stopwatch.h"
+#include "gantryplan/highlevel/CostEvaluator.h"
 
 namespace gantryplan {
 
@@ -206,10 +211,88 @@ void exportPolicyWithTorch(const std::filesystem::path& checkpoint, const std::f
     saveModel(model, modelFile);
 }
 
+namespace {
+// The teacher's tours as the actions of each row, step by step (padded with the storage, where a
+// finished row stays), and each step's tour (a tour ends with its return; padding: `tours`).
+struct TaughtSteps {
+    std::vector<torch::Tensor> actions;  // per step, (B) long
+    torch::Tensor tourOfStep;            // (steps, B) long
+    std::vector<int> tours;              // per row
+    long long count = 0;                 // actions, all rows
+};
+TaughtSteps taughtSteps(const std::vector<std::vector<int64_t>>& rows, int64_t padTour) {
+    TaughtSteps t;
+    size_t steps = 0;
+    for (const auto& a : rows) steps = std::max(steps, a.size()), t.count += static_cast<long long>(a.size());
+    std::vector<int64_t> tour(steps * rows.size(), padTour);
+    for (size_t i = 0; i < rows.size(); ++i) {
+        int k = 0;
+        for (size_t s = 0; s < rows[i].size(); ++s) {
+            tour[s * rows.size() + i] = k;
+            k += rows[i][s] == 0;
+        }
+        t.tours.push_back(k);
+    }
+    for (size_t s = 0; s < steps; ++s) {
+        std::vector<int64_t> column(rows.size(), 0);
+        for (size_t i = 0; i < rows.size(); ++i)
+            if (s < rows[i].size()) column[i] = rows[i][s];
+        t.actions.push_back(torch::tensor(column, torch::kLong));
+    }
+    t.tourOfStep = torch::tensor(tour, torch::kLong).view({static_cast<int64_t>(steps), static_cast<int64_t>(rows.size())});
+    return t;
+}
+
+// (B, padTour + 1): each row's negative log-likelihood of each of its tours.
+torch::Tensor tourLosses(AttentionModel& model, const EncodedBatch& encoded, const PolicyBatch& batch, const TaughtSteps& t,
+                         int64_t padTour) {
+    RolloutOptions forced;
+    forced.teacher = &t.actions;
+    const Rollout r = rollout(model, encoded, batch, forced);
+    const torch::Tensor steps = torch::stack(r.stepLogProb, 0);  // (steps, B); the rollout may run past the longest row
+    const torch::Tensor tours = t.tourOfStep.narrow(0, 0, std::min(steps.size(0), t.tourOfStep.size(0)));
+    return -torch::zeros({batch.size(), padTour + 1}).scatter_add(1, tours.t(), steps.narrow(0, 0, tours.size(0)).t());
+}
+
+// Imitation (TrainOptions::teacher): the teacher's tours driven either way are the same tours, so
+// each tour costs the model the likelihood of the direction it finds likelier (docs/policy.md "Imitation").
+torch::Tensor imitationLoss(AttentionModel& model, const PolicyBatch& batch, const std::vector<Instance>& instances,
+                            const TrainOptions& o, double& trainCost, double& teacherCost) {
+    std::vector<std::vector<int64_t>> forward(instances.size()), backward(instances.size());
+    std::vector<double> costs(instances.size());
+    parallelFor(instances.size(), o.threads, [&](size_t i, int) {
+        const Solution solution = o.teacher(instances[i]);
+        costs[i] = solutionCost(instances[i], solution);
+        forward[i] = teacherActions(instances[i], solution);
+        backward[i] = teacherActions(instances[i], solution, true);
+    });
+    int64_t padTour = 0;
+    for (size_t i = 0; i < instances.size(); ++i)
+        padTour = std::max<int64_t>(padTour, static_cast<int64_t>(std::max(forward[i].size(), backward[i].size())));
+    const TaughtSteps f = taughtSteps(forward, padTour), b = taughtSteps(backward, padTour);
+    const EncodedBatch encoded = model->encode(batch);
+    const torch::Tensor lf = tourLosses(model, encoded, batch, f, padTour), lb = tourLosses(model, encoded, batch, b, padTour);
+    // Per tour where both replays cut the same tours, else per row; the padding column is zero.
+    std::vector<torch::Tensor> rows;
+    for (size_t i = 0; i < instances.size(); ++i) {
+        const auto row = static_cast<int64_t>(i);
+        rows.push_back(f.tours[i] == b.tours[i] ? torch::minimum(lf[row], lb[row]).sum()
+                                                : torch::minimum(lf[row].sum(), lb[row].sum()));
+    }
+    const torch::Tensor loss = torch::stack(rows).sum() / static_cast<double>(std::max<long long>(1, std::min(f.count, b.count)));
+    trainCost = loss.item<double>();  // nats per step
+    teacherCost = std::accumulate(costs.begin(), costs.end(), 0.0) / std::max<size_t>(1, costs.size());
+    return loss;
+}
+}  // namespace
+
 TrainSummary trainPolicyWithTorch(const TrainOptions& o) {
     if (!o.generate) throw InputError("training needs an instance generator");
     if (o.batchSize <= 0 || o.learningRate <= 0) throw InputError("batch size and learning rate must be positive");
     o.config.validate();
+    if (o.teacher && o.config.candidates > 0)
+        throw InputError("imitation decodes among every task (candidates 0): a teacher's move may lie beyond the nearest " +
+                         std::to_string(o.config.candidates));
     const DistributedOptions& d = o.distributed;
     if (d.worldSize < 1 || d.rank < 0 || d.rank >= d.worldSize)
         throw InputError("the rank must be in 0 .. world size - 1");
@@ -315,7 +398,9 @@ TrainSummary trainPolicyWithTorch(const TrainOptions& o) {
         RolloutOptions sampling;
         sampling.choice = Choice::Sample;
         sampling.streams = streams ? &*streams : nullptr;
-        if (o.baseline == BaselineKind::Pomo) {
+        if (o.teacher) {
+            loss = imitationLoss(model, batch, instances, o, trainCost, baselineCost);
+        } else if (o.baseline == BaselineKind::Pomo) {
             const int R = rolloutsPerInstance;
             sampling.forcedFirst = torch::arange(1, R + 1, torch::kLong).repeat({batch.size()});
             const PolicyBatch many = batch.repeatEach(R);

@@ -305,6 +305,9 @@ for opt, vals in [("--batch", ["0", "4097", "-1"]), ("--lr", ["0", "2", "nan"]),
                   ("--min-tasks", ["9", "301"])]:
     for v in vals:
         cli("train --out {out} " + opt + " " + v, opt)
+for v, words in [("ls", "--teacher"), ("ls@0", "budget"), ("ls@-1", "budget"), ("teleport@1", "teleport")]:
+    cli("train --out {out} --teacher " + v, words)
+cli("train --out {out} --teacher ls@0.1 --candidates 5", "candidates")
 
 # ---- a WUP element (docs/elements.md), edited by line: every row one line, naming line and keyword ----
 W = "wup"

@@ -9,6 +9,7 @@
 
 #include "gantryplan/core/Error.h"
 #include "gantryplan/highlevel/Instance.h"
+#include "gantryplan/highlevel/Solution.h"
 #include "gantryplan/highlevel/policy/PolicyConfig.h"
 
 namespace gantryplan {
@@ -66,6 +67,11 @@ struct TrainOptions {
     std::vector<Instance> validation;
     std::vector<double> validationReference;  // optional: reference costs for a gap column (same share)
     BaselineKind baseline = BaselineKind::Pomo;
+    // Imitation instead of REINFORCE when set: each instance's solution from the teacher (e.g. ls,
+    // its labels cached by the caller), and the loss the cross-entropy of the teacher's next node,
+    // step by step (docs/policy.md "Imitation"); `baseline` is then unused. Called from up to
+    // `threads` threads at once. Needs config.candidates 0 (a teacher's move may lie beyond them).
+    std::function<Solution(const Instance&)> teacher;
     int batchSize = 64;  // instances per step and rank (POMO: x tasks rollouts)
     double learningRate = 1e-4;
     long long maxSteps = 1000;         // total, counting steps of a resumed run
