@@ -7,8 +7,9 @@
 # Python module, and runs
 #   ctest -L fast                (the model, solvers and core; the fast tests of those two programs)
 #   ctest -R 'Fuzz|Hostile'      (the reader fuzzer, the hostile-input corpus and checks)
-#   pytest python/tests/test_hostile.py   (the binding's hostile cases, the interpreter preloading
-#                                the sanitizers' runtimes: Python itself is not instrumented)
+#   pytest python/tests          (the bindings' tests and hostile cases, the interpreter preloading
+#                                the sanitizers' runtimes: Python itself is not instrumented; a
+#                                policy decode loads the instrumented policy library and torch)
 # Any sanitizer report aborts the test that caused it, so a green run means no report.
 # Usage: scripts/sanitize.sh [-jN]   (default -j2; GANTRYPLAN_FUZZ_MUTANTS raises the fuzzer's count)
 set -euo pipefail
@@ -32,4 +33,4 @@ ctest -R "Fuzz|Hostile" -E "_NOT_BUILT" --output-on-failure "$JOBS" --timeout 90
 # interpreter's own allocations that live until exit are not leaks of ours (leak checking off).
 ASAN_OPTIONS="${ASAN_OPTIONS}:detect_leaks=0" \
   LD_PRELOAD="$(gcc -print-file-name=libasan.so):$(gcc -print-file-name=libubsan.so)" \
-  PYTHONPATH="$PWD/python" /usr/bin/python3 -m pytest -q -p no:cacheprovider ../python/tests/test_hostile.py
+  PYTHONPATH="$PWD/python" /usr/bin/python3 -m pytest -q -p no:cacheprovider ../python/tests
