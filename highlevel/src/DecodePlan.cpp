@@ -7,8 +7,6 @@
 #include <set>
 #include <sstream>
 
-#include "gantryplan/highlevel/policy/PolicySolver.h"
-
 namespace gantryplan {
 
 int policyNodes(const Instance& instance) { return instance.numNodes() + (instance.hasStart() ? 1 : 0); }

@@ -38,14 +38,15 @@ double AutoSolver::exactBudget(const Instance& instance, double limit) const {
 }
 
 const PolicySolver* AutoSolver::decoderFor(const Instance& instance, double secondsLeft, DecodePlan* plan) const {
-    // Multistart on small frames; beyond, the fullest decode whose plan fits policyShare of the time left.
-    const std::vector<const PolicySolver*> candidates =
-        tasksWithDemand(instance) <= settings_.multistartMaxTasks
-            ? std::vector<const PolicySolver*>{decoders_[0].get()}
-            : std::vector<const PolicySolver*>{decoders_[1].get(), decoders_[2].get()};
-    for (const PolicySolver* decoder : candidates) {
+    // Multistart on small frames, whatever its plan (planned only to be shown); beyond, the
+    // fullest decode whose plan fits policyShare of the time left.
+    if (tasksWithDemand(instance) <= settings_.multistartMaxTasks) {
+        if (plan) *plan = decoders_[0]->plan(instance);
+        return decoders_[0].get();
+    }
+    for (const auto& decoder : {decoders_[1].get(), decoders_[2].get()}) {
         DecodePlan p = decoder->plan(instance);
-        if (decoder == decoders_[0].get() || p.estimatedSeconds() <= settings_.policyShare * secondsLeft) {
+        if (p.estimatedSeconds() <= settings_.policyShare * secondsLeft) {
             if (plan) *plan = std::move(p);
             return decoder;
         }

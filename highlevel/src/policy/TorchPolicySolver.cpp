@@ -206,17 +206,12 @@ std::vector<SolveResult> TorchPolicySolver::solveBatch(const std::vector<const I
         }
     // Each reading's plan: the whole decode, or its regions' tours lifted into the frame.
     std::vector<std::vector<Solution>> readingPlans(instances.size());
-    std::vector<std::vector<bool>> isWhole(instances.size());
-    for (size_t i = 0; i < instances.size(); ++i) {
-        readingPlans[i].resize(plans[i].readings.size());
-        isWhole[i].resize(plans[i].readings.size(), false);
-    }
+    for (size_t i = 0; i < instances.size(); ++i) readingPlans[i].resize(plans[i].readings.size());
     for (size_t k = 0; k < parts.size(); ++k) {
         const Part& part = parts[k];
         Solution& plan = readingPlans[part.instance][part.reading];
         if (part.region < 0) {
             plan = std::move(partResults[k].solution);
-            isWhole[part.instance][part.reading] = true;
             continue;
         }
         const DecodeReading& reading = plans[part.instance].readings[part.reading];
@@ -240,7 +235,7 @@ std::vector<SolveResult> TorchPolicySolver::solveBatch(const std::vector<const I
             result.solution = std::move(readingPlans[i][r]);
             result.cost = cost;
             planned = true;
-            if (!isWhole[i][r]) {
+            if (plans[i].readings[r].kind != DecodeReading::Kind::Whole) {
                 const size_t count = plans[i].readings[r].regions.size();
                 result.stats.solver = name_ + " (" + std::to_string(count) + (count == 1 ? " region)" : " regions)");
             } else
