@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
         Workcell exact = w;
         exact.geometry = ObstacleGeometry::Exact;
         exact.resolution = exactResolution;
+        w.geometry = ObstacleGeometry::Voxels;  // the cell's own mode is the default, exact
         w.resolution = 0.05;
         const PathCostMatrix reference = OracleCostBuilder().build(exact, {});
         const int n = reference.nodes();

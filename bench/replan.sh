@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Replanning benchmarks (docs/benchmarks.md "Replanning"): one obstacle dropped mid-tour into a
 # plan's path, at several times; the continuation's time and share of pairs replanned; its
-# travel against the exact solver's from the same state.
-# Usage: bench/replan.sh [BUILD_DIR] [SCENARIO] [TIMES...]   (EXACT=0: skip the exact comparison)
+# moves (the time objective, the default) against the exact solver's from the same state.
+# Usage: bench/replan.sh [BUILD_DIR] [SCENARIO] [TIMES...]   (EXACT=0: skip the exact comparison);
+# prints Markdown.
 set -euo pipefail
 build=${1:-build}
 scenario=${2:-}
@@ -15,13 +16,15 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 if [ -n "$scenario" ]; then "$bin" plan --scenario "$scenario" --cache cache --out plan-out > plan.txt
 else "$bin" plan --cache cache --out plan-out > plan.txt; fi
-echo "plan: $(grep -c . plan.txt) lines, $(grep -o 'execution [0-9.]* s' plan.txt | head -1)"
-printf "%8s %10s %10s %10s %10s %10s\n" time_s replan_s share_% travel_m exact_m gap_%
+echo "The plan: $(grep -o 'execution [0-9.]* s' plan.txt | head -1) ($(grep -o '^scenario [^:]*' plan.txt | head -1))."
+echo
+echo "| T (s) | continuation written (s) | cached pairs replanned | moves (s) | exact from the state (s) | gap |"
+echo "| --- | --- | --- | --- | --- | --- |"
 for t in "${times[@]}"; do
     "$bin" state --plan plan-out/plan.json --time "$t" --out s.json > /dev/null
     # A 0.3 m stack set down on the way to a task still owed (between the tool and it), clear of
     # every task's and the storage's column.
-    read -r x y < <(python3 - <<'PY'
+    read -r x y < <(/usr/bin/python3 - <<'PY'
 import json, math
 s = json.load(open('s.json'))
 w = json.load(open('plan-out/workcell.json'))
@@ -41,21 +44,21 @@ for t in s['tasks']:
 print(f"{p[0]:.3f} {p[1] + 0.6:.3f}")
 PY
 )
-    box="box:$(python3 -c "print(f'{$x-0.15:.3f},{$y-0.15:.3f},0,{$x+0.15:.3f},{$y+0.15:.3f},1.2')"):stack"
+    box="box:$(/usr/bin/python3 -c "print(f'{$x-0.15:.3f},{$y-0.15:.3f},0,{$x+0.15:.3f},{$y+0.15:.3f},1.2')"):stack"
     if ! "$bin" replan --plan plan-out/plan.json --state s.json --add-obstacle "$box" --out r > r.txt 2> r.err; then
-        printf "%8s  refused: %s\n" "$t" "$(tail -1 r.err)"
+        echo "| $t | refused: $(tail -1 r.err) | | | | |"
         continue
     fi
     total=$(grep -o 'total [0-9.]* s' r.txt | grep -o '[0-9.]*')
     share=$(grep -o '([0-9.]* % of the cached pairs' r.txt | grep -o '[0-9.]*' | head -1)
-    travel=$(grep -o '^travel [0-9.]* m' r.txt | grep -o '[0-9.]*')
+    travel=$(grep -o '^moves [0-9.]* s in' r.txt | grep -o '[0-9.]*' | head -1)
     if [ "${EXACT:-1}" = 0 ]; then
-        printf "%8s %10s %10s %10s\n" "$t" "$total" "$share" "$travel"
+        echo "| $t | $total | $share % | $travel | | |"
         continue
     fi
     "$bin" replan --plan plan-out/plan.json --state s.json --add-obstacle "$box" --solver exact --time-limit 60 --out e > e.txt
-    exact=$(grep -o '^travel [0-9.]* m' e.txt | grep -o '[0-9.]*')
+    exact=$(grep -o '^moves [0-9.]* s in' e.txt | grep -o '[0-9.]*' | head -1)
     status=$(grep -o 'optimal\|feasible' e.txt | head -1)
-    gap=$(python3 -c "print(f'{100*($travel-$exact)/$exact:.2f}')")
-    printf "%8s %10s %10s %10s %10s %10s %s\n" "$t" "$total" "$share" "$travel" "$exact" "$gap" "(exact: $status)"
+    gap=$(/usr/bin/python3 -c "print(f'{100*($travel-$exact)/$exact:.2f}')")
+    echo "| $t | $total | $share % | $travel | $exact ($status) | $gap % |"
 done

@@ -14,15 +14,28 @@ BUILD="${GANTRYPLAN_BUILD_DIR:-build}"
 G="$BUILD/apps/gantryplan"
 export BUILD G
 
-names=(defaults table2 capacity decode-plans)
+names=(main-job defaults table2 capacity sizes decode-plans speed costs geometry compare cluttered replan simulate elements dimacs cvrp)
 declare -A commands=(
+    [main-job]='bench/main_job.sh "$BUILD"'
     [defaults]='bench/defaults_vs_paper.sh "$BUILD"'
     [table2]='"$G" bench table2 --solvers exact,ls,ga,nn,policy,policy-greedy8,policy-multistart,policy-sample --out "$OUT" > /dev/null && cat "$OUT/table2.md"'
     [capacity]='"$G" bench capacity --count 30 --solvers exact --out "$OUT" > /dev/null && cat "$OUT/capacity.md"'
+    [sizes]='"$G" bench sizes --sizes 20,50,100,200 --kinds floor,wall,multi --clutter open --count 2 --solvers policy,policy-multistart,auto@2,ls@2 --reference-seconds 10 --reference-runs 1 --exact-seconds 5 --out "$OUT" > /dev/null 2>&1 && cat "$OUT/sizes.md"'
     [decode-plans]='bench/decode_plans.sh "$BUILD"'
+    [speed]='bench/policy_speed.sh "$BUILD"'
+    [costs]='"$G" bench costs --threads 1 environments/scenarios/{columns,stacks,clamps,mixed,beams}-s123-000.json --out "$OUT" > /dev/null 2>&1 && cat "$OUT/costs.md"'
+    [geometry]='echo "\`\`\`"; "$BUILD/bench/gantryplan_geometry_accuracy" 0.05 0 environments/scenarios/*.json 2> /dev/null; echo "\`\`\`"'
+    [compare]='"$G" compare --suite beams --count 30 --solvers exact,policy,policy-multistart --cache "" --out "$OUT" > /dev/null 2>&1 && cat "$OUT/compare.md"'
+    [cluttered]='"$G" bench cluttered --count 100 --solvers exact,ls,policy,policy-multistart,policy-sample --out "$OUT" > /dev/null 2>&1 && cat "$OUT/cluttered.md"'
+    [replan]='bench/replan.sh "$BUILD" 2> /dev/null'
+    [simulate]='echo "\`\`\`"; "$G" simulate --jobs 20 --disruptions 2000 --seed 7 --cache "" 2> /dev/null; echo "\`\`\`"'
+    [elements]='bench/generated_elements.sh "$BUILD"'
+    [dimacs]='"$G" bench files --instances tests/data/benchmarks/sdvrp --reference tests/data/benchmarks/sdvrp/bks.csv --column best_dimacs_value --time-limit 60 --out "$OUT" > /dev/null 2>&1 && cat "$OUT/files.md"'
+    [cvrp]='"$G" bench files --instances tests/data/benchmarks/cvrp --reference tests/data/benchmarks/cvrp/optima.csv --column cvrp_opt_nint --time-limit 2 --iterations 100000 --out "$OUT" > /dev/null 2>&1 && cat "$OUT/files.md"'
 )
 # Roughly how long each takes on the project's 2-core machine, for --list.
-declare -A minutes=([defaults]=8 [table2]=4 [capacity]=5 [decode-plans]=1)
+declare -A minutes=([main-job]=1 [defaults]=8 [table2]=4 [capacity]=5 [sizes]=12 [decode-plans]=1 [speed]=3 [costs]=1
+    [geometry]=8 [compare]=3 [cluttered]=4 [replan]=2 [simulate]=4 [elements]=3 [dimacs]=26 [cvrp]=1)
 
 if [ "${1:-}" = "--list" ]; then
     for n in "${names[@]}"; do printf '%-14s ~%3s min  %s\n' "$n" "${minutes[$n]}" "${commands[$n]}"; done
