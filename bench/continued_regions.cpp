@@ -1,4 +1,4 @@
-// Continued plans of large frames (docs/benchmarks.md, "Continued plans of large frames"): the
+// Continued plans of large frames (docs/experiments/policy-decoding.md, "Continued plans of large frames"): the
 // tool stands over a task with half a magazine, and the policy decodes the rest of the frame
 // whole or in regions (the start's magazine its first region), against ls from the same start.
 //   continued_regions [instances per cell (3)] [seed (7)] [ls seconds (2)]

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Training throughput with 1 and 2 ranks on this machine, one thread each, in one run
-# (docs/benchmarks.md "Distributed training"). Same global batch: 1 rank x B, 2 ranks x B/2.
+# (docs/experiments/results-history.md "Distributed training"). Same global batch: 1 rank x B, 2 ranks x B/2.
 # Usage: bench/distributed_throughput.sh [BUILD_DIR] [STEPS] [GLOBAL_BATCH]
 set -euo pipefail
 build=${1:-build}

@@ -1,4 +1,4 @@
-// How the policy's plans depend on a region's orientation (docs/benchmarks.md, "Orientation"):
+// How the policy's plans depend on a region's orientation (docs/experiments/policy-decoding.md, "Orientation"):
 // every region of the cut of floor, wall and multi frames of 50, 100 and 200 tasks (SizeSweep.h)
 // decoded greedily, whole, by MODEL under each of the 8 symmetries of its coordinates (bit 1: x
 // mirrored, 2: y mirrored, 4: x and y swapped), each as an instance of its own read as given.

@@ -1,5 +1,5 @@
 // What the cut of region decoding costs before any policy decides anything: the tours when every
-// region of the cut is solved well (ls), against ls on the whole frame (docs/benchmarks.md,
+// region of the cut is solved well (ls), against ls on the whole frame (docs/experiments/policy-decoding.md,
 // "What the cut allows"). A policy that decodes the regions cannot do better than this, so it is
 // the floor under the policy solvers' gaps on the frames they decode in regions.
 //   region_cut_floor [tasks (100)] [instances per kind (4)] [seed (7)] [whole-frame ls seconds (3)] [open|cluttered (open)]

@@ -1,4 +1,4 @@
-// Two regions models on the same frames and the same references (docs/benchmarks.md, "A
+// Two regions models on the same frames and the same references (docs/experiments/policy-decoding.md, "A
 // wall-heavy regions model"): how a candidate decodes the regions of region decoding against the
 // shipped one, without the noise of two processes' time-limited references.
 //   region_models A.pt B.pt [instances per cell (4)] [seed (7)] [ls seconds (2)] [open|cluttered (open)]

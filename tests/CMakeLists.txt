@@ -76,6 +76,9 @@ set_tests_properties(Format.TheLastCommitsChangedLinesAreFormatted PROPERTIES LA
 # Every block of docs/benchmarks.md that scripts/benchmarks.sh regenerates has its markers, and no other.
 add_test(NAME Docs.EveryBenchmarkBlockHasItsCommandAndMarkers COMMAND ${CMAKE_SOURCE_DIR}/scripts/benchmarks.sh --check)
 set_tests_properties(Docs.EveryBenchmarkBlockHasItsCommandAndMarkers PROPERTIES LABELS fast TIMEOUT 60)
+# Every `docs/PAGE.md "Section"` a source or doc names is a heading of that page.
+add_test(NAME Docs.SectionReferencesNameSectionsThePagesHave COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check-doc-references.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(Docs.SectionReferencesNameSectionsThePagesHave PROPERTIES LABELS fast TIMEOUT 60)
 
 # The installed package, as another project uses it.
 add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage

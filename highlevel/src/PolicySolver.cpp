@@ -103,7 +103,7 @@ std::vector<PolicyPreset> policyPresets(int regionsFromTasks) {
     multistart.multiStart = true;
     multistart.maxStarts = 24;  // every start on the paper's frames; bounded work on large ones
     // Frames of several regions: half the time and the same gaps on the validation seed; a frame
-    // of one region keeps 24 (docs/benchmarks.md, "Multistart from 12 starts a region").
+    // of one region keeps 24 (docs/experiments/policy-decoding.md, "Multistart from 12 starts a region").
     multistart.regionMaxStarts = 12;
     multistart.augmentations = 8;
     presets.push_back({"policy-multistart",

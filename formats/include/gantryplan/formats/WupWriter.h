@@ -1,5 +1,5 @@
 #pragma once
-// Writes an Element as a WUP 3.4 file (docs/elements.md "Writing"), so tests and benchmarks make
+// Writes an Element as a WUP 3.4 file (docs/elements.md "Generated elements"), so tests and benchmarks make
 // elements of any size from the project's own frames (environments/FrameElement.h). Members are
 // written flat (no MODUL), lengths in mm to 3 decimals; reading the text back gives the same
 // members, boards, nail lines and zones.

@@ -31,7 +31,7 @@ struct AutoSettings {
     // `ls` alone's run first, without the decode, when its iteration budget (3000 x tasks) is
     // expected to end within this share of the time left: an estimate of lsSecondsPerTask2 x
     // tasks^2 seconds (measured on one core: 0.07 s at 20 tasks, 0.57-0.78 s at 50, about 2.5 s
-    // at 100; docs/benchmarks.md, "`auto` runs `ls` alone first").
+    // at 100; docs/experiments/policy-decoding.md, "`auto` runs `ls` alone first").
     double lsSecondsPerTask2 = 3e-4;
     double lsAloneFirstShare = 0.8;
 };

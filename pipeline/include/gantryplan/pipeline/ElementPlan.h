@@ -99,7 +99,7 @@ ElementPlan planElement(const Element& element, const Machine& machine, const Pl
 ElementPlan planElementFile(const std::filesystem::path& wup, const Machine& machine, const PlanSettings& settings,
                             const PlanCallbacks& callbacks = {});
 
-// The phase's sequencing problem (docs/lines.md "Costs"), in seconds: between two nodes the
+// The phase's sequencing problem (docs/lines.md "The problem"), in seconds: between two nodes the
 // retract from the first's work point, the moves along `paths[i][j]` (its own path costs' paths, or
 // others between the same nodes) and the descent to the second's; along a line the moves from nail
 // to nail at the unit's feed; a refill before every tour from the storage. It starts with

@@ -1,8 +1,7 @@
 #pragma once
-// The machine a plan runs on (file schema "gantryplan.machine" v1, docs/elements.md "Machine
-// file"): the table, the axes' limits, the travel height, the refill station and the nailing units
-// by their WUP code (magazine, shot, feed, tool, change time). The shipped default machine
-// (environments/machines/default.json) holds the values every planning command used before
+// The machine a plan runs on (file schema "gantryplan.machine" v1, docs/elements.md "The machine file"): the table, the axes'
+// limits, the travel height, the refill station and the nailing units by their WUP code (magazine, shot, feed, tool, change
+// time). The shipped default machine (environments/machines/default.json) holds the values every planning command used before
 // machine files existed; `--machine` names another.
 #include <filesystem>
 #include <optional>

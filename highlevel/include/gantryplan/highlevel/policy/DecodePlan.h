@@ -49,7 +49,7 @@ DecodePlan planDecode(const Instance& instance, const DecodeOptions& rules, int 
 // clearly fewer distinct x than y coordinates (to the millimetre; a quarter fewer and at least two).
 // A region is read as its frame is. Framing connections lie in rows along
 // plates and headers, and every frame the shipped models were trained on has its rows along x:
-// read as given, the same frames laid along y got plans 6-43 % longer (docs/policy.md, "Orientation").
+// read as given, the same frames laid along y got plans 6-43 % longer (docs/policy.md, "The decode plan").
 bool policyReadsTurned(const Instance& instance);
 
 // Whether the policy solvers decode `instance` one magazine per region under `regionsFromTasks`
