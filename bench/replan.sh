@@ -2,20 +2,21 @@
 # Replanning benchmarks (docs/benchmarks.md "Replanning"): one obstacle dropped mid-tour into a
 # plan's path, at several times; the continuation's time and share of pairs replanned; its
 # moves (the time objective, the default) against the exact solver's from the same state.
-# Usage: bench/replan.sh [BUILD_DIR] [SCENARIO] [TIMES...]   (EXACT=0: skip the exact comparison);
-# prints Markdown.
+# Usage: bench/replan.sh [BUILD_DIR] [SCENARIO] [TIMES...]   (times default to 1/10 .. 9/10 of
+# the plan; EXACT=0: skip the exact comparison); prints Markdown.
 set -euo pipefail
 build=${1:-build}
 scenario=${2:-}
 shift 2 2>/dev/null || shift $#
 times=("$@")
-[ ${#times[@]} -gt 0 ] || times=(15 30 45 60 75 90 105 120 135 150)
 bin=$(realpath "$build/apps/gantryplan")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 if [ -n "$scenario" ]; then "$bin" plan --scenario "$scenario" --cache cache --out plan-out > plan.txt
 else "$bin" plan --cache cache --out plan-out > plan.txt; fi
+# By default a tenth, two tenths, ... nine tenths through the plan, whatever its length.
+[ ${#times[@]} -gt 0 ] || read -r -a times < <(/usr/bin/python3 -c "import json; d = json.load(open('plan-out/plan.json'))['trajectory']['duration_s']; print(' '.join('%.1f' % (k * d / 10) for k in range(1, 10)))")
 echo "The plan: $(grep -o 'execution [0-9.]* s' plan.txt | head -1) ($(grep -o '^scenario [^:]*' plan.txt | head -1))."
 echo
 echo "| T (s) | continuation written (s) | cached pairs replanned | moves (s) | exact from the state (s) | gap |"
@@ -59,6 +60,7 @@ PY
     "$bin" replan --plan plan-out/plan.json --state s.json --add-obstacle "$box" --solver exact --time-limit 60 --out e > e.txt
     exact=$(grep -o '^moves [0-9.]* s in' e.txt | grep -o '[0-9.]*' | head -1)
     status=$(grep -o 'optimal\|feasible' e.txt | head -1)
-    gap=$(/usr/bin/python3 -c "print(f'{100*($travel-$exact)/$exact:.2f}')")
+    # A state with nothing left to move between (the last task reached) has no gap to give.
+    gap=$(/usr/bin/python3 -c "t, e = $travel, $exact; print(f'{100 * (t - e) / e:.2f}' if e > 0 else '0.00' if t == e else 'n/a')")
     echo "| $t | $total | $share % | $travel | $exact ($status) | $gap % |"
 done
