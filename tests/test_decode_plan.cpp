@@ -70,8 +70,11 @@ TEST(DecodePlan, LargeFramesAreCutTwoWaysTheSecondByFewerModelsAndFromOneFiftyAl
     ASSERT_GE(twoHundred.numTasks(), 150);
     const DecodePlan large = planDecode(twoHundred, rules, 2);
     ASSERT_GT(countOf(large, DecodeReading::Kind::StripCut), 0);
-    for (const DecodeReading& r : large.readings)
-        if (r.kind == DecodeReading::Kind::StripCut) EXPECT_EQ(modelsOf(r), (std::vector<int>{0}));  // kPolicyStripCutModels
+    for (const DecodeReading& r : large.readings) {
+        if (r.kind == DecodeReading::Kind::StripCut) {
+            EXPECT_EQ(modelsOf(r), (std::vector<int>{0}));  // kPolicyStripCutModels
+        }
+    }
     // The multistart preset: every cut by its regions' models, up to 12 starts a region, never padded.
     const DecodePlan multistart = planDecode(twoHundred, policyPreset("policy-multistart").rules, 2);
     for (const DecodeReading& r : multistart.readings) {

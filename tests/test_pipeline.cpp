@@ -402,6 +402,29 @@ TEST(AutoSolver, DecodesWithTheShippedPolicySolversAndExplainsItsStepsAsItTakesT
     EXPECT_NE(solver->explain(wall, instant).find("1. no decode"), std::string::npos);
 }
 
+TEST(AutoSolver, SpendsNoShortLimitOnLoadingThePolicyLibrary) {
+    // A replan's limit (under a second) would go on loading libtorch: until this process has
+    // loaded the policy library, `auto` decodes only when the load takes at most half the time left.
+    // (ctest runs each test in a process of its own, so the library starts unloaded.)
+    const SolverRegistry registry = shippedSolvers(defaultPolicyFile());
+    const auto solver = registry.create("auto");
+    const Instance wall = test::frameOfAbout(FrameKind::Wall, 100, 7, 0);
+    SolveOptions second;
+    second.timeLimitSeconds = 1.0;
+    if (!policyLibraryLoaded()) {
+        const std::string before = solver->explain(wall, second);
+        EXPECT_NE(before.find("1. no decode: loading the policy library"), std::string::npos) << before;
+        EXPECT_EQ(solveValidated(*solver, wall, second).stats.solver.find("policy"), std::string::npos);
+        EXPECT_FALSE(policyLibraryLoaded());
+    }
+    // Once loaded (any decode), the same limit decodes with the decoder its plan fits.
+    registry.create("policy")->solve(FloorFrameGenerator().instance(123, 0), {});
+    ASSERT_TRUE(policyLibraryLoaded());
+    const std::string after = solver->explain(wall, second);
+    EXPECT_EQ(after.find("no decode"), std::string::npos) << after;
+    EXPECT_NE(solveValidated(*solver, wall, second).stats.solver.find("policy"), std::string::npos);
+}
+
 TEST(DataPaths, TheShippedModelsDecodeRegionsWithTheRegionsModelsAndAUsersModelItsOwn) {
     ASSERT_TRUE(std::filesystem::exists(shippedModel("regions.pt")));
     ASSERT_TRUE(std::filesystem::exists(shippedModel("regions-cluttered.pt")));

@@ -21,7 +21,7 @@ std::atomic<int> requestedThreads{0};  // set before the library was loaded: app
 std::filesystem::path policyLibraryFile() {
     if (const char* named = std::getenv("GANTRYPLAN_POLICY_LIBRARY"); named && *named) return named;
     Dl_info self{};
-    if (dladdr(reinterpret_cast<void*>(&policyPluginLoaded), &self) && self.dli_fname)
+    if (dladdr(reinterpret_cast<void*>(&policyLibraryLoaded), &self) && self.dli_fname)
         return std::filesystem::path(self.dli_fname).parent_path() / GANTRYPLAN_POLICY_LIBRARY_NAME;
     return GANTRYPLAN_POLICY_LIBRARY_NAME;
 }
@@ -47,7 +47,7 @@ const PolicyPluginApi& policyPlugin() {
     return api;
 }
 
-bool policyPluginLoaded() { return loaded; }
+bool policyLibraryLoaded() { return loaded; }
 
 void setPolicyComputeThreads(int threads) {
     requestedThreads = threads;

@@ -30,8 +30,6 @@ struct PolicyPluginApi {
 // The policy library's table, loaded once (beside libgantryplan_highlevel, or the file
 // GANTRYPLAN_POLICY_LIBRARY names); IoError naming the file when it cannot be loaded.
 const PolicyPluginApi& policyPlugin();
-// Whether it has been loaded in this process (tests: a plan that decodes nothing leaves it unloaded).
-bool policyPluginLoaded();
 
 // The policy library's own implementations behind the table (Trainer.cpp).
 TrainSummary trainPolicyWithTorch(const TrainOptions& options);

@@ -38,6 +38,9 @@ double AutoSolver::exactBudget(const Instance& instance, double limit) const {
 }
 
 const PolicySolver* AutoSolver::decoderFor(const Instance& instance, double secondsLeft, DecodePlan* plan) const {
+    // A first decode in this process loads the policy library too: not when that alone would
+    // take more than half the time left, as in a replan's short limit (docs/policy.md "Loading").
+    if (!policyLibraryLoaded() && kPolicyLibraryLoadSeconds > 0.5 * secondsLeft) return nullptr;
     // Multistart on small frames, whatever its plan (planned only to be shown); beyond, the
     // fullest decode whose plan fits policyShare of the time left.
     if (tasksWithDemand(instance) <= settings_.multistartMaxTasks) {
@@ -73,8 +76,13 @@ std::string AutoSolver::explain(const Instance& instance, const SolveOptions& op
     if (decoder)
         os << step++ << ". " << decoder->name() << " (about " << plan.estimatedSeconds()
            << " s on one thread): " << plan.describe();
-    else
-        os << step++ << ". no decode: none fits " << settings_.policyShare << " of the " << left << " s left\n";
+    else {
+        if (!policyLibraryLoaded() && kPolicyLibraryLoadSeconds > 0.5 * left)
+            os << step++ << ". no decode: loading the policy library (about " << kPolicyLibraryLoadSeconds
+               << " s) would take more than half the " << left << " s left\n";
+        else
+            os << step++ << ". no decode: none fits " << settings_.policyShare << " of the " << left << " s left\n";
+    }
     os << step << ". ls for the rest of the time, restarted from the best while time is left"
        << (lsAloneFirst(instance, left) ? "; its first run alone (its own start), the decode seeding the runs after it"
                                         : ", its first run seeded by the best so far")

@@ -49,6 +49,12 @@ private:
     mutable std::unique_ptr<Solver> decoder_;
 };
 
+// Whether this process has loaded the policy library (a policy decoded or trained). Until it has,
+// a first decode costs about kPolicyLibraryLoadSeconds more than its plan's estimate: libtorch and
+// the library loaded (docs/policy.md "Loading"); `auto` does not spend a short limit on it.
+bool policyLibraryLoaded();
+inline constexpr double kPolicyLibraryLoadSeconds = 0.6;
+
 // Threads of torch's CPU pool for every policy in this process (process-wide by torch's design;
 // also OpenBLAS's). Until an application sets it, the first policy loaded sets 1: inference is
 // per instance, where one thread is fastest and deterministic.
