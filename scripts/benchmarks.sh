@@ -34,8 +34,8 @@ declare -A commands=(
     [cvrp]='"$G" bench files --instances tests/data/benchmarks/cvrp --reference tests/data/benchmarks/cvrp/optima.csv --column cvrp_opt_nint --time-limit 2 --iterations 100000 --out "$OUT" > /dev/null 2>&1 && cat "$OUT/files.md"'
 )
 # Roughly how long each takes on the project's 2-core machine, for --list.
-declare -A minutes=([main-job]=1 [defaults]=8 [table2]=4 [capacity]=5 [sizes]=12 [decode-plans]=1 [speed]=3 [costs]=1
-    [geometry]=8 [compare]=3 [cluttered]=4 [replan]=2 [simulate]=4 [elements]=3 [dimacs]=26 [cvrp]=1)
+declare -A minutes=([main-job]=1 [defaults]=7 [table2]=2 [capacity]=5 [sizes]=6 [decode-plans]=1 [speed]=1 [costs]=1
+    [geometry]=2 [compare]=1 [cluttered]=2 [replan]=1 [simulate]=1 [elements]=1 [dimacs]=25 [cvrp]=1)
 
 if [ "${1:-}" = "--list" ]; then
     for n in "${names[@]}"; do printf '%-14s ~%3s min  %s\n' "$n" "${minutes[$n]}" "${commands[$n]}"; done
