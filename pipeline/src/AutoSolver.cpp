@@ -37,10 +37,14 @@ double AutoSolver::exactBudget(const Instance& instance, double limit) const {
     return tasks <= SubsetTsp::kMaxCustomers && enumerationSeconds <= budget ? budget : 0.0;
 }
 
+bool AutoSolver::loadTakesTooLong(double secondsLeft) {
+    return !policyLibraryLoaded() && kPolicyLibraryLoadSeconds > 0.5 * secondsLeft;
+}
+
 const PolicySolver* AutoSolver::decoderFor(const Instance& instance, double secondsLeft, DecodePlan* plan) const {
     // A first decode in this process loads the policy library too: not when that alone would
     // take more than half the time left, as in a replan's short limit (docs/policy.md "Loading").
-    if (!policyLibraryLoaded() && kPolicyLibraryLoadSeconds > 0.5 * secondsLeft) return nullptr;
+    if (loadTakesTooLong(secondsLeft)) return nullptr;
     // Multistart on small frames, whatever its plan (planned only to be shown); beyond, the
     // fullest decode whose plan fits policyShare of the time left.
     if (tasksWithDemand(instance) <= settings_.multistartMaxTasks) {
@@ -77,7 +81,7 @@ std::string AutoSolver::explain(const Instance& instance, const SolveOptions& op
         os << step++ << ". " << decoder->name() << " (about " << plan.estimatedSeconds()
            << " s on one thread): " << plan.describe();
     else {
-        if (!policyLibraryLoaded() && kPolicyLibraryLoadSeconds > 0.5 * left)
+        if (loadTakesTooLong(left))
             os << step++ << ". no decode: loading the policy library (about " << kPolicyLibraryLoadSeconds
                << " s) would take more than half the " << left << " s left\n";
         else

@@ -54,6 +54,8 @@ private:
     // The decoder of `instance` with `secondsLeft` (nullptr: none fits), its plan into `plan`.
     const PolicySolver* decoderFor(const Instance& instance, double secondsLeft, DecodePlan* plan) const;
     bool lsAloneFirst(const Instance& instance, double secondsLeft) const;
+    // Whether a first decode would have to load the policy library in more than half of `secondsLeft`.
+    static bool loadTakesTooLong(double secondsLeft);
     AutoSettings settings_;
     std::unique_ptr<const Solver> exact_, ls_;
     std::vector<std::unique_ptr<const PolicySolver>> decoders_;  // multistart, greedy8, greedy (policyPresets)
